@@ -1,0 +1,89 @@
+//! Batch and iterative solvers reach the same optimum, and report its cost.
+
+use super::common::{TestRng, direct_cost, random_spd};
+use crate::{
+    Batch, BatchMethod, ControlWeight, Discretization, Error, GaussianTarget, LinearSystem, MinimalIntervention,
+    Problem, reference, solve_iterative,
+};
+
+/// A random plan: 3–6 targets with random means in [−1, 1]ᴰ and random full covariances
+/// (eigenvalues 1e-3‥1e-2), random durations, the end at rest, and `R = r·I` with `r` log-uniform in
+/// [1e-7, 1e-5]: the regime of the paper, where the batch form is solvable in double precision at
+/// every order. (With eq. 10 at order ≥ 4 κ(H) passes 1e16; see `batch_limits_are_errors`.)
+fn random_plan(rng: &mut TestRng, order: usize, dim: usize, steps: usize) -> Problem {
+    let system = LinearSystem::integrator_chain(order, dim, 0.01, Discretization::ZeroOrderHold).unwrap();
+    let m = 3 + (rng.uniform(0.0, 4.0) as usize);
+    let targets = (0..m)
+        .map(|_| {
+            let mean = (0..dim).map(|_| rng.uniform(-1.0, 1.0)).collect();
+            GaussianTarget::new(mean, random_spd(rng, dim, 1e-3, 1e-2)).unwrap()
+        })
+        .collect();
+    let durations = (0..m).map(|_| rng.uniform(0.5, 2.0)).collect();
+    MinimalIntervention::new(targets)
+        .durations(durations)
+        .control(ControlWeight::Constant(10f64.powf(rng.uniform(-7.0, -5.0))))
+        .problem(&system, steps)
+        .unwrap()
+}
+
+#[test]
+fn batch_and_iterative_agree_for_orders_1_to_6() {
+    let mut rng = TestRng::new(1);
+    for order in 1..=6 {
+        for dim in [2, 3] {
+            for _ in 0..3 {
+                let problem = random_plan(&mut rng, order, dim, 120);
+                let iterative = solve_iterative(&problem).unwrap();
+                let auto = Batch::with_method(&problem, BatchMethod::Auto).unwrap().into_solution();
+                let qr = Batch::with_method(&problem, BatchMethod::SquareRoot).unwrap().into_solution();
+                let extent = iterative.trajectory.extent();
+                for (name, batch) in [("auto", &auto), ("square root", &qr)] {
+                    let gap = iterative.trajectory.max_position_gap(&batch.trajectory);
+                    assert!(gap <= 1e-6 * extent, "order {order}, D = {dim}, {name}: gap {gap:e} of extent {extent}");
+                }
+                for solution in [&iterative, &auto, &qr] {
+                    let direct = direct_cost(&problem, &solution.trajectory);
+                    assert!(
+                        (solution.cost - direct).abs() <= 1e-6 * direct.abs().max(1e-12),
+                        "order {order}, D = {dim}: reported cost {} vs direct {direct}",
+                        solution.cost
+                    );
+                }
+            }
+        }
+    }
+}
+
+#[test]
+fn reference_problem_solvers_agree() {
+    for order in 2..=6 {
+        let problem = reference::reference_problem(order, 200).unwrap();
+        let iterative = solve_iterative(&problem).unwrap();
+        let batch = crate::solve_batch(&problem).unwrap();
+        let gap = iterative.trajectory.max_position_gap(&batch.trajectory);
+        let extent = iterative.trajectory.extent();
+        assert!(gap <= 1e-6 * extent, "order {order}: gap {gap:e}");
+        let speeds = iterative.trajectory.speeds();
+        let peak = speeds.iter().cloned().fold(0.0, f64::max);
+        assert!(speeds[199] < 1e-3 * peak, "order {order} ends at rest: {} of {peak}", speeds[199]);
+    }
+}
+
+
+/// R from eq. 10 at order 6 makes `H` singular in double precision: the normal equations say so
+/// with an error instead of returning garbage, and the iterative solver still reaches the targets.
+#[test]
+fn batch_limits_are_errors() {
+    let system = LinearSystem::integrator_chain(6, 2, 0.01, Discretization::ZeroOrderHold).unwrap();
+    let targets = (0..5).map(|i| GaussianTarget::isotropic(vec![i as f64, (i % 2) as f64], 1e-3).unwrap()).collect();
+    let problem = MinimalIntervention::new(targets).control(ControlWeight::MaxDisplacement(1.0)).problem(&system, 120).unwrap();
+    assert!(matches!(
+        Batch::with_method(&problem, BatchMethod::NormalEquations),
+        Err(Error::IllConditioned { .. })
+    ));
+    let mean = solve_iterative(&problem).unwrap().trajectory;
+    assert!(mean.states().iter().all(|v| v.is_finite()));
+    let end = mean.position(119);
+    assert!((end[0] - 4.0).abs() < 0.1 && end[1].abs() < 0.1, "reaches the last target: {end:?}");
+}

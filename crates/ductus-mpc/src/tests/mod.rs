@@ -1,0 +1,8 @@
+//! Tests of the method against independent references: closed forms, the other solver, the
+//! paper's figures turned into measurable claims.
+
+mod agreement;
+mod common;
+mod kinematics;
+mod minimum_jerk;
+mod bezier;
