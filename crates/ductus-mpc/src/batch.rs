@@ -15,8 +15,12 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::{cholesky_in_place, cholesky_in_place_scratch};
-use faer::linalg::qr::no_pivoting::factor::{qr_in_place, qr_in_place_scratch, recommended_block_size};
-use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
+use faer::linalg::qr::no_pivoting::factor::{
+    qr_in_place, qr_in_place_scratch, recommended_block_size,
+};
+use faer::linalg::triangular_solve::{
+    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+};
 use faer::{Mat, Par};
 
 use crate::error::{Error, Result};
@@ -110,15 +114,29 @@ impl Batch {
                 .ok()
                 .filter(|f| f.condition_estimate <= NORMAL_EQUATIONS_CONDITION_LIMIT),
         };
-        let Factored { factor, alpha, controls, cost, .. } = match normal {
+        let Factored {
+            factor,
+            alpha,
+            controls,
+            cost,
+            ..
+        } = match normal {
             Some(f) => f,
             None => square_root(problem, &psi, &free, scale)?,
         };
         if !controls.iter().all(|v| v.is_finite()) || !cost.is_finite() {
-            return Err(Error::NotFinite { what: "the batch solution (overflow)".into() });
+            return Err(Error::NotFinite {
+                what: "the batch solution (overflow)".into(),
+            });
         }
         let trajectory = rollout(system, problem.initial_state(), n, &controls);
-        Ok(Self { solution: Solution { trajectory, cost }, system: system.clone(), factor, alpha, psi })
+        Ok(Self {
+            solution: Solution { trajectory, cost },
+            system: system.clone(),
+            factor,
+            alpha,
+            psi,
+        })
     }
 
     /// The optimal trajectory and cost.
@@ -144,11 +162,19 @@ impl Batch {
 }
 
 /// The normal equations `H u = g`, factored by Cholesky and refined.
-fn normal_equations(problem: &Problem, psi: &[f64], free: &FreeResponse, scale: f64) -> Result<Factored> {
+fn normal_equations(
+    problem: &Problem,
+    psi: &[f64],
+    free: &FreeResponse,
+    scale: f64,
+) -> Result<Factored> {
     let mut h = normal_matrix(problem, psi);
     let mut g = gradient(problem, &free.states);
     let unknowns = h.nrows();
-    let alpha = 1.0 / (0..unknowns).map(|i| h[(i, i)]).fold(f64::MIN_POSITIVE, f64::max);
+    let alpha = 1.0
+        / (0..unknowns)
+            .map(|i| h[(i, i)])
+            .fold(f64::MIN_POSITIVE, f64::max);
     for j in 0..unknowns {
         for i in 0..unknowns {
             h[(i, j)] *= alpha;
@@ -158,20 +184,35 @@ fn normal_equations(problem: &Problem, psi: &[f64], free: &FreeResponse, scale: 
 
     let mut factor = h.clone();
     let par = Par::Seq;
-    let mut buffer = MemBuffer::new(cholesky_in_place_scratch::<f64>(unknowns, par, Default::default()));
-    cholesky_in_place(factor.as_mut(), Default::default(), par, MemStack::new(&mut buffer), Default::default())
-        .map_err(|e| match e {
-            faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index } => {
-                Error::IllConditioned { pivot: index, size: unknowns }
+    let mut buffer = MemBuffer::new(cholesky_in_place_scratch::<f64>(
+        unknowns,
+        par,
+        Default::default(),
+    ));
+    cholesky_in_place(
+        factor.as_mut(),
+        Default::default(),
+        par,
+        MemStack::new(&mut buffer),
+        Default::default(),
+    )
+    .map_err(|e| match e {
+        faer::linalg::cholesky::llt::factor::LltError::NonPositivePivot { index } => {
+            Error::IllConditioned {
+                pivot: index,
+                size: unknowns,
             }
-        })?;
+        }
+    })?;
     for j in 0..unknowns {
         for i in 0..j {
             factor[(i, j)] = 0.0;
         }
     }
     let diagonal = (0..unknowns).map(|i| factor[(i, i)]);
-    let (lo, hi) = diagonal.fold((f64::INFINITY, 0.0f64), |(lo, hi), d| (lo.min(d), hi.max(d)));
+    let (lo, hi) = diagonal.fold((f64::INFINITY, 0.0f64), |(lo, hi), d| {
+        (lo.min(d), hi.max(d))
+    });
     let condition_estimate = (hi / lo).powi(2);
 
     // Solve H' u' = g' and refine.
@@ -192,22 +233,37 @@ fn normal_equations(problem: &Problem, psi: &[f64], free: &FreeResponse, scale: 
     // Back to the problem's units: u = s u', J* = eᵀQe − gᵀu with g = g' s / α.
     let controls: Vec<f64> = (0..unknowns).map(|i| u[(i, 0)] * scale).collect();
     let gu: f64 = g.iter().zip(&controls).map(|(g, u)| g * u).sum::<f64>() * scale / alpha;
-    Ok(Factored { factor, alpha, controls, cost: free.cost - gu, condition_estimate })
+    Ok(Factored {
+        factor,
+        alpha,
+        controls,
+        cost: free.cost - gu,
+        condition_estimate,
+    })
 }
 
 /// The square-root form: Householder QR of `[W S_u | W(ξ̂ − S_ξ ξ_0); R^{1/2} | 0]`, whose
 /// triangular factor holds the Cholesky factor of `H` (transposed), the projected right-hand side
 /// and, in its corner, the residual norm √J*.
-fn square_root(problem: &Problem, psi: &[f64], free: &FreeResponse, scale: f64) -> Result<Factored> {
+fn square_root(
+    problem: &Problem,
+    psi: &[f64],
+    free: &FreeResponse,
+    scale: f64,
+) -> Result<Factored> {
     let system = problem.system();
     let (nx, nu, n) = (system.state_dim(), system.control_dim(), problem.steps());
     let unknowns = (n - 1) * nu;
-    let tracking_rows: usize = (1..n).map(|t| problem.stage(t).map_or(0, |s| s.sqrt_rows.len())).sum();
+    let tracking_rows: usize = (1..n)
+        .map(|t| problem.stage(t).map_or(0, |s| s.sqrt_rows.len()))
+        .sum();
     let rows = (tracking_rows + unknowns).max(unknowns + 1);
     let mut m = Mat::<f64>::zeros(rows, unknowns + 1);
     let mut row = 0;
     for t in 1..n {
-        let Some(stage) = problem.stage(t) else { continue };
+        let Some(stage) = problem.stage(t) else {
+            continue;
+        };
         let z = &free.states[t * nx..(t + 1) * nx];
         for (w, b) in &stage.sqrt_rows {
             for j in 0..t {
@@ -221,7 +277,10 @@ fn square_root(problem: &Problem, psi: &[f64], free: &FreeResponse, scale: f64) 
         }
     }
     for t in 0..n - 1 {
-        let l = problem.control_weight(t).cholesky().expect("validated positive definite");
+        let l = problem
+            .control_weight(t)
+            .cholesky()
+            .expect("validated positive definite");
         for r in 0..nu {
             for c in r..nu {
                 m[(row + r, t * nu + c)] = l.get(c, r);
@@ -243,18 +302,43 @@ fn square_root(problem: &Problem, psi: &[f64], free: &FreeResponse, scale: f64) 
     let par = Par::Seq;
     let block = recommended_block_size::<f64>(rows, unknowns + 1);
     let mut householder = Mat::<f64>::zeros(block, unknowns + 1);
-    let mut buffer = MemBuffer::new(qr_in_place_scratch::<f64>(rows, unknowns + 1, block, par, Default::default()));
-    qr_in_place(m.as_mut(), householder.as_mut(), par, MemStack::new(&mut buffer), Default::default());
-    let factor = Mat::<f64>::from_fn(unknowns, unknowns, |i, j| if j <= i { m[(j, i)] } else { 0.0 });
+    let mut buffer = MemBuffer::new(qr_in_place_scratch::<f64>(
+        rows,
+        unknowns + 1,
+        block,
+        par,
+        Default::default(),
+    ));
+    qr_in_place(
+        m.as_mut(),
+        householder.as_mut(),
+        par,
+        MemStack::new(&mut buffer),
+        Default::default(),
+    );
+    let factor = Mat::<f64>::from_fn(
+        unknowns,
+        unknowns,
+        |i, j| if j <= i { m[(j, i)] } else { 0.0 },
+    );
     if let Some(i) = (0..unknowns).find(|&i| factor[(i, i)] == 0.0 || !factor[(i, i)].is_finite()) {
-        return Err(Error::IllConditioned { pivot: i, size: unknowns });
+        return Err(Error::IllConditioned {
+            pivot: i,
+            size: unknowns,
+        });
     }
     let mut u = Mat::<f64>::from_fn(unknowns, 1, |i, _| m[(i, unknowns)]);
     solve_upper_triangular_in_place(factor.as_ref().transpose(), u.as_mut(), par);
     let residual = m[(unknowns, unknowns)];
     let controls = (0..unknowns).map(|i| u[(i, 0)] * scale).collect();
     let cost = residual * residual * scale * scale / alpha;
-    Ok(Factored { factor, alpha, controls, cost, condition_estimate: f64::NAN })
+    Ok(Factored {
+        factor,
+        alpha,
+        controls,
+        cost,
+        condition_estimate: f64::NAN,
+    })
 }
 
 /// Solves `problem` with the batch solver: the optimal trajectory and J*.
@@ -308,7 +392,9 @@ fn normal_matrix(problem: &Problem, psi: &[f64]) -> Mat<f64> {
             a.transpose_left_mul(&ma, nx, &mut m);
         }
         if let Some(stage) = problem.stage(j + 1) {
-            m.iter_mut().zip(stage.precision.as_slice()).for_each(|(m, q)| *m += q);
+            m.iter_mut()
+                .zip(stage.precision.as_slice())
+                .for_each(|(m, q)| *m += q);
         }
         system.b_sparse.right_mul(&m, nx, &mut y);
         // Blocks (i, j) for i ≤ j: Ψ_{j−i}ᵀ Y_j.
@@ -351,13 +437,19 @@ fn free_response(problem: &Problem) -> FreeResponse {
     let mut residual = vec![0.0; nx];
     for t in 0..n {
         for term in problem.terms_at(t) {
-            for (r, (a, b)) in residual.iter_mut().zip(term.reference.iter().zip(&z[t * nx..(t + 1) * nx])) {
+            for (r, (a, b)) in residual
+                .iter_mut()
+                .zip(term.reference.iter().zip(&z[t * nx..(t + 1) * nx]))
+            {
                 *r = a - b;
             }
             free_cost += dot(&residual, &term.precision.mul_vec(&residual));
         }
     }
-    FreeResponse { states: z, cost: free_cost }
+    FreeResponse {
+        states: z,
+        cost: free_cost,
+    }
 }
 
 /// The right-hand side `g = S_uᵀ Q (ξ̂ − S_ξ ξ_0)` from the free response `z`.
@@ -378,13 +470,20 @@ fn gradient(problem: &Problem, z: &[f64]) -> Vec<f64> {
             }
         }
         std::mem::swap(&mut v, &mut next);
-        system.b_sparse.mul_transpose_vec(&v, &mut g[j * nu..(j + 1) * nu]);
+        system
+            .b_sparse
+            .mul_transpose_vec(&v, &mut g[j * nu..(j + 1) * nu]);
     }
     g
 }
 
 /// The states reached from `initial` under `controls`.
-pub(crate) fn rollout(system: &LinearSystem, initial: &[f64], n: usize, controls: &[f64]) -> Trajectory {
+pub(crate) fn rollout(
+    system: &LinearSystem,
+    initial: &[f64],
+    n: usize,
+    controls: &[f64],
+) -> Trajectory {
     let (nx, nu) = (system.state_dim(), system.control_dim());
     let mut out = Trajectory::zeros(n, nx, nu, system.position_dim(), system.dt());
     out.states[..nx].copy_from_slice(initial);

@@ -19,7 +19,11 @@ pub struct CubicBezierPath {
 impl CubicBezierPath {
     /// A path from `3k + 1` points of `dim` components each, concatenated.
     pub fn new(dim: usize, points: Vec<f64>) -> Result<Self> {
-        if dim == 0 || points.len() % dim != 0 || (points.len() / dim) < 4 || (points.len() / dim - 1) % 3 != 0 {
+        if dim == 0
+            || !points.len().is_multiple_of(dim)
+            || (points.len() / dim) < 4
+            || !(points.len() / dim - 1).is_multiple_of(3)
+        {
             return Err(Error::DimensionMismatch {
                 what: "Bézier control points".into(),
                 expected: format!("3k + 1 points (k ≥ 1) of {dim} components"),
@@ -62,20 +66,30 @@ impl CubicBezierPath {
 
     /// Whether control point `i` lies on the curve (a segment end).
     pub fn is_on_curve(i: usize) -> bool {
-        i % 3 == 0
+        i.is_multiple_of(3)
     }
 
     /// The point of segment `s` at parameter `tau ∈ [0, 1]`.
     pub fn eval(&self, s: usize, tau: f64) -> Vec<f64> {
         let u = 1.0 - tau;
-        let w = [u * u * u, 3.0 * u * u * tau, 3.0 * u * tau * tau, tau * tau * tau];
+        let w = [
+            u * u * u,
+            3.0 * u * u * tau,
+            3.0 * u * tau * tau,
+            tau * tau * tau,
+        ];
         self.combine(s, &w)
     }
 
     /// The derivative `dB/dτ` of segment `s` at `tau`.
     pub fn derivative(&self, s: usize, tau: f64) -> Vec<f64> {
         let u = 1.0 - tau;
-        let w = [-3.0 * u * u, 3.0 * u * u - 6.0 * u * tau, 6.0 * u * tau - 3.0 * tau * tau, 3.0 * tau * tau];
+        let w = [
+            -3.0 * u * u,
+            3.0 * u * u - 6.0 * u * tau,
+            6.0 * u * tau - 3.0 * tau * tau,
+            3.0 * tau * tau,
+        ];
         self.combine(s, &w)
     }
 
@@ -93,7 +107,11 @@ impl CubicBezierPath {
     /// segment end is a keypoint with its position and velocity `B'(τ)/T_seg` (where two segments
     /// meet with different tangents the two velocities are averaged). Needs an order ≥ 2 system;
     /// the problem has `segments · steps_per_segment + 1` steps.
-    pub fn keypoints(&self, system: &LinearSystem, steps_per_segment: usize) -> Result<Interpolation> {
+    pub fn keypoints(
+        &self,
+        system: &LinearSystem,
+        steps_per_segment: usize,
+    ) -> Result<Interpolation> {
         if system.position_dim() != self.dim {
             return Err(Error::DimensionMismatch {
                 what: "Bézier path".into(),
@@ -104,7 +122,8 @@ impl CubicBezierPath {
         if system.derivative_blocks().is_none_or(|b| b < 2) {
             return Err(Error::InvalidParameter {
                 name: "system",
-                reason: "Bézier keypoints carry velocities: the system needs order 2 or more".into(),
+                reason: "Bézier keypoints carry velocities: the system needs order 2 or more"
+                    .into(),
             });
         }
         if steps_per_segment < 2 {
@@ -139,7 +158,11 @@ impl CubicBezierPath {
         check_positive(off_curve, "off-curve standard deviation")?;
         let targets = (0..self.len())
             .map(|i| {
-                let std = if Self::is_on_curve(i) { on_curve } else { off_curve };
+                let std = if Self::is_on_curve(i) {
+                    on_curve
+                } else {
+                    off_curve
+                };
                 GaussianTarget::isotropic(self.point(i).to_vec(), std * std)
             })
             .collect::<Result<Vec<_>>>()?;

@@ -33,7 +33,8 @@ impl ControlWeight {
             Self::MaxDisplacement(d) => {
                 let order = system.derivative_blocks().ok_or(Error::InvalidParameter {
                     name: "control weight",
-                    reason: "a maximum displacement needs a chain-like system with known order".into(),
+                    reason: "a maximum displacement needs a chain-like system with known order"
+                        .into(),
                 })?;
                 let duration = steps.saturating_sub(1) as f64 * system.dt();
                 let r = displacement_weight(*d, order, duration, targets)?;
@@ -55,7 +56,9 @@ pub fn displacement_weight(d: f64, order: usize, duration: f64, targets: usize) 
     check_positive(d, "maximum displacement d")?;
     check_positive(duration, "movement duration")?;
     if targets == 0 {
-        return Err(Error::NoTargets { what: "control weight from displacement" });
+        return Err(Error::NoTargets {
+            what: "control weight from displacement",
+        });
     }
     let stroke = duration / (targets.max(2) - 1) as f64;
     let omega = 2.0 * PI / stroke;
@@ -63,6 +66,8 @@ pub fn displacement_weight(d: f64, order: usize, duration: f64, targets: usize) 
     if r.is_finite() && r > 0.0 {
         Ok(r)
     } else {
-        Err(Error::NotFinite { what: format!("control weight 1/(ωⁿd)² for ω = {omega}, n = {order}, d = {d}") })
+        Err(Error::NotFinite {
+            what: format!("control weight 1/(ωⁿd)² for ω = {omega}, n = {order}, d = {d}"),
+        })
     }
 }

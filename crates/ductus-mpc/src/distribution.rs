@@ -6,7 +6,9 @@
 //! eigenpairs — needs only products with `S_u`, which are O(N) recursions.
 
 use faer::Mat;
-use faer::linalg::triangular_solve::{solve_lower_triangular_in_place, solve_upper_triangular_in_place};
+use faer::linalg::triangular_solve::{
+    solve_lower_triangular_in_place, solve_upper_triangular_in_place,
+};
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 
@@ -26,7 +28,8 @@ impl TrajectoryDistribution {
     /// The distribution of a solved batch problem, with `σ = variability · J* / (D·N)`: the mean
     /// squared residual of the least-squares fit [App. C] times the user's variability factor.
     pub fn new(batch: Batch, variability: f64) -> Result<Self> {
-        let sigma = variability * residual_variance(batch.solution.cost, &batch.solution.trajectory);
+        let sigma =
+            variability * residual_variance(batch.solution.cost, &batch.solution.trajectory);
         Self::with_sigma(batch, sigma)
     }
 
@@ -57,7 +60,9 @@ impl TrajectoryDistribution {
         let mut inv = Mat::<f64>::identity(k, k);
         crate::batch::cholesky_solve(&self.batch.factor, &mut inv);
         let scale = self.sigma * self.batch.alpha;
-        let data = (0..k).flat_map(|i| (0..k).map(move |j| (i, j))).map(|(i, j)| inv[(i, j)] * scale);
+        let data = (0..k)
+            .flat_map(|i| (0..k).map(move |j| (i, j)))
+            .map(|(i, j)| inv[(i, j)] * scale);
         Matrix::from_row_major(k, k, data.collect()).expect("sizes match")
     }
 
@@ -77,7 +82,10 @@ impl TrajectoryDistribution {
     /// the rows of `S_u` for those components. Dense; meant for analysis and tests.
     fn covariance_of(&self, components: &[usize]) -> Matrix {
         let (n, c) = (self.batch.steps(), components.len());
-        let (nx, nu) = (self.batch.system.state_dim(), self.batch.system.control_dim());
+        let (nx, nu) = (
+            self.batch.system.state_dim(),
+            self.batch.system.control_dim(),
+        );
         let k = self.unknowns();
         // X = L⁻¹ Gᵀ, so that G H'⁻¹ Gᵀ = Xᵀ X.
         let mut x = Mat::<f64>::zeros(k, n * c);
@@ -96,7 +104,9 @@ impl TrajectoryDistribution {
         let gram = x.transpose() * &x;
         let scale = self.sigma * self.batch.alpha;
         let m = n * c;
-        let data = (0..m).flat_map(|i| (0..m).map(move |j| (i, j))).map(|(i, j)| gram[(i, j)] * scale);
+        let data = (0..m)
+            .flat_map(|i| (0..m).map(move |j| (i, j)))
+            .map(|(i, j)| gram[(i, j)] * scale);
         Matrix::from_row_major(m, m, data.collect()).expect("sizes match")
     }
 
@@ -109,18 +119,33 @@ impl TrajectoryDistribution {
         for i in 0..k {
             z[(i, 0)] = StandardNormal.sample(rng);
         }
-        solve_upper_triangular_in_place(self.batch.factor.as_ref().transpose(), z.as_mut(), faer::Par::Seq);
+        solve_upper_triangular_in_place(
+            self.batch.factor.as_ref().transpose(),
+            z.as_mut(),
+            faer::Par::Seq,
+        );
         let scale = (self.sigma * self.batch.alpha).sqrt();
         let mean = self.mean();
-        let controls: Vec<f64> = (0..k).map(|i| mean.controls[i] + scale * z[(i, 0)]).collect();
+        let controls: Vec<f64> = (0..k)
+            .map(|i| mean.controls[i] + scale * z[(i, 0)])
+            .collect();
         rollout(&self.batch.system, mean.state(0), mean.steps(), &controls)
     }
 
     /// `y = Σ_x v` for the position covariance `Σ_x = σ C S_u H⁻¹ S_uᵀ Cᵀ`, in O(N²) without forming
     /// it: a backward recursion for `S_uᵀ Cᵀ v`, two triangular solves, a forward rollout.
-    pub(crate) fn apply_position_covariance(&self, v: &[f64], y: &mut [f64], work: &mut CovarianceWork) {
+    pub(crate) fn apply_position_covariance(
+        &self,
+        v: &[f64],
+        y: &mut [f64],
+        work: &mut CovarianceWork,
+    ) {
         let system = &self.batch.system;
-        let (nu, d, n) = (system.control_dim(), system.position_dim(), self.batch.steps());
+        let (nu, d, n) = (
+            system.control_dim(),
+            system.position_dim(),
+            self.batch.steps(),
+        );
         let CovarianceWork { mu, next, rhs } = work;
         // g_j = Σ_{t>j} (A^{t−1−j} B)ᵀ Cᵀ v_t, by μ_t = Cᵀ v_t + Aᵀ μ_{t+1}, g_{t−1} = Bᵀ μ_t.
         mu.iter_mut().for_each(|x| *x = 0.0);
@@ -157,7 +182,11 @@ impl TrajectoryDistribution {
 
     pub(crate) fn covariance_work(&self) -> CovarianceWork {
         let nx = self.batch.system.state_dim();
-        CovarianceWork { mu: vec![0.0; nx], next: vec![0.0; nx], rhs: Mat::zeros(self.unknowns(), 1) }
+        CovarianceWork {
+            mu: vec![0.0; nx],
+            next: vec![0.0; nx],
+            rhs: Mat::zeros(self.unknowns(), 1),
+        }
     }
 
     pub(crate) fn position_dim(&self) -> usize {
@@ -186,6 +215,9 @@ pub(crate) fn check_sigma(sigma: f64) -> Result<()> {
     if sigma.is_finite() && sigma >= 0.0 {
         Ok(())
     } else {
-        Err(Error::InvalidParameter { name: "variability", reason: format!("σ must be finite and ≥ 0, got {sigma}") })
+        Err(Error::InvalidParameter {
+            name: "variability",
+            reason: format!("σ must be finite and ≥ 0, got {sigma}"),
+        })
     }
 }

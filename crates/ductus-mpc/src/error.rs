@@ -110,7 +110,11 @@ pub(crate) fn check_finite(values: &[f64], what: impl FnOnce() -> String) -> Res
 }
 
 /// Checks a length, naming `what` otherwise.
-pub(crate) fn check_len(found: usize, expected: usize, what: impl FnOnce() -> String) -> Result<()> {
+pub(crate) fn check_len(
+    found: usize,
+    expected: usize,
+    what: impl FnOnce() -> String,
+) -> Result<()> {
     if found == expected {
         Ok(())
     } else {

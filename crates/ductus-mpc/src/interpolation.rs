@@ -22,7 +22,10 @@ pub struct Keypoint {
 impl Keypoint {
     /// A position to pass through at `step`.
     pub fn position(step: usize, position: Vec<f64>) -> Self {
-        Self { step, values: position }
+        Self {
+            step,
+            values: position,
+        }
     }
 
     /// A position and its derivatives (`[x, ẋ, ẍ, …]` concatenated) at `step`.
@@ -50,7 +53,12 @@ pub struct Interpolation {
 impl Interpolation {
     /// Interpolation through `keypoints` with the default regularisation, ending at rest.
     pub fn new(keypoints: Vec<Keypoint>) -> Self {
-        Self { keypoints, regularization: DEFAULT_REGULARIZATION, rest_at_end: true, initial_state: None }
+        Self {
+            keypoints,
+            regularization: DEFAULT_REGULARIZATION,
+            rest_at_end: true,
+            initial_state: None,
+        }
     }
 
     /// The dimensionless regularisation λ.
@@ -79,7 +87,9 @@ impl Interpolation {
     /// The LQT problem over `steps` states of `system`.
     pub fn problem(&self, system: &LinearSystem, steps: usize) -> Result<Problem> {
         if self.keypoints.is_empty() {
-            return Err(Error::NoTargets { what: "interpolation" });
+            return Err(Error::NoTargets {
+                what: "interpolation",
+            });
         }
         check_positive(self.regularization, "regularization λ")?;
         let (nx, d) = (system.state_dim(), system.position_dim());
@@ -104,7 +114,11 @@ impl Interpolation {
             }
             check_finite(&key.values, || format!("values of keypoint {i}"))?;
             if key.step >= steps {
-                return Err(Error::StepOutOfRange { what: format!("keypoint {i}"), step: key.step, steps });
+                return Err(Error::StepOutOfRange {
+                    what: format!("keypoint {i}"),
+                    step: key.step,
+                    steps,
+                });
             }
             let mut reference = vec![0.0; nx];
             reference[..given].copy_from_slice(&key.values);
@@ -146,6 +160,9 @@ impl Interpolation {
         check_len(initial.len(), nx, || "initial state".into())?;
         let duration = (steps - 1) as f64 * system.dt();
         let r = self.regularization * duration.powi(2 * order as i32 - 1) * system.dt();
-        builder.control_weight(Matrix::scaled_identity(system.control_dim(), r)).initial_state(initial).build()
+        builder
+            .control_weight(Matrix::scaled_identity(system.control_dim(), r))
+            .initial_state(initial)
+            .build()
     }
 }

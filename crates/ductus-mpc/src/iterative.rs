@@ -87,7 +87,9 @@ impl Riccati {
             w.s.iter_mut().zip(r).for_each(|(s, r)| *s += r);
             let factor = &mut input_factors[t * nu * nu..(t + 1) * nu * nu];
             if !cholesky_into(&w.s, nu, factor) {
-                return Err(Error::NotPositiveDefinite { what: format!("R_t + BᵀP_(t+1)B at step {t}") });
+                return Err(Error::NotPositiveDefinite {
+                    what: format!("R_t + BᵀP_(t+1)B at step {t}"),
+                });
             }
             // Bᵀ P A = (P B)ᵀ A, column by column of A's non-zeros.
             w.btpa.iter_mut().for_each(|v| *v = 0.0);
@@ -135,15 +137,23 @@ impl Riccati {
                 }
             }
             if let Some(stage) = problem.stage(t) {
-                w.p_next.iter_mut().zip(stage.precision.as_slice()).for_each(|(p, q)| *p += q);
-                w.q_next.iter_mut().zip(&stage.linear).for_each(|(p, q)| *p += q);
+                w.p_next
+                    .iter_mut()
+                    .zip(stage.precision.as_slice())
+                    .for_each(|(p, q)| *p += q);
+                w.q_next
+                    .iter_mut()
+                    .zip(&stage.linear)
+                    .for_each(|(p, q)| *p += q);
                 constant += stage.constant;
             }
             std::mem::swap(&mut w.p, &mut w.p_next);
             std::mem::swap(&mut w.q, &mut w.q_next);
         }
         if !(w.p.iter().chain(&w.q).all(|v| v.is_finite()) && constant.is_finite()) {
-            return Err(Error::NotFinite { what: "the Riccati recursion (overflow)".into() });
+            return Err(Error::NotFinite {
+                what: "the Riccati recursion (overflow)".into(),
+            });
         }
         Ok(Self {
             system: system.clone(),
@@ -190,8 +200,9 @@ impl Riccati {
     pub fn optimal_cost(&self) -> f64 {
         let x = &self.initial_state;
         let nx = x.len();
-        let quadratic: f64 =
-            (0..nx).map(|i| x[i] * dot(&self.value_quadratic[i * nx..(i + 1) * nx], x)).sum();
+        let quadratic: f64 = (0..nx)
+            .map(|i| x[i] * dot(&self.value_quadratic[i * nx..(i + 1) * nx], x))
+            .sum();
         quadratic - 2.0 * dot(&self.value_linear, x) + self.value_constant
     }
 
@@ -205,12 +216,22 @@ impl Riccati {
     /// A zero trajectory of the right shape.
     pub(crate) fn empty_trajectory(&self) -> Trajectory {
         let s = &self.system;
-        Trajectory::zeros(self.steps, s.state_dim(), s.control_dim(), s.position_dim(), s.dt())
+        Trajectory::zeros(
+            self.steps,
+            s.state_dim(),
+            s.control_dim(),
+            s.position_dim(),
+            s.dt(),
+        )
     }
 
     /// Rolls the feedback law forward into `out`; `perturb(t, u)` may add noise to `u_t` before it
     /// is applied (the exact sampler). No allocation.
-    pub(crate) fn rollout_into(&self, out: &mut Trajectory, mut perturb: impl FnMut(usize, &mut [f64])) {
+    pub(crate) fn rollout_into(
+        &self,
+        out: &mut Trajectory,
+        mut perturb: impl FnMut(usize, &mut [f64]),
+    ) {
         let (nx, nu) = (self.system.state_dim(), self.system.control_dim());
         out.states[..nx].copy_from_slice(&self.initial_state);
         for t in 0..self.steps - 1 {
@@ -232,7 +253,10 @@ impl Riccati {
 /// Solves `problem` with the iterative (Riccati) solver: the optimal trajectory and J*.
 pub fn solve_iterative(problem: &Problem) -> Result<Solution> {
     let riccati = Riccati::new(problem)?;
-    Ok(Solution { trajectory: riccati.rollout(), cost: riccati.optimal_cost() })
+    Ok(Solution {
+        trajectory: riccati.rollout(),
+        cost: riccati.optimal_cost(),
+    })
 }
 
 /// Cholesky factor of the `n × n` row-major `m` into `out` (lower, zeros above); false if `m` is

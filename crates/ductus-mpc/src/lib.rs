@@ -55,7 +55,9 @@ mod system;
 mod target;
 mod trajectory;
 
-pub use crate::batch::{Batch, BatchMethod, MAX_BATCH_UNKNOWNS, NORMAL_EQUATIONS_CONDITION_LIMIT, solve_batch};
+pub use crate::batch::{
+    Batch, BatchMethod, MAX_BATCH_UNKNOWNS, NORMAL_EQUATIONS_CONDITION_LIMIT, solve_batch,
+};
 pub use crate::bezier::CubicBezierPath;
 pub use crate::control_weight::{ControlWeight, displacement_weight};
 pub use crate::distribution::TrajectoryDistribution;
@@ -63,7 +65,9 @@ pub use crate::error::{Error, Result};
 pub use crate::interpolation::{DEFAULT_REGULARIZATION, Interpolation, Keypoint};
 pub use crate::iterative::{Riccati, solve_iterative};
 pub use crate::matrix::Matrix;
-pub use crate::minimal_intervention::{DEFAULT_DISPLACEMENT_FRACTION, DEFAULT_END_PRECISION, MinimalIntervention};
+pub use crate::minimal_intervention::{
+    DEFAULT_DISPLACEMENT_FRACTION, DEFAULT_END_PRECISION, MinimalIntervention,
+};
 pub use crate::problem::{MAX_STEPS, Problem, ProblemBuilder, StageCost, TrackingTerm};
 pub use crate::rng::{DuctusRng, seeded_rng};
 pub use crate::sampling::{EigenSampler, ExactSampler, MAX_LANCZOS_ITERATIONS};

@@ -16,7 +16,11 @@ pub struct Matrix {
 impl Matrix {
     /// The `rows × cols` zero matrix.
     pub fn zeros(rows: usize, cols: usize) -> Self {
-        Self { rows, cols, data: vec![0.0; rows * cols] }
+        Self {
+            rows,
+            cols,
+            data: vec![0.0; rows * cols],
+        }
     }
 
     /// The `n × n` identity.
@@ -66,7 +70,11 @@ impl Matrix {
             }
             data.extend_from_slice(row);
         }
-        Ok(Self { rows: rows.len(), cols, data })
+        Ok(Self {
+            rows: rows.len(),
+            cols,
+            data,
+        })
     }
 
     /// Number of rows.
@@ -100,7 +108,10 @@ impl Matrix {
     /// If the index is out of bounds (a programming error, never an input error).
     #[inline]
     pub fn get(&self, i: usize, j: usize) -> f64 {
-        assert!(i < self.rows && j < self.cols, "index ({i}, {j}) out of bounds");
+        assert!(
+            i < self.rows && j < self.cols,
+            "index ({i}, {j}) out of bounds"
+        );
         self.data[i * self.cols + j]
     }
 
@@ -110,7 +121,10 @@ impl Matrix {
     /// If the index is out of bounds.
     #[inline]
     pub fn set(&mut self, i: usize, j: usize, value: f64) {
-        assert!(i < self.rows && j < self.cols, "index ({i}, {j}) out of bounds");
+        assert!(
+            i < self.rows && j < self.cols,
+            "index ({i}, {j}) out of bounds"
+        );
         self.data[i * self.cols + j] = value;
     }
 
@@ -146,7 +160,10 @@ impl Matrix {
                 if a == 0.0 {
                     continue;
                 }
-                let (src, dst) = (other.row(k), &mut out.data[i * other.cols..(i + 1) * other.cols]);
+                let (src, dst) = (
+                    other.row(k),
+                    &mut out.data[i * other.cols..(i + 1) * other.cols],
+                );
                 for (d, s) in dst.iter_mut().zip(src) {
                     *d += a * s;
                 }
@@ -163,7 +180,11 @@ impl Matrix {
 
     /// Every entry multiplied by `factor`.
     pub fn scaled(&self, factor: f64) -> Self {
-        Self { rows: self.rows, cols: self.cols, data: self.data.iter().map(|v| v * factor).collect() }
+        Self {
+            rows: self.rows,
+            cols: self.cols,
+            data: self.data.iter().map(|v| v * factor).collect(),
+        }
     }
 
     /// Adds `other` in place; sizes must match.
@@ -208,7 +229,7 @@ impl Matrix {
             for k in 0..j {
                 d -= l.get(j, k) * l.get(j, k);
             }
-            if !(d > 0.0) || !d.is_finite() {
+            if d <= 0.0 || !d.is_finite() {
                 return None;
             }
             let d = d.sqrt();
@@ -263,7 +284,10 @@ impl Matrix {
         a.symmetrize();
         let mut v = Self::identity(n);
         for _sweep in 0..64 {
-            let off: f64 = (0..n).flat_map(|i| (0..i).map(move |j| (i, j))).map(|(i, j)| a.get(i, j).powi(2)).sum();
+            let off: f64 = (0..n)
+                .flat_map(|i| (0..i).map(move |j| (i, j)))
+                .map(|(i, j)| a.get(i, j).powi(2))
+                .sum();
             let scale: f64 = a.data.iter().map(|x| x * x).sum();
             if off <= 1e-32 * scale || off == 0.0 {
                 break;

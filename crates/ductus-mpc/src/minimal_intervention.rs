@@ -86,7 +86,9 @@ impl MinimalIntervention {
     pub fn boundaries(&self, steps: usize) -> Result<Vec<usize>> {
         let m = self.targets.len();
         if m == 0 {
-            return Err(Error::NoTargets { what: "minimal-intervention plan" });
+            return Err(Error::NoTargets {
+                what: "minimal-intervention plan",
+            });
         }
         if steps < m.max(2) {
             return Err(Error::InvalidParameter {
@@ -125,7 +127,9 @@ impl MinimalIntervention {
     /// The target followed at each step.
     pub fn assignment(&self, steps: usize) -> Result<Vec<usize>> {
         let bounds = self.boundaries(steps)?;
-        Ok((0..steps).map(|t| bounds.partition_point(|&b| b <= t) - 1).collect())
+        Ok((0..steps)
+            .map(|t| bounds.partition_point(|&b| b <= t) - 1)
+            .collect())
     }
 
     /// The LQT problem of this plan over `steps` states of `system`.
@@ -136,7 +140,9 @@ impl MinimalIntervention {
         let sensed = self.sensor.len(d);
         let mut builder = Problem::builder(system.clone(), steps);
         for (i, target) in self.targets.iter().enumerate() {
-            check_len(target.mean().len(), sensed, || format!("mean of target {i}"))?;
+            check_len(target.mean().len(), sensed, || {
+                format!("mean of target {i}")
+            })?;
             let (q, reference) = self.sensor.embed(target.precision(), target.mean(), d, nx);
             builder = builder.track_steps(bounds[i]..bounds[i + 1], reference, q);
         }
@@ -179,7 +185,12 @@ impl MinimalIntervention {
                 hi[k] = hi[k].max(*v);
             }
         }
-        let size = lo.iter().zip(&hi).map(|(a, b)| (b - a) * (b - a)).sum::<f64>().sqrt();
+        let size = lo
+            .iter()
+            .zip(&hi)
+            .map(|(a, b)| (b - a) * (b - a))
+            .sum::<f64>()
+            .sqrt();
         DEFAULT_DISPLACEMENT_FRACTION * if size > 0.0 { size } else { 1.0 }
     }
 }
@@ -190,7 +201,9 @@ mod tests {
     use crate::system::Discretization;
 
     fn targets(m: usize) -> Vec<GaussianTarget> {
-        (0..m).map(|i| GaussianTarget::isotropic(vec![i as f64, 0.0], 0.01).unwrap()).collect()
+        (0..m)
+            .map(|i| GaussianTarget::isotropic(vec![i as f64, 0.0], 0.01).unwrap())
+            .collect()
     }
 
     #[test]
@@ -204,19 +217,39 @@ mod tests {
         }
         let plan = MinimalIntervention::new(targets(3)).durations(vec![1.0, 2.0, 1.0]);
         assert_eq!(plan.boundaries(100).unwrap(), [0, 25, 75, 100]);
-        assert!(MinimalIntervention::new(targets(3)).durations(vec![1.0, 0.0, 1.0]).boundaries(100).is_err());
-        assert!(MinimalIntervention::new(targets(3)).durations(vec![1.0, 1e-9, 1.0]).boundaries(100).is_err());
+        assert!(
+            MinimalIntervention::new(targets(3))
+                .durations(vec![1.0, 0.0, 1.0])
+                .boundaries(100)
+                .is_err()
+        );
+        assert!(
+            MinimalIntervention::new(targets(3))
+                .durations(vec![1.0, 1e-9, 1.0])
+                .boundaries(100)
+                .is_err()
+        );
         assert!(MinimalIntervention::new(targets(5)).boundaries(4).is_err());
-        assert!(matches!(MinimalIntervention::new(vec![]).boundaries(10), Err(Error::NoTargets { .. })));
+        assert!(matches!(
+            MinimalIntervention::new(vec![]).boundaries(10),
+            Err(Error::NoTargets { .. })
+        ));
     }
 
     #[test]
     fn wrong_sizes_are_rejected() {
-        let system = LinearSystem::integrator_chain(3, 2, 0.01, Discretization::ZeroOrderHold).unwrap();
+        let system =
+            LinearSystem::integrator_chain(3, 2, 0.01, Discretization::ZeroOrderHold).unwrap();
         let bad = vec![GaussianTarget::isotropic(vec![0.0, 0.0, 0.0], 1.0).unwrap()];
-        assert!(matches!(MinimalIntervention::new(bad).problem(&system, 10), Err(Error::DimensionMismatch { .. })));
+        assert!(matches!(
+            MinimalIntervention::new(bad).problem(&system, 10),
+            Err(Error::DimensionMismatch { .. })
+        ));
         let plan = MinimalIntervention::new(targets(2)).sensor(Sensor::orders(&[0, 3]).unwrap());
-        assert!(matches!(plan.problem(&system, 10), Err(Error::InvalidParameter { name: "sensor", .. })));
+        assert!(matches!(
+            plan.problem(&system, 10),
+            Err(Error::InvalidParameter { name: "sensor", .. })
+        ));
         let plan = MinimalIntervention::new(targets(2)).control(ControlWeight::Constant(-1.0));
         assert!(plan.problem(&system, 10).is_err());
     }

@@ -106,7 +106,9 @@ impl Problem {
 
     /// The terms that make up the cost of step `t`.
     pub fn terms_at(&self, t: usize) -> impl Iterator<Item = &TrackingTerm> + '_ {
-        self.stage(t).into_iter().flat_map(|s| s.terms.iter().map(|&i| &self.terms[i as usize]))
+        self.stage(t)
+            .into_iter()
+            .flat_map(|s| s.terms.iter().map(|&i| &self.terms[i as usize]))
     }
 
     /// The control weight `R_t` of step `t < N − 1`.
@@ -117,14 +119,21 @@ impl Problem {
     /// Evaluates the cost J [eq. 3] of a trajectory directly from the references, precisions and
     /// control weights as given.
     pub fn cost(&self, trajectory: &Trajectory) -> Result<f64> {
-        check_len(trajectory.steps(), self.steps, || "trajectory length".into())?;
-        check_len(trajectory.state_dim(), self.system.state_dim(), || "trajectory state size".into())?;
+        check_len(trajectory.steps(), self.steps, || {
+            "trajectory length".into()
+        })?;
+        check_len(trajectory.state_dim(), self.system.state_dim(), || {
+            "trajectory state size".into()
+        })?;
         let nx = self.system.state_dim();
         let mut residual = vec![0.0; nx];
         let mut total = 0.0;
         for t in 0..self.steps {
             for term in self.terms_at(t) {
-                for (r, (a, b)) in residual.iter_mut().zip(term.reference.iter().zip(trajectory.state(t))) {
+                for (r, (a, b)) in residual
+                    .iter_mut()
+                    .zip(term.reference.iter().zip(trajectory.state(t)))
+                {
                     *r = a - b;
                 }
                 total += dot(&residual, &term.precision.mul_vec(&residual));
@@ -141,7 +150,8 @@ impl Problem {
     /// batch problem [B.1].
     pub(crate) fn reference_scale(&self) -> f64 {
         let refs = self.terms.iter().flat_map(|t| t.reference.iter());
-        refs.chain(&self.initial_state).fold(0.0, |m: f64, v| m.max(v.abs()))
+        refs.chain(&self.initial_state)
+            .fold(0.0, |m: f64, v| m.max(v.abs()))
     }
 }
 
@@ -170,9 +180,17 @@ impl ProblemBuilder {
     }
 
     /// Adds one tracking term shared by every step in `steps` (a stepwise reference).
-    pub fn track_steps(mut self, steps: Range<usize>, reference: Vec<f64>, precision: Matrix) -> Self {
+    pub fn track_steps(
+        mut self,
+        steps: Range<usize>,
+        reference: Vec<f64>,
+        precision: Matrix,
+    ) -> Self {
         let index = self.terms.len() as u32;
-        self.terms.push(TrackingTerm { reference, precision });
+        self.terms.push(TrackingTerm {
+            reference,
+            precision,
+        });
         self.tracked.push((steps, index));
         self
     }
@@ -193,12 +211,24 @@ impl ProblemBuilder {
 
     /// Validates everything and builds the problem.
     pub fn build(self) -> Result<Problem> {
-        let Self { system, steps, initial_state, terms, tracked, weights, weighted } = self;
+        let Self {
+            system,
+            steps,
+            initial_state,
+            terms,
+            tracked,
+            weights,
+            weighted,
+        } = self;
         if steps < 2 {
             return Err(Error::TooFewSteps { steps });
         }
         if steps > MAX_STEPS {
-            return Err(Error::TooManySteps { steps, limit: MAX_STEPS, solver: "problem" });
+            return Err(Error::TooManySteps {
+                steps,
+                limit: MAX_STEPS,
+                solver: "problem",
+            });
         }
         let (nx, nu) = (system.state_dim(), system.control_dim());
         let initial_state = initial_state.ok_or(Error::InvalidParameter {
@@ -208,9 +238,14 @@ impl ProblemBuilder {
         check_len(initial_state.len(), nx, || "initial state".into())?;
         check_finite(&initial_state, || "initial state".into())?;
         for (i, term) in terms.iter().enumerate() {
-            check_len(term.reference.len(), nx, || format!("reference of tracking term {i}"))?;
-            check_finite(&term.reference, || format!("reference of tracking term {i}"))?;
-            term.precision.check_psd(nx, || format!("precision of tracking term {i}"))?;
+            check_len(term.reference.len(), nx, || {
+                format!("reference of tracking term {i}")
+            })?;
+            check_finite(&term.reference, || {
+                format!("reference of tracking term {i}")
+            })?;
+            term.precision
+                .check_psd(nx, || format!("precision of tracking term {i}"))?;
         }
         for (i, w) in weights.iter().enumerate() {
             w.check_spd(nu, || format!("control weight {i}"))?;
@@ -243,7 +278,9 @@ impl ProblemBuilder {
         let mut weight_of_step = vec![u32::MAX; steps - 1];
         for (range, index) in &weighted {
             check_range(range, steps - 1, || format!("control weight {index}"))?;
-            weight_of_step[range.clone()].iter_mut().for_each(|w| *w = *index);
+            weight_of_step[range.clone()]
+                .iter_mut()
+                .for_each(|w| *w = *index);
         }
         if let Some(t) = weight_of_step.iter().position(|&w| w == u32::MAX) {
             return Err(Error::InvalidParameter {
@@ -266,8 +303,16 @@ impl ProblemBuilder {
 
 fn check_range(range: &Range<usize>, steps: usize, what: impl Fn() -> String) -> Result<()> {
     if range.start > range.end || range.end > steps {
-        let step = if range.start >= steps { range.start } else { range.end.saturating_sub(1).max(range.start) };
-        return Err(Error::StepOutOfRange { what: what(), step, steps });
+        let step = if range.start >= steps {
+            range.start
+        } else {
+            range.end.saturating_sub(1).max(range.start)
+        };
+        return Err(Error::StepOutOfRange {
+            what: what(),
+            step,
+            steps,
+        });
     }
     Ok(())
 }
@@ -281,7 +326,9 @@ fn merge(terms: &[TrackingTerm], list: Vec<u32>, nx: usize) -> StageCost {
     let mut constant = 0.0;
     for &i in &list {
         let term = &terms[i as usize];
-        precision.add_assign(&term.precision).expect("sizes checked");
+        precision
+            .add_assign(&term.precision)
+            .expect("sizes checked");
         let q = term.precision.mul_vec(&term.reference);
         constant += dot(&q, &term.reference);
         linear.iter_mut().zip(&q).for_each(|(l, v)| *l += v);
@@ -295,10 +342,19 @@ fn merge(terms: &[TrackingTerm], list: Vec<u32>, nx: usize) -> StageCost {
         .filter(|&(_, &l)| l > RANK_TOLERANCE * largest)
         .map(|(i, &l)| {
             let v = vectors.row(i);
-            (v.iter().map(|x| x * l.sqrt()).collect(), dot(v, &linear) / l.sqrt())
+            (
+                v.iter().map(|x| x * l.sqrt()).collect(),
+                dot(v, &linear) / l.sqrt(),
+            )
         })
         .collect();
-    StageCost { precision, linear, constant, sqrt_rows, terms: list }
+    StageCost {
+        precision,
+        linear,
+        constant,
+        sqrt_rows,
+        terms: list,
+    }
 }
 
 #[cfg(test)]
@@ -319,25 +375,41 @@ mod tests {
         };
         assert!(ok().build().is_ok());
         assert!(matches!(
-            Problem::builder(system(), 1).initial_state(vec![0.0; 4]).build(),
+            Problem::builder(system(), 1)
+                .initial_state(vec![0.0; 4])
+                .build(),
             Err(Error::TooFewSteps { steps: 1 })
         ));
         assert!(matches!(
-            Problem::builder(system(), MAX_STEPS + 1).initial_state(vec![0.0; 4]).build(),
+            Problem::builder(system(), MAX_STEPS + 1)
+                .initial_state(vec![0.0; 4])
+                .build(),
             Err(Error::TooManySteps { .. })
         ));
-        assert!(matches!(ok().initial_state(vec![0.0; 3]).build(), Err(Error::DimensionMismatch { .. })));
-        assert!(matches!(ok().initial_state(vec![f64::NAN; 4]).build(), Err(Error::NotFinite { .. })));
         assert!(matches!(
-            ok().track(3, vec![0.0; 4], Matrix::scaled_identity(4, -1.0)).build(),
+            ok().initial_state(vec![0.0; 3]).build(),
+            Err(Error::DimensionMismatch { .. })
+        ));
+        assert!(matches!(
+            ok().initial_state(vec![f64::NAN; 4]).build(),
+            Err(Error::NotFinite { .. })
+        ));
+        assert!(matches!(
+            ok().track(3, vec![0.0; 4], Matrix::scaled_identity(4, -1.0))
+                .build(),
             Err(Error::NotPositiveSemidefinite { .. })
         ));
         assert!(matches!(
             ok().track(10, vec![0.0; 4], Matrix::identity(4)).build(),
-            Err(Error::StepOutOfRange { step: 10, steps: 10, .. })
+            Err(Error::StepOutOfRange {
+                step: 10,
+                steps: 10,
+                ..
+            })
         ));
         assert!(matches!(
-            ok().track(3, vec![f64::INFINITY, 0.0, 0.0, 0.0], Matrix::identity(4)).build(),
+            ok().track(3, vec![f64::INFINITY, 0.0, 0.0, 0.0], Matrix::identity(4))
+                .build(),
             Err(Error::NotFinite { .. })
         ));
         assert!(matches!(
@@ -345,8 +417,13 @@ mod tests {
             Err(Error::NotPositiveDefinite { .. })
         ));
         assert!(matches!(
-            Problem::builder(system(), 10).initial_state(vec![0.0; 4]).build(),
-            Err(Error::InvalidParameter { name: "control weight", .. })
+            Problem::builder(system(), 10)
+                .initial_state(vec![0.0; 4])
+                .build(),
+            Err(Error::InvalidParameter {
+                name: "control weight",
+                ..
+            })
         ));
     }
 
@@ -362,7 +439,10 @@ mod tests {
             .build()
             .unwrap();
         let last = p.stage(4).unwrap();
-        assert_eq!(last.precision().as_slice()[..6], [1.0, 0.0, 0.0, 0.0, 0.0, 2.0]);
+        assert_eq!(
+            last.precision().as_slice()[..6],
+            [1.0, 0.0, 0.0, 0.0, 0.0, 2.0]
+        );
         assert_eq!(last.linear(), [1.0, 2.0, 6.0, 0.0]);
         assert_eq!(last.constant, 3.0 + 12.0);
         // Steps 0..4 share one stage.

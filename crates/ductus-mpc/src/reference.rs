@@ -29,17 +29,26 @@ pub fn reference_problem(order: usize, steps: usize) -> Result<Problem> {
     let system = LinearSystem::integrator_chain(order, dim, DT, Discretization::ZeroOrderHold)?;
     let nx = system.state_dim();
     let mut position_precision = vec![0.0; nx];
-    position_precision[..dim].iter_mut().for_each(|v| *v = 1.0 / VARIANCE);
+    position_precision[..dim]
+        .iter_mut()
+        .for_each(|v| *v = 1.0 / VARIANCE);
     let mut builder = Problem::builder(system, steps)
         .initial_state(vec![0.0; nx])
         .control_weight(Matrix::scaled_identity(dim, CONTROL_WEIGHT));
     for i in 0..TARGETS {
-        let (start, end) = ((i * steps).div_ceil(TARGETS), ((i + 1) * steps).div_ceil(TARGETS));
+        let (start, end) = (
+            (i * steps).div_ceil(TARGETS),
+            ((i + 1) * steps).div_ceil(TARGETS),
+        );
         let mut reference = vec![0.0; nx];
         reference[0] = i as f64;
         reference[1] = (i % 2) as f64;
         builder = builder.track_steps(start..end, reference, Matrix::diagonal(&position_precision));
     }
-    let derivatives: Vec<f64> = (0..nx).map(|i| if i < dim { 0.0 } else { END_PRECISION }).collect();
-    builder.track(steps - 1, vec![0.0; nx], Matrix::diagonal(&derivatives)).build()
+    let derivatives: Vec<f64> = (0..nx)
+        .map(|i| if i < dim { 0.0 } else { END_PRECISION })
+        .collect();
+    builder
+        .track(steps - 1, vec![0.0; nx], Matrix::diagonal(&derivatives))
+        .build()
 }

@@ -43,6 +43,9 @@ mod tests {
         assert_eq!(first, seeded_rng(7, &[0, 1]).next_u64());
         assert_ne!(first, seeded_rng(7, &[1, 0]).next_u64());
         assert_ne!(first, seeded_rng(8, &[0, 1]).next_u64());
-        assert_ne!(seeded_rng(7, &[]).next_u64(), seeded_rng(7, &[0]).next_u64());
+        assert_ne!(
+            seeded_rng(7, &[]).next_u64(),
+            seeded_rng(7, &[0]).next_u64()
+        );
     }
 }

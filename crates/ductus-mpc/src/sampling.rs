@@ -45,7 +45,12 @@ impl ExactSampler {
         check_sigma(sigma)?;
         let mean = riccati.rollout();
         let cost = riccati.optimal_cost();
-        Ok(Self { riccati, mean, cost, sigma })
+        Ok(Self {
+            riccati,
+            mean,
+            cost,
+            sigma,
+        })
     }
 
     /// The mean trajectory (the iterative optimum).
@@ -85,7 +90,9 @@ impl ExactSampler {
             let z = &mut z[..nu];
             z.iter_mut().for_each(|v| *v = StandardNormal.sample(rng));
             solve_upper_transpose(self.riccati.input_factor(t), nu, z);
-            u.iter_mut().zip(z.iter()).for_each(|(u, z)| *u += scale * z);
+            u.iter_mut()
+                .zip(z.iter())
+                .for_each(|(u, z)| *u += scale * z);
         });
     }
 }
@@ -124,8 +131,20 @@ impl EigenSampler {
             });
         }
         let mean_positions: Vec<f64> = mean.positions().flatten().copied().collect();
-        let (values, vectors) = lanczos(dim, k, |v, y, w| distribution.apply_position_covariance(v, y, w), distribution)?;
-        Ok(Self { position_dim: d, steps: n, dt: mean.dt(), mean: mean_positions, values, vectors })
+        let (values, vectors) = lanczos(
+            dim,
+            k,
+            |v, y, w| distribution.apply_position_covariance(v, y, w),
+            distribution,
+        )?;
+        Ok(Self {
+            position_dim: d,
+            steps: n,
+            dt: mean.dt(),
+            mean: mean_positions,
+            values,
+            vectors,
+        })
     }
 
     /// The eigenvalues, largest first.
@@ -192,7 +211,7 @@ fn lanczos(
     let mut basis: Vec<Vec<f64>> = Vec::with_capacity(max_iter + 1);
     let mut alphas = Vec::with_capacity(max_iter);
     let mut betas: Vec<f64> = Vec::with_capacity(max_iter);
-    let mut rng = seeded_rng(0, &[0x6c61_6e63_7a6f_73]); // "lanczos"
+    let mut rng = seeded_rng(0, &[0x006c_616e_637a_6f73]); // "lanczos"
     let mut start: Vec<f64> = (0..dim).map(|_| StandardNormal.sample(&mut rng)).collect();
     normalize(&mut start);
     basis.push(start);
@@ -219,9 +238,15 @@ fn lanczos(
             // Top k: the eigenvalues come in ascending order.
             let top: Vec<usize> = (0..m).rev().take(k).collect();
             let lambda_max = values[m - 1].abs().max(f64::MIN_POSITIVE);
-            let converged = top.iter().all(|&i| (beta * vectors[(m - 1, i)]).abs() <= LANCZOS_TOLERANCE * lambda_max);
+            let converged = top
+                .iter()
+                .all(|&i| (beta * vectors[(m - 1, i)]).abs() <= LANCZOS_TOLERANCE * lambda_max);
             if converged || exhausted {
-                result = Some((top.iter().map(|&i| values[i]).collect::<Vec<_>>(), top, vectors));
+                result = Some((
+                    top.iter().map(|&i| values[i]).collect::<Vec<_>>(),
+                    top,
+                    vectors,
+                ));
                 break;
             }
         }
@@ -267,10 +292,12 @@ fn tridiagonal_eigen(alphas: &[f64], betas: &[f64]) -> Result<(Vec<f64>, Mat<f64
             0.0
         }
     });
-    let evd = t.self_adjoint_eigen(Side::Lower).map_err(|_| Error::InvalidParameter {
-        name: "eigen decomposition",
-        reason: "the tridiagonal eigensolver did not converge".into(),
-    })?;
+    let evd = t
+        .self_adjoint_eigen(Side::Lower)
+        .map_err(|_| Error::InvalidParameter {
+            name: "eigen decomposition",
+            reason: "the tridiagonal eigensolver did not converge".into(),
+        })?;
     let s = evd.S().column_vector();
     let values = (0..m).map(|i| s[i]).collect();
     Ok((values, evd.U().to_owned()))

@@ -53,7 +53,10 @@ impl LinearSystem {
         discretization: Discretization,
     ) -> Result<Self> {
         if order == 0 || order > MAX_ORDER {
-            return Err(Error::InvalidOrder { order, max: MAX_ORDER });
+            return Err(Error::InvalidOrder {
+                order,
+                max: MAX_ORDER,
+            });
         }
         if dim == 0 || dim > MAX_DIMENSION {
             return Err(Error::InvalidParameter {
@@ -111,7 +114,15 @@ impl LinearSystem {
         check_finite(b.as_slice(), || "input matrix B".into())?;
         let a_sparse = Sparse::of(&a);
         let b_sparse = Sparse::of(&b);
-        Ok(Self { a, b, dt, position_dim, order: None, a_sparse, b_sparse })
+        Ok(Self {
+            a,
+            b,
+            dt,
+            position_dim,
+            order: None,
+            a_sparse,
+            b_sparse,
+        })
     }
 
     /// The state transition matrix `A`.
@@ -153,7 +164,9 @@ impl LinearSystem {
     /// system `state_dim / position_dim` when that divides evenly.
     pub fn derivative_blocks(&self) -> Option<usize> {
         self.order.or_else(|| {
-            (self.state_dim() % self.position_dim == 0).then(|| self.state_dim() / self.position_dim)
+            self.state_dim()
+                .is_multiple_of(self.position_dim)
+                .then(|| self.state_dim() / self.position_dim)
         })
     }
 
@@ -174,7 +187,10 @@ fn check_time_step(dt: f64) -> Result<()> {
     if dt.is_finite() && dt > 0.0 {
         Ok(())
     } else {
-        Err(Error::InvalidParameter { name: "time step", reason: format!("must be positive and finite, got {dt}") })
+        Err(Error::InvalidParameter {
+            name: "time step",
+            reason: format!("must be positive and finite, got {dt}"),
+        })
     }
 }
 
@@ -249,7 +265,14 @@ impl Sparse {
             }
             col_start.push(col_entries.len());
         }
-        Self { rows, cols, row_start, row_entries, col_start, col_entries }
+        Self {
+            rows,
+            cols,
+            row_start,
+            row_entries,
+            col_start,
+            col_entries,
+        }
     }
 
     #[inline]
@@ -328,7 +351,11 @@ mod tests {
         for i in 0..order {
             for d in 0..dim {
                 let row = i * dim + d;
-                let col = if i + 1 < order { (i + 1) * dim + d } else { nx + d };
+                let col = if i + 1 < order {
+                    (i + 1) * dim + d
+                } else {
+                    nx + d
+                };
                 generator.set(row, col, dt);
             }
         }
@@ -356,14 +383,21 @@ mod tests {
         for order in 1..=6 {
             for dim in [1, 2, 3] {
                 let dt = 0.037;
-                let sys = LinearSystem::integrator_chain(order, dim, dt, Discretization::ZeroOrderHold)
-                    .unwrap();
+                let sys =
+                    LinearSystem::integrator_chain(order, dim, dt, Discretization::ZeroOrderHold)
+                        .unwrap();
                 let (a, b) = zoh_by_series(order, dim, dt);
                 for (x, y) in sys.a().as_slice().iter().zip(a.as_slice()) {
-                    assert!((x - y).abs() <= 1e-15 * y.abs().max(1.0), "A order {order}: {x} vs {y}");
+                    assert!(
+                        (x - y).abs() <= 1e-15 * y.abs().max(1.0),
+                        "A order {order}: {x} vs {y}"
+                    );
                 }
                 for (x, y) in sys.b().as_slice().iter().zip(b.as_slice()) {
-                    assert!((x - y).abs() <= 1e-15 * y.abs().max(1e-12), "B order {order}: {x} vs {y}");
+                    assert!(
+                        (x - y).abs() <= 1e-15 * y.abs().max(1e-12),
+                        "B order {order}: {x} vs {y}"
+                    );
                 }
             }
         }
@@ -372,7 +406,8 @@ mod tests {
     #[test]
     fn euler_is_identity_plus_dt_times_generator() {
         let (order, dim, dt) = (4, 2, 0.01);
-        let sys = LinearSystem::integrator_chain(order, dim, dt, Discretization::ForwardEuler).unwrap();
+        let sys =
+            LinearSystem::integrator_chain(order, dim, dt, Discretization::ForwardEuler).unwrap();
         let nx = order * dim;
         for i in 0..nx {
             for j in 0..nx {
@@ -390,7 +425,10 @@ mod tests {
     #[test]
     fn bad_systems_are_rejected() {
         use Discretization::ZeroOrderHold as Zoh;
-        assert!(matches!(LinearSystem::integrator_chain(0, 2, 0.01, Zoh), Err(Error::InvalidOrder { .. })));
+        assert!(matches!(
+            LinearSystem::integrator_chain(0, 2, 0.01, Zoh),
+            Err(Error::InvalidOrder { .. })
+        ));
         assert!(matches!(
             LinearSystem::integrator_chain(MAX_ORDER + 1, 2, 0.01, Zoh),
             Err(Error::InvalidOrder { .. })
@@ -400,7 +438,10 @@ mod tests {
         assert!(LinearSystem::integrator_chain(2, 2, -1.0, Zoh).is_err());
         let a = Matrix::identity(2);
         let b = Matrix::zeros(3, 1);
-        assert!(matches!(LinearSystem::new(a.clone(), b, 0.1, 1), Err(Error::DimensionMismatch { .. })));
+        assert!(matches!(
+            LinearSystem::new(a.clone(), b, 0.1, 1),
+            Err(Error::DimensionMismatch { .. })
+        ));
         let mut bad = a.clone();
         bad.set(0, 1, f64::INFINITY);
         assert!(matches!(

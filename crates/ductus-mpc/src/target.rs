@@ -18,10 +18,16 @@ impl GaussianTarget {
     pub fn new(mean: Vec<f64>, covariance: Matrix) -> Result<Self> {
         check_finite(&mean, || "target mean".into())?;
         covariance.check_spd(mean.len(), || "target covariance".into())?;
-        let precision = covariance.spd_inverse().ok_or_else(|| Error::NotPositiveDefinite {
-            what: "target covariance".into(),
-        })?;
-        Ok(Self { mean, covariance, precision })
+        let precision = covariance
+            .spd_inverse()
+            .ok_or_else(|| Error::NotPositiveDefinite {
+                what: "target covariance".into(),
+            })?;
+        Ok(Self {
+            mean,
+            covariance,
+            precision,
+        })
     }
 
     /// An isotropic target `N(μ, v·I)`.
@@ -57,20 +63,28 @@ impl GaussianTarget {
 /// [eq. 8–9]; the semi-axes `a/2`, `b/2` are one standard deviation.
 pub fn ellipse_covariance(theta: f64, a: f64, b: f64) -> Result<Matrix> {
     if !theta.is_finite() {
-        return Err(Error::NotFinite { what: "ellipse angle".into() });
+        return Err(Error::NotFinite {
+            what: "ellipse angle".into(),
+        });
     }
     check_positive(a, "ellipse axis a")?;
     check_positive(b, "ellipse axis b")?;
     let (s, c) = theta.sin_cos();
     let (va, vb) = ((a / 2.0).powi(2), (b / 2.0).powi(2));
-    Matrix::from_rows(&[[c * c * va + s * s * vb, c * s * (va - vb)], [c * s * (va - vb), s * s * va + c * c * vb]])
+    Matrix::from_rows(&[
+        [c * c * va + s * s * vb, c * s * (va - vb)],
+        [c * s * (va - vb), s * s * va + c * c * vb],
+    ])
 }
 
 pub(crate) fn check_positive(value: f64, name: &'static str) -> Result<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
     } else {
-        Err(Error::InvalidParameter { name, reason: format!("must be positive and finite, got {value}") })
+        Err(Error::InvalidParameter {
+            name,
+            reason: format!("must be positive and finite, got {value}"),
+        })
     }
 }
 
@@ -100,10 +114,14 @@ impl Sensor {
         if orders.is_empty() || orders.windows(2).any(|w| w[0] >= w[1]) {
             return Err(Error::InvalidParameter {
                 name: "sensor",
-                reason: format!("derivative orders must be non-empty and strictly increasing, got {orders:?}"),
+                reason: format!(
+                    "derivative orders must be non-empty and strictly increasing, got {orders:?}"
+                ),
             });
         }
-        Ok(Self { orders: orders.to_vec() })
+        Ok(Self {
+            orders: orders.to_vec(),
+        })
     }
 
     /// The sensed derivative orders.
@@ -118,14 +136,20 @@ impl Sensor {
 
     /// Checks that `system` has every sensed derivative in its state.
     pub(crate) fn check(&self, system: &LinearSystem) -> Result<usize> {
-        let blocks = system.derivative_blocks().ok_or_else(|| Error::InvalidParameter {
-            name: "system",
-            reason: "formulations need a state laid out as [x, ẋ, …] (state size a multiple of D)".into(),
-        })?;
+        let blocks = system
+            .derivative_blocks()
+            .ok_or_else(|| Error::InvalidParameter {
+                name: "system",
+                reason:
+                    "formulations need a state laid out as [x, ẋ, …] (state size a multiple of D)"
+                        .into(),
+            })?;
         if let Some(&o) = self.orders.iter().find(|&&o| o >= blocks) {
             return Err(Error::InvalidParameter {
                 name: "sensor",
-                reason: format!("derivative order {o} is not in a state of {blocks} derivative blocks"),
+                reason: format!(
+                    "derivative order {o} is not in a state of {blocks} derivative blocks"
+                ),
             });
         }
         Ok(blocks)
@@ -137,7 +161,13 @@ impl Sensor {
     }
 
     /// `Cᵀ W C` and `Cᵀ m` embedded in a state of size `nx`.
-    pub(crate) fn embed(&self, weight: &Matrix, mean: &[f64], dim: usize, nx: usize) -> (Matrix, Vec<f64>) {
+    pub(crate) fn embed(
+        &self,
+        weight: &Matrix,
+        mean: &[f64],
+        dim: usize,
+        nx: usize,
+    ) -> (Matrix, Vec<f64>) {
         let mut q = Matrix::zeros(nx, nx);
         let mut reference = vec![0.0; nx];
         let m = self.len(dim);
@@ -165,8 +195,14 @@ mod tests {
         let along = cov.mul_vec(&major);
         let across = cov.mul_vec(&minor);
         for k in 0..2 {
-            assert!((along[k] - 4.0 * major[k]).abs() < 1e-12, "variance (a/2)² = 4 along the major axis");
-            assert!((across[k] - 0.25 * minor[k]).abs() < 1e-12, "variance (b/2)² = 1/4 across it");
+            assert!(
+                (along[k] - 4.0 * major[k]).abs() < 1e-12,
+                "variance (a/2)² = 4 along the major axis"
+            );
+            assert!(
+                (across[k] - 0.25 * minor[k]).abs() < 1e-12,
+                "variance (b/2)² = 1/4 across it"
+            );
         }
         assert!(ellipse_covariance(0.0, 0.0, 1.0).is_err());
         assert!(ellipse_covariance(f64::NAN, 1.0, 1.0).is_err());

@@ -136,9 +136,19 @@ impl Trajectory {
     /// # Panics
     /// If the trajectories have different lengths or dimensions.
     pub fn max_position_gap(&self, other: &Self) -> f64 {
-        assert_eq!(self.steps(), other.steps(), "trajectories of different lengths");
-        assert_eq!(self.position_dim, other.position_dim, "trajectories of different dimensions");
-        self.positions().zip(other.positions()).map(|(a, b)| distance(a, b)).fold(0.0, f64::max)
+        assert_eq!(
+            self.steps(),
+            other.steps(),
+            "trajectories of different lengths"
+        );
+        assert_eq!(
+            self.position_dim, other.position_dim,
+            "trajectories of different dimensions"
+        );
+        self.positions()
+            .zip(other.positions())
+            .map(|(a, b)| distance(a, b))
+            .fold(0.0, f64::max)
     }
 }
 
@@ -156,5 +166,9 @@ pub(crate) fn norm(v: &[f64]) -> f64 {
 }
 
 pub(crate) fn distance(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| (x - y) * (x - y)).sum::<f64>().sqrt()
+    a.iter()
+        .zip(b)
+        .map(|(x, y)| (x - y) * (x - y))
+        .sum::<f64>()
+        .sqrt()
 }

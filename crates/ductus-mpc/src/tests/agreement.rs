@@ -2,8 +2,8 @@
 
 use super::common::{TestRng, direct_cost, random_spd};
 use crate::{
-    Batch, BatchMethod, ControlWeight, Discretization, Error, GaussianTarget, LinearSystem, MinimalIntervention,
-    Problem, reference, solve_iterative,
+    Batch, BatchMethod, ControlWeight, Discretization, Error, GaussianTarget, LinearSystem,
+    MinimalIntervention, Problem, reference, solve_iterative,
 };
 
 /// A random plan: 3–6 targets with random means in [−1, 1]ᴰ and random full covariances
@@ -11,7 +11,8 @@ use crate::{
 /// [1e-7, 1e-5]: the regime of the paper, where the batch form is solvable in double precision at
 /// every order. (With eq. 10 at order ≥ 4 κ(H) passes 1e16; see `batch_limits_are_errors`.)
 fn random_plan(rng: &mut TestRng, order: usize, dim: usize, steps: usize) -> Problem {
-    let system = LinearSystem::integrator_chain(order, dim, 0.01, Discretization::ZeroOrderHold).unwrap();
+    let system =
+        LinearSystem::integrator_chain(order, dim, 0.01, Discretization::ZeroOrderHold).unwrap();
     let m = 3 + (rng.uniform(0.0, 4.0) as usize);
     let targets = (0..m)
         .map(|_| {
@@ -35,12 +36,19 @@ fn batch_and_iterative_agree_for_orders_1_to_6() {
             for _ in 0..3 {
                 let problem = random_plan(&mut rng, order, dim, 120);
                 let iterative = solve_iterative(&problem).unwrap();
-                let auto = Batch::with_method(&problem, BatchMethod::Auto).unwrap().into_solution();
-                let qr = Batch::with_method(&problem, BatchMethod::SquareRoot).unwrap().into_solution();
+                let auto = Batch::with_method(&problem, BatchMethod::Auto)
+                    .unwrap()
+                    .into_solution();
+                let qr = Batch::with_method(&problem, BatchMethod::SquareRoot)
+                    .unwrap()
+                    .into_solution();
                 let extent = iterative.trajectory.extent();
                 for (name, batch) in [("auto", &auto), ("square root", &qr)] {
                     let gap = iterative.trajectory.max_position_gap(&batch.trajectory);
-                    assert!(gap <= 1e-6 * extent, "order {order}, D = {dim}, {name}: gap {gap:e} of extent {extent}");
+                    assert!(
+                        gap <= 1e-6 * extent,
+                        "order {order}, D = {dim}, {name}: gap {gap:e} of extent {extent}"
+                    );
                 }
                 for solution in [&iterative, &auto, &qr] {
                     let direct = direct_cost(&problem, &solution.trajectory);
@@ -66,18 +74,26 @@ fn reference_problem_solvers_agree() {
         assert!(gap <= 1e-6 * extent, "order {order}: gap {gap:e}");
         let speeds = iterative.trajectory.speeds();
         let peak = speeds.iter().cloned().fold(0.0, f64::max);
-        assert!(speeds[199] < 1e-3 * peak, "order {order} ends at rest: {} of {peak}", speeds[199]);
+        assert!(
+            speeds[199] < 1e-3 * peak,
+            "order {order} ends at rest: {} of {peak}",
+            speeds[199]
+        );
     }
 }
-
 
 /// R from eq. 10 at order 6 makes `H` singular in double precision: the normal equations say so
 /// with an error instead of returning garbage, and the iterative solver still reaches the targets.
 #[test]
 fn batch_limits_are_errors() {
     let system = LinearSystem::integrator_chain(6, 2, 0.01, Discretization::ZeroOrderHold).unwrap();
-    let targets = (0..5).map(|i| GaussianTarget::isotropic(vec![i as f64, (i % 2) as f64], 1e-3).unwrap()).collect();
-    let problem = MinimalIntervention::new(targets).control(ControlWeight::MaxDisplacement(1.0)).problem(&system, 120).unwrap();
+    let targets = (0..5)
+        .map(|i| GaussianTarget::isotropic(vec![i as f64, (i % 2) as f64], 1e-3).unwrap())
+        .collect();
+    let problem = MinimalIntervention::new(targets)
+        .control(ControlWeight::MaxDisplacement(1.0))
+        .problem(&system, 120)
+        .unwrap();
     assert!(matches!(
         Batch::with_method(&problem, BatchMethod::NormalEquations),
         Err(Error::IllConditioned { .. })
@@ -85,5 +101,8 @@ fn batch_limits_are_errors() {
     let mean = solve_iterative(&problem).unwrap().trajectory;
     assert!(mean.states().iter().all(|v| v.is_finite()));
     let end = mean.position(119);
-    assert!((end[0] - 4.0).abs() < 0.1 && end[1].abs() < 0.1, "reaches the last target: {end:?}");
+    assert!(
+        (end[0] - 4.0).abs() < 0.1 && end[1].abs() < 0.1,
+        "reaches the last target: {end:?}"
+    );
 }

@@ -47,5 +47,7 @@ pub(crate) fn random_spd(rng: &mut TestRng, n: usize, lo: f64, hi: f64) -> Matri
 
 /// The cost of a trajectory evaluated directly, unwrapped.
 pub(crate) fn direct_cost(problem: &Problem, trajectory: &Trajectory) -> f64 {
-    problem.cost(trajectory).expect("trajectory matches its problem")
+    problem
+        .cost(trajectory)
+        .expect("trajectory matches its problem")
 }

@@ -53,10 +53,20 @@ fn jerk_cost(c: &[f64; 6], len: f64) -> f64 {
     let jerk = |t: f64| 6.0 * c[3] + 24.0 * c[4] * t + 60.0 * c[5] * t * t;
     let n = 2000;
     let h = len / n as f64;
-    (0..=n).map(|i| {
-        let w = if i == 0 || i == n { 1.0 } else if i % 2 == 1 { 4.0 } else { 2.0 };
-        w * jerk(i as f64 * h).powi(2)
-    }).sum::<f64>() * h / 3.0
+    (0..=n)
+        .map(|i| {
+            let w = if i == 0 || i == n {
+                1.0
+            } else if i % 2 == 1 {
+                4.0
+            } else {
+                2.0
+            };
+            w * jerk(i as f64 * h).powi(2)
+        })
+        .sum::<f64>()
+        * h
+        / 3.0
 }
 
 /// Total jerk cost in the plane for a via time `t1`.
@@ -80,7 +90,11 @@ fn order_3_through_a_via_point_is_flash_hogan_minimum_jerk() {
     let g = (5f64.sqrt() - 1.0) / 2.0;
     for _ in 0..100 {
         let (a, b) = (hi - g * (hi - lo), lo + g * (hi - lo));
-        if plane_cost(p0, pv, pf, a, t) < plane_cost(p0, pv, pf, b, t) { hi = b } else { lo = a }
+        if plane_cost(p0, pv, pf, a, t) < plane_cost(p0, pv, pf, b, t) {
+            hi = b
+        } else {
+            lo = a
+        }
     }
     let via_step = ((lo + hi) / 2.0 / dt).round() as usize;
     let t1 = via_step as f64 * dt;
@@ -94,7 +108,9 @@ fn order_3_through_a_via_point_is_flash_hogan_minimum_jerk() {
     .problem(&system, steps)
     .unwrap();
     let mpc = solve_iterative(&problem).unwrap().trajectory;
-    let polys: Vec<_> = (0..2).map(|k| via_point_quintics(p0[k], pv[k], pf[k], t1, t)).collect();
+    let polys: Vec<_> = (0..2)
+        .map(|k| via_point_quintics(p0[k], pv[k], pf[k], t1, t))
+        .collect();
     let mut worst: f64 = 0.0;
     for step in 0..steps {
         let time = step as f64 * dt;
@@ -102,7 +118,11 @@ fn order_3_through_a_via_point_is_flash_hogan_minimum_jerk() {
         let d: f64 = (0..2)
             .map(|k| {
                 let (a, b) = &polys[k];
-                let x = if time <= t1 { eval_poly(a, time) } else { eval_poly(b, time - t1) };
+                let x = if time <= t1 {
+                    eval_poly(a, time)
+                } else {
+                    eval_poly(b, time - t1)
+                };
                 (x - p[k]).powi(2)
             })
             .sum::<f64>()
@@ -110,7 +130,10 @@ fn order_3_through_a_via_point_is_flash_hogan_minimum_jerk() {
         worst = worst.max(d);
     }
     let extent = mpc.extent();
-    assert!(worst <= 0.01 * extent, "gap {worst} of extent {extent} (via at {t1} s of {t} s)");
+    assert!(
+        worst <= 0.01 * extent,
+        "gap {worst} of extent {extent} (via at {t1} s of {t} s)"
+    );
 }
 
 #[test]
@@ -118,9 +141,12 @@ fn order_3_point_to_point_is_the_minimum_jerk_quintic() {
     let (steps, dt) = (201, 0.005);
     let (p0, pf) = ([0.2, -0.1], [1.2, 0.6]);
     let system = LinearSystem::integrator_chain(3, 2, dt, Discretization::ZeroOrderHold).unwrap();
-    let problem = Interpolation::new(vec![Keypoint::position(0, p0.to_vec()), Keypoint::position(steps - 1, pf.to_vec())])
-        .problem(&system, steps)
-        .unwrap();
+    let problem = Interpolation::new(vec![
+        Keypoint::position(0, p0.to_vec()),
+        Keypoint::position(steps - 1, pf.to_vec()),
+    ])
+    .problem(&system, steps)
+    .unwrap();
     let mpc = solve_iterative(&problem).unwrap().trajectory;
     let extent = mpc.extent();
     let mut worst: f64 = 0.0;
@@ -128,7 +154,9 @@ fn order_3_point_to_point_is_the_minimum_jerk_quintic() {
         let tau = step as f64 / (steps - 1) as f64;
         let s = 10.0 * tau.powi(3) - 15.0 * tau.powi(4) + 6.0 * tau.powi(5);
         let p = mpc.position(step);
-        let d = ((p0[0] + (pf[0] - p0[0]) * s - p[0]).powi(2) + (p0[1] + (pf[1] - p0[1]) * s - p[1]).powi(2)).sqrt();
+        let d = ((p0[0] + (pf[0] - p0[0]) * s - p[0]).powi(2)
+            + (p0[1] + (pf[1] - p0[1]) * s - p[1]).powi(2))
+        .sqrt();
         worst = worst.max(d);
     }
     assert!(worst <= 0.01 * extent, "gap {worst} of extent {extent}");

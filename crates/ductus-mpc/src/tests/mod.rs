@@ -2,7 +2,9 @@
 //! paper's figures turned into measurable claims.
 
 mod agreement;
+mod bezier;
 mod common;
+mod errors;
 mod kinematics;
 mod minimum_jerk;
-mod bezier;
+mod sampling;

@@ -1,0 +1,159 @@
+//! `ductus bench`: median timings of the solvers and samplers on the reference problem.
+
+use std::hint::black_box;
+use std::io::Write;
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use ductus_mpc::reference::reference_problem;
+use ductus_mpc::{Batch, EigenSampler, ExactSampler, Riccati, TrajectoryDistribution, seeded_rng};
+
+/// Step counts of `--sweep`.
+const SWEEP_STEPS: [usize; 7] = [50, 100, 200, 400, 800, 1600, 3200];
+/// Orders of `--sweep`.
+const SWEEP_ORDERS: [usize; 5] = [2, 3, 4, 5, 6];
+/// The batch cases are O(N³): above this many steps the sweep leaves them out (one solve at
+/// N = 3200 takes seconds and half a gigabyte).
+const SWEEP_BATCH_MAX_STEPS: usize = 1600;
+/// Eigenpairs of the eigen sampler (the paper uses 5–9).
+const EIGENPAIRS: usize = 9;
+/// Time spent measuring each case.
+const BUDGET: Duration = Duration::from_millis(300);
+
+#[derive(Debug, Args)]
+pub(crate) struct BenchArgs {
+    /// Print one JSON object per line instead of a table.
+    #[arg(long)]
+    json: bool,
+    /// Order of the integrator chain (1–8).
+    #[arg(long, default_value_t = 4)]
+    order: usize,
+    /// Number of time steps N (at least 2).
+    #[arg(long, default_value_t = 200)]
+    steps: usize,
+    /// Time every order 2–6 at N = 50 … 3200 (the batch cases up to N = 1600).
+    #[arg(long)]
+    sweep: bool,
+}
+
+struct Measurement {
+    case: &'static str,
+    order: usize,
+    steps: usize,
+    median_us: f64,
+    runs: usize,
+    end: [f64; 2],
+}
+
+pub(crate) fn run(args: &BenchArgs) -> Result<()> {
+    let grid: Vec<(usize, usize)> = if args.sweep {
+        SWEEP_ORDERS
+            .iter()
+            .flat_map(|&o| SWEEP_STEPS.iter().map(move |&n| (o, n)))
+            .collect()
+    } else {
+        vec![(args.order, args.steps)]
+    };
+    let stdout = std::io::stdout();
+    let mut out = stdout.lock();
+    if !args.json {
+        writeln!(
+            out,
+            "{:<14} {:>5} {:>6} {:>14} {:>7}  end",
+            "case", "order", "steps", "median", "runs"
+        )?;
+    }
+    for (order, steps) in grid {
+        let with_batch = !args.sweep || steps <= SWEEP_BATCH_MAX_STEPS;
+        for m in measure(order, steps, with_batch)? {
+            if args.json {
+                let line = serde_json::json!({
+                    "case": m.case, "order": m.order, "steps": m.steps,
+                    "median_us": m.median_us, "runs": m.runs, "end": m.end,
+                });
+                writeln!(out, "{line}")?;
+            } else {
+                writeln!(
+                    out,
+                    "{:<14} {:>5} {:>6} {:>11.1} µs {:>7}  ({:.6}, {:.6})",
+                    m.case, m.order, m.steps, m.median_us, m.runs, m.end[0], m.end[1]
+                )?;
+            }
+        }
+    }
+    Ok(())
+}
+
+fn measure(order: usize, steps: usize, with_batch: bool) -> Result<Vec<Measurement>> {
+    let problem = reference_problem(order, steps)
+        .with_context(|| format!("reference problem of order {order}, {steps} steps"))?;
+    let end_of = |positions: &[f64]| {
+        [
+            positions[positions.len() - 2],
+            positions[positions.len() - 1],
+        ]
+    };
+    let mut results = Vec::new();
+    let record = |case, (median_us, runs), end| Measurement {
+        case,
+        order,
+        steps,
+        median_us,
+        runs,
+        end,
+    };
+
+    let riccati = Riccati::new(&problem)?;
+    let mean = riccati.rollout();
+    let end = [mean.position(steps - 1)[0], mean.position(steps - 1)[1]];
+    results.push(record(
+        "iterative",
+        time(|| black_box(Riccati::new(&problem).map(|r| r.rollout()))),
+        end,
+    ));
+
+    let sampler = ExactSampler::from_riccati(riccati, 1.0)?;
+    let mut sample = sampler.mean().clone();
+    let mut rng = seeded_rng(0, &[order as u64, steps as u64]);
+    let timing = time(|| sampler.sample_into(&mut rng, black_box(&mut sample)));
+    let last = sample.position(steps - 1);
+    results.push(record("exact-sample", timing, [last[0], last[1]]));
+
+    if with_batch {
+        let batch_end = |b: &Batch| {
+            let p = b.solution().trajectory.position(steps - 1);
+            [p[0], p[1]]
+        };
+        let batch = Batch::new(&problem)?;
+        let end = batch_end(&batch);
+        let timing = time(|| {
+            black_box(Batch::new(&problem).and_then(|b| TrajectoryDistribution::new(b, 1.0)))
+        });
+        results.push(record("batch", timing, end));
+        let distribution = TrajectoryDistribution::new(batch, 1.0)?;
+        let eigen = EigenSampler::new(&distribution, EIGENPAIRS.min(2 * steps))?;
+        let mut positions = eigen.mean().to_vec();
+        let timing = time(|| eigen.sample_into(&mut rng, black_box(&mut positions)));
+        results.push(record("eigen-sample", timing, end_of(&positions)));
+    }
+    if results.iter().any(|m| !m.end.iter().all(|v| v.is_finite())) {
+        bail!("a solver returned a non-finite end point for order {order}, {steps} steps");
+    }
+    Ok(results)
+}
+
+/// Median wall time of `f` in microseconds and the number of runs, measured for about
+/// [`BUDGET`] (at least 3 runs) after one warm-up run.
+fn time<T>(mut f: impl FnMut() -> T) -> (f64, usize) {
+    black_box(f());
+    let start = Instant::now();
+    let mut samples = Vec::new();
+    while samples.len() < 3 || (start.elapsed() < BUDGET && samples.len() < 100_000) {
+        let t = Instant::now();
+        black_box(f());
+        samples.push(t.elapsed().as_secs_f64() * 1e6);
+    }
+    samples.sort_by(f64::total_cmp);
+    (samples[samples.len() / 2], samples.len())
+}
