@@ -15,13 +15,14 @@
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::{cholesky_in_place, cholesky_in_place_scratch};
+use faer::linalg::matmul::matmul;
 use faer::linalg::qr::no_pivoting::factor::{
     qr_in_place, qr_in_place_scratch, recommended_block_size,
 };
 use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_upper_triangular_in_place,
 };
-use faer::{Mat, Par};
+use faer::{Accum, Mat, Par};
 
 use crate::error::{Error, Result};
 use crate::matrix::dot;
@@ -224,7 +225,15 @@ fn normal_equations(
             u[(i, 0)] += residual[(i, 0)];
         }
         if step < REFINEMENT_STEPS {
-            let hu = &h * &u;
+            let mut hu = Mat::<f64>::zeros(unknowns, 1);
+            matmul(
+                hu.as_mut(),
+                Accum::Replace,
+                h.as_ref(),
+                u.as_ref(),
+                1.0,
+                Par::Seq,
+            );
             for i in 0..unknowns {
                 residual[(i, 0)] = g[i] - hu[(i, 0)];
             }

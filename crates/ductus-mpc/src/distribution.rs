@@ -101,7 +101,15 @@ impl TrajectoryDistribution {
         }
         debug_assert!(components.iter().all(|&i| i < nx));
         solve_lower_triangular_in_place(self.batch.factor.as_ref(), x.as_mut(), faer::Par::Seq);
-        let gram = x.transpose() * &x;
+        let mut gram = Mat::<f64>::zeros(n * c, n * c);
+        faer::linalg::matmul::matmul(
+            gram.as_mut(),
+            faer::Accum::Replace,
+            x.transpose(),
+            x.as_ref(),
+            1.0,
+            faer::Par::Seq,
+        );
         let scale = self.sigma * self.batch.alpha;
         let m = n * c;
         let data = (0..m)

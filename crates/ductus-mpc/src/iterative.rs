@@ -9,10 +9,12 @@
 //! P_{N−1} = Q_{N−1},  p_{N−1} = Q_{N−1} ξ̂_{N−1}
 //! S_t = R_t + Bᵀ P_{t+1} B
 //! K_t = S_t⁻¹ Bᵀ P_{t+1} A,  k_t = S_t⁻¹ Bᵀ p_{t+1}
-//! P_t = Q_t + Aᵀ P_{t+1} A − K_tᵀ S_t K_t,  p_t = Q_t ξ̂_t + Aᵀ p_{t+1} − K_tᵀ Bᵀ p_{t+1}
+//! P_t = Q_t + (A − BK_t)ᵀ P_{t+1} (A − BK_t) + K_tᵀ R_t K_t,  p_t = Q_t ξ̂_t + Aᵀ p_{t+1} − K_tᵀ Bᵀ p_{t+1}
 //! ```
 //!
-//! The gains use `P_{t+1}`, the cost-to-go of the state the control leads to.
+//! The gains use `P_{t+1}`, the cost-to-go of the state the control leads to. `P_t` is updated in
+//! Joseph form (equal to `Q_t + AᵀPA − KᵀSK` at the optimal gain, but a sum of positive
+//! semidefinite terms), which keeps `S_t` positive definite when `R` is tiny against `BᵀPB`.
 
 use crate::error::{Error, Result};
 use crate::matrix::dot;
@@ -31,26 +33,286 @@ pub struct Riccati {
     gains: Vec<f64>,
     /// `k_t`, `nu` each.
     offsets: Vec<f64>,
-    /// Lower Cholesky factor of `S_t = R_t + Bᵀ P_{t+1} B`, `nu × nu` each: the precision of
-    /// `u_t | ξ_t` up to the factor σ.
-    input_factors: Vec<f64>,
+    /// `L_t⁻ᵀ` for the Cholesky factor `L_t` of `S_t = R_t + Bᵀ P_{t+1} B` (`nu × nu`, upper):
+    /// `L_t⁻ᵀ z` has covariance `S_t⁻¹`, the covariance of `u_t | ξ_t` up to the factor σ.
+    input_noise: Vec<f64>,
     /// `P_0`, `p_0` and `c_0` of the value function `V_0(ξ) = ξᵀP_0ξ − 2p_0ᵀξ + c_0`.
     value_quadratic: Vec<f64>,
     value_linear: Vec<f64>,
     value_constant: f64,
 }
 
-/// Scratch space of one backward pass, allocated once before the loop.
-struct Scratch {
-    p: Vec<f64>,
-    p_next: Vec<f64>,
-    pb: Vec<f64>,
-    pa: Vec<f64>,
-    btpa: Vec<f64>,
-    s: Vec<f64>,
-    q: Vec<f64>,
-    q_next: Vec<f64>,
-    btp: Vec<f64>,
+/// The sizes of a backward pass. [`Fixed`] makes them compile-time constants, so that the same
+/// kernel is unrolled and vectorised for the common integrator chains; [`Dynamic`] serves the rest.
+trait Dims: Copy {
+    fn nx(self) -> usize;
+    fn nu(self) -> usize;
+}
+
+#[derive(Clone, Copy)]
+struct Fixed<const NX: usize, const NU: usize>;
+
+impl<const NX: usize, const NU: usize> Dims for Fixed<NX, NU> {
+    #[inline(always)]
+    fn nx(self) -> usize {
+        NX
+    }
+    #[inline(always)]
+    fn nu(self) -> usize {
+        NU
+    }
+}
+
+#[derive(Clone, Copy)]
+struct Dynamic {
+    nx: usize,
+    nu: usize,
+}
+
+impl Dims for Dynamic {
+    #[inline(always)]
+    fn nx(self) -> usize {
+        self.nx
+    }
+    #[inline(always)]
+    fn nu(self) -> usize {
+        self.nu
+    }
+}
+
+/// The value function at the first step: `V_0(ξ) = ξᵀPξ − 2pᵀξ + c`.
+struct Value {
+    quadratic: Vec<f64>,
+    linear: Vec<f64>,
+    constant: f64,
+}
+
+/// Per-step outputs of the backward pass.
+struct Gains {
+    gains: Vec<f64>,
+    offsets: Vec<f64>,
+    input_noise: Vec<f64>,
+}
+
+/// Dispatches the backward pass to a kernel with constant sizes for integrator chains of order
+/// 1–8 in 1–3 dimensions, and to the general kernel otherwise.
+fn backward(problem: &Problem, out: &mut Gains) -> Result<Value> {
+    let system = problem.system();
+    let (nx, nu) = (system.state_dim(), system.control_dim());
+    macro_rules! dispatch {
+        ($(($x:literal, $u:literal)),*) => {
+            match (nx, nu) {
+                $(($x, $u) => backward_with(problem, out, Fixed::<$x, $u>),)*
+                _ => backward_with(problem, out, Dynamic { nx, nu }),
+            }
+        };
+    }
+    dispatch!(
+        (1, 1),
+        (2, 1),
+        (3, 1),
+        (4, 1),
+        (5, 1),
+        (6, 1),
+        (7, 1),
+        (8, 1),
+        (2, 2),
+        (4, 2),
+        (6, 2),
+        (8, 2),
+        (10, 2),
+        (12, 2),
+        (14, 2),
+        (16, 2),
+        (3, 3),
+        (6, 3),
+        (9, 3),
+        (12, 3),
+        (15, 3),
+        (18, 3),
+        (21, 3),
+        (24, 3)
+    )
+}
+
+/// The backward pass in Joseph form: `P_t = Q_t + (A − BK_t)ᵀ P_{t+1} (A − BK_t) + K_tᵀ R_t K_t`,
+/// a sum of positive semidefinite terms. It costs the same as `Q + AᵀPA − KᵀSK` here (the closed
+/// loop matrix replaces `A` in the two products) and does not lose positive definiteness to
+/// cancellation when `R` is tiny against `BᵀPB` (eq. 10 weights at order 6).
+#[inline(never)]
+fn backward_with(problem: &Problem, out: &mut Gains, d: impl Dims) -> Result<Value> {
+    let system = problem.system();
+    let (nx, nu, n) = (d.nx(), d.nu(), problem.steps());
+    let (a, b) = (system.a().as_slice(), system.b().as_slice());
+    let mut p = vec![0.0; nx * nx];
+    let mut q = vec![0.0; nx];
+    let mut constant = 0.0;
+    if let Some(stage) = problem.stage(n - 1) {
+        p.copy_from_slice(stage.precision.as_slice());
+        q.copy_from_slice(&stage.linear);
+        constant = stage.constant;
+    }
+    let mut pb = vec![0.0; nx * nu];
+    let mut s = vec![0.0; nu * nu];
+    let mut l = vec![0.0; nu * nu];
+    let mut l_inv = vec![0.0; nu * nu];
+    let mut s_inv = vec![0.0; nu * nu];
+    let mut btpa = vec![0.0; nu * nx];
+    let mut btp = vec![0.0; nu];
+    let mut closed = vec![0.0; nx * nx];
+    let mut p_closed = vec![0.0; nx * nx];
+    let mut rk = vec![0.0; nu * nx];
+    let mut q_next = vec![0.0; nx];
+    for t in (0..n - 1).rev() {
+        let r = problem.control_weight(t).as_slice();
+        // PB = P B and S = R + Bᵀ P B.
+        for i in 0..nx {
+            for c in 0..nu {
+                pb[i * nu + c] = sum4(nx, |k| p[i * nx + k] * b[k * nu + c]);
+            }
+        }
+        for r0 in 0..nu {
+            for c in 0..nu {
+                let mut v = r[r0 * nu + c];
+                for k in 0..nx {
+                    v += b[k * nu + r0] * pb[k * nu + c];
+                }
+                s[r0 * nu + c] = v;
+            }
+        }
+        if !cholesky_into(&s, nu, &mut l) {
+            return Err(Error::NotPositiveDefinite {
+                what: format!("R_t + BᵀP_(t+1)B at step {t}"),
+            });
+        }
+        // S⁻¹ = L⁻ᵀ L⁻¹, and L⁻ᵀ for the sampler.
+        invert_lower(&l, nu, &mut l_inv);
+        let noise = &mut out.input_noise[t * nu * nu..(t + 1) * nu * nu];
+        for i in 0..nu {
+            for j in 0..nu {
+                noise[i * nu + j] = l_inv[j * nu + i];
+                let mut v = 0.0;
+                for k in i.max(j)..nu {
+                    v += l_inv[k * nu + i] * l_inv[k * nu + j];
+                }
+                s_inv[i * nu + j] = v;
+            }
+        }
+        // Bᵀ P A = (P B)ᵀ A; K = S⁻¹ Bᵀ P A; k = S⁻¹ Bᵀ p.
+        for c in 0..nu {
+            for j in 0..nx {
+                btpa[c * nx + j] = sum4(nx, |k| pb[k * nu + c] * a[k * nx + j]);
+            }
+        }
+        let gain = &mut out.gains[t * nu * nx..(t + 1) * nu * nx];
+        for i in 0..nu {
+            for j in 0..nx {
+                let mut v = 0.0;
+                for c in 0..nu {
+                    v += s_inv[i * nu + c] * btpa[c * nx + j];
+                }
+                gain[i * nx + j] = v;
+            }
+        }
+        for c in 0..nu {
+            let mut v = 0.0;
+            for k in 0..nx {
+                v += b[k * nu + c] * q[k];
+            }
+            btp[c] = v;
+        }
+        let offset = &mut out.offsets[t * nu..(t + 1) * nu];
+        for i in 0..nu {
+            let mut v = 0.0;
+            for c in 0..nu {
+                v += s_inv[i * nu + c] * btp[c];
+            }
+            offset[i] = v;
+            constant -= v * btp[i];
+        }
+        // p_t = q_t + Aᵀ p − Kᵀ Bᵀ p.
+        for j in 0..nx {
+            let mut v = sum4(nx, |k| a[k * nx + j] * q[k]);
+            for c in 0..nu {
+                v -= gain[c * nx + j] * btp[c];
+            }
+            q_next[j] = v;
+        }
+        // Closed loop A − B K, then P_t = Q + (A − BK)ᵀ P (A − BK) + Kᵀ R K.
+        for k in 0..nx {
+            for j in 0..nx {
+                let mut v = a[k * nx + j];
+                for c in 0..nu {
+                    v -= b[k * nu + c] * gain[c * nx + j];
+                }
+                closed[k * nx + j] = v;
+            }
+        }
+        // M = P (A − BK), then the upper triangle of (A − BK)ᵀ M + Kᵀ R K, accumulated in registers.
+        for (prow, out) in p.chunks_exact(nx).zip(p_closed.chunks_exact_mut(nx)) {
+            out.iter_mut().for_each(|v| *v = 0.0);
+            for (pik, crow) in prow.iter().zip(closed.chunks_exact(nx)) {
+                for (o, c) in out.iter_mut().zip(crow) {
+                    *o += pik * c;
+                }
+            }
+        }
+        for r0 in 0..nu {
+            for j in 0..nx {
+                let mut v = 0.0;
+                for c in 0..nu {
+                    v += r[r0 * nu + c] * gain[c * nx + j];
+                }
+                rk[r0 * nx + j] = v;
+            }
+        }
+        p.iter_mut().for_each(|v| *v = 0.0);
+        for (crow, mrow) in closed.chunks_exact(nx).zip(p_closed.chunks_exact(nx)) {
+            for (i, out) in p.chunks_exact_mut(nx).enumerate() {
+                let cki = crow[i];
+                for (o, m) in out.iter_mut().zip(mrow) {
+                    *o += cki * m;
+                }
+            }
+        }
+        for (grow, rrow) in gain.chunks_exact(nx).zip(rk.chunks_exact(nx)) {
+            for (i, out) in p.chunks_exact_mut(nx).enumerate() {
+                let gi = grow[i];
+                for (o, r) in out.iter_mut().zip(rrow) {
+                    *o += gi * r;
+                }
+            }
+        }
+        // Symmetrise.
+        for i in 0..nx {
+            for j in 0..i {
+                let m = 0.5 * (p[i * nx + j] + p[j * nx + i]);
+                p[i * nx + j] = m;
+                p[j * nx + i] = m;
+            }
+        }
+        if let Some(stage) = problem.stage(t) {
+            p.iter_mut()
+                .zip(stage.precision.as_slice())
+                .for_each(|(p, q)| *p += q);
+            q_next
+                .iter_mut()
+                .zip(&stage.linear)
+                .for_each(|(p, q)| *p += q);
+            constant += stage.constant;
+        }
+        std::mem::swap(&mut q, &mut q_next);
+    }
+    if !(p.iter().chain(&q).all(|v| v.is_finite()) && constant.is_finite()) {
+        return Err(Error::NotFinite {
+            what: "the Riccati recursion (overflow)".into(),
+        });
+    }
+    Ok(Value {
+        quadratic: p,
+        linear: q,
+        constant,
+    })
 }
 
 impl Riccati {
@@ -58,113 +320,22 @@ impl Riccati {
     pub fn new(problem: &Problem) -> Result<Self> {
         let system = problem.system();
         let (nx, nu, n) = (system.state_dim(), system.control_dim(), problem.steps());
-        let mut gains = vec![0.0; (n - 1) * nu * nx];
-        let mut offsets = vec![0.0; (n - 1) * nu];
-        let mut input_factors = vec![0.0; (n - 1) * nu * nu];
-        let mut w = Scratch {
-            p: vec![0.0; nx * nx],
-            p_next: vec![0.0; nx * nx],
-            pb: vec![0.0; nx * nu],
-            pa: vec![0.0; nx * nx],
-            btpa: vec![0.0; nu * nx],
-            s: vec![0.0; nu * nu],
-            q: vec![0.0; nx],
-            q_next: vec![0.0; nx],
-            btp: vec![0.0; nu],
+        let mut out = Gains {
+            gains: vec![0.0; (n - 1) * nu * nx],
+            offsets: vec![0.0; (n - 1) * nu],
+            input_noise: vec![0.0; (n - 1) * nu * nu],
         };
-        let mut constant = 0.0;
-        if let Some(stage) = problem.stage(n - 1) {
-            w.p.copy_from_slice(stage.precision.as_slice());
-            w.q.copy_from_slice(&stage.linear);
-            constant = stage.constant;
-        }
-        let (a, b) = (&system.a_sparse, &system.b_sparse);
-        for t in (0..n - 1).rev() {
-            // S = R_t + Bᵀ P B
-            b.right_mul(&w.p, nx, &mut w.pb);
-            b.transpose_left_mul(&w.pb, nu, &mut w.s);
-            let r = problem.control_weight(t).as_slice();
-            w.s.iter_mut().zip(r).for_each(|(s, r)| *s += r);
-            let factor = &mut input_factors[t * nu * nu..(t + 1) * nu * nu];
-            if !cholesky_into(&w.s, nu, factor) {
-                return Err(Error::NotPositiveDefinite {
-                    what: format!("R_t + BᵀP_(t+1)B at step {t}"),
-                });
-            }
-            // Bᵀ P A = (P B)ᵀ A, column by column of A's non-zeros.
-            w.btpa.iter_mut().for_each(|v| *v = 0.0);
-            for j in 0..nx {
-                for &(k, akj) in a.col(j) {
-                    let pb_row = &w.pb[k * nu..(k + 1) * nu];
-                    for (i, pbki) in pb_row.iter().enumerate() {
-                        w.btpa[i * nx + j] += pbki * akj;
-                    }
-                }
-            }
-            // K = S⁻¹ Bᵀ P A and k = S⁻¹ Bᵀ p.
-            let gain = &mut gains[t * nu * nx..(t + 1) * nu * nx];
-            gain.copy_from_slice(&w.btpa);
-            solve_columns(factor, nu, gain, nx);
-            b.mul_transpose_vec(&w.q, &mut w.btp);
-            let offset = &mut offsets[t * nu..(t + 1) * nu];
-            offset.copy_from_slice(&w.btp);
-            solve_columns(factor, nu, offset, 1);
-            constant -= dot(offset, &w.btp);
-
-            // P_t = Q_t + Aᵀ P A − (Bᵀ P A)ᵀ K, symmetrised.
-            a.right_mul(&w.p, nx, &mut w.pa);
-            a.transpose_left_mul(&w.pa, nx, &mut w.p_next);
-            for i in 0..nx {
-                for j in i..nx {
-                    let mut v = w.p_next[i * nx + j];
-                    for l in 0..nu {
-                        v -= w.btpa[l * nx + i] * gain[l * nx + j];
-                    }
-                    w.p_next[i * nx + j] = v;
-                }
-            }
-            for i in 0..nx {
-                for j in 0..i {
-                    w.p_next[i * nx + j] = w.p_next[j * nx + i];
-                }
-            }
-            // p_t = q_t + Aᵀ p − Kᵀ Bᵀ p.
-            a.mul_transpose_vec(&w.q, &mut w.q_next);
-            for l in 0..nu {
-                let btp = w.btp[l];
-                for (q, k) in w.q_next.iter_mut().zip(&gain[l * nx..(l + 1) * nx]) {
-                    *q -= k * btp;
-                }
-            }
-            if let Some(stage) = problem.stage(t) {
-                w.p_next
-                    .iter_mut()
-                    .zip(stage.precision.as_slice())
-                    .for_each(|(p, q)| *p += q);
-                w.q_next
-                    .iter_mut()
-                    .zip(&stage.linear)
-                    .for_each(|(p, q)| *p += q);
-                constant += stage.constant;
-            }
-            std::mem::swap(&mut w.p, &mut w.p_next);
-            std::mem::swap(&mut w.q, &mut w.q_next);
-        }
-        if !(w.p.iter().chain(&w.q).all(|v| v.is_finite()) && constant.is_finite()) {
-            return Err(Error::NotFinite {
-                what: "the Riccati recursion (overflow)".into(),
-            });
-        }
+        let value = backward(problem, &mut out)?;
         Ok(Self {
             system: system.clone(),
             steps: n,
             initial_state: problem.initial_state().to_vec(),
-            gains,
-            offsets,
-            input_factors,
-            value_quadratic: w.p,
-            value_linear: w.q,
-            value_constant: constant,
+            gains: out.gains,
+            offsets: out.offsets,
+            input_noise: out.input_noise,
+            value_quadratic: value.quadratic,
+            value_linear: value.linear,
+            value_constant: value.constant,
         })
     }
 
@@ -190,10 +361,10 @@ impl Riccati {
         &self.offsets[t * nu..(t + 1) * nu]
     }
 
-    /// The lower Cholesky factor of `S_t = R_t + Bᵀ P_{t+1} B` (row-major `nu × nu`).
-    pub(crate) fn input_factor(&self, t: usize) -> &[f64] {
+    /// `L_t⁻ᵀ` (row-major `nu × nu`, upper triangular) for `S_t = R_t + Bᵀ P_{t+1} B = L_t L_tᵀ`.
+    pub(crate) fn input_noise(&self, t: usize) -> &[f64] {
         let nu = self.system.control_dim();
-        &self.input_factors[t * nu * nu..(t + 1) * nu * nu]
+        &self.input_noise[t * nu * nu..(t + 1) * nu * nu]
     }
 
     /// The optimal cost J*: the value function at the initial state.
@@ -259,6 +430,27 @@ pub fn solve_iterative(problem: &Problem) -> Result<Solution> {
     })
 }
 
+/// `Σ_{k<len} term(k)` in four interleaved partial sums, combined as `(s₀ + s₁) + (s₂ + s₃)`: a
+/// fixed order (deterministic everywhere) that breaks the add-latency chain of a plain loop, which
+/// bounds the backward pass otherwise.
+#[inline(always)]
+fn sum4(len: usize, term: impl Fn(usize) -> f64) -> f64 {
+    let mut s = [0.0; 4];
+    let mut k = 0;
+    while k + 4 <= len {
+        s[0] += term(k);
+        s[1] += term(k + 1);
+        s[2] += term(k + 2);
+        s[3] += term(k + 3);
+        k += 4;
+    }
+    while k < len {
+        s[0] += term(k);
+        k += 1;
+    }
+    (s[0] + s[1]) + (s[2] + s[3])
+}
+
 /// Cholesky factor of the `n × n` row-major `m` into `out` (lower, zeros above); false if `m` is
 /// not positive definite.
 pub(crate) fn cholesky_into(m: &[f64], n: usize, out: &mut [f64]) -> bool {
@@ -284,35 +476,14 @@ pub(crate) fn cholesky_into(m: &[f64], n: usize, out: &mut [f64]) -> bool {
     true
 }
 
-/// Solves `L Lᵀ X = X` in place for the `n × cols` row-major `x`.
-fn solve_columns(l: &[f64], n: usize, x: &mut [f64], cols: usize) {
-    for c in 0..cols {
-        for i in 0..n {
-            let mut s = x[i * cols + c];
-            for k in 0..i {
-                s -= l[i * n + k] * x[k * cols + c];
-            }
-            x[i * cols + c] = s / l[i * n + i];
+/// The inverse of the `n × n` lower triangular `l` into `out` (lower, zeros above).
+fn invert_lower(l: &[f64], n: usize, out: &mut [f64]) {
+    out.iter_mut().for_each(|v| *v = 0.0);
+    for j in 0..n {
+        out[j * n + j] = 1.0 / l[j * n + j];
+        for i in j + 1..n {
+            let s: f64 = (j..i).map(|k| l[i * n + k] * out[k * n + j]).sum();
+            out[i * n + j] = -s / l[i * n + i];
         }
-        for i in (0..n).rev() {
-            let mut s = x[i * cols + c];
-            for k in i + 1..n {
-                s -= l[k * n + i] * x[k * cols + c];
-            }
-            x[i * cols + c] = s / l[i * n + i];
-        }
-    }
-}
-
-/// Solves `Lᵀ x = z` in place (back substitution) for a lower factor `l`: `x = L⁻ᵀ z` has
-/// covariance `(L Lᵀ)⁻¹` when `z` is standard normal.
-#[inline]
-pub(crate) fn solve_upper_transpose(l: &[f64], n: usize, x: &mut [f64]) {
-    for i in (0..n).rev() {
-        let mut s = x[i];
-        for k in i + 1..n {
-            s -= l[k * n + i] * x[k];
-        }
-        x[i] = s / l[i * n + i];
     }
 }

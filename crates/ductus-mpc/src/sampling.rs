@@ -8,13 +8,16 @@
 //!   position covariance, found by Lanczos iteration with full reorthogonalisation on the factored
 //!   covariance (never formed).
 
-use faer::{Mat, Side};
+use faer::diag::Diag;
+use faer::dyn_stack::{MemBuffer, MemStack};
+use faer::linalg::evd::{ComputeEigenvectors, self_adjoint_evd, self_adjoint_evd_scratch};
+use faer::{Mat, Par};
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 
 use crate::distribution::{TrajectoryDistribution, check_sigma, residual_variance};
 use crate::error::{Error, Result};
-use crate::iterative::{Riccati, solve_upper_transpose};
+use crate::iterative::Riccati;
 use crate::matrix::dot;
 use crate::problem::Problem;
 use crate::rng::seeded_rng;
@@ -89,10 +92,10 @@ impl ExactSampler {
         self.riccati.rollout_into(out, |t, u| {
             let z = &mut z[..nu];
             z.iter_mut().for_each(|v| *v = StandardNormal.sample(rng));
-            solve_upper_transpose(self.riccati.input_factor(t), nu, z);
-            u.iter_mut()
-                .zip(z.iter())
-                .for_each(|(u, z)| *u += scale * z);
+            let noise = self.riccati.input_noise(t);
+            for (i, u) in u.iter_mut().enumerate() {
+                *u += scale * dot(&noise[i * nu..(i + 1) * nu], z);
+            }
         });
     }
 }
@@ -292,15 +295,30 @@ fn tridiagonal_eigen(alphas: &[f64], betas: &[f64]) -> Result<(Vec<f64>, Mat<f64
             0.0
         }
     });
-    let evd = t
-        .self_adjoint_eigen(Side::Lower)
-        .map_err(|_| Error::InvalidParameter {
-            name: "eigen decomposition",
-            reason: "the tridiagonal eigensolver did not converge".into(),
-        })?;
-    let s = evd.S().column_vector();
+    let mut s = Diag::<f64>::zeros(m);
+    let mut u = Mat::<f64>::zeros(m, m);
+    let par = Par::Seq;
+    let mut buffer = MemBuffer::new(self_adjoint_evd_scratch::<f64>(
+        m,
+        ComputeEigenvectors::Yes,
+        par,
+        Default::default(),
+    ));
+    self_adjoint_evd(
+        t.as_ref(),
+        s.as_mut(),
+        Some(u.as_mut()),
+        par,
+        MemStack::new(&mut buffer),
+        Default::default(),
+    )
+    .map_err(|_| Error::InvalidParameter {
+        name: "eigen decomposition",
+        reason: "the tridiagonal eigensolver did not converge".into(),
+    })?;
+    let s = s.column_vector();
     let values = (0..m).map(|i| s[i]).collect();
-    Ok((values, evd.U().to_owned()))
+    Ok((values, u))
 }
 
 fn normalize(v: &mut [f64]) {

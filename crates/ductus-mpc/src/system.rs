@@ -225,87 +225,77 @@ fn forward_euler(order: usize, dt: f64) -> (Vec<f64>, Vec<f64>) {
     (a, b)
 }
 
-/// The non-zero entries of a small matrix, by row and by column, for the solvers' kernels.
+/// A small dense matrix with, per row, the span of columns that holds its non-zeros: the solvers'
+/// kernels run contiguous (vectorisable) loops over those spans only, which skips the zeros of an
+/// integrator chain (its `A` is upper triangular) without the scattered access of a sparse format.
 #[derive(Debug, Clone)]
 pub(crate) struct Sparse {
     pub(crate) rows: usize,
     pub(crate) cols: usize,
-    /// Row-major non-zeros: `row_start[i]..row_start[i+1]` index `row_entries`.
-    pub(crate) row_start: Vec<usize>,
-    /// `(column, value)` pairs.
-    pub(crate) row_entries: Vec<(usize, f64)>,
-    /// Column-major non-zeros: `col_start[j]..col_start[j+1]` index `col_entries`.
-    pub(crate) col_start: Vec<usize>,
-    /// `(row, value)` pairs.
-    pub(crate) col_entries: Vec<(usize, f64)>,
+    /// Row-major entries.
+    data: Vec<f64>,
+    /// `[start, end)` of the non-zero columns of each row (empty for a zero row).
+    spans: Vec<(usize, usize)>,
 }
 
 impl Sparse {
     pub(crate) fn of(m: &Matrix) -> Self {
         let (rows, cols) = (m.rows(), m.cols());
-        let mut row_start = vec![0];
-        let mut row_entries = Vec::new();
-        for i in 0..rows {
-            for j in 0..cols {
-                let v = m.get(i, j);
-                if v != 0.0 {
-                    row_entries.push((j, v));
+        let spans = (0..rows)
+            .map(|i| {
+                let row = m.row(i);
+                match (
+                    row.iter().position(|&v| v != 0.0),
+                    row.iter().rposition(|&v| v != 0.0),
+                ) {
+                    (Some(s), Some(e)) => (s, e + 1),
+                    _ => (0, 0),
                 }
-            }
-            row_start.push(row_entries.len());
-        }
-        let mut col_start = vec![0];
-        let mut col_entries = Vec::new();
-        for j in 0..cols {
-            for i in 0..rows {
-                let v = m.get(i, j);
-                if v != 0.0 {
-                    col_entries.push((i, v));
-                }
-            }
-            col_start.push(col_entries.len());
-        }
+            })
+            .collect();
         Self {
             rows,
             cols,
-            row_start,
-            row_entries,
-            col_start,
-            col_entries,
+            data: m.as_slice().to_vec(),
+            spans,
         }
     }
 
+    /// The non-zero part of row `k` and the column where it starts.
     #[inline]
-    pub(crate) fn row(&self, i: usize) -> &[(usize, f64)] {
-        &self.row_entries[self.row_start[i]..self.row_start[i + 1]]
-    }
-
-    #[inline]
-    pub(crate) fn col(&self, j: usize) -> &[(usize, f64)] {
-        &self.col_entries[self.col_start[j]..self.col_start[j + 1]]
+    fn span(&self, k: usize) -> (usize, &[f64]) {
+        let (s, e) = self.spans[k];
+        (s, &self.data[k * self.cols + s..k * self.cols + e])
     }
 
     /// `out = M x`.
     #[inline]
     pub(crate) fn mul_vec(&self, x: &[f64], out: &mut [f64]) {
-        for (i, o) in out.iter_mut().enumerate().take(self.rows) {
-            *o = self.row(i).iter().map(|&(j, v)| v * x[j]).sum();
+        for (i, o) in out[..self.rows].iter_mut().enumerate() {
+            let (s, row) = self.span(i);
+            *o = row.iter().zip(&x[s..]).map(|(a, b)| a * b).sum();
         }
     }
 
     /// `out += M x`.
     #[inline]
     pub(crate) fn mul_vec_add(&self, x: &[f64], out: &mut [f64]) {
-        for (i, o) in out.iter_mut().enumerate().take(self.rows) {
-            *o += self.row(i).iter().map(|&(j, v)| v * x[j]).sum::<f64>();
+        for (i, o) in out[..self.rows].iter_mut().enumerate() {
+            let (s, row) = self.span(i);
+            *o += row.iter().zip(&x[s..]).map(|(a, b)| a * b).sum::<f64>();
         }
     }
 
     /// `out = Mᵀ x`.
     #[inline]
     pub(crate) fn mul_transpose_vec(&self, x: &[f64], out: &mut [f64]) {
-        for (j, o) in out.iter_mut().enumerate().take(self.cols) {
-            *o = self.col(j).iter().map(|&(i, v)| v * x[i]).sum();
+        out[..self.cols].iter_mut().for_each(|o| *o = 0.0);
+        for k in 0..self.rows {
+            let (s, row) = self.span(k);
+            let xk = x[k];
+            for (o, a) in out[s..].iter_mut().zip(row) {
+                *o += a * xk;
+            }
         }
     }
 
@@ -314,10 +304,13 @@ impl Sparse {
     pub(crate) fn right_mul(&self, p: &[f64], p_rows: usize, out: &mut [f64]) {
         let (n, c) = (self.rows, self.cols);
         for r in 0..p_rows {
-            let prow = &p[r * n..(r + 1) * n];
             let orow = &mut out[r * c..(r + 1) * c];
-            for (j, o) in orow.iter_mut().enumerate() {
-                *o = self.col(j).iter().map(|&(i, v)| prow[i] * v).sum();
+            orow.iter_mut().for_each(|o| *o = 0.0);
+            for (k, &prk) in p[r * n..(r + 1) * n].iter().enumerate() {
+                let (s, row) = self.span(k);
+                for (o, a) in orow[s..].iter_mut().zip(row) {
+                    *o += prk * a;
+                }
             }
         }
     }
@@ -325,13 +318,14 @@ impl Sparse {
     /// `out = Mᵀ P` for a dense row-major `P` of `rows × p_cols`; `out` is `cols × p_cols`.
     #[inline]
     pub(crate) fn transpose_left_mul(&self, p: &[f64], p_cols: usize, out: &mut [f64]) {
-        for j in 0..self.cols {
-            let orow = &mut out[j * p_cols..(j + 1) * p_cols];
-            orow.iter_mut().for_each(|o| *o = 0.0);
-            for &(i, v) in self.col(j) {
-                let prow = &p[i * p_cols..(i + 1) * p_cols];
+        out[..self.cols * p_cols].iter_mut().for_each(|o| *o = 0.0);
+        for k in 0..self.rows {
+            let prow = &p[k * p_cols..(k + 1) * p_cols];
+            let (s, row) = self.span(k);
+            for (j, &a) in row.iter().enumerate() {
+                let orow = &mut out[(s + j) * p_cols..(s + j + 1) * p_cols];
                 for (o, x) in orow.iter_mut().zip(prow) {
-                    *o += v * x;
+                    *o += a * x;
                 }
             }
         }
@@ -465,5 +459,7 @@ mod tests {
         let mut y = vec![0.0; nx];
         sys.a_sparse.mul_transpose_vec(&x, &mut y);
         assert_eq!(y, sys.a().transpose().mul_vec(&x));
+        sys.a_sparse.mul_vec(&x, &mut y);
+        assert_eq!(y, sys.a().mul_vec(&x));
     }
 }
