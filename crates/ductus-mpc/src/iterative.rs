@@ -42,6 +42,29 @@ pub struct Riccati {
     value_constant: f64,
 }
 
+/// Runs `$body` with `$d` bound to the sizes `($nx, $nu)`: a [`Fixed`] instantiation for the
+/// integrator chains of order 1–8 in 1–3 dimensions, [`Dynamic`] otherwise.
+macro_rules! with_dims {
+    ($nx:expr, $nu:expr, $d:ident => $body:expr) => {
+        with_dims!(@arms ($nx, $nu), $d, $body;
+            (1, 1) (2, 1) (3, 1) (4, 1) (5, 1) (6, 1) (7, 1) (8, 1)
+            (2, 2) (4, 2) (6, 2) (8, 2) (10, 2) (12, 2) (14, 2) (16, 2)
+            (3, 3) (6, 3) (9, 3) (12, 3) (15, 3) (18, 3) (21, 3) (24, 3))
+    };
+    (@arms $sizes:expr, $d:ident, $body:expr; $(($x:literal, $u:literal))*) => {
+        match $sizes {
+            $(($x, $u) => {
+                let $d = Fixed::<$x, $u>;
+                $body
+            })*
+            (nx, nu) => {
+                let $d = Dynamic { nx, nu };
+                $body
+            }
+        }
+    };
+}
+
 /// The sizes of a backward pass. [`Fixed`] makes them compile-time constants, so that the same
 /// kernel is unrolled and vectorised for the common integrator chains; [`Dynamic`] serves the rest.
 trait Dims: Copy {
@@ -99,40 +122,7 @@ struct Gains {
 fn backward(problem: &Problem, out: &mut Gains) -> Result<Value> {
     let system = problem.system();
     let (nx, nu) = (system.state_dim(), system.control_dim());
-    macro_rules! dispatch {
-        ($(($x:literal, $u:literal)),*) => {
-            match (nx, nu) {
-                $(($x, $u) => backward_with(problem, out, Fixed::<$x, $u>),)*
-                _ => backward_with(problem, out, Dynamic { nx, nu }),
-            }
-        };
-    }
-    dispatch!(
-        (1, 1),
-        (2, 1),
-        (3, 1),
-        (4, 1),
-        (5, 1),
-        (6, 1),
-        (7, 1),
-        (8, 1),
-        (2, 2),
-        (4, 2),
-        (6, 2),
-        (8, 2),
-        (10, 2),
-        (12, 2),
-        (14, 2),
-        (16, 2),
-        (3, 3),
-        (6, 3),
-        (9, 3),
-        (12, 3),
-        (15, 3),
-        (18, 3),
-        (21, 3),
-        (24, 3)
-    )
+    with_dims!(nx, nu, d => backward_with(problem, out, d))
 }
 
 /// The backward pass in Joseph form: `P_t = Q_t + (A − BK_t)ᵀ P_{t+1} (A − BK_t) + K_tᵀ R_t K_t`,
@@ -266,11 +256,12 @@ fn backward_with(problem: &Problem, out: &mut Gains, d: impl Dims) -> Result<Val
                 rk[r0 * nx + j] = v;
             }
         }
+        // Upper triangle only (row i from column i): P is symmetric.
         p.iter_mut().for_each(|v| *v = 0.0);
         for (crow, mrow) in closed.chunks_exact(nx).zip(p_closed.chunks_exact(nx)) {
             for (i, out) in p.chunks_exact_mut(nx).enumerate() {
                 let cki = crow[i];
-                for (o, m) in out.iter_mut().zip(mrow) {
+                for (o, m) in out[i..].iter_mut().zip(&mrow[i..]) {
                     *o += cki * m;
                 }
             }
@@ -278,17 +269,15 @@ fn backward_with(problem: &Problem, out: &mut Gains, d: impl Dims) -> Result<Val
         for (grow, rrow) in gain.chunks_exact(nx).zip(rk.chunks_exact(nx)) {
             for (i, out) in p.chunks_exact_mut(nx).enumerate() {
                 let gi = grow[i];
-                for (o, r) in out.iter_mut().zip(rrow) {
+                for (o, r) in out[i..].iter_mut().zip(&rrow[i..]) {
                     *o += gi * r;
                 }
             }
         }
-        // Symmetrise.
+        // Mirror the upper triangle: P stays exactly symmetric.
         for i in 0..nx {
             for j in 0..i {
-                let m = 0.5 * (p[i * nx + j] + p[j * nx + i]);
-                p[i * nx + j] = m;
-                p[j * nx + i] = m;
+                p[i * nx + j] = p[j * nx + i];
             }
         }
         if let Some(stage) = problem.stage(t) {
@@ -404,19 +393,31 @@ impl Riccati {
         mut perturb: impl FnMut(usize, &mut [f64]),
     ) {
         let (nx, nu) = (self.system.state_dim(), self.system.control_dim());
+        with_dims!(nx, nu, d => self.rollout_with(out, &mut perturb, d))
+    }
+
+    #[inline(always)]
+    fn rollout_with(&self, out: &mut Trajectory, perturb: &mut impl FnMut(usize, &mut [f64]), d: impl Dims) {
+        let (nx, nu) = (d.nx(), d.nu());
+        let (a, b) = (self.system.a().as_slice(), self.system.b().as_slice());
         out.states[..nx].copy_from_slice(&self.initial_state);
         for t in 0..self.steps - 1 {
             let (done, rest) = out.states.split_at_mut((t + 1) * nx);
-            let x = &done[t * nx..];
+            let x = &done[t * nx..(t + 1) * nx];
             let next = &mut rest[..nx];
             let u = &mut out.controls[t * nu..(t + 1) * nu];
             let gain = &self.gains[t * nu * nx..(t + 1) * nu * nx];
-            for (l, ul) in u.iter_mut().enumerate() {
-                *ul = self.offsets[t * nu + l] - dot(&gain[l * nx..(l + 1) * nx], x);
+            for l in 0..nu {
+                u[l] = self.offsets[t * nu + l] - sum4(nx, |k| gain[l * nx + k] * x[k]);
             }
             perturb(t, u);
-            self.system.apply_a(x, next);
-            self.system.add_b(u, next);
+            for i in 0..nx {
+                let mut v = sum4(nx, |k| a[i * nx + k] * x[k]);
+                for c in 0..nu {
+                    v += b[i * nu + c] * u[c];
+                }
+                next[i] = v;
+            }
         }
     }
 }
