@@ -129,8 +129,29 @@ fn backward(problem: &Problem, out: &mut Gains) -> Result<Value> {
 /// a sum of positive semidefinite terms. It costs the same as `Q + AᵀPA − KᵀSK` here (the closed
 /// loop matrix replaces `A` in the two products) and does not lose positive definiteness to
 /// cancellation when `R` is tiny against `BᵀPB` (eq. 10 weights at order 6).
+///
+/// Each size gets its own function, which dispatches at run time to a copy compiled for the best
+/// instruction set of the machine (AVX2 and FMA where present, SSE2 otherwise). Rust never contracts
+/// `a * b + c` into a fused multiply-add on its own, so every copy computes the same bits.
 #[inline(never)]
-fn backward_with(problem: &Problem, out: &mut Gains, d: impl Dims) -> Result<Value> {
+fn backward_with<D: Dims>(problem: &Problem, out: &mut Gains, d: D) -> Result<Value> {
+    struct Op<'a, D> {
+        problem: &'a Problem,
+        out: &'a mut Gains,
+        d: D,
+    }
+    impl<D: Dims> pulp::WithSimd for Op<'_, D> {
+        type Output = Result<Value>;
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+            backward_kernel(self.problem, self.out, self.d)
+        }
+    }
+    pulp::Arch::new().dispatch(Op { problem, out, d })
+}
+
+#[inline(always)]
+fn backward_kernel(problem: &Problem, out: &mut Gains, d: impl Dims) -> Result<Value> {
     let system = problem.system();
     let (nx, nu, n) = (d.nx(), d.nu(), problem.steps());
     let (a, b) = (system.a().as_slice(), system.b().as_slice());
@@ -189,19 +210,22 @@ fn backward_with(problem: &Problem, out: &mut Gains, d: impl Dims) -> Result<Val
             }
         }
         // Bᵀ P A = (P B)ᵀ A; K = S⁻¹ Bᵀ P A; k = S⁻¹ Bᵀ p.
-        for c in 0..nu {
-            for j in 0..nx {
-                btpa[c * nx + j] = sum4(nx, |k| pb[k * nu + c] * a[k * nx + j]);
+        btpa.iter_mut().for_each(|v| *v = 0.0);
+        for (pbrow, arow) in pb.chunks_exact(nu).zip(a.chunks_exact(nx)) {
+            for (c, out) in btpa.chunks_exact_mut(nx).enumerate() {
+                let v = pbrow[c];
+                for (o, a) in out.iter_mut().zip(arow) {
+                    *o += v * a;
+                }
             }
         }
         let gain = &mut out.gains[t * nu * nx..(t + 1) * nu * nx];
-        for i in 0..nu {
-            for j in 0..nx {
-                let mut v = 0.0;
-                for c in 0..nu {
-                    v += s_inv[i * nu + c] * btpa[c * nx + j];
+        for (srow, out) in s_inv.chunks_exact(nu).zip(gain.chunks_exact_mut(nx)) {
+            out.iter_mut().for_each(|v| *v = 0.0);
+            for (&sic, brow) in srow.iter().zip(btpa.chunks_exact(nx)) {
+                for (o, v) in out.iter_mut().zip(brow) {
+                    *o += sic * v;
                 }
-                gain[i * nx + j] = v;
             }
         }
         for c in 0..nu {
@@ -229,13 +253,16 @@ fn backward_with(problem: &Problem, out: &mut Gains, d: impl Dims) -> Result<Val
             q_next[j] = v;
         }
         // Closed loop A − B K, then P_t = Q + (A − BK)ᵀ P (A − BK) + Kᵀ R K.
-        for k in 0..nx {
-            for j in 0..nx {
-                let mut v = a[k * nx + j];
-                for c in 0..nu {
-                    v -= b[k * nu + c] * gain[c * nx + j];
+        for ((out, arow), brow) in closed
+            .chunks_exact_mut(nx)
+            .zip(a.chunks_exact(nx))
+            .zip(b.chunks_exact(nu))
+        {
+            out.copy_from_slice(arow);
+            for (&bkc, grow) in brow.iter().zip(gain.chunks_exact(nx)) {
+                for (o, g) in out.iter_mut().zip(grow) {
+                    *o -= bkc * g;
                 }
-                closed[k * nx + j] = v;
             }
         }
         // M = P (A − BK), then the upper triangle of (A − BK)ᵀ M + Kᵀ R K, accumulated in registers.
@@ -247,13 +274,12 @@ fn backward_with(problem: &Problem, out: &mut Gains, d: impl Dims) -> Result<Val
                 }
             }
         }
-        for r0 in 0..nu {
-            for j in 0..nx {
-                let mut v = 0.0;
-                for c in 0..nu {
-                    v += r[r0 * nu + c] * gain[c * nx + j];
+        for (rrow, out) in r.chunks_exact(nu).zip(rk.chunks_exact_mut(nx)) {
+            out.iter_mut().for_each(|v| *v = 0.0);
+            for (&rc, grow) in rrow.iter().zip(gain.chunks_exact(nx)) {
+                for (o, g) in out.iter_mut().zip(grow) {
+                    *o += rc * g;
                 }
-                rk[r0 * nx + j] = v;
             }
         }
         // Upper triangle only (row i from column i): P is symmetric.
@@ -393,13 +419,22 @@ impl Riccati {
         mut perturb: impl FnMut(usize, &mut [f64]),
     ) {
         let (nx, nu) = (self.system.state_dim(), self.system.control_dim());
-        with_dims!(nx, nu, d => self.rollout_with(out, &mut perturb, d))
+        with_dims!(nx, nu, d => self.rollout_kernel(out, &mut perturb, d))
     }
 
     #[inline(always)]
-    fn rollout_with(&self, out: &mut Trajectory, perturb: &mut impl FnMut(usize, &mut [f64]), d: impl Dims) {
+    fn rollout_kernel(
+        &self,
+        out: &mut Trajectory,
+        perturb: &mut impl FnMut(usize, &mut [f64]),
+        d: impl Dims,
+    ) {
         let (nx, nu) = (d.nx(), d.nu());
-        let (a, b) = (self.system.a().as_slice(), self.system.b().as_slice());
+        // Columns of A and B as rows, so that A x + B u is a sum of contiguous (vector) updates.
+        let (a_t, b_t) = (
+            self.system.a_columns.as_slice(),
+            self.system.b_columns.as_slice(),
+        );
         out.states[..nx].copy_from_slice(&self.initial_state);
         for t in 0..self.steps - 1 {
             let (done, rest) = out.states.split_at_mut((t + 1) * nx);
@@ -411,12 +446,16 @@ impl Riccati {
                 u[l] = self.offsets[t * nu + l] - sum4(nx, |k| gain[l * nx + k] * x[k]);
             }
             perturb(t, u);
-            for i in 0..nx {
-                let mut v = sum4(nx, |k| a[i * nx + k] * x[k]);
-                for c in 0..nu {
-                    v += b[i * nu + c] * u[c];
+            next.iter_mut().for_each(|v| *v = 0.0);
+            for (&xk, column) in x.iter().zip(a_t.chunks_exact(nx)) {
+                for (n, a) in next.iter_mut().zip(column) {
+                    *n += xk * a;
                 }
-                next[i] = v;
+            }
+            for (&uc, column) in u.iter().zip(b_t.chunks_exact(nx)) {
+                for (n, b) in next.iter_mut().zip(column) {
+                    *n += uc * b;
+                }
             }
         }
     }
@@ -454,6 +493,7 @@ fn sum4(len: usize, term: impl Fn(usize) -> f64) -> f64 {
 
 /// Cholesky factor of the `n × n` row-major `m` into `out` (lower, zeros above); false if `m` is
 /// not positive definite.
+#[inline(always)]
 pub(crate) fn cholesky_into(m: &[f64], n: usize, out: &mut [f64]) -> bool {
     out.iter_mut().for_each(|v| *v = 0.0);
     for j in 0..n {
@@ -478,6 +518,7 @@ pub(crate) fn cholesky_into(m: &[f64], n: usize, out: &mut [f64]) -> bool {
 }
 
 /// The inverse of the `n × n` lower triangular `l` into `out` (lower, zeros above).
+#[inline(always)]
 fn invert_lower(l: &[f64], n: usize, out: &mut [f64]) {
     out.iter_mut().for_each(|v| *v = 0.0);
     for j in 0..n {

@@ -41,6 +41,9 @@ pub struct LinearSystem {
     order: Option<usize>,
     pub(crate) a_sparse: Sparse,
     pub(crate) b_sparse: Sparse,
+    /// `Aᵀ` and `Bᵀ` row-major (the columns of `A` and `B`), for column-wise products in rollouts.
+    pub(crate) a_columns: Matrix,
+    pub(crate) b_columns: Matrix,
 }
 
 impl LinearSystem {
@@ -112,8 +115,8 @@ impl LinearSystem {
         }
         check_finite(a.as_slice(), || "system matrix A".into())?;
         check_finite(b.as_slice(), || "input matrix B".into())?;
-        let a_sparse = Sparse::of(&a);
-        let b_sparse = Sparse::of(&b);
+        let (a_sparse, b_sparse) = (Sparse::of(&a), Sparse::of(&b));
+        let (a_columns, b_columns) = (a.transpose(), b.transpose());
         Ok(Self {
             a,
             b,
@@ -122,6 +125,8 @@ impl LinearSystem {
             order: None,
             a_sparse,
             b_sparse,
+            a_columns,
+            b_columns,
         })
     }
 
