@@ -106,3 +106,21 @@ fn batch_limits_are_errors() {
         "reaches the last target: {end:?}"
     );
 }
+
+/// Sizes outside the constant-size kernels (here D = 4) take the general kernel: same optimum.
+#[test]
+fn general_kernel_agrees_with_batch() {
+    let mut rng = TestRng::new(5);
+    for order in [2, 3] {
+        let problem = random_plan(&mut rng, order, 4, 80);
+        let iterative = solve_iterative(&problem).unwrap();
+        let batch = Batch::new(&problem).unwrap().into_solution();
+        let gap = iterative.trajectory.max_position_gap(&batch.trajectory);
+        assert!(
+            gap <= 1e-6 * iterative.trajectory.extent(),
+            "order {order}, D = 4: gap {gap:e}"
+        );
+        let direct = direct_cost(&problem, &iterative.trajectory);
+        assert!((iterative.cost - direct).abs() <= 1e-6 * direct);
+    }
+}

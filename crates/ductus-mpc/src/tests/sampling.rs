@@ -2,7 +2,7 @@
 
 use crate::{
     Batch, Discretization, EigenSampler, ExactSampler, GaussianTarget, LinearSystem,
-    MinimalIntervention, Problem, TrajectoryDistribution, seeded_rng,
+    MinimalIntervention, Problem, Trajectory, TrajectoryDistribution, seeded_rng,
 };
 
 fn small_problem() -> Problem {
@@ -15,6 +15,11 @@ fn small_problem() -> Problem {
         .control(crate::ControlWeight::MaxDisplacement(0.05))
         .problem(&system, 30)
         .unwrap()
+}
+
+/// The positions of a trajectory, step after step.
+fn flat(t: &Trajectory) -> Vec<f64> {
+    t.positions().flatten().copied().collect()
 }
 
 /// Empirical mean and covariance of position samples (each `N·D` long).
@@ -73,39 +78,17 @@ fn exact_sampler_draws_the_batch_distribution() {
     let draws = 20_000;
     let mut rng = seeded_rng(3, &[]);
     let exact: Vec<Vec<f64>> = (0..draws)
-        .map(|_| {
-            sampler
-                .sample(&mut rng)
-                .positions()
-                .flatten()
-                .copied()
-                .collect()
-        })
+        .map(|_| flat(&sampler.sample(&mut rng)))
         .collect();
     assert_matches("exact O(N)", &exact, &mean, &cov);
     let batch: Vec<Vec<f64>> = (0..draws)
-        .map(|_| {
-            distribution
-                .sample(&mut rng)
-                .positions()
-                .flatten()
-                .copied()
-                .collect()
-        })
+        .map(|_| flat(&distribution.sample(&mut rng)))
         .collect();
     assert_matches("batch O(N²)", &batch, &mean, &cov);
     // And the test has teeth: a sampler with twice the variance fails it.
     let wide =
         ExactSampler::from_riccati(sampler.riccati().clone(), 2.0 * sampler.sigma()).unwrap();
-    let wide: Vec<Vec<f64>> = (0..5_000)
-        .map(|_| {
-            wide.sample(&mut rng)
-                .positions()
-                .flatten()
-                .copied()
-                .collect()
-        })
-        .collect();
+    let wide: Vec<Vec<f64>> = (0..5_000).map(|_| flat(&wide.sample(&mut rng))).collect();
     assert!(std::panic::catch_unwind(|| assert_matches("wide", &wide, &mean, &cov)).is_err());
 }
 
