@@ -9,9 +9,9 @@
 //!
 //! Scaling [B.1]: the references are divided by their largest magnitude `s` (so the right-hand side
 //! is of order one) and `H` is normalised by its largest diagonal entry; both are exact changes of
-//! units, undone on the solution. The factorisation is faer's Cholesky, followed by two steps of
-//! iterative refinement against the assembled `H`, which recovers the digits the factorisation
-//! loses to conditioning (≈1e10 at order 4).
+//! units, undone on the solution. Two factorisations ([`BatchMethod`]): faer's Cholesky of `H` with
+//! two steps of iterative refinement, or faer's Householder QR of the stacked square-root form, whose
+//! condition number is `√κ(H)`; the default picks the first while its condition estimate allows.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::{cholesky_in_place, cholesky_in_place_scratch};

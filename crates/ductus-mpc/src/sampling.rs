@@ -235,7 +235,9 @@ fn lanczos(
         }
         let beta = dot(&w, &w).sqrt();
         let m = j + 1;
-        let exhausted = beta <= 1e-14 * scale.max(f64::MIN_POSITIVE) || m == max_iter;
+        // The Krylov space is exhausted when it is invariant (β ≈ 0) or spans the whole space.
+        let invariant = beta <= 1e-14 * scale.max(f64::MIN_POSITIVE) || m == dim;
+        let exhausted = invariant || m == max_iter;
         if m >= k && (m % 5 == 0 || exhausted) {
             let (values, vectors) = tridiagonal_eigen(&alphas, &betas)?;
             // Top k: the eigenvalues come in ascending order.
@@ -244,7 +246,7 @@ fn lanczos(
             let converged = top
                 .iter()
                 .all(|&i| (beta * vectors[(m - 1, i)]).abs() <= LANCZOS_TOLERANCE * lambda_max);
-            if converged || exhausted {
+            if converged || invariant {
                 result = Some((
                     top.iter().map(|&i| values[i]).collect::<Vec<_>>(),
                     top,
@@ -264,7 +266,10 @@ fn lanczos(
     let Some((values, top, y)) = result else {
         return Err(Error::InvalidParameter {
             name: "eigenpair count",
-            reason: format!("Lanczos found fewer than {k} eigenpairs"),
+            reason: format!(
+                "Lanczos did not converge to {k} eigenpairs in {} iterations; ask for fewer",
+                alphas.len()
+            ),
         });
     };
     let m = alphas.len();

@@ -30,8 +30,8 @@ pub enum Discretization {
 ///
 /// The state is laid out as `[x, ẋ, …, x⁽ⁿ⁻¹⁾]` [eq. 2] when the system is an integrator chain; for
 /// a system given by the caller the first `position_dim` state components are taken as the pen
-/// position. The sparsity pattern of `A` and `B` is recorded so the solvers skip the zeros of a
-/// chain of integrators (about two thirds of `A`).
+/// position. The spans of non-zeros in the rows of `A` and `B` are recorded for the O(N)
+/// recursions of the batch solver and the distribution.
 #[derive(Debug, Clone)]
 pub struct LinearSystem {
     a: Matrix,
