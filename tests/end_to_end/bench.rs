@@ -60,7 +60,7 @@ fn bench_rejects_bad_arguments_with_a_clear_error() {
             err.starts_with("error: reference problem"),
             "{args:?}: {err}"
         );
-        assert!(out.stdout.is_empty() || String::from_utf8_lossy(&out.stdout).lines().count() <= 1);
+        assert!(out.stdout.is_empty(), "{args:?}: no partial output");
     }
     let out = ductus()
         .args(["bench", "--steps", "many"])

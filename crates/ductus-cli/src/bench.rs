@@ -55,6 +55,11 @@ pub(crate) fn run(args: &BenchArgs) -> Result<()> {
     } else {
         vec![(args.order, args.steps)]
     };
+    // Validate every case before printing anything: a bad argument leaves no partial table.
+    for &(order, steps) in &grid {
+        reference_problem(order, steps)
+            .with_context(|| format!("reference problem of order {order}, {steps} steps"))?;
+    }
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
     if !args.json {
