@@ -120,9 +120,14 @@ struct Gains {
 /// Dispatches the backward pass to a kernel with constant sizes for integrator chains of order
 /// 1–8 in 1–3 dimensions, and to the general kernel otherwise.
 fn backward(problem: &Problem, out: &mut Gains) -> Result<Value> {
+    backward_on(pulp::Arch::new(), problem, out)
+}
+
+/// The backward pass on the instruction set `arch` (the tests compare them).
+fn backward_on(arch: pulp::Arch, problem: &Problem, out: &mut Gains) -> Result<Value> {
     let system = problem.system();
     let (nx, nu) = (system.state_dim(), system.control_dim());
-    with_dims!(nx, nu, d => backward_with(problem, out, d))
+    with_dims!(nx, nu, d => backward_with(arch, problem, out, d))
 }
 
 /// The backward pass in Joseph form: `P_t = Q_t + (A − BK_t)ᵀ P_{t+1} (A − BK_t) + K_tᵀ R_t K_t`,
@@ -134,7 +139,12 @@ fn backward(problem: &Problem, out: &mut Gains) -> Result<Value> {
 /// instruction set of the machine (AVX2 and FMA where present, SSE2 otherwise). Rust never contracts
 /// `a * b + c` into a fused multiply-add on its own, so every copy computes the same bits.
 #[inline(never)]
-fn backward_with<D: Dims>(problem: &Problem, out: &mut Gains, d: D) -> Result<Value> {
+fn backward_with<D: Dims>(
+    arch: pulp::Arch,
+    problem: &Problem,
+    out: &mut Gains,
+    d: D,
+) -> Result<Value> {
     struct Op<'a, D> {
         problem: &'a Problem,
         out: &'a mut Gains,
@@ -147,7 +157,7 @@ fn backward_with<D: Dims>(problem: &Problem, out: &mut Gains, d: D) -> Result<Va
             backward_kernel(self.problem, self.out, self.d)
         }
     }
-    pulp::Arch::new().dispatch(Op { problem, out, d })
+    arch.dispatch(Op { problem, out, d })
 }
 
 #[inline(always)]
@@ -526,6 +536,44 @@ fn invert_lower(l: &[f64], n: usize, out: &mut [f64]) {
         for i in j + 1..n {
             let s: f64 = (j..i).map(|k| l[i * n + k] * out[k * n + j]).sum();
             out[i * n + j] = -s / l[i * n + i];
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::reference::reference_problem;
+
+    /// The SIMD copy of the kernel computes exactly the bits of the scalar copy: no sum is
+    /// reassociated and nothing is fused, so results do not depend on the machine.
+    #[test]
+    fn every_instruction_set_gives_the_same_bits() {
+        for order in [2, 4, 6] {
+            let problem = reference_problem(order, 120).unwrap();
+            let (nx, nu) = (problem.system().state_dim(), problem.system().control_dim());
+            let run = |arch: pulp::Arch| {
+                let mut out = Gains {
+                    gains: vec![0.0; 119 * nu * nx],
+                    offsets: vec![0.0; 119 * nu],
+                    input_noise: vec![0.0; 119 * nu * nu],
+                };
+                let value = backward_on(arch, &problem, &mut out).unwrap();
+                (
+                    out.gains,
+                    out.offsets,
+                    out.input_noise,
+                    value.quadratic,
+                    value.constant.to_bits(),
+                )
+            };
+            // On a machine without AVX2 both runs are scalar and the check is vacuous.
+            let best = run(pulp::Arch::new());
+            let scalar = run(pulp::Arch::Scalar);
+            assert!(
+                best == scalar,
+                "order {order}: the dispatched kernel differs from the scalar one"
+            );
         }
     }
 }
