@@ -2,7 +2,7 @@
 
 use crate::error::{Error, Result, check_finite, check_len};
 use crate::matrix::Matrix;
-use crate::problem::Problem;
+use crate::problem::{Problem, check_steps};
 use crate::system::LinearSystem;
 use crate::target::check_positive;
 
@@ -97,9 +97,7 @@ impl Interpolation {
             name: "system",
             reason: "interpolation needs a state laid out as [x, ẋ, …]".into(),
         })?;
-        if steps < 2 {
-            return Err(Error::TooFewSteps { steps });
-        }
+        check_steps(steps)?;
         let mut initial = self.initial_state.clone();
         let mut end_values: Option<&[f64]> = None;
         let mut builder = Problem::builder(system.clone(), steps);

@@ -3,7 +3,7 @@
 use crate::control_weight::ControlWeight;
 use crate::error::{Error, Result, check_finite, check_len};
 use crate::matrix::Matrix;
-use crate::problem::Problem;
+use crate::problem::{Problem, check_steps};
 use crate::system::LinearSystem;
 use crate::target::{GaussianTarget, Sensor, check_positive};
 
@@ -90,10 +90,11 @@ impl MinimalIntervention {
                 what: "minimal-intervention plan",
             });
         }
-        if steps < m.max(2) {
+        check_steps(steps)?;
+        if steps < m {
             return Err(Error::InvalidParameter {
                 name: "steps",
-                reason: format!("{m} targets need at least {} steps, got {steps}", m.max(2)),
+                reason: format!("{m} targets need at least {m} steps, got {steps}"),
             });
         }
         let bounds: Vec<usize> = match &self.durations {

@@ -220,16 +220,7 @@ impl ProblemBuilder {
             weights,
             weighted,
         } = self;
-        if steps < 2 {
-            return Err(Error::TooFewSteps { steps });
-        }
-        if steps > MAX_STEPS {
-            return Err(Error::TooManySteps {
-                steps,
-                limit: MAX_STEPS,
-                solver: "problem",
-            });
-        }
+        check_steps(steps)?;
         let (nx, nu) = (system.state_dim(), system.control_dim());
         let initial_state = initial_state.ok_or(Error::InvalidParameter {
             name: "initial state",
@@ -299,6 +290,21 @@ impl ProblemBuilder {
             weight_of_step,
         })
     }
+}
+
+/// Checks `2 ≤ steps ≤ MAX_STEPS`: formulations call it before any arithmetic on `steps`.
+pub(crate) fn check_steps(steps: usize) -> Result<()> {
+    if steps < 2 {
+        return Err(Error::TooFewSteps { steps });
+    }
+    if steps > MAX_STEPS {
+        return Err(Error::TooManySteps {
+            steps,
+            limit: MAX_STEPS,
+            solver: "problem",
+        });
+    }
+    Ok(())
 }
 
 fn check_range(range: &Range<usize>, steps: usize, what: impl Fn() -> String) -> Result<()> {

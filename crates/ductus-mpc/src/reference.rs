@@ -9,7 +9,7 @@
 
 use crate::error::Result;
 use crate::matrix::Matrix;
-use crate::problem::Problem;
+use crate::problem::{Problem, check_steps};
 use crate::system::{Discretization, LinearSystem};
 
 /// Time step of the reference problem.
@@ -26,6 +26,7 @@ pub const CONTROL_WEIGHT: f64 = 1e-6;
 /// The reference problem of order `order` over `steps` states.
 pub fn reference_problem(order: usize, steps: usize) -> Result<Problem> {
     let dim = 2;
+    check_steps(steps)?;
     let system = LinearSystem::integrator_chain(order, dim, DT, Discretization::ZeroOrderHold)?;
     let nx = system.state_dim();
     let mut position_precision = vec![0.0; nx];

@@ -7,4 +7,5 @@ mod common;
 mod errors;
 mod kinematics;
 mod minimum_jerk;
+mod no_panic;
 mod sampling;
