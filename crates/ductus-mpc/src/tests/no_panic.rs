@@ -28,13 +28,12 @@ fn solve_everything(problem: &crate::Problem) {
     if let Ok(sampler) = ExactSampler::new(problem, 1.0) {
         let _ = sampler.sample(&mut seeded_rng(0, &[]));
     }
-    if problem.steps() <= 40 {
-        if let Ok(batch) = Batch::new(problem) {
-            if let Ok(distribution) = TrajectoryDistribution::new(batch, 1.0) {
-                let _ = EigenSampler::new(&distribution, 3);
-                let _ = distribution.sample(&mut seeded_rng(1, &[]));
-            }
-        }
+    if problem.steps() <= 40
+        && let Ok(batch) = Batch::new(problem)
+        && let Ok(distribution) = TrajectoryDistribution::new(batch, 1.0)
+    {
+        let _ = EigenSampler::new(&distribution, 3);
+        let _ = distribution.sample(&mut seeded_rng(1, &[]));
     }
 }
 
