@@ -37,20 +37,38 @@ fn solve_everything(problem: &crate::Problem) {
     }
 }
 
+/// Mostly sensible values, sometimes a troublesome one.
+fn mostly(range: std::ops::Range<f64>) -> impl Strategy<Value = f64> {
+    prop_oneof![8 => range, 1 => any_float()]
+}
+
+/// A vector of mostly sensible floats whose length is drawn from `len`.
+fn floats(
+    len: impl Strategy<Value = usize>,
+    range: std::ops::Range<f64>,
+) -> impl Strategy<Value = Vec<f64>> {
+    len.prop_flat_map(move |n| prop::collection::vec(mostly(range.clone()), n))
+}
+
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 200, ..ProptestConfig::default() })]
+    #![proptest_config(ProptestConfig { cases: 500, ..ProptestConfig::default() })]
 
     #[test]
     fn minimal_intervention_never_panics(
-        order in 0usize..10,
-        dim in 0usize..4,
-        dt in any_float(),
-        steps in prop_oneof![0usize..60, Just(usize::MAX), Just(crate::MAX_STEPS + 1)],
-        means in prop::collection::vec((any_float(), any_float()), 0..5),
-        cov in (any_float(), any_float(), any_float()),
-        durations in prop::option::of(prop::collection::vec(any_float(), 0..5)),
-        control in prop_oneof![any_float().prop_map(ControlWeight::Constant), any_float().prop_map(ControlWeight::MaxDisplacement)],
-        end in prop::option::of(any_float()),
+        order in prop_oneof![8 => 1usize..7, 1 => 0usize..10],
+        dim in prop_oneof![8 => 2usize..3, 1 => 0usize..4],
+        dt in mostly(0.002..0.05),
+        steps in prop_oneof![8 => 2usize..60, 1 => 0usize..2, 1 => Just(usize::MAX), 1 => Just(crate::MAX_STEPS + 1)],
+        (means, durations) in (0usize..6).prop_flat_map(|m| (
+            prop::collection::vec((mostly(-2.0..2.0), mostly(-2.0..2.0)), m),
+            prop::option::of(floats(prop_oneof![4 => Just(m), 1 => 0usize..6], 0.1..3.0)),
+        )),
+        cov in (mostly(1e-4..1e-1), mostly(-0.005..0.005), mostly(1e-4..1e-1)),
+        control in prop_oneof![
+            mostly(1e-9..1e-3).prop_map(ControlWeight::Constant),
+            mostly(0.001..3.0).prop_map(ControlWeight::MaxDisplacement),
+        ],
+        end in prop::option::of(mostly(1.0..1e8)),
     ) {
         let Ok(system) = LinearSystem::integrator_chain(order, dim, dt, Discretization::ZeroOrderHold) else { return Ok(()) };
         let targets: Vec<GaussianTarget> = means
@@ -73,11 +91,20 @@ proptest! {
     fn interpolation_never_panics(
         order in 1usize..7,
         steps in 0usize..50,
-        keys in prop::collection::vec((0usize..60, prop::collection::vec(any_float(), 0..7)), 0..5),
-        lambda in any_float(),
+        start in prop::option::of(floats(prop_oneof![4 => Just(2usize), 1 => 0usize..7], -2.0..2.0)),
+        keys in prop::collection::vec(
+            (1usize..60, floats(prop_oneof![2 => Just(2usize), 1 => Just(4usize), 1 => 0usize..7], -2.0..2.0)),
+            0..5,
+        ),
+        lambda in mostly(1e-16..1e-3),
     ) {
         let system = LinearSystem::integrator_chain(order, 2, 0.01, Discretization::ForwardEuler).unwrap();
-        let keypoints = keys.into_iter().map(|(s, v)| Keypoint::with_derivatives(s, v)).collect();
+        let keypoints = start
+            .map(|v| (0, v))
+            .into_iter()
+            .chain(keys)
+            .map(|(s, v)| Keypoint::with_derivatives(s, v))
+            .collect();
         if let Ok(problem) = Interpolation::new(keypoints).regularization(lambda).problem(&system, steps) {
             solve_everything(&problem);
         }
@@ -85,12 +112,14 @@ proptest! {
 
     #[test]
     fn custom_systems_never_panic(
-        n in 0usize..4,
-        a in prop::collection::vec(any_float(), 0..17),
-        b in prop::collection::vec(any_float(), 0..9),
-        position_dim in 0usize..4,
+        (n, a, b, position_dim) in (0usize..5).prop_flat_map(|n| (
+            Just(n),
+            floats(prop_oneof![4 => Just(n * n), 1 => 0usize..17], -1.5..1.5),
+            prop::collection::vec(mostly(-1.0..1.0), n),
+            0usize..=n,
+        )),
     ) {
-        let (Ok(a), Ok(b)) = (Matrix::from_row_major(n, n, a), Matrix::from_row_major(n, 2.min(n.max(1)), b)) else {
+        let (Ok(a), Ok(b)) = (Matrix::from_row_major(n, n, a), Matrix::from_row_major(n, 1, b)) else {
             return Ok(());
         };
         if let Ok(system) = LinearSystem::new(a, b, 0.01, position_dim) {
