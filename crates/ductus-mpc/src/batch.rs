@@ -10,23 +10,24 @@
 //! Scaling [B.1]: the references are divided by their largest magnitude `s` (so the right-hand side
 //! is of order one) and `H` is normalised by its largest diagonal entry; both are exact changes of
 //! units, undone on the solution. Two factorisations ([`BatchMethod`]): faer's Cholesky of `H` with
-//! two steps of iterative refinement, or faer's Householder QR of the stacked square-root form, whose
+//! three steps of refinement against the residual of the exact problem in double-double, or
+//! faer's Householder QR of the stacked square-root form, whose
 //! condition number is `√κ(H)`; the default picks the first while its condition estimate allows.
 
 use faer::dyn_stack::{MemBuffer, MemStack};
 use faer::linalg::cholesky::llt::factor::{cholesky_in_place, cholesky_in_place_scratch};
-use faer::linalg::matmul::matmul;
 use faer::linalg::qr::no_pivoting::factor::{
     qr_in_place, qr_in_place_scratch, recommended_block_size,
 };
 use faer::linalg::triangular_solve::{
     solve_lower_triangular_in_place, solve_upper_triangular_in_place,
 };
-use faer::{Accum, Mat, Par};
+use faer::{Mat, Par};
 
 use crate::error::{Error, Result};
 use crate::matrix::dot;
 use crate::problem::Problem;
+use crate::refine::normal_residual;
 use crate::system::LinearSystem;
 use crate::trajectory::{Solution, Trajectory};
 
@@ -37,13 +38,15 @@ use crate::trajectory::{Solution, Trajectory};
 pub const MAX_BATCH_UNKNOWNS: usize = 8192;
 
 /// Refinement steps after the Cholesky solve; each multiplies the error by about κ(H)·ε.
-const REFINEMENT_STEPS: usize = 2;
+const REFINEMENT_STEPS: usize = 3;
 
 /// Largest estimated condition number of `H` for which [`BatchMethod::Auto`] keeps the normal
-/// equations. The estimate `(max Lᵢᵢ / min Lᵢᵢ)²` is a lower bound of κ(H); below this limit the
-/// refined Cholesky solution agrees with the Riccati optimum to 1e-8 of the trajectory's size in
-/// every tested plan, above it the digits lost (≈ κ·ε) show.
-pub const NORMAL_EQUATIONS_CONDITION_LIMIT: f64 = 1e9;
+/// equations. The estimate `(max Lᵢᵢ / min Lᵢᵢ)²` is a lower bound of κ(H). With refinement against
+/// the double-double residual the Cholesky solution agrees with the Riccati optimum to 1e-10 of the
+/// trajectory's size up to estimates of 1e12 and to 3e-9 at 5e12 in the tested plans; above, the
+/// factor stops being a good enough preconditioner (or the factorisation breaks down) and the
+/// square-root form takes over.
+pub const NORMAL_EQUATIONS_CONDITION_LIMIT: f64 = 5e12;
 
 /// How the batch least-squares problem is factored.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -52,8 +55,9 @@ pub enum BatchMethod {
     /// ([`NORMAL_EQUATIONS_CONDITION_LIMIT`]), the square-root form otherwise.
     #[default]
     Auto,
-    /// Cholesky of `H = S_uᵀ Q S_u + R` assembled from its blocks, with iterative refinement:
-    /// `O(N³D³/3)`, fast, and accurate while κ(H)·ε is small.
+    /// Cholesky of `H = S_uᵀ Q S_u + R` assembled from its blocks, refined against the residual of
+    /// the exact problem in double-double: `O(N³D³/3)`, fast, and accurate while the factor is a
+    /// useful preconditioner (estimated κ(H) up to about 5e12).
     NormalEquations,
     /// Householder QR of the stacked square-root form `[Q^{1/2} S_u; R^{1/2}]`, whose condition
     /// number is √κ(H): about 12 times the flops of the normal equations, accurate to orders 6+.
@@ -183,7 +187,7 @@ fn normal_equations(
     }
     g.iter_mut().for_each(|v| *v *= alpha / scale);
 
-    let mut factor = h.clone();
+    let mut factor = h;
     let par = Par::Seq;
     let mut buffer = MemBuffer::new(cholesky_in_place_scratch::<f64>(
         unknowns,
@@ -216,29 +220,10 @@ fn normal_equations(
     });
     let condition_estimate = (hi / lo).powi(2);
 
-    // Solve H' u' = g' and refine.
-    let mut u = Mat::<f64>::zeros(unknowns, 1);
-    let mut residual = Mat::<f64>::from_fn(unknowns, 1, |i, _| g[i]);
-    for step in 0..=REFINEMENT_STEPS {
-        cholesky_solve(&factor, &mut residual);
-        for i in 0..unknowns {
-            u[(i, 0)] += residual[(i, 0)];
-        }
-        if step < REFINEMENT_STEPS {
-            let mut hu = Mat::<f64>::zeros(unknowns, 1);
-            matmul(
-                hu.as_mut(),
-                Accum::Replace,
-                h.as_ref(),
-                u.as_ref(),
-                1.0,
-                Par::Seq,
-            );
-            for i in 0..unknowns {
-                residual[(i, 0)] = g[i] - hu[(i, 0)];
-            }
-        }
-    }
+    // Solve H' u' = g', then refine.
+    let mut u = Mat::<f64>::from_fn(unknowns, 1, |i, _| g[i]);
+    cholesky_solve(&factor, &mut u);
+    refine(problem, &factor, alpha, scale, &mut u);
     // Back to the problem's units: u = s u', J* = eᵀQe − gᵀu with g = g' s / α.
     let controls: Vec<f64> = (0..unknowns).map(|i| u[(i, 0)] * scale).collect();
     let gu: f64 = g.iter().zip(&controls).map(|(g, u)| g * u).sum::<f64>() * scale / alpha;
@@ -338,6 +323,7 @@ fn square_root(
     }
     let mut u = Mat::<f64>::from_fn(unknowns, 1, |i, _| m[(i, unknowns)]);
     solve_upper_triangular_in_place(factor.as_ref().transpose(), u.as_mut(), par);
+    refine(problem, &factor, alpha, scale, &mut u);
     let residual = m[(unknowns, unknowns)];
     let controls = (0..unknowns).map(|i| u[(i, 0)] * scale).collect();
     let cost = residual * residual * scale * scale / alpha;
@@ -348,6 +334,29 @@ fn square_root(
         cost,
         condition_estimate: f64::NAN,
     })
+}
+
+/// Iterative refinement of the normalised solution `u'` of `H' u' = g'` against the residual of the
+/// exact problem, computed in double-double ([`normal_residual`]); `factor` is a Cholesky factor of
+/// `H'` (from either factorisation).
+fn refine(problem: &Problem, factor: &Mat<f64>, alpha: f64, scale: f64, u: &mut Mat<f64>) {
+    let unknowns = factor.nrows();
+    let mut residual = Mat::<f64>::zeros(unknowns, 1);
+    let mut controls = vec![0.0; unknowns];
+    let mut r = vec![0.0; unknowns];
+    for _ in 0..REFINEMENT_STEPS {
+        for i in 0..unknowns {
+            controls[i] = u[(i, 0)] * scale;
+        }
+        normal_residual(problem, &controls, &mut r);
+        for i in 0..unknowns {
+            residual[(i, 0)] = r[i] * alpha / scale;
+        }
+        cholesky_solve(factor, &mut residual);
+        for i in 0..unknowns {
+            u[(i, 0)] += residual[(i, 0)];
+        }
+    }
 }
 
 /// Solves `problem` with the batch solver: the optimal trajectory and J*.

@@ -49,6 +49,7 @@ mod matrix;
 mod minimal_intervention;
 mod problem;
 pub mod reference;
+mod refine;
 mod rng;
 mod sampling;
 mod system;
