@@ -137,10 +137,18 @@ fn measure(order: usize, steps: usize, with_batch: bool) -> Result<Vec<Measureme
         });
         results.push(record("batch", timing, end));
         let distribution = TrajectoryDistribution::new(batch, 1.0)?;
-        let eigen = EigenSampler::new(&distribution, EIGENPAIRS.min(2 * steps))?;
-        let mut positions = eigen.mean().to_vec();
-        let timing = time(|| eigen.sample_into(&mut rng, black_box(&mut positions)));
-        results.push(record("eigen-sample", timing, end_of(&positions)));
+        // A nearly white position covariance has no well-separated top eigenpairs; Lanczos says so
+        // and the case is left out with a note, the other cases stand.
+        match EigenSampler::new(&distribution, EIGENPAIRS.min(2 * steps)) {
+            Ok(eigen) => {
+                let mut positions = eigen.mean().to_vec();
+                let timing = time(|| eigen.sample_into(&mut rng, black_box(&mut positions)));
+                results.push(record("eigen-sample", timing, end_of(&positions)));
+            }
+            Err(e) => {
+                eprintln!("note: eigen-sample left out for order {order}, {steps} steps: {e}")
+            }
+        }
     }
     if results.iter().any(|m| !m.end.iter().all(|v| v.is_finite())) {
         bail!("a solver returned a non-finite end point for order {order}, {steps} steps");

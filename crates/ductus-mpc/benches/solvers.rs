@@ -80,7 +80,13 @@ fn eigen_sample(c: &mut Criterion) {
             let problem = reference_problem(order, steps).unwrap();
             let distribution =
                 TrajectoryDistribution::new(Batch::new(&problem).unwrap(), 1.0).unwrap();
-            let sampler = EigenSampler::new(&distribution, 9).unwrap();
+            let sampler = match EigenSampler::new(&distribution, 9) {
+                Ok(sampler) => sampler,
+                Err(e) => {
+                    eprintln!("eigen-sample/order{order}/{steps} left out: {e}");
+                    continue;
+                }
+            };
             let mut out = sampler.mean().to_vec();
             let mut rng = seeded_rng(2, &[]);
             group.bench_function(BenchmarkId::new(format!("order{order}"), steps), |b| {

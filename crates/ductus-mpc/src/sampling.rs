@@ -100,12 +100,20 @@ impl ExactSampler {
     }
 }
 
-/// Iterations of Lanczos at most, whatever the dimension: the position covariance of a smooth
-/// trajectory has rapidly decaying eigenvalues, so the top 9 converge in a few dozen.
+/// Iterations of Lanczos at most, whatever the dimension. Where the top eigenvalues are separated
+/// the top 9 converge in a few dozen; where the position covariance is nearly white (order 2, tight
+/// targets, long horizons: a plateau of thousands of almost equal eigenvalues) no number of
+/// iterations singles them out, and the sampler reports it instead of returning arbitrary vectors.
 pub const MAX_LANCZOS_ITERATIONS: usize = 400;
 
 /// Relative residual `‖Σv − λv‖ / λ_max` under which a Ritz pair counts as converged.
 const LANCZOS_TOLERANCE: f64 = 1e-10;
+
+/// Relative change of the top Ritz values over 5 iterations under which they count as settled: the
+/// sampler's variances are then right to about this fraction even where a plateau of equal
+/// eigenvalues keeps the individual vectors from converging (any basis of the plateau samples the
+/// same distribution).
+const SETTLED_TOLERANCE: f64 = 1e-7;
 
 /// The paper's sampler [eq. 23]: positions `x = μ_x + V_k Λ_k^{1/2} z` from the top `k` eigenpairs of
 /// the position covariance.
@@ -220,6 +228,7 @@ fn lanczos(
     basis.push(start);
     let mut w = vec![0.0; dim];
     let mut scale = 0.0f64;
+    let mut previous: Vec<f64> = Vec::new();
     let mut result = None;
     for j in 0..max_iter {
         op(&basis[j], &mut w, &mut work);
@@ -246,7 +255,17 @@ fn lanczos(
             let converged = top
                 .iter()
                 .all(|&i| (beta * vectors[(m - 1, i)]).abs() <= LANCZOS_TOLERANCE * lambda_max);
-            if converged || invariant {
+            // A plateau of nearly equal top eigenvalues (common: many directions equally free)
+            // leaves the individual vectors ill-determined while the Ritz values and the subspace
+            // settle; stop when the top k values no longer move.
+            let values_now: Vec<f64> = top.iter().map(|&i| values[i]).collect();
+            let settled = previous.len() == k
+                && values_now
+                    .iter()
+                    .zip(&previous)
+                    .all(|(a, b)| (a - b).abs() <= SETTLED_TOLERANCE * lambda_max);
+            previous = values_now;
+            if converged || settled || invariant {
                 result = Some((
                     top.iter().map(|&i| values[i]).collect::<Vec<_>>(),
                     top,
