@@ -53,6 +53,12 @@ impl Panel {
         let _ = writeln!(svg, r#"<path d="{d}" fill="none" {style}/>"#);
     }
 
+    fn ellipses(&self, svg: &mut String, targets: &[GaussianTarget]) {
+        for target in targets {
+            self.ellipse(svg, target);
+        }
+    }
+
     fn ellipse(&self, svg: &mut String, target: &GaussianTarget) {
         // One-σ ellipse from the covariance's eigen-decomposition.
         let c = target.covariance();
@@ -123,9 +129,7 @@ fn letter_samples() -> String {
         y: 260.0,
         scale: 190.0,
     };
-    for target in plan.targets() {
-        panel.ellipse(&mut svg, target);
-    }
+    panel.ellipses(&mut svg, plan.targets());
     for s in &samples {
         panel.path(
             &mut svg,
@@ -177,9 +181,7 @@ fn orders() -> String {
         y: 260.0,
         scale: 200.0,
     };
-    for target in plan.targets() {
-        panel.ellipse(&mut svg, target);
-    }
+    panel.ellipses(&mut svg, plan.targets());
     for (k, order) in (2..=5).enumerate() {
         let system =
             LinearSystem::integrator_chain(order, 2, 0.01, Discretization::ZeroOrderHold).unwrap();
