@@ -154,19 +154,23 @@ impl TrajectoryDistribution {
             system.position_dim(),
             self.batch.steps(),
         );
-        let CovarianceWork { mu, next, rhs } = work;
+        let CovarianceWork {
+            mu,
+            next,
+            rhs,
+            control,
+        } = work;
         // g_j = Σ_{t>j} (A^{t−1−j} B)ᵀ Cᵀ v_t, by μ_t = Cᵀ v_t + Aᵀ μ_{t+1}, g_{t−1} = Bᵀ μ_t.
         mu.iter_mut().for_each(|x| *x = 0.0);
-        let mut g = vec![0.0; nu];
         for t in (1..n).rev() {
             system.a_sparse.mul_transpose_vec(mu, next);
             for i in 0..d {
                 next[i] += v[t * d + i];
             }
             std::mem::swap(mu, next);
-            system.b_sparse.mul_transpose_vec(mu, &mut g);
+            system.b_sparse.mul_transpose_vec(mu, control);
             for l in 0..nu {
-                rhs[((t - 1) * nu + l, 0)] = g[l];
+                rhs[((t - 1) * nu + l, 0)] = control[l];
             }
         }
         crate::batch::cholesky_solve(&self.batch.factor, rhs);
@@ -174,13 +178,12 @@ impl TrajectoryDistribution {
         // y = C S_u w.
         mu.iter_mut().for_each(|x| *x = 0.0);
         y[..d].iter_mut().for_each(|x| *x = 0.0);
-        let mut w = vec![0.0; nu];
         for t in 0..n - 1 {
             system.apply_a(mu, next);
             for l in 0..nu {
-                w[l] = rhs[(t * nu + l, 0)];
+                control[l] = rhs[(t * nu + l, 0)];
             }
-            system.add_b(&w, next);
+            system.add_b(control, next);
             std::mem::swap(mu, next);
             for i in 0..d {
                 y[(t + 1) * d + i] = scale * mu[i];
@@ -194,6 +197,7 @@ impl TrajectoryDistribution {
             mu: vec![0.0; nx],
             next: vec![0.0; nx],
             rhs: Mat::zeros(self.unknowns(), 1),
+            control: vec![0.0; self.batch.system.control_dim()],
         }
     }
 
@@ -212,6 +216,7 @@ pub(crate) struct CovarianceWork {
     mu: Vec<f64>,
     next: Vec<f64>,
     rhs: Mat<f64>,
+    control: Vec<f64>,
 }
 
 /// The mean squared residual `J* / (D·N)` of a solution [App. C].
