@@ -1,0 +1,1 @@
+//! Motor plans: the glyph-set model, its JSON format, stroke → plan fitting.
