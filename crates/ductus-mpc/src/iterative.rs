@@ -16,7 +16,7 @@
 //! Joseph form (equal to `Q_t + AᵀPA − KᵀSK` at the optimal gain, but a sum of positive
 //! semidefinite terms), which keeps `S_t` positive definite when `R` is tiny against `BᵀPB`.
 
-use crate::error::{Error, Result};
+use crate::error::{Error, Result, check_finite, check_len};
 use crate::matrix::dot;
 use crate::problem::Problem;
 use crate::system::LinearSystem;
@@ -409,6 +409,67 @@ impl Riccati {
         out
     }
 
+    /// The optimal trajectory of the problem with the same system, precisions and control weights
+    /// but other references: `linear` holds `q_t = Q_t ξ̂_t` for every step (`N × nx`, row-major)
+    /// and the start is `initial_state`.
+    ///
+    /// The gains `K_t` do not depend on the references, so only the affine part of the backward
+    /// pass is recomputed: `k_t = S_t⁻¹ Bᵀ p_{t+1}`, `p_t = q_t + Aᵀ p_{t+1} − K_tᵀ Bᵀ p_{t+1}`,
+    /// `O(N·nx²)` without a factorisation. The mean is affine in the references and the initial
+    /// state, which is how plan fitting builds its least-squares design matrix from one backward
+    /// pass.
+    pub fn response(&self, linear: &[f64], initial_state: &[f64]) -> Result<Trajectory> {
+        let (nx, nu, n) = (
+            self.system.state_dim(),
+            self.system.control_dim(),
+            self.steps,
+        );
+        check_len(linear.len(), n * nx, || {
+            "linear terms of the response".into()
+        })?;
+        check_len(initial_state.len(), nx, || {
+            "initial state of the response".into()
+        })?;
+        check_finite(linear, || "linear terms of the response".into())?;
+        check_finite(initial_state, || "initial state of the response".into())?;
+        let (a_t, b_t) = (
+            self.system.a_columns.as_slice(),
+            self.system.b_columns.as_slice(),
+        );
+        let mut offsets = vec![0.0; (n - 1) * nu];
+        let mut p = linear[(n - 1) * nx..].to_vec();
+        let mut next_p = vec![0.0; nx];
+        let (mut bp, mut half) = (vec![0.0; nu], vec![0.0; nu]);
+        for t in (0..n - 1).rev() {
+            for l in 0..nu {
+                bp[l] = dot(&b_t[l * nx..(l + 1) * nx], &p);
+            }
+            // S⁻¹ = M Mᵀ with M = L⁻ᵀ upper triangular.
+            let m = self.input_noise(t);
+            for j in 0..nu {
+                half[j] = (0..nu).map(|i| m[i * nu + j] * bp[i]).sum();
+            }
+            let k = &mut offsets[t * nu..(t + 1) * nu];
+            for i in 0..nu {
+                k[i] = (0..nu).map(|j| m[i * nu + j] * half[j]).sum();
+            }
+            let gain = self.gain(t);
+            for j in 0..nx {
+                let feedback: f64 = (0..nu).map(|l| gain[l * nx + j] * bp[l]).sum();
+                next_p[j] = linear[t * nx + j] + dot(&a_t[j * nx..(j + 1) * nx], &p) - feedback;
+            }
+            std::mem::swap(&mut p, &mut next_p);
+        }
+        if !offsets.iter().all(|v| v.is_finite()) {
+            return Err(Error::NotFinite {
+                what: "the response recursion (overflow)".into(),
+            });
+        }
+        let mut out = self.empty_trajectory();
+        with_dims!(nx, nu, d => self.rollout_kernel(&offsets, initial_state, &mut out, &mut |_, _| {}, d));
+        Ok(out)
+    }
+
     /// A zero trajectory of the right shape.
     pub(crate) fn empty_trajectory(&self) -> Trajectory {
         let s = &self.system;
@@ -429,12 +490,14 @@ impl Riccati {
         mut perturb: impl FnMut(usize, &mut [f64]),
     ) {
         let (nx, nu) = (self.system.state_dim(), self.system.control_dim());
-        with_dims!(nx, nu, d => self.rollout_kernel(out, &mut perturb, d))
+        with_dims!(nx, nu, d => self.rollout_kernel(&self.offsets, &self.initial_state, out, &mut perturb, d))
     }
 
     #[inline(always)]
     fn rollout_kernel(
         &self,
+        offsets: &[f64],
+        initial_state: &[f64],
         out: &mut Trajectory,
         perturb: &mut impl FnMut(usize, &mut [f64]),
         d: impl Dims,
@@ -445,7 +508,7 @@ impl Riccati {
             self.system.a_columns.as_slice(),
             self.system.b_columns.as_slice(),
         );
-        out.states[..nx].copy_from_slice(&self.initial_state);
+        out.states[..nx].copy_from_slice(initial_state);
         for t in 0..self.steps - 1 {
             let (done, rest) = out.states.split_at_mut((t + 1) * nx);
             let x = &done[t * nx..(t + 1) * nx];
@@ -453,7 +516,7 @@ impl Riccati {
             let u = &mut out.controls[t * nu..(t + 1) * nu];
             let gain = &self.gains[t * nu * nx..(t + 1) * nu * nx];
             for l in 0..nu {
-                u[l] = self.offsets[t * nu + l] - sum4(nx, |k| gain[l * nx + k] * x[k]);
+                u[l] = offsets[t * nu + l] - sum4(nx, |k| gain[l * nx + k] * x[k]);
             }
             perturb(t, u);
             next.iter_mut().for_each(|v| *v = 0.0);

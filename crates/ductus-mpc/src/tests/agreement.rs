@@ -124,3 +124,56 @@ fn general_kernel_agrees_with_batch() {
         assert!((iterative.cost - direct).abs() <= 1e-6 * direct);
     }
 }
+
+/// The stacked linear terms `q_t = Q_t ξ̂_t` of a problem (`N × nx`).
+fn linear_terms(problem: &Problem) -> Vec<f64> {
+    let nx = problem.system().state_dim();
+    let mut out = vec![0.0; problem.steps() * nx];
+    for t in 0..problem.steps() {
+        if let Some(stage) = problem.stage(t) {
+            out[t * nx..(t + 1) * nx].copy_from_slice(stage.linear());
+        }
+    }
+    out
+}
+
+/// `Riccati::response` with a problem's own references is its rollout, and it is affine: the
+/// response to a sum of references and starts is the sum of the responses.
+#[test]
+fn response_is_the_rollout_and_linear() {
+    let mut rng = TestRng::new(41);
+    for order in 1..=5 {
+        let problem = random_plan(&mut rng, order, 2, 150);
+        let riccati = crate::Riccati::new(&problem).unwrap();
+        let linear = linear_terms(&problem);
+        let own = riccati.response(&linear, problem.initial_state()).unwrap();
+        let extent = own.extent();
+        assert!(own.max_position_gap(&riccati.rollout()) <= 1e-12 * extent);
+
+        let nx = problem.system().state_dim();
+        let other: Vec<f64> = linear.iter().map(|_| rng.uniform(-1.0, 1.0)).collect();
+        let start: Vec<f64> = (0..nx).map(|_| rng.uniform(-1.0, 1.0)).collect();
+        let sum_linear: Vec<f64> = linear.iter().zip(&other).map(|(a, b)| a + b).collect();
+        let sum_start: Vec<f64> = problem
+            .initial_state()
+            .iter()
+            .zip(&start)
+            .map(|(a, b)| a + b)
+            .collect();
+        let total = riccati.response(&sum_linear, &sum_start).unwrap();
+        let part = riccati.response(&other, &start).unwrap();
+        for t in 0..problem.steps() {
+            for (k, v) in total.state(t).iter().enumerate() {
+                let expected = own.state(t)[k] + part.state(t)[k];
+                assert!(
+                    (v - expected).abs() <= 1e-9 * (1.0 + expected.abs()),
+                    "order {order} step {t} component {k}: {v} vs {expected}"
+                );
+            }
+        }
+        assert!(matches!(
+            riccati.response(&linear[1..], problem.initial_state()),
+            Err(Error::DimensionMismatch { .. })
+        ));
+    }
+}
