@@ -1,0 +1,68 @@
+//! The one error type of motor plans.
+
+/// What can go wrong reading, validating, fitting or solving a plan.
+///
+/// `path` is the place in the JSON document (`glyphs.a.strokes[0].targets[2].ellipse.b`); the CLI
+/// adds the file name.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// The text is not JSON, or not the shape of a glyph set (unknown field, wrong type).
+    #[error("at `{path}`: {reason}")]
+    Json {
+        /// Where in the document.
+        path: String,
+        /// What serde said.
+        reason: String,
+    },
+    /// A value that parses but is not allowed (NaN, negative duration, singular covariance…).
+    #[error("at `{path}`: {reason}")]
+    Invalid {
+        /// Where in the document.
+        path: String,
+        /// Why it is not allowed.
+        reason: String,
+    },
+    /// Characters the glyph set or source does not have.
+    #[error("no glyph for {}", list_chars(.chars))]
+    MissingGlyphs {
+        /// The missing characters, each once, in order of appearance.
+        chars: Vec<char>,
+    },
+    /// A fit option out of range.
+    #[error("fit option `{name}`: {reason}")]
+    Option {
+        /// The option.
+        name: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// The solver refused a stroke's problem.
+    #[error("glyph {glyph:?}, stroke {stroke}: {source}")]
+    Solver {
+        /// The character.
+        glyph: char,
+        /// The stroke index within the glyph.
+        stroke: usize,
+        /// What the solver said.
+        source: ductus_mpc::Error,
+    },
+}
+
+/// `'a', 'b' and U+0301` style list of characters for messages.
+pub(crate) fn list_chars(chars: &[char]) -> String {
+    let shown: Vec<String> = chars
+        .iter()
+        .map(|c| {
+            if c.is_control() || c.is_whitespace() {
+                format!("U+{:04X}", u32::from(*c))
+            } else {
+                format!("'{c}' (U+{:04X})", u32::from(*c))
+            }
+        })
+        .collect();
+    shown.join(", ")
+}
+
+/// Result with the plan [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;

@@ -1,0 +1,596 @@
+//! Stroke → plan fitting: the paper's Fig. 10 done automatically.
+//!
+//! 1. The stroke is flattened and resampled by arclength; its curvature is smoothed so that the
+//!    corners of polyline fonts count as bends.
+//! 2. Targets go to the salient points ([`salient`]): the ends, curvature extrema, inflections,
+//!    no two closer than [`salient::MIN_SALIENT_GAP`] and no gap longer than
+//!    [`salient::MAX_SEGMENT`] — about one per ballistic sub-movement.
+//! 3. Timing ([`timing`]): each segment between salient points gets a duration by local
+//!    isochrony (`T ∝ ℓ^ISOCHRONY_EXPONENT`: longer sub-movements are faster, not longer in
+//!    proportion); within a segment the pen slows where the path bends (speed ∝ κ^-⅓) and it
+//!    starts and ends at rest. This gives the time at which the pen should pass each point.
+//! 4. Covariances are ellipses along the path's tangent at each target.
+//! 5. With covariances and timing fixed, the mean movement is affine in the target means
+//!    ([`ductus_mpc::Riccati::response`]): the means are the linear least-squares fit of the
+//!    movement to the timed stroke, lightly pulled towards the salient points.
+//! 6. While the regenerated mean is further from the stroke (Hausdorff) than the tolerance the
+//!    `fidelity` asks for, a target is added where it is furthest, and the means are refitted.
+
+mod polyline;
+mod salient;
+mod timing;
+
+use ductus_font::{GlyphSource, PenStroke, StrokeKind};
+use ductus_mpc::{Matrix, Riccati};
+use kurbo::Point;
+
+use crate::measure::hausdorff;
+use crate::model::{Anchor, Dynamics, Ellipse, GlyphPlan, GlyphSet, Metrics, StrokePlan, Target};
+use crate::solve::{Motion, position_precision, stroke_problem};
+use crate::{Error, FORMAT, Result, VERSION};
+
+use polyline::{Polyline, curvature, tangent};
+
+/// Sample spacing along strokes, em.
+const SPACING: f64 = 0.0025;
+
+/// Standard deviation of the curvature smoothing, em.
+const CURVATURE_SMOOTHING: f64 = 0.01;
+
+/// Strokes shorter than this (em) are dots: one target, held for [`DOT_TIME`].
+const DOT_LENGTH: f64 = 0.01;
+
+/// How long the pen stays on a dot, seconds.
+const DOT_TIME: f64 = 0.06;
+
+/// Weight of the pull of each mean towards its salient point, relative to the data term of one
+/// target's share of the steps: enough to keep means that barely move the pen (a target whose
+/// period the pen mostly spends braking) in place, too little to bend the fit.
+const MEAN_PULL: f64 = 1e-3;
+
+/// Closest that a target added for fidelity may be to another, em.
+const MIN_REFINE_GAP: f64 = 0.01;
+
+/// Options of the fit.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FitOptions {
+    /// 0 to 1: how close the regenerated mean must be to the stroke. The Hausdorff tolerance is
+    /// `0.1 · 0.03^fidelity` em: 10 % of the em at 0 (salient points only, in practice), 1.7 % at
+    /// 0.5, 0.86 % at the default 0.7, 0.3 % at 1. Higher fidelity costs more targets.
+    pub fidelity: f64,
+    /// Most targets per stroke.
+    pub max_targets: usize,
+    /// The pen's dynamics, with the lengths in em (scaled by each set's units per em).
+    pub dynamics: Dynamics,
+    /// Standard deviation of targets along the path, em.
+    pub sigma_along: f64,
+    /// Standard deviation of targets across the path, em.
+    pub sigma_across: f64,
+    /// Duration of a sub-movement [`timing::REFERENCE_LENGTH`] long, seconds.
+    pub segment_time: f64,
+}
+
+/// Default fidelity: under 1 % of the em (the tolerance is 0.86 % em).
+pub const DEFAULT_FIDELITY: f64 = 0.7;
+
+impl Default for FitOptions {
+    fn default() -> Self {
+        Self {
+            fidelity: DEFAULT_FIDELITY,
+            max_targets: 48,
+            dynamics: Dynamics {
+                order: 4,
+                dt: 0.01,
+                max_displacement: 0.01,
+                segment_time: 0.15,
+            },
+            sigma_along: 0.03,
+            sigma_across: 0.012,
+            segment_time: 0.12,
+        }
+    }
+}
+
+impl FitOptions {
+    /// The Hausdorff tolerance in em.
+    pub fn tolerance(&self) -> f64 {
+        0.1 * 0.03f64.powf(self.fidelity)
+    }
+
+    fn check(&self) -> Result<()> {
+        let bad = |name, reason: String| Err(Error::Option { name, reason });
+        if !(0.0..=1.0).contains(&self.fidelity) {
+            return bad(
+                "fidelity",
+                format!("must be within 0..=1, found {}", self.fidelity),
+            );
+        }
+        if self.max_targets < 2 {
+            return bad(
+                "max_targets",
+                format!("must be at least 2, found {}", self.max_targets),
+            );
+        }
+        for (name, v) in [
+            ("sigma_along", self.sigma_along),
+            ("sigma_across", self.sigma_across),
+            ("segment_time", self.segment_time),
+            ("dynamics.dt", self.dynamics.dt),
+            ("dynamics.max_displacement", self.dynamics.max_displacement),
+            ("dynamics.segment_time", self.dynamics.segment_time),
+        ] {
+            if !(v.is_finite() && v > 0.0) {
+                return bad(name, format!("must be positive, found {v}"));
+            }
+        }
+        if !(1..=ductus_mpc::MAX_ORDER).contains(&self.dynamics.order) {
+            return bad(
+                "dynamics.order",
+                format!("must be 1..={}", ductus_mpc::MAX_ORDER),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// A fitted stroke and how close it came.
+#[derive(Clone, Debug)]
+pub struct StrokeFit {
+    /// The plan, font units.
+    pub plan: StrokePlan,
+    /// Hausdorff distance between the regenerated mean and the stroke, font units.
+    pub deviation: f64,
+    /// The regenerated mean, font units.
+    pub motion: Motion,
+}
+
+/// A fitted glyph.
+#[derive(Clone, Debug)]
+pub struct GlyphFit {
+    /// The plan.
+    pub plan: GlyphPlan,
+    /// The fits of its strokes, in order.
+    pub strokes: Vec<StrokeFit>,
+}
+
+impl GlyphFit {
+    /// The largest stroke deviation, font units (0 for a glyph without strokes).
+    pub fn deviation(&self) -> f64 {
+        self.strokes.iter().map(|s| s.deviation).fold(0.0, f64::max)
+    }
+}
+
+/// Fits one pen stroke (font units) to a stroke plan.
+pub fn fit_stroke(
+    stroke: &PenStroke,
+    units_per_em: f64,
+    options: &FitOptions,
+) -> Result<StrokeFit> {
+    options.check()?;
+    let em = units_per_em;
+    let line = Polyline::from_path(&stroke.path, 1.0 / em);
+    let anchors = (
+        anchor(stroke.entry, stroke.entry_tangent),
+        anchor(stroke.exit, stroke.exit_tangent),
+    );
+    let fit = if line.length() < DOT_LENGTH {
+        fit_dot(&line, options)
+    } else {
+        fit_line(&line, options)
+    }
+    .map_err(|source| Error::Solver {
+        glyph: '\0',
+        stroke: 0,
+        source,
+    })?;
+    let plan = StrokePlan {
+        kind: stroke.kind,
+        entry: anchors.0,
+        exit: anchors.1,
+        targets: fit.targets.iter().map(|t| t.scaled(em)).collect(),
+    };
+    Ok(StrokeFit {
+        plan,
+        deviation: fit.deviation * em,
+        motion: fit.motion.scaled(em),
+    })
+}
+
+fn anchor(p: Point, t: kurbo::Vec2) -> Anchor {
+    Anchor {
+        point: [round(p.x, 1e3), round(p.y, 1e3)],
+        tangent: [round(t.x, 1e6), round(t.y, 1e6)],
+    }
+}
+
+fn round(v: f64, per_unit: f64) -> f64 {
+    (v * per_unit).round() / per_unit
+}
+
+/// A fit in em units.
+struct EmFit {
+    targets: Vec<Target>,
+    deviation: f64,
+    motion: Motion,
+}
+
+impl Target {
+    /// The target with lengths multiplied by `scale` and rounded for stable files.
+    fn scaled(&self, scale: f64) -> Target {
+        let p = |v: f64| round(v * scale, 1e3);
+        Target {
+            mean: [p(self.mean[0]), p(self.mean[1])],
+            ellipse: self.ellipse.map(|e| Ellipse {
+                theta: round(e.theta, 1e6),
+                a: p(e.a),
+                b: p(e.b),
+            }),
+            covariance: self.covariance,
+            duration: round(self.duration, 1e6),
+            velocity: self.velocity,
+        }
+    }
+}
+
+impl Motion {
+    fn scaled(mut self, scale: f64) -> Motion {
+        for v in self
+            .positions
+            .iter_mut()
+            .chain(&mut self.velocities)
+            .chain(&mut self.accelerations)
+        {
+            v[0] *= scale;
+            v[1] *= scale;
+        }
+        self
+    }
+}
+
+fn fit_dot(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> {
+    let centre = line.at(line.length() / 2.0);
+    let target = Target {
+        mean: [centre.x, centre.y],
+        ellipse: Some(Ellipse {
+            theta: 0.0,
+            a: options.sigma_across,
+            b: options.sigma_across,
+        }),
+        covariance: None,
+        duration: DOT_TIME,
+        velocity: None,
+    };
+    let plan = em_plan(vec![target.clone()]);
+    let motion = stroke_problem(&plan, &em_dynamics(options), 1.0, 1.0)?.mean()?;
+    let path: Vec<Point> = motion
+        .positions
+        .iter()
+        .map(|p| Point::new(p[0], p[1]))
+        .collect();
+    let deviation = hausdorff(&path, &line.points);
+    Ok(EmFit {
+        targets: vec![target],
+        deviation,
+        motion,
+    })
+}
+
+fn em_dynamics(options: &FitOptions) -> Dynamics {
+    options.dynamics.clone()
+}
+
+fn em_plan(targets: Vec<Target>) -> StrokePlan {
+    let a = Anchor {
+        point: [0.0, 0.0],
+        tangent: [1.0, 0.0],
+    };
+    StrokePlan {
+        kind: StrokeKind::Main,
+        entry: a,
+        exit: a,
+        targets,
+    }
+}
+
+fn fit_line(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> {
+    let count = ((line.length() / SPACING).ceil() as usize + 1).max(8);
+    let samples = line.resample(count);
+    let spacing = line.length() / (count - 1) as f64;
+    let kappa = curvature(&samples, spacing, CURVATURE_SMOOTHING);
+    let salient = salient::salient_points(&kappa, spacing);
+    let clock = timing::Clock::new(&samples, &kappa, spacing, &salient, options);
+    let tolerance = options.tolerance();
+    let mut points = salient;
+    let mut best: Option<EmFit> = None;
+    loop {
+        let fit = fit_means(&samples, spacing, &kappa, &points, &clock, options)?;
+        let worst = worst_point(&fit.motion, &samples, &line.points, &clock, spacing);
+        let improved = best.as_ref().is_none_or(|b| fit.deviation < b.deviation);
+        let done = fit.deviation <= tolerance || points.len() >= options.max_targets;
+        if improved {
+            best = Some(fit);
+        }
+        if done {
+            break;
+        }
+        match insert_point(&points, worst) {
+            Some(next) => points = next,
+            None => break,
+        }
+    }
+    // `best` is set by the first pass of the loop.
+    best.ok_or(ductus_mpc::Error::NoTargets { what: "stroke" })
+}
+
+/// Adds `s` to the sorted salient points, or the middle of its segment when `s` is too close to
+/// a point; `None` when the segment is already too short to split.
+fn insert_point(points: &[f64], s: f64) -> Option<Vec<f64>> {
+    let i = points
+        .partition_point(|&p| p < s)
+        .clamp(1, points.len() - 1);
+    let (lo, hi) = (points[i - 1], points[i]);
+    let at = if s - lo >= MIN_REFINE_GAP && hi - s >= MIN_REFINE_GAP {
+        s
+    } else if hi - lo >= 2.0 * MIN_REFINE_GAP {
+        0.5 * (lo + hi)
+    } else {
+        return None;
+    };
+    let mut out = points.to_vec();
+    out.insert(i, at);
+    Some(out)
+}
+
+/// The arclength where the mean is furthest from the stroke: either the stroke sample furthest
+/// from the mean, or the point the pen should have been at when it was furthest from the stroke.
+fn worst_point(
+    motion: &Motion,
+    samples: &[Point],
+    source: &[Point],
+    clock: &timing::Clock,
+    spacing: f64,
+) -> f64 {
+    use crate::measure::distance_to_polyline;
+    let path: Vec<Point> = motion
+        .positions
+        .iter()
+        .map(|p| Point::new(p[0], p[1]))
+        .collect();
+    let (mut best, mut at) = (-1.0, 0.0);
+    for (k, &p) in samples.iter().enumerate() {
+        let d = distance_to_polyline(p, &path);
+        if d > best {
+            (best, at) = (d, k as f64 * spacing);
+        }
+    }
+    for (t, &p) in path.iter().enumerate() {
+        let d = distance_to_polyline(p, source);
+        if d > best {
+            (best, at) = (d, clock.arclength_at(t as f64 * motion.dt));
+        }
+    }
+    at
+}
+
+/// Builds the targets at `points` (arclengths), fits their means, and measures the result.
+fn fit_means(
+    samples: &[Point],
+    spacing: f64,
+    kappa: &[f64],
+    points: &[f64],
+    clock: &timing::Clock,
+    options: &FitOptions,
+) -> ductus_mpc::Result<EmFit> {
+    let _ = kappa;
+    let at = |s: f64| {
+        let k = ((s / spacing).round() as usize).min(samples.len() - 1);
+        (samples[k], tangent(samples, k))
+    };
+    // Target 0 holds the start for the dwell; target i > 0 is approached over segment i.
+    let times: Vec<f64> = points.iter().map(|&s| clock.time_at(s)).collect();
+    let mut targets = Vec::with_capacity(points.len());
+    for (i, &s) in points.iter().enumerate() {
+        let (p, t) = at(s);
+        let duration = if i == 0 {
+            timing::DWELL
+        } else {
+            times[i] - times[i - 1]
+        };
+        targets.push(Target {
+            mean: [p.x, p.y],
+            ellipse: Some(Ellipse {
+                theta: t.y.atan2(t.x),
+                a: options.sigma_along,
+                b: options.sigma_across,
+            }),
+            covariance: None,
+            duration,
+            velocity: None,
+        });
+    }
+    let dynamics = em_dynamics(options);
+    let sp = stroke_problem(&em_plan(targets.clone()), &dynamics, 1.0, 1.0)?;
+    let riccati = Riccati::new(&sp.problem)?;
+    let (n, nx) = (sp.problem.steps(), sp.problem.system().state_dim());
+    let m = targets.len();
+    // Response of the positions to each mean coordinate: columns of the design matrix.
+    let mut design = vec![vec![[0.0; 2]; n]; 2 * m];
+    let mut linear = vec![0.0; n * nx];
+    let mut start = vec![0.0; nx];
+    for (i, target) in targets.iter().enumerate() {
+        let q = position_precision(target, 1.0);
+        let end = if i + 1 == m { n } else { sp.boundaries[i + 1] };
+        for d in 0..2 {
+            linear.iter_mut().for_each(|v| *v = 0.0);
+            start.iter_mut().for_each(|v| *v = 0.0);
+            for t in sp.boundaries[i]..end {
+                linear[t * nx] = q[d];
+                linear[t * nx + 1] = q[2 + d];
+            }
+            if i == 0 {
+                start[d] = 1.0;
+            }
+            let response = riccati.response(&linear, &start)?;
+            for t in 0..n {
+                let x = response.position(t);
+                design[2 * i + d][t] = [x[0], x[1]];
+            }
+        }
+    }
+    // Where the pen should be at each step.
+    let wanted: Vec<Point> = (0..n)
+        .map(|t| clock.position_at(t as f64 * dynamics.dt, samples, spacing))
+        .collect();
+    let unknowns = 2 * m;
+    let mut normal = Matrix::zeros(unknowns, unknowns);
+    let mut rhs = vec![0.0; unknowns];
+    let pull = MEAN_PULL * n as f64 / m as f64;
+    for j in 0..unknowns {
+        for k in j..unknowns {
+            let v: f64 = (0..n)
+                .map(|t| design[j][t][0] * design[k][t][0] + design[j][t][1] * design[k][t][1])
+                .sum();
+            normal.set(j, k, v);
+            normal.set(k, j, v);
+        }
+        normal.set(j, j, normal.get(j, j) + pull);
+        let prior = if j % 2 == 0 {
+            targets[j / 2].mean[0]
+        } else {
+            targets[j / 2].mean[1]
+        };
+        rhs[j] = (0..n)
+            .map(|t| design[j][t][0] * wanted[t].x + design[j][t][1] * wanted[t].y)
+            .sum::<f64>()
+            + pull * prior;
+    }
+    let inverse = normal
+        .spd_inverse()
+        .ok_or(ductus_mpc::Error::NotPositiveDefinite {
+            what: "the normal equations of the target means".into(),
+        })?;
+    let means = inverse.mul_vec(&rhs);
+    for (i, target) in targets.iter_mut().enumerate() {
+        target.mean = [means[2 * i], means[2 * i + 1]];
+    }
+    // The movement of the fitted means, solved afresh (not from the design), as a user gets it.
+    let motion = stroke_problem(&em_plan(targets.clone()), &dynamics, 1.0, 1.0)?.mean()?;
+    let path: Vec<Point> = motion
+        .positions
+        .iter()
+        .map(|p| Point::new(p[0], p[1]))
+        .collect();
+    let deviation = hausdorff(&path, samples);
+    Ok(EmFit {
+        targets,
+        deviation,
+        motion,
+    })
+}
+
+/// Fits every stroke of a glyph (strokes already ordered by [`ductus_font::pen_strokes`]).
+pub fn fit_glyph(
+    c: char,
+    strokes: &[PenStroke],
+    advance: f64,
+    units_per_em: f64,
+    options: &FitOptions,
+) -> Result<GlyphFit> {
+    let mut fits = Vec::with_capacity(strokes.len());
+    for (i, stroke) in strokes.iter().enumerate() {
+        let fit = fit_stroke(stroke, units_per_em, options).map_err(|e| match e {
+            Error::Solver { source, .. } => Error::Solver {
+                glyph: c,
+                stroke: i,
+                source,
+            },
+            other => other,
+        })?;
+        fits.push(fit);
+    }
+    Ok(GlyphFit {
+        plan: GlyphPlan {
+            advance: round(advance, 1e3),
+            kerning: Default::default(),
+            strokes: fits.iter().map(|f| f.plan.clone()).collect(),
+        },
+        strokes: fits,
+    })
+}
+
+/// A fitted glyph set with the fit of each glyph.
+#[derive(Clone, Debug)]
+pub struct SetFit {
+    /// The set.
+    pub set: GlyphSet,
+    /// Per character, its fit (in the set's order).
+    pub glyphs: Vec<(char, GlyphFit)>,
+}
+
+/// Fits the glyphs of `chars` (every mapped character when `None`) of a source into a set.
+///
+/// Characters the source lacks are an error listing them. Kerning between fitted characters is
+/// carried over.
+pub fn fit_source(
+    source: &GlyphSource,
+    chars: Option<&[char]>,
+    options: &FitOptions,
+) -> Result<SetFit> {
+    options.check()?;
+    let all: Vec<char> = source.glyphs.keys().copied().collect();
+    let wanted: Vec<char> = match chars {
+        Some(c) => {
+            let mut seen = Vec::new();
+            for &ch in c {
+                if !seen.contains(&ch) {
+                    seen.push(ch);
+                }
+            }
+            seen
+        }
+        None => all,
+    };
+    let missing: Vec<char> = wanted
+        .iter()
+        .copied()
+        .filter(|c| source.glyph(*c).is_none())
+        .collect();
+    if !missing.is_empty() {
+        return Err(Error::MissingGlyphs { chars: missing });
+    }
+    let em = source.metrics.units_per_em;
+    let mut dynamics = options.dynamics.clone();
+    dynamics.max_displacement *= em;
+    let mut glyphs = Vec::with_capacity(wanted.len());
+    for &c in &wanted {
+        let glyph = source
+            .glyph(c)
+            .ok_or(Error::MissingGlyphs { chars: vec![c] })?;
+        let strokes = ductus_font::pen_strokes(glyph, &source.metrics);
+        let mut fit = fit_glyph(c, &strokes, glyph.advance, em, options)?;
+        for &d in &wanted {
+            let k = source.kerning(c, d);
+            if k != 0.0 {
+                fit.plan.kerning.insert(d, round(k, 1e3));
+            }
+        }
+        glyphs.push((c, fit));
+    }
+    let set = GlyphSet {
+        format: FORMAT.into(),
+        version: VERSION,
+        name: source.name.clone(),
+        source: source.name.clone(),
+        licence: source.licence.clone().unwrap_or_default(),
+        units_per_em: em,
+        metrics: Metrics {
+            ascender: source.metrics.ascender,
+            descender: source.metrics.descender,
+            x_height: source.metrics.x_height,
+            cap_height: source.metrics.cap_height,
+        },
+        dynamics,
+        glyphs: glyphs.iter().map(|(c, g)| (*c, g.plan.clone())).collect(),
+    };
+    Ok(SetFit { set, glyphs })
+}

@@ -1,0 +1,193 @@
+//! The motor-plan model: a glyph set of characters made of strokes made of Gaussian targets.
+//!
+//! All lengths are in the set's font units (y up, baseline at 0), times in seconds at speed 1.
+//! The on-disk form is this model as JSON (see `docs/plan-format.md`); [`crate::format`] reads
+//! and validates it.
+
+use std::collections::BTreeMap;
+
+use serde::{Deserialize, Serialize};
+
+pub use ductus_font::StrokeKind;
+
+/// The `format` tag of every glyph-set file.
+pub const FORMAT: &str = "ductus-glyph-set";
+
+/// The version of the format this crate writes and reads.
+pub const VERSION: u32 = 1;
+
+/// A set of glyph plans: what ductus writes with.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GlyphSet {
+    /// Always [`FORMAT`].
+    pub format: String,
+    /// Always [`VERSION`] for files this crate writes.
+    pub version: u32,
+    /// Human name of the set, e.g. "Hershey Script Simplex".
+    pub name: String,
+    /// Where the glyphs come from (file, font name, generator).
+    pub source: String,
+    /// The licence of the source glyphs (the plans are derived works).
+    pub licence: String,
+    /// Font units per em: the size every length is relative to.
+    pub units_per_em: f64,
+    /// Vertical metrics, font units.
+    pub metrics: Metrics,
+    /// The dynamical system and control weight the plans were fitted for.
+    pub dynamics: Dynamics,
+    /// Glyph plans by character.
+    pub glyphs: BTreeMap<char, GlyphPlan>,
+}
+
+/// Vertical metrics in font units, y up.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Metrics {
+    /// Top of the tallest letters (positive).
+    pub ascender: f64,
+    /// Bottom of descenders (negative).
+    pub descender: f64,
+    /// Lower-case height, where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub x_height: Option<f64>,
+    /// Capital height, where known.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub cap_height: Option<f64>,
+}
+
+/// The pen's dynamics: a chain of `order` integrators per axis sampled every `dt` seconds, and the
+/// control weight of eq. 10 from a maximum displacement.
+///
+/// Fitted means reproduce their strokes under these dynamics; other dynamics give other (smoother
+/// or stiffer) letters from the same plan.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Dynamics {
+    /// Order of the integrator chain (4 in the paper's examples: the control is snap).
+    pub order: usize,
+    /// Time step in seconds.
+    pub dt: f64,
+    /// The maximum displacement `d` of eq. 10, font units.
+    pub max_displacement: f64,
+    /// The sub-movement duration `T_s` of eq. 10 (ω = 2π/T_s), seconds.
+    pub segment_time: f64,
+}
+
+/// The plan of one character.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct GlyphPlan {
+    /// Horizontal advance, font units.
+    pub advance: f64,
+    /// Kerning after this glyph when followed by the key character, font units.
+    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    pub kerning: BTreeMap<char, f64>,
+    /// Strokes in writing order (main strokes first, then delayed ones).
+    pub strokes: Vec<StrokePlan>,
+}
+
+/// One pen-down movement.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct StrokePlan {
+    /// Written with the letter body, or after the word.
+    pub kind: StrokeKind,
+    /// Where the pen goes down and its direction there (for joining).
+    pub entry: Anchor,
+    /// Where the pen lifts and its direction there.
+    pub exit: Anchor,
+    /// The targets in order; the pen starts at rest at the first one and ends at rest.
+    pub targets: Vec<Target>,
+}
+
+/// A point and a unit tangent.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Anchor {
+    /// Position, font units.
+    pub point: [f64; 2],
+    /// Unit direction of travel.
+    pub tangent: [f64; 2],
+}
+
+/// A Gaussian target of the minimal-intervention formulation [4.1]: the pen is drawn towards
+/// `mean` for `duration` seconds with precision `Σ⁻¹`.
+///
+/// The covariance is given either as an `ellipse` (eq. 8–9) or as a full `covariance` matrix;
+/// exactly one of the two.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Target {
+    /// Mean position, font units.
+    pub mean: [f64; 2],
+    /// Covariance as an ellipse.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub ellipse: Option<Ellipse>,
+    /// Covariance as a symmetric positive-definite matrix, font units².
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub covariance: Option<[[f64; 2]; 2]>,
+    /// How long the pen follows this target, seconds at speed 1.
+    pub duration: f64,
+    /// An optional velocity target over the same steps.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity: Option<VelocityTarget>,
+}
+
+/// A covariance `Σ = Θ S² Θᵀ` from the angle θ of the major axis and the standard deviations
+/// along (`a`) and across (`b`) it (eq. 8–9).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Ellipse {
+    /// Angle of the `a` axis from +x, radians, counter-clockwise (y up).
+    pub theta: f64,
+    /// Standard deviation along θ, font units.
+    pub a: f64,
+    /// Standard deviation across θ, font units.
+    pub b: f64,
+}
+
+/// A derivative target: the pen's velocity drawn towards `mean` with isotropic standard
+/// deviation `sd`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct VelocityTarget {
+    /// Mean velocity, font units per second.
+    pub mean: [f64; 2],
+    /// Standard deviation, font units per second.
+    pub sd: f64,
+}
+
+impl Target {
+    /// The covariance matrix `[[xx, xy], [xy, yy]]`, from the ellipse or the matrix.
+    pub fn covariance_matrix(&self) -> [[f64; 2]; 2] {
+        match (self.ellipse, self.covariance) {
+            (_, Some(c)) => c,
+            (Some(e), None) => e.covariance(),
+            (None, None) => [[1.0, 0.0], [0.0, 1.0]],
+        }
+    }
+}
+
+impl Ellipse {
+    /// `Θ S² Θᵀ`.
+    pub fn covariance(&self) -> [[f64; 2]; 2] {
+        let (s, c) = self.theta.sin_cos();
+        let (a2, b2) = (self.a * self.a, self.b * self.b);
+        let xy = (a2 - b2) * s * c;
+        [[a2 * c * c + b2 * s * s, xy], [xy, a2 * s * s + b2 * c * c]]
+    }
+}
+
+impl GlyphSet {
+    /// The characters of `text` the set has no plan for, each once, in order.
+    pub fn missing(&self, text: &str) -> Vec<char> {
+        let mut out = Vec::new();
+        for c in text.chars() {
+            if !self.glyphs.contains_key(&c) && !out.contains(&c) {
+                out.push(c);
+            }
+        }
+        out
+    }
+}

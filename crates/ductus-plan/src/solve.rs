@@ -1,0 +1,193 @@
+//! Plan → LQT problem → mean movement.
+//!
+//! A stroke becomes a minimal-intervention problem [4.1]: target `i` is followed for its
+//! duration (a stepwise reference with precision `Σᵢ⁻¹` on the position, and on the velocity where
+//! the target has one), the pen starts at rest on the first mean and the last step adds
+//! [`ductus_mpc::DEFAULT_END_PRECISION`] on every derivative so it ends at rest; `R` is eq. 10 from
+//! the set's [`Dynamics`]. Problems are built in em units (lengths divided by `units_per_em`), so
+//! the same plan behaves the same at any font size, and motions are returned in font units.
+
+use ductus_mpc::{
+    DEFAULT_END_PRECISION, Discretization, LinearSystem, Matrix, Problem, Riccati, Trajectory,
+    displacement_weight,
+};
+
+use crate::model::{Dynamics, StrokePlan, Target};
+
+/// The problem of one stroke and where its targets start.
+#[derive(Clone, Debug)]
+pub struct StrokeProblem {
+    /// The LQT problem, em units.
+    pub problem: Problem,
+    /// The first step of each target, plus the step count at the end (`m + 1` entries).
+    pub boundaries: Vec<usize>,
+    /// Font units per problem unit (`units_per_em`).
+    pub scale: f64,
+}
+
+/// A solved movement in font units, one entry per time step.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Motion {
+    /// Time step, seconds.
+    pub dt: f64,
+    /// Pen positions.
+    pub positions: Vec<[f64; 2]>,
+    /// Pen velocities, font units per second.
+    pub velocities: Vec<[f64; 2]>,
+    /// Pen accelerations, font units per second² (zero for a first-order system).
+    pub accelerations: Vec<[f64; 2]>,
+}
+
+impl Dynamics {
+    /// The integrator chain of these dynamics in the plane (exact zero-order-hold discretisation).
+    pub fn system(&self) -> ductus_mpc::Result<LinearSystem> {
+        LinearSystem::integrator_chain(self.order, 2, self.dt, Discretization::ZeroOrderHold)
+    }
+
+    /// The scalar control weight `r` of eq. 10 in em units.
+    pub fn control_weight(&self, units_per_em: f64) -> ductus_mpc::Result<f64> {
+        displacement_weight(
+            self.max_displacement / units_per_em,
+            self.order,
+            self.segment_time,
+            2,
+        )
+    }
+}
+
+/// Step boundaries of targets with the given durations (seconds) at `dt`: every target gets at
+/// least one step.
+pub(crate) fn boundaries(durations: impl Iterator<Item = f64>, dt: f64) -> Vec<usize> {
+    let mut bounds = vec![0];
+    let mut time = 0.0;
+    for d in durations {
+        time += d;
+        let last = *bounds.last().unwrap_or(&0);
+        bounds.push(((time / dt).round() as usize).max(last + 1));
+    }
+    // One more state than steps of movement, so that the last target is followed too.
+    if let Some(last) = bounds.last_mut() {
+        *last += 1;
+    }
+    bounds
+}
+
+/// The precision `Σ⁻¹` of a target in em units, row-major 2×2.
+pub(crate) fn position_precision(target: &Target, scale: f64) -> [f64; 4] {
+    let c = target.covariance_matrix();
+    let s2 = scale * scale;
+    let (a, b, d) = (c[0][0] / s2, 0.5 * (c[0][1] + c[1][0]) / s2, c[1][1] / s2);
+    let det = a * d - b * b;
+    [d / det, -b / det, -b / det, a / det]
+}
+
+/// Builds the LQT problem of `stroke` under `dynamics`, with durations divided by `speed`.
+pub fn stroke_problem(
+    stroke: &StrokePlan,
+    dynamics: &Dynamics,
+    units_per_em: f64,
+    speed: f64,
+) -> ductus_mpc::Result<StrokeProblem> {
+    if !(speed.is_finite() && speed > 0.0) {
+        return Err(ductus_mpc::Error::InvalidParameter {
+            name: "speed",
+            reason: format!("must be positive and finite, found {speed}"),
+        });
+    }
+    if stroke.targets.is_empty() {
+        return Err(ductus_mpc::Error::NoTargets { what: "stroke" });
+    }
+    let system = dynamics.system()?;
+    let nx = system.state_dim();
+    let scale = units_per_em;
+    let bounds = boundaries(
+        stroke.targets.iter().map(|t| t.duration / speed),
+        dynamics.dt,
+    );
+    let steps = *bounds.last().unwrap_or(&2);
+    let mut builder = Problem::builder(system, steps.max(2));
+    for (i, target) in stroke.targets.iter().enumerate() {
+        let (reference, precision) = tracking_term(target, scale, nx, speed);
+        let end = if i + 1 == stroke.targets.len() {
+            steps.max(2)
+        } else {
+            bounds[i + 1]
+        };
+        builder = builder.track_steps(bounds[i]..end, reference, precision);
+    }
+    let end: Vec<f64> = (0..nx)
+        .map(|k| if k < 2 { 0.0 } else { DEFAULT_END_PRECISION })
+        .collect();
+    builder = builder.track(steps.max(2) - 1, vec![0.0; nx], Matrix::diagonal(&end));
+    let r = dynamics.control_weight(units_per_em)?;
+    builder = builder.control_weight(Matrix::scaled_identity(2, r));
+    let mut start = vec![0.0; nx];
+    start[0] = stroke.targets[0].mean[0] / scale;
+    start[1] = stroke.targets[0].mean[1] / scale;
+    let problem = builder.initial_state(start).build()?;
+    Ok(StrokeProblem {
+        problem,
+        boundaries: bounds,
+        scale,
+    })
+}
+
+/// The reference state and precision of one target (position block, and velocity block when the
+/// target has a velocity; velocities scale with `speed`).
+fn tracking_term(target: &Target, scale: f64, nx: usize, speed: f64) -> (Vec<f64>, Matrix) {
+    let mut reference = vec![0.0; nx];
+    reference[0] = target.mean[0] / scale;
+    reference[1] = target.mean[1] / scale;
+    let mut q = Matrix::zeros(nx, nx);
+    let p = position_precision(target, scale);
+    q.set(0, 0, p[0]);
+    q.set(0, 1, p[1]);
+    q.set(1, 0, p[2]);
+    q.set(1, 1, p[3]);
+    if let Some(v) = target.velocity.filter(|_| nx >= 4) {
+        let sd = v.sd * speed / scale;
+        reference[2] = v.mean[0] * speed / scale;
+        reference[3] = v.mean[1] * speed / scale;
+        q.set(2, 2, 1.0 / (sd * sd));
+        q.set(3, 3, 1.0 / (sd * sd));
+    }
+    (reference, q)
+}
+
+impl StrokeProblem {
+    /// Solves for the mean movement (the iterative solver), in font units.
+    pub fn mean(&self) -> ductus_mpc::Result<Motion> {
+        let riccati = Riccati::new(&self.problem)?;
+        Ok(Motion::from_trajectory(&riccati.rollout(), self.scale))
+    }
+}
+
+impl Motion {
+    /// A trajectory in em units as a motion in font units.
+    pub fn from_trajectory(trajectory: &Trajectory, scale: f64) -> Self {
+        let block = |t: usize, k: usize| -> [f64; 2] {
+            let s = trajectory.state(t);
+            match s.get(2 * k..2 * k + 2) {
+                Some(v) => [v[0] * scale, v[1] * scale],
+                None => [0.0, 0.0],
+            }
+        };
+        let n = trajectory.steps();
+        Self {
+            dt: trajectory.dt(),
+            positions: (0..n).map(|t| block(t, 0)).collect(),
+            velocities: (0..n).map(|t| block(t, 1)).collect(),
+            accelerations: (0..n).map(|t| block(t, 2)).collect(),
+        }
+    }
+
+    /// Number of time steps.
+    pub fn len(&self) -> usize {
+        self.positions.len()
+    }
+
+    /// Whether the motion has no step.
+    pub fn is_empty(&self) -> bool {
+        self.positions.is_empty()
+    }
+}
