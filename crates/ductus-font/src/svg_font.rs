@@ -1,11 +1,317 @@
-//! Reader stub.
+//! SVG 1.1 fonts: `<font>`, `<font-face>`, `<glyph>` (the Hershey Text and EMS single-line
+//! fonts).
+//!
+//! # What is read
+//!
+//! - The first `<font>` element: its `horiz-adv-x` is the default advance, its `id` the name
+//!   when `<font-face>` has no `font-family`.
+//! - `<font-face>`: `font-family`, `units-per-em` (default 1000, as in SVG 1.1), `ascent`,
+//!   `descent` (either sign: the descender is −|descent|). Missing ascent/descent are measured
+//!   as the top/bottom of the glyphs.
+//! - x-height and cap height are measured as the top of the glyphs `x` and `H` when the font has
+//!   them, and taken from `x-height` / `cap-height` otherwise: the Hershey Text and EMS fonts
+//!   all declare the same template values (cap height 500, x-height 300) whatever the design
+//!   (Hershey Sans 1 `H` reaches 662, its `x` 441).
+//! - Every `<glyph>` whose `unicode` is one character (entities are resolved by the XML
+//!   parser): `glyph-name`, `horiz-adv-x` (falling back to the font's), and the path `d`, split
+//!   into one pen path per subpath. Glyphs whose `unicode` has several characters (ligatures)
+//!   or none are skipped; when two glyphs map the same character the first wins, as in SVG 1.1
+//!   glyph selection. `<missing-glyph>` is ignored.
+//! - `<hkern>` with one-character `u1` and `u2` gives kerning −k (SVG kerning narrows the pair
+//!   by k); lists, ranges and glyph-name kerning (`g1`, `g2`) are not read.
+//! - The licence is the text of `<metadata>`, trimmed, when present.
+//!
+//! SVG font glyphs are already in the font coordinate system (y up, baseline at 0), so the
+//! paths are not transformed.
+//!
+//! ```
+//! let svg = r#"<svg xmlns="http://www.w3.org/2000/svg"><defs>
+//!   <font id="Demo" horiz-adv-x="500"><font-face units-per-em="1000" ascent="800" descent="-200"/>
+//!     <glyph unicode="l" d="M 100 0 L 100 700"/>
+//!     <glyph unicode="=" horiz-adv-x="600" d="M 50 200 L 550 200 M 50 400 L 550 400"/>
+//!   </font></defs></svg>"#;
+//! let font = ductus_font::svg_font::read(svg)?;
+//! assert_eq!(font.glyph('l').unwrap().advance, 500.0);
+//! assert_eq!(font.glyph('=').unwrap().paths.len(), 2);
+//! # Ok::<(), ductus_font::Error>(())
+//! ```
 
-use crate::{Error, GlyphSource, Result};
+use std::collections::BTreeMap;
 
-/// Reads the source.
+use kurbo::{BezPath, PathEl, Shape};
+use roxmltree::{Document, Node, ParsingOptions};
+
+use crate::{
+    Error, GlyphSource, MAX_GLYPHS, MAX_SOURCE_BYTES, Metrics, Result, SourceFormat, SourceGlyph,
+};
+
+/// The SVG namespace; elements without a namespace are accepted too.
+pub(crate) const SVG_NS: &str = "http://www.w3.org/2000/svg";
+
+/// Units per em when `<font-face>` does not say (the SVG 1.1 default).
+pub const DEFAULT_UNITS_PER_EM: f64 = 1000.0;
+
+/// Most XML nodes parsed from one file: the largest SVG fonts in use have a few thousand glyphs
+/// (a node or two each); this bounds memory on hostile input.
+pub(crate) const MAX_XML_NODES: u32 = 1_000_000;
+
+/// Reads an SVG 1.1 font.
+///
+/// Errors: [`Error::SvgFont`] for text that is not XML, has no `<font>`, or has unreadable
+/// numbers; [`Error::Path`] (naming the glyph) for bad or non-finite path data;
+/// [`Error::NoGlyphs`] when no glyph maps a single character; [`Error::TooLarge`] beyond
+/// [`MAX_SOURCE_BYTES`] or [`MAX_GLYPHS`].
 pub fn read(text: &str) -> Result<GlyphSource> {
-    let _ = text;
-    Err(Error::NoGlyphs {
-        reason: "not implemented yet".to_owned(),
+    let doc = parse_xml(text).map_err(|reason| Error::SvgFont { reason })?;
+    let font = doc
+        .descendants()
+        .find(|n| is_svg(n, "font"))
+        .ok_or_else(|| Error::SvgFont {
+            reason: "there is no <font> element".to_owned(),
+        })?;
+    let face = font.children().find(|n| is_svg(n, "font-face"));
+    let default_advance = number(font, "horiz-adv-x")?;
+    let (glyphs, skipped) = glyphs(font, default_advance)?;
+    if glyphs.is_empty() {
+        return Err(Error::NoGlyphs {
+            reason: format!(
+                "the SVG font has no <glyph> mapping a single character ({skipped} skipped)"
+            ),
+        });
+    }
+    let metrics = metrics(face, &glyphs)?;
+    let name = face
+        .and_then(|f| f.attribute("font-family"))
+        .or_else(|| font.attribute("id"))
+        .unwrap_or("SVG font")
+        .to_owned();
+    let kerning = kerning(font)?;
+    let licence = doc
+        .descendants()
+        .find(|n| is_svg(n, "metadata"))
+        .map(all_text)
+        .filter(|t| !t.is_empty());
+    Ok(GlyphSource {
+        name,
+        format: SourceFormat::SvgFont,
+        licence,
+        metrics,
+        glyphs,
+        kerning,
     })
 }
+
+/// Parses XML with a DTD allowed (the fonts carry the SVG 1.1 DOCTYPE) and a node limit.
+pub(crate) fn parse_xml(text: &str) -> std::result::Result<Document<'_>, String> {
+    if text.len() > MAX_SOURCE_BYTES {
+        return Err(format!(
+            "the file has {} bytes, more than the limit of {MAX_SOURCE_BYTES}",
+            text.len()
+        ));
+    }
+    let options = ParsingOptions {
+        allow_dtd: true,
+        nodes_limit: MAX_XML_NODES,
+        ..ParsingOptions::default()
+    };
+    Document::parse_with_options(text, options).map_err(|e| format!("not well-formed XML: {e}"))
+}
+
+/// Whether `node` is the SVG element `name` (in the SVG namespace or in none).
+pub(crate) fn is_svg(node: &Node<'_, '_>, name: &str) -> bool {
+    node.is_element()
+        && node.tag_name().name() == name
+        && node.tag_name().namespace().is_none_or(|ns| ns == SVG_NS)
+}
+
+/// The text of a node and its descendants, trimmed.
+fn all_text(node: Node<'_, '_>) -> String {
+    let text: String = node
+        .descendants()
+        .filter(Node::is_text)
+        .filter_map(|n| n.text())
+        .collect();
+    text.trim().to_owned()
+}
+
+/// A finite number attribute, if present.
+fn number(node: Node<'_, '_>, attribute: &str) -> Result<Option<f64>> {
+    let Some(value) = node.attribute(attribute) else {
+        return Ok(None);
+    };
+    match value.trim().parse::<f64>() {
+        Ok(v) if v.is_finite() => Ok(Some(v)),
+        _ => Err(Error::SvgFont {
+            reason: format!(
+                "<{}> attribute {attribute}=\"{value}\" is not a finite number",
+                node.tag_name().name()
+            ),
+        }),
+    }
+}
+
+/// The single character of a `unicode` (or `u1`/`u2`) value, if it is one character.
+fn single_char(value: &str) -> Option<char> {
+    let mut chars = value.chars();
+    match (chars.next(), chars.next()) {
+        (Some(c), None) => Some(c),
+        _ => None,
+    }
+}
+
+/// The glyphs by character, and the number of glyphs skipped (ligatures, no `unicode`).
+fn glyphs(
+    font: Node<'_, '_>,
+    default_advance: Option<f64>,
+) -> Result<(BTreeMap<char, SourceGlyph>, usize)> {
+    let mut glyphs = BTreeMap::new();
+    let mut skipped = 0;
+    for node in font.children().filter(|n| is_svg(n, "glyph")) {
+        let Some(c) = node.attribute("unicode").and_then(single_char) else {
+            skipped += 1;
+            continue;
+        };
+        if glyphs.contains_key(&c) {
+            continue;
+        }
+        if glyphs.len() >= MAX_GLYPHS {
+            return Err(Error::TooLarge {
+                what: "the number of SVG font glyphs".to_owned(),
+                limit: MAX_GLYPHS,
+            });
+        }
+        let name = node.attribute("glyph-name").map(str::to_owned);
+        let label = name.clone().unwrap_or_else(|| format!("{c:?}"));
+        let advance = number(node, "horiz-adv-x")?
+            .or(default_advance)
+            .ok_or_else(|| Error::Path {
+                glyph: label.clone(),
+                reason: "no horiz-adv-x on the glyph or the font".to_owned(),
+            })?;
+        let paths = match node.attribute("d") {
+            Some(d) => pen_paths(d).map_err(|reason| Error::Path {
+                glyph: label,
+                reason,
+            })?,
+            None => Vec::new(),
+        };
+        glyphs.insert(
+            c,
+            SourceGlyph {
+                name,
+                advance,
+                paths,
+            },
+        );
+    }
+    Ok((glyphs, skipped))
+}
+
+/// Parses SVG path data into pen paths, one per subpath, all coordinates finite.
+pub(crate) fn pen_paths(d: &str) -> std::result::Result<Vec<BezPath>, String> {
+    if let Some((at, c)) = d
+        .char_indices()
+        .find(|(_, c)| !(c.is_ascii_alphanumeric() || " \t\r\n\x0c,.+-".contains(*c)))
+    {
+        return Err(format!(
+            "unexpected character {c:?} at byte {at} of the path data"
+        ));
+    }
+    let path = BezPath::from_svg(d).map_err(|e| format!("bad path data: {e}"))?;
+    let finite = path
+        .elements()
+        .iter()
+        .all(|el| el_points(*el).iter().all(|p| p.is_finite()));
+    if !finite {
+        return Err("the path data has a non-finite coordinate".to_owned());
+    }
+    Ok(split_subpaths(&path))
+}
+
+/// The points of one path element.
+fn el_points(el: PathEl) -> Vec<kurbo::Point> {
+    match el {
+        PathEl::MoveTo(p) | PathEl::LineTo(p) => vec![p],
+        PathEl::QuadTo(a, b) => vec![a, b],
+        PathEl::CurveTo(a, b, c) => vec![a, b, c],
+        PathEl::ClosePath => Vec::new(),
+    }
+}
+
+/// Splits a path into its subpaths, dropping those that draw nothing (a lone move).
+pub(crate) fn split_subpaths(path: &BezPath) -> Vec<BezPath> {
+    let mut paths = Vec::new();
+    let mut current = BezPath::new();
+    let mut flush = |current: &mut BezPath| {
+        if current.elements().len() > 1 {
+            paths.push(std::mem::take(current));
+        } else {
+            current.truncate(0);
+        }
+    };
+    for el in path.elements() {
+        if matches!(el, PathEl::MoveTo(_)) {
+            flush(&mut current);
+        }
+        current.push(*el);
+        if matches!(el, PathEl::ClosePath) {
+            flush(&mut current);
+        }
+    }
+    flush(&mut current);
+    paths
+}
+
+/// Vertical extent (bottom, top) of some glyphs' paths, if they have any.
+fn extent<'a>(glyphs: impl IntoIterator<Item = &'a SourceGlyph>) -> Option<(f64, f64)> {
+    glyphs
+        .into_iter()
+        .flat_map(|g| &g.paths)
+        .map(Shape::bounding_box)
+        .fold(None, |acc, r| match acc {
+            None => Some((r.y0, r.y1)),
+            Some((lo, hi)) => Some((f64::min(lo, r.y0), f64::max(hi, r.y1))),
+        })
+}
+
+/// The metrics (see the module documentation).
+fn metrics(face: Option<Node<'_, '_>>, glyphs: &BTreeMap<char, SourceGlyph>) -> Result<Metrics> {
+    let declared = |attribute: &str| match face {
+        Some(f) => number(f, attribute),
+        None => Ok(None),
+    };
+    let units_per_em = declared("units-per-em")?.unwrap_or(DEFAULT_UNITS_PER_EM);
+    if units_per_em <= 0.0 {
+        return Err(Error::SvgFont {
+            reason: format!("units-per-em {units_per_em} is not positive"),
+        });
+    }
+    let (bottom, top) = extent(glyphs.values()).unwrap_or((0.0, 0.0));
+    let top_of = |c: char| glyphs.get(&c).and_then(|g| extent([g])).map(|(_, hi)| hi);
+    Ok(Metrics {
+        units_per_em,
+        ascender: declared("ascent")?.unwrap_or(top),
+        descender: declared("descent")?.map_or(bottom, |d| -d.abs()),
+        x_height: top_of('x').or(declared("x-height")?),
+        cap_height: top_of('H').or(declared("cap-height")?),
+    })
+}
+
+/// Single-character pair kerning from `<hkern>`.
+fn kerning(font: Node<'_, '_>) -> Result<BTreeMap<(char, char), f64>> {
+    let mut kerning = BTreeMap::new();
+    for node in font.children().filter(|n| is_svg(n, "hkern")) {
+        let (Some(left), Some(right), Some(k)) = (
+            node.attribute("u1").and_then(single_char),
+            node.attribute("u2").and_then(single_char),
+            number(node, "k")?,
+        ) else {
+            continue;
+        };
+        kerning.entry((left, right)).or_insert(-k);
+    }
+    Ok(kerning)
+}
+
+#[cfg(test)]
+mod tests;
