@@ -11,9 +11,118 @@ pub fn hausdorff(a: &[Point], b: &[Point]) -> f64 {
 
 /// The largest distance from a vertex of `from` to the polyline `to`.
 pub fn directed(from: &[Point], to: &[Point]) -> f64 {
-    from.iter()
-        .map(|&p| distance_to_polyline(p, to))
-        .fold(0.0, f64::max)
+    let index = PolylineIndex::new(to);
+    from.iter().map(|&p| index.distance(p)).fold(0.0, f64::max)
+}
+
+/// A polyline's segments bucketed in a uniform grid, for nearest-distance queries that look at
+/// the segments near the query point only.
+#[derive(Clone, Debug)]
+pub struct PolylineIndex {
+    points: Vec<Point>,
+    origin: Point,
+    cell: f64,
+    columns: usize,
+    rows: usize,
+    /// Segment indices per cell, row-major (`cells[r * columns + c]`).
+    cells: Vec<Vec<u32>>,
+}
+
+/// Cells per side of the grid at most.
+const GRID_SIDE: usize = 64;
+
+impl PolylineIndex {
+    /// Indexes the polyline through `points`.
+    pub fn new(points: &[Point]) -> Self {
+        let points = points.to_vec();
+        let mut lo = Point::new(f64::INFINITY, f64::INFINITY);
+        let mut hi = Point::new(f64::NEG_INFINITY, f64::NEG_INFINITY);
+        for p in &points {
+            lo = Point::new(lo.x.min(p.x), lo.y.min(p.y));
+            hi = Point::new(hi.x.max(p.x), hi.y.max(p.y));
+        }
+        let extent = (hi.x - lo.x).max(hi.y - lo.y);
+        let mut index = Self {
+            points,
+            origin: lo,
+            cell: 1.0,
+            columns: 0,
+            rows: 0,
+            cells: Vec::new(),
+        };
+        if index.points.len() < 3 || !(extent.is_finite() && extent > 0.0) {
+            return index;
+        }
+        // About one segment per cell, within the grid limit.
+        let side = ((index.points.len() as f64).sqrt().ceil() as usize).clamp(1, GRID_SIDE);
+        index.cell = extent / side as f64;
+        index.columns = ((hi.x - lo.x) / index.cell).floor() as usize + 1;
+        index.rows = ((hi.y - lo.y) / index.cell).floor() as usize + 1;
+        index.cells = vec![Vec::new(); index.columns * index.rows];
+        for i in 0..index.points.len() - 1 {
+            let (a, b) = (index.points[i], index.points[i + 1]);
+            let (c0, r0) = index.cell_of(Point::new(a.x.min(b.x), a.y.min(b.y)));
+            let (c1, r1) = index.cell_of(Point::new(a.x.max(b.x), a.y.max(b.y)));
+            for r in r0..=r1 {
+                for c in c0..=c1 {
+                    index.cells[r * index.columns + c].push(i as u32);
+                }
+            }
+        }
+        index
+    }
+
+    /// The cell holding `p`, or the nearest cell when `p` is outside the grid.
+    fn cell_of(&self, p: Point) -> (usize, usize) {
+        let c = ((p.x - self.origin.x) / self.cell).floor();
+        let r = ((p.y - self.origin.y) / self.cell).floor();
+        (
+            c.clamp(0.0, (self.columns - 1) as f64) as usize,
+            r.clamp(0.0, (self.rows - 1) as f64) as usize,
+        )
+    }
+
+    fn segment_distance(&self, i: usize, p: Point) -> f64 {
+        segment_distance(self.points[i], self.points[i + 1], p)
+    }
+
+    /// Distance from `p` to the polyline (infinite when it is empty).
+    ///
+    /// Searches rings of cells around `p`'s cell (or the cell nearest to `p`): a segment in ring
+    /// `k` is at least `(k − 1)·cell` from the projection of `p` onto the grid, hence from `p`.
+    pub fn distance(&self, p: Point) -> f64 {
+        if self.cells.is_empty() {
+            return distance_to_polyline(p, &self.points);
+        }
+        let (pc, pr) = self.cell_of(p);
+        let mut best = f64::INFINITY;
+        for ring in 0..=self.columns.max(self.rows) {
+            let (r0, r1) = (pr.saturating_sub(ring), (pr + ring).min(self.rows - 1));
+            let (c0, c1) = (pc.saturating_sub(ring), (pc + ring).min(self.columns - 1));
+            for r in r0..=r1 {
+                for c in c0..=c1 {
+                    if r.abs_diff(pr) != ring && c.abs_diff(pc) != ring {
+                        continue;
+                    }
+                    for &i in &self.cells[r * self.columns + c] {
+                        best = best.min(self.segment_distance(i as usize, p));
+                    }
+                }
+            }
+            if best <= ring as f64 * self.cell {
+                break;
+            }
+        }
+        best
+    }
+}
+
+fn segment_distance(a: Point, b: Point, p: Point) -> f64 {
+    if a == b {
+        p.distance(a)
+    } else {
+        Line::new(a, b).nearest(p, 1e-12).distance_sq.sqrt()
+    }
 }
 
 /// Distance from `p` to the polyline `to` (infinite when `to` is empty).
@@ -122,6 +231,28 @@ mod tests {
         assert!((hausdorff(&a, &c) - 2.0).abs() < 1e-12);
         assert!((directed(&a, &c)).abs() < 1e-12);
         assert!(hausdorff(&a, &[]).is_infinite());
+    }
+
+    /// The grid index gives exactly the brute-force distance, inside and outside the polyline's
+    /// box.
+    #[test]
+    fn index_matches_brute_force() {
+        let spiral: Vec<Point> = (0..400)
+            .map(|k| {
+                let t = k as f64 * 0.05;
+                Point::new((1.0 + 0.1 * t) * t.cos(), (1.0 + 0.1 * t) * t.sin())
+            })
+            .collect();
+        let index = PolylineIndex::new(&spiral);
+        for k in 0..2000 {
+            let t = k as f64 * 0.37;
+            let p = Point::new(6.0 * (t * 1.3).sin() + 0.5 * t.cos(), 6.0 * (t * 0.7).cos());
+            let fast = index.distance(p);
+            let slow = distance_to_polyline(p, &spiral);
+            assert!((fast - slow).abs() <= 1e-12, "{p:?}: {fast} vs {slow}");
+        }
+        let far = Point::new(100.0, -50.0);
+        assert!((index.distance(far) - distance_to_polyline(far, &spiral)).abs() <= 1e-12);
     }
 
     /// An ellipse traced with the harmonic parametrisation obeys the power law with β = 1/3

@@ -24,7 +24,7 @@ use ductus_font::{GlyphSource, PenStroke, StrokeKind};
 use ductus_mpc::{Matrix, Riccati};
 use kurbo::Point;
 
-use crate::measure::hausdorff;
+use crate::measure::{PolylineIndex, hausdorff};
 use crate::model::{Anchor, Dynamics, Ellipse, GlyphPlan, GlyphSet, Metrics, StrokePlan, Target};
 use crate::solve::{Motion, position_precision, stroke_problem};
 use crate::{Error, FORMAT, Result, VERSION};
@@ -47,6 +47,12 @@ const DOT_TIME: f64 = 0.06;
 /// target's share of the steps: enough to keep means that barely move the pen (a target whose
 /// period the pen mostly spends braking) in place, too little to bend the fit.
 const MEAN_PULL: f64 = 1e-3;
+
+/// Weight of the last step in the fit, relative to all steps together: the pen lifts there.
+const END_WEIGHT: f64 = 0.25;
+
+/// Most targets added per refinement pass.
+const REFINE_BATCH: usize = 6;
 
 /// Closest that a target added for fidelity may be to another, em.
 const MIN_REFINE_GAP: f64 = 0.01;
@@ -86,7 +92,7 @@ impl Default for FitOptions {
             },
             sigma_along: 0.03,
             sigma_across: 0.012,
-            segment_time: 0.12,
+            segment_time: 0.22,
         }
     }
 }
@@ -299,27 +305,91 @@ fn fit_line(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> 
     let kappa = curvature(&samples, spacing, CURVATURE_SMOOTHING);
     let salient = salient::salient_points(&kappa, spacing);
     let clock = timing::Clock::new(&samples, &kappa, spacing, &salient, options);
+    let source = PolylineIndex::new(&line.points);
     let tolerance = options.tolerance();
     let mut points = salient;
     let mut best: Option<EmFit> = None;
     loop {
-        let fit = fit_means(&samples, spacing, &kappa, &points, &clock, options)?;
-        let worst = worst_point(&fit.motion, &samples, &line.points, &clock, spacing);
-        let improved = best.as_ref().is_none_or(|b| fit.deviation < b.deviation);
+        let mut fit = fit_means(&samples, spacing, &points, &clock, options)?;
+        let misses = misses(&fit.motion, &samples, &source, &clock, spacing);
+        fit.deviation = misses.iter().copied().fold(0.0, f64::max);
         let done = fit.deviation <= tolerance || points.len() >= options.max_targets;
-        if improved {
+        let next =
+            (!done).then(|| refine(&points, &misses, spacing, tolerance, options.max_targets));
+        if best.as_ref().is_none_or(|b| fit.deviation < b.deviation) {
             best = Some(fit);
         }
-        if done {
-            break;
-        }
-        match insert_point(&points, worst) {
-            Some(next) => points = next,
+        match next.flatten() {
+            Some(more) => points = more,
             None => break,
         }
     }
     // `best` is set by the first pass of the loop.
     best.ok_or(ductus_mpc::Error::NoTargets { what: "stroke" })
+}
+
+/// How far the mean misses the stroke around each stroke sample: the larger of the sample's
+/// distance to the mean's path and the distance to the stroke of the pen at the time it should
+/// pass the sample. Its maximum is the Hausdorff distance of the two paths.
+fn misses(
+    motion: &Motion,
+    samples: &[Point],
+    source: &PolylineIndex,
+    clock: &timing::Clock,
+    spacing: f64,
+) -> Vec<f64> {
+    let path: Vec<Point> = motion
+        .positions
+        .iter()
+        .map(|p| Point::new(p[0], p[1]))
+        .collect();
+    let mean = PolylineIndex::new(&path);
+    let mut out: Vec<f64> = samples.iter().map(|&p| mean.distance(p)).collect();
+    for (t, &p) in path.iter().enumerate() {
+        let s = clock.arclength_at(t as f64 * motion.dt);
+        let k = ((s / spacing).round() as usize).min(out.len() - 1);
+        out[k] = out[k].max(source.distance(p));
+    }
+    out
+}
+
+/// The salient points with targets added at the worst misses above `tolerance` (local maxima at
+/// least [`salient::MIN_SALIENT_GAP`] apart, at most [`REFINE_BATCH`] at a time), or `None` when
+/// no target can be added.
+fn refine(
+    points: &[f64],
+    misses: &[f64],
+    spacing: f64,
+    tolerance: f64,
+    max_targets: usize,
+) -> Option<Vec<f64>> {
+    let mut peaks: Vec<(f64, f64)> = (0..misses.len())
+        .filter(|&k| {
+            misses[k] > tolerance
+                && (k == 0 || misses[k] >= misses[k - 1])
+                && (k + 1 == misses.len() || misses[k] >= misses[k + 1])
+        })
+        .map(|k| (misses[k], k as f64 * spacing))
+        .collect();
+    peaks.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let mut out = points.to_vec();
+    let mut added: Vec<f64> = Vec::new();
+    for (_, s) in peaks {
+        if added.len() >= REFINE_BATCH || out.len() >= max_targets {
+            break;
+        }
+        if added
+            .iter()
+            .any(|a| (a - s).abs() < salient::MIN_SALIENT_GAP)
+        {
+            continue;
+        }
+        if let Some(next) = insert_point(&out, s) {
+            added.push(s);
+            out = next;
+        }
+    }
+    (!added.is_empty()).then_some(out)
 }
 
 /// Adds `s` to the sorted salient points, or the middle of its segment when `s` is too close to
@@ -341,47 +411,14 @@ fn insert_point(points: &[f64], s: f64) -> Option<Vec<f64>> {
     Some(out)
 }
 
-/// The arclength where the mean is furthest from the stroke: either the stroke sample furthest
-/// from the mean, or the point the pen should have been at when it was furthest from the stroke.
-fn worst_point(
-    motion: &Motion,
-    samples: &[Point],
-    source: &[Point],
-    clock: &timing::Clock,
-    spacing: f64,
-) -> f64 {
-    use crate::measure::distance_to_polyline;
-    let path: Vec<Point> = motion
-        .positions
-        .iter()
-        .map(|p| Point::new(p[0], p[1]))
-        .collect();
-    let (mut best, mut at) = (-1.0, 0.0);
-    for (k, &p) in samples.iter().enumerate() {
-        let d = distance_to_polyline(p, &path);
-        if d > best {
-            (best, at) = (d, k as f64 * spacing);
-        }
-    }
-    for (t, &p) in path.iter().enumerate() {
-        let d = distance_to_polyline(p, source);
-        if d > best {
-            (best, at) = (d, clock.arclength_at(t as f64 * motion.dt));
-        }
-    }
-    at
-}
-
 /// Builds the targets at `points` (arclengths), fits their means, and measures the result.
 fn fit_means(
     samples: &[Point],
     spacing: f64,
-    kappa: &[f64],
     points: &[f64],
     clock: &timing::Clock,
     options: &FitOptions,
 ) -> ductus_mpc::Result<EmFit> {
-    let _ = kappa;
     let at = |s: f64| {
         let k = ((s / spacing).round() as usize).min(samples.len() - 1);
         (samples[k], tangent(samples, k))
@@ -445,10 +482,23 @@ fn fit_means(
     let mut normal = Matrix::zeros(unknowns, unknowns);
     let mut rhs = vec![0.0; unknowns];
     let pull = MEAN_PULL * n as f64 / m as f64;
+    // The end of the stroke is where the pen lifts: it must be reached, not averaged away.
+    let weight: Vec<f64> = (0..n)
+        .map(|t| {
+            if t + 1 == n {
+                END_WEIGHT * n as f64
+            } else {
+                1.0
+            }
+        })
+        .collect();
     for j in 0..unknowns {
         for k in j..unknowns {
             let v: f64 = (0..n)
-                .map(|t| design[j][t][0] * design[k][t][0] + design[j][t][1] * design[k][t][1])
+                .map(|t| {
+                    weight[t]
+                        * (design[j][t][0] * design[k][t][0] + design[j][t][1] * design[k][t][1])
+                })
                 .sum();
             normal.set(j, k, v);
             normal.set(k, j, v);
@@ -460,7 +510,7 @@ fn fit_means(
             targets[j / 2].mean[1]
         };
         rhs[j] = (0..n)
-            .map(|t| design[j][t][0] * wanted[t].x + design[j][t][1] * wanted[t].y)
+            .map(|t| weight[t] * (design[j][t][0] * wanted[t].x + design[j][t][1] * wanted[t].y))
             .sum::<f64>()
             + pull * prior;
     }
@@ -475,15 +525,10 @@ fn fit_means(
     }
     // The movement of the fitted means, solved afresh (not from the design), as a user gets it.
     let motion = stroke_problem(&em_plan(targets.clone()), &dynamics, 1.0, 1.0)?.mean()?;
-    let path: Vec<Point> = motion
-        .positions
-        .iter()
-        .map(|p| Point::new(p[0], p[1]))
-        .collect();
-    let deviation = hausdorff(&path, samples);
+    // The caller measures the deviation against the source.
     Ok(EmFit {
         targets,
-        deviation,
+        deviation: f64::INFINITY,
         motion,
     })
 }
