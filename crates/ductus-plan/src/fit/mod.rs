@@ -87,7 +87,7 @@ impl Default for FitOptions {
             dynamics: Dynamics {
                 order: 4,
                 dt: 0.01,
-                max_displacement: 0.01,
+                max_displacement: 0.05,
                 segment_time: 0.15,
             },
             sigma_along: 0.03,
