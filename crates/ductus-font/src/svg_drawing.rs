@@ -3,8 +3,9 @@
 //!
 //! The geometry comes from usvg, so every shape (`path`, `line`, `polyline`, `rect`, `circle`,
 //! …), `use` and transform is resolved. Each subpath of each shape is one pen stroke, in the
-//! order and direction it was drawn. Text, images and elements usvg does not render (inside
-//! `<defs>`, `display="none"`) are ignored.
+//! order and direction it was drawn. Text, images, elements usvg does not render (inside
+//! `<defs>`, `display="none"`) and invisible paths (`visibility="hidden"`, or neither fill nor
+//! stroke) are ignored.
 //!
 //! # Which glyph a path belongs to
 //!
@@ -64,7 +65,7 @@ use std::collections::{BTreeMap, HashMap};
 use kurbo::{Affine, BezPath, Point, Rect, Shape};
 use roxmltree::{Document, Node as XmlNode};
 
-use crate::svg_font::{is_svg, parse_xml, split_subpaths};
+use crate::svg_font::{is_finite, is_svg, parse_xml, split_subpaths};
 use crate::{Error, GlyphSource, MAX_GLYPHS, Metrics, Result, SourceFormat, SourceGlyph};
 
 /// The side bearing (each side of a glyph) when the drawing does not give one, in ems.
@@ -83,7 +84,7 @@ const DC_NS: &str = "http://purl.org/dc/elements/1.1/";
 /// the baseline when the drawing gives none.
 const FLAT_BOTTOMED: &str = "abdefhiklmnrstuvwxzABCDEFGHIKLMNPRTUVWXYZ0123456789";
 
-/// Most unnamed path ids listed in an error.
+/// Most unnamed path ids listed in an error: enough to find them, short enough to read.
 const MAX_LISTED_IDS: usize = 10;
 
 /// Reads an SVG drawing into glyphs (see the module documentation for the rules).
@@ -406,6 +407,8 @@ fn collect(
                 let name = names.get(g.id()).or(inherited);
                 collect(g, name, to_user, names, drawn)?;
             }
+            // Hidden paths (`visibility="hidden"`, or neither fill nor stroke) are not strokes.
+            usvg::Node::Path(path) if !path.is_visible() => {}
             usvg::Node::Path(path) => {
                 let mut geometry = to_kurbo(path.data());
                 geometry.apply_affine(to_user * affine(path.abs_transform()));
@@ -440,11 +443,7 @@ fn guide_bbox(group: &usvg::Group, to_user: Affine) -> Option<Rect> {
 
 /// Adds one drawn path to its glyph.
 fn add_path(name: &GlyphName, geometry: BezPath, drawn: &mut Drawn) -> Result<()> {
-    let finite = geometry
-        .elements()
-        .iter()
-        .all(|el| el.end_point().is_none_or(|p| p.is_finite()));
-    if !finite {
+    if !is_finite(&geometry) {
         return Err(Error::Path {
             glyph: name.label.clone(),
             reason: "the path has a non-finite coordinate".to_owned(),

@@ -218,24 +218,20 @@ pub(crate) fn pen_paths(d: &str) -> std::result::Result<Vec<BezPath>, String> {
         ));
     }
     let path = BezPath::from_svg(d).map_err(|e| format!("bad path data: {e}"))?;
-    let finite = path
-        .elements()
-        .iter()
-        .all(|el| el_points(*el).iter().all(|p| p.is_finite()));
-    if !finite {
+    if !is_finite(&path) {
         return Err("the path data has a non-finite coordinate".to_owned());
     }
     Ok(split_subpaths(&path))
 }
 
-/// The points of one path element.
-fn el_points(el: PathEl) -> Vec<kurbo::Point> {
-    match el {
-        PathEl::MoveTo(p) | PathEl::LineTo(p) => vec![p],
-        PathEl::QuadTo(a, b) => vec![a, b],
-        PathEl::CurveTo(a, b, c) => vec![a, b, c],
-        PathEl::ClosePath => Vec::new(),
-    }
+/// Whether every point of a path, control points included, is finite.
+pub(crate) fn is_finite(path: &BezPath) -> bool {
+    path.elements().iter().all(|el| match *el {
+        PathEl::MoveTo(p) | PathEl::LineTo(p) => p.is_finite(),
+        PathEl::QuadTo(a, b) => a.is_finite() && b.is_finite(),
+        PathEl::CurveTo(a, b, c) => a.is_finite() && b.is_finite() && c.is_finite(),
+        PathEl::ClosePath => true,
+    })
 }
 
 /// Splits a path into its subpaths, dropping those that draw nothing (a lone move).

@@ -112,6 +112,24 @@ fn scripts_metrics_and_glyphs() {
 }
 
 #[test]
+fn files_wrapped_at_72_columns_read_the_same() {
+    for (name, text) in FILES {
+        let wrapped: String = text
+            .lines()
+            .flat_map(|line| {
+                let bytes = line.as_bytes();
+                bytes
+                    .chunks(72)
+                    .map(|chunk| format!("{}\n", String::from_utf8_lossy(chunk)))
+                    .collect::<Vec<_>>()
+            })
+            .collect();
+        assert!(wrapped.lines().count() > text.lines().count(), "{name}");
+        assert_eq!(read(&wrapped).unwrap(), read(text).unwrap(), "{name}");
+    }
+}
+
+#[test]
 fn broken_files_give_the_documented_errors() {
     for (name, line) in [
         ("jhf-bad-count.jhf", 2),

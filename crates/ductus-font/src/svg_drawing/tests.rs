@@ -154,6 +154,30 @@ fn without_a_baseline_the_flat_letters_set_it() {
 }
 
 #[test]
+fn coordinates_are_user_units_whatever_the_viewport() {
+    for viewport in [
+        "",
+        r#"width="100" height="50""#,
+        r#"width="100" height="50" preserveAspectRatio="none""#,
+        r#"width="30mm" height="80mm" preserveAspectRatio="xMaxYMin slice""#,
+    ] {
+        let svg = format!(
+            r#"<svg xmlns="http://www.w3.org/2000/svg" viewBox="-5 -5 20 20" {viewport}
+                data-baseline="10" data-side-bearing="1">
+                <path id="l" d="M 2 0 L 2 10"/>
+                <path id="hidden" visibility="hidden" d="M 0 0 L 1 1"/>
+                <path id="invisible" fill="none" d="M 0 0 L 1 1"/>
+            </svg>"#
+        );
+        let font = read(&svg).unwrap_or_else(|e| panic!("{viewport}: {e}"));
+        assert_eq!(font.glyphs.len(), 1, "{viewport}");
+        assert_points(&points(&font, 'l', 0), &[(1.0, 10.0), (1.0, 0.0)]);
+        assert!(close(font.glyph('l').unwrap().advance, 2.0), "{viewport}");
+        assert_eq!(font.metrics.units_per_em, 20.0);
+    }
+}
+
+#[test]
 fn glyph_names() {
     for (name, c) in [
         ("a", Some('a')),
