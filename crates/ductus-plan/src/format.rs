@@ -258,6 +258,16 @@ fn validate_target(path: &str, target: &Target) -> Result<()> {
             finite(&format!("{path}.ellipse.theta"), e.theta)?;
             positive(&format!("{path}.ellipse.a"), e.a)?;
             positive(&format!("{path}.ellipse.b"), e.b)?;
+            let ratio = (e.a / e.b).max(e.b / e.a).powi(2);
+            if ratio > MAX_CONDITION {
+                return invalid(
+                    format!("{path}.ellipse"),
+                    format!(
+                        "covariance is near singular (axes {} and {}: condition number {ratio:e})",
+                        e.a, e.b
+                    ),
+                );
+            }
             // The covariance must be positive definite in floating point too.
             check_spd(&format!("{path}.ellipse"), e.covariance())?;
         }
@@ -280,19 +290,25 @@ fn validate_target(path: &str, target: &Target) -> Result<()> {
     Ok(())
 }
 
-/// Positive definite with a condition number a double can invert (≤ 1e12).
+/// Largest condition number of a covariance: beyond it, its inverse (the precision) carries
+/// fewer than four significant digits in double precision.
+pub const MAX_CONDITION: f64 = 1e12;
+
+/// Positive definite with a condition number of at most [`MAX_CONDITION`].
 fn check_spd(path: &str, c: [[f64; 2]; 2]) -> Result<()> {
     let (a, b, d) = (c[0][0], 0.5 * (c[0][1] + c[1][0]), c[1][1]);
     let mean = 0.5 * (a + d);
     let radius = (0.25 * (a - d) * (a - d) + b * b).sqrt();
-    let (lo, hi) = (mean - radius, mean + radius);
+    let hi = mean + radius;
+    // The small eigenvalue from the determinant: no cancellation.
+    let lo = (a * d - b * b) / hi;
     if !(lo > 0.0 && lo.is_finite() && hi.is_finite()) {
         return invalid(
             path,
             format!("covariance is not positive definite (eigenvalues {lo:e}, {hi:e})"),
         );
     }
-    if hi / lo > 1e12 {
+    if hi / lo > MAX_CONDITION {
         return invalid(
             path,
             format!(

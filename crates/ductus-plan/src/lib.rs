@@ -14,3 +14,6 @@ pub use model::{
     Target, VERSION, VelocityTarget,
 };
 pub use solve::{Motion, StrokeProblem, stroke_problem};
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,4 @@
+//! Tests of plans against real glyph sources and of the format against bad documents.
+
+mod fidelity;
+mod format;
