@@ -9,14 +9,14 @@
 //!    movement (Hershey fonts often split one movement into pieces); a piece whose own ends meet
 //!    is a loop. Ends further apart are a real pen lift and are never joined.
 //! 3. **Orient**: open strokes start from the end a writer starts from (see
-//!    [`HORIZONTAL_DOMINANCE`] and the entry-stroke rule, [`ENTRY_BASELINE_BAND_XH`]); loops start at
+//!    [`HORIZONTAL_DOMINANCE`] and the entry-stroke rule, [`ENTRY_MAX_HEIGHT_XH`]); loops start at
 //!    one o'clock and run counter-clockwise ([`LOOP_START_ANGLE_DEG`]).
 //! 4. **Classify**: small marks above the body (dots, accents) and short bars crossing a stem
 //!    (t, f) are [`StrokeKind::Delayed`], written after the word body (see [`MARK_MAX_SIZE_XH`]
 //!    and [`BAR_MAX_FLATNESS`] for the rules); everything else is [`StrokeKind::Main`].
-//! 5. **Order**: main strokes first, top to bottom, then left to right, by where each starts
-//!    (starts within [`ORDER_BAND_EM`] of each other in height count as level); delayed strokes
-//!    after them, left to right.
+//! 5. **Order**: main strokes first, top to bottom by the top of each stroke, then left to right
+//!    (tops within [`ORDER_BAND_EM`] of each other count as level); delayed strokes after them,
+//!    left to right.
 //!
 //! Geometry is never changed: strokes are only joined, reversed, or split (loops) at a point of
 //! a segment with `subsegment`. The only addition is a straight bridge across a join or closure
@@ -40,7 +40,8 @@ pub use classify::{
 };
 pub use merge::MAX_MERGE_PIECES;
 pub use orient::{
-    ENTRY_BASELINE_BAND_XH, ENTRY_MIN_WINDING, HORIZONTAL_DOMINANCE, LOOP_START_ANGLE_DEG,
+    ENTRY_EDGE_FRACTION, ENTRY_MAX_HEIGHT_XH, ENTRY_MIN_HEIGHT_XH, ENTRY_MIN_WINDING,
+    HORIZONTAL_DOMINANCE, LOOP_START_ANGLE_DEG,
 };
 
 use piece::Piece;
@@ -54,8 +55,9 @@ pub const JOIN_TOLERANCE_EM: f64 = 0.005;
 /// close give no direction. Far below any drawn detail, far above rounding error.
 pub const DEGENERATE_EM: f64 = 1e-9;
 
-/// Strokes starting within this height (in ems) of the highest remaining start are level with
-/// it, and are taken left to right: the two stems of an 'H' start at the same height.
+/// Strokes whose tops are within this height (in ems) of the highest remaining top are level with
+/// it, and are taken left to right: the two stems of an 'H' reach the same height. Likewise, left
+/// sides within this distance count as level, and the start points decide.
 pub const ORDER_BAND_EM: f64 = 0.05;
 
 /// Units per em assumed when the metrics give no usable one (not finite or not positive).
@@ -151,17 +153,37 @@ fn orient(piece: Piece, scale: &Scale) -> Piece {
     }
 }
 
-/// Indices of the pieces in writing order: main strokes top to bottom (level starts, within
-/// [`ORDER_BAND_EM`], left to right; same start, the longer first, as the stem of an 'E' comes
-/// before its top bar), then delayed strokes left to right (ties: higher first).
+/// Indices of the pieces in writing order: main strokes first, then delayed ones.
+///
+/// Main strokes go top to bottom, then left to right, chosen one at a time among those left:
+/// the strokes whose top (of the bounding box) is within [`ORDER_BAND_EM`] of the highest top;
+/// of these, those whose left side is within the band of the leftmost; of these, the one starting
+/// furthest left (the two diagonals of an 'x' share their box, the one starting at the top left
+/// comes first); then the longest; then the earliest in the input. Using the box rather than the
+/// start point keeps strokes that start low (the 'Λ' of an 'A', written up from the baseline)
+/// before lower strokes that start higher (its bar).
+///
+/// Delayed strokes go left to right by the left side of their box (ties: the higher first, then
+/// input order).
 fn writing_order(pieces: &[Piece], kinds: &[StrokeKind], scale: &Scale) -> Vec<usize> {
+    let keys: Vec<OrderKey> = pieces
+        .iter()
+        .map(|p| {
+            let b = p.bbox();
+            OrderKey {
+                top: b.y1,
+                left: b.x0,
+                start_x: p.start().x,
+                length: p.arclen(scale.em),
+            }
+        })
+        .collect();
     let band = ORDER_BAND_EM * scale.em;
-    let lengths: Vec<f64> = pieces.iter().map(|p| p.arclen(scale.em)).collect();
     let mut order = Vec::with_capacity(pieces.len());
     let mut main: Vec<usize> = (0..pieces.len())
         .filter(|&i| kinds[i] == StrokeKind::Main)
         .collect();
-    while let Some(next) = next_main(&main, pieces, &lengths, band, scale.eps) {
+    while let Some(next) = next_main(&main, &keys, band, scale.eps) {
         main.retain(|&i| i != next);
         order.push(next);
     }
@@ -169,39 +191,54 @@ fn writing_order(pieces: &[Piece], kinds: &[StrokeKind], scale: &Scale) -> Vec<u
         .filter(|&i| kinds[i] == StrokeKind::Delayed)
         .collect();
     delayed.sort_by(|&a, &b| {
-        let (pa, pb) = (pieces[a].start(), pieces[b].start());
-        pa.x.total_cmp(&pb.x)
-            .then(pb.y.total_cmp(&pa.y))
+        let (ka, kb) = (&keys[a], &keys[b]);
+        ka.left
+            .total_cmp(&kb.left)
+            .then(kb.top.total_cmp(&ka.top))
             .then(a.cmp(&b))
     });
     order.extend(delayed);
     order
 }
 
-/// The next main stroke: among those starting within `band` of the highest start, the leftmost;
-/// among those starting at the same place, the longest; then the earliest in the input.
-fn next_main(
-    remaining: &[usize],
-    pieces: &[Piece],
-    lengths: &[f64],
-    band: f64,
-    eps: f64,
-) -> Option<usize> {
-    let start = |i: usize| pieces[i].start();
-    let top = remaining
+/// What [`writing_order`] compares.
+#[derive(Clone, Copy, Debug)]
+struct OrderKey {
+    /// Top of the bounding box.
+    top: f64,
+    /// Left side of the bounding box.
+    left: f64,
+    /// x of the start point.
+    start_x: f64,
+    /// Arc length.
+    length: f64,
+}
+
+/// The next main stroke among `remaining`, by the rule of [`writing_order`].
+fn next_main(remaining: &[usize], keys: &[OrderKey], band: f64, eps: f64) -> Option<usize> {
+    let highest = remaining
         .iter()
-        .map(|&i| start(i).y)
+        .map(|&i| keys[i].top)
         .max_by(f64::total_cmp)?;
     let level: Vec<usize> = remaining
         .iter()
         .copied()
-        .filter(|&i| start(i).y >= top - band)
+        .filter(|&i| keys[i].top >= highest - band)
         .collect();
-    let left = level.iter().map(|&i| start(i).x).min_by(f64::total_cmp)?;
-    level
+    let leftmost = min_of(&level, |i| keys[i].left)?;
+    let left: Vec<usize> = level
         .into_iter()
-        .filter(|&i| start(i).x <= left + eps)
-        .min_by(|&a, &b| lengths[b].total_cmp(&lengths[a]).then(a.cmp(&b)))
+        .filter(|&i| keys[i].left <= leftmost + band)
+        .collect();
+    let first_start = min_of(&left, |i| keys[i].start_x)?;
+    left.into_iter()
+        .filter(|&i| keys[i].start_x <= first_start + eps)
+        .min_by(|&a, &b| keys[b].length.total_cmp(&keys[a].length).then(a.cmp(&b)))
+}
+
+/// Smallest value of `f` over `indices`.
+fn min_of(indices: &[usize], f: impl Fn(usize) -> f64) -> Option<f64> {
+    indices.iter().map(|&i| f(i)).min_by(f64::total_cmp)
 }
 
 /// The public form of a finished piece.

@@ -12,9 +12,18 @@ use super::piece::{Piece, with_end, with_start};
 /// chord of a connected script letter (entry at the left, exit at the right) is drawn rightward.
 pub const HORIZONTAL_DOMINANCE: f64 = 1.5;
 
-/// The entry-stroke rule (cursive): the lower end must lie within this fraction of the x-height
-/// from the baseline. Script entry strokes start on or just above the baseline.
-pub const ENTRY_BASELINE_BAND_XH: f64 = 0.2;
+/// The entry-stroke rule (cursive): the lower end must lie at most this many x-heights above
+/// the baseline. Script entry strokes start on the baseline (EMS Allure) or at the joining height
+/// about halfway up (Hershey scripts, 0.55 x-heights).
+pub const ENTRY_MAX_HEIGHT_XH: f64 = 0.6;
+
+/// The entry-stroke rule: the lower end may lie this many x-heights below the baseline.
+pub const ENTRY_MIN_HEIGHT_XH: f64 = -0.2;
+
+/// The entry-stroke rule: each end must lie within this fraction of the stroke's width from its
+/// side of the bounding box: a connected letter enters at its left and leaves at its right. A
+/// slash that turns into a loop at its top ('%' in Hershey fonts) does not.
+pub const ENTRY_EDGE_FRACTION: f64 = 0.25;
 
 /// The entry-stroke rule: the stroke must be at least this many times longer than its chord.
 /// Letter bodies wind (up, round, down, up again); a straight slash '/' does not and is still
@@ -29,9 +38,11 @@ pub const LOOP_START_ANGLE_DEG: f64 = 30.0;
 ///
 /// Rules, first match wins (each depends only on the unordered pair of ends, so reversing the
 /// input never changes the result):
-/// 1. **Entry stroke**: the lower end is the left end, lies near the baseline
-///    ([`ENTRY_BASELINE_BAND_XH`]), the stroke leaves it rising to the right, and the stroke
-///    winds ([`ENTRY_MIN_WINDING`]): a connected script letter, written from its entry stroke.
+/// 1. **Entry stroke**: the lower end is the left end, lies in the lower half of the x-height
+///    band ([`ENTRY_MIN_HEIGHT_XH`]..[`ENTRY_MAX_HEIGHT_XH`]), the stroke leaves it rising to the
+///    right, the ends lie at the left and right sides of the stroke ([`ENTRY_EDGE_FRACTION`]), and
+///    the stroke winds ([`ENTRY_MIN_WINDING`]): a connected script letter, written from its
+///    entry stroke.
 /// 2. **Horizontal**: the chord is [`HORIZONTAL_DOMINANCE`] times wider than tall: left end first.
 /// 3. Otherwise **top end first**.
 pub(super) fn orient_open(piece: Piece, scale: &Scale) -> Piece {
@@ -56,8 +67,13 @@ fn is_entry_stroke(piece: &Piece, scale: &Scale) -> bool {
     };
     let leaving = from_left.entry_tangent(scale.eps);
     let chord = left.distance(right);
+    let bbox = piece.bbox();
+    let edge = ENTRY_EDGE_FRACTION * bbox.width();
     left.y < right.y
-        && left.y.abs() <= ENTRY_BASELINE_BAND_XH * scale.x_height
+        && (ENTRY_MIN_HEIGHT_XH * scale.x_height..=ENTRY_MAX_HEIGHT_XH * scale.x_height)
+            .contains(&left.y)
+        && left.x <= bbox.x0 + edge
+        && right.x >= bbox.x1 - edge
         && leaving.x > 0.0
         && leaving.y > 0.0
         && piece.arclen(scale.em) >= ENTRY_MIN_WINDING * chord

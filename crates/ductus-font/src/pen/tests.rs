@@ -332,6 +332,59 @@ fn cursive_entry_stroke_keeps_left_to_right() {
 }
 
 #[test]
+fn hershey_script_entry_at_joining_height_keeps_left_to_right() {
+    // A Hershey-scripts 'u'-like body: enters at half the x-height, rises to the top, comes down,
+    // and leaves near the x-height at the right: the top end is the right one, yet the writer
+    // starts at the left.
+    let body = polyline(&[
+        (250.0, 480.0),
+        (220.0, 400.0),
+        (200.0, 0.0),
+        (150.0, 0.0),
+        (100.0, 50.0),
+        (150.0, 500.0),
+        (0.0, 250.0),
+    ]);
+    let out = strokes(vec![body.clone()]);
+    assert_point(out[0].entry, (0.0, 250.0));
+    assert_dir(out[0].entry_tangent, (150.0, 250.0));
+    assert_point(out[0].exit, (250.0, 480.0));
+    assert_reversal_invariant(&[body]);
+}
+
+#[test]
+fn slash_turning_into_a_loop_is_not_an_entry_stroke() {
+    // A '%' slash, continued into its upper circle: it ends inside, not at the right side.
+    let slash = polyline(&[
+        (0.0, 0.0),
+        (400.0, 650.0),
+        (250.0, 650.0),
+        (150.0, 550.0),
+        (250.0, 450.0),
+        (200.0, 600.0),
+    ]);
+    let out = strokes(vec![slash]);
+    assert_point(out[0].entry, (200.0, 600.0));
+}
+
+#[test]
+fn a_peak_comes_before_its_bar_though_it_starts_at_the_baseline() {
+    let paths = vec![
+        polyline(&[(-150.0, 250.0), (150.0, 250.0)]),
+        polyline(&[(0.0, 700.0), (250.0, 0.0)]),
+        polyline(&[(0.0, 700.0), (-250.0, 0.0)]),
+    ];
+    let out = strokes(paths.clone());
+    assert_eq!(kinds(&out), [StrokeKind::Main; 2]);
+    // The two diagonals meet at the apex: one movement, up the left side and down the right.
+    assert_point(out[0].entry, (-250.0, 0.0));
+    assert_point(out[0].exit, (250.0, 0.0));
+    assert_point(out[1].entry, (-150.0, 250.0));
+    assert_geometry_kept(&paths, &out, 1e-9);
+    assert_reversal_invariant(&paths);
+}
+
+#[test]
 fn straight_slash_is_drawn_from_the_top() {
     let out = strokes(vec![polyline(&[(0.0, 0.0), (300.0, 700.0)])]);
     assert_point(out[0].entry, (300.0, 700.0));
