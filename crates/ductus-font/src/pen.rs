@@ -38,7 +38,6 @@ pub use classify::{
     BAR_CROSS_MARGIN, BAR_MAX_FLATNESS, BAR_MAX_WIDTH_XH, BAR_STEM_RATIO, MARK_DOMINANCE,
     MARK_MAX_SIZE_XH, MARK_MIN_BOTTOM_XH, MARK_OVERLAP_XH, STEM_END_MARGIN,
 };
-pub use merge::MAX_MERGE_PIECES;
 pub use orient::{
     ENTRY_EDGE_FRACTION, ENTRY_MAX_HEIGHT_XH, ENTRY_MIN_HEIGHT_XH, ENTRY_MIN_WINDING,
     HORIZONTAL_DOMINANCE, LOOP_START_ANGLE_DEG,
@@ -59,6 +58,17 @@ pub const DEGENERATE_EM: f64 = 1e-9;
 /// it, and are taken left to right: the two stems of an 'H' reach the same height. Likewise, left
 /// sides within this distance count as level, and the start points decide.
 pub const ORDER_BAND_EM: f64 = 0.05;
+
+/// Most strokes a glyph may have for the merge and classification rules to run. Both compare all
+/// pairs of strokes (merging repeatedly, so its cost grows with the cube of the count); real
+/// glyphs have a few dozen paths at most. A larger glyph is left unmerged and all main rather
+/// than made slow; it is still oriented and ordered.
+pub const MAX_RULE_PIECES: usize = 512;
+
+/// Paths with a coordinate larger than this (in font units, either sign) are dropped like NaN
+/// ones: far beyond any font (TrueType coordinates stop at 32 767), and small enough that squares
+/// and sums of coordinates stay finite, so lengths and directions never overflow.
+pub const MAX_COORDINATE: f64 = 1e12;
 
 /// Units per em assumed when the metrics give no usable one (not finite or not positive).
 pub const FALLBACK_UNITS_PER_EM: f64 = 1000.0;

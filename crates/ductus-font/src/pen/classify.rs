@@ -2,8 +2,8 @@
 
 use kurbo::{ParamCurve, PathSeg, Point, Rect};
 
-use super::Scale;
 use super::piece::Piece;
+use super::{MAX_RULE_PIECES, Scale};
 use crate::StrokeKind;
 
 /// Mark rule: a mark is at most this many x-heights in its larger dimension. An i dot is about
@@ -57,7 +57,8 @@ const CROSS_SAMPLES_PER_CURVE: usize = 16;
 ///   crossing a stroke [`BAR_STEM_RATIO`] times taller than the bar is wide, away from the
 ///   bar's and the stem's ends ([`BAR_CROSS_MARGIN`], [`STEM_END_MARGIN`]).
 ///
-/// Everything else is main. Punctuation follows from the same rules: the dot of '!' or '?' sits on
+/// Everything else is main, and so is every stroke of a glyph with more than
+/// [`MAX_RULE_PIECES`] strokes. Punctuation follows from the same rules: the dot of '!' or '?' sits on
 /// the baseline, so it stays main and is written right after the bar (it is part of the glyph,
 /// not a mark added after the word); the dots of ':' are of equal size, so both are main. The
 /// largest stroke can never be delayed, and if the rules ever marked all strokes, the largest is
@@ -65,7 +66,7 @@ const CROSS_SAMPLES_PER_CURVE: usize = 16;
 pub(super) fn classify(pieces: &[Piece], scale: &Scale) -> Vec<StrokeKind> {
     let boxes: Vec<Rect> = pieces.iter().map(Piece::bbox).collect();
     let mut kinds = vec![StrokeKind::Main; pieces.len()];
-    if pieces.len() < 2 {
+    if pieces.len() < 2 || pieces.len() > MAX_RULE_PIECES {
         return kinds;
     }
     for i in 0..pieces.len() {

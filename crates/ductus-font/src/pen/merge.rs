@@ -2,12 +2,8 @@
 
 use kurbo::{Line, PathSeg};
 
+use super::MAX_RULE_PIECES;
 use super::piece::Piece;
-
-/// Most open pieces for which joins are searched. Each join scans all pairs of ends, so the cost
-/// grows with the cube of the count; real glyphs have a few dozen paths at most, and a glyph with
-/// more than this is left unmerged rather than made slow.
-pub const MAX_MERGE_PIECES: usize = 512;
 
 /// One possible join: the end `end_a` of piece `a` meets the end `end_b` of piece `b`.
 #[derive(Clone, Copy, Debug)]
@@ -24,7 +20,8 @@ struct Join {
 }
 
 /// Joins open, non-dot pieces whose ends meet within `tolerance`, reversing one where needed, and
-/// closes every piece whose own ends meet. Loops and dots are passed through.
+/// closes every piece whose own ends meet. Loops and dots are passed through. With more than
+/// [`MAX_RULE_PIECES`] open pieces nothing is joined.
 ///
 /// Where several ends meet at one point (a junction like the middle of a 'Y') the smoothest
 /// continuation is joined first, as a writer goes straight on through a junction. A gap that is
@@ -33,7 +30,7 @@ pub(super) fn merge(pieces: Vec<Piece>, tolerance: f64, eps: f64) -> Vec<Piece> 
     let (mut open, mut done): (Vec<Piece>, Vec<Piece>) = pieces
         .into_iter()
         .partition(|p| !p.closed && !p.is_dot(eps));
-    if open.len() <= MAX_MERGE_PIECES {
+    if open.len() <= MAX_RULE_PIECES {
         while let Some(join) = best_join(&open, tolerance, eps) {
             let b = open.remove(join.b);
             let a_index = if join.a > join.b { join.a - 1 } else { join.a };

@@ -2,8 +2,8 @@
 
 use kurbo::{Affine, ParamCurve, ParamCurveArea, ParamCurveExtrema, PathSeg, Point, Vec2};
 
-use super::Scale;
-use super::piece::{Piece, with_end, with_start};
+use super::piece::{Piece, seg_points, with_end, with_start};
+use super::{DEGENERATE_EM, Scale};
 
 /// An open stroke whose chord (start to end) is at least this many times wider than tall is
 /// written from its left end: horizontals go left to right. Below it the top end comes first:
@@ -69,7 +69,8 @@ fn is_entry_stroke(piece: &Piece, scale: &Scale) -> bool {
     let chord = left.distance(right);
     let bbox = piece.bbox();
     let edge = ENTRY_EDGE_FRACTION * bbox.width();
-    left.y < right.y
+    left.x < right.x
+        && left.y < right.y
         && (ENTRY_MIN_HEIGHT_XH * scale.x_height..=ENTRY_MAX_HEIGHT_XH * scale.x_height)
             .contains(&left.y)
         && left.x <= bbox.x0 + edge
@@ -83,35 +84,79 @@ fn is_entry_stroke(piece: &Piece, scale: &Scale) -> bool {
 ///
 /// The start is the loop's extreme point in the direction [`LOOP_START_ANGLE_DEG`] (one o'clock);
 /// the segment through it is split there with `subsegment`, so the geometry is unchanged. A loop
-/// enclosing no signed area (a line traced there and back) keeps its direction.
+/// enclosing no signed area (to [`DEGENERATE_EM`] of its size squared: a line traced there and
+/// back, a symmetric figure eight) leaves its start leftward.
 pub(super) fn orient_loop(piece: Piece, scale: &Scale) -> Piece {
     let area: f64 = piece.segs.iter().map(ParamCurveArea::signed_area).sum();
+    let no_area = area.abs() <= DEGENERATE_EM * piece.size().powi(2);
     let piece = if area < 0.0 { piece.reversed() } else { piece };
     let angle = LOOP_START_ANGLE_DEG.to_radians();
     let toward = Vec2::new(angle.sin(), angle.cos());
-    let (index, t) = extreme_point(&piece.segs, toward);
-    rotate_start(piece, index, t, scale.eps)
+    let mut candidates: Vec<Piece> = extreme_points(&piece.segs, toward, scale.eps)
+        .into_iter()
+        .map(|(index, t)| rotate_start(piece.clone(), index, t, scale.eps))
+        .collect();
+    if no_area {
+        let reversed: Vec<Piece> = candidates.iter().map(Piece::reversed).collect();
+        candidates.extend(reversed);
+    }
+    candidates
+        .into_iter()
+        .reduce(|best, next| {
+            if goes_left_first(&next, &best, scale.eps) {
+                next
+            } else {
+                best
+            }
+        })
+        .unwrap_or(piece)
 }
 
-/// The segment index and parameter of the point farthest in direction `toward`; ties go to the
-/// highest, then leftmost, point, so the choice does not depend on where the input started.
-fn extreme_point(segs: &[PathSeg], toward: Vec2) -> (usize, f64) {
-    // Rotating `toward` onto +y makes its extremes the y extremes of the rotated segment.
-    let to_vertical = Affine::rotate(std::f64::consts::FRAC_PI_2 - toward.atan2());
-    let mut best = (0, 0.0);
-    let mut best_key = (f64::NEG_INFINITY, f64::NEG_INFINITY, f64::NEG_INFINITY);
-    for (index, seg) in segs.iter().enumerate() {
-        let candidates = (to_vertical * *seg).extrema().into_iter().chain([0.0, 1.0]);
-        for t in candidates {
-            let p = seg.eval(t);
-            let key = (p.to_vec2().dot(toward), p.y, -p.x);
-            if key > best_key {
-                best_key = key;
-                best = (index, t);
-            }
+/// Whether `a`, compared point by point (control points included) in travel order with `b`,
+/// first goes further left, or at equal x higher. This settles the choices the loop rule leaves
+/// open (which way round a loop without area goes, where to start when the loop passes its
+/// start point twice) the way an anticlockwise loop leaves its top right: leftward. It makes
+/// the result independent of the input's direction and start.
+fn goes_left_first(a: &Piece, b: &Piece, eps: f64) -> bool {
+    let points = |p: &Piece| -> Vec<Point> { p.segs.iter().flat_map(seg_points).collect() };
+    for (p, q) in points(a).into_iter().zip(points(b)) {
+        if (p.x - q.x).abs() > eps {
+            return p.x < q.x;
+        }
+        if (p.y - q.y).abs() > eps {
+            return p.y > q.y;
         }
     }
-    best
+    false
+}
+
+/// The segment indices and parameters of the point farthest in direction `toward` (every place
+/// the loop passes through it, within `eps`); ties between distinct points go to the highest,
+/// then leftmost.
+fn extreme_points(segs: &[PathSeg], toward: Vec2, eps: f64) -> Vec<(usize, f64)> {
+    // Rotating `toward` onto +y makes its extremes the y extremes of the rotated segment.
+    let to_vertical = Affine::rotate(std::f64::consts::FRAC_PI_2 - toward.atan2());
+    let candidates: Vec<(usize, f64, Point)> = segs
+        .iter()
+        .enumerate()
+        .flat_map(|(index, seg)| {
+            let ts = (to_vertical * *seg).extrema().into_iter().chain([0.0, 1.0]);
+            ts.map(move |t| (index, t, seg.eval(t)))
+        })
+        .collect();
+    let key = |p: Point| (p.to_vec2().dot(toward), p.y, -p.x);
+    let Some(best) = candidates
+        .iter()
+        .map(|c| c.2)
+        .reduce(|a, b| if key(b) > key(a) { b } else { a })
+    else {
+        return Vec::new();
+    };
+    candidates
+        .into_iter()
+        .filter(|c| c.2.distance(best) <= eps)
+        .map(|(index, t, _)| (index, t))
+        .collect()
 }
 
 /// The loop restarted at parameter `t` of segment `index`.

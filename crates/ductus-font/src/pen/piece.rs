@@ -4,6 +4,8 @@ use kurbo::{
     BezPath, CubicBez, Line, ParamCurveArclen, PathEl, PathSeg, Point, QuadBez, Rect, Vec2,
 };
 
+use super::MAX_COORDINATE;
+
 /// Accuracy of arc-length computations, relative to the em: far below anything the rules compare.
 const ARCLEN_ACCURACY_EM: f64 = 1e-9;
 
@@ -140,7 +142,7 @@ pub(super) fn with_end(seg: PathSeg, p: Point) -> PathSeg {
 }
 
 /// All points of a segment, control points included, in order.
-fn seg_points(seg: &PathSeg) -> Vec<Point> {
+pub(super) fn seg_points(seg: &PathSeg) -> Vec<Point> {
     match seg {
         PathSeg::Line(l) => vec![l.p0, l.p1],
         PathSeg::Quad(q) => vec![q.p0, q.p1, q.p2],
@@ -148,7 +150,8 @@ fn seg_points(seg: &PathSeg) -> Vec<Point> {
     }
 }
 
-/// Splits a path into pieces, one per subpath, dropping subpaths with a non-finite coordinate.
+/// Splits a path into pieces, one per subpath, dropping subpaths with a non-finite coordinate or
+/// one beyond [`MAX_COORDINATE`].
 ///
 /// Tolerates malformed element sequences instead of panicking: a drawing element before any
 /// `MoveTo` starts a subpath at its own end point, a `ClosePath` with nothing open is ignored, and
@@ -194,6 +197,11 @@ fn el_end(el: PathEl) -> Point {
     }
 }
 
+/// Whether a point is finite and within [`MAX_COORDINATE`].
+fn is_usable(p: Point) -> bool {
+    p.x.abs() <= MAX_COORDINATE && p.y.abs() <= MAX_COORDINATE
+}
+
 /// Collects the segments of one subpath.
 struct Builder {
     start: Point,
@@ -212,7 +220,7 @@ impl Builder {
             last: start,
             segs: Vec::new(),
             closed: false,
-            finite: start.is_finite(),
+            finite: is_usable(start),
             after_close: false,
         }
     }
@@ -224,7 +232,7 @@ impl Builder {
             PathEl::CurveTo(p1, p2, p3) => PathSeg::Cubic(CubicBez::new(self.last, p1, p2, p3)),
             PathEl::MoveTo(_) | PathEl::ClosePath => return,
         };
-        self.finite &= seg_points(&seg).iter().all(|p| p.is_finite());
+        self.finite &= seg_points(&seg).iter().all(|p| is_usable(*p));
         self.last = seg_end(&seg);
         self.segs.push(seg);
     }

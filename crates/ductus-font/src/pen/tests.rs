@@ -88,12 +88,19 @@ fn total_arclen<'a>(paths: impl IntoIterator<Item = &'a BezPath>) -> f64 {
     paths.into_iter().map(arclen).sum()
 }
 
-/// Distance from `p` to the nearest point of any output stroke.
+/// Distance from `p` to the nearest point of any output stroke (segment ends are checked
+/// directly, as the numerical nearest-point search on a looping cubic can miss its own end by
+/// 1e-9).
 fn distance_to_strokes(p: Point, strokes: &[PenStroke]) -> f64 {
     strokes
         .iter()
         .flat_map(|s| s.path.segments())
-        .map(|seg| seg.nearest(p, 1e-12).distance_sq.sqrt())
+        .map(|seg| {
+            let nearest = seg.nearest(p, 1e-12).distance_sq.sqrt();
+            nearest
+                .min(seg.start().distance(p))
+                .min(seg.end().distance(p))
+        })
         .chain(strokes.iter().map(|s| s.entry.distance(p)))
         .fold(f64::INFINITY, f64::min)
 }
@@ -549,6 +556,11 @@ fn nan_and_empty_paths_are_dropped_without_panic() {
     assert!(strokes(Vec::new()).is_empty());
     let inf = polyline(&[(0.0, f64::INFINITY), (1.0, 1.0)]);
     assert!(strokes(vec![inf]).is_empty());
+    let huge = polyline(&[(0.0, 0.0), (2.0 * MAX_COORDINATE, 1.0)]);
+    assert!(strokes(vec![huge]).is_empty());
+    let large = polyline(&[(0.0, 0.0), (MAX_COORDINATE, -MAX_COORDINATE)]);
+    let out = strokes(vec![large]);
+    assert!(out[0].entry_tangent.is_finite());
 }
 
 #[test]
@@ -655,8 +667,14 @@ proptest! {
     }
 
     #[test]
+    fn random_polyline_glyphs_ignore_input_direction(paths in grid_glyph()) {
+        assert_reversal_invariant(&paths);
+    }
+
+    #[test]
     fn random_cubic_glyphs_keep_geometry(paths in cubic_glyph()) {
         let out = strokes(paths.clone());
         assert_invariants(&paths, &out, 1e-7);
+        assert_reversal_invariant(&paths);
     }
 }
