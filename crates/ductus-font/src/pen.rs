@@ -10,7 +10,8 @@
 //!    is a loop. Ends further apart are a real pen lift and are never joined.
 //! 3. **Orient**: open strokes start from the end a writer starts from (see
 //!    [`HORIZONTAL_DOMINANCE`] and the entry-stroke rule, [`ENTRY_MAX_HEIGHT_XH`]); loops start at
-//!    one o'clock and run counter-clockwise ([`LOOP_START_ANGLE_DEG`]).
+//!    one o'clock and run counter-clockwise ([`LOOP_START_ANGLE_DEG`]). A separate lead-in stroke
+//!    at the glyph's left, at the joining height, is the glyph's entry ([`ENTRY_JOIN_MIN_XH`]).
 //! 4. **Classify**: small marks above the body (dots, accents) and short bars crossing a stem
 //!    (t, f) are [`StrokeKind::Delayed`], written after the word body (see [`MARK_MAX_SIZE_XH`]
 //!    and [`BAR_MAX_FLATNESS`] for the rules); everything else is [`StrokeKind::Main`].
@@ -39,8 +40,8 @@ pub use classify::{
     MARK_MAX_SIZE_XH, MARK_MIN_BOTTOM_XH, MARK_OVERLAP_XH, STEM_END_MARGIN,
 };
 pub use orient::{
-    ENTRY_EDGE_FRACTION, ENTRY_MAX_HEIGHT_XH, ENTRY_MIN_HEIGHT_XH, ENTRY_MIN_WINDING,
-    HORIZONTAL_DOMINANCE, LOOP_START_ANGLE_DEG,
+    ENTRY_EDGE_FRACTION, ENTRY_JOIN_MIN_XH, ENTRY_MAX_HEIGHT_XH, ENTRY_MIN_HEIGHT_XH,
+    ENTRY_MIN_WINDING, HORIZONTAL_DOMINANCE, LEAD_IN_MIN_WINDING, LOOP_START_ANGLE_DEG,
 };
 
 use piece::Piece;
@@ -141,12 +142,13 @@ impl Scale {
 pub fn pen_strokes(glyph: &SourceGlyph, metrics: &Metrics) -> Vec<PenStroke> {
     let scale = Scale::new(metrics);
     let pieces: Vec<Piece> = glyph.paths.iter().flat_map(piece::split_subpaths).collect();
-    let pieces: Vec<Piece> = merge::merge(pieces, JOIN_TOLERANCE_EM * scale.em, scale.eps)
+    let mut pieces: Vec<Piece> = merge::merge(pieces, JOIN_TOLERANCE_EM * scale.em, scale.eps)
         .into_iter()
         .map(|p| orient(p, &scale))
         .collect();
+    let entry = orient::orient_glyph_entry(&mut pieces, &scale);
     let kinds = classify::classify(&pieces, &scale);
-    writing_order(&pieces, &kinds, &scale)
+    writing_order(&pieces, &kinds, entry, &scale)
         .into_iter()
         .map(|i| to_stroke(&pieces[i], kinds[i], &scale))
         .collect()
@@ -173,9 +175,18 @@ fn orient(piece: Piece, scale: &Scale) -> Piece {
 /// start point keeps strokes that start low (the 'Λ' of an 'A', written up from the baseline)
 /// before lower strokes that start higher (its bar).
 ///
+/// One exception comes first: the glyph's **entry** stroke, if it has one (see
+/// [`ENTRY_JOIN_MIN_XH`]): where the previous letter joins, such as the separate lead-in of an
+/// EMS Allure 'v'.
+///
 /// Delayed strokes go left to right by the left side of their box (ties: the higher first, then
 /// input order).
-fn writing_order(pieces: &[Piece], kinds: &[StrokeKind], scale: &Scale) -> Vec<usize> {
+fn writing_order(
+    pieces: &[Piece],
+    kinds: &[StrokeKind],
+    entry: Option<usize>,
+    scale: &Scale,
+) -> Vec<usize> {
     let keys: Vec<OrderKey> = pieces
         .iter()
         .map(|p| {
@@ -193,6 +204,10 @@ fn writing_order(pieces: &[Piece], kinds: &[StrokeKind], scale: &Scale) -> Vec<u
     let mut main: Vec<usize> = (0..pieces.len())
         .filter(|&i| kinds[i] == StrokeKind::Main)
         .collect();
+    if let Some(entry) = entry.filter(|i| main.contains(i)) {
+        main.retain(|&i| i != entry);
+        order.push(entry);
+    }
     while let Some(next) = next_main(&main, &keys, band, scale.eps) {
         main.retain(|&i| i != next);
         order.push(next);

@@ -13,22 +13,39 @@ use super::{DEGENERATE_EM, Scale};
 pub const HORIZONTAL_DOMINANCE: f64 = 1.5;
 
 /// The entry-stroke rule (cursive): the lower end must lie at most this many x-heights above
-/// the baseline. Script entry strokes start on the baseline (EMS Allure) or at the joining height
-/// about halfway up (Hershey scripts, 0.55 x-heights).
-pub const ENTRY_MAX_HEIGHT_XH: f64 = 0.6;
+/// the baseline. Script letters are entered at the joining height: 0.55 x-heights in Hershey
+/// scripts, 0.61 in EMS Allure; some fonts enter on the baseline.
+pub const ENTRY_MAX_HEIGHT_XH: f64 = 0.8;
 
 /// The entry-stroke rule: the lower end may lie this many x-heights below the baseline.
 pub const ENTRY_MIN_HEIGHT_XH: f64 = -0.2;
 
-/// The entry-stroke rule: each end must lie within this fraction of the stroke's width from its
-/// side of the bounding box: a connected letter enters at its left and leaves at its right. A
-/// slash that turns into a loop at its top ('%' in Hershey fonts) does not.
+/// The entry-stroke rule: lower ends from this many x-heights up are at the joining height,
+/// lower ones on the baseline, where a slash '/' or the foot of an 'A' also start and the rule
+/// asks for more (see [`ENTRY_MIN_WINDING`]).
+///
+/// Also the **glyph entry** rule: in a glyph of several strokes, an open stroke with an end at
+/// the joining height (this up to [`ENTRY_MAX_HEIGHT_XH`]) strictly left of every other stroke,
+/// from which it rises to the right towards its other end, is the glyph's entry: it starts
+/// there, straight or not (the lead-in of an EMS Allure 'k' is a straight line), and is written
+/// first. Requiring it to stand clear of the others keeps the arm of an 'r' or a 'k', which
+/// starts at the stem, out of it; requiring the joining height keeps out the foot of a '%' slash.
+pub const ENTRY_JOIN_MIN_XH: f64 = 0.3;
+
+/// The entry-stroke rule: an end must lie within this fraction of the stroke's width from its
+/// side of the bounding box: the stroke enters at its left (and, from the baseline, leaves at its
+/// right). A slash that turns into a loop at its top ('%' in Hershey fonts) does not.
 pub const ENTRY_EDGE_FRACTION: f64 = 0.25;
 
-/// The entry-stroke rule: the stroke must be at least this many times longer than its chord.
-/// Letter bodies wind (up, round, down, up again); a straight slash '/' does not and is still
-/// drawn from its top.
+/// The entry-stroke rule from the baseline: the stroke must be at least this many times longer
+/// than its chord. Letter bodies wind (up, round, down, up again); a straight slash '/' does not
+/// and is still drawn from its top.
 pub const ENTRY_MIN_WINDING: f64 = 1.25;
+
+/// The entry-stroke rule from the joining height: the stroke must be at least this many times
+/// longer than its chord: the curved lead-in of an EMS Allure 'v' or the arm of an 'r' is, the
+/// straight arm of a 'k' is not (it is drawn from its top).
+pub const LEAD_IN_MIN_WINDING: f64 = 1.05;
 
 /// Direction, as an angle clockwise from straight up, of the point where a loop starts: the
 /// loop's extreme point in this direction. 30° is "one o'clock", where writers start an 'o'.
@@ -38,11 +55,12 @@ pub const LOOP_START_ANGLE_DEG: f64 = 30.0;
 ///
 /// Rules, first match wins (each depends only on the unordered pair of ends, so reversing the
 /// input never changes the result):
-/// 1. **Entry stroke**: the lower end is the left end, lies in the lower half of the x-height
-///    band ([`ENTRY_MIN_HEIGHT_XH`]..[`ENTRY_MAX_HEIGHT_XH`]), the stroke leaves it rising to the
-///    right, the ends lie at the left and right sides of the stroke ([`ENTRY_EDGE_FRACTION`]), and
-///    the stroke winds ([`ENTRY_MIN_WINDING`]): a connected script letter, written from its
-///    entry stroke.
+/// 1. **Entry stroke**: the lower end is the left end, at most [`ENTRY_MAX_HEIGHT_XH`] high
+///    (and at least [`ENTRY_MIN_HEIGHT_XH`]), at the left side of the stroke
+///    ([`ENTRY_EDGE_FRACTION`]), and the stroke leaves it rising to the right. From the joining
+///    height ([`ENTRY_JOIN_MIN_XH`] up) the stroke must curve ([`LEAD_IN_MIN_WINDING`]); from the
+///    baseline it must wind ([`ENTRY_MIN_WINDING`]) and end at its right side: a connected
+///    script letter, or its lead-in, written from where it joins the previous letter.
 /// 2. **Horizontal**: the chord is [`HORIZONTAL_DOMINANCE`] times wider than tall: left end first.
 /// 3. Otherwise **top end first**.
 pub(super) fn orient_open(piece: Piece, scale: &Scale) -> Piece {
@@ -65,19 +83,63 @@ fn is_entry_stroke(piece: &Piece, scale: &Scale) -> bool {
     } else {
         (end, start, piece.reversed())
     };
-    let leaving = from_left.entry_tangent(scale.eps);
-    let chord = left.distance(right);
     let bbox = piece.bbox();
     let edge = ENTRY_EDGE_FRACTION * bbox.width();
-    left.x < right.x
+    let winding = piece.arclen(scale.em) / left.distance(right);
+    let enters = left.x < right.x
         && left.y < right.y
-        && (ENTRY_MIN_HEIGHT_XH * scale.x_height..=ENTRY_MAX_HEIGHT_XH * scale.x_height)
-            .contains(&left.y)
         && left.x <= bbox.x0 + edge
-        && right.x >= bbox.x1 - edge
+        && starts_as_entry(&from_left, scale);
+    if !enters {
+        false
+    } else if left.y >= ENTRY_JOIN_MIN_XH * scale.x_height {
+        winding >= LEAD_IN_MIN_WINDING
+    } else {
+        winding >= ENTRY_MIN_WINDING && right.x >= bbox.x1 - edge
+    }
+}
+
+/// Applies the glyph entry rule (see [`ENTRY_JOIN_MIN_XH`]) to oriented pieces: reverses the
+/// entry stroke if needed and returns its index.
+pub(super) fn orient_glyph_entry(pieces: &mut [Piece], scale: &Scale) -> Option<usize> {
+    if pieces.len() < 2 {
+        return None;
+    }
+    let boxes: Vec<kurbo::Rect> = pieces.iter().map(Piece::bbox).collect();
+    let low = ENTRY_JOIN_MIN_XH * scale.x_height;
+    let high = ENTRY_MAX_HEIGHT_XH * scale.x_height;
+    let entry = (0..pieces.len()).find_map(|i| {
+        let piece = &pieces[i];
+        if piece.closed || piece.is_dot(scale.eps) {
+            return None;
+        }
+        let from_left = if piece.start().x <= piece.end().x {
+            piece.clone()
+        } else {
+            piece.reversed()
+        };
+        let (left, right) = (from_left.start(), from_left.end());
+        let clear = (0..pieces.len()).all(|j| j == i || left.x < boxes[j].x0 - scale.eps);
+        (clear
+            && left.x < right.x
+            && left.y < right.y
+            && (low..=high).contains(&left.y)
+            && starts_as_entry(&from_left, scale))
+        .then_some((i, from_left))
+    });
+    let (index, oriented) = entry?;
+    pieces[index] = oriented;
+    Some(index)
+}
+
+/// Whether an oriented stroke starts like a script entry: in the entry band
+/// ([`ENTRY_MIN_HEIGHT_XH`]..[`ENTRY_MAX_HEIGHT_XH`]) and rising to the right.
+pub(super) fn starts_as_entry(piece: &Piece, scale: &Scale) -> bool {
+    let start = piece.start();
+    let leaving = piece.entry_tangent(scale.eps);
+    (ENTRY_MIN_HEIGHT_XH * scale.x_height..=ENTRY_MAX_HEIGHT_XH * scale.x_height).contains(&start.y)
         && leaving.x > 0.0
         && leaving.y > 0.0
-        && piece.arclen(scale.em) >= ENTRY_MIN_WINDING * chord
 }
 
 /// Starts a loop where a writer starts an 'o' and runs it counter-clockwise (y up).

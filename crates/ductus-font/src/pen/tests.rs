@@ -360,6 +360,43 @@ fn hershey_script_entry_at_joining_height_keeps_left_to_right() {
 }
 
 #[test]
+fn straight_lead_in_clear_of_the_body_is_the_glyph_entry() {
+    // EMS Allure 'k': a straight lead-in from the joining height, then the body (here, a stem
+    // with a loop), which starts higher.
+    let paths = vec![
+        polyline(&[(97.6, 337.0), (31.5, 252.0), (-31.5, 183.0)]),
+        polyline(&[
+            (72.5, 356.0),
+            (400.0, 700.0),
+            (18.9, 139.0),
+            (-18.9, 12.6),
+            (340.0, 346.0),
+        ]),
+    ];
+    let out = strokes(paths.clone());
+    assert_eq!(kinds(&out), [StrokeKind::Main; 2]);
+    assert_point(out[0].entry, (-31.5, 183.0));
+    assert_dir(out[0].entry_tangent, (63.0, 69.0));
+    // The body's ends are far apart horizontally: written from the left.
+    assert_point(out[1].entry, (72.5, 356.0));
+    assert_reversal_invariant(&paths);
+}
+
+#[test]
+fn straight_arm_from_the_stem_is_drawn_from_its_top() {
+    // Printed 'k': the upper arm ends at the stem at the joining height; it is no entry.
+    let paths = vec![
+        polyline(&[(0.0, 700.0), (0.0, 0.0)]),
+        polyline(&[(0.0, 200.0), (300.0, 500.0)]),
+        polyline(&[(100.0, 300.0), (300.0, 0.0)]),
+    ];
+    let out = strokes(paths);
+    assert_point(out[0].entry, (0.0, 700.0));
+    assert_point(out[1].entry, (300.0, 500.0));
+    assert_point(out[2].entry, (100.0, 300.0));
+}
+
+#[test]
 fn slash_turning_into_a_loop_is_not_an_entry_stroke() {
     // A '%' slash, continued into its upper circle: it ends inside, not at the right side.
     let slash = polyline(&[
