@@ -15,9 +15,9 @@
 //! 4. **Classify**: small marks above the body (dots, accents) and short bars crossing a stem
 //!    (t, f) are [`StrokeKind::Delayed`], written after the word body (see [`MARK_MAX_SIZE_XH`]
 //!    and [`BAR_MAX_FLATNESS`] for the rules); everything else is [`StrokeKind::Main`].
-//! 5. **Order**: main strokes first, top to bottom by the top of each stroke, then left to right
-//!    (tops within [`ORDER_BAND_EM`] of each other count as level); delayed strokes after them,
-//!    left to right.
+//! 5. **Order**: main strokes first, the glyph's entry (if any) before the others, then top to
+//!    bottom by the top of each stroke, then left to right (tops within [`ORDER_BAND_EM`] of each
+//!    other count as level); delayed strokes after them, left to right.
 //!
 //! Geometry is never changed: strokes are only joined, reversed, or split (loops) at a point of
 //! a segment with `subsegment`. The only addition is a straight bridge across a join or closure
@@ -62,8 +62,8 @@ pub const ORDER_BAND_EM: f64 = 0.05;
 
 /// Most strokes a glyph may have for the merge and classification rules to run. Both compare all
 /// pairs of strokes (merging repeatedly, so its cost grows with the cube of the count); real
-/// glyphs have a few dozen paths at most. A larger glyph is left unmerged and all main rather
-/// than made slow; it is still oriented and ordered.
+/// glyphs have a few dozen paths at most. A larger glyph is left unmerged, without a glyph entry
+/// and all main rather than made slow; it is still oriented and ordered.
 pub const MAX_RULE_PIECES: usize = 512;
 
 /// Paths with a coordinate larger than this (in font units, either sign) are dropped like NaN

@@ -3,7 +3,7 @@
 use kurbo::{Affine, ParamCurve, ParamCurveArea, ParamCurveExtrema, PathSeg, Point, Vec2};
 
 use super::piece::{Piece, seg_points, with_end, with_start};
-use super::{DEGENERATE_EM, Scale};
+use super::{DEGENERATE_EM, MAX_RULE_PIECES, Scale};
 
 /// An open stroke whose chord (start to end) is at least this many times wider than tall is
 /// written from its left end: horizontals go left to right. Below it the top end comes first:
@@ -102,7 +102,7 @@ fn is_entry_stroke(piece: &Piece, scale: &Scale) -> bool {
 /// Applies the glyph entry rule (see [`ENTRY_JOIN_MIN_XH`]) to oriented pieces: reverses the
 /// entry stroke if needed and returns its index.
 pub(super) fn orient_glyph_entry(pieces: &mut [Piece], scale: &Scale) -> Option<usize> {
-    if pieces.len() < 2 {
+    if pieces.len() < 2 || pieces.len() > MAX_RULE_PIECES {
         return None;
     }
     let boxes: Vec<kurbo::Rect> = pieces.iter().map(Piece::bbox).collect();

@@ -620,6 +620,65 @@ fn malformed_element_sequences_do_not_panic() {
 }
 
 #[test]
+fn glyphs_with_many_paths_stay_fast_and_whole() {
+    // A hatched drawing: more strokes than the rules look at (each short, none meeting).
+    let paths: Vec<BezPath> = (0..2000)
+        .map(|k| {
+            let x = f64::from(k % 50) * 20.0;
+            let y = f64::from(k / 50) * 20.0;
+            polyline(&[(x, y), (x + 10.0, y + 10.0)])
+        })
+        .collect();
+    let start = std::time::Instant::now();
+    let out = strokes(paths.clone());
+    assert_eq!(out.len(), paths.len());
+    assert!(out.iter().all(|s| s.kind == StrokeKind::Main));
+    assert_geometry_kept(&paths[..10], &out, f64::INFINITY);
+    assert!(start.elapsed().as_secs() < 10, "took {:?}", start.elapsed());
+}
+
+#[test]
+fn long_chains_of_pieces_merge_quickly() {
+    // As many pieces as the rules take, each continuing the last, every other one reversed.
+    let point = |k: usize| (k as f64 * 10.0, if k % 2 == 0 { 0.0 } else { 5.0 });
+    let paths: Vec<BezPath> = (0..MAX_RULE_PIECES)
+        .map(|k| {
+            let piece = polyline(&[point(k), point(k + 1)]);
+            if k % 2 == 0 {
+                piece.reverse_subpaths()
+            } else {
+                piece
+            }
+        })
+        .collect();
+    let start = std::time::Instant::now();
+    let out = strokes(paths.clone());
+    assert_eq!(out.len(), 1);
+    assert_point(out[0].entry, point(0));
+    assert_geometry_kept(&paths, &out, 1e-9);
+    assert!(start.elapsed().as_secs() < 10, "took {:?}", start.elapsed());
+}
+
+#[test]
+fn many_bar_candidates_classify_quickly() {
+    // Half the rule limit in t-like pairs, side by side.
+    let paths: Vec<BezPath> = (0..MAX_RULE_PIECES / 2)
+        .flat_map(|k| {
+            let x = k as f64 * 300.0;
+            [
+                polyline(&[(x + 100.0, 700.0), (x + 100.0, 0.0)]),
+                polyline(&[(x, 500.0), (x + 250.0, 500.0)]),
+            ]
+        })
+        .collect();
+    let start = std::time::Instant::now();
+    let out = strokes(paths);
+    let delayed = out.iter().filter(|s| s.kind == StrokeKind::Delayed).count();
+    assert_eq!(delayed, MAX_RULE_PIECES / 2);
+    assert!(start.elapsed().as_secs() < 10, "took {:?}", start.elapsed());
+}
+
+#[test]
 fn bad_metrics_fall_back_to_defaults() {
     let bad = Metrics {
         units_per_em: f64::NAN,
