@@ -640,7 +640,7 @@ fn glyphs_with_many_paths_stay_fast_and_whole() {
 #[test]
 fn long_chains_of_pieces_merge_quickly() {
     // As many pieces as the rules take, each continuing the last, every other one reversed.
-    let point = |k: usize| (k as f64 * 10.0, if k % 2 == 0 { 0.0 } else { 5.0 });
+    let point = |k: usize| (k as f64 * 10.0, if k.is_multiple_of(2) { 0.0 } else { 5.0 });
     let paths: Vec<BezPath> = (0..MAX_RULE_PIECES)
         .map(|k| {
             let piece = polyline(&[point(k), point(k + 1)]);
