@@ -360,6 +360,43 @@ fn hershey_script_entry_at_joining_height_keeps_left_to_right() {
 }
 
 #[test]
+fn straight_lead_in_clear_of_the_body_is_the_glyph_entry() {
+    // EMS Allure 'k': a straight lead-in from the joining height, then the body (here, a stem
+    // with a loop), which starts higher.
+    let paths = vec![
+        polyline(&[(97.6, 337.0), (31.5, 252.0), (-31.5, 183.0)]),
+        polyline(&[
+            (72.5, 356.0),
+            (400.0, 700.0),
+            (18.9, 139.0),
+            (-18.9, 12.6),
+            (340.0, 346.0),
+        ]),
+    ];
+    let out = strokes(paths.clone());
+    assert_eq!(kinds(&out), [StrokeKind::Main; 2]);
+    assert_point(out[0].entry, (-31.5, 183.0));
+    assert_dir(out[0].entry_tangent, (63.0, 69.0));
+    // The body's ends are far apart horizontally: written from the left.
+    assert_point(out[1].entry, (72.5, 356.0));
+    assert_reversal_invariant(&paths);
+}
+
+#[test]
+fn straight_arm_from_the_stem_is_drawn_from_its_top() {
+    // Printed 'k': the upper arm ends at the stem at the joining height; it is no entry.
+    let paths = vec![
+        polyline(&[(0.0, 700.0), (0.0, 0.0)]),
+        polyline(&[(0.0, 200.0), (300.0, 500.0)]),
+        polyline(&[(100.0, 300.0), (300.0, 0.0)]),
+    ];
+    let out = strokes(paths);
+    assert_point(out[0].entry, (0.0, 700.0));
+    assert_point(out[1].entry, (300.0, 500.0));
+    assert_point(out[2].entry, (100.0, 300.0));
+}
+
+#[test]
 fn slash_turning_into_a_loop_is_not_an_entry_stroke() {
     // A '%' slash, continued into its upper circle: it ends inside, not at the right side.
     let slash = polyline(&[
@@ -580,6 +617,65 @@ fn malformed_element_sequences_do_not_panic() {
     // A dot at (10, 10), a closed there-and-back line, a dot at (0, 300), a line.
     let out = strokes(vec![path]);
     assert_eq!(out.len(), 4);
+}
+
+#[test]
+fn glyphs_with_many_paths_stay_fast_and_whole() {
+    // A hatched drawing: more strokes than the rules look at (each short, none meeting).
+    let paths: Vec<BezPath> = (0..2000)
+        .map(|k| {
+            let x = f64::from(k % 50) * 20.0;
+            let y = f64::from(k / 50) * 20.0;
+            polyline(&[(x, y), (x + 10.0, y + 10.0)])
+        })
+        .collect();
+    let start = std::time::Instant::now();
+    let out = strokes(paths.clone());
+    assert_eq!(out.len(), paths.len());
+    assert!(out.iter().all(|s| s.kind == StrokeKind::Main));
+    assert_geometry_kept(&paths[..10], &out, f64::INFINITY);
+    assert!(start.elapsed().as_secs() < 10, "took {:?}", start.elapsed());
+}
+
+#[test]
+fn long_chains_of_pieces_merge_quickly() {
+    // As many pieces as the rules take, each continuing the last, every other one reversed.
+    let point = |k: usize| (k as f64 * 10.0, if k.is_multiple_of(2) { 0.0 } else { 5.0 });
+    let paths: Vec<BezPath> = (0..MAX_RULE_PIECES)
+        .map(|k| {
+            let piece = polyline(&[point(k), point(k + 1)]);
+            if k % 2 == 0 {
+                piece.reverse_subpaths()
+            } else {
+                piece
+            }
+        })
+        .collect();
+    let start = std::time::Instant::now();
+    let out = strokes(paths.clone());
+    assert_eq!(out.len(), 1);
+    assert_point(out[0].entry, point(0));
+    assert_geometry_kept(&paths, &out, 1e-9);
+    assert!(start.elapsed().as_secs() < 10, "took {:?}", start.elapsed());
+}
+
+#[test]
+fn many_bar_candidates_classify_quickly() {
+    // Half the rule limit in t-like pairs, side by side.
+    let paths: Vec<BezPath> = (0..MAX_RULE_PIECES / 2)
+        .flat_map(|k| {
+            let x = k as f64 * 300.0;
+            [
+                polyline(&[(x + 100.0, 700.0), (x + 100.0, 0.0)]),
+                polyline(&[(x, 500.0), (x + 250.0, 500.0)]),
+            ]
+        })
+        .collect();
+    let start = std::time::Instant::now();
+    let out = strokes(paths);
+    let delayed = out.iter().filter(|s| s.kind == StrokeKind::Delayed).count();
+    assert_eq!(delayed, MAX_RULE_PIECES / 2);
+    assert!(start.elapsed().as_secs() < 10, "took {:?}", start.elapsed());
 }
 
 #[test]
