@@ -470,6 +470,122 @@ impl Riccati {
         Ok(out)
     }
 
+    /// [`Riccati::response`] for `k` sets of references at once, returning positions only.
+    ///
+    /// `linear` holds, for each step, the `nx × k` matrix whose column `j` is `q_t` of set `j`
+    /// (row-major: `linear[(t·nx + i)·k + j]`); `initial` the `nx × k` matrix of initial states.
+    /// The result holds, for each step, the `D × k` positions (`out[(t·D + i)·k + j]`). The
+    /// columns are independent; computing them together lets the loops run over contiguous
+    /// columns, which is several times faster than `k` separate responses.
+    pub fn responses(&self, k: usize, linear: &[f64], initial: &[f64]) -> Result<Vec<f64>> {
+        let (nx, nu, n) = (
+            self.system.state_dim(),
+            self.system.control_dim(),
+            self.steps,
+        );
+        let d = self.system.position_dim();
+        check_len(linear.len(), n * nx * k, || {
+            "linear terms of the responses".into()
+        })?;
+        check_len(initial.len(), nx * k, || {
+            "initial states of the responses".into()
+        })?;
+        check_finite(linear, || "linear terms of the responses".into())?;
+        check_finite(initial, || "initial states of the responses".into())?;
+        let a = self.system.a_columns.transpose();
+        let b = self.system.b_columns.transpose();
+        let (a, b) = (a.as_slice(), b.as_slice());
+        let mut offsets = vec![0.0; (n - 1) * nu * k];
+        let mut p = linear[(n - 1) * nx * k..].to_vec();
+        let mut next = vec![0.0; nx * k];
+        let (mut bp, mut half) = (vec![0.0; nu * k], vec![0.0; nu * k]);
+        for t in (0..n - 1).rev() {
+            // bp = Bᵀ p
+            bp.iter_mut().for_each(|v| *v = 0.0);
+            for i in 0..nx {
+                let row = &p[i * k..(i + 1) * k];
+                for l in 0..nu {
+                    axpy(b[i * nu + l], row, &mut bp[l * k..(l + 1) * k]);
+                }
+            }
+            // k_t = M Mᵀ bp with M = L⁻ᵀ.
+            let m = self.input_noise(t);
+            half.iter_mut().for_each(|v| *v = 0.0);
+            for jj in 0..nu {
+                for i in 0..nu {
+                    let (src, dst) = (i * k, jj * k);
+                    let coefficient = m[i * nu + jj];
+                    if coefficient != 0.0 {
+                        for c in 0..k {
+                            half[dst + c] += coefficient * bp[src + c];
+                        }
+                    }
+                }
+            }
+            let offset = &mut offsets[t * nu * k..(t + 1) * nu * k];
+            offset.iter_mut().for_each(|v| *v = 0.0);
+            for i in 0..nu {
+                for jj in 0..nu {
+                    axpy(
+                        m[i * nu + jj],
+                        &half[jj * k..(jj + 1) * k],
+                        &mut offset[i * k..(i + 1) * k],
+                    );
+                }
+            }
+            // p_t = q_t + Aᵀ p − Kᵀ bp
+            next.copy_from_slice(&linear[t * nx * k..(t + 1) * nx * k]);
+            let gain = self.gain(t);
+            for jx in 0..nx {
+                let dst = &mut next[jx * k..(jx + 1) * k];
+                for i in 0..nx {
+                    axpy(a[i * nx + jx], &p[i * k..(i + 1) * k], dst);
+                }
+                for l in 0..nu {
+                    axpy(-gain[l * nx + jx], &bp[l * k..(l + 1) * k], dst);
+                }
+            }
+            std::mem::swap(&mut p, &mut next);
+        }
+        if !offsets.iter().all(|v| v.is_finite()) {
+            return Err(Error::NotFinite {
+                what: "the response recursion (overflow)".into(),
+            });
+        }
+        let mut out = vec![0.0; n * d * k];
+        let mut x = initial.to_vec();
+        let mut u = vec![0.0; nu * k];
+        for t in 0..n {
+            out[t * d * k..(t + 1) * d * k].copy_from_slice(&x[..d * k]);
+            if t + 1 == n {
+                break;
+            }
+            u.copy_from_slice(&offsets[t * nu * k..(t + 1) * nu * k]);
+            let gain = self.gain(t);
+            for l in 0..nu {
+                for i in 0..nx {
+                    axpy(
+                        -gain[l * nx + i],
+                        &x[i * k..(i + 1) * k],
+                        &mut u[l * k..(l + 1) * k],
+                    );
+                }
+            }
+            next.iter_mut().for_each(|v| *v = 0.0);
+            for i in 0..nx {
+                let dst = &mut next[i * k..(i + 1) * k];
+                for jx in 0..nx {
+                    axpy(a[i * nx + jx], &x[jx * k..(jx + 1) * k], dst);
+                }
+                for l in 0..nu {
+                    axpy(b[i * nu + l], &u[l * k..(l + 1) * k], dst);
+                }
+            }
+            std::mem::swap(&mut x, &mut next);
+        }
+        Ok(out)
+    }
+
     /// A zero trajectory of the right shape.
     pub(crate) fn empty_trajectory(&self) -> Trajectory {
         let s = &self.system;
@@ -530,6 +646,16 @@ impl Riccati {
                     *n += uc * b;
                 }
             }
+        }
+    }
+}
+
+/// `y += alpha · x`, skipping structural zeros (most of `A`, `B` and the gains of a chain).
+#[inline(always)]
+fn axpy(alpha: f64, x: &[f64], y: &mut [f64]) {
+    if alpha != 0.0 {
+        for (y, x) in y.iter_mut().zip(x) {
+            *y += alpha * x;
         }
     }
 }

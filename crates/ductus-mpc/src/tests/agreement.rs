@@ -177,3 +177,31 @@ fn response_is_the_rollout_and_linear() {
         ));
     }
 }
+
+/// `Riccati::responses` computes many responses at once, equal to the one-at-a-time ones.
+#[test]
+fn batched_responses_equal_single_ones() {
+    let mut rng = TestRng::new(43);
+    for order in [1, 3, 4] {
+        let problem = random_plan(&mut rng, order, 2, 90);
+        let riccati = crate::Riccati::new(&problem).unwrap();
+        let (n, nx, k) = (problem.steps(), problem.system().state_dim(), 5);
+        let linear: Vec<f64> = (0..n * nx * k).map(|_| rng.uniform(-1.0, 1.0)).collect();
+        let initial: Vec<f64> = (0..nx * k).map(|_| rng.uniform(-1.0, 1.0)).collect();
+        let all = riccati.responses(k, &linear, &initial).unwrap();
+        for j in 0..k {
+            let single_linear: Vec<f64> = (0..n * nx).map(|r| linear[r * k + j]).collect();
+            let single_initial: Vec<f64> = (0..nx).map(|r| initial[r * k + j]).collect();
+            let single = riccati.response(&single_linear, &single_initial).unwrap();
+            for t in 0..n {
+                for i in 0..2 {
+                    let (a, b) = (all[(t * 2 + i) * k + j], single.position(t)[i]);
+                    assert!(
+                        (a - b).abs() <= 1e-10 * (1.0 + b.abs()),
+                        "order {order} t {t}: {a} vs {b}"
+                    );
+                }
+            }
+        }
+    }
+}

@@ -450,76 +450,67 @@ fn fit_means(
     let riccati = Riccati::new(&sp.problem)?;
     let (n, nx) = (sp.problem.steps(), sp.problem.system().state_dim());
     let m = targets.len();
-    // Response of the positions to each mean coordinate: columns of the design matrix.
-    let mut design = vec![vec![[0.0; 2]; n]; 2 * m];
-    let mut linear = vec![0.0; n * nx];
-    let mut start = vec![0.0; nx];
+    // Response of the positions to each mean coordinate: the columns of the design matrix,
+    // computed together (column 2i + d is coordinate d of target i).
+    let k = 2 * m;
+    let mut linear = vec![0.0; n * nx * k];
+    let mut start = vec![0.0; nx * k];
     for (i, target) in targets.iter().enumerate() {
         let q = position_precision(target, 1.0);
         let end = if i + 1 == m { n } else { sp.boundaries[i + 1] };
         for d in 0..2 {
-            linear.iter_mut().for_each(|v| *v = 0.0);
-            start.iter_mut().for_each(|v| *v = 0.0);
+            let column = 2 * i + d;
             for t in sp.boundaries[i]..end {
-                linear[t * nx] = q[d];
-                linear[t * nx + 1] = q[2 + d];
+                linear[(t * nx) * k + column] = q[d];
+                linear[(t * nx + 1) * k + column] = q[2 + d];
             }
             if i == 0 {
-                start[d] = 1.0;
-            }
-            let response = riccati.response(&linear, &start)?;
-            for t in 0..n {
-                let x = response.position(t);
-                design[2 * i + d][t] = [x[0], x[1]];
+                start[d * k + column] = 1.0;
             }
         }
     }
+    let design = riccati.responses(k, &linear, &start)?;
     // Where the pen should be at each step.
     let wanted: Vec<Point> = (0..n)
         .map(|t| clock.position_at(t as f64 * dynamics.dt, samples, spacing))
         .collect();
-    let unknowns = 2 * m;
-    let mut normal = Matrix::zeros(unknowns, unknowns);
-    let mut rhs = vec![0.0; unknowns];
-    let pull = MEAN_PULL * n as f64 / m as f64;
-    // The end of the stroke is where the pen lifts: it must be reached, not averaged away.
-    let weight: Vec<f64> = (0..n)
-        .map(|t| {
-            if t + 1 == n {
-                END_WEIGHT * n as f64
-            } else {
-                1.0
-            }
-        })
-        .collect();
-    for j in 0..unknowns {
-        for k in j..unknowns {
-            let v: f64 = (0..n)
-                .map(|t| {
-                    weight[t]
-                        * (design[j][t][0] * design[k][t][0] + design[j][t][1] * design[k][t][1])
-                })
-                .sum();
-            normal.set(j, k, v);
-            normal.set(k, j, v);
-        }
-        normal.set(j, j, normal.get(j, j) + pull);
-        let prior = if j % 2 == 0 {
-            targets[j / 2].mean[0]
+    // Weighted normal equations; the end of the stroke is where the pen lifts: it must be
+    // reached, not averaged away.
+    let mut gram = vec![0.0; k * k];
+    let mut rhs = vec![0.0; k];
+    for t in 0..n {
+        let w = if t + 1 == n {
+            END_WEIGHT * n as f64
         } else {
-            targets[j / 2].mean[1]
+            1.0
         };
-        rhs[j] = (0..n)
-            .map(|t| weight[t] * (design[j][t][0] * wanted[t].x + design[j][t][1] * wanted[t].y))
-            .sum::<f64>()
-            + pull * prior;
+        for (c, goal) in [wanted[t].x, wanted[t].y].into_iter().enumerate() {
+            let row = &design[(t * 2 + c) * k..(t * 2 + c + 1) * k];
+            for j in 0..k {
+                let wj = w * row[j];
+                if wj == 0.0 {
+                    continue;
+                }
+                rhs[j] += wj * goal;
+                for (g, r) in gram[j * k + j..(j + 1) * k].iter_mut().zip(&row[j..]) {
+                    *g += wj * r;
+                }
+            }
+        }
     }
-    let inverse = normal
-        .spd_inverse()
-        .ok_or(ductus_mpc::Error::NotPositiveDefinite {
-            what: "the normal equations of the target means".into(),
-        })?;
-    let means = inverse.mul_vec(&rhs);
+    let pull = MEAN_PULL * n as f64 / m as f64;
+    let mut normal = Matrix::zeros(k, k);
+    for j in 0..k {
+        for l in j..k {
+            normal.set(j, l, gram[j * k + l]);
+            normal.set(l, j, gram[j * k + l]);
+        }
+        normal.set(j, j, gram[j * k + j] + pull);
+        rhs[j] += pull * targets[j / 2].mean[j % 2];
+    }
+    let means = cholesky_solve(&normal, &rhs).ok_or(ductus_mpc::Error::NotPositiveDefinite {
+        what: "the normal equations of the target means".into(),
+    })?;
     for (i, target) in targets.iter_mut().enumerate() {
         target.mean = [means[2 * i], means[2 * i + 1]];
     }
@@ -531,6 +522,22 @@ fn fit_means(
         deviation: f64::INFINITY,
         motion,
     })
+}
+
+/// Solves `a x = b` for a symmetric positive-definite `a` by its Cholesky factor.
+fn cholesky_solve(a: &Matrix, b: &[f64]) -> Option<Vec<f64>> {
+    let l = a.cholesky()?;
+    let n = b.len();
+    let mut y = b.to_vec();
+    for i in 0..n {
+        let s: f64 = (0..i).map(|j| l.get(i, j) * y[j]).sum();
+        y[i] = (y[i] - s) / l.get(i, i);
+    }
+    for i in (0..n).rev() {
+        let s: f64 = (i + 1..n).map(|j| l.get(j, i) * y[j]).sum();
+        y[i] = (y[i] - s) / l.get(i, i);
+    }
+    y.iter().all(|v| v.is_finite()).then_some(y)
 }
 
 /// Fits every stroke of a glyph (strokes already ordered by [`ductus_font::pen_strokes`]).
