@@ -52,6 +52,11 @@ fn main() {
         .and_then(|e| e.to_str());
     let source = ductus_font::read(&data, SourceFormat::detect(ext, &data).unwrap()).unwrap();
     let em = source.metrics.units_per_em;
+    let chars: Vec<char> = if args.get(2).is_some_and(|a| a == "ALL") {
+        source.glyphs.keys().copied().collect()
+    } else {
+        chars
+    };
     let mut options = FitOptions::default();
     if let Ok(f) = std::env::var("FIDELITY") {
         options.fidelity = f.parse().unwrap();

@@ -174,7 +174,7 @@ impl PowerLawFit {
     ) {
         for (v, a) in velocities.iter().zip(accelerations) {
             let speed = v[0].hypot(v[1]);
-            if !(speed > min_speed) {
+            if speed.is_nan() || speed <= min_speed {
                 continue;
             }
             let curvature = (v[0] * a[1] - v[1] * a[0]).abs() / speed.powi(3);

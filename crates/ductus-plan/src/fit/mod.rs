@@ -62,7 +62,9 @@ const MIN_REFINE_GAP: f64 = 0.01;
 pub struct FitOptions {
     /// 0 to 1: how close the regenerated mean must be to the stroke. The Hausdorff tolerance is
     /// `0.1 · 0.03^fidelity` em: 10 % of the em at 0 (salient points only, in practice), 1.7 % at
-    /// 0.5, 0.86 % at the default 0.7, 0.3 % at 1. Higher fidelity costs more targets.
+    /// 0.5, 0.86 % at the default 0.7, 0.3 % at 1. Higher fidelity costs more targets. The
+    /// tolerance is a goal: refinement stops at `max_targets`, or when the segment to split is
+    /// shorter than twice `MIN_REFINE_GAP`, and the closest fit found is kept.
     pub fidelity: f64,
     /// Most targets per stroke.
     pub max_targets: usize,
@@ -83,7 +85,7 @@ impl Default for FitOptions {
     fn default() -> Self {
         Self {
             fidelity: DEFAULT_FIDELITY,
-            max_targets: 48,
+            max_targets: 128,
             dynamics: Dynamics {
                 order: 4,
                 dt: 0.01,

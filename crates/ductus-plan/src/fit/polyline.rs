@@ -18,11 +18,9 @@ impl Polyline {
         let mut points: Vec<Point> = Vec::new();
         let mut start = None;
         kurbo::flatten(path.iter(), FLATTEN_TOLERANCE / scale, |el| match el {
-            PathEl::MoveTo(p) => {
-                if start.is_none() {
-                    start = Some(p);
-                    points.push(p);
-                }
+            PathEl::MoveTo(p) if start.is_none() => {
+                start = Some(p);
+                points.push(p);
             }
             PathEl::LineTo(p) => points.push(p),
             PathEl::ClosePath => {

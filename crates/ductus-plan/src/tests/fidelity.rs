@@ -1,1 +1,183 @@
-//! placeholder
+//! Fitting real single-line fonts: every glyph regenerated within 2 % of the em of its source,
+//! with human-like kinematics.
+
+use ductus_font::{GlyphSource, SourceFormat};
+
+use crate::measure::PowerLawFit;
+use crate::{FitOptions, fit_source};
+
+fn font(relative: &str) -> GlyphSource {
+    let path = format!(
+        "{}/../../tests/fonts/{relative}",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let ext = relative.rsplit('.').next();
+    ductus_font::read(&data, SourceFormat::detect(ext, &data).unwrap()).unwrap()
+}
+
+/// The bar: within 2 % of the em (Hausdorff) for every glyph of the font.
+const FIDELITY_BAR: f64 = 0.02;
+
+fn check_every_glyph(relative: &str, expected_glyphs: usize) {
+    let source = font(relative);
+    let fit = fit_source(&source, None, &FitOptions::default()).unwrap();
+    assert_eq!(fit.glyphs.len(), expected_glyphs, "{relative}");
+    let em = source.metrics.units_per_em;
+    let mut worst = (0.0, ' ');
+    for (c, glyph) in &fit.glyphs {
+        let source_paths = source.glyph(*c).unwrap().paths.len();
+        if source_paths > 0 {
+            assert!(
+                !glyph.strokes.is_empty(),
+                "{relative} {c:?} lost its strokes"
+            );
+        }
+        let deviation = glyph.deviation() / em;
+        if deviation > worst.0 {
+            worst = (deviation, *c);
+        }
+    }
+    assert!(
+        worst.0 <= FIDELITY_BAR,
+        "{relative}: {:?} is {:.2} % of the em from its source",
+        worst.1,
+        100.0 * worst.0
+    );
+    // The set round-trips through its file format.
+    let text = fit.set.to_json();
+    assert_eq!(crate::GlyphSet::from_json(&text).unwrap(), fit.set);
+}
+
+#[test]
+fn hershey_scripts_every_glyph_within_two_percent() {
+    check_every_glyph("hershey/scripts.jhf", 95);
+}
+
+#[test]
+fn ems_allure_every_glyph_within_two_percent() {
+    check_every_glyph("svg-fonts/EMSAllure.svg", 206);
+}
+
+#[test]
+fn ems_readability_every_glyph_within_two_percent() {
+    check_every_glyph("svg-fonts/EMSReadability.svg", 206);
+}
+
+/// The regenerated movement starts and ends at rest, slows down in bends (β of log speed against
+/// log curvature between 0.2 and 0.45 over a–z; human movement gives about 1/3), and its
+/// fitted means reproduce the fit as a fresh solve of the written plan.
+#[test]
+fn kinematics_of_hershey_scripts_are_human_like() {
+    let source = font("hershey/scripts.jhf");
+    let chars: Vec<char> = ('a'..='z').collect();
+    let fit = fit_source(&source, Some(&chars), &FitOptions::default()).unwrap();
+    let em = source.metrics.units_per_em;
+    let mut law = PowerLawFit::default();
+    for (c, glyph) in &fit.glyphs {
+        for (i, stroke) in glyph.strokes.iter().enumerate() {
+            let m = &stroke.motion;
+            let speeds: Vec<f64> = m.velocities.iter().map(|v| v[0].hypot(v[1])).collect();
+            let peak = speeds.iter().copied().fold(0.0, f64::max);
+            assert!(
+                peak > 0.5 * em,
+                "{c:?} stroke {i}: peak speed {peak} is too slow for writing"
+            );
+            assert!(
+                speeds[0] <= 1e-9 * peak,
+                "{c:?} stroke {i} does not start at rest"
+            );
+            assert!(
+                *speeds.last().unwrap() <= 0.02 * peak,
+                "{c:?} stroke {i} does not end at rest: {} of {peak}",
+                speeds.last().unwrap()
+            );
+            law.add(&m.velocities, &m.accelerations, 0.05 * peak, 0.5 / em);
+            // The written plan, solved again, is the fitted movement (to the rounding of the
+            // file's coordinates).
+            let again = crate::stroke_problem(&stroke.plan, &fit.set.dynamics, em, 1.0)
+                .unwrap()
+                .mean()
+                .unwrap();
+            assert_eq!(again.len(), m.len());
+            let gap = again
+                .positions
+                .iter()
+                .zip(&m.positions)
+                .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+                .fold(0.0, f64::max);
+            assert!(
+                gap <= 1e-3 * em,
+                "{c:?} stroke {i}: the plan file moves the pen by {gap}"
+            );
+        }
+    }
+    let law = law.fit().unwrap();
+    assert!((0.2..=0.45).contains(&law.beta), "{law:?}");
+    assert!(law.r_squared > 0.3, "{law:?}");
+}
+
+/// Fewer targets at lower fidelity, closer fits at higher.
+#[test]
+fn fidelity_trades_targets_for_closeness() {
+    let source = font("svg-fonts/EMSAllure.svg");
+    let chars: Vec<char> = "agks".chars().collect();
+    let run = |fidelity: f64| {
+        let options = FitOptions {
+            fidelity,
+            ..FitOptions::default()
+        };
+        let fit = fit_source(&source, Some(&chars), &options).unwrap();
+        let targets: usize = fit
+            .set
+            .glyphs
+            .values()
+            .flat_map(|g| &g.strokes)
+            .map(|s| s.targets.len())
+            .sum();
+        let worst = fit
+            .glyphs
+            .iter()
+            .map(|(_, g)| g.deviation())
+            .fold(0.0, f64::max);
+        (
+            targets,
+            worst / source.metrics.units_per_em,
+            options.tolerance(),
+        )
+    };
+    let (coarse, loose, _) = run(0.2);
+    let (fine, close, _) = run(0.9);
+    assert!(coarse < fine, "{coarse} targets at 0.2 vs {fine} at 0.9");
+    assert!(close < loose, "{close} at 0.9 vs {loose} at 0.2");
+    // The tolerance of 0.9 (0.43 % em) is a goal the refinement may stop short of (at the
+    // target limit or when segments get too short to split); 1 % is reached.
+    assert!(close <= 0.01, "{close} at fidelity 0.9");
+}
+
+#[test]
+fn missing_characters_are_listed() {
+    let source = font("hershey/futural.jhf");
+    let chars: Vec<char> = "aé€b€".chars().collect();
+    let e = fit_source(&source, Some(&chars), &FitOptions::default()).unwrap_err();
+    let text = e.to_string();
+    assert!(
+        matches!(&e, crate::Error::MissingGlyphs { chars } if chars == &['é', '€']),
+        "{e:?}"
+    );
+    assert!(
+        text.contains("'é' (U+00E9)") && text.contains("'€' (U+20AC)"),
+        "{text}"
+    );
+    let bad = FitOptions {
+        fidelity: 1.5,
+        ..FitOptions::default()
+    };
+    assert!(matches!(
+        fit_source(&source, None, &bad),
+        Err(crate::Error::Option {
+            name: "fidelity",
+            ..
+        })
+    ));
+}
