@@ -2,7 +2,7 @@
 
 use std::collections::{BTreeMap, BTreeSet};
 
-use ttf_parser::gpos::{PairAdjustment, PairSet, PositioningSubtable};
+use ttf_parser::gpos::{Device, PairAdjustment, PairSet, PositioningSubtable, ValueRecord};
 use ttf_parser::opentype_layout::{ClassDefinition, Lookup};
 use ttf_parser::{Face, GlyphId, Tag};
 
@@ -37,7 +37,7 @@ pub(crate) fn kerning(
     let by_glyph = gpos_kerning(face, &glyphs).unwrap_or_else(|| kern_table(face, &glyphs));
     let mut pairs = BTreeMap::new();
     for ((g1, g2), value) in by_glyph {
-        if value == 0 {
+        if value == 0.0 {
             continue;
         }
         let (Some(left), Some(right)) = (chars_of.get(&g1), chars_of.get(&g2)) else {
@@ -45,7 +45,7 @@ pub(crate) fn kerning(
         };
         for &l in left {
             for &r in right {
-                pairs.insert((l, r), f64::from(value));
+                pairs.insert((l, r), value);
             }
         }
     }
@@ -54,8 +54,9 @@ pub(crate) fn kerning(
 
 /// Kerning from the GPOS lookups of the `kern` feature (any script and language), or `None`
 /// when the font has no such lookup. Values of several lookups add up, as in a shaper; within
-/// one lookup the first subtable that applies to a pair gives its value.
-fn gpos_kerning(face: &Face<'_>, glyphs: &[GlyphId]) -> Option<BTreeMap<(GlyphId, GlyphId), i32>> {
+/// one lookup the first subtable that applies to a pair gives its value. In variable fonts the
+/// values' variation deltas (GDEF item variation store) are applied at the current instance.
+fn gpos_kerning(face: &Face<'_>, glyphs: &[GlyphId]) -> Option<BTreeMap<(GlyphId, GlyphId), f64>> {
     let gpos = face.tables().gpos?;
     let kern = Tag::from_bytes(b"kern");
     let indices: BTreeSet<u16> = gpos
@@ -82,8 +83,8 @@ fn gpos_kerning(face: &Face<'_>, glyphs: &[GlyphId]) -> Option<BTreeMap<(GlyphId
                 continue;
             }
             for &second in glyphs {
-                if let Some(v) = prepared.iter().find_map(|p| p.value(second)) {
-                    *values.entry((first, second)).or_insert(0) += i32::from(v);
+                if let Some(record) = prepared.iter().find_map(|p| p.value(second)) {
+                    *values.entry((first, second)).or_insert(0.0) += x_advance(face, &record);
                 }
             }
         }
@@ -135,10 +136,10 @@ impl<'a> Prepared<'a> {
         }
     }
 
-    /// The first glyph's x advance adjustment, `None` when this subtable does not apply.
-    fn value(&self, second: GlyphId) -> Option<i16> {
+    /// The first glyph's value record, `None` when this subtable does not apply.
+    fn value(&self, second: GlyphId) -> Option<ValueRecord<'a>> {
         match self {
-            Prepared::Set(set) => set.get(second).map(|(first, _)| first.x_advance),
+            Prepared::Set(set) => set.get(second).map(|(first, _)| first),
             Prepared::Class {
                 class1,
                 classes2,
@@ -146,15 +147,36 @@ impl<'a> Prepared<'a> {
             } => Some(
                 matrix
                     .get((*class1, classes2.get(second)))
-                    .map_or(0, |(first, _)| first.x_advance),
+                    .map(|(first, _)| first)
+                    .unwrap_or_default(),
             ),
         }
     }
 }
 
+/// The x advance adjustment of a value record, with its variation delta where the font is
+/// variable and set to a non-default instance (hinting device tables are for pixel sizes and
+/// are ignored).
+fn x_advance(face: &Face<'_>, record: &ValueRecord<'_>) -> f64 {
+    let base = f64::from(record.x_advance);
+    let delta = match (record.x_advance_device, face.tables().gdef) {
+        (Some(Device::Variation(device)), Some(gdef))
+            if face.has_non_default_variation_coordinates() =>
+        {
+            gdef.glyph_variation_delta(
+                device.outer_index,
+                device.inner_index,
+                face.variation_coordinates(),
+            )
+        }
+        _ => None,
+    };
+    base + delta.map_or(0.0, f64::from)
+}
+
 /// Kerning from the legacy `kern` table: horizontal, non-variable, non-cross-stream subtables
 /// (formats 0, 2 and 3); values of several subtables add up.
-fn kern_table(face: &Face<'_>, glyphs: &[GlyphId]) -> BTreeMap<(GlyphId, GlyphId), i32> {
+fn kern_table(face: &Face<'_>, glyphs: &[GlyphId]) -> BTreeMap<(GlyphId, GlyphId), f64> {
     let mut values = BTreeMap::new();
     let Some(kern) = face.tables().kern else {
         return values;
@@ -171,8 +193,8 @@ fn kern_table(face: &Face<'_>, glyphs: &[GlyphId]) -> BTreeMap<(GlyphId, GlyphId
         if let ttf_parser::kern::Format::Format0(ref table) = subtable.format {
             for pair in table.pairs {
                 if wanted.contains(&pair.left()) && wanted.contains(&pair.right()) {
-                    *values.entry((pair.left(), pair.right())).or_insert(0) +=
-                        i32::from(pair.value);
+                    *values.entry((pair.left(), pair.right())).or_insert(0.0) +=
+                        f64::from(pair.value);
                 }
             }
             continue;
@@ -180,7 +202,7 @@ fn kern_table(face: &Face<'_>, glyphs: &[GlyphId]) -> BTreeMap<(GlyphId, GlyphId
         for &left in glyphs {
             for &right in glyphs {
                 if let Some(v) = subtable.glyphs_kerning(left, right) {
-                    *values.entry((left, right)).or_insert(0) += i32::from(v);
+                    *values.entry((left, right)).or_insert(0.0) += f64::from(v);
                 }
             }
         }

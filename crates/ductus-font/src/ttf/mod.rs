@@ -12,12 +12,13 @@
 //!
 //! Kerning comes from the GPOS `kern` feature (pair adjustment, formats 1 and 2, also inside
 //! extension lookups) or, for fonts without one, from the legacy `kern` table, as a shaper
-//! would use them. Device tables and variation deltas of GPOS values are not applied.
+//! would use them; GPOS values of variable fonts get their variation deltas at the instance read.
 //!
 //! Glyphs whose outlines have non-finite or absurd coordinates (beyond [`MAX_COORDINATE`]) are
 //! left out: their characters are missing from the source, as
 //! [`GlyphSource::missing`](crate::GlyphSource::missing) reports.
 
+mod glyph_names;
 mod kerning;
 mod outline;
 mod single_line;
@@ -67,6 +68,7 @@ pub fn read(data: &[u8], options: &Options) -> Result<GlyphSource> {
     let units_per_em = f64::from(face.units_per_em());
     let outlines = outlines(&face, &cmap);
     let single_line = is_single_line(&outlines, units_per_em);
+    let names = glyph_names::GlyphNames::new(&face);
     let mut glyphs = BTreeMap::new();
     for (&c, &id) in &cmap {
         let Some(Ok(contours)) = outlines.get(&id) else {
@@ -81,7 +83,7 @@ pub fn read(data: &[u8], options: &Options) -> Result<GlyphSource> {
             contours.clone()
         };
         let glyph = SourceGlyph {
-            name: face.glyph_name(id).map(str::to_owned),
+            name: names.get(&face, id).map(str::to_owned),
             advance: face.glyph_hor_advance(id).map_or(0.0, f64::from),
             paths,
         };

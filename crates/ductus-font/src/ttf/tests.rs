@@ -360,6 +360,7 @@ proptest! {
             Just("outline/Stems-VF.otf"),
             Just("outline/SingleLine.ttc"),
             Just("outline/DancingScript-Regular.otf"),
+            Just("outline/Inter-roman-subset.var.ttf"),
         ],
         flips in proptest::collection::vec((any::<prop::sample::Index>(), 0u8..8), 1..32),
         cut in any::<prop::sample::Index>(),
@@ -404,4 +405,74 @@ fn broken_fixtures_give_the_documented_errors() {
         let err = read(&load(&format!("broken/{name}")), &Options::default()).expect_err(name);
         assert!(expected(&err), "{name}: {err}");
     }
+}
+
+#[test]
+fn indexed_glyph_names_match_ttf_parser() {
+    for name in [
+        "outline/Ecolier-court.ttf",
+        "outline/DancingScript-Regular.otf",
+    ] {
+        let data = load(name);
+        let face = Face::parse(&data, 0).expect("font");
+        let names = glyph_names::GlyphNames::new(&face);
+        let mut named = 0;
+        for id in (0..face.number_of_glyphs()).map(GlyphId) {
+            assert_eq!(names.get(&face, id), face.glyph_name(id), "{name} {id:?}");
+            named += usize::from(face.glyph_name(id).is_some());
+        }
+        assert!(named > 100, "{name}: {named} names");
+    }
+}
+
+#[test]
+fn variable_truetype_gvar_hvar_and_gpos_deltas() {
+    let data = load("outline/Inter-roman-subset.var.ttf");
+    let at = |wght: f32| {
+        let options = Options {
+            variations: vec![("wght".to_owned(), wght)],
+            ..Options::default()
+        };
+        read(&data, &options).expect("variable font")
+    };
+    // fontTools varLib.instancer at wght 100, 400 (default), 900: 'l' bbox x 272..336,
+    // 216..452, 140..692; advances of l 608, 668, 832 and of o 1632, 1680, 1760; GPOS kern
+    // AV -192, -192, -296 (a variation delta at 900) and To -224.
+    let expected = [
+        (100.0, 64.0, 608.0, 1632.0, -192.0),
+        (400.0, 236.0, 668.0, 1680.0, -192.0),
+        (900.0, 552.0, 832.0, 1760.0, -296.0),
+    ];
+    for (wght, stem, l_advance, o_advance, av) in expected {
+        let font = at(wght);
+        let l = glyph(&font, 'l');
+        let width = l.paths[0].bounding_box().width();
+        assert!((width - stem).abs() < 1.0, "wght {wght}: stem {width}");
+        assert_eq!(l.advance, l_advance, "wght {wght}");
+        assert_eq!(glyph(&font, 'o').advance, o_advance, "wght {wght}");
+        assert!(
+            (font.kerning('A', 'V') - av).abs() < 0.5,
+            "wght {wght}: {}",
+            font.kerning('A', 'V')
+        );
+        assert!((font.kerning('T', 'o') + 224.0).abs() < 0.5, "wght {wght}");
+        assert_eq!(glyph(&font, 'o').paths.len(), 2);
+    }
+    let font = read_font("outline/Inter-roman-subset.var.ttf");
+    assert_eq!(font.name, "Inter");
+    // fontTools: unitsPerEm 2816, OS/2 typo 2728/-680 (USE_TYPO_METRICS set), sxHeight 1536,
+    // sCapHeight 2048.
+    assert_eq!(
+        font.metrics,
+        Metrics {
+            units_per_em: 2816.0,
+            ascender: 2728.0,
+            descender: -680.0,
+            x_height: Some(1536.0),
+            cap_height: Some(2048.0),
+        }
+    );
+    assert_eq!(glyph(&font, 'l').advance, 668.0);
+    let (_, quads, cubics) = segment_kinds(glyph(&font, 'o'));
+    assert!(quads > 0 && cubics == 0, "glyf outlines are quadratic");
 }
