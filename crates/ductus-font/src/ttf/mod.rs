@@ -32,7 +32,10 @@ use crate::{Error, GlyphSource, MAX_GLYPHS, Metrics, Result, SourceFormat, Sourc
 
 pub use kerning::{KERNING_ALL_CHARACTERS_LIMIT, is_western};
 pub use outline::MAX_COORDINATE;
-pub use single_line::{DOUBLE_LINE_TOLERANCE_EM, SINGLE_LINE_THIN_FRACTION, THIN_CONTOUR_WIDTH_EM};
+pub use single_line::{
+    DOUBLE_LINE_MAX_SEGMENTS, DOUBLE_LINE_TOLERANCE_EM, SINGLE_LINE_THIN_FRACTION,
+    THIN_CONTOUR_WIDTH_EM,
+};
 
 /// The name used for a font whose name table gives no usable family or full name.
 pub const UNNAMED_FONT: &str = "unnamed font";

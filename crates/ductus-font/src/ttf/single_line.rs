@@ -40,6 +40,11 @@ pub const DOUBLE_LINE_TOLERANCE_EM: f64 = 0.01;
 /// Points compared along the two passes of a candidate double-line contour.
 const DOUBLE_LINE_SAMPLES: usize = 32;
 
+/// Contours with more segments than this are not searched for a retrace (they stay open
+/// contours): a retraced letter stroke has tens of segments, and the search tries every joint,
+/// so a hostile contour of 65 535 points must not make it quadratic.
+pub const DOUBLE_LINE_MAX_SEGMENTS: usize = 4096;
+
 /// Accuracy of arc lengths, as a fraction of the em.
 const ARCLEN_ACCURACY_EM: f64 = 1.0e-4;
 
@@ -216,6 +221,9 @@ fn push_seg(path: &mut BezPath, seg: PathSeg) {
 /// `a`, the point at `a + s` must match the point at `a − s` for every `s` up to half the length.
 pub(crate) fn single_pass(contour: &BezPath, units_per_em: f64) -> Option<BezPath> {
     let tolerance = DOUBLE_LINE_TOLERANCE_EM * units_per_em;
+    if contour.elements().len() > DOUBLE_LINE_MAX_SEGMENTS + 2 {
+        return None;
+    }
     let arclen = Arclen::new(contour, ARCLEN_ACCURACY_EM * units_per_em);
     let total = arclen.total();
     if total <= 2.0 * tolerance {
@@ -235,7 +243,16 @@ pub(crate) fn single_pass(contour: &BezPath, units_per_em: f64) -> Option<BezPat
         .iter()
         .copied()
         .find(|&a| retraces_from(a))?;
-    arclen.extract(turnaround, half)
+    let mut pass = arclen.extract(turnaround, half)?;
+    // A loop traced around and back: its one pass returns to its start.
+    let start = pass.elements().first().and_then(PathEl::end_point);
+    let end = pass.current_position();
+    if let (Some(start), Some(end)) = (start, end)
+        && start.distance(end) <= tolerance
+    {
+        pass.close_path();
+    }
+    Some(pass)
 }
 
 #[cfg(test)]
@@ -285,6 +302,51 @@ mod tests {
         // A two-point contour is its own retrace.
         let pass = pen_path(&contour, 1000.0);
         assert_eq!(pass.segments().count(), 1);
+    }
+
+    #[test]
+    fn retrace_with_other_segmentation_and_rounding() {
+        // Out along one cubic, back along its two halves, the return points rounded.
+        let out = kurbo::CubicBez::new((0.0, 0.0), (100.0, 400.0), (400.0, 400.0), (500.0, 0.0));
+        let (first, second) = out.subdivide();
+        let round = |p: Point| Point::new(p.x.round(), p.y.round() + 1.0);
+        let mut contour = BezPath::new();
+        contour.move_to(out.p0);
+        contour.curve_to(out.p1, out.p2, out.p3);
+        contour.curve_to(round(second.p2), round(second.p1), round(second.p0));
+        contour.curve_to(round(first.p2), round(first.p1), first.p0);
+        contour.close_path();
+        let pass = single_pass(&contour, 1000.0).expect("retraced within tolerance");
+        let ends: Vec<Point> = pass
+            .elements()
+            .iter()
+            .filter_map(PathEl::end_point)
+            .collect();
+        let (a, b) = (ends[0], ends[ends.len() - 1]);
+        let near = |p: Point, q: (f64, f64)| p.distance(Point::from(q)) < 2.0;
+        assert!(
+            near(a, (0.0, 0.0)) && near(b, (500.0, 0.0))
+                || near(a, (500.0, 0.0)) && near(b, (0.0, 0.0))
+        );
+        assert!((kurbo::Shape::perimeter(&pass, 0.01) - out.arclen(0.01)).abs() < 2.0);
+    }
+
+    #[test]
+    fn loop_traced_around_and_back_is_one_closed_loop() {
+        let square = [(0.0, 0.0), (100.0, 0.0), (100.0, 100.0), (0.0, 100.0)];
+        let mut contour = BezPath::new();
+        contour.move_to(square[0]);
+        for &p in &square[1..] {
+            contour.line_to(p);
+        }
+        contour.line_to(square[0]);
+        for &p in square[1..].iter().rev() {
+            contour.line_to(p);
+        }
+        contour.close_path();
+        let pass = single_pass(&contour, 1000.0).expect("retraced");
+        assert_eq!(pass.elements().last(), Some(&PathEl::ClosePath));
+        assert!((kurbo::Shape::perimeter(&pass, 0.01) - 400.0).abs() < 1e-6);
     }
 
     #[test]
