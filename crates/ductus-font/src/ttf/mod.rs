@@ -68,27 +68,34 @@ pub fn read(data: &[u8], options: &Options) -> Result<GlyphSource> {
     let mut face = parse_face(data, options.index)?;
     apply_variations(&mut face, &options.variations)?;
     let cmap = character_map(&face)?;
-    let units_per_em = f64::from(face.units_per_em());
-    let outlines = outlines(&face, &cmap);
-    let single_line = is_single_line(&outlines, units_per_em);
-    let names = glyph_names::GlyphNames::new(&face);
+    let glyphs = glyphs(&face, &cmap)?;
+    let kerning = kerning::kerning(&face, &cmap)
+        .into_iter()
+        .filter(|((l, r), _)| glyphs.contains_key(l) && glyphs.contains_key(r))
+        .collect();
+    Ok(GlyphSource {
+        name: family_name(&face),
+        format: SourceFormat::OpenType,
+        licence: licence(&face),
+        metrics: metrics(&face),
+        glyphs,
+        kerning,
+    })
+}
+
+/// The glyph of every mapped character; characters whose outline is refused are left out.
+fn glyphs(face: &Face<'_>, cmap: &BTreeMap<char, GlyphId>) -> Result<BTreeMap<char, SourceGlyph>> {
+    let paths = glyph_paths(face, cmap);
+    let names = glyph_names::GlyphNames::new(face);
     let mut glyphs = BTreeMap::new();
-    for (&c, &id) in &cmap {
-        let Some(Ok(contours)) = outlines.get(&id) else {
+    for (&c, &id) in cmap {
+        let Some(paths) = paths.get(&id) else {
             continue;
         };
-        let paths = if single_line {
-            contours
-                .iter()
-                .map(|contour| single_line::pen_path(contour, units_per_em))
-                .collect()
-        } else {
-            contours.clone()
-        };
         let glyph = SourceGlyph {
-            name: names.get(&face, id).map(str::to_owned),
+            name: names.get(face, id).map(str::to_owned),
             advance: face.glyph_hor_advance(id).map_or(0.0, f64::from),
-            paths,
+            paths: paths.clone(),
         };
         glyphs.insert(c, glyph);
     }
@@ -105,18 +112,29 @@ pub fn read(data: &[u8], options: &Options) -> Result<GlyphSource> {
             ),
         });
     }
-    let kerning = kerning::kerning(&face, &cmap)
-        .into_iter()
-        .filter(|((l, r), _)| glyphs.contains_key(l) && glyphs.contains_key(r))
-        .collect();
-    Ok(GlyphSource {
-        name: family_name(&face),
-        format: SourceFormat::OpenType,
-        licence: licence(&face),
-        metrics: metrics(&face),
-        glyphs,
-        kerning,
-    })
+    Ok(glyphs)
+}
+
+/// The paths of every mapped glyph that could be read, each glyph once: its contours as they
+/// are in a filled font, its pen paths in a single-line font.
+fn glyph_paths(face: &Face<'_>, cmap: &BTreeMap<char, GlyphId>) -> BTreeMap<GlyphId, Vec<BezPath>> {
+    let units_per_em = f64::from(face.units_per_em());
+    let mut outlines = BTreeMap::new();
+    for &id in cmap.values() {
+        if let std::collections::btree_map::Entry::Vacant(entry) = outlines.entry(id)
+            && let Ok(contours) = outline::contours(face, id)
+        {
+            entry.insert(contours);
+        }
+    }
+    if is_single_line(&outlines, units_per_em) {
+        for contours in outlines.values_mut() {
+            for contour in contours.iter_mut() {
+                *contour = single_line::pen_path(contour, units_per_em);
+            }
+        }
+    }
+    outlines
 }
 
 /// Parses face `index` of a font or collection.
@@ -247,22 +265,9 @@ fn is_noncharacter(c: char) -> bool {
     (0xFDD0..=0xFDEF).contains(&c) || c & 0xFFFE == 0xFFFE
 }
 
-type Outlines = BTreeMap<GlyphId, std::result::Result<Vec<BezPath>, outline::OutlineFault>>;
-
-/// The contours of every mapped glyph, each glyph read once.
-fn outlines(face: &Face<'_>, cmap: &BTreeMap<char, GlyphId>) -> Outlines {
-    let mut outlines = BTreeMap::new();
-    for &id in cmap.values() {
-        outlines
-            .entry(id)
-            .or_insert_with(|| outline::contours(face, id));
-    }
-    outlines
-}
-
 /// The font-level single-line decision over all readable contours.
-fn is_single_line(outlines: &Outlines, units_per_em: f64) -> bool {
-    let contours = outlines.values().filter_map(|o| o.as_ref().ok()).flatten();
+fn is_single_line(outlines: &BTreeMap<GlyphId, Vec<BezPath>>, units_per_em: f64) -> bool {
+    let contours = outlines.values().flatten();
     let (mut thin, mut total) = (0, 0);
     for contour in contours {
         total += 1;
