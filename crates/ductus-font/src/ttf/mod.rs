@@ -213,13 +213,18 @@ fn available_axes(face: &Face<'_>) -> String {
     }
 }
 
+/// Unicode planes searched for characters beyond the BMP: 1–3 (supplementary multilingual,
+/// ideographic, tertiary ideographic) and 14 (supplementary special-purpose). Planes 4–13 have
+/// no characters assigned, and 15–16 are private use, which ductus does not write.
+const SUPPLEMENTARY_PLANES: [u32; 4] = [1, 2, 3, 14];
+
 /// Every character of the Unicode cmap subtables that maps to a glyph other than `.notdef`,
-/// control characters excluded.
+/// control characters and noncharacters excluded.
 ///
-/// Characters are looked up one by one over the BMP, and over all of Unicode when a subtable
-/// can map beyond it (formats 10, 12, 13): enumerating the subtables' own ranges would let a
-/// corrupt table with overlapping ranges ask for billions of callbacks, while this is bounded
-/// work (1.1 million lookups at most).
+/// Characters are looked up one by one over the BMP, and over the [`SUPPLEMENTARY_PLANES`] when
+/// a subtable can map beyond it (formats 10, 12, 13): enumerating the subtables' own ranges
+/// would let a corrupt table with overlapping ranges ask for billions of callbacks, while this
+/// is bounded work (327 680 lookups at most; about 10 ms for DejaVu Sans).
 fn character_map(face: &Face<'_>) -> Result<BTreeMap<char, GlyphId>> {
     use ttf_parser::cmap::Format;
     let Some(cmap) = face.tables().cmap else {
@@ -232,19 +237,34 @@ fn character_map(face: &Face<'_>) -> Result<BTreeMap<char, GlyphId>> {
         .into_iter()
         .filter(|s| s.is_unicode() && !matches!(s.format, Format::UnicodeVariationSequences(_)))
         .collect();
-    let beyond_bmp = subtables.iter().any(|s| {
-        matches!(
-            s.format,
-            Format::TrimmedArray(_)
-                | Format::SegmentedCoverage(_)
-                | Format::ManyToOneRangeMappings(_)
-        )
-    });
-    let last = if beyond_bmp { 0x10_FFFF } else { 0xFFFF };
-    let mut map = BTreeMap::new();
+    let beyond: Vec<&ttf_parser::cmap::Subtable<'_>> = subtables
+        .iter()
+        .filter(|s| {
+            matches!(
+                s.format,
+                Format::TrimmedArray(_)
+                    | Format::SegmentedCoverage(_)
+                    | Format::ManyToOneRangeMappings(_)
+            )
+        })
+        .collect();
+    let mut planes = vec![0];
+    if !beyond.is_empty() {
+        planes.extend(SUPPLEMENTARY_PLANES);
+    }
+    let code_points = planes
+        .into_iter()
+        .flat_map(|plane| (plane << 16)..((plane + 1) << 16));
     let wanted = |c: &char| !c.is_control() && !is_noncharacter(*c);
-    for c in (0..=last).filter_map(char::from_u32).filter(wanted) {
-        let id = subtables.iter().find_map(|s| s.glyph_index(u32::from(c)));
+    let mut map = BTreeMap::new();
+    for c in code_points.filter_map(char::from_u32).filter(wanted) {
+        let cp = u32::from(c);
+        // BMP-only formats cannot map beyond U+FFFF: skip them there.
+        let id = if cp <= 0xFFFF {
+            subtables.iter().find_map(|s| s.glyph_index(cp))
+        } else {
+            beyond.iter().find_map(|s| s.glyph_index(cp))
+        };
         if let Some(id) = id.filter(|id| id.0 != 0) {
             if map.len() == MAX_GLYPHS {
                 return Err(Error::TooLarge {

@@ -349,6 +349,36 @@ mod tests {
         assert!((kurbo::Shape::perimeter(&pass, 0.01) - 400.0).abs() < 1e-6);
     }
 
+    proptest::proptest! {
+        /// Any polyline traced out and back, starting anywhere along the way, gives one pass as
+        /// long as the polyline.
+        #[test]
+        fn any_retraced_polyline_gives_one_pass(
+            points in proptest::collection::vec((0i32..1000, 0i32..1000), 2..8),
+            rotation in 0usize..16,
+        ) {
+            let points: Vec<Point> =
+                points.iter().map(|&(x, y)| Point::new(f64::from(x), f64::from(y))).collect();
+            let length: f64 = points.windows(2).map(|w| w[0].distance(w[1])).sum();
+            proptest::prop_assume!(points.windows(2).all(|w| w[0].distance(w[1]) > 20.0));
+            // Out through every point and back, without repeating the first point.
+            let mut cycle = points.clone();
+            cycle.extend(points[1..points.len() - 1].iter().rev());
+            let start = rotation % cycle.len();
+            cycle.rotate_left(start);
+            let mut contour = BezPath::new();
+            contour.move_to(cycle[0]);
+            for &p in &cycle[1..] {
+                contour.line_to(p);
+            }
+            contour.close_path();
+            let pass = single_pass(&contour, 1000.0).expect("a retrace");
+            let pass_length = kurbo::Shape::perimeter(&pass, 1e-6);
+            proptest::prop_assert!((pass_length - length).abs() < 1e-6 * length.max(1.0),
+                "{pass_length} vs {length}");
+        }
+    }
+
     #[test]
     fn font_decision_threshold() {
         assert!(!is_single_line_font(0, 100));
