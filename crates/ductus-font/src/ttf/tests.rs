@@ -87,7 +87,7 @@ fn ecolier_truetype_quadratic() {
     assert_eq!(o.advance, 259.0);
     assert_eq!(o.name.as_deref(), Some("o"));
     assert!(
-        o.paths.iter().all(is_closed),
+        font.glyphs.values().flat_map(|g| &g.paths).all(is_closed),
         "filled font: contours stay closed"
     );
     assert_eq!(glyph(&font, 'A').advance, 708.0);
