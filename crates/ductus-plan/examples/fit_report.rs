@@ -80,6 +80,11 @@ fn main() {
     if let Some(v) = env("ORDER") {
         options.dynamics.order = v as usize;
     }
+    if std::env::var("JSON").is_ok() {
+        let fit = ductus_plan::fit_source(&source, Some(&chars), &options).unwrap();
+        print!("{}", fit.set.to_json());
+        return;
+    }
     let mut law = PowerLawFit::default();
     let start = Instant::now();
     let (mut worst, mut total_targets) = (0.0f64, 0);

@@ -47,7 +47,7 @@ impl GlyphSet {
     pub fn to_json(&self) -> String {
         // A GlyphSet has only string keys and finite numbers once validated; serialisation of
         // such a tree cannot fail.
-        let mut text = serde_json::to_string_pretty(self).unwrap_or_default();
+        let mut text = compact_arrays(&serde_json::to_string_pretty(self).unwrap_or_default());
         text.push('\n');
         text
     }
@@ -92,6 +92,78 @@ impl GlyphSet {
         }
         Ok(())
     }
+}
+
+/// Puts arrays that hold no object (points, tangents, covariance rows) on one line: the file
+/// reads as one line per number pair, not one per number.
+fn compact_arrays(pretty: &str) -> String {
+    let bytes = pretty.as_bytes();
+    let mut out = String::with_capacity(pretty.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'"' => {
+                let end = string_end(bytes, i);
+                out.push_str(&pretty[i..end]);
+                i = end;
+            }
+            b'[' => match scalar_array_end(bytes, i) {
+                Some(end) => {
+                    // Inside: numbers, brackets, commas and whitespace only.
+                    let inner: String = pretty[i..end]
+                        .split_whitespace()
+                        .collect::<Vec<_>>()
+                        .join(" ")
+                        .replace("[ ", "[")
+                        .replace(" ]", "]");
+                    out.push_str(&inner);
+                    i = end;
+                }
+                None => {
+                    out.push('[');
+                    i += 1;
+                }
+            },
+            _ => {
+                let next = pretty[i..].find(['"', '[']).map_or(pretty.len(), |k| i + k);
+                out.push_str(&pretty[i..next]);
+                i = next;
+            }
+        }
+    }
+    out
+}
+
+/// The index just past the JSON string starting at `start` (a `"`).
+fn string_end(bytes: &[u8], start: usize) -> usize {
+    let mut i = start + 1;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'\\' => i += 2,
+            b'"' => return i + 1,
+            _ => i += 1,
+        }
+    }
+    bytes.len()
+}
+
+/// The index just past the array starting at `start` when it holds no string and no object.
+fn scalar_array_end(bytes: &[u8], start: usize) -> Option<usize> {
+    let mut depth = 0usize;
+    for (k, &b) in bytes[start..].iter().enumerate() {
+        match b {
+            b'[' => depth += 1,
+            b']' => {
+                depth -= 1;
+                if depth == 0 {
+                    return Some(start + k + 1);
+                }
+            }
+            b'{' | b'"' => return None,
+            _ => {}
+        }
+    }
+    None
 }
 
 /// A character as it appears in a path: printable as is, others as a JSON escape.

@@ -211,8 +211,9 @@ fn anchor(p: Point, t: kurbo::Vec2) -> Anchor {
     }
 }
 
+/// `v` rounded to `1 / per_unit`, without negative zeros (files read `0.0`, not `-0.0`).
 fn round(v: f64, per_unit: f64) -> f64 {
-    (v * per_unit).round() / per_unit
+    (v * per_unit).round() / per_unit + 0.0
 }
 
 /// A fit in em units.
@@ -501,14 +502,23 @@ fn fit_means(
         }
     }
     let pull = MEAN_PULL * n as f64 / m as f64;
+    // The first mean is the start of the stroke, where the pen goes down at rest: it stays
+    // there (its two unknowns are eliminated), so that strokes start exactly where they should.
+    let first = targets[0].mean;
     let mut normal = Matrix::zeros(k, k);
     for j in 0..k {
         for l in j..k {
-            normal.set(j, l, gram[j * k + l]);
-            normal.set(l, j, gram[j * k + l]);
+            let g = if j < 2 || l < 2 { f64::from(u8::from(j == l)) } else { gram[j * k + l] };
+            normal.set(j, l, g);
+            normal.set(l, j, g);
         }
-        normal.set(j, j, gram[j * k + j] + pull);
-        rhs[j] += pull * targets[j / 2].mean[j % 2];
+        if j < 2 {
+            rhs[j] = first[j];
+        } else {
+            normal.set(j, j, gram[j * k + j] + pull);
+            let fixed = gram[j] * first[0] + gram[k + j] * first[1];
+            rhs[j] += pull * targets[j / 2].mean[j % 2] - fixed;
+        }
     }
     let means = cholesky_solve(&normal, &rhs).ok_or(ductus_mpc::Error::NotPositiveDefinite {
         what: "the normal equations of the target means".into(),

@@ -128,8 +128,8 @@ fn bad_documents_name_the_path() {
             "near singular",
         ),
         (
-            "\"mean\": [\n",
-            "\"wobble\": 1, \"mean\": [\n",
+            "\"mean\": [",
+            "\"wobble\": 1, \"mean\": [",
             "glyphs.v.strokes[0].targets[0]",
             "unknown field `wobble`",
         ),

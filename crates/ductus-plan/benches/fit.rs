@@ -1,0 +1,54 @@
+//! Fitting speed: a–z of single-line fonts to motor plans, one thread.
+
+use criterion::{Criterion, Throughput, criterion_group, criterion_main};
+use ductus_font::{GlyphSource, SourceFormat};
+use ductus_plan::{FitOptions, fit_source};
+
+fn font(relative: &str) -> GlyphSource {
+    let path = format!(
+        "{}/../../tests/fonts/{relative}",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let ext = relative.rsplit('.').next();
+    ductus_font::read(&data, SourceFormat::detect(ext, &data).unwrap()).unwrap()
+}
+
+fn a_to_z(c: &mut Criterion) {
+    let chars: Vec<char> = ('a'..='z').collect();
+    let mut group = c.benchmark_group("fit a-z");
+    group.sample_size(10);
+    group.throughput(Throughput::Elements(chars.len() as u64));
+    for (name, file) in [
+        ("hershey-scripts", "hershey/scripts.jhf"),
+        ("hershey-futural", "hershey/futural.jhf"),
+        ("ems-allure", "svg-fonts/EMSAllure.svg"),
+        ("ems-readability", "svg-fonts/EMSReadability.svg"),
+    ] {
+        let source = font(file);
+        group.bench_function(name, |b| {
+            b.iter(|| fit_source(&source, Some(&chars), &FitOptions::default()).unwrap())
+        });
+    }
+    group.finish();
+}
+
+fn reading(c: &mut Criterion) {
+    let mut group = c.benchmark_group("read");
+    for (name, file) in [
+        ("hershey-scripts", "hershey/scripts.jhf"),
+        ("ems-allure", "svg-fonts/EMSAllure.svg"),
+        ("dancing-script-otf", "outline/DancingScript-Regular.otf"),
+    ] {
+        let path = format!("{}/../../tests/fonts/{file}", env!("CARGO_MANIFEST_DIR"));
+        let data = std::fs::read(&path).unwrap();
+        let format = SourceFormat::detect(file.rsplit('.').next(), &data).unwrap();
+        group.bench_function(name, |b| {
+            b.iter(|| ductus_font::read(&data, format).unwrap())
+        });
+    }
+    group.finish();
+}
+
+criterion_group!(benches, a_to_z, reading);
+criterion_main!(benches);
