@@ -25,6 +25,9 @@ pub mod svg_drawing;
 pub mod svg_font;
 pub mod ttf;
 
+#[cfg(test)]
+mod corpus_tests;
+
 pub use error::{Error, Result};
 pub use pen::{PenStroke, StrokeKind, pen_strokes};
 pub use source::{

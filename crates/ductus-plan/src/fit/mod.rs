@@ -508,7 +508,11 @@ fn fit_means(
     let mut normal = Matrix::zeros(k, k);
     for j in 0..k {
         for l in j..k {
-            let g = if j < 2 || l < 2 { f64::from(u8::from(j == l)) } else { gram[j * k + l] };
+            let g = if j < 2 || l < 2 {
+                f64::from(u8::from(j == l))
+            } else {
+                gram[j * k + l]
+            };
             normal.set(j, l, g);
             normal.set(l, j, g);
         }

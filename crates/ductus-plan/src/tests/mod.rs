@@ -1,4 +1,5 @@
 //! Tests of plans against real glyph sources and of the format against bad documents.
 
+mod corpus;
 mod fidelity;
 mod format;
