@@ -51,3 +51,26 @@ fn every_broken_document_is_rejected() {
     }
     assert_eq!(seen, 16, "the corpus lost files");
 }
+
+/// The complete example of `docs/plan-format.md` is a valid glyph set.
+#[test]
+fn the_documented_example_is_valid() {
+    let doc = std::fs::read_to_string(
+        std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../docs/plan-format.md"),
+    )
+    .unwrap();
+    let example = doc
+        .split("```json\n")
+        .nth(1)
+        .and_then(|s| s.split("```").next())
+        .unwrap();
+    let set = GlyphSet::from_json(example).unwrap();
+    assert_eq!(set.glyphs.len(), 2);
+    let l = &set.glyphs[&'l'];
+    assert_eq!(l.kerning[&'t'], -20.0);
+    assert!(l.strokes[0].targets[1].velocity.is_some());
+    crate::stroke_problem(&l.strokes[0], &set.dynamics, set.units_per_em, 1.0)
+        .unwrap()
+        .mean()
+        .unwrap();
+}
