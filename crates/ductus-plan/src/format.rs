@@ -94,40 +94,44 @@ impl GlyphSet {
     }
 }
 
-/// Puts arrays that hold no object (points, tangents, covariance rows) on one line: the file
-/// reads as one line per number pair, not one per number.
+/// Longest group put on one line.
+const COMPACT_WIDTH: usize = 120;
+
+/// Puts small groups on one line: arrays and objects (points, covariances, ellipses, metrics,
+/// targets) whose one-line form fits in [`COMPACT_WIDTH`] characters. The file reads as one line
+/// per target, not one per number.
 fn compact_arrays(pretty: &str) -> String {
-    let bytes = pretty.as_bytes();
     let mut out = String::with_capacity(pretty.len());
     let mut i = 0;
-    while i < bytes.len() {
-        match bytes[i] {
-            b'"' => {
-                let end = string_end(bytes, i);
-                out.push_str(&pretty[i..end]);
-                i = end;
-            }
-            b'[' => match scalar_array_end(bytes, i) {
-                Some(end) => {
-                    // Inside: numbers, brackets, commas and whitespace only.
-                    let inner: String = pretty[i..end]
-                        .split_whitespace()
-                        .collect::<Vec<_>>()
-                        .join(" ")
-                        .replace("[ ", "[")
-                        .replace(" ]", "]");
-                    out.push_str(&inner);
+    while i < pretty.len() {
+        let rest = &pretty[i..];
+        let Some(k) = rest.find(['"', '[', '{']) else {
+            out.push_str(rest);
+            break;
+        };
+        out.push_str(&rest[..k]);
+        i += k;
+        let bytes = pretty.as_bytes();
+        if bytes[i] == b'"' {
+            let end = string_end(bytes, i);
+            out.push_str(&pretty[i..end]);
+            i = end;
+            continue;
+        }
+        match group_end(bytes, i, 4 * COMPACT_WIDTH) {
+            Some(end) => {
+                let line = collapse(&pretty[i..end]);
+                if line.len() <= COMPACT_WIDTH {
+                    out.push_str(&line);
                     i = end;
+                    continue;
                 }
-                None => {
-                    out.push('[');
-                    i += 1;
-                }
-            },
-            _ => {
-                let next = pretty[i..].find(['"', '[']).map_or(pretty.len(), |k| i + k);
-                out.push_str(&pretty[i..next]);
-                i = next;
+                out.push(char::from(bytes[i]));
+                i += 1;
+            }
+            None => {
+                out.push(char::from(bytes[i]));
+                i += 1;
             }
         }
     }
@@ -147,23 +151,55 @@ fn string_end(bytes: &[u8], start: usize) -> usize {
     bytes.len()
 }
 
-/// The index just past the array starting at `start` when it holds no string and no object.
-fn scalar_array_end(bytes: &[u8], start: usize) -> Option<usize> {
+/// The index just past the group (array or object) starting at `start`, if it ends within
+/// `limit` bytes.
+fn group_end(bytes: &[u8], start: usize, limit: usize) -> Option<usize> {
     let mut depth = 0usize;
-    for (k, &b) in bytes[start..].iter().enumerate() {
-        match b {
-            b'[' => depth += 1,
-            b']' => {
+    let mut i = start;
+    while i < bytes.len().min(start + limit) {
+        match bytes[i] {
+            b'"' => {
+                i = string_end(bytes, i);
+                continue;
+            }
+            b'[' | b'{' => depth += 1,
+            b']' | b'}' => {
                 depth -= 1;
                 if depth == 0 {
-                    return Some(start + k + 1);
+                    return Some(i + 1);
                 }
             }
-            b'{' | b'"' => return None,
             _ => {}
         }
+        i += 1;
     }
     None
+}
+
+/// A pretty-printed group on one line: whitespace outside strings dropped, `, ` and `: ` kept.
+fn collapse(group: &str) -> String {
+    let bytes = group.as_bytes();
+    let mut out = String::with_capacity(group.len());
+    let mut i = 0;
+    while i < bytes.len() {
+        match bytes[i] {
+            b'"' => {
+                let end = string_end(bytes, i);
+                out.push_str(&group[i..end]);
+                i = end;
+                continue;
+            }
+            b',' => out.push_str(", "),
+            b':' => out.push_str(": "),
+            b if b.is_ascii_whitespace() => {}
+            _ => {
+                // Multi-byte characters only occur inside strings.
+                out.push(char::from(bytes[i]));
+            }
+        }
+        i += 1;
+    }
+    out
 }
 
 /// A character as it appears in a path: printable as is, others as a JSON escape.
