@@ -1,125 +1,118 @@
-//! Fits the glyphs of a source and prints, per glyph, targets and deviation; then β.
+//! Fits the glyphs of a single-line source and reports fidelity and kinematics.
 //!
-//! `cargo run --release -p ductus-plan --example fit_report -- FILE [CHARS]`
+//! ```text
+//! cargo run --release -p ductus-plan --example fit_report -- FILE [CHARS | ALL]
+//! ```
+//!
+//! Prints per glyph the strokes, targets and Hausdorff deviation (in % of the em), then the worst
+//! glyph and the speed–curvature exponent β over the set. With `MD=1` it prints one Markdown
+//! table row instead (the rows of `docs/fidelity.md`); with `JSON=1` the fitted glyph set;
+//! `FIDELITY=f` sets the fit's fidelity. Without CHARS: a–z.
 
 use std::time::Instant;
 
-use ductus_font::{PenStroke, SourceFormat, StrokeKind};
+use ductus_font::SourceFormat;
 use ductus_plan::measure::PowerLawFit;
-use ductus_plan::{FitOptions, fit_glyph};
-use kurbo::{ParamCurve, ParamCurveDeriv, PathSeg, Vec2};
-
-fn naive(path: &kurbo::BezPath) -> PenStroke {
-    let segs: Vec<PathSeg> = path.segments().collect();
-    let unit = |v: Vec2| {
-        if v.hypot() > 0.0 {
-            v / v.hypot()
-        } else {
-            Vec2::new(1.0, 0.0)
-        }
-    };
-    let first = segs.first().copied();
-    let last = segs.last().copied();
-    PenStroke {
-        path: path.clone(),
-        kind: StrokeKind::Main,
-        entry: first.map_or(kurbo::Point::ZERO, |s| s.eval(0.0)),
-        entry_tangent: first.map_or(Vec2::new(1.0, 0.0), |s| unit(deriv(s, 0.0))),
-        exit: last.map_or(kurbo::Point::ZERO, |s| s.eval(1.0)),
-        exit_tangent: last.map_or(Vec2::new(1.0, 0.0), |s| unit(deriv(s, 1.0))),
-    }
-}
-
-fn deriv(s: PathSeg, t: f64) -> Vec2 {
-    match s {
-        PathSeg::Line(l) => l.p1 - l.p0,
-        PathSeg::Quad(q) => q.deriv().eval(t).to_vec2(),
-        PathSeg::Cubic(c) => c.deriv().eval(t).to_vec2(),
-    }
-}
+use ductus_plan::{FitOptions, fit_glyph, fit_source};
 
 fn main() {
     let args: Vec<String> = std::env::args().collect();
-    let path = &args[1];
-    let chars: Vec<char> = args
-        .get(2)
-        .map_or("abcdefghijklmnopqrstuvwxyz".chars().collect(), |s| {
-            s.chars().collect()
-        });
-    let data = std::fs::read(path).unwrap();
+    let Some(path) = args.get(1) else {
+        eprintln!("usage: fit_report FILE [CHARS | ALL]");
+        std::process::exit(2);
+    };
+    let data = std::fs::read(path).unwrap_or_else(|e| panic!("{path}: {e}"));
     let ext = std::path::Path::new(path)
         .extension()
         .and_then(|e| e.to_str());
-    let source = ductus_font::read(&data, SourceFormat::detect(ext, &data).unwrap()).unwrap();
+    let format = SourceFormat::detect(ext, &data).unwrap();
+    let source = ductus_font::read(&data, format).unwrap_or_else(|e| panic!("{path}: {e}"));
     let em = source.metrics.units_per_em;
-    let chars: Vec<char> = if args.get(2).is_some_and(|a| a == "ALL") {
-        source.glyphs.keys().copied().collect()
-    } else {
-        chars
+    let chars: Vec<char> = match args.get(2).map(String::as_str) {
+        Some("ALL") => source.glyphs.keys().copied().collect(),
+        Some(list) => list.chars().collect(),
+        None => ('a'..='z').collect(),
     };
     let mut options = FitOptions::default();
-    if let Ok(f) = std::env::var("FIDELITY") {
-        options.fidelity = f.parse().unwrap();
-    }
-    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
-    if let Some(v) = env("D") {
-        options.dynamics.max_displacement = v;
-    }
-    if let Some(v) = env("SA") {
-        options.sigma_along = v;
-    }
-    if let Some(v) = env("SX") {
-        options.sigma_across = v;
-    }
-    if let Some(v) = env("ST") {
-        options.segment_time = v;
-    }
-    if let Some(v) = env("TS") {
-        options.dynamics.segment_time = v;
-    }
-    if let Some(v) = env("ORDER") {
-        options.dynamics.order = v as usize;
+    if let Some(f) = std::env::var("FIDELITY").ok().and_then(|f| f.parse().ok()) {
+        options.fidelity = f;
     }
     if std::env::var("JSON").is_ok() {
-        let fit = ductus_plan::fit_source(&source, Some(&chars), &options).unwrap();
+        let fit = fit_source(&source, Some(&chars), &options).unwrap();
         print!("{}", fit.set.to_json());
         return;
     }
+    let markdown = std::env::var("MD").is_ok();
     let mut law = PowerLawFit::default();
+    let (mut worst, mut targets) = ((0.0f64, ' '), 0usize);
+    let mut deviations = Vec::new();
     let start = Instant::now();
-    let (mut worst, mut total_targets) = (0.0f64, 0);
-    for c in chars {
+    for &c in &chars {
         let Some(glyph) = source.glyph(c) else {
             continue;
         };
-        let mut strokes = ductus_font::pen_strokes(glyph, &source.metrics);
-        if strokes.is_empty() {
-            strokes = glyph.paths.iter().map(naive).collect();
-        }
+        let strokes = ductus_font::pen_strokes(glyph, &source.metrics);
         let t0 = Instant::now();
         let fit = fit_glyph(c, &strokes, glyph.advance, em, &options).unwrap();
-        let targets: usize = fit.plan.strokes.iter().map(|s| s.targets.len()).sum();
-        total_targets += targets;
-        worst = worst.max(fit.deviation() / em);
+        let count: usize = fit.plan.strokes.iter().map(|s| s.targets.len()).sum();
+        targets += count;
+        let deviation = fit.deviation() / em;
+        if deviation > worst.0 {
+            worst = (deviation, c);
+        }
+        if !fit.strokes.is_empty() {
+            deviations.push(deviation);
+        }
         for s in &fit.strokes {
+            let peak = s
+                .motion
+                .velocities
+                .iter()
+                .map(|v| v[0].hypot(v[1]))
+                .fold(0.0, f64::max);
             law.add(
                 &s.motion.velocities,
                 &s.motion.accelerations,
-                0.05 * em,
+                0.05 * peak,
                 0.5 / em,
             );
         }
+        if !markdown {
+            println!(
+                "{c}: {} strokes, {count} targets, deviation {:.2} % em, {:.1} ms",
+                strokes.len(),
+                100.0 * deviation,
+                t0.elapsed().as_secs_f64() * 1e3
+            );
+        }
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    deviations.sort_by(f64::total_cmp);
+    let median = deviations.get(deviations.len() / 2).copied().unwrap_or(0.0);
+    let law = law.fit();
+    let (beta, r2) = law.map_or((f64::NAN, f64::NAN), |l| (l.beta, l.r_squared));
+    let name = std::path::Path::new(path)
+        .file_name()
+        .unwrap()
+        .to_string_lossy();
+    if markdown {
         println!(
-            "{c}: {} strokes, {targets} targets, deviation {:.2} % em, {:.1} ms",
-            strokes.len(),
-            100.0 * fit.deviation() / em,
-            t0.elapsed().as_secs_f64() * 1e3
+            "| {name} | {} | {:.1} | {:.2} % | {:.2} % (`{}`) | {beta:.3} | {r2:.2} | {:.0} ms |",
+            chars.len(),
+            targets as f64 / chars.len() as f64,
+            100.0 * median,
+            100.0 * worst.0,
+            worst.1,
+            elapsed * 1e3
+        );
+    } else {
+        println!(
+            "{name}: worst {:.2} % em ({:?}), median {:.2} % em, {targets} targets, β = {beta:.3} \
+             (R² = {r2:.2}), {:.1} ms",
+            100.0 * worst.0,
+            worst.1,
+            100.0 * median,
+            elapsed * 1e3
         );
     }
-    println!(
-        "worst {:.2} % em, {total_targets} targets, {:.1} ms total",
-        100.0 * worst,
-        start.elapsed().as_secs_f64() * 1e3
-    );
-    println!("{:?}", law.fit());
 }
