@@ -1,4 +1,35 @@
 //! Motor plans: the glyph-set model, its JSON format, stroke → plan fitting, plan → LQT problem.
+//!
+//! A [`GlyphSet`] holds, per character, strokes of Gaussian [`Target`]s (the minimal-intervention
+//! formulation of the paper, [4.1]) and the [`Dynamics`] they were made for. It is read and
+//! written as JSON ([`GlyphSet::from_json`], [`GlyphSet::to_json`]; `docs/plan-format.md`),
+//! fitted to the pen strokes of a font ([`fit_source`], [`fit_stroke`]; the paper's Fig. 10 done
+//! automatically), and turned into an LQT problem whose solution is the pen's movement
+//! ([`stroke_problem`]).
+//!
+//! ```
+//! use ductus_font::SourceFormat;
+//! use ductus_plan::{FitOptions, fit_source};
+//!
+//! // A Hershey glyph: the letter "l" of a one-glyph JHF file (a vertical stroke).
+//! let jhf = "12345  3KYPFPY\n";
+//! let mut text = String::new();
+//! for c in ' '..='l' {
+//!     text.push_str(if c == 'l' { jhf } else { "12345  1JZ\n" });
+//! }
+//! let source = ductus_font::read(text.as_bytes(), SourceFormat::Jhf)?;
+//! let fit = fit_source(&source, Some(&['l']), &FitOptions::default())?;
+//! let stroke = &fit.set.glyphs[&'l'].strokes[0];
+//! // The regenerated movement of the plan, in font units (y up), ends where the stroke does.
+//! let motion = ductus_plan::stroke_problem(stroke, &fit.set.dynamics, fit.set.units_per_em, 1.0)?
+//!     .mean()?;
+//! let (end, exit) = (motion.positions.last().unwrap(), stroke.exit.point);
+//! assert!((end[0] - exit[0]).hypot(end[1] - exit[1]) < 0.02 * fit.set.units_per_em);
+//! // And the set survives its file format.
+//! let again = ductus_plan::GlyphSet::from_json(&fit.set.to_json())?;
+//! assert_eq!(again, fit.set);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 
 mod error;
 pub mod fit;
