@@ -1,8 +1,10 @@
 //! End-to-end tests: the `ductus` binary as a user runs it.
 
 mod bench;
+mod plan;
+mod trajectory;
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::process::Command;
 use std::sync::OnceLock;
 
@@ -28,4 +30,29 @@ pub(crate) fn ductus() -> Command {
         dir.join(format!("ductus{}", std::env::consts::EXE_SUFFIX))
     });
     Command::new(bin)
+}
+
+/// A fresh, empty directory for one test under cargo's temporary directory for tests.
+pub(crate) fn scratch(name: &str) -> PathBuf {
+    let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("end_to_end-{name}"));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).expect("create a scratch directory");
+    dir
+}
+
+/// A vendored test font, e.g. `font("hershey/scripts.jhf")`.
+pub(crate) fn font(name: &str) -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("fonts")
+        .join(name)
+}
+
+/// The names in a directory, sorted.
+pub(crate) fn entries(dir: &Path) -> Vec<String> {
+    let mut names: Vec<String> = std::fs::read_dir(dir)
+        .expect("read a scratch directory")
+        .map(|e| e.expect("entry").file_name().to_string_lossy().into_owned())
+        .collect();
+    names.sort();
+    names
 }

@@ -1,6 +1,10 @@
 //! The `ductus` command line.
 
 mod bench;
+mod files;
+mod plan;
+mod preview;
+mod trajectory;
 
 use std::process::ExitCode;
 
@@ -8,8 +12,9 @@ use clap::{Parser, Subcommand};
 
 /// ductus: natural, connected handwriting from font outlines, by model predictive control.
 ///
-/// This release carries the optimal-control core; turning fonts into motor plans, joining words
-/// and rendering arrive with the next releases.
+/// `ductus plan` fits a font or drawing into a glyph set of motor plans (Gaussian targets for a
+/// pen); `ductus trajectory` regenerates the pen movement of a text from such a set. Joining
+/// words and rendering arrive with the next releases.
 #[derive(Debug, Parser)]
 #[command(name = "ductus", version, about, long_about)]
 struct Cli {
@@ -28,12 +33,26 @@ enum Command {
     /// exact-sample (one O(N) sample after the shared backward pass) and eigen-sample (one sample
     /// from the top 9 eigenpairs after the decomposition). Times are medians on one thread.
     Bench(bench::BenchArgs),
+    /// Fit the glyphs of a font or drawing into a glyph set of motor plans (JSON).
+    ///
+    /// Each glyph's pen strokes become Gaussian targets whose mean movement follows the stroke
+    /// within the tolerance that --fidelity asks for. Glyphs are fitted in parallel; the output
+    /// is byte-identical whatever the number of threads (RAYON_NUM_THREADS). A one-line summary
+    /// (glyphs, strokes, targets, worst deviation, time) goes to standard error.
+    Plan(plan::PlanArgs),
+    /// Regenerate the mean pen movement of every glyph of a text from a glyph set.
+    ///
+    /// Each stroke of each character is solved on its own (letters are not joined yet), from
+    /// t = 0 at the stroke's start, in the set's font units with y up.
+    Trajectory(trajectory::TrajectoryArgs),
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Bench(args) => bench::run(&args),
+        Command::Plan(args) => plan::run(&args),
+        Command::Trajectory(args) => trajectory::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

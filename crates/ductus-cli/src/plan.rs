@@ -1,0 +1,279 @@
+//! `ductus plan`: a font or drawing fitted into a glyph set of motor plans.
+
+use std::io::Write;
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use ductus_font::{GlyphSource, MAX_SOURCE_BYTES, SourceFormat, ttf};
+use ductus_plan::fit::DEFAULT_FIDELITY;
+use ductus_plan::{FitOptions, GlyphFit, SetFit, fit_glyph, fit_source};
+use rayon::prelude::*;
+
+use crate::files::{read_limited, write_atomic_all};
+use crate::preview;
+
+/// Largest licence file `--licence-file` reads: licence texts are a few kilobytes.
+const MAX_LICENCE_BYTES: usize = 1 << 20;
+
+#[derive(Debug, Args)]
+pub(crate) struct PlanArgs {
+    /// The glyph source: a TrueType/OpenType font or collection (.ttf, .otf, .ttc), an SVG font
+    /// or SVG drawing (.svg, told apart by content) or a Hershey stroke font (.jhf).
+    source: PathBuf,
+    /// The characters to plan, each once (default: every character the source maps).
+    #[arg(long, value_name = "TEXT")]
+    chars: Option<String>,
+    /// Write the glyph set to this file (default: standard output). The file is written
+    /// atomically: complete or not at all.
+    #[arg(short, long, value_name = "PLAN.json")]
+    output: Option<PathBuf>,
+    /// Also write an SVG contact sheet (mm): per glyph the source paths (grey), the targets as
+    /// 1-σ ellipses (blue) with their means, and the regenerated mean movement (dark; delayed
+    /// strokes dashed).
+    #[arg(long, value_name = "SHEET.svg")]
+    preview: Option<PathBuf>,
+    /// How closely the regenerated movement must follow each stroke, 0 to 1. The tolerance on
+    /// the Hausdorff distance is 0.1 · 0.03^F em: 10 % of the em at 0 (targets at salient
+    /// points only), 1.7 % at 0.5, 0.86 % at the default 0.7, 0.3 % at 1. Higher fidelity adds
+    /// targets.
+    #[arg(long, value_name = "F", default_value_t = DEFAULT_FIDELITY, value_parser = parse_fidelity)]
+    fidelity: f64,
+    /// Name of the glyph set (default: the name the source gives).
+    #[arg(long, value_name = "N")]
+    name: Option<String>,
+    /// Read the set's licence from this file, trimmed (default: the licence the source carries,
+    /// or "unknown" with a warning).
+    #[arg(long, value_name = "FILE")]
+    licence_file: Option<PathBuf>,
+    /// Face index within a font collection (.ttc); OpenType sources only.
+    #[arg(long, value_name = "INDEX", default_value_t = 0)]
+    face: u32,
+    /// A variation-axis value of a variable font, e.g. `--variation wght=700`; repeatable.
+    /// OpenType sources only (default: the font's default instance).
+    #[arg(long = "variation", value_name = "TAG=VALUE", value_parser = parse_variation)]
+    variations: Vec<(String, f32)>,
+}
+
+fn parse_fidelity(s: &str) -> Result<f64, String> {
+    let f: f64 = s.parse().map_err(|e| format!("{e}"))?;
+    if (0.0..=1.0).contains(&f) {
+        Ok(f)
+    } else {
+        Err(format!("must be within 0..=1, found {s}"))
+    }
+}
+
+fn parse_variation(s: &str) -> Result<(String, f32), String> {
+    let (tag, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("expected TAG=VALUE (e.g. wght=700), found `{s}`"))?;
+    if tag.len() != 4 || !tag.bytes().all(|b| b.is_ascii_graphic() || b == b' ') {
+        return Err(format!(
+            "the axis tag `{tag}` is not four ASCII characters (e.g. wght, wdth, slnt)"
+        ));
+    }
+    let v: f32 = value
+        .trim()
+        .parse()
+        .map_err(|e| format!("the value `{value}` of axis `{tag}`: {e}"))?;
+    if !v.is_finite() {
+        return Err(format!("the value of axis `{tag}` must be finite"));
+    }
+    Ok((tag.to_owned(), v))
+}
+
+pub(crate) fn run(args: &PlanArgs) -> Result<()> {
+    let start = Instant::now();
+    let shown = args.source.display().to_string();
+    let source = load_source(&args.source, args.face, &args.variations).context(shown.clone())?;
+    if source.format == SourceFormat::OpenType {
+        eprintln!(
+            "note: {shown}: filled outlines are traced as-is (each contour is taken as a pen path)"
+        );
+    }
+    let chars: Option<Vec<char>> = args.chars.as_ref().map(|t| t.chars().collect());
+    if chars.as_ref().is_some_and(Vec::is_empty) {
+        bail!("--chars is empty: give the characters to plan, or leave it out for all");
+    }
+    let options = FitOptions {
+        fidelity: args.fidelity,
+        ..FitOptions::default()
+    };
+    let licence = match &args.licence_file {
+        Some(path) => {
+            let bytes = read_limited(path, MAX_LICENCE_BYTES, "a licence file")
+                .with_context(|| path.display().to_string())?;
+            let text = String::from_utf8(bytes)
+                .with_context(|| format!("{}: not UTF-8 text", path.display()))?;
+            Some(text.trim().to_owned())
+        }
+        None => None,
+    };
+    let mut fit = fit_parallel(&source, chars.as_deref(), &options).context(shown.clone())?;
+
+    let set = &mut fit.set;
+    set.source = args
+        .source
+        .file_name()
+        .map_or_else(|| shown.clone(), |n| n.to_string_lossy().into_owned());
+    if let Some(name) = &args.name {
+        set.name = name.clone();
+    }
+    set.licence = licence
+        .or_else(|| source.licence.clone())
+        .map(|l| l.trim().to_owned())
+        .filter(|l| !l.is_empty())
+        .unwrap_or_else(|| {
+            eprintln!(
+                "warning: {shown}: no licence found; the set says \"unknown\" (give one with \
+                 --licence-file)"
+            );
+            "unknown".to_owned()
+        });
+    set.validate()
+        .with_context(|| format!("{shown}: the fitted set is not valid"))?;
+    let json = set.to_json();
+
+    let sheet = args
+        .preview
+        .as_ref()
+        .map(|_| preview::contact_sheet(&source, &fit));
+    let mut files: Vec<(&Path, &[u8])> = Vec::new();
+    if let Some(path) = &args.output {
+        files.push((path, json.as_bytes()));
+    }
+    if let (Some(path), Some(svg)) = (&args.preview, &sheet) {
+        files.push((path, svg.as_bytes()));
+    }
+    write_atomic_all(&files)?;
+    if args.output.is_none() {
+        let stdout = std::io::stdout();
+        let mut out = stdout.lock();
+        out.write_all(json.as_bytes())
+            .and_then(|()| out.flush())
+            .context("cannot write to standard output")?;
+    }
+    eprintln!("{}", summary(&fit, start));
+    Ok(())
+}
+
+/// Reads a glyph source, checking its size before reading it.
+pub(crate) fn load_source(
+    path: &Path,
+    face: u32,
+    variations: &[(String, f32)],
+) -> Result<GlyphSource> {
+    let data = read_limited(path, MAX_SOURCE_BYTES, "a source file")?;
+    let ext = path.extension().and_then(|e| e.to_str());
+    let format = SourceFormat::detect(ext, &data)?;
+    if format != SourceFormat::OpenType && (face != 0 || !variations.is_empty()) {
+        bail!("--face and --variation apply to OpenType fonts only, and this is {format:?}");
+    }
+    let source = match format {
+        SourceFormat::OpenType => ttf::read(
+            &data,
+            &ttf::Options {
+                index: face,
+                variations: variations.to_vec(),
+            },
+        )?,
+        other => ductus_font::read(&data, other)?,
+    };
+    Ok(source)
+}
+
+/// The fit of [`fit_source`], with the glyphs fitted in parallel.
+///
+/// The set's metadata and dynamics come from `fit_source` on no characters (which also checks
+/// the options and the characters); each glyph is then fitted exactly as `fit_source` does, and
+/// the results are assembled in the same order, so the output does not depend on the number of
+/// threads.
+fn fit_parallel(
+    source: &GlyphSource,
+    chars: Option<&[char]>,
+    options: &FitOptions,
+) -> Result<SetFit> {
+    let wanted: Vec<char> = match chars {
+        Some(list) => {
+            let mut seen = Vec::with_capacity(list.len());
+            for &c in list {
+                if !seen.contains(&c) {
+                    seen.push(c);
+                }
+            }
+            seen
+        }
+        None => source.glyphs.keys().copied().collect(),
+    };
+    let missing = source.missing(&wanted.iter().collect::<String>());
+    if !missing.is_empty() {
+        return Err(ductus_plan::Error::MissingGlyphs { chars: missing }.into());
+    }
+    let mut fit = fit_source(source, Some(&[]), options)?;
+    let em = source.metrics.units_per_em;
+    let results: Vec<ductus_plan::Result<(char, GlyphFit)>> = wanted
+        .par_iter()
+        .map(|&c| {
+            let glyph = source
+                .glyph(c)
+                .ok_or(ductus_plan::Error::MissingGlyphs { chars: vec![c] })?;
+            let strokes = ductus_font::pen_strokes(glyph, &source.metrics);
+            let mut g = fit_glyph(c, &strokes, glyph.advance, em, options)?;
+            for &d in &wanted {
+                let k = source.kerning(c, d);
+                if k != 0.0 {
+                    g.plan.kerning.insert(d, (k * 1e3).round() / 1e3);
+                }
+            }
+            Ok((c, g))
+        })
+        .collect();
+    // The first error in character order, whatever thread finished first.
+    let glyphs = results
+        .into_iter()
+        .collect::<ductus_plan::Result<Vec<_>>>()?;
+    fit.set.glyphs = glyphs.iter().map(|(c, g)| (*c, g.plan.clone())).collect();
+    fit.glyphs = glyphs;
+    Ok(fit)
+}
+
+/// One line: glyphs, targets, the worst deviation and where, elapsed time.
+fn summary(fit: &SetFit, start: Instant) -> String {
+    let em = fit.set.units_per_em;
+    let targets: usize = fit
+        .glyphs
+        .iter()
+        .flat_map(|(_, g)| &g.strokes)
+        .map(|s| s.plan.targets.len())
+        .sum();
+    let strokes: usize = fit.glyphs.iter().map(|(_, g)| g.strokes.len()).sum();
+    let worst = fit
+        .glyphs
+        .iter()
+        .filter(|(_, g)| !g.strokes.is_empty())
+        .map(|(c, g)| (*c, g.deviation()))
+        .fold(None, |acc: Option<(char, f64)>, (c, d)| match acc {
+            Some((_, best)) if best >= d => acc,
+            _ => Some((c, d)),
+        });
+    let worst = match worst {
+        Some((c, d)) => format!("worst deviation {:.2} % em ({})", 100.0 * d / em, label(c)),
+        None => "no strokes to fit".to_owned(),
+    };
+    format!(
+        "planned {} glyphs, {strokes} strokes, {targets} targets, {worst}, {:.2} s",
+        fit.glyphs.len(),
+        start.elapsed().as_secs_f64()
+    )
+}
+
+/// A character for messages: printable ones quoted, others as U+XXXX.
+pub(crate) fn label(c: char) -> String {
+    if c.is_control() || c.is_whitespace() {
+        format!("U+{:04X}", u32::from(c))
+    } else {
+        format!("'{c}'")
+    }
+}
