@@ -192,6 +192,19 @@ fn bad_options_and_unwritable_outputs_fail() {
         assert!(stderr(&out).contains("no-such-dir"), "{}", stderr(&out));
         assert!(entries(&dir).is_empty(), "{:?}", entries(&dir));
     }
+    // An output that is the source itself is refused, and the source stays as it was.
+    let copy = dir.join("copy.jhf");
+    std::fs::copy(&jhf, &copy).unwrap();
+    let out = ductus()
+        .arg("plan")
+        .arg(&copy)
+        .args(["--chars", "a", "--preview"])
+        .arg(&copy)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1), "{}", stderr(&out));
+    assert!(stderr(&out).contains("is the source"), "{}", stderr(&out));
+    assert_eq!(std::fs::read(&copy).unwrap(), std::fs::read(&jhf).unwrap());
     assert!(
         (0.0..=1.0).contains(&DEFAULT_FIDELITY),
         "the help's default is in range"

@@ -25,7 +25,7 @@ pub(crate) struct PlanArgs {
     /// The characters to plan, each once (default: every character the source maps).
     #[arg(long, value_name = "TEXT")]
     chars: Option<String>,
-    /// Write the glyph set to this file (default: standard output). The file is written
+    /// Write the glyph set to this file (default, or `-`: standard output). The file is written
     /// atomically: complete or not at all.
     #[arg(short, long, value_name = "PLAN.json")]
     output: Option<PathBuf>,
@@ -140,15 +140,24 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
         .preview
         .as_ref()
         .map(|_| preview::contact_sheet(&source, &fit));
+    let output = args.output.as_deref().filter(|p| p.as_os_str() != "-");
     let mut files: Vec<(&Path, &[u8])> = Vec::new();
-    if let Some(path) = &args.output {
+    if let Some(path) = output {
         files.push((path, json.as_bytes()));
     }
     if let (Some(path), Some(svg)) = (&args.preview, &sheet) {
         files.push((path, svg.as_bytes()));
     }
+    for (path, _) in &files {
+        if same_file(path, &args.source) {
+            bail!(
+                "{}: is the source; refusing to overwrite it",
+                path.display()
+            );
+        }
+    }
     write_atomic_all(&files)?;
-    if args.output.is_none() {
+    if output.is_none() {
         let stdout = std::io::stdout();
         let mut out = stdout.lock();
         out.write_all(json.as_bytes())
@@ -157,6 +166,14 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     }
     eprintln!("{}", summary(&fit, start));
     Ok(())
+}
+
+/// Whether `a` names the existing file `b` (so that an output never replaces its source).
+fn same_file(a: &Path, b: &Path) -> bool {
+    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
+        (Ok(a), Ok(b)) => a == b,
+        _ => false,
+    }
 }
 
 /// Reads a glyph source, checking its size before reading it.

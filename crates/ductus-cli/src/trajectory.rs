@@ -48,7 +48,7 @@ pub(crate) struct TrajectoryArgs {
     /// Output format: `csv` (columns glyph, char, stroke, kind, step, t, x, y, vx, vy) or `json`.
     #[arg(long, value_enum, default_value_t = Format::Csv)]
     format: Format,
-    /// Write to this file (default: standard output), atomically.
+    /// Write to this file (default, or `-`: standard output), atomically.
     #[arg(short, long, value_name = "FILE")]
     output: Option<PathBuf>,
     /// Writing speed: every target's duration is divided by S (default 1: the plan's timing).
@@ -86,7 +86,7 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
         Format::Csv => csv(&glyphs),
         Format::Json => json(&set, &glyphs),
     };
-    match &args.output {
+    match args.output.as_deref().filter(|p| p.as_os_str() != "-") {
         Some(path) => write_atomic(path, out.as_bytes()),
         None => {
             let stdout = std::io::stdout();
