@@ -65,21 +65,22 @@ fn a_jhf_subset_becomes_the_set_fit_source_builds() {
 
 #[test]
 fn without_chars_every_glyph_is_planned_to_stdout() {
-    let out = ductus()
-        .arg("plan")
-        .arg(font("svg-fonts/EMSAllure.svg"))
-        .output()
-        .unwrap();
+    let path = font("drawings/id-named.svg");
+    let out = ductus().arg("plan").arg(&path).output().unwrap();
     assert!(out.status.success(), "{}", stderr(&out));
     let set = GlyphSet::from_json(std::str::from_utf8(&out.stdout).unwrap()).unwrap();
-    assert!(set.glyphs.len() > 90, "{}", set.glyphs.len());
-    assert!(set.glyphs.contains_key(&'a') && set.glyphs.contains_key(&'Z'));
-    assert_eq!(set.source, "EMSAllure.svg");
-    assert!(
-        set.licence.contains("SIL") || set.licence.contains("OFL") || set.licence == "unknown",
-        "{}",
-        set.licence
+    let data = std::fs::read(&path).unwrap();
+    let source = ductus_font::read(&data, ductus_font::SourceFormat::SvgDrawing).unwrap();
+    assert_eq!(
+        set.glyphs.keys().collect::<String>(),
+        source.glyphs.keys().collect::<String>()
     );
+    assert!(set.glyphs.len() >= 4, "{:?}", set.glyphs.keys());
+    assert_eq!(set.source, "id-named.svg");
+    assert_eq!(set.units_per_em, 100.0);
+    // The drawing carries no licence: "unknown", with a warning.
+    assert_eq!(set.licence, "unknown");
+    assert!(stderr(&out).contains("warning: "), "{}", stderr(&out));
 }
 
 #[test]
@@ -231,6 +232,12 @@ fn the_preview_parses_and_shows_one_ellipse_per_target() {
     assert!(tree.size().width() > 0.0);
     assert!(svg.contains(r#"width="125.000mm" height="25.000mm" viewBox="0 0 125.000 25.000""#));
     assert_eq!(svg.matches("<ellipse ").count(), targets(&set));
+    let strokes = || set.glyphs.values().flat_map(|g| &g.strokes);
+    assert_eq!(svg.matches("<polyline ").count(), strokes().count());
+    let delayed = strokes()
+        .filter(|s| s.kind == ductus_plan::StrokeKind::Delayed)
+        .count();
+    assert_eq!(svg.matches("stroke-dasharray").count(), delayed);
     assert_eq!(svg.matches(r#"<g id="glyph-"#).count(), 5);
     assert!(
         svg.contains("&amp;") && svg.contains("&lt;"),
@@ -298,4 +305,42 @@ fn after_the_merge_glyphs_have_strokes_within_the_tolerance() {
         }
         .tolerance();
     assert!(worst <= 1.5 * tolerance, "{summary}");
+}
+
+/// Faces, variations and broken fonts once the TrueType reader and its fixtures
+/// (`tests/fonts/outline/`, `tests/fonts/broken/*.ttf` of branch `font-ttf`) are merged.
+#[test]
+#[ignore = "needs ductus_font::ttf::read and the outline fixtures: still a stub on this branch"]
+fn after_the_merge_faces_and_variations_reach_the_reader() {
+    let plan = |args: &[&str]| ductus().arg("plan").args(args).output().unwrap();
+    let path = |name: &str| font(name).to_string_lossy().into_owned();
+    let ttc = path("outline/SingleLine.ttc");
+    let out = plan(&[&ttc, "--face", "1", "--chars", "o"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(stderr(&out).contains("note: "), "the filled-outline note");
+    let out = plan(&[&ttc, "--face", "5", "--chars", "o"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("face index 5"), "{}", stderr(&out));
+
+    let vf = path("outline/Stems-VF.otf");
+    let light = plan(&[&vf, "--chars", "l"]);
+    let bold = plan(&[&vf, "--chars", "l", "--variation", "wght=800"]);
+    assert!(light.status.success() && bold.status.success());
+    assert!(
+        light.stdout != bold.stdout,
+        "the variation changes the plan"
+    );
+    let out = plan(&[&vf, "--variation", "wdth=80"]);
+    assert_eq!(out.status.code(), Some(1));
+    assert!(stderr(&out).contains("`wdth`"), "{}", stderr(&out));
+
+    for broken in ["broken/random-bytes.ttf", "broken/empty.ttf"] {
+        let out = plan(&[&path(broken)]);
+        assert_eq!(out.status.code(), Some(1), "{broken}");
+        let err = stderr(&out);
+        assert!(
+            err.starts_with(&format!("error: {}: ", path(broken))),
+            "{err}"
+        );
+    }
 }

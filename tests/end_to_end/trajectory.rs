@@ -276,6 +276,26 @@ fn bad_plans_fail_with_the_json_path_and_write_nothing() {
         ),
         ("{".to_owned(), "at `", ""),
     ];
+    // Too large: refused from its size (sparse file, nothing is read).
+    let huge = dir.join("huge.json");
+    std::fs::File::create(&huge)
+        .unwrap()
+        .set_len((256 << 20) + 1)
+        .unwrap();
+    let out = ductus()
+        .arg("trajectory")
+        .arg(&huge)
+        .args(["--text", "l"])
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    let err = stderr(&out);
+    assert!(
+        err.starts_with(&format!("error: {}: ", huge.display()))
+            && err.contains("exceeds the limit"),
+        "{err}"
+    );
+    std::fs::remove_file(&huge).unwrap();
     for (n, (text, path, reason)) in cases.iter().enumerate() {
         let file = dir.join(format!("bad-{n}.json"));
         std::fs::write(&file, text).unwrap();
