@@ -317,7 +317,10 @@ fn after_the_merge_faces_and_variations_reach_the_reader() {
     let ttc = path("outline/SingleLine.ttc");
     let out = plan(&[&ttc, "--face", "1", "--chars", "o"]);
     assert!(out.status.success(), "{}", stderr(&out));
-    assert!(stderr(&out).contains("note: "), "the filled-outline note");
+    assert!(
+        !stderr(&out).contains("note: "),
+        "a single-line font is not filled"
+    );
     let out = plan(&[&ttc, "--face", "5", "--chars", "o"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr(&out).contains("face index 5"), "{}", stderr(&out));
@@ -333,6 +336,29 @@ fn after_the_merge_faces_and_variations_reach_the_reader() {
     let out = plan(&[&vf, "--variation", "wdth=80"]);
     assert_eq!(out.status.code(), Some(1));
     assert!(stderr(&out).contains("`wdth`"), "{}", stderr(&out));
+
+    // Kerning pairs among the planned characters, as `fit_source` carries them over.
+    let inter = path("outline/Inter-roman-subset.var.ttf");
+    let out = plan(&[&inter, "--chars", "AVTo"]);
+    assert!(out.status.success(), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("note: ") && stderr(&out).contains("filled outlines"),
+        "{}",
+        stderr(&out)
+    );
+    let source = ductus_font::read(
+        &std::fs::read(&inter).unwrap(),
+        ductus_font::SourceFormat::OpenType,
+    )
+    .unwrap();
+    let mut expected = fit_source(&source, Some(&['A', 'V', 'T', 'o']), &FitOptions::default())
+        .unwrap()
+        .set;
+    assert!(expected.glyphs.values().any(|g| !g.kerning.is_empty()));
+    expected.source = "Inter-roman-subset.var.ttf".into();
+    let set = GlyphSet::from_json(std::str::from_utf8(&out.stdout).unwrap()).unwrap();
+    expected.licence = set.licence.clone();
+    assert_eq!(String::from_utf8(out.stdout).unwrap(), expected.to_json());
 
     for broken in ["broken/random-bytes.ttf", "broken/empty.ttf"] {
         let out = plan(&[&path(broken)]);

@@ -1,5 +1,6 @@
 //! `ductus plan`: a font or drawing fitted into a glyph set of motor plans.
 
+use std::collections::BTreeSet;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -88,7 +89,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     let start = Instant::now();
     let shown = args.source.display().to_string();
     let source = load_source(&args.source, args.face, &args.variations).context(shown.clone())?;
-    if source.format == SourceFormat::OpenType {
+    if source.format == SourceFormat::OpenType && mostly_closed(&source) {
         eprintln!(
             "note: {shown}: filled outlines are traced as-is (each contour is taken as a pen path)"
         );
@@ -168,6 +169,20 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     Ok(())
 }
 
+/// Whether most paths of the source are closed contours: a filled-outline font rather than a
+/// single-line one (whose strokes the reader gives as open paths).
+fn mostly_closed(source: &GlyphSource) -> bool {
+    let (mut closed, mut open) = (0usize, 0usize);
+    for path in source.glyphs.values().flat_map(|g| &g.paths) {
+        if matches!(path.elements().last(), Some(kurbo::PathEl::ClosePath)) {
+            closed += 1;
+        } else {
+            open += 1;
+        }
+    }
+    closed > open
+}
+
 /// Whether `a` names the existing file `b` (so that an output never replaces its source).
 fn same_file(a: &Path, b: &Path) -> bool {
     match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
@@ -229,6 +244,7 @@ fn fit_parallel(
         return Err(ductus_plan::Error::MissingGlyphs { chars: missing }.into());
     }
     let mut fit = fit_source(source, Some(&[]), options)?;
+    let planned: BTreeSet<char> = wanted.iter().copied().collect();
     let em = source.metrics.units_per_em;
     let results: Vec<ductus_plan::Result<(char, GlyphFit)>> = wanted
         .par_iter()
@@ -238,9 +254,10 @@ fn fit_parallel(
                 .ok_or(ductus_plan::Error::MissingGlyphs { chars: vec![c] })?;
             let strokes = ductus_font::pen_strokes(glyph, &source.metrics);
             let mut g = fit_glyph(c, &strokes, glyph.advance, em, options)?;
-            for &d in &wanted {
-                let k = source.kerning(c, d);
-                if k != 0.0 {
+            // The pairs of `fit_source` (non-zero kerning towards planned characters), found
+            // from the source's pairs of `c` rather than by trying every planned character.
+            for (&(_, d), &k) in source.kerning.range((c, '\0')..=(c, char::MAX)) {
+                if k != 0.0 && planned.contains(&d) {
                     g.plan.kerning.insert(d, (k * 1e3).round() / 1e3);
                 }
             }
