@@ -172,6 +172,22 @@ fn bad_options_and_unwritable_outputs_fail() {
     );
     let out = run(&["--chars", ""]);
     assert_eq!(out.status.code(), Some(1));
+    let empty = dir.join("empty-licence.txt");
+    std::fs::write(&empty, " \n").unwrap();
+    let out = ductus()
+        .arg("plan")
+        .arg(&jhf)
+        .arg("--licence-file")
+        .arg(&empty)
+        .output()
+        .unwrap();
+    assert_eq!(out.status.code(), Some(1));
+    assert!(
+        stderr(&out).contains("licence file is empty"),
+        "{}",
+        stderr(&out)
+    );
+    std::fs::remove_file(&empty).unwrap();
 
     // A directory that does not exist, for the plan or for the preview: neither file is written.
     let good = dir.join("plan.json");

@@ -108,6 +108,9 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
                 .with_context(|| path.display().to_string())?;
             let text = String::from_utf8(bytes)
                 .with_context(|| format!("{}: not UTF-8 text", path.display()))?;
+            if text.trim().is_empty() {
+                bail!("{}: the licence file is empty", path.display());
+            }
             Some(text.trim().to_owned())
         }
         None => None,
