@@ -1,8 +1,4 @@
 //! `ductus plan`: sources fitted into glyph-set files, previews, errors that write nothing.
-//!
-//! While `ductus_font::pen_strokes` is a stub the fitted glyphs have no strokes; these tests hold
-//! either way. The ones that need real strokes are `#[ignore]`d with the reason (run them with
-//! `cargo test -p ductus-tests -- --ignored` once the pen strokes are merged).
 
 use std::process::Output;
 
@@ -292,8 +288,7 @@ fn output_is_byte_identical_at_one_and_two_threads() {
 /// strokes and targets, and the worst deviation stays within the tolerance `--fidelity` asks for
 /// (a few glyphs may hit the target cap; the summary names the worst).
 #[test]
-#[ignore = "needs real pen strokes: ductus_font::pen_strokes is still a stub on this branch"]
-fn after_the_merge_glyphs_have_strokes_within_the_tolerance() {
+fn glyphs_have_strokes_within_the_tolerance() {
     let out = ductus()
         .arg("plan")
         .arg(font("hershey/scripts.jhf"))
@@ -326,8 +321,7 @@ fn after_the_merge_glyphs_have_strokes_within_the_tolerance() {
 /// Faces, variations and broken fonts once the TrueType reader and its fixtures
 /// (`tests/fonts/outline/`, `tests/fonts/broken/*.ttf` of branch `font-ttf`) are merged.
 #[test]
-#[ignore = "needs ductus_font::ttf::read and the outline fixtures: still a stub on this branch"]
-fn after_the_merge_faces_and_variations_reach_the_reader() {
+fn faces_and_variations_reach_the_reader() {
     let plan = |args: &[&str]| ductus().arg("plan").args(args).output().unwrap();
     let path = |name: &str| font(name).to_string_lossy().into_owned();
     let ttc = path("outline/SingleLine.ttc");

@@ -251,7 +251,7 @@ fn a_planned_font_gives_a_row_per_step() {
 fn bad_plans_fail_with_the_json_path_and_write_nothing() {
     let dir = scratch("trajectory-bad");
     let good = test_set().to_json();
-    let mean = "\"mean\": [\n              ";
+    let mean = "\"mean\": [";
     assert!(good.contains(mean), "the test edits the first mean");
     let cases = [
         (

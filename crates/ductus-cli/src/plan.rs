@@ -1,6 +1,5 @@
 //! `ductus plan`: a font or drawing fitted into a glyph set of motor plans.
 
-use std::collections::BTreeSet;
 use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
@@ -9,7 +8,7 @@ use anyhow::{Context, Result, bail};
 use clap::Args;
 use ductus_font::{GlyphSource, MAX_SOURCE_BYTES, SourceFormat, ttf};
 use ductus_plan::fit::DEFAULT_FIDELITY;
-use ductus_plan::{FitOptions, GlyphFit, SetFit, fit_glyph, fit_source};
+use ductus_plan::{FitOptions, GlyphFit, SetFit, assemble, fit_char, wanted_chars};
 use rayon::prelude::*;
 
 use crate::files::{read_limited, write_atomic_all};
@@ -219,61 +218,24 @@ pub(crate) fn load_source(
     Ok(source)
 }
 
-/// The fit of [`fit_source`], with the glyphs fitted in parallel.
-///
-/// The set's metadata and dynamics come from `fit_source` on no characters (which also checks
-/// the options and the characters); each glyph is then fitted exactly as `fit_source` does, and
-/// the results are assembled in the same order, so the output does not depend on the number of
-/// threads.
+/// The fit of [`ductus_plan::fit_source`], with the glyphs fitted in parallel: the same
+/// per-character fits, assembled in the same order, so the output does not depend on the number
+/// of threads (the first error in character order wins).
 fn fit_parallel(
     source: &GlyphSource,
     chars: Option<&[char]>,
     options: &FitOptions,
 ) -> Result<SetFit> {
-    let wanted: Vec<char> = match chars {
-        Some(list) => {
-            let mut seen = Vec::with_capacity(list.len());
-            for &c in list {
-                if !seen.contains(&c) {
-                    seen.push(c);
-                }
-            }
-            seen
-        }
-        None => source.glyphs.keys().copied().collect(),
-    };
-    let missing = source.missing(&wanted.iter().collect::<String>());
-    if !missing.is_empty() {
-        return Err(ductus_plan::Error::MissingGlyphs { chars: missing }.into());
-    }
-    let mut fit = fit_source(source, Some(&[]), options)?;
-    let planned: BTreeSet<char> = wanted.iter().copied().collect();
-    let em = source.metrics.units_per_em;
+    options.validate()?;
+    let wanted = wanted_chars(source, chars)?;
     let results: Vec<ductus_plan::Result<(char, GlyphFit)>> = wanted
         .par_iter()
-        .map(|&c| {
-            let glyph = source
-                .glyph(c)
-                .ok_or(ductus_plan::Error::MissingGlyphs { chars: vec![c] })?;
-            let strokes = ductus_font::pen_strokes(glyph, &source.metrics);
-            let mut g = fit_glyph(c, &strokes, glyph.advance, em, options)?;
-            // The pairs of `fit_source` (non-zero kerning towards planned characters), found
-            // from the source's pairs of `c` rather than by trying every planned character.
-            for (&(_, d), &k) in source.kerning.range((c, '\0')..=(c, char::MAX)) {
-                if k != 0.0 && planned.contains(&d) {
-                    g.plan.kerning.insert(d, (k * 1e3).round() / 1e3);
-                }
-            }
-            Ok((c, g))
-        })
+        .map(|&c| Ok((c, fit_char(source, c, &wanted, options)?)))
         .collect();
-    // The first error in character order, whatever thread finished first.
     let glyphs = results
         .into_iter()
         .collect::<ductus_plan::Result<Vec<_>>>()?;
-    fit.set.glyphs = glyphs.iter().map(|(c, g)| (*c, g.plan.clone())).collect();
-    fit.glyphs = glyphs;
-    Ok(fit)
+    Ok(assemble(source, options, glyphs))
 }
 
 /// One line: glyphs, targets, the worst deviation and where, elapsed time.

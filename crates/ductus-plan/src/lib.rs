@@ -39,7 +39,10 @@ mod model;
 mod solve;
 
 pub use error::{Error, Result};
-pub use fit::{FitOptions, GlyphFit, SetFit, StrokeFit, fit_glyph, fit_source, fit_stroke};
+pub use fit::{
+    FitOptions, GlyphFit, SetFit, StrokeFit, assemble, fit_char, fit_glyph, fit_source, fit_stroke,
+    wanted_chars,
+};
 pub use model::{
     Anchor, Dynamics, Ellipse, FORMAT, GlyphPlan, GlyphSet, Metrics, StrokeKind, StrokePlan,
     Target, VERSION, VelocityTarget,

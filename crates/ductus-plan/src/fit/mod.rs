@@ -105,7 +105,8 @@ impl FitOptions {
         0.1 * 0.03f64.powf(self.fidelity)
     }
 
-    fn check(&self) -> Result<()> {
+    /// Checks every option: fidelity within 0..=1, positive sizes and times, a valid order.
+    pub fn validate(&self) -> Result<()> {
         let bad = |name, reason: String| Err(Error::Option { name, reason });
         if !(0.0..=1.0).contains(&self.fidelity) {
             return bad(
@@ -174,7 +175,7 @@ pub fn fit_stroke(
     units_per_em: f64,
     options: &FitOptions,
 ) -> Result<StrokeFit> {
-    options.check()?;
+    options.validate()?;
     let em = units_per_em;
     let line = Polyline::from_path(&stroke.path, 1.0 / em);
     let anchors = (
@@ -595,55 +596,73 @@ pub struct SetFit {
     pub glyphs: Vec<(char, GlyphFit)>,
 }
 
-/// Fits the glyphs of `chars` (every mapped character when `None`) of a source into a set.
-///
-/// Characters the source lacks are an error listing them. Kerning between fitted characters is
-/// carried over.
-pub fn fit_source(
-    source: &GlyphSource,
-    chars: Option<&[char]>,
-    options: &FitOptions,
-) -> Result<SetFit> {
-    options.check()?;
-    let all: Vec<char> = source.glyphs.keys().copied().collect();
+/// The characters to fit: `chars` without repeats, in order, or every mapped character of the
+/// source when `None`. Characters the source lacks are an error listing them.
+pub fn wanted_chars(source: &GlyphSource, chars: Option<&[char]>) -> Result<Vec<char>> {
     let wanted: Vec<char> = match chars {
-        Some(c) => {
-            let mut seen = Vec::new();
-            for &ch in c {
-                if !seen.contains(&ch) {
-                    seen.push(ch);
+        Some(list) => {
+            let mut seen = Vec::with_capacity(list.len());
+            for &c in list {
+                if !seen.contains(&c) {
+                    seen.push(c);
                 }
             }
             seen
         }
-        None => all,
+        None => source.glyphs.keys().copied().collect(),
     };
     let missing: Vec<char> = wanted
         .iter()
         .copied()
         .filter(|c| source.glyph(*c).is_none())
         .collect();
-    if !missing.is_empty() {
-        return Err(Error::MissingGlyphs { chars: missing });
+    if missing.is_empty() {
+        Ok(wanted)
+    } else {
+        Err(Error::MissingGlyphs { chars: missing })
     }
+}
+
+/// Fits the glyph of `c`: its pen strokes ([`ductus_font::pen_strokes`]), each fitted, and the
+/// source's kerning from `c` towards the characters of `planned`.
+///
+/// Independent per character: [`fit_source`] calls it in order; a caller may call it in
+/// parallel and [`assemble`] the results into the same set.
+pub fn fit_char(
+    source: &GlyphSource,
+    c: char,
+    planned: &[char],
+    options: &FitOptions,
+) -> Result<GlyphFit> {
+    options.validate()?;
+    let glyph = source
+        .glyph(c)
+        .ok_or(Error::MissingGlyphs { chars: vec![c] })?;
+    let strokes = ductus_font::pen_strokes(glyph, &source.metrics);
+    let mut fit = fit_glyph(
+        c,
+        &strokes,
+        glyph.advance,
+        source.metrics.units_per_em,
+        options,
+    )?;
+    for (&(_, d), &k) in source.kerning.range((c, '\0')..=(c, char::MAX)) {
+        if k != 0.0 && planned.contains(&d) {
+            fit.plan.kerning.insert(d, round(k, 1e3));
+        }
+    }
+    Ok(fit)
+}
+
+/// The set of fitted glyphs, with the source's metadata and the options' dynamics in font units.
+pub fn assemble(
+    source: &GlyphSource,
+    options: &FitOptions,
+    glyphs: Vec<(char, GlyphFit)>,
+) -> SetFit {
     let em = source.metrics.units_per_em;
     let mut dynamics = options.dynamics.clone();
     dynamics.max_displacement *= em;
-    let mut glyphs = Vec::with_capacity(wanted.len());
-    for &c in &wanted {
-        let glyph = source
-            .glyph(c)
-            .ok_or(Error::MissingGlyphs { chars: vec![c] })?;
-        let strokes = ductus_font::pen_strokes(glyph, &source.metrics);
-        let mut fit = fit_glyph(c, &strokes, glyph.advance, em, options)?;
-        for &d in &wanted {
-            let k = source.kerning(c, d);
-            if k != 0.0 {
-                fit.plan.kerning.insert(d, round(k, 1e3));
-            }
-        }
-        glyphs.push((c, fit));
-    }
     let set = GlyphSet {
         format: FORMAT.into(),
         version: VERSION,
@@ -660,5 +679,23 @@ pub fn fit_source(
         dynamics,
         glyphs: glyphs.iter().map(|(c, g)| (*c, g.plan.clone())).collect(),
     };
-    Ok(SetFit { set, glyphs })
+    SetFit { set, glyphs }
+}
+
+/// Fits the glyphs of `chars` (every mapped character when `None`) of a source into a set.
+///
+/// Characters the source lacks are an error listing them. Kerning between fitted characters is
+/// carried over.
+pub fn fit_source(
+    source: &GlyphSource,
+    chars: Option<&[char]>,
+    options: &FitOptions,
+) -> Result<SetFit> {
+    options.validate()?;
+    let wanted = wanted_chars(source, chars)?;
+    let glyphs = wanted
+        .iter()
+        .map(|&c| Ok((c, fit_char(source, c, &wanted, options)?)))
+        .collect::<Result<Vec<_>>>()?;
+    Ok(assemble(source, options, glyphs))
 }
