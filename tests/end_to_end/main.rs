@@ -1,6 +1,7 @@
 //! End-to-end tests: the `ductus` binary as a user runs it.
 
 mod bench;
+mod glyphs;
 mod plan;
 mod trajectory;
 

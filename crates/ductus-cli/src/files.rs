@@ -36,6 +36,27 @@ pub(crate) fn read_to_limit(reader: impl Read, limit: usize, what: &str) -> Resu
 
 /// Writes `bytes` to `path` atomically: a temporary file in the same directory, flushed to disk,
 /// then renamed over `path`. On error nothing is left behind and `path` is unchanged.
+/// Writes `bytes` to standard output. A reader that stops early (`ductus … | head`) is not an
+/// error: the broken pipe ends the output quietly.
+pub(crate) fn write_stdout(bytes: &[u8]) -> Result<()> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(bytes).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            Err(e).context("cannot write to standard output")
+        }
+        _ => Ok(()),
+    }
+}
+
+/// Writes to `path` atomically, or to standard output when `path` is `None` or `-`.
+pub(crate) fn write_output(path: Option<&Path>, bytes: &[u8]) -> Result<()> {
+    match path.filter(|p| p.as_os_str() != "-") {
+        Some(path) => write_atomic(path, bytes),
+        None => write_stdout(bytes),
+    }
+}
+
 pub(crate) fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     write_atomic_all(&[(path, bytes)])
 }

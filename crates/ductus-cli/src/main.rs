@@ -1,6 +1,7 @@
 //! The `ductus` command line.
 
 mod bench;
+mod defaults;
 mod files;
 mod plan;
 mod preview;
@@ -45,6 +46,11 @@ enum Command {
     /// Each stroke of each character is solved on its own (letters are not joined yet), from
     /// t = 0 at the stroke's start, in the set's font units with y up.
     Trajectory(trajectory::TrajectoryArgs),
+    /// List the glyph sets embedded in the binary, or write one out as a starting point to edit.
+    ///
+    /// The sets are the files of the repository's glyphs/ folder (see glyphs/README.md for their
+    /// sources, licences and the commands that regenerate them).
+    Glyphs(defaults::GlyphsArgs),
 }
 
 fn main() -> ExitCode {
@@ -53,6 +59,7 @@ fn main() -> ExitCode {
         Command::Bench(args) => bench::run(&args),
         Command::Plan(args) => plan::run(&args),
         Command::Trajectory(args) => trajectory::run(&args),
+        Command::Glyphs(args) => defaults::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,6 +1,5 @@
 //! `ductus plan`: a font or drawing fitted into a glyph set of motor plans.
 
-use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
@@ -11,7 +10,7 @@ use ductus_plan::fit::DEFAULT_FIDELITY;
 use ductus_plan::{FitOptions, GlyphFit, SetFit, assemble, fit_char, wanted_chars};
 use rayon::prelude::*;
 
-use crate::files::{read_limited, write_atomic_all};
+use crate::files::{read_limited, write_atomic_all, write_stdout};
 use crate::preview;
 
 /// Largest licence file `--licence-file` reads: licence texts are a few kilobytes.
@@ -161,11 +160,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     }
     write_atomic_all(&files)?;
     if output.is_none() {
-        let stdout = std::io::stdout();
-        let mut out = stdout.lock();
-        out.write_all(json.as_bytes())
-            .and_then(|()| out.flush())
-            .context("cannot write to standard output")?;
+        write_stdout(json.as_bytes())?;
     }
     eprintln!("{}", summary(&fit, start));
     Ok(())

@@ -1,7 +1,6 @@
 //! `ductus trajectory`: the mean pen movement of each glyph of a text, as CSV or JSON rows.
 
 use std::fmt::Write as _;
-use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
@@ -9,7 +8,7 @@ use clap::{Args, ValueEnum};
 use ductus_plan::{GlyphSet, Motion, StrokeKind, stroke_problem};
 use rayon::prelude::*;
 
-use crate::files::{read_limited, read_to_limit, write_atomic};
+use crate::files::{read_limited, read_to_limit, write_output};
 use crate::plan::label;
 
 /// Largest glyph-set file read: the largest valid sets (65 536 glyphs of many strokes) are tens
@@ -39,8 +38,19 @@ enum Format {
 
 #[derive(Debug, Args)]
 pub(crate) struct TrajectoryArgs {
-    /// The glyph set (a `ductus plan` output), or `-` to read it from standard input.
-    plan: PathBuf,
+    /// The glyph set (a `ductus plan` output), or `-` to read it from standard input. Without
+    /// it, the embedded set named by --glyphs.
+    plan: Option<PathBuf>,
+    /// The embedded glyph set to use when no PLAN is given: `scripts` (connected cursive from
+    /// Hershey scripts.jhf, printable ASCII) or `readability` (print, EMS Readability, ASCII and
+    /// Latin-1).
+    #[arg(
+        long,
+        value_name = "NAME",
+        default_value = "scripts",
+        conflicts_with = "plan"
+    )]
+    glyphs: String,
     /// The text to write: one glyph per character. Spaces and characters without strokes give
     /// no rows but keep their index.
     #[arg(long, value_name = "TEXT")]
@@ -74,7 +84,10 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
             text.len()
         );
     }
-    let (shown, set) = load_plan(&args.plan)?;
+    let (shown, set) = match &args.plan {
+        Some(path) => load_plan(path)?,
+        None => crate::defaults::load(&args.glyphs)?,
+    };
     let wanted: String = text.iter().filter(|c| !c.is_whitespace()).collect();
     let missing = set.missing(&wanted);
     if !missing.is_empty() {
@@ -86,16 +99,7 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
         Format::Csv => csv(&glyphs),
         Format::Json => json(&set, &glyphs),
     };
-    match args.output.as_deref().filter(|p| p.as_os_str() != "-") {
-        Some(path) => write_atomic(path, out.as_bytes()),
-        None => {
-            let stdout = std::io::stdout();
-            let mut lock = stdout.lock();
-            lock.write_all(out.as_bytes())
-                .and_then(|()| lock.flush())
-                .context("cannot write to standard output")
-        }
-    }
+    write_output(args.output.as_deref(), out.as_bytes())
 }
 
 /// Reads and validates a glyph set from a file, or from standard input for `-`; returns the name

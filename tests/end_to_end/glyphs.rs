@@ -1,0 +1,152 @@
+//! `glyphs/`: the committed default sets regenerate byte for byte with the commands of
+//! `glyphs/README.md`, and the binary embeds them.
+
+use std::path::PathBuf;
+
+use ductus_plan::GlyphSet;
+
+use super::{ductus, scratch};
+
+fn repo(relative: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("..")
+        .join(relative)
+}
+
+/// The commands of glyphs/README.md, run from the repository root into a scratch folder.
+#[test]
+fn committed_sets_regenerate_byte_for_byte() {
+    let dir = scratch("glyphs-regenerate");
+    let readme = std::fs::read_to_string(repo("glyphs/README.md")).unwrap();
+    let commands: [(&str, &[&str]); 2] = [
+        (
+            "hershey-scripts.json",
+            &[
+                "plan",
+                "tests/fonts/hershey/scripts.jhf",
+                "--name",
+                "Hershey Script Simplex",
+                "--licence-file",
+                "tests/fonts/hershey/COPYRIGHT",
+            ],
+        ),
+        (
+            "ems-readability.json",
+            &["plan", "tests/fonts/svg-fonts/EMSReadability.svg"],
+        ),
+    ];
+    for (file, args) in commands {
+        // The README shows this very command.
+        let shown = args[1..].iter().map(|a| {
+            if a.contains(' ') {
+                format!("\"{a}\"")
+            } else {
+                a.to_string()
+            }
+        });
+        for word in shown {
+            assert!(
+                readme.contains(&word),
+                "glyphs/README.md does not show `{word}` for {file}"
+            );
+        }
+        let out_path = dir.join(file);
+        let out = ductus()
+            .current_dir(repo(""))
+            .args(args)
+            .arg("-o")
+            .arg(&out_path)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        let fresh = std::fs::read(&out_path).unwrap();
+        let committed = std::fs::read(repo("glyphs").join(file)).unwrap();
+        assert!(
+            fresh == committed,
+            "glyphs/{file} is not what `ductus {}` makes today: regenerate it (glyphs/README.md)",
+            args.join(" ")
+        );
+    }
+}
+
+#[test]
+fn the_binary_embeds_the_committed_sets() {
+    let dir = scratch("glyphs-embedded");
+    let listed = ductus().arg("glyphs").output().unwrap();
+    assert!(listed.status.success());
+    let listing = String::from_utf8(listed.stdout).unwrap();
+    for (name, file) in [
+        ("scripts", "hershey-scripts.json"),
+        ("readability", "ems-readability.json"),
+    ] {
+        assert!(
+            listing.contains(name) && listing.contains(file),
+            "{listing}"
+        );
+        let path = dir.join(file);
+        let out = ductus()
+            .args(["glyphs", name, "-o"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        assert_eq!(
+            std::fs::read(&path).unwrap(),
+            std::fs::read(repo("glyphs").join(file)).unwrap()
+        );
+    }
+    // Without a plan file, trajectory writes with the default (scripts) set.
+    let default = ductus()
+        .args(["trajectory", "--text", "ductus"])
+        .output()
+        .unwrap();
+    assert!(
+        default.status.success(),
+        "{}",
+        String::from_utf8_lossy(&default.stderr)
+    );
+    let explicit = ductus()
+        .arg("trajectory")
+        .arg(repo("glyphs/hershey-scripts.json"))
+        .args(["--text", "ductus"])
+        .output()
+        .unwrap();
+    assert_eq!(default.stdout, explicit.stdout);
+    let set =
+        GlyphSet::from_json(&std::fs::read_to_string(repo("glyphs/hershey-scripts.json")).unwrap())
+            .unwrap();
+    let strokes: usize = "ductus".chars().map(|c| set.glyphs[&c].strokes.len()).sum();
+    let text = String::from_utf8(default.stdout).unwrap();
+    assert!(text.starts_with("glyph,char,stroke,kind,step,t,x,y,vx,vy\n"));
+    let starts = text
+        .lines()
+        .filter(|l| l.split(',').nth(4) == Some("0"))
+        .count();
+    assert_eq!(starts, strokes, "one step 0 per stroke");
+    // An accented letter is in the print set only.
+    let cursive = ductus()
+        .args(["trajectory", "--text", "é"])
+        .output()
+        .unwrap();
+    assert_eq!(cursive.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&cursive.stderr).contains("'é' (U+00E9)"));
+    let print = ductus()
+        .args(["trajectory", "--glyphs", "readability", "--text", "é"])
+        .output()
+        .unwrap();
+    assert!(print.status.success());
+    let unknown = ductus()
+        .args(["trajectory", "--glyphs", "gothic", "--text", "a"])
+        .output()
+        .unwrap();
+    assert_eq!(unknown.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&unknown.stderr).contains("scripts, readability"));
+}
