@@ -34,6 +34,25 @@ fn main() {
         None => ('a'..='z').collect(),
     };
     let mut options = FitOptions::default();
+    let env = |k: &str| std::env::var(k).ok().and_then(|v| v.parse::<f64>().ok());
+    if let Some(v) = env("D") {
+        options.dynamics.max_displacement = v;
+    }
+    if let Some(v) = env("SA") {
+        options.sigma_along = v;
+    }
+    if let Some(v) = env("SX") {
+        options.sigma_across = v;
+    }
+    if let Some(v) = env("ORDER") {
+        options.dynamics.order = v as usize;
+    }
+    if let Some(v) = env("TS") {
+        options.dynamics.segment_time = v;
+    }
+    if let Some(v) = env("ST") {
+        options.segment_time = v;
+    }
     if let Some(f) = std::env::var("FIDELITY").ok().and_then(|f| f.parse().ok()) {
         options.fidelity = f;
     }
@@ -46,6 +65,9 @@ fn main() {
     let mut law = PowerLawFit::default();
     let (mut worst, mut targets) = ((0.0f64, ' '), 0usize);
     let mut deviations = Vec::new();
+    let mut far = 0.0f64;
+    let (mut stops, mut stroke_count) = (0usize, 0usize);
+    let (mut minima, mut bent) = (0usize, 0usize);
     let start = Instant::now();
     for &c in &chars {
         let Some(glyph) = source.glyph(c) else {
@@ -63,7 +85,63 @@ fn main() {
         if !fit.strokes.is_empty() {
             deviations.push(deviation);
         }
+        for (stroke, s) in strokes.iter().zip(&fit.strokes) {
+            let mut line = Vec::new();
+            kurbo::flatten(stroke.path.iter(), 1e-3 * em, |el| match el {
+                kurbo::PathEl::MoveTo(p) | kurbo::PathEl::LineTo(p) => line.push(p),
+                _ => {}
+            });
+            for t in &s.plan.targets {
+                let d = ductus_plan::measure::distance_to_polyline(
+                    kurbo::Point::new(t.mean[0], t.mean[1]),
+                    &line,
+                );
+                far = far.max(d / em);
+            }
+        }
         for s in &fit.strokes {
+            let speeds: Vec<f64> = s
+                .motion
+                .velocities
+                .iter()
+                .map(|v| v[0].hypot(v[1]))
+                .collect();
+            let top = speeds.iter().copied().fold(0.0, f64::max);
+            let n = speeds.len();
+            for t in (n / 10).max(1)..(n - n / 10).min(n - 1) {
+                if speeds[t] < 0.15 * top && speeds[t] <= speeds[t - 1] && speeds[t] < speeds[t + 1]
+                {
+                    stops += 1;
+                }
+            }
+            stroke_count += 1;
+            let curv: Vec<f64> = s
+                .motion
+                .velocities
+                .iter()
+                .zip(&s.motion.accelerations)
+                .map(|(v, a)| {
+                    let sp = v[0].hypot(v[1]);
+                    if sp > 1e-9 {
+                        (v[0] * a[1] - v[1] * a[0]).abs() / sp.powi(3)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let mut sorted: Vec<f64> = curv[1..n - 1].to_vec();
+            sorted.sort_by(f64::total_cmp);
+            let median_k = sorted.get(sorted.len() / 2).copied().unwrap_or(0.0);
+            for t in 2..n.saturating_sub(2) {
+                if speeds[t] < speeds[t - 1] && speeds[t] <= speeds[t + 1] && speeds[t] > 0.02 * top
+                {
+                    minima += 1;
+                    let k = curv[t - 1].max(curv[t]).max(curv[t + 1]);
+                    if k > median_k {
+                        bent += 1;
+                    }
+                }
+            }
             let peak = s
                 .motion
                 .velocities
@@ -97,21 +175,27 @@ fn main() {
         .to_string_lossy();
     if markdown {
         println!(
-            "| {name} | {} | {:.1} | {:.2} % | {:.2} % (`{}`) | {beta:.3} | {r2:.2} | {:.0} ms |",
+            "| {name} | {} | {:.1} | {:.2} % | {:.2} % (`{}`) | {:.1} % | {:.2} | {:.0} % | {beta:.3} | {r2:.2} | {:.0} ms |",
             chars.len(),
             targets as f64 / chars.len() as f64,
             100.0 * median,
             100.0 * worst.0,
             worst.1,
+            100.0 * far,
+            stops as f64 / stroke_count.max(1) as f64,
+            100.0 * bent as f64 / minima.max(1) as f64,
             elapsed * 1e3
         );
     } else {
         println!(
             "{name}: worst {:.2} % em ({:?}), median {:.2} % em, {targets} targets, β = {beta:.3} \
-             (R² = {r2:.2}), {:.1} ms",
+             (R² = {r2:.2}), means up to {:.1} % em off the path, {:.2} stops per stroke, {:.0} % of {minima} speed minima in bends, {:.1} ms",
             100.0 * worst.0,
             worst.1,
             100.0 * median,
+            100.0 * far,
+            stops as f64 / stroke_count.max(1) as f64,
+            100.0 * bent as f64 / minima.max(1) as f64,
             elapsed * 1e3
         );
     }

@@ -43,10 +43,12 @@ const DOT_LENGTH: f64 = 0.01;
 /// How long the pen stays on a dot, seconds.
 const DOT_TIME: f64 = 0.06;
 
-/// Weight of the pull of each mean towards its salient point, relative to the data term of one
-/// target's share of the steps: enough to keep means that barely move the pen (a target whose
-/// period the pen mostly spends braking) in place, too little to bend the fit.
-const MEAN_PULL: f64 = 1e-3;
+/// Weight of the pull of each mean towards its point on the stroke, relative to the data term of
+/// one target's share of the steps. Without it, means that barely move the pen drift far off the
+/// letter (up to 44 % of the em in EMS Allure at 10⁻³), which makes the Gaussians meaningless as
+/// targets; at 0.03 every mean stays within about 6 % of the em of the path while sharp corners
+/// are still reached (a stronger pull, 0.3, costs EMS Allure's `®` 2.5 % em instead of 1.2 %).
+const MEAN_PULL: f64 = 0.03;
 
 /// Weight of the last step in the fit, relative to all steps together: the pen lifts there.
 const END_WEIGHT: f64 = 0.25;
@@ -89,7 +91,7 @@ impl Default for FitOptions {
             dynamics: Dynamics {
                 order: 4,
                 dt: 0.01,
-                max_displacement: 0.05,
+                max_displacement: 0.01,
                 segment_time: 0.15,
             },
             sigma_along: 0.03,

@@ -25,6 +25,10 @@ const STRAIGHT_CURVATURE: f64 = 1.0;
 /// the human value).
 const SPEED_CURVATURE_EXPONENT: f64 = 1.0 / 3.0;
 
+/// Shortest movement time of a stroke, seconds: even a short mark is a sub-movement of its own
+/// (about the duration of one ballistic stroke of handwriting).
+pub(crate) const MIN_STROKE_TIME: f64 = 0.15;
+
 /// Length over which the pen accelerates from rest and brakes to rest, em.
 const RAMP_LENGTH: f64 = 0.06;
 
@@ -75,12 +79,15 @@ impl Clock {
             let l = salient[i + 1] - salient[i];
             options.segment_time * (l / REFERENCE_LENGTH).powf(ISOCHRONY_EXPONENT)
         };
+        let total: f64 = (0..segments).map(duration).sum();
+        // Short strokes (marks, dots drawn as tiny loops) take a writer a minimum time too.
+        let stretch = (MIN_STROKE_TIME / total).max(1.0);
         let mut times = Vec::with_capacity(n);
         times.push(DWELL);
         for (k, w) in slowness.iter().enumerate() {
             let i = segment_of(k);
             let dt = if weight[i] > 0.0 {
-                duration(i) * w / weight[i]
+                stretch * duration(i) * w / weight[i]
             } else {
                 0.0
             };

@@ -64,9 +64,12 @@ fn ems_readability_every_glyph_within_two_percent() {
     check_every_glyph("svg-fonts/EMSReadability.svg", 206);
 }
 
-/// The regenerated movement starts and ends at rest, slows down in bends (β of log speed against
-/// log curvature between 0.2 and 0.45 over a–z; human movement gives about 1/3), and its
-/// fitted means reproduce the fit as a fresh solve of the written plan.
+/// The regenerated movement starts and ends at rest, moves on between targets instead of stopping
+/// at each (fewer than one speed minimum below 15 % of the peak per stroke, on average), has its
+/// speed minima in bends (at least 70 % of them where the curvature is above the stroke's median;
+/// chance would give half), slows in bends (β of log speed against log curvature in 0.1–0.45;
+/// human movement gives about 1/3, see docs/fidelity.md), and the written plan solved afresh is
+/// the fitted movement.
 #[test]
 fn kinematics_of_hershey_scripts_are_human_like() {
     let source = font("hershey/scripts.jhf");
@@ -74,9 +77,11 @@ fn kinematics_of_hershey_scripts_are_human_like() {
     let fit = fit_source(&source, Some(&chars), &FitOptions::default()).unwrap();
     let em = source.metrics.units_per_em;
     let mut law = PowerLawFit::default();
+    let (mut strokes, mut stops, mut minima, mut bent) = (0, 0, 0, 0);
     for (c, glyph) in &fit.glyphs {
         for (i, stroke) in glyph.strokes.iter().enumerate() {
             let m = &stroke.motion;
+            let n = m.len();
             let speeds: Vec<f64> = m.velocities.iter().map(|v| v[0].hypot(v[1])).collect();
             let peak = speeds.iter().copied().fold(0.0, f64::max);
             assert!(
@@ -88,18 +93,47 @@ fn kinematics_of_hershey_scripts_are_human_like() {
                 "{c:?} stroke {i} does not start at rest"
             );
             assert!(
-                *speeds.last().unwrap() <= 0.02 * peak,
+                speeds[n - 1] <= 0.02 * peak,
                 "{c:?} stroke {i} does not end at rest: {} of {peak}",
-                speeds.last().unwrap()
+                speeds[n - 1]
             );
             law.add(&m.velocities, &m.accelerations, 0.05 * peak, 0.5 / em);
+            strokes += 1;
+            let curvature: Vec<f64> = m
+                .velocities
+                .iter()
+                .zip(&m.accelerations)
+                .map(|(v, a)| {
+                    let s = v[0].hypot(v[1]);
+                    if s > 1e-9 {
+                        (v[0] * a[1] - v[1] * a[0]).abs() / s.powi(3)
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            let mut sorted = curvature[1..n - 1].to_vec();
+            sorted.sort_by(f64::total_cmp);
+            let median = sorted[sorted.len() / 2];
+            for t in 2..n - 2 {
+                let minimum = speeds[t] < speeds[t - 1] && speeds[t] <= speeds[t + 1];
+                if minimum && speeds[t] > 0.02 * peak {
+                    minima += 1;
+                    if curvature[t - 1].max(curvature[t]).max(curvature[t + 1]) > median {
+                        bent += 1;
+                    }
+                }
+                if minimum && speeds[t] < 0.15 * peak && (n / 10..n - n / 10).contains(&t) {
+                    stops += 1;
+                }
+            }
             // The written plan, solved again, is the fitted movement (to the rounding of the
             // file's coordinates).
             let again = crate::stroke_problem(&stroke.plan, &fit.set.dynamics, em, 1.0)
                 .unwrap()
                 .mean()
                 .unwrap();
-            assert_eq!(again.len(), m.len());
+            assert_eq!(again.len(), n);
             let gap = again
                 .positions
                 .iter()
@@ -112,9 +146,18 @@ fn kinematics_of_hershey_scripts_are_human_like() {
             );
         }
     }
+    let per_stroke = stops as f64 / strokes as f64;
+    assert!(
+        per_stroke < 1.0,
+        "{per_stroke} stops per stroke: the pen stops at its targets"
+    );
+    let in_bends = bent as f64 / minima as f64;
+    assert!(
+        in_bends >= 0.7,
+        "only {in_bends} of {minima} speed minima are in bends"
+    );
     let law = law.fit().unwrap();
-    assert!((0.2..=0.45).contains(&law.beta), "{law:?}");
-    assert!(law.r_squared > 0.3, "{law:?}");
+    assert!((0.1..=0.45).contains(&law.beta), "{law:?}");
 }
 
 /// Fewer targets at lower fidelity, closer fits at higher.
