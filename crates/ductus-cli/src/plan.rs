@@ -8,6 +8,7 @@ use clap::Args;
 use ductus_font::{GlyphSource, MAX_SOURCE_BYTES, SourceFormat, ttf};
 use ductus_plan::fit::DEFAULT_FIDELITY;
 use ductus_plan::{FitOptions, GlyphFit, SetFit, assemble, fit_char, wanted_chars};
+use indicatif::{ProgressBar, ProgressStyle};
 use rayon::prelude::*;
 
 use crate::files::{read_limited, write_atomic_all, write_stdout};
@@ -213,6 +214,9 @@ pub(crate) fn load_source(
     Ok(source)
 }
 
+/// Fewest glyphs for which `ductus plan` shows a progress bar (a few hundred fit in a second).
+const PROGRESS_MIN_GLYPHS: usize = 300;
+
 /// The fit of [`ductus_plan::fit_source`], with the glyphs fitted in parallel: the same
 /// per-character fits, assembled in the same order, so the output does not depend on the number
 /// of threads (the first error in character order wins).
@@ -223,10 +227,26 @@ fn fit_parallel(
 ) -> Result<SetFit> {
     options.validate()?;
     let wanted = wanted_chars(source, chars)?;
+    // On a terminal only (indicatif hides the bar when standard error is not one), and only
+    // for runs long enough to want one.
+    let progress = if wanted.len() >= PROGRESS_MIN_GLYPHS {
+        ProgressBar::new(wanted.len() as u64)
+    } else {
+        ProgressBar::hidden()
+    };
+    progress.set_style(
+        ProgressStyle::with_template("fitting {bar:40} {pos}/{len} glyphs, {eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
     let results: Vec<ductus_plan::Result<(char, GlyphFit)>> = wanted
         .par_iter()
-        .map(|&c| Ok((c, fit_char(source, c, &wanted, options)?)))
+        .map(|&c| {
+            let fit = fit_char(source, c, &wanted, options);
+            progress.inc(1);
+            Ok((c, fit?))
+        })
         .collect();
+    progress.finish_and_clear();
     let glyphs = results
         .into_iter()
         .collect::<ductus_plan::Result<Vec<_>>>()?;
@@ -236,23 +256,8 @@ fn fit_parallel(
 /// One line: glyphs, targets, the worst deviation and where, elapsed time.
 fn summary(fit: &SetFit, start: Instant) -> String {
     let em = fit.set.units_per_em;
-    let targets: usize = fit
-        .glyphs
-        .iter()
-        .flat_map(|(_, g)| &g.strokes)
-        .map(|s| s.plan.targets.len())
-        .sum();
-    let strokes: usize = fit.glyphs.iter().map(|(_, g)| g.strokes.len()).sum();
-    let worst = fit
-        .glyphs
-        .iter()
-        .filter(|(_, g)| !g.strokes.is_empty())
-        .map(|(c, g)| (*c, g.deviation()))
-        .fold(None, |acc: Option<(char, f64)>, (c, d)| match acc {
-            Some((_, best)) if best >= d => acc,
-            _ => Some((c, d)),
-        });
-    let worst = match worst {
+    let (strokes, targets) = (fit.stroke_count(), fit.target_count());
+    let worst = match fit.worst() {
         Some((c, d)) => format!("worst deviation {:.2} % em ({})", 100.0 * d / em, label(c)),
         None => "no strokes to fit".to_owned(),
     };

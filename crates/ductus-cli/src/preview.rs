@@ -371,12 +371,7 @@ mod tests {
         let svg = contact_sheet(&source, &fit);
         let tree = usvg::Tree::from_str(&svg, &usvg::Options::default()).unwrap();
         assert_eq!(tree.size().width(), (3.0 * CELL * 96.0 / 25.4) as f32);
-        let targets: usize = fit
-            .glyphs
-            .iter()
-            .flat_map(|(_, g)| &g.strokes)
-            .map(|s| s.plan.targets.len())
-            .sum();
+        let targets = fit.target_count();
         assert!(targets >= 3, "{targets}");
         assert_eq!(svg.matches("<ellipse ").count(), targets);
         assert_eq!(svg.matches("<circle ").count(), targets);

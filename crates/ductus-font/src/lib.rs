@@ -31,5 +31,6 @@ mod corpus_tests;
 pub use error::{Error, Result};
 pub use pen::{PenStroke, StrokeKind, pen_strokes};
 pub use source::{
-    GlyphSource, MAX_GLYPHS, MAX_SOURCE_BYTES, Metrics, SourceFormat, SourceGlyph, read,
+    GlyphSource, MAX_GLYPHS, MAX_SOURCE_BYTES, Metrics, SourceFormat, SourceGlyph, missing_chars,
+    read,
 };

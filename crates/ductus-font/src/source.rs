@@ -71,14 +71,20 @@ impl GlyphSource {
 
     /// The characters of `text` that the source does not map, each once, in order of appearance.
     pub fn missing(&self, text: &str) -> Vec<char> {
-        let mut missing = Vec::new();
-        for c in text.chars() {
-            if !self.glyphs.contains_key(&c) && !missing.contains(&c) {
-                missing.push(c);
-            }
-        }
-        missing
+        missing_chars(text, |c| self.glyphs.contains_key(&c))
     }
+}
+
+/// The characters of `text` for which `has` is false, each once, in order of appearance: the
+/// list an error message about missing glyphs shows.
+pub fn missing_chars(text: &str, has: impl Fn(char) -> bool) -> Vec<char> {
+    let mut missing = Vec::new();
+    for c in text.chars() {
+        if !has(c) && !missing.contains(&c) {
+            missing.push(c);
+        }
+    }
+    missing
 }
 
 /// The kinds of source ductus reads.

@@ -182,12 +182,6 @@ impl Ellipse {
 impl GlyphSet {
     /// The characters of `text` the set has no plan for, each once, in order.
     pub fn missing(&self, text: &str) -> Vec<char> {
-        let mut out = Vec::new();
-        for c in text.chars() {
-            if !self.glyphs.contains_key(&c) && !out.contains(&c) {
-                out.push(c);
-            }
-        }
-        out
+        ductus_font::missing_chars(text, |c| self.glyphs.contains_key(&c))
     }
 }

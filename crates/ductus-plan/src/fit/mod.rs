@@ -598,6 +598,35 @@ pub struct SetFit {
     pub glyphs: Vec<(char, GlyphFit)>,
 }
 
+impl SetFit {
+    /// Strokes over all glyphs.
+    pub fn stroke_count(&self) -> usize {
+        self.glyphs.iter().map(|(_, g)| g.strokes.len()).sum()
+    }
+
+    /// Targets over all strokes of all glyphs.
+    pub fn target_count(&self) -> usize {
+        self.glyphs
+            .iter()
+            .flat_map(|(_, g)| &g.strokes)
+            .map(|s| s.plan.targets.len())
+            .sum()
+    }
+
+    /// The glyph furthest from its source and its deviation in font units (the first of equals),
+    /// or `None` when no glyph has strokes.
+    pub fn worst(&self) -> Option<(char, f64)> {
+        self.glyphs
+            .iter()
+            .filter(|(_, g)| !g.strokes.is_empty())
+            .map(|(c, g)| (*c, g.deviation()))
+            .fold(None, |acc, (c, d)| match acc {
+                Some((_, best)) if best >= d => acc,
+                _ => Some((c, d)),
+            })
+    }
+}
+
 /// The characters to fit: `chars` without repeats, in order, or every mapped character of the
 /// source when `None`. Characters the source lacks are an error listing them.
 pub fn wanted_chars(source: &GlyphSource, chars: Option<&[char]>) -> Result<Vec<char>> {
