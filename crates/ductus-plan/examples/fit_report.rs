@@ -66,8 +66,9 @@ fn main() {
     let (mut worst, mut targets) = ((0.0f64, ' '), 0usize);
     let mut deviations = Vec::new();
     let mut far = 0.0f64;
+    let (mut backward, mut moving) = (0usize, 0usize);
     let (mut stops, mut stroke_count) = (0usize, 0usize);
-    let (mut minima, mut bent) = (0usize, 0usize);
+    let (mut minima, mut bent, mut straight_stops) = (0usize, 0usize, 0usize);
     let start = Instant::now();
     for &c in &chars {
         let Some(glyph) = source.glyph(c) else {
@@ -91,6 +92,38 @@ fn main() {
                 kurbo::PathEl::MoveTo(p) | kurbo::PathEl::LineTo(p) => line.push(p),
                 _ => {}
             });
+            // Steps where the pen runs against the stroke's direction at the nearest point of it
+            // (faster than 10 % of its peak): backing up, not writing.
+            let top = s
+                .motion
+                .velocities
+                .iter()
+                .map(|v| v[0].hypot(v[1]))
+                .fold(0.0, f64::max);
+            for (p, v) in s.motion.positions.iter().zip(&s.motion.velocities) {
+                let speed = v[0].hypot(v[1]);
+                if speed < 0.1 * top || line.len() < 2 {
+                    continue;
+                }
+                let k = (0..line.len() - 1)
+                    .min_by(|&a, &b| {
+                        let da = ductus_plan::measure::distance_to_polyline(
+                            kurbo::Point::new(p[0], p[1]),
+                            &line[a..a + 2],
+                        );
+                        let db = ductus_plan::measure::distance_to_polyline(
+                            kurbo::Point::new(p[0], p[1]),
+                            &line[b..b + 2],
+                        );
+                        da.total_cmp(&db)
+                    })
+                    .unwrap_or(0);
+                let d = line[k + 1] - line[k];
+                if d.hypot() > 0.0 && (v[0] * d.x + v[1] * d.y) / (speed * d.hypot()) < -0.5 {
+                    backward += 1;
+                }
+                moving += 1;
+            }
             for t in &s.plan.targets {
                 let d = ductus_plan::measure::distance_to_polyline(
                     kurbo::Point::new(t.mean[0], t.mean[1]),
@@ -108,12 +141,6 @@ fn main() {
                 .collect();
             let top = speeds.iter().copied().fold(0.0, f64::max);
             let n = speeds.len();
-            for t in (n / 10).max(1)..(n - n / 10).min(n - 1) {
-                if speeds[t] < 0.15 * top && speeds[t] <= speeds[t - 1] && speeds[t] < speeds[t + 1]
-                {
-                    stops += 1;
-                }
-            }
             stroke_count += 1;
             let curv: Vec<f64> = s
                 .motion
@@ -140,6 +167,12 @@ fn main() {
                     if k > median_k {
                         bent += 1;
                     }
+                    if speeds[t] < 0.15 * top && (n / 10..n - n / 10).contains(&t) {
+                        stops += 1;
+                        if k <= median_k {
+                            straight_stops += 1;
+                        }
+                    }
                 }
             }
             let peak = s
@@ -154,6 +187,19 @@ fn main() {
                 0.05 * peak,
                 0.5 / em,
             );
+        }
+        if std::env::var("STROKES").is_ok() {
+            for (i, (st, f)) in strokes.iter().zip(&fit.strokes).enumerate() {
+                println!(
+                    "  stroke {i}: {:?}, length {:.3} em, {} targets, {} steps, deviation {:.2} % em, entry {:?}",
+                    st.kind,
+                    kurbo::ParamCurveArclen::arclen(&st.path.segments().next().unwrap(), 1e-6) / em,
+                    f.plan.targets.len(),
+                    f.motion.len(),
+                    100.0 * f.deviation / em,
+                    st.entry
+                );
+            }
         }
         if !markdown {
             println!(
@@ -175,27 +221,29 @@ fn main() {
         .to_string_lossy();
     if markdown {
         println!(
-            "| {name} | {} | {:.1} | {:.2} % | {:.2} % (`{}`) | {:.1} % | {:.2} | {:.0} % | {beta:.3} | {r2:.2} | {:.0} ms |",
+            "| {name} | {} | {:.1} | {:.2} % | {:.2} % (`{}`) | {:.1} % | {:.1} % | {:.0} % | {beta:.3} | {r2:.2} | {:.0} ms |",
             chars.len(),
             targets as f64 / chars.len() as f64,
             100.0 * median,
             100.0 * worst.0,
             worst.1,
             100.0 * far,
-            stops as f64 / stroke_count.max(1) as f64,
+            100.0 * backward as f64 / moving.max(1) as f64,
             100.0 * bent as f64 / minima.max(1) as f64,
             elapsed * 1e3
         );
     } else {
         println!(
             "{name}: worst {:.2} % em ({:?}), median {:.2} % em, {targets} targets, β = {beta:.3} \
-             (R² = {r2:.2}), means up to {:.1} % em off the path, {:.2} stops per stroke, {:.0} % of {minima} speed minima in bends, {:.1} ms",
+             (R² = {r2:.2}), means up to {:.1} % em off the path, {:.2} stops per stroke ({:.2} outside bends), {:.0} % of {minima} speed minima in bends, {:.2} % of moving steps backwards, {:.1} ms",
             100.0 * worst.0,
             worst.1,
             100.0 * median,
             100.0 * far,
             stops as f64 / stroke_count.max(1) as f64,
+            straight_stops as f64 / stroke_count.max(1) as f64,
             100.0 * bent as f64 / minima.max(1) as f64,
+            100.0 * backward as f64 / moving.max(1) as f64,
             elapsed * 1e3
         );
     }

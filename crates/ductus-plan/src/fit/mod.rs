@@ -72,8 +72,12 @@ pub struct FitOptions {
     pub max_targets: usize,
     /// The pen's dynamics, with the lengths in em (scaled by each set's units per em).
     pub dynamics: Dynamics,
-    /// Standard deviation of targets along the path, em.
+    /// Standard deviation along the path of targets at the ends and in bends, em.
     pub sigma_along: f64,
+    /// Standard deviation along the path of the other targets (on straight or gently curved
+    /// stretches), em: long, so that the pen passes them without slowing down — only the error
+    /// across the path matters there (the minimal intervention principle).
+    pub sigma_along_straight: f64,
     /// Standard deviation of targets across the path, em.
     pub sigma_across: f64,
     /// Duration of a sub-movement [`timing::REFERENCE_LENGTH`] long, seconds.
@@ -91,10 +95,11 @@ impl Default for FitOptions {
             dynamics: Dynamics {
                 order: 4,
                 dt: 0.01,
-                max_displacement: 0.01,
+                max_displacement: 0.03,
                 segment_time: 0.15,
             },
             sigma_along: 0.03,
+            sigma_along_straight: 0.2,
             sigma_across: 0.012,
             segment_time: 0.22,
         }
@@ -124,6 +129,7 @@ impl FitOptions {
         }
         for (name, v) in [
             ("sigma_along", self.sigma_along),
+            ("sigma_along_straight", self.sigma_along_straight),
             ("sigma_across", self.sigma_across),
             ("segment_time", self.segment_time),
             ("dynamics.dt", self.dynamics.dt),
@@ -316,7 +322,7 @@ fn fit_line(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> 
     let mut points = salient;
     let mut best: Option<EmFit> = None;
     loop {
-        let mut fit = fit_means(&samples, spacing, &points, &clock, options)?;
+        let mut fit = fit_means(&samples, spacing, &kappa, &points, &clock, options)?;
         let misses = misses(&fit.motion, &samples, &source, &clock, spacing);
         fit.deviation = misses.iter().copied().fold(0.0, f64::max);
         let done = fit.deviation <= tolerance || points.len() >= options.max_targets;
@@ -421,6 +427,7 @@ fn insert_point(points: &[f64], s: f64) -> Option<Vec<f64>> {
 fn fit_means(
     samples: &[Point],
     spacing: f64,
+    kappa: &[f64],
     points: &[f64],
     clock: &timing::Clock,
     options: &FitOptions,
@@ -434,6 +441,16 @@ fn fit_means(
     let mut targets = Vec::with_capacity(points.len());
     for (i, &s) in points.iter().enumerate() {
         let (p, t) = at(s);
+        let k = ((s / spacing).round() as usize).min(samples.len() - 1);
+        let bend = kappa[k].abs() >= salient::MIN_SALIENT_CURVATURE;
+        let last = i + 1 == points.len();
+        // Ends and bends are where the pen must arrive; elsewhere only the distance across the
+        // path matters, and a long ellipse lets the pen pass without slowing down.
+        let along = if bend || i == 0 || last {
+            options.sigma_along
+        } else {
+            options.sigma_along_straight
+        };
         let duration = if i == 0 {
             timing::DWELL
         } else {
@@ -443,7 +460,7 @@ fn fit_means(
             mean: [p.x, p.y],
             ellipse: Some(Ellipse {
                 theta: t.y.atan2(t.x),
-                a: options.sigma_along,
+                a: along,
                 b: options.sigma_across,
             }),
             covariance: None,

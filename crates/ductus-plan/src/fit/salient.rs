@@ -8,7 +8,7 @@ pub(crate) const MIN_SALIENT_GAP: f64 = 0.04;
 
 /// Longest stretch without a target, em: a letter's sub-movements are rarely longer than a
 /// third of the em, and a long gap leaves the path between two targets to chance.
-pub(crate) const MAX_SEGMENT: f64 = 0.15;
+pub(crate) const MAX_SEGMENT: f64 = 0.3;
 
 /// Arclength positions of the salient points of a stroke sampled every `spacing` (curvature
 /// `kappa` per sample, em⁻¹), ends included, in increasing order.
