@@ -46,8 +46,9 @@ const DOT_TIME: f64 = 0.06;
 /// Weight of the pull of each mean towards its point on the stroke, relative to the data term of
 /// one target's share of the steps. Without it, means that barely move the pen drift far off the
 /// letter (up to 44 % of the em in EMS Allure at 10⁻³), which makes the Gaussians meaningless as
-/// targets; at 0.03 every mean stays within about 6 % of the em of the path while sharp corners
-/// are still reached (a stronger pull, 0.3, costs EMS Allure's `®` 2.5 % em instead of 1.2 %).
+/// targets; at 0.03 they stay near the letter (9–15 % of the em at most, for the long ellipses
+/// between bends, which may slide along the path) while sharp corners are still reached (a
+/// stronger pull, 0.3, cost EMS Allure's `®` 2.5 % em instead of 1.2 % with a softer pen).
 const MEAN_PULL: f64 = 0.03;
 
 /// Weight of the last step in the fit, relative to all steps together: the pen lifts there.
