@@ -37,6 +37,20 @@ pub enum Error {
         /// Why.
         reason: String,
     },
+    /// A stroke too long to be part of a glyph.
+    #[error(
+        "glyph {glyph:?}, stroke {stroke}: {length:.1} em long, beyond the limit of {limit} em"
+    )]
+    StrokeTooLong {
+        /// The character (`'\0'` when fitting a lone stroke).
+        glyph: char,
+        /// The stroke index within the glyph.
+        stroke: usize,
+        /// Its length, em.
+        length: f64,
+        /// [`crate::fit::MAX_STROKE_LENGTH`].
+        limit: f64,
+    },
     /// The solver refused a stroke's problem.
     #[error("glyph {glyph:?}, stroke {stroke}: {source}")]
     Solver {

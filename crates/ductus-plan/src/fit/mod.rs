@@ -37,6 +37,10 @@ const SPACING: f64 = 0.0025;
 /// Standard deviation of the curvature smoothing, em.
 const CURVATURE_SMOOTHING: f64 = 0.01;
 
+/// Longest stroke the fit takes, em: twenty ems is a line of handwriting, far beyond any glyph;
+/// the fit's memory grows with the length (samples, steps and targets).
+pub const MAX_STROKE_LENGTH: f64 = 20.0;
+
 /// Strokes shorter than this (em) are dots: one target, held for [`DOT_TIME`].
 const DOT_LENGTH: f64 = 0.01;
 
@@ -69,7 +73,8 @@ pub struct FitOptions {
     /// tolerance is a goal: refinement stops at `max_targets`, or when the segment to split is
     /// shorter than twice `MIN_REFINE_GAP`, and the closest fit found is kept.
     pub fidelity: f64,
-    /// Most targets per stroke.
+    /// Most targets per stroke that refinement adds up to (the salient points of a long stroke
+    /// alone may be more).
     pub max_targets: usize,
     /// The pen's dynamics, with the lengths in em (scaled by each set's units per em).
     pub dynamics: Dynamics,
@@ -185,12 +190,26 @@ pub fn fit_stroke(
     options: &FitOptions,
 ) -> Result<StrokeFit> {
     options.validate()?;
+    if !(units_per_em.is_finite() && units_per_em > 0.0) {
+        return Err(Error::Option {
+            name: "units_per_em",
+            reason: format!("must be positive and finite, found {units_per_em}"),
+        });
+    }
     let em = units_per_em;
     let line = Polyline::from_path(&stroke.path, 1.0 / em);
     let anchors = (
         anchor(stroke.entry, stroke.entry_tangent),
         anchor(stroke.exit, stroke.exit_tangent),
     );
+    if line.length().is_nan() || line.length() > MAX_STROKE_LENGTH {
+        return Err(Error::StrokeTooLong {
+            glyph: '\0',
+            stroke: 0,
+            length: line.length(),
+            limit: MAX_STROKE_LENGTH,
+        });
+    }
     let fit = if line.length() < DOT_LENGTH {
         fit_dot(&line, options)
     } else {
@@ -592,6 +611,12 @@ pub fn fit_glyph(
                 glyph: c,
                 stroke: i,
                 source,
+            },
+            Error::StrokeTooLong { length, limit, .. } => Error::StrokeTooLong {
+                glyph: c,
+                stroke: i,
+                length,
+                limit,
             },
             other => other,
         })?;

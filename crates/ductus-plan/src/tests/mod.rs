@@ -3,3 +3,4 @@
 mod corpus;
 mod fidelity;
 mod format;
+mod no_panic;
