@@ -16,20 +16,26 @@
 //! 6. While the regenerated mean is further from the stroke (Hausdorff) than the tolerance the
 //!    `fidelity` asks for, a target is added where it is furthest, and the means are refitted.
 
+mod means;
 mod polyline;
+mod refine;
 mod salient;
+mod set;
 mod timing;
 
-use ductus_font::{GlyphSource, PenStroke, StrokeKind};
-use ductus_mpc::{Matrix, Riccati};
+pub use set::{SetFit, assemble, fit_char, fit_source, wanted_chars};
+
+use ductus_font::{PenStroke, StrokeKind};
 use kurbo::Point;
 
 use crate::measure::{PolylineIndex, hausdorff};
-use crate::model::{Anchor, Dynamics, Ellipse, GlyphPlan, GlyphSet, Metrics, StrokePlan, Target};
-use crate::solve::{Motion, position_precision, stroke_problem};
-use crate::{Error, FORMAT, Result, VERSION};
+use crate::model::{Anchor, Dynamics, Ellipse, GlyphPlan, StrokePlan, Target};
+use crate::solve::{Motion, stroke_problem};
+use crate::{Error, Result};
 
-use polyline::{Polyline, curvature, tangent};
+use means::fit_means;
+use polyline::{Polyline, curvature};
+use refine::{misses, refine};
 
 /// Sample spacing along strokes, em.
 const SPACING: f64 = 0.0025;
@@ -46,23 +52,6 @@ const DOT_LENGTH: f64 = 0.01;
 
 /// How long the pen stays on a dot, seconds.
 const DOT_TIME: f64 = 0.06;
-
-/// Weight of the pull of each mean towards its point on the stroke, relative to the data term of
-/// one target's share of the steps. Without it, means that barely move the pen drift far off the
-/// letter (up to 44 % of the em in EMS Allure at 10⁻³), which makes the Gaussians meaningless as
-/// targets; at 0.03 they stay near the letter (9–15 % of the em at most, for the long ellipses
-/// between bends, which may slide along the path) while sharp corners are still reached (a
-/// stronger pull, 0.3, cost EMS Allure's `®` 2.5 % em instead of 1.2 % with a softer pen).
-const MEAN_PULL: f64 = 0.03;
-
-/// Weight of the last step in the fit, relative to all steps together: the pen lifts there.
-const END_WEIGHT: f64 = 0.25;
-
-/// Most targets added per refinement pass.
-const REFINE_BATCH: usize = 6;
-
-/// Closest that a target added for fidelity may be to another, em.
-const MIN_REFINE_GAP: f64 = 0.01;
 
 /// Options of the fit.
 #[derive(Clone, Debug, PartialEq)]
@@ -360,242 +349,6 @@ fn fit_line(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> 
     best.ok_or(ductus_mpc::Error::NoTargets { what: "stroke" })
 }
 
-/// How far the mean misses the stroke around each stroke sample: the larger of the sample's
-/// distance to the mean's path and the distance to the stroke of the pen at the time it should
-/// pass the sample. Its maximum is the Hausdorff distance of the two paths.
-fn misses(
-    motion: &Motion,
-    samples: &[Point],
-    source: &PolylineIndex,
-    clock: &timing::Clock,
-    spacing: f64,
-) -> Vec<f64> {
-    let path: Vec<Point> = motion
-        .positions
-        .iter()
-        .map(|p| Point::new(p[0], p[1]))
-        .collect();
-    let mean = PolylineIndex::new(&path);
-    let mut out: Vec<f64> = samples.iter().map(|&p| mean.distance(p)).collect();
-    for (t, &p) in path.iter().enumerate() {
-        let s = clock.arclength_at(t as f64 * motion.dt);
-        let k = ((s / spacing).round() as usize).min(out.len() - 1);
-        out[k] = out[k].max(source.distance(p));
-    }
-    out
-}
-
-/// The salient points with targets added at the worst misses above `tolerance` (local maxima at
-/// least [`salient::MIN_SALIENT_GAP`] apart, at most [`REFINE_BATCH`] at a time), or `None` when
-/// no target can be added.
-fn refine(
-    points: &[f64],
-    misses: &[f64],
-    spacing: f64,
-    tolerance: f64,
-    max_targets: usize,
-) -> Option<Vec<f64>> {
-    let mut peaks: Vec<(f64, f64)> = (0..misses.len())
-        .filter(|&k| {
-            misses[k] > tolerance
-                && (k == 0 || misses[k] >= misses[k - 1])
-                && (k + 1 == misses.len() || misses[k] >= misses[k + 1])
-        })
-        .map(|k| (misses[k], k as f64 * spacing))
-        .collect();
-    peaks.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let mut out = points.to_vec();
-    let mut added: Vec<f64> = Vec::new();
-    for (_, s) in peaks {
-        if added.len() >= REFINE_BATCH || out.len() >= max_targets {
-            break;
-        }
-        if added
-            .iter()
-            .any(|a| (a - s).abs() < salient::MIN_SALIENT_GAP)
-        {
-            continue;
-        }
-        if let Some(next) = insert_point(&out, s) {
-            added.push(s);
-            out = next;
-        }
-    }
-    (!added.is_empty()).then_some(out)
-}
-
-/// Adds `s` to the sorted salient points, or the middle of its segment when `s` is too close to
-/// a point; `None` when the segment is already too short to split.
-fn insert_point(points: &[f64], s: f64) -> Option<Vec<f64>> {
-    let i = points
-        .partition_point(|&p| p < s)
-        .clamp(1, points.len() - 1);
-    let (lo, hi) = (points[i - 1], points[i]);
-    let at = if s - lo >= MIN_REFINE_GAP && hi - s >= MIN_REFINE_GAP {
-        s
-    } else if hi - lo >= 2.0 * MIN_REFINE_GAP {
-        0.5 * (lo + hi)
-    } else {
-        return None;
-    };
-    let mut out = points.to_vec();
-    out.insert(i, at);
-    Some(out)
-}
-
-/// Builds the targets at `points` (arclengths), fits their means, and measures the result.
-fn fit_means(
-    samples: &[Point],
-    spacing: f64,
-    kappa: &[f64],
-    points: &[f64],
-    clock: &timing::Clock,
-    options: &FitOptions,
-) -> ductus_mpc::Result<EmFit> {
-    let at = |s: f64| {
-        let k = ((s / spacing).round() as usize).min(samples.len() - 1);
-        (samples[k], tangent(samples, k))
-    };
-    // Target 0 holds the start for the dwell; target i > 0 is approached over segment i.
-    let times: Vec<f64> = points.iter().map(|&s| clock.time_at(s)).collect();
-    let mut targets = Vec::with_capacity(points.len());
-    for (i, &s) in points.iter().enumerate() {
-        let (p, t) = at(s);
-        let k = ((s / spacing).round() as usize).min(samples.len() - 1);
-        let bend = kappa[k].abs() >= salient::MIN_SALIENT_CURVATURE;
-        let last = i + 1 == points.len();
-        // Ends and bends are where the pen must arrive; elsewhere only the distance across the
-        // path matters, and a long ellipse lets the pen pass without slowing down.
-        let along = if bend || i == 0 || last {
-            options.sigma_along
-        } else {
-            options.sigma_along_straight
-        };
-        let duration = if i == 0 {
-            timing::DWELL
-        } else {
-            times[i] - times[i - 1]
-        };
-        targets.push(Target {
-            mean: [p.x, p.y],
-            ellipse: Some(Ellipse {
-                theta: t.y.atan2(t.x),
-                a: along,
-                b: options.sigma_across,
-            }),
-            covariance: None,
-            duration,
-            velocity: None,
-        });
-    }
-    let dynamics = em_dynamics(options);
-    let sp = stroke_problem(&em_plan(targets.clone()), &dynamics, 1.0, 1.0)?;
-    let riccati = Riccati::new(&sp.problem)?;
-    let (n, nx) = (sp.problem.steps(), sp.problem.system().state_dim());
-    let m = targets.len();
-    // Response of the positions to each mean coordinate: the columns of the design matrix,
-    // computed together (column 2i + d is coordinate d of target i).
-    let k = 2 * m;
-    let mut linear = vec![0.0; n * nx * k];
-    let mut start = vec![0.0; nx * k];
-    for (i, target) in targets.iter().enumerate() {
-        let q = position_precision(target, 1.0);
-        let end = if i + 1 == m { n } else { sp.boundaries[i + 1] };
-        for d in 0..2 {
-            let column = 2 * i + d;
-            for t in sp.boundaries[i]..end {
-                linear[(t * nx) * k + column] = q[d];
-                linear[(t * nx + 1) * k + column] = q[2 + d];
-            }
-            if i == 0 {
-                start[d * k + column] = 1.0;
-            }
-        }
-    }
-    let design = riccati.responses(k, &linear, &start)?;
-    // Where the pen should be at each step.
-    let wanted: Vec<Point> = (0..n)
-        .map(|t| clock.position_at(t as f64 * dynamics.dt, samples, spacing))
-        .collect();
-    // Weighted normal equations; the end of the stroke is where the pen lifts: it must be
-    // reached, not averaged away.
-    let mut gram = vec![0.0; k * k];
-    let mut rhs = vec![0.0; k];
-    for t in 0..n {
-        let w = if t + 1 == n {
-            END_WEIGHT * n as f64
-        } else {
-            1.0
-        };
-        for (c, goal) in [wanted[t].x, wanted[t].y].into_iter().enumerate() {
-            let row = &design[(t * 2 + c) * k..(t * 2 + c + 1) * k];
-            for j in 0..k {
-                let wj = w * row[j];
-                if wj == 0.0 {
-                    continue;
-                }
-                rhs[j] += wj * goal;
-                for (g, r) in gram[j * k + j..(j + 1) * k].iter_mut().zip(&row[j..]) {
-                    *g += wj * r;
-                }
-            }
-        }
-    }
-    let pull = MEAN_PULL * n as f64 / m as f64;
-    // The first mean is the start of the stroke, where the pen goes down at rest: it stays
-    // there (its two unknowns are eliminated), so that strokes start exactly where they should.
-    let first = targets[0].mean;
-    let mut normal = Matrix::zeros(k, k);
-    for j in 0..k {
-        for l in j..k {
-            let g = if j < 2 || l < 2 {
-                f64::from(u8::from(j == l))
-            } else {
-                gram[j * k + l]
-            };
-            normal.set(j, l, g);
-            normal.set(l, j, g);
-        }
-        if j < 2 {
-            rhs[j] = first[j];
-        } else {
-            normal.set(j, j, gram[j * k + j] + pull);
-            let fixed = gram[j] * first[0] + gram[k + j] * first[1];
-            rhs[j] += pull * targets[j / 2].mean[j % 2] - fixed;
-        }
-    }
-    let means = cholesky_solve(&normal, &rhs).ok_or(ductus_mpc::Error::NotPositiveDefinite {
-        what: "the normal equations of the target means".into(),
-    })?;
-    for (i, target) in targets.iter_mut().enumerate() {
-        target.mean = [means[2 * i], means[2 * i + 1]];
-    }
-    // The movement of the fitted means, solved afresh (not from the design), as a user gets it.
-    let motion = stroke_problem(&em_plan(targets.clone()), &dynamics, 1.0, 1.0)?.mean()?;
-    // The caller measures the deviation against the source.
-    Ok(EmFit {
-        targets,
-        deviation: f64::INFINITY,
-        motion,
-    })
-}
-
-/// Solves `a x = b` for a symmetric positive-definite `a` by its Cholesky factor.
-fn cholesky_solve(a: &Matrix, b: &[f64]) -> Option<Vec<f64>> {
-    let l = a.cholesky()?;
-    let n = b.len();
-    let mut y = b.to_vec();
-    for i in 0..n {
-        let s: f64 = (0..i).map(|j| l.get(i, j) * y[j]).sum();
-        y[i] = (y[i] - s) / l.get(i, i);
-    }
-    for i in (0..n).rev() {
-        let s: f64 = (i + 1..n).map(|j| l.get(j, i) * y[j]).sum();
-        y[i] = (y[i] - s) / l.get(i, i);
-    }
-    y.iter().all(|v| v.is_finite()).then_some(y)
-}
-
 /// Fits every stroke of a glyph (strokes already ordered by [`ductus_font::pen_strokes`]).
 pub fn fit_glyph(
     c: char,
@@ -630,146 +383,4 @@ pub fn fit_glyph(
         },
         strokes: fits,
     })
-}
-
-/// A fitted glyph set with the fit of each glyph.
-#[derive(Clone, Debug)]
-pub struct SetFit {
-    /// The set.
-    pub set: GlyphSet,
-    /// Per character, its fit (in the set's order).
-    pub glyphs: Vec<(char, GlyphFit)>,
-}
-
-impl SetFit {
-    /// Strokes over all glyphs.
-    pub fn stroke_count(&self) -> usize {
-        self.glyphs.iter().map(|(_, g)| g.strokes.len()).sum()
-    }
-
-    /// Targets over all strokes of all glyphs.
-    pub fn target_count(&self) -> usize {
-        self.glyphs
-            .iter()
-            .flat_map(|(_, g)| &g.strokes)
-            .map(|s| s.plan.targets.len())
-            .sum()
-    }
-
-    /// The glyph furthest from its source and its deviation in font units (the first of equals),
-    /// or `None` when no glyph has strokes.
-    pub fn worst(&self) -> Option<(char, f64)> {
-        self.glyphs
-            .iter()
-            .filter(|(_, g)| !g.strokes.is_empty())
-            .map(|(c, g)| (*c, g.deviation()))
-            .fold(None, |acc, (c, d)| match acc {
-                Some((_, best)) if best >= d => acc,
-                _ => Some((c, d)),
-            })
-    }
-}
-
-/// The characters to fit: `chars` without repeats, in order, or every mapped character of the
-/// source when `None`. Characters the source lacks are an error listing them.
-pub fn wanted_chars(source: &GlyphSource, chars: Option<&[char]>) -> Result<Vec<char>> {
-    let wanted: Vec<char> = match chars {
-        Some(list) => {
-            let mut seen = Vec::with_capacity(list.len());
-            for &c in list {
-                if !seen.contains(&c) {
-                    seen.push(c);
-                }
-            }
-            seen
-        }
-        None => source.glyphs.keys().copied().collect(),
-    };
-    let missing: Vec<char> = wanted
-        .iter()
-        .copied()
-        .filter(|c| source.glyph(*c).is_none())
-        .collect();
-    if missing.is_empty() {
-        Ok(wanted)
-    } else {
-        Err(Error::MissingGlyphs { chars: missing })
-    }
-}
-
-/// Fits the glyph of `c`: its pen strokes ([`ductus_font::pen_strokes`]), each fitted, and the
-/// source's kerning from `c` towards the characters of `planned`.
-///
-/// Independent per character: [`fit_source`] calls it in order; a caller may call it in
-/// parallel and [`assemble`] the results into the same set.
-pub fn fit_char(
-    source: &GlyphSource,
-    c: char,
-    planned: &[char],
-    options: &FitOptions,
-) -> Result<GlyphFit> {
-    options.validate()?;
-    let glyph = source
-        .glyph(c)
-        .ok_or(Error::MissingGlyphs { chars: vec![c] })?;
-    let strokes = ductus_font::pen_strokes(glyph, &source.metrics);
-    let mut fit = fit_glyph(
-        c,
-        &strokes,
-        glyph.advance,
-        source.metrics.units_per_em,
-        options,
-    )?;
-    for (&(_, d), &k) in source.kerning.range((c, '\0')..=(c, char::MAX)) {
-        if k != 0.0 && planned.contains(&d) {
-            fit.plan.kerning.insert(d, round(k, 1e3));
-        }
-    }
-    Ok(fit)
-}
-
-/// The set of fitted glyphs, with the source's metadata and the options' dynamics in font units.
-pub fn assemble(
-    source: &GlyphSource,
-    options: &FitOptions,
-    glyphs: Vec<(char, GlyphFit)>,
-) -> SetFit {
-    let em = source.metrics.units_per_em;
-    let mut dynamics = options.dynamics.clone();
-    dynamics.max_displacement *= em;
-    let set = GlyphSet {
-        format: FORMAT.into(),
-        version: VERSION,
-        name: source.name.clone(),
-        source: source.name.clone(),
-        licence: source.licence.clone().unwrap_or_default(),
-        units_per_em: em,
-        metrics: Metrics {
-            ascender: source.metrics.ascender,
-            descender: source.metrics.descender,
-            x_height: source.metrics.x_height,
-            cap_height: source.metrics.cap_height,
-        },
-        dynamics,
-        glyphs: glyphs.iter().map(|(c, g)| (*c, g.plan.clone())).collect(),
-    };
-    SetFit { set, glyphs }
-}
-
-/// Fits the glyphs of `chars` (every mapped character when `None`) of a source into a set.
-///
-/// Characters the source lacks are an error listing them. Kerning between fitted characters is
-/// carried over.
-pub fn fit_source(
-    source: &GlyphSource,
-    chars: Option<&[char]>,
-    options: &FitOptions,
-) -> Result<SetFit> {
-    options.validate()?;
-    let wanted = wanted_chars(source, chars)?;
-    let glyphs = wanted
-        .iter()
-        .map(|&c| Ok((c, fit_char(source, c, &wanted, options)?)))
-        .collect::<Result<Vec<_>>>()?;
-    Ok(assemble(source, options, glyphs))
 }
