@@ -350,6 +350,13 @@ mod tests {
     }
 
     proptest::proptest! {
+        // Most random polylines of up to 8 points fold back near themselves somewhere and are
+        // left out: allow the rejections that costs.
+        #![proptest_config(proptest::prelude::ProptestConfig {
+            max_global_rejects: 1 << 20,
+            ..proptest::prelude::ProptestConfig::default()
+        })]
+
         /// Any polyline traced out and back, starting anywhere along the way, gives one pass as
         /// long as the polyline.
         #[test]
@@ -361,6 +368,18 @@ mod tests {
                 points.iter().map(|&(x, y)| Point::new(f64::from(x), f64::from(y))).collect();
             let length: f64 = points.windows(2).map(|w| w[0].distance(w[1])).sum();
             proptest::prop_assume!(points.windows(2).all(|w| w[0].distance(w[1]) > 20.0));
+            // A polyline that folds back onto itself (two points, or a segment and a point,
+            // within a few times the matching tolerance of 10 units) retraces itself in more
+            // than one way: its pass is not unique, so leave such inputs out.
+            proptest::prop_assume!(points.iter().enumerate().all(|(i, p)| {
+                points.windows(2).enumerate().all(|(k, w)| {
+                    k == i || k + 1 == i || kurbo::ParamCurveNearest::nearest(&kurbo::Line::new(w[0], w[1]), *p, 1e-9).distance_sq > 40.0 * 40.0
+                })
+            }));
+            proptest::prop_assume!(points.windows(3).all(|w| {
+                let (u, v) = (w[1] - w[0], w[2] - w[1]);
+                u.dot(v) > -0.9 * u.hypot() * v.hypot()
+            }));
             // Out through every point and back, without repeating the first point.
             let mut cycle = points.clone();
             cycle.extend(points[1..points.len() - 1].iter().rev());
