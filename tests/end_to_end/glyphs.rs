@@ -143,6 +143,12 @@ fn the_binary_embeds_the_committed_sets() {
         .output()
         .unwrap();
     assert!(print.status.success());
+    for empty in ["", "  \n"] {
+        let out = ductus().args(["trajectory", "--text", empty]).output().unwrap();
+        assert_eq!(out.status.code(), Some(1));
+        assert!(String::from_utf8_lossy(&out.stderr).contains("--text is empty"));
+        assert!(out.stdout.is_empty());
+    }
     let unknown = ductus()
         .args(["trajectory", "--glyphs", "gothic", "--text", "a"])
         .output()

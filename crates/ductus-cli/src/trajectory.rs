@@ -78,6 +78,9 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
         bail!("--speed must be positive and finite, found {}", args.speed);
     }
     let text: Vec<char> = args.text.chars().collect();
+    if text.iter().all(|c| c.is_whitespace()) {
+        bail!("--text is empty: give the characters to write");
+    }
     if text.len() > MAX_TEXT_CHARS {
         bail!(
             "--text has {} characters, more than the limit of {MAX_TEXT_CHARS}",
