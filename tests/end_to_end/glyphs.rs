@@ -144,7 +144,10 @@ fn the_binary_embeds_the_committed_sets() {
         .unwrap();
     assert!(print.status.success());
     for empty in ["", "  \n"] {
-        let out = ductus().args(["trajectory", "--text", empty]).output().unwrap();
+        let out = ductus()
+            .args(["trajectory", "--text", empty])
+            .output()
+            .unwrap();
         assert_eq!(out.status.code(), Some(1));
         assert!(String::from_utf8_lossy(&out.stderr).contains("--text is empty"));
         assert!(out.stdout.is_empty());
