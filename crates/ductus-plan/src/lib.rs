@@ -37,6 +37,7 @@ pub mod format;
 pub mod measure;
 mod model;
 mod solve;
+pub mod word;
 
 pub use error::{Error, Result};
 pub use fit::{
@@ -48,6 +49,7 @@ pub use model::{
     Target, VERSION, VelocityTarget,
 };
 pub use solve::{Motion, StrokeProblem, stroke_problem};
+pub use word::{Join, WordPlan, WordStroke, word_plan};
 
 #[cfg(test)]
 mod tests;

@@ -4,3 +4,4 @@ mod corpus;
 mod fidelity;
 mod format;
 mod no_panic;
+mod word;

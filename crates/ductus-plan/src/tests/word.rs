@@ -1,0 +1,116 @@
+//! Words from the committed cursive set: letters joined into one movement by concatenation.
+
+use crate::{GlyphSet, Join, stroke_problem, word_plan};
+
+fn scripts() -> GlyphSet {
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../glyphs/hershey-scripts.json"
+    );
+    GlyphSet::from_json(&std::fs::read_to_string(path).unwrap()).unwrap()
+}
+
+fn chars(s: &str) -> Vec<char> {
+    s.chars().collect()
+}
+
+/// "minimum" in the default cursive set is exactly three pen-down strokes: the body, then the two
+/// i dots left to right.
+#[test]
+fn minimum_is_one_body_and_two_dots() {
+    let set = scripts();
+    let word = word_plan(&set, &chars("minimum"), Join::Auto).unwrap();
+    assert_eq!(
+        word.strokes.len(),
+        3,
+        "{:?}",
+        word.strokes.iter().map(|s| &s.letters).collect::<Vec<_>>()
+    );
+    assert_eq!(word.strokes[0].letters, (0..7).collect::<Vec<_>>());
+    assert_eq!(word.strokes[1].letters, vec![1]);
+    assert_eq!(word.strokes[2].letters, vec![3]);
+    assert!(word.strokes[1].plan.entry.point[0] < word.strokes[2].plan.entry.point[0]);
+    let advances: f64 = "minimum".chars().map(|c| set.glyphs[&c].advance).sum();
+    assert!((word.advance - advances).abs() < 1e-9);
+    // Without joining, every stroke of every letter is its own.
+    let apart = word_plan(&set, &chars("minimum"), Join::Never).unwrap();
+    let all: usize = "minimum"
+        .chars()
+        .map(|c| set.glyphs[&c].strokes.len())
+        .sum();
+    assert_eq!(apart.strokes.len(), all);
+    assert!(all > 3);
+}
+
+/// The joined body is one movement from the first letter's entry to the last letter's exit,
+/// at rest at both ends and never at rest between (the joins are pen-down and smooth), and it
+/// passes near every letter: each letter's own fitted movement is within 6 % of the em of it.
+#[test]
+fn the_body_is_one_movement_through_every_letter() {
+    let set = scripts();
+    let em = set.units_per_em;
+    let word = word_plan(&set, &chars("minimum"), Join::Auto).unwrap();
+    let body = &word.strokes[0].plan;
+    let motion = stroke_problem(body, &set.dynamics, em, 1.0)
+        .unwrap()
+        .mean()
+        .unwrap();
+    let (first, last) = (motion.positions[0], motion.positions[motion.len() - 1]);
+    assert!((first[0] - body.entry.point[0]).hypot(first[1] - body.entry.point[1]) < 0.01 * em);
+    assert!((last[0] - body.exit.point[0]).hypot(last[1] - body.exit.point[1]) < 0.03 * em);
+    let speeds: Vec<f64> = motion.velocities.iter().map(|v| v[0].hypot(v[1])).collect();
+    let peak = speeds.iter().copied().fold(0.0, f64::max);
+    let n = speeds.len();
+    let slowest_inside = speeds[n / 20..n - n / 20]
+        .iter()
+        .copied()
+        .fold(f64::INFINITY, f64::min);
+    assert!(slowest_inside > 0.0, "the pen rests inside the word");
+    assert!(speeds[0] < 1e-9 * peak && speeds[n - 1] < 0.02 * peak);
+    let path: Vec<kurbo::Point> = motion
+        .positions
+        .iter()
+        .map(|p| kurbo::Point::new(p[0], p[1]))
+        .collect();
+    let mut x = 0.0;
+    for c in "minimum".chars() {
+        let glyph = &set.glyphs[&c];
+        for stroke in glyph
+            .strokes
+            .iter()
+            .filter(|s| s.kind == crate::StrokeKind::Main)
+        {
+            let alone = stroke_problem(stroke, &set.dynamics, em, 1.0)
+                .unwrap()
+                .mean()
+                .unwrap();
+            for p in &alone.positions {
+                let d =
+                    crate::measure::distance_to_polyline(kurbo::Point::new(p[0] + x, p[1]), &path);
+                assert!(
+                    d < 0.06 * em,
+                    "{c:?}: the joined word is {:.1} % em away",
+                    100.0 * d / em
+                );
+            }
+        }
+        x += glyph.advance;
+    }
+}
+
+#[test]
+fn missing_letters_are_listed_and_kerning_applies() {
+    let mut set = scripts();
+    let e = word_plan(&set, &chars("naïve€"), Join::Auto).unwrap_err();
+    assert!(
+        matches!(&e, crate::Error::MissingGlyphs { chars } if chars == &['ï', '€']),
+        "{e:?}"
+    );
+    set.glyphs.get_mut(&'a').unwrap().kerning.insert('v', -2.0);
+    let word = word_plan(&set, &chars("av"), Join::Auto).unwrap();
+    assert!(
+        (word.advance - (set.glyphs[&'a'].advance - 2.0 + set.glyphs[&'v'].advance)).abs() < 1e-9
+    );
+    let empty = word_plan(&set, &[], Join::Auto).unwrap();
+    assert!(empty.strokes.is_empty() && empty.advance == 0.0);
+}
