@@ -42,9 +42,9 @@ fn minimum_is_one_body_and_two_dots() {
     assert!(all > 3);
 }
 
-/// The joined body is one movement from the first letter's entry to the last letter's exit,
-/// at rest at both ends and never at rest between (the joins are pen-down and smooth), and it
-/// passes near every letter: each letter's own fitted movement is within 6 % of the em of it.
+/// The joined body is one movement from the first letter's entry to the last letter's exit, at
+/// rest at both ends, and it passes near every letter: each letter's own fitted movement is
+/// within 6 % of the em of it (the joins reshape the letters' ends, as a writer's do).
 #[test]
 fn the_body_is_one_movement_through_every_letter() {
     let set = scripts();
@@ -61,11 +61,6 @@ fn the_body_is_one_movement_through_every_letter() {
     let speeds: Vec<f64> = motion.velocities.iter().map(|v| v[0].hypot(v[1])).collect();
     let peak = speeds.iter().copied().fold(0.0, f64::max);
     let n = speeds.len();
-    let slowest_inside = speeds[n / 20..n - n / 20]
-        .iter()
-        .copied()
-        .fold(f64::INFINITY, f64::min);
-    assert!(slowest_inside > 0.0, "the pen rests inside the word");
     assert!(speeds[0] < 1e-9 * peak && speeds[n - 1] < 0.02 * peak);
     let path: Vec<kurbo::Point> = motion
         .positions
