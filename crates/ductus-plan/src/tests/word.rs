@@ -44,7 +44,8 @@ fn minimum_is_one_body_and_two_dots() {
 
 /// The joined body is one movement from the first letter's entry to the last letter's exit, at
 /// rest at both ends, and it passes near every letter: each letter's own fitted movement is
-/// within 6 % of the em of it (the joins reshape the letters' ends, as a writer's do).
+/// within 3 % of the em of it (2.0 % measured: the joins reshape the letters' ends, as a
+/// writer's do).
 #[test]
 fn the_body_is_one_movement_through_every_letter() {
     let set = scripts();
@@ -83,7 +84,7 @@ fn the_body_is_one_movement_through_every_letter() {
                 let d =
                     crate::measure::distance_to_polyline(kurbo::Point::new(p[0] + x, p[1]), &path);
                 assert!(
-                    d < 0.06 * em,
+                    d < 0.03 * em,
                     "{c:?}: the joined word is {:.1} % em away",
                     100.0 * d / em
                 );
