@@ -1,6 +1,6 @@
 //! `ductus bench` prints one valid JSON object per case with the end point of the mean.
 
-use crate::ductus;
+use crate::{ductus, stderr};
 
 #[test]
 fn bench_json_reports_every_case_with_its_end_point() {
@@ -8,11 +8,7 @@ fn bench_json_reports_every_case_with_its_end_point() {
         .args(["bench", "--json", "--order", "3", "--steps", "120"])
         .output()
         .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
+    assert!(out.status.success(), "{}", stderr(&out));
     let text = String::from_utf8(out.stdout).unwrap();
     let lines: Vec<serde_json::Value> = text
         .lines()
@@ -55,7 +51,7 @@ fn bench_rejects_bad_arguments_with_a_clear_error() {
     ] {
         let out = ductus().args(args).output().unwrap();
         assert!(!out.status.success(), "{args:?} must fail");
-        let err = String::from_utf8_lossy(&out.stderr);
+        let err = stderr(&out);
         assert!(
             err.starts_with("error: reference problem"),
             "{args:?}: {err}"

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use ductus_plan::GlyphSet;
 
-use super::{ductus, scratch};
+use super::{ductus, scratch, stderr};
 
 fn repo(relative: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -58,11 +58,7 @@ fn committed_sets_regenerate_byte_for_byte() {
             .arg(&out_path)
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert!(out.status.success(), "{}", stderr(&out));
         let fresh = std::fs::read(&out_path).unwrap();
         let committed = std::fs::read(repo("glyphs").join(file)).unwrap();
         assert!(
@@ -93,11 +89,7 @@ fn the_binary_embeds_the_committed_sets() {
             .arg(&path)
             .output()
             .unwrap();
-        assert!(
-            out.status.success(),
-            "{}",
-            String::from_utf8_lossy(&out.stderr)
-        );
+        assert!(out.status.success(), "{}", stderr(&out));
         assert_eq!(
             std::fs::read(&path).unwrap(),
             std::fs::read(repo("glyphs").join(file)).unwrap()
@@ -108,11 +100,7 @@ fn the_binary_embeds_the_committed_sets() {
         .args(["trajectory", "--text", "ductus"])
         .output()
         .unwrap();
-    assert!(
-        default.status.success(),
-        "{}",
-        String::from_utf8_lossy(&default.stderr)
-    );
+    assert!(default.status.success(), "{}", stderr(&default));
     let explicit = ductus()
         .arg("trajectory")
         .arg(repo("glyphs/hershey-scripts.json"))
@@ -137,7 +125,7 @@ fn the_binary_embeds_the_committed_sets() {
         .output()
         .unwrap();
     assert_eq!(cursive.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&cursive.stderr).contains("'é' (U+00E9)"));
+    assert!(stderr(&cursive).contains("'é' (U+00E9)"));
     let print = ductus()
         .args(["trajectory", "--glyphs", "readability", "--text", "é"])
         .output()
@@ -149,7 +137,7 @@ fn the_binary_embeds_the_committed_sets() {
             .output()
             .unwrap();
         assert_eq!(out.status.code(), Some(1));
-        assert!(String::from_utf8_lossy(&out.stderr).contains("--text is empty"));
+        assert!(stderr(&out).contains("--text is empty"));
         assert!(out.stdout.is_empty());
     }
     let unknown = ductus()
@@ -157,5 +145,5 @@ fn the_binary_embeds_the_committed_sets() {
         .output()
         .unwrap();
     assert_eq!(unknown.status.code(), Some(1));
-    assert!(String::from_utf8_lossy(&unknown.stderr).contains("scripts, readability"));
+    assert!(stderr(&unknown).contains("scripts, readability"));
 }

@@ -33,6 +33,11 @@ pub(crate) fn ductus() -> Command {
     Command::new(bin)
 }
 
+/// What a run printed on standard error, for messages and checks.
+pub(crate) fn stderr(out: &std::process::Output) -> String {
+    String::from_utf8_lossy(&out.stderr).into_owned()
+}
+
 /// A fresh, empty directory for one test under cargo's temporary directory for tests.
 pub(crate) fn scratch(name: &str) -> PathBuf {
     let dir = Path::new(env!("CARGO_TARGET_TMPDIR")).join(format!("end_to_end-{name}"));

@@ -1,15 +1,9 @@
 //! `ductus plan`: sources fitted into glyph-set files, previews, errors that write nothing.
 
-use std::process::Output;
-
 use ductus_plan::fit::DEFAULT_FIDELITY;
 use ductus_plan::{FitOptions, GlyphSet, fit_source};
 
-use crate::{ductus, entries, font, scratch};
-
-fn stderr(out: &Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
-}
+use crate::{ductus, entries, font, scratch, stderr};
 
 fn targets(set: &GlyphSet) -> usize {
     set.glyphs

@@ -12,7 +12,7 @@ use ductus_font::{GlyphSource, Metrics, PenStroke, SourceFormat, StrokeKind};
 use ductus_plan::{FitOptions, GlyphSet, Motion, fit_glyph, fit_source, stroke_problem};
 use kurbo::{BezPath, ParamCurve, Vec2};
 
-use crate::{ductus, entries, font, scratch};
+use crate::{ductus, entries, font, scratch, stderr};
 
 fn pen(path: BezPath, kind: StrokeKind) -> PenStroke {
     let first = path.segments().next().unwrap();
@@ -93,10 +93,6 @@ fn motions(set: &GlyphSet, c: char, speed: f64) -> Vec<Motion> {
                 .unwrap()
         })
         .collect()
-}
-
-fn stderr(out: &std::process::Output) -> String {
-    String::from_utf8_lossy(&out.stderr).into_owned()
 }
 
 #[test]

@@ -27,6 +27,8 @@ pub mod ttf;
 
 #[cfg(test)]
 mod corpus_tests;
+#[cfg(test)]
+mod test_support;
 
 pub use error::{Error, Result};
 pub use pen::{PenStroke, StrokeKind, pen_strokes};

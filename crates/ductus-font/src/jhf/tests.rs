@@ -7,7 +7,8 @@ use kurbo::{PathEl, Point};
 use proptest::prelude::*;
 
 use super::read;
-use crate::{Error, GlyphSource};
+use crate::Error;
+use crate::test_support::{broken, points};
 
 macro_rules! font_file {
     ($name:literal) => {
@@ -29,22 +30,6 @@ const FILES: [(&str, &str); 6] = [
     ("rowmans.jhf", font_file!("rowmans.jhf")),
     ("scripts.jhf", SCRIPTS),
 ];
-
-fn broken(name: &str) -> String {
-    let path = format!(
-        "{}/../../tests/fonts/broken/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
-
-fn points(font: &GlyphSource, c: char, path: usize) -> Vec<Point> {
-    font.glyph(c).unwrap().paths[path]
-        .elements()
-        .iter()
-        .filter_map(PathEl::end_point)
-        .collect()
-}
 
 #[test]
 fn every_file_maps_the_95_printable_ascii_characters() {

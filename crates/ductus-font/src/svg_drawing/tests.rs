@@ -8,7 +8,8 @@ use kurbo::{PathEl, Point};
 use proptest::prelude::*;
 
 use super::{glyph_char, read};
-use crate::{Error, GlyphSource};
+use crate::Error;
+use crate::test_support::{broken, points};
 
 macro_rules! drawing {
     ($name:literal) => {
@@ -25,23 +26,6 @@ const IDS: &str = drawing!("id-named.svg");
 
 /// usvg computes in f32: compare to a tolerance well above its rounding.
 const TOLERANCE: f64 = 1e-4;
-
-fn broken(name: &str) -> String {
-    let path = format!(
-        "{}/../../tests/fonts/broken/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
-
-/// The on-curve points of one path of a glyph.
-fn points(font: &GlyphSource, c: char, path: usize) -> Vec<Point> {
-    font.glyph(c).unwrap().paths[path]
-        .elements()
-        .iter()
-        .filter_map(PathEl::end_point)
-        .collect()
-}
 
 fn assert_points(actual: &[Point], expected: &[(f64, f64)]) {
     assert_eq!(actual.len(), expected.len(), "{actual:?} vs {expected:?}");

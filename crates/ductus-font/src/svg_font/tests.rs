@@ -9,6 +9,7 @@ use kurbo::{PathEl, Point, Shape};
 use proptest::prelude::*;
 
 use super::read;
+use crate::test_support::broken;
 use crate::{Error, GlyphSource};
 
 macro_rules! font_file {
@@ -25,14 +26,6 @@ const ALLURE: &str = font_file!("EMSAllure.svg");
 const READABILITY: &str = font_file!("EMSReadability.svg");
 const SANS: &str = font_file!("HersheySans1.svg");
 const SCRIPT: &str = font_file!("HersheyScript1.svg");
-
-fn broken(name: &str) -> String {
-    let path = format!(
-        "{}/../../tests/fonts/broken/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    std::fs::read_to_string(&path).unwrap_or_else(|e| panic!("{path}: {e}"))
-}
 
 fn first_point(font: &GlyphSource, c: char) -> Option<Point> {
     font.glyph(c)?
