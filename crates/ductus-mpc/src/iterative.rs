@@ -16,6 +16,9 @@
 //! Joseph form (equal to `Q_t + AᵀPA − KᵀSK` at the optimal gain, but a sum of positive
 //! semidefinite terms), which keeps `S_t` positive definite when `R` is tiny against `BᵀPB`.
 
+use rand::Rng;
+use rand_distr::{Distribution, StandardNormal};
+
 use crate::error::{Error, Result, check_finite, check_len};
 use crate::matrix::dot;
 use crate::problem::Problem;
@@ -40,6 +43,15 @@ pub struct Riccati {
     value_quadratic: Vec<f64>,
     value_linear: Vec<f64>,
     value_constant: f64,
+}
+
+/// The feed-forward terms `k_t` and the start of a problem that shares its gains with a
+/// [`Riccati`] pass but has other references ([`Riccati::feedforward`]).
+#[derive(Debug, Clone)]
+pub struct Feedforward {
+    steps: usize,
+    offsets: Vec<f64>,
+    initial_state: Vec<f64>,
 }
 
 /// Runs `$body` with `$d` bound to the sizes `($nx, $nu)`: a [`Fixed`] instantiation for the
@@ -413,12 +425,25 @@ impl Riccati {
     /// but other references: `linear` holds `q_t = Q_t ξ̂_t` for every step (`N × nx`, row-major)
     /// and the start is `initial_state`.
     ///
+    /// The mean is affine in the references and the initial state, which is how plan fitting
+    /// builds its least-squares design matrix from one backward pass ([`Riccati::feedforward`]
+    /// says what is recomputed).
+    pub fn response(&self, linear: &[f64], initial_state: &[f64]) -> Result<Trajectory> {
+        let feedforward = self.feedforward(linear, initial_state)?;
+        let mut out = self.empty_trajectory();
+        self.rollout_feedforward_into(&feedforward, &mut out, |_, _| {});
+        Ok(out)
+    }
+
+    /// The feed-forward terms of the problem with the same system, precisions and control weights
+    /// but other references (`linear`: `q_t = Q_t ξ̂_t` for every step, `N × nx` row-major) and
+    /// start `initial_state`.
+    ///
     /// The gains `K_t` do not depend on the references, so only the affine part of the backward
     /// pass is recomputed: `k_t = S_t⁻¹ Bᵀ p_{t+1}`, `p_t = q_t + Aᵀ p_{t+1} − K_tᵀ Bᵀ p_{t+1}`,
-    /// `O(N·nx²)` without a factorisation. The mean is affine in the references and the initial
-    /// state, which is how plan fitting builds its least-squares design matrix from one backward
-    /// pass.
-    pub fn response(&self, linear: &[f64], initial_state: &[f64]) -> Result<Trajectory> {
+    /// `O(N·nx²)` without a factorisation. This is how one backward pass serves many plans that
+    /// differ only in their target means (perturbed means, shifted letters).
+    pub fn feedforward(&self, linear: &[f64], initial_state: &[f64]) -> Result<Feedforward> {
         let (nx, nu, n) = (
             self.system.state_dim(),
             self.system.control_dim(),
@@ -465,9 +490,67 @@ impl Riccati {
                 what: "the response recursion (overflow)".into(),
             });
         }
+        Ok(Feedforward {
+            steps: n,
+            offsets,
+            initial_state: initial_state.to_vec(),
+        })
+    }
+
+    /// One exact sample of the distribution around the optimum of `feedforward`'s references,
+    /// with covariance scale `sigma` (`u_t | ξ_t ~ N(k_t − K_t ξ_t, σ S_t⁻¹)`, as
+    /// [`ExactSampler`](crate::ExactSampler)); `sigma = 0` gives the mean.
+    pub fn sample_feedforward<R: Rng + ?Sized>(
+        &self,
+        feedforward: &Feedforward,
+        sigma: f64,
+        rng: &mut R,
+    ) -> Result<Trajectory> {
+        if feedforward.steps != self.steps
+            || feedforward.initial_state.len() != self.system.state_dim()
+        {
+            return Err(Error::InvalidParameter {
+                name: "feedforward",
+                reason: format!(
+                    "made for {} steps, this backward pass has {}",
+                    feedforward.steps, self.steps
+                ),
+            });
+        }
+        crate::distribution::check_sigma(sigma)?;
         let mut out = self.empty_trajectory();
-        with_dims!(nx, nu, d => self.rollout_kernel(&offsets, initial_state, &mut out, &mut |_, _| {}, d));
+        if sigma == 0.0 {
+            self.rollout_feedforward_into(feedforward, &mut out, |_, _| {});
+            return Ok(out);
+        }
+        let nu = self.system.control_dim();
+        let scale = sigma.sqrt();
+        let mut z = [0.0; crate::system::MAX_DIMENSION];
+        self.rollout_feedforward_into(feedforward, &mut out, |t, u| {
+            let z = &mut z[..nu];
+            z.iter_mut().for_each(|v| *v = StandardNormal.sample(rng));
+            let noise = self.input_noise(t);
+            for (i, u) in u.iter_mut().enumerate() {
+                *u += scale * dot(&noise[i * nu..(i + 1) * nu], z);
+            }
+        });
         Ok(out)
+    }
+
+    fn rollout_feedforward_into(
+        &self,
+        feedforward: &Feedforward,
+        out: &mut Trajectory,
+        mut perturb: impl FnMut(usize, &mut [f64]),
+    ) {
+        let (nx, nu) = (self.system.state_dim(), self.system.control_dim());
+        with_dims!(nx, nu, d => self.rollout_kernel(
+            &feedforward.offsets,
+            &feedforward.initial_state,
+            out,
+            &mut perturb,
+            d,
+        ))
     }
 
     /// [`Riccati::response`] for `k` sets of references at once, returning positions only.

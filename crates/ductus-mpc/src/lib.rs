@@ -64,7 +64,7 @@ pub use crate::control_weight::{ControlWeight, displacement_weight};
 pub use crate::distribution::TrajectoryDistribution;
 pub use crate::error::{Error, Result};
 pub use crate::interpolation::{DEFAULT_REGULARIZATION, Interpolation, Keypoint};
-pub use crate::iterative::{Riccati, solve_iterative};
+pub use crate::iterative::{Feedforward, Riccati, solve_iterative};
 pub use crate::matrix::Matrix;
 pub use crate::minimal_intervention::{
     DEFAULT_DISPLACEMENT_FRACTION, DEFAULT_END_PRECISION, MinimalIntervention,

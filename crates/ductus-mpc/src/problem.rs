@@ -104,6 +104,19 @@ impl Problem {
         self.stage_of_step[t].map(|i| &self.stages[i as usize])
     }
 
+    /// The linear terms `q_t = Q_t ξ̂_t` of every step (`N × nx`, row-major; zero where a step has
+    /// no tracking cost): what [`Riccati::feedforward`](crate::Riccati::feedforward) takes.
+    pub fn linear_terms(&self) -> Vec<f64> {
+        let nx = self.system.state_dim();
+        let mut out = vec![0.0; self.steps() * nx];
+        for t in 0..self.steps() {
+            if let Some(stage) = self.stage(t) {
+                out[t * nx..(t + 1) * nx].copy_from_slice(stage.linear());
+            }
+        }
+        out
+    }
+
     /// The terms that make up the cost of step `t`.
     pub fn terms_at(&self, t: usize) -> impl Iterator<Item = &TrackingTerm> + '_ {
         self.stage(t)

@@ -125,18 +125,6 @@ fn general_kernel_agrees_with_batch() {
     }
 }
 
-/// The stacked linear terms `q_t = Q_t ξ̂_t` of a problem (`N × nx`).
-fn linear_terms(problem: &Problem) -> Vec<f64> {
-    let nx = problem.system().state_dim();
-    let mut out = vec![0.0; problem.steps() * nx];
-    for t in 0..problem.steps() {
-        if let Some(stage) = problem.stage(t) {
-            out[t * nx..(t + 1) * nx].copy_from_slice(stage.linear());
-        }
-    }
-    out
-}
-
 /// `Riccati::response` with a problem's own references is its rollout, and it is affine: the
 /// response to a sum of references and starts is the sum of the responses.
 #[test]
@@ -145,7 +133,7 @@ fn response_is_the_rollout_and_linear() {
     for order in 1..=5 {
         let problem = random_plan(&mut rng, order, 2, 150);
         let riccati = crate::Riccati::new(&problem).unwrap();
-        let linear = linear_terms(&problem);
+        let linear = problem.linear_terms();
         let own = riccati.response(&linear, problem.initial_state()).unwrap();
         let extent = own.extent();
         assert!(own.max_position_gap(&riccati.rollout()) <= 1e-12 * extent);

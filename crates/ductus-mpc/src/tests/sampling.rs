@@ -163,3 +163,67 @@ fn eigen_sampler_uses_the_top_eigenpairs_of_the_position_covariance() {
     assert!(EigenSampler::new(&distribution, 0).is_err());
     assert!(EigenSampler::new(&distribution, m + 1).is_err());
 }
+
+/// The feed-forward of a problem's own references samples what the exact sampler does (same
+/// stream, same draws up to the rounding of the recomputed offsets); for moved references it is the optimum of the moved problem.
+#[test]
+fn feedforward_samples_are_the_exact_samples_of_the_moved_problem() {
+    let problem = small_problem();
+    let sampler = ExactSampler::new(&problem, 1.0).unwrap();
+    let riccati = sampler.riccati();
+    let own = riccati
+        .feedforward(&problem.linear_terms(), problem.initial_state())
+        .unwrap();
+    let drawn = riccati
+        .sample_feedforward(&own, sampler.sigma(), &mut seeded_rng(4, &[7]))
+        .unwrap();
+    let exact = sampler.sample(&mut seeded_rng(4, &[7]));
+    assert!(drawn.max_position_gap(&exact) <= 1e-12);
+    assert!(drawn.max_position_gap(sampler.mean()) >= 1e-3);
+    let mean = riccati
+        .sample_feedforward(&own, 0.0, &mut seeded_rng(4, &[7]))
+        .unwrap();
+    assert!(mean.max_position_gap(sampler.mean()) <= 1e-12);
+
+    // Targets moved by (0.2, −0.1): the feed-forward of the moved references, through the old
+    // gains, is the optimum of the moved problem solved from scratch.
+    let system = problem.system().clone();
+    let moved = [[0.2, -0.1], [0.7, 0.7], [1.2, 0.0]]
+        .iter()
+        .map(|m| GaussianTarget::isotropic(m.to_vec(), 1e-3).unwrap())
+        .collect();
+    let moved = MinimalIntervention::new(moved)
+        .control(crate::ControlWeight::MaxDisplacement(0.05))
+        .problem(&system, 30)
+        .unwrap();
+    let feedforward = riccati
+        .feedforward(&moved.linear_terms(), moved.initial_state())
+        .unwrap();
+    let through_old = riccati
+        .sample_feedforward(&feedforward, 0.0, &mut seeded_rng(0, &[]))
+        .unwrap();
+    let fresh = crate::Riccati::new(&moved).unwrap().rollout();
+    assert!(through_old.max_position_gap(&fresh) <= 1e-10);
+    assert!(through_old.max_position_gap(sampler.mean()) >= 0.1);
+
+    // A feed-forward of another length, a negative σ: errors.
+    let short = crate::Riccati::new(
+        &MinimalIntervention::new(vec![
+            GaussianTarget::isotropic(vec![0.0, 0.0], 1e-3).unwrap(),
+        ])
+        .problem(&system, 10)
+        .unwrap(),
+    )
+    .unwrap();
+    let mut rng = seeded_rng(0, &[]);
+    assert!(
+        short
+            .sample_feedforward(&feedforward, 0.0, &mut rng)
+            .is_err()
+    );
+    assert!(
+        riccati
+            .sample_feedforward(&feedforward, -1.0, &mut rng)
+            .is_err()
+    );
+}
