@@ -1,0 +1,78 @@
+//! The one error type of the renderers.
+
+/// What can go wrong writing an SVG or rendering one to pixels.
+///
+/// Stroke and point indices count from 0 in the order of the calls (the order of the file).
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// The underlying writer failed; what was written so far is incomplete.
+    #[error("writing the SVG: {0}")]
+    Io(#[from] std::io::Error),
+    /// A page size that is not a positive finite size up to [`crate::svg::MAX_PAGE_SIZE`].
+    #[error("page {width} × {height} mm: {reason}")]
+    Page {
+        /// The width asked for, mm.
+        width: f64,
+        /// The height asked for, mm.
+        height: f64,
+        /// Why it is refused.
+        reason: String,
+    },
+    /// An option out of range (SVG precision, tolerance, stroke width or colour; PNG dpi).
+    #[error("option `{name}`: {reason}")]
+    Option {
+        /// The option.
+        name: &'static str,
+        /// Why its value is refused.
+        reason: String,
+    },
+    /// A stroke with no points: a pen-down polyline needs at least one.
+    #[error("stroke {stroke}: no points (a stroke needs at least one)")]
+    EmptyStroke {
+        /// The stroke.
+        stroke: usize,
+    },
+    /// A point that is NaN, infinite or beyond [`crate::svg::MAX_COORDINATE`].
+    #[error("stroke {stroke}, point {point}: ({x}, {y}) mm {reason}")]
+    Point {
+        /// The stroke.
+        stroke: usize,
+        /// The point within the stroke.
+        point: usize,
+        /// Its x, mm.
+        x: f64,
+        /// Its y, mm.
+        y: f64,
+        /// Why it is refused.
+        reason: &'static str,
+    },
+    /// Calls in an order that does not make a well-formed file (a layer inside a layer,
+    /// ending a layer that was never begun).
+    #[error("{0}")]
+    Layer(&'static str),
+    /// Bytes that usvg cannot read as an SVG document.
+    #[error("invalid SVG: {0}")]
+    Svg(String),
+    /// An image beyond [`crate::png::MAX_PIXELS`].
+    #[error(
+        "image of {width} × {height} px at {dpi} dpi is beyond the limit of {limit} pixels; \
+         lower the dpi"
+    )]
+    TooManyPixels {
+        /// Width, px.
+        width: u64,
+        /// Height, px.
+        height: u64,
+        /// The resolution asked for.
+        dpi: f64,
+        /// [`crate::png::MAX_PIXELS`].
+        limit: u64,
+    },
+    /// The PNG encoder failed.
+    #[error("encoding the PNG: {0}")]
+    Png(String),
+}
+
+/// `Result` with this crate's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;

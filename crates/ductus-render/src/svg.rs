@@ -1,0 +1,481 @@
+//! Plotter SVG, written as it goes.
+//!
+//! [`SvgWriter`] streams pen-down polylines (millimetres, y down) into an SVG that plotter
+//! software (Inkscape with AxiDraw, vpype, …) takes as it is:
+//!
+//! - real units: `width="210mm"` with `viewBox="0 0 210 297"`, so one user unit is one
+//!   millimetre and the coordinates in the file are the coordinates on paper;
+//! - single-line strokes: `fill="none"`, round caps and joins, the style given once on the root
+//!   element and inherited by every path (files stay small, a layer may still override it);
+//! - one Inkscape layer per pen or variant ([`SvgWriter::begin_layer`]), numbered `layer1`,
+//!   `layer2`, … in order;
+//! - one `<path>` per stroke and per line, in the order of the calls and in the direction of the
+//!   points: plotters draw in file order, so writing order and direction are kept;
+//! - coordinates with a fixed number of decimals ([`SvgOptions::precision`]) and no `-0.00`,
+//!   after dropping the points within [`SvgOptions::simplify`] of the simplified line
+//!   ([`simplify`]): the same strokes give the same bytes, and files diff cleanly.
+
+use std::fmt;
+use std::io::Write;
+
+use crate::{Error, Result};
+
+mod simplify;
+
+pub use simplify::simplify;
+
+#[cfg(test)]
+mod tests;
+
+/// Most decimals of a coordinate: 6, a nanometre, a thousand times finer than any plotter's
+/// step. It also keeps a coordinate times 10⁶ (at most 10¹¹, see [`MAX_COORDINATE`]) an exact
+/// integer in `f64`, which the fixed-point formatting relies on.
+pub const MAX_PRECISION: usize = 6;
+
+/// Largest page side, mm: 10 m, beyond any plotter or roll of paper. A larger page is a unit
+/// mistake (pixels or font units taken for millimetres).
+pub const MAX_PAGE_SIZE: f64 = 10_000.0;
+
+/// Largest distance of a coordinate from the origin, mm: 100 m, ten times [`MAX_PAGE_SIZE`].
+/// Points off the page are allowed (plotters clip or refuse them), but beyond this they are a
+/// unit mistake, and the bound keeps every printed number short.
+pub const MAX_COORDINATE: f64 = 100_000.0;
+
+/// Widest stroke, mm: 50 mm, wider than any pen or brush (a unit mistake otherwise).
+pub const MAX_STROKE_WIDTH: f64 = 50.0;
+
+/// Longest stroke colour, in bytes: 64, room for any CSS colour name, `#rrggbbaa` or
+/// `rgb(…)`/`hsl(…)` function.
+pub const MAX_COLOUR_LEN: usize = 64;
+
+/// How strokes are written: number format, simplification and pen.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SvgOptions {
+    /// Decimals of every coordinate (mm), at most [`MAX_PRECISION`]. Default 2, 0.01 mm: ten
+    /// times finer than the step of hobby plotters.
+    pub precision: usize,
+    /// Ramer–Douglas–Peucker tolerance, mm ([`simplify`]); 0 keeps every point. Default 0.02,
+    /// a tenth of the width of a fine pen's line.
+    pub simplify: f64,
+    /// Line width, mm, positive and at most [`MAX_STROKE_WIDTH`]. Default 0.35, a fine
+    /// plotter pen.
+    pub stroke_width: f64,
+    /// Line colour, a CSS colour (`black`, `#1a2b3c`, `rgb(0,0,128)`), at most
+    /// [`MAX_COLOUR_LEN`] bytes of letters, digits, `#(),.%+-` and spaces. Default `black`.
+    pub stroke: String,
+}
+
+impl Default for SvgOptions {
+    fn default() -> Self {
+        SvgOptions {
+            precision: 2,
+            simplify: 0.02,
+            stroke_width: 0.35,
+            stroke: "black".to_owned(),
+        }
+    }
+}
+
+impl SvgOptions {
+    /// Checks every field; [`SvgWriter::new`] does, so a caller only needs this to fail early.
+    pub fn validate(&self) -> Result<()> {
+        let option = |name, reason: String| Err(Error::Option { name, reason });
+        if self.precision > MAX_PRECISION {
+            return option(
+                "precision",
+                format!(
+                    "{} decimals, beyond the limit of {MAX_PRECISION} (a nanometre)",
+                    self.precision
+                ),
+            );
+        }
+        if !(self.simplify.is_finite() && self.simplify >= 0.0) {
+            return option(
+                "simplify",
+                format!(
+                    "{} mm; the tolerance must be finite and 0 or more",
+                    self.simplify
+                ),
+            );
+        }
+        if !(self.stroke_width.is_finite()
+            && self.stroke_width > 0.0
+            && self.stroke_width <= MAX_STROKE_WIDTH)
+        {
+            return option(
+                "stroke_width",
+                format!(
+                    "{} mm; a pen's width must be positive and at most {MAX_STROKE_WIDTH} mm",
+                    self.stroke_width
+                ),
+            );
+        }
+        check_colour(&self.stroke)
+    }
+}
+
+/// Refuses anything but the characters of CSS colours, so the value can go into an attribute
+/// as it is.
+fn check_colour(colour: &str) -> Result<()> {
+    let reason = if colour.trim().is_empty() {
+        "is empty".to_owned()
+    } else if colour.len() > MAX_COLOUR_LEN {
+        format!("is longer than {MAX_COLOUR_LEN} bytes")
+    } else if let Some(c) = colour
+        .chars()
+        .find(|&c| !(c.is_ascii_alphanumeric() || "#(),.%+- ".contains(c)))
+    {
+        format!("has the character {c:?}")
+    } else {
+        return Ok(());
+    };
+    Err(Error::Option {
+        name: "stroke",
+        reason: format!(
+            "colour {colour:?} {reason}; a colour is a name, #rgb or a function such as rgb(0,0,0)"
+        ),
+    })
+}
+
+/// A page, mm: the size of the SVG and of its `viewBox`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Page {
+    /// Width, mm, finite, positive, at most [`MAX_PAGE_SIZE`].
+    pub width: f64,
+    /// Height, mm, finite, positive, at most [`MAX_PAGE_SIZE`].
+    pub height: f64,
+}
+
+impl Page {
+    /// ISO A4 portrait, 210 × 297 mm.
+    pub const A4: Page = Page {
+        width: 210.0,
+        height: 297.0,
+    };
+    /// ISO A3 portrait, 297 × 420 mm.
+    pub const A3: Page = Page {
+        width: 297.0,
+        height: 420.0,
+    };
+    /// US Letter portrait, 215.9 × 279.4 mm.
+    pub const LETTER: Page = Page {
+        width: 215.9,
+        height: 279.4,
+    };
+
+    fn validate(self) -> Result<()> {
+        let reason = if ![self.width, self.height]
+            .iter()
+            .all(|s| s.is_finite() && *s > 0.0)
+        {
+            "the sides must be finite and positive".to_owned()
+        } else if self.width.max(self.height) > MAX_PAGE_SIZE {
+            format!("a side beyond {MAX_PAGE_SIZE} mm (10 m); is the size in millimetres?")
+        } else {
+            return Ok(());
+        };
+        Err(Error::Page {
+            width: self.width,
+            height: self.height,
+            reason,
+        })
+    }
+}
+
+/// Streams strokes into a plotter SVG; see the [module documentation](self) for the
+/// conventions.
+///
+/// Calls go to the file in their order: [`new`](Self::new) writes the header, each
+/// [`stroke`](Self::stroke) one `<path>` line (inside the open layer, or at the root when no
+/// layer is open), [`finish`](Self::finish) closes the document. Each stroke goes to `out` in
+/// one `write_all`; wrap a file in a [`std::io::BufWriter`]. Dropping the writer without
+/// `finish` leaves an unterminated document.
+///
+/// ```
+/// use ductus_render::svg::{Page, SvgOptions, SvgWriter};
+///
+/// let mut svg = SvgWriter::new(Vec::new(), Page::A4, &SvgOptions::default(), None, None)?;
+/// svg.begin_layer("pen 1")?;
+/// svg.stroke(&[[10.0, 20.0], [30.0, 20.0]])?;
+/// svg.stroke(&[[40.0, 20.0]])?; // a dot
+/// svg.end_layer()?;
+/// let text = String::from_utf8(svg.finish()?)?;
+/// assert!(text.contains(r#"<path d="M 10.00,20.00 L 30.00,20.00"/>"#));
+/// assert!(text.contains(r#"<path d="M 40.00,20.00 l 0.00,0.00"/>"#));
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+pub struct SvgWriter<W: Write> {
+    out: W,
+    precision: usize,
+    /// 10^precision.
+    scale: f64,
+    simplify: f64,
+    /// Layers begun so far (the id of the last one).
+    layers: usize,
+    in_layer: bool,
+    /// Strokes asked for so far, failed ones included (the index of the next one).
+    strokes: usize,
+    /// The line being written.
+    line: Vec<u8>,
+    scratch: simplify::Scratch,
+    /// The kept points of the stroke being written, in units of the last decimal.
+    fixed: Vec<[i64; 2]>,
+}
+
+impl<W: Write> fmt::Debug for SvgWriter<W> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("SvgWriter")
+            .field("precision", &self.precision)
+            .field("simplify", &self.simplify)
+            .field("layers", &self.layers)
+            .field("in_layer", &self.in_layer)
+            .field("strokes", &self.strokes)
+            .finish_non_exhaustive()
+    }
+}
+
+impl<W: Write> SvgWriter<W> {
+    /// Checks the page and options, then writes the header: the root `<svg>` with the page
+    /// size and the pen's style, then `<title>` and `<desc>` when given (XML-escaped).
+    pub fn new(
+        out: W,
+        page: Page,
+        options: &SvgOptions,
+        title: Option<&str>,
+        description: Option<&str>,
+    ) -> Result<Self> {
+        page.validate()?;
+        options.validate()?;
+        let mut writer = SvgWriter {
+            out,
+            precision: options.precision,
+            scale: 10f64.powi(options.precision as i32),
+            simplify: options.simplify,
+            layers: 0,
+            in_layer: false,
+            strokes: 0,
+            line: Vec::with_capacity(4096),
+            scratch: simplify::Scratch::default(),
+            fixed: Vec::new(),
+        };
+        let line = &mut writer.line;
+        line.extend_from_slice(b"<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+        // `write!` into a `Vec` cannot fail.
+        let _ = writeln!(
+            line,
+            "<svg xmlns=\"http://www.w3.org/2000/svg\" \
+             xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" version=\"1.1\" \
+             width=\"{w}mm\" height=\"{h}mm\" viewBox=\"0 0 {w} {h}\" \
+             fill=\"none\" stroke=\"{stroke}\" stroke-width=\"{sw}\" \
+             stroke-linecap=\"round\" stroke-linejoin=\"round\">",
+            w = page.width,
+            h = page.height,
+            stroke = options.stroke,
+            sw = options.stroke_width,
+        );
+        for (tag, name, text) in [
+            ("title", "title", title),
+            ("desc", "description", description),
+        ] {
+            if let Some(text) = text {
+                let _ = write!(line, "<{tag}>");
+                escape(line, text, name, false)?;
+                let _ = writeln!(line, "</{tag}>");
+            }
+        }
+        writer.flush_line()?;
+        Ok(writer)
+    }
+
+    /// Opens an Inkscape layer: `<g inkscape:groupmode="layer" id="layerN"
+    /// inkscape:label="label">`, N counting from 1 in order. Layers do not nest: a layer still
+    /// open is an [`Error::Layer`].
+    pub fn begin_layer(&mut self, label: &str) -> Result<()> {
+        if self.in_layer {
+            return Err(Error::Layer(
+                "begin_layer while a layer is open: layers are written one after another, \
+                 call end_layer first",
+            ));
+        }
+        self.line.clear();
+        let _ = write!(
+            self.line,
+            "<g inkscape:groupmode=\"layer\" id=\"layer{}\" inkscape:label=\"",
+            self.layers + 1
+        );
+        escape(&mut self.line, label, "layer label", true)?;
+        self.line.extend_from_slice(b"\">\n");
+        self.flush_line()?;
+        self.layers += 1;
+        self.in_layer = true;
+        Ok(())
+    }
+
+    /// Writes one pen-down polyline (mm, y down, in drawing order) as one `<path>`.
+    ///
+    /// The points are simplified ([`SvgOptions::simplify`]) and rounded to
+    /// [`SvgOptions::precision`] decimals; points that round to the one before are dropped. A
+    /// stroke left with one point is written as a zero-length segment (`M x,y l 0,0`), which
+    /// renders as a round dot and makes plotters put the pen down. No points, or a point
+    /// that is not finite or beyond [`MAX_COORDINATE`], is an error, and nothing is written.
+    pub fn stroke(&mut self, points: &[[f64; 2]]) -> Result<()> {
+        let stroke = self.strokes;
+        self.strokes += 1;
+        if points.is_empty() {
+            return Err(Error::EmptyStroke { stroke });
+        }
+        for (point, &[x, y]) in points.iter().enumerate() {
+            let reason = if !(x.is_finite() && y.is_finite()) {
+                "is not finite"
+            } else if x.abs().max(y.abs()) > MAX_COORDINATE {
+                "is beyond 100 m from the origin (MAX_COORDINATE); is it in millimetres?"
+            } else {
+                continue;
+            };
+            return Err(Error::Point {
+                stroke,
+                point,
+                x,
+                y,
+                reason,
+            });
+        }
+        simplify::kept_indices(points, self.simplify, &mut self.scratch);
+        self.fixed.clear();
+        for &i in &self.scratch.kept {
+            let [x, y] = points[i];
+            // Exact: |x| · scale ≤ 10¹¹ < 2⁵³ (MAX_COORDINATE, MAX_PRECISION).
+            let q = [
+                (x * self.scale).round_ties_even() as i64,
+                (y * self.scale).round_ties_even() as i64,
+            ];
+            if self.fixed.last() != Some(&q) {
+                self.fixed.push(q);
+            }
+        }
+        let (precision, line) = (self.precision, &mut self.line);
+        line.clear();
+        line.extend_from_slice(b"<path d=\"M ");
+        // Never empty: the first point is always kept.
+        let Some((first, rest)) = self.fixed.split_first() else {
+            return Err(Error::EmptyStroke { stroke });
+        };
+        push_points(line, std::slice::from_ref(first), precision);
+        if rest.is_empty() {
+            line.extend_from_slice(b" l ");
+            push_points(line, &[[0, 0]], precision);
+        } else {
+            line.extend_from_slice(b" L ");
+            push_points(line, rest, precision);
+        }
+        line.extend_from_slice(b"\"/>\n");
+        self.flush_line()
+    }
+
+    /// Closes the open layer (`</g>`); no layer open is an [`Error::Layer`].
+    pub fn end_layer(&mut self) -> Result<()> {
+        if !self.in_layer {
+            return Err(Error::Layer("end_layer without an open layer"));
+        }
+        self.in_layer = false;
+        self.out.write_all(b"</g>\n")?;
+        Ok(())
+    }
+
+    /// Closes the open layer if any and the document, flushes, and gives the writer back.
+    pub fn finish(mut self) -> Result<W> {
+        if self.in_layer {
+            self.end_layer()?;
+        }
+        self.out.write_all(b"</svg>\n")?;
+        self.out.flush()?;
+        Ok(self.out)
+    }
+
+    fn flush_line(&mut self) -> Result<()> {
+        self.out.write_all(&self.line)?;
+        Ok(())
+    }
+}
+
+/// Longest number [`put_fixed`] writes: a sign, the 19 digits of an `i64` and a point.
+const MAX_NUMBER_LEN: usize = 21;
+
+/// Appends `x,y x,y …`, points in units of the last decimal.
+fn push_points(line: &mut Vec<u8>, points: &[[i64; 2]], precision: usize) {
+    // Room for the longest pairs (two numbers, the comma, the space before), then cut to what
+    // was written: one bounds check per number instead of a copy.
+    let start = line.len();
+    line.resize(start + points.len() * (2 * MAX_NUMBER_LEN + 2), 0);
+    let mut pos = start;
+    for (k, &[x, y]) in points.iter().enumerate() {
+        if k > 0 {
+            line[pos] = b' ';
+            pos += 1;
+        }
+        pos = put_fixed(line, pos, x, precision);
+        line[pos] = b',';
+        pos = put_fixed(line, pos + 1, y, precision);
+    }
+    line.truncate(pos);
+}
+
+/// Writes `value / 10^precision` with exactly `precision` decimals at `buf[pos..]` (0 has no
+/// sign) and returns the position after it. `buf` has room for [`MAX_NUMBER_LEN`] bytes there;
+/// `precision` is at most [`MAX_PRECISION`].
+fn put_fixed(buf: &mut [u8], pos: usize, value: i64, precision: usize) -> usize {
+    let mut magnitude = value.unsigned_abs();
+    let digits = magnitude
+        .checked_ilog10()
+        .map_or(1, |log| log as usize + 1)
+        .max(precision + 1);
+    let len = usize::from(value < 0) + digits + usize::from(precision > 0);
+    let text = &mut buf[pos..pos + len];
+    // From the last digit back.
+    let mut k = len;
+    for digit in 0..digits {
+        if digit == precision && precision > 0 {
+            k -= 1;
+            text[k] = b'.';
+        }
+        k -= 1;
+        text[k] = b'0' + (magnitude % 10) as u8;
+        magnitude /= 10;
+    }
+    if value < 0 {
+        text[0] = b'-';
+    }
+    pos + len
+}
+
+/// Appends `text` XML-escaped (`&<>"'`, and in attributes the whitespace that parsers would
+/// normalise away). Control characters cannot be written in XML 1.0 at all: they are an
+/// [`Error::Option`] naming `what`.
+fn escape(line: &mut Vec<u8>, text: &str, what: &'static str, attribute: bool) -> Result<()> {
+    let mut utf8 = [0u8; 4];
+    for c in text.chars() {
+        let escaped: &[u8] = match c {
+            '&' => b"&amp;",
+            '<' => b"&lt;",
+            '>' => b"&gt;",
+            '"' => b"&quot;",
+            '\'' => b"&apos;",
+            '\r' => b"&#13;",
+            '\t' if attribute => b"&#9;",
+            '\n' if attribute => b"&#10;",
+            '\t' | '\n' => c.encode_utf8(&mut utf8).as_bytes(),
+            c if c < ' ' || c == '\u{FFFE}' || c == '\u{FFFF}' => {
+                return Err(Error::Option {
+                    name: what,
+                    reason: format!(
+                        "{text:?} has the character U+{:04X}, which XML cannot hold",
+                        u32::from(c)
+                    ),
+                });
+            }
+            c => c.encode_utf8(&mut utf8).as_bytes(),
+        };
+        line.extend_from_slice(escaped);
+    }
+    Ok(())
+}

@@ -1,0 +1,86 @@
+//! Ramer–Douglas–Peucker polyline simplification, iterative.
+
+/// The points of `points` that Ramer–Douglas–Peucker keeps at `tolerance` (mm, or whatever unit
+/// the points are in), in order.
+///
+/// The first and the last point are always kept. A point is dropped only when its distance to
+/// the *segment* (not the infinite line) joining the kept points around it is below
+/// `tolerance`, so the simplified polyline stays within `tolerance` of every input point, and
+/// a pen that turns back on itself keeps its turning point. A `tolerance` of 0 (or negative, or
+/// NaN) keeps every point.
+///
+/// The algorithm runs on an explicit stack: a million points cost no recursion depth. Its time
+/// is O(n log n) on curves such as handwriting and O(n²) in the worst case (a zig-zag whose
+/// amplitude grows along it). Points are expected finite; NaN coordinates give an unspecified
+/// selection of points, never a panic.
+///
+/// ```
+/// use ductus_render::svg::simplify;
+///
+/// let line: Vec<[f64; 2]> = (0..1000).map(|i| [i as f64 * 0.1, 5.0]).collect();
+/// assert_eq!(simplify(&line, 0.01), vec![[0.0, 5.0], [99.9, 5.0]]);
+/// ```
+pub fn simplify(points: &[[f64; 2]], tolerance: f64) -> Vec<[f64; 2]> {
+    let mut scratch = Scratch::default();
+    kept_indices(points, tolerance, &mut scratch);
+    scratch.kept.iter().map(|&i| points[i]).collect()
+}
+
+/// Reusable buffers of [`kept_indices`]: the stack of ranges and the kept indices.
+#[derive(Debug, Default)]
+pub(crate) struct Scratch {
+    stack: Vec<(usize, usize)>,
+    /// The indices kept by the last call, increasing.
+    pub(crate) kept: Vec<usize>,
+}
+
+/// Fills `scratch.kept` with the indices that RDP keeps, increasing.
+pub(crate) fn kept_indices(points: &[[f64; 2]], tolerance: f64, scratch: &mut Scratch) {
+    scratch.kept.clear();
+    scratch.stack.clear();
+    let n = points.len();
+    // NaN is not greater than 0 either.
+    if n <= 2 || tolerance.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
+        scratch.kept.extend(0..n);
+        return;
+    }
+    let tolerance2 = tolerance * tolerance;
+    scratch.stack.push((0, n - 1));
+    // Depth-first, left range before right: ranges are finished in order of their start, so the
+    // kept indices come out sorted.
+    while let Some((a, b)) = scratch.stack.pop() {
+        match farthest(&points[a..=b]) {
+            Some((m, d2)) if d2 >= tolerance2 => {
+                scratch.stack.push((a + m, b));
+                scratch.stack.push((a, a + m));
+            }
+            _ => scratch.kept.push(a),
+        }
+    }
+    scratch.kept.push(n - 1);
+}
+
+/// The interior point of `points` farthest from the segment joining its ends, and its squared
+/// distance to it (to the first point when the ends coincide); `None` without interior points
+/// or when every distance is NaN.
+fn farthest(points: &[[f64; 2]]) -> Option<(usize, f64)> {
+    let (&a, &b) = (points.first()?, points.last()?);
+    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+    let len2 = dx * dx + dy * dy;
+    // One division per range, not per point.
+    let inverse = if len2 > 0.0 { 1.0 / len2 } else { 0.0 };
+    let mut far = None;
+    let mut best = -1.0;
+    for (i, p) in points.iter().enumerate().take(points.len() - 1).skip(1) {
+        let (px, py) = (p[0] - a[0], p[1] - a[1]);
+        // The projection onto the segment, as a fraction of it, clamped to its ends.
+        let t = ((px * dx + py * dy) * inverse).clamp(0.0, 1.0);
+        let (ex, ey) = (px - t * dx, py - t * dy);
+        let d2 = ex * ex + ey * ey;
+        if d2 > best {
+            best = d2;
+            far = Some(i);
+        }
+    }
+    far.map(|i| (i, best))
+}
