@@ -102,6 +102,18 @@ pub(crate) fn write_atomic_all(files: &[(&Path, &[u8])]) -> Result<()> {
 
 /// Writes `bytes` to a new temporary file beside `path` and returns its name.
 fn stage(path: &Path, bytes: &[u8]) -> Result<PathBuf> {
+    let (temp, mut file) = create_temp(path)?;
+    let written = file.write_all(bytes).and_then(|()| file.sync_all());
+    drop(file);
+    if let Err(e) = written {
+        let _ = fs::remove_file(&temp);
+        return Err(e.into());
+    }
+    Ok(temp)
+}
+
+/// A new, empty temporary file in the directory of `path` (hidden, named after it).
+fn create_temp(path: &Path) -> Result<(PathBuf, File)> {
     let name = path
         .file_name()
         .with_context(|| "not a file name".to_owned())?;
@@ -110,24 +122,65 @@ fn stage(path: &Path, bytes: &[u8]) -> Result<PathBuf> {
         _ => Path::new("."),
     };
     let mut attempt = 0u32;
-    let (temp, mut file) = loop {
+    loop {
         let mut temp_name = std::ffi::OsString::from(".");
         temp_name.push(name);
         temp_name.push(format!(".{}.{attempt}.tmp", std::process::id()));
         let temp = dir.join(temp_name);
         match OpenOptions::new().write(true).create_new(true).open(&temp) {
-            Ok(f) => break (temp, f),
+            Ok(f) => return Ok((temp, f)),
             Err(e) if e.kind() == io::ErrorKind::AlreadyExists && attempt < 100 => attempt += 1,
             Err(e) => return Err(e.into()),
         }
-    };
-    let written = file.write_all(bytes).and_then(|()| file.sync_all());
-    drop(file);
-    if let Err(e) = written {
-        let _ = fs::remove_file(&temp);
-        return Err(e.into());
     }
-    Ok(temp)
+}
+
+/// An output written as a stream: a temporary file beside its destination that becomes the
+/// destination on [`Staged::commit`] and is removed if dropped before (an error, an
+/// interruption), so that only complete files ever carry the destination's name.
+#[derive(Debug)]
+pub(crate) struct Staged {
+    temp: PathBuf,
+    path: PathBuf,
+    committed: bool,
+}
+
+impl Staged {
+    /// Creates the temporary file for `path` and returns it with a buffered writer on it.
+    pub(crate) fn create(path: &Path) -> Result<(Self, io::BufWriter<File>)> {
+        let (temp, file) =
+            create_temp(path).with_context(|| format!("{}: cannot write", path.display()))?;
+        let staged = Self {
+            temp,
+            path: path.to_owned(),
+            committed: false,
+        };
+        Ok((staged, io::BufWriter::new(file)))
+    }
+
+    /// Flushes `writer` to disk and moves the file into place.
+    pub(crate) fn commit(mut self, writer: io::BufWriter<File>) -> Result<()> {
+        let shown = self.path.display().to_string();
+        let file = writer
+            .into_inner()
+            .map_err(|e| e.into_error())
+            .with_context(|| format!("{shown}: cannot write"))?;
+        file.sync_all()
+            .with_context(|| format!("{shown}: cannot write"))?;
+        drop(file);
+        fs::rename(&self.temp, &self.path)
+            .with_context(|| format!("{shown}: cannot move the finished file"))?;
+        self.committed = true;
+        Ok(())
+    }
+}
+
+impl Drop for Staged {
+    fn drop(&mut self) {
+        if !self.committed {
+            let _ = fs::remove_file(&self.temp);
+        }
+    }
 }
 
 #[cfg(test)]

@@ -6,6 +6,7 @@ mod files;
 mod plan;
 mod preview;
 mod trajectory;
+mod write;
 
 use std::process::ExitCode;
 
@@ -13,9 +14,9 @@ use clap::{Parser, Subcommand};
 
 /// ductus: natural, connected handwriting from font outlines, by model predictive control.
 ///
+/// `ductus write` writes a text as connected handwriting (SVG for screens and pen plotters);
 /// `ductus plan` fits a font or drawing into a glyph set of motor plans (Gaussian targets for a
-/// pen); `ductus trajectory` regenerates the pen movement of a text from such a set. Joining
-/// words and rendering arrive with the next releases.
+/// pen); `ductus trajectory` regenerates the pen movement of a text from such a set.
 #[derive(Debug, Parser)]
 #[command(name = "ductus", version, about, long_about)]
 struct Cli {
@@ -46,6 +47,19 @@ enum Command {
     /// Each stroke of each character is solved on its own (letters are not joined yet), from
     /// t = 0 at the stroke's start, in the set's font units with y up.
     Trajectory(trajectory::TrajectoryArgs),
+    /// Write a text as connected handwriting: plotter SVG, many seeded variants.
+    ///
+    /// Letters are joined into words by the optimal control (ligatures by concatenation of
+    /// their motor plans), dots and bars written after each word, and every variant drawn from
+    /// seeded randomness: the same text, options and seed give byte-identical files whatever the
+    /// number of threads. Without --glyphs the embedded cursive set is used.
+    ///
+    /// Examples:
+    ///   ductus write "hello world" -o hello.svg
+    ///   ductus write -i letter.txt --width 150 -k 20 --out-dir letters/
+    ///   ductus write "Dear Ada," --glyphs readability --neatness 0.4 -k 3 -o dear.svg
+    #[command(verbatim_doc_comment)]
+    Write(Box<write::WriteArgs>),
     /// List the glyph sets embedded in the binary, or write one out as a starting point to edit.
     ///
     /// The sets are the files of the repository's glyphs/ folder (see glyphs/README.md for their
@@ -60,6 +74,7 @@ fn main() -> ExitCode {
         Command::Plan(args) => plan::run(&args),
         Command::Trajectory(args) => trajectory::run(&args),
         Command::Glyphs(args) => defaults::run(&args),
+        Command::Write(args) => write::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -220,7 +220,7 @@ const PROGRESS_MIN_GLYPHS: usize = 300;
 /// The fit of [`ductus_plan::fit_source`], with the glyphs fitted in parallel: the same
 /// per-character fits, assembled in the same order, so the output does not depend on the number
 /// of threads (the first error in character order wins).
-fn fit_parallel(
+pub(crate) fn fit_parallel(
     source: &GlyphSource,
     chars: Option<&[char]>,
     options: &FitOptions,

@@ -13,7 +13,7 @@ fn main() {
     let mut y = 0.0;
     for word in &args[2..] {
         y += 1.4 * em;
-        let plan = word_plan(&set, &word.chars().collect::<Vec<_>>(), Join::Auto).unwrap();
+        let plan = word_plan(&set, &word.chars().collect::<Vec<_>>(), Join::Auto, 0.0).unwrap();
         for stroke in &plan.strokes {
             let m = stroke_problem(&stroke.plan, &set.dynamics, em, 1.0)
                 .unwrap()

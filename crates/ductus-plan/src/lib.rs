@@ -34,22 +34,28 @@
 mod error;
 pub mod fit;
 pub mod format;
+pub mod hand;
+pub mod layout;
 pub mod measure;
 mod model;
 mod solve;
 pub mod word;
+pub mod writer;
 
 pub use error::{Error, Result};
 pub use fit::{
     FitOptions, GlyphFit, SetFit, StrokeFit, assemble, fit_char, fit_glyph, fit_source, fit_stroke,
     wanted_chars,
 };
+pub use hand::{DEFAULT_NEATNESS, Variation};
+pub use layout::{Align, Layout, LayoutOptions, Line, PlacedWord, Size};
 pub use model::{
     Anchor, Dynamics, Ellipse, FORMAT, GlyphPlan, GlyphSet, Metrics, StrokeKind, StrokePlan,
     Target, VERSION, VelocityTarget,
 };
 pub use solve::{Motion, StrokeProblem, stroke_problem};
 pub use word::{Join, WordPlan, WordStroke, word_plan};
+pub use writer::{Hand, InkStroke, PreparedWord, WordSlot, WriteOptions, Writer};
 
 #[cfg(test)]
 mod tests;

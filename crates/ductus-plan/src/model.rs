@@ -185,3 +185,71 @@ impl GlyphSet {
         ductus_font::missing_chars(text, |c| self.glyphs.contains_key(&c))
     }
 }
+
+impl GlyphSet {
+    /// This set with the glyphs of `fallback` for `chars` (those this set lacks and `fallback`
+    /// has), scaled so that the two sets' x-heights match (their ems where either records none).
+    /// Timing is kept; the pen's dynamics are this set's.
+    pub fn with_fallback(&self, fallback: &GlyphSet, chars: &[char]) -> GlyphSet {
+        let k = match (self.metrics.x_height, fallback.metrics.x_height) {
+            (Some(a), Some(b)) if a > 0.0 && b > 0.0 => a / b,
+            _ => self.units_per_em / fallback.units_per_em,
+        };
+        let mut out = self.clone();
+        for c in chars {
+            if out.glyphs.contains_key(c) {
+                continue;
+            }
+            if let Some(glyph) = fallback.glyphs.get(c) {
+                out.glyphs.insert(*c, glyph.scaled(k));
+            }
+        }
+        out
+    }
+}
+
+impl GlyphPlan {
+    /// Every length multiplied by `k` (durations kept).
+    fn scaled(&self, k: f64) -> GlyphPlan {
+        let anchor = |a: Anchor| Anchor {
+            point: [a.point[0] * k, a.point[1] * k],
+            tangent: a.tangent,
+        };
+        GlyphPlan {
+            advance: self.advance * k,
+            kerning: self.kerning.iter().map(|(c, v)| (*c, v * k)).collect(),
+            strokes: self
+                .strokes
+                .iter()
+                .map(|s| StrokePlan {
+                    kind: s.kind,
+                    entry: anchor(s.entry),
+                    exit: anchor(s.exit),
+                    targets: s
+                        .targets
+                        .iter()
+                        .map(|t| Target {
+                            mean: [t.mean[0] * k, t.mean[1] * k],
+                            ellipse: t.ellipse.map(|e| Ellipse {
+                                theta: e.theta,
+                                a: e.a * k,
+                                b: e.b * k,
+                            }),
+                            covariance: t.covariance.map(|c| {
+                                [
+                                    [c[0][0] * k * k, c[0][1] * k * k],
+                                    [c[1][0] * k * k, c[1][1] * k * k],
+                                ]
+                            }),
+                            duration: t.duration,
+                            velocity: t.velocity.map(|v| VelocityTarget {
+                                mean: [v.mean[0] * k, v.mean[1] * k],
+                                sd: v.sd * k,
+                            }),
+                        })
+                        .collect(),
+                })
+                .collect(),
+        }
+    }
+}

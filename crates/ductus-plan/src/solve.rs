@@ -155,6 +155,47 @@ fn tracking_term(target: &Target, scale: f64, nx: usize, speed: f64) -> (Vec<f64
 }
 
 impl StrokeProblem {
+    /// The linear terms `q_t = Q_t ξ̂_t` (em units) and the initial state of this problem with the
+    /// targets of `stroke` moved to `means` (font units, one per target): the precisions, timing
+    /// and control weights stay, so the problem's backward pass serves it through
+    /// [`ductus_mpc::Riccati::feedforward`]. `stroke` and `speed` must be the ones the problem was
+    /// built from.
+    pub fn moved_references(
+        &self,
+        stroke: &StrokePlan,
+        means: &[[f64; 2]],
+        speed: f64,
+    ) -> (Vec<f64>, Vec<f64>) {
+        let nx = self.problem.system().state_dim();
+        let steps = self.problem.steps();
+        let mut linear = vec![0.0; steps * nx];
+        let m = stroke.targets.len().min(means.len());
+        for (i, (target, mean)) in stroke.targets.iter().zip(means).enumerate() {
+            let moved = Target {
+                mean: *mean,
+                ..target.clone()
+            };
+            let (reference, q) = tracking_term(&moved, self.scale, nx, speed);
+            let term: Vec<f64> = (0..nx)
+                .map(|r| (0..nx).map(|c| q.get(r, c) * reference[c]).sum())
+                .collect();
+            let end = if i + 1 == m {
+                steps
+            } else {
+                self.boundaries[i + 1].min(steps)
+            };
+            for t in self.boundaries[i].min(steps)..end {
+                linear[t * nx..(t + 1) * nx].copy_from_slice(&term);
+            }
+        }
+        let mut start = vec![0.0; nx];
+        if let Some(first) = means.first() {
+            start[0] = first[0] / self.scale;
+            start[1] = first[1] / self.scale;
+        }
+        (linear, start)
+    }
+
     /// Solves for the mean movement (the iterative solver), in font units.
     pub fn mean(&self) -> ductus_mpc::Result<Motion> {
         let riccati = Riccati::new(&self.problem)?;

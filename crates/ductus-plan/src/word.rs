@@ -17,7 +17,8 @@ const MIN_JOIN_STEPS: f64 = 3.0;
 /// Which strokes of a word are joined into one pen-down movement.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum Join {
-    /// Join consecutive main strokes whose exit and entry are within [`JOIN_DISTANCE`].
+    /// Join consecutive main strokes whose exit and entry are within [`JOIN_DISTANCE`], within a
+    /// letter or between letters (alphabetic characters).
     #[default]
     Auto,
     /// Join every main stroke of the word into one.
@@ -43,16 +44,30 @@ pub struct WordStroke {
     pub plan: StrokePlan,
     /// Indices (into the word) of the letters it draws.
     pub letters: Vec<usize>,
+    /// The letter (index into the word) each target belongs to, one entry per target of `plan`.
+    pub target_letters: Vec<usize>,
 }
 
-/// Places the letters of `word` with their advances and kerning and joins their main strokes.
+/// Places the letters of `word` with their advances and kerning, plus `letter_spacing` (font
+/// units) after each letter but the last, and joins their main strokes.
 ///
 /// A join appends the next stroke's targets to the current one; the first target of the next
 /// stroke (its start, where a lone stroke would rest) becomes the target the pen heads for
 /// during the join, for a time by local isochrony from the set's sub-movement time:
 /// `T_s · (gap / 0.25 em)^½`, at least three steps. Characters the set lacks are an error listing
 /// them; glyphs without strokes (space) only advance.
-pub fn word_plan(set: &GlyphSet, word: &[char], join: Join) -> Result<WordPlan> {
+pub fn word_plan(
+    set: &GlyphSet,
+    word: &[char],
+    join: Join,
+    letter_spacing: f64,
+) -> Result<WordPlan> {
+    if !letter_spacing.is_finite() {
+        return Err(Error::Option {
+            name: "letter spacing",
+            reason: format!("must be finite, found {letter_spacing}"),
+        });
+    }
     let missing = set.missing(&word.iter().collect::<String>());
     if !missing.is_empty() {
         return Err(Error::MissingGlyphs { chars: missing });
@@ -67,13 +82,14 @@ pub fn word_plan(set: &GlyphSet, word: &[char], join: Join) -> Result<WordPlan> 
             let placed = WordStroke {
                 plan: translated(stroke, x),
                 letters: vec![i],
+                target_letters: vec![i; stroke.targets.len()],
             };
             if stroke.kind == StrokeKind::Delayed {
                 delayed.push(placed);
                 continue;
             }
             match body.last_mut() {
-                Some(current) if joins(join, &current.plan, &placed.plan, em) => {
+                Some(current) if joins(join, current, &placed, word, em) => {
                     append(current, placed, set);
                 }
                 _ => body.push(placed),
@@ -84,6 +100,9 @@ pub fn word_plan(set: &GlyphSet, word: &[char], join: Join) -> Result<WordPlan> 
             .and_then(|next| glyph.kerning.get(next))
             .copied();
         x += glyph.advance + kerning.unwrap_or(0.0);
+        if i + 1 < word.len() {
+            x += letter_spacing;
+        }
     }
     body.extend(delayed);
     Ok(WordPlan {
@@ -92,11 +111,24 @@ pub fn word_plan(set: &GlyphSet, word: &[char], join: Join) -> Result<WordPlan> 
     })
 }
 
-fn joins(join: Join, current: &StrokePlan, next: &StrokePlan, em: f64) -> bool {
+/// Whether `next` continues `current` in one pen-down movement. [`Join::Auto`] joins strokes
+/// whose exit and entry are close, within a letter or between two letters (not punctuation,
+/// digits or symbols: a writer lifts the pen before a full stop).
+fn joins(join: Join, current: &WordStroke, next: &WordStroke, word: &[char], em: f64) -> bool {
     match join {
         Join::Never => false,
         Join::Always => true,
-        Join::Auto => distance(current.exit.point, next.entry.point) <= JOIN_DISTANCE * em,
+        Join::Auto => {
+            let (last, first) = (
+                current.letters.last().copied().unwrap_or(0),
+                next.letters[0],
+            );
+            let letters = last == first
+                || (word.get(last).is_some_and(|c| c.is_alphabetic())
+                    && word.get(first).is_some_and(|c| c.is_alphabetic()));
+            letters
+                && distance(current.plan.exit.point, next.plan.entry.point) <= JOIN_DISTANCE * em
+        }
     }
 }
 
@@ -114,6 +146,7 @@ fn append(current: &mut WordStroke, next: WordStroke, set: &GlyphSet) {
         first.duration = time;
     }
     current.plan.targets.extend(targets);
+    current.target_letters.extend(next.target_letters);
     current.plan.exit = next.plan.exit;
     for letter in next.letters {
         if !current.letters.contains(&letter) {

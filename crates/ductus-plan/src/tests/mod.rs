@@ -3,5 +3,7 @@
 mod corpus;
 mod fidelity;
 mod format;
+mod layout;
 mod no_panic;
 mod word;
+mod writer;

@@ -2,7 +2,7 @@
 
 use crate::{GlyphSet, Join, stroke_problem, word_plan};
 
-fn scripts() -> GlyphSet {
+pub(super) fn scripts() -> GlyphSet {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../../glyphs/hershey-scripts.json"
@@ -10,7 +10,7 @@ fn scripts() -> GlyphSet {
     GlyphSet::from_json(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 
-fn chars(s: &str) -> Vec<char> {
+pub(super) fn chars(s: &str) -> Vec<char> {
     s.chars().collect()
 }
 
@@ -19,7 +19,7 @@ fn chars(s: &str) -> Vec<char> {
 #[test]
 fn minimum_is_one_body_and_two_dots() {
     let set = scripts();
-    let word = word_plan(&set, &chars("minimum"), Join::Auto).unwrap();
+    let word = word_plan(&set, &chars("minimum"), Join::Auto, 0.0).unwrap();
     assert_eq!(
         word.strokes.len(),
         3,
@@ -33,7 +33,7 @@ fn minimum_is_one_body_and_two_dots() {
     let advances: f64 = "minimum".chars().map(|c| set.glyphs[&c].advance).sum();
     assert!((word.advance - advances).abs() < 1e-9);
     // Without joining, every stroke of every letter is its own.
-    let apart = word_plan(&set, &chars("minimum"), Join::Never).unwrap();
+    let apart = word_plan(&set, &chars("minimum"), Join::Never, 0.0).unwrap();
     let all: usize = "minimum"
         .chars()
         .map(|c| set.glyphs[&c].strokes.len())
@@ -50,7 +50,7 @@ fn minimum_is_one_body_and_two_dots() {
 fn the_body_is_one_movement_through_every_letter() {
     let set = scripts();
     let em = set.units_per_em;
-    let word = word_plan(&set, &chars("minimum"), Join::Auto).unwrap();
+    let word = word_plan(&set, &chars("minimum"), Join::Auto, 0.0).unwrap();
     let body = &word.strokes[0].plan;
     let motion = stroke_problem(body, &set.dynamics, em, 1.0)
         .unwrap()
@@ -97,16 +97,43 @@ fn the_body_is_one_movement_through_every_letter() {
 #[test]
 fn missing_letters_are_listed_and_kerning_applies() {
     let mut set = scripts();
-    let e = word_plan(&set, &chars("naïve€"), Join::Auto).unwrap_err();
+    let e = word_plan(&set, &chars("naïve€"), Join::Auto, 0.0).unwrap_err();
     assert!(
         matches!(&e, crate::Error::MissingGlyphs { chars } if chars == &['ï', '€']),
         "{e:?}"
     );
     set.glyphs.get_mut(&'a').unwrap().kerning.insert('v', -2.0);
-    let word = word_plan(&set, &chars("av"), Join::Auto).unwrap();
+    let word = word_plan(&set, &chars("av"), Join::Auto, 0.0).unwrap();
     assert!(
         (word.advance - (set.glyphs[&'a'].advance - 2.0 + set.glyphs[&'v'].advance)).abs() < 1e-9
     );
-    let empty = word_plan(&set, &[], Join::Auto).unwrap();
+    let empty = word_plan(&set, &[], Join::Auto, 0.0).unwrap();
     assert!(empty.strokes.is_empty() && empty.advance == 0.0);
+}
+
+/// A writer lifts the pen before punctuation: the full stop of "minimum." is a stroke of its
+/// own, however close its entry is to the m's exit; `Join::Always` still joins it.
+#[test]
+fn punctuation_is_not_joined_to_letters() {
+    let set = scripts();
+    let word = word_plan(&set, &chars("minimum."), Join::Auto, 0.0).unwrap();
+    let main: Vec<&Vec<usize>> = word
+        .strokes
+        .iter()
+        .filter(|s| s.plan.kind == crate::StrokeKind::Main)
+        .map(|s| &s.letters)
+        .collect();
+    assert_eq!(main, [&(0..7).collect::<Vec<_>>(), &vec![7]]);
+    // Close enough that two letters would have been joined.
+    let (exit, entry) = (
+        word.strokes[0].plan.exit.point,
+        word.strokes[1].plan.entry.point,
+    );
+    let gap = (exit[0] - entry[0]).hypot(exit[1] - entry[1]);
+    assert!(
+        gap <= crate::word::JOIN_DISTANCE * set.units_per_em,
+        "gap {gap}"
+    );
+    let always = word_plan(&set, &chars("minimum."), Join::Always, 0.0).unwrap();
+    assert_eq!(always.strokes[0].letters, (0..8).collect::<Vec<_>>());
 }

@@ -1,0 +1,751 @@
+//! `ductus write`: text → connected handwriting, many seeded variants, as plotter SVG.
+//!
+//! Two passes over the text: the first lays it out to size the page (only line widths are
+//! kept), the second writes it chunk by chunk (a chunk is at most [`CHUNK_WORDS`] words), so a
+//! book streams through in bounded memory. Variants of a short text are written together, in
+//! parallel across variants and words and sharing every word's backward passes; those of a long
+//! one one after the other, each streamed to its file.
+
+use std::collections::BTreeSet;
+use std::fs::File;
+use std::io::{self, BufWriter, IsTerminal, Read};
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use clap::{Args, ValueEnum};
+use ductus_plan::layout::{find_control_character, paragraphs};
+use ductus_plan::{
+    Align, FitOptions, GlyphSet, InkStroke, Join, Layout, LayoutOptions, Size, Variation, WordSlot,
+    WriteOptions, Writer,
+};
+use ductus_render::svg::{Page, SvgOptions, SvgWriter};
+use indicatif::{ProgressBar, ProgressStyle};
+
+use crate::files::{Staged, read_limited, read_to_limit, write_stdout};
+use crate::plan::label;
+
+/// Largest text accepted, bytes. A long novel is 1–2 MB; every megabyte takes about a minute
+/// per variant and writes a few hundred megabytes of SVG, so anything much larger is a mistake
+/// (split it, or write it in parts).
+pub(crate) const MAX_TEXT_BYTES: usize = 8 << 20;
+
+/// Most variants in one run: each is a full copy of the text's pen movement.
+pub(crate) const MAX_VARIANTS: u64 = 100_000;
+
+/// Words written per chunk: the unit of streaming (memory is bounded by one chunk's movements)
+/// and of sharing (variants written together share the chunk's backward passes).
+pub(crate) const CHUNK_WORDS: usize = 2_000;
+
+/// Fewest word-variants for which a progress bar is shown (on a terminal only).
+const PROGRESS_MIN_WORDS: u64 = 5_000;
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum MissingPolicy {
+    /// Leave the character out, with a warning naming it.
+    Skip,
+    /// Stop with an error naming every missing character.
+    Fail,
+    /// Take it from the --fallback set (required), and skip what that lacks too.
+    Fallback,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum JoinArg {
+    /// Join a letter to the next when the pen's exit and entry are close (cursive sets).
+    Auto,
+    /// Join every letter of a word.
+    Always,
+    /// Lift the pen after every stroke.
+    Never,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+enum AlignArg {
+    Left,
+    Center,
+    Right,
+}
+
+#[derive(Debug, Args)]
+pub(crate) struct WriteArgs {
+    /// The text to write (UTF-8). Without it, --input, or standard input when it is not a
+    /// terminal. Newlines start new lines; --width wraps long ones.
+    text: Option<String>,
+    /// Read the text from this file (`-`: standard input).
+    #[arg(short, long, value_name = "FILE", conflicts_with = "text")]
+    input: Option<PathBuf>,
+    /// The glyphs: an embedded set (`scripts`: connected cursive, the default; `readability`:
+    /// print), a glyph-set file (`.json`, from `ductus plan`), or a font or drawing to fit on
+    /// the fly (the characters of the text only).
+    #[arg(short, long, value_name = "NAME|FILE", default_value = "scripts")]
+    glyphs: String,
+    /// A second set for the characters the first lacks (same forms as --glyphs), scaled to
+    /// the first's x-height.
+    #[arg(long, value_name = "NAME|FILE")]
+    fallback: Option<String>,
+    /// What to do with characters the glyphs lack (default: `fallback` when --fallback is
+    /// given, else `skip`).
+    #[arg(long, value_enum, value_name = "POLICY")]
+    missing: Option<MissingPolicy>,
+    /// Write to this SVG file (`-`: standard output); K variants become K Inkscape layers.
+    #[arg(short, long, value_name = "FILE", conflicts_with = "out_dir")]
+    output: Option<PathBuf>,
+    /// Write each variant to its own file in this folder (variant-1.svg, …; created if needed).
+    #[arg(long, value_name = "DIR")]
+    out_dir: Option<PathBuf>,
+    /// How many variants to write.
+    #[arg(short = 'k', long, value_name = "K", default_value_t = 1)]
+    variants: u64,
+    /// Seed of every random draw: the same seed and options give byte-identical files.
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    seed: u64,
+    /// Worker threads (default: one per core). The output does not depend on it.
+    #[arg(short, long, value_name = "J")]
+    jobs: Option<usize>,
+
+    /// x-height of the writing, mm.
+    #[arg(long, value_name = "MM", default_value_t = ductus_plan::layout::DEFAULT_X_HEIGHT,
+          help_heading = "Layout")]
+    size: f64,
+    /// Cap height instead of x-height, mm.
+    #[arg(
+        long,
+        value_name = "MM",
+        conflicts_with = "size",
+        help_heading = "Layout"
+    )]
+    cap_height: Option<f64>,
+    /// Wrap lines at this width, mm (default: break only at newlines).
+    #[arg(long, value_name = "MM", help_heading = "Layout")]
+    width: Option<f64>,
+    /// Baseline-to-baseline distance, mm (default: 1.15 × the set's ascender-to-descender).
+    #[arg(long, value_name = "MM", help_heading = "Layout")]
+    line_height: Option<f64>,
+    /// Alignment of the lines.
+    #[arg(long, value_enum, default_value_t = AlignArg::Left, help_heading = "Layout")]
+    align: AlignArg,
+    /// Forward slant, degrees.
+    #[arg(
+        long,
+        value_name = "DEG",
+        default_value_t = 0.0,
+        allow_hyphen_values = true,
+        help_heading = "Layout"
+    )]
+    slant: f64,
+    /// Extra space between letters, em.
+    #[arg(
+        long,
+        value_name = "EM",
+        default_value_t = 0.0,
+        allow_hyphen_values = true,
+        help_heading = "Layout"
+    )]
+    letter_spacing: f64,
+    /// Width of a space, as a multiple of the set's.
+    #[arg(long, value_name = "F", default_value_t = 1.0, help_heading = "Layout")]
+    word_spacing: f64,
+    /// Page margin around the text, mm.
+    #[arg(
+        long,
+        value_name = "MM",
+        default_value_t = 10.0,
+        help_heading = "Layout"
+    )]
+    margin: f64,
+    /// Which letters are joined into one pen-down movement.
+    #[arg(long, value_enum, default_value_t = JoinArg::Auto, help_heading = "Layout")]
+    join: JoinArg,
+
+    /// Master of all variability: 1 writes the plans' mean movement, 0 is messy but legible.
+    #[arg(long, value_name = "X", default_value_t = ductus_plan::DEFAULT_NEATNESS,
+          help_heading = "Variability")]
+    neatness: f64,
+    /// Factor on the sampled trajectory spread (the distribution of section 4.1.1).
+    #[arg(long, value_name = "F", help_heading = "Variability")]
+    vary_sampling: Option<f64>,
+    /// Target means moved by F standard deviations of their covariances (Fig. 8).
+    #[arg(long, value_name = "F", help_heading = "Variability")]
+    vary_targets: Option<f64>,
+    /// Per-word baseline jitter, standard deviation in x-heights.
+    #[arg(long, value_name = "F", help_heading = "Variability")]
+    vary_baseline: Option<f64>,
+    /// Per-line baseline drift, standard deviation of the slope in degrees.
+    #[arg(long, value_name = "DEG", help_heading = "Variability")]
+    vary_drift: Option<f64>,
+    /// Per-variant and per-line slant change, standard deviation in degrees.
+    #[arg(long, value_name = "DEG", help_heading = "Variability")]
+    vary_slant: Option<f64>,
+    /// Letter and word spacing, standard deviation in em.
+    #[arg(long, value_name = "EM", help_heading = "Variability")]
+    vary_spacing: Option<f64>,
+    /// Word and variant size, relative standard deviation.
+    #[arg(long, value_name = "F", help_heading = "Variability")]
+    vary_size: Option<f64>,
+    /// Pen smoothness per variant, standard deviation of log d (eq. 10).
+    #[arg(long, value_name = "F", help_heading = "Variability")]
+    vary_smoothness: Option<f64>,
+
+    /// Pen width drawn in the SVG, mm.
+    #[arg(
+        long,
+        value_name = "MM",
+        default_value_t = 0.35,
+        help_heading = "Output"
+    )]
+    stroke_width: f64,
+    /// Decimals of the coordinates, mm.
+    #[arg(long, value_name = "N", default_value_t = 2, help_heading = "Output")]
+    precision: usize,
+}
+
+/// Where the variants go.
+enum Destination {
+    /// One SVG, one layer per variant.
+    Layers(Option<PathBuf>),
+    /// One SVG per variant in this folder.
+    Folder(PathBuf),
+}
+
+pub(crate) fn run(args: &WriteArgs) -> Result<()> {
+    let start = Instant::now();
+    if args.variants == 0 {
+        bail!("--variants 0: nothing to write (give at least 1)");
+    }
+    if args.variants > MAX_VARIANTS {
+        bail!(
+            "--variants {} is more than the limit of {MAX_VARIANTS}",
+            args.variants
+        );
+    }
+    let destination = match (&args.output, &args.out_dir) {
+        (Some(path), None) => {
+            Destination::Layers(Some(path.clone()).filter(|p| p.as_path() != Path::new("-")))
+        }
+        (None, Some(dir)) => Destination::Folder(dir.clone()),
+        _ => {
+            bail!("say where to write: -o FILE.svg (or -o - for standard output), or --out-dir DIR")
+        }
+    };
+    let variation = variation(args)?;
+    let (shown_text, text) = read_text(args)?;
+    if let Some(at) = find_control_character(&text) {
+        bail!(
+            "{shown_text}: line {}, column {}: control character U+{:04X} (only newlines and \
+             tabs are allowed)",
+            at.line,
+            at.column,
+            u32::from(at.char)
+        );
+    }
+    let used: BTreeSet<char> = text.chars().filter(|c| !c.is_whitespace()).collect();
+    if used.is_empty() {
+        bail!("{shown_text}: the text is empty: give something to write");
+    }
+    let used: Vec<char> = used.into_iter().collect();
+    let (shown, mut set) = load_glyphs(&args.glyphs, &used)?;
+    let policy = args.missing.unwrap_or(if args.fallback.is_some() {
+        MissingPolicy::Fallback
+    } else {
+        MissingPolicy::Skip
+    });
+    let mut missing = set.missing(&used.iter().collect::<String>());
+    if !missing.is_empty() {
+        match policy {
+            MissingPolicy::Fail => {
+                return Err(ductus_plan::Error::MissingGlyphs { chars: missing })
+                    .context(format!("{shown} (--missing fail)"));
+            }
+            MissingPolicy::Fallback => {
+                let Some(name) = &args.fallback else {
+                    bail!("--missing fallback needs a --fallback set");
+                };
+                let (_, fallback) = load_glyphs(name, &missing)?;
+                set = set.with_fallback(&fallback, &missing);
+                missing = set.missing(&used.iter().collect::<String>());
+            }
+            MissingPolicy::Skip => {}
+        }
+        if !missing.is_empty() {
+            let list: Vec<String> = missing.iter().map(|c| label(*c)).collect();
+            eprintln!(
+                "warning: {shown} has no glyph for {}: left out",
+                list.join(", ")
+            );
+        }
+    }
+    if used.iter().all(|c| missing.contains(c)) {
+        bail!("{shown_text}: nothing to write: {shown} has none of the text's characters");
+    }
+    let layout = Layout::new(
+        &set,
+        LayoutOptions {
+            size: match args.cap_height {
+                Some(mm) => Size::CapHeight(mm),
+                None => Size::XHeight(args.size),
+            },
+            line_height: args.line_height,
+            width: args.width,
+            align: match args.align {
+                AlignArg::Left => Align::Left,
+                AlignArg::Center => Align::Center,
+                AlignArg::Right => Align::Right,
+            },
+            slant: args.slant,
+            letter_spacing: args.letter_spacing,
+            word_spacing: args.word_spacing,
+        },
+    )?;
+    if !(args.margin.is_finite() && (0.0..=1000.0).contains(&args.margin)) {
+        bail!(
+            "--margin must be between 0 and 1000 mm, found {}",
+            args.margin
+        );
+    }
+    let writer = Writer::new(
+        layout,
+        WriteOptions {
+            join: match args.join {
+                JoinArg::Auto => Join::Auto,
+                JoinArg::Always => Join::Always,
+                JoinArg::Never => Join::Never,
+            },
+            variation,
+            seed: args.seed,
+        },
+    )?;
+    let svg_options = SvgOptions {
+        precision: args.precision,
+        stroke_width: args.stroke_width,
+        ..SvgOptions::default()
+    };
+    let keep = |c: &char| !missing.contains(c);
+    let text: String = text.chars().filter(keep).collect();
+    let measure = measure(&writer, &text);
+    let page = page_of(&writer, &measure, args.margin)?;
+
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(args.jobs.unwrap_or(0))
+        .build()
+        .context("cannot start the worker threads")?;
+    if args.jobs == Some(0) {
+        bail!("--jobs 0: give at least one thread");
+    }
+    let interrupted = interrupt_flag();
+    let job = Job {
+        writer: &writer,
+        text: &text,
+        measure: &measure,
+        page,
+        svg: &svg_options,
+        margin: args.margin,
+        variants: args.variants,
+        interrupted: &interrupted,
+        progress: progress_bar(measure.words * args.variants),
+        title: title_of(&text),
+        description: format!(
+            "Written by ductus {} with {}, seed {}, neatness {}",
+            env!("CARGO_PKG_VERSION"),
+            set.name,
+            args.seed,
+            args.neatness
+        ),
+    };
+    let written = pool.install(|| match &destination {
+        Destination::Layers(path) => job.write_layers(path.as_deref()),
+        Destination::Folder(dir) => job.write_folder(dir),
+    });
+    job.progress.finish_and_clear();
+    let files = written?;
+    eprintln!(
+        "wrote {} variant{} of {} words on {} lines ({:.0} × {:.0} mm) to {}, {:.2} s",
+        args.variants,
+        if args.variants == 1 { "" } else { "s" },
+        measure.words,
+        measure.lines,
+        page.width,
+        page.height,
+        files,
+        start.elapsed().as_secs_f64()
+    );
+    Ok(())
+}
+
+/// The variability of `--neatness`, with each `--vary-*` given replacing its knob.
+fn variation(args: &WriteArgs) -> Result<Variation> {
+    let mut v = Variation::from_neatness(args.neatness).context("--neatness")?;
+    let knobs = [
+        (&mut v.sampling, args.vary_sampling),
+        (&mut v.targets, args.vary_targets),
+        (&mut v.baseline, args.vary_baseline),
+        (&mut v.drift, args.vary_drift),
+        (&mut v.slant, args.vary_slant),
+        (&mut v.spacing, args.vary_spacing),
+        (&mut v.size, args.vary_size),
+        (&mut v.smoothness, args.vary_smoothness),
+    ];
+    for (knob, given) in knobs {
+        if let Some(value) = given {
+            *knob = value;
+        }
+    }
+    v.validate().context("--vary-*")?;
+    Ok(v)
+}
+
+/// The text and the name to show for it.
+fn read_text(args: &WriteArgs) -> Result<(String, String)> {
+    let (shown, bytes) = match (&args.text, &args.input) {
+        (Some(text), _) => {
+            if text.len() > MAX_TEXT_BYTES {
+                bail!("the text is longer than the limit of {MAX_TEXT_BYTES} bytes");
+            }
+            return Ok(("the text".to_owned(), text.clone()));
+        }
+        (None, Some(path)) if path.as_os_str() != "-" => {
+            let shown = path.display().to_string();
+            let bytes = read_limited(path, MAX_TEXT_BYTES, "a text").context(shown.clone())?;
+            (shown, bytes)
+        }
+        (None, input) => {
+            let stdin = io::stdin();
+            if input.is_none() && stdin.is_terminal() {
+                bail!("no text: give it as an argument, with --input FILE, or on standard input");
+            }
+            let bytes = read_to_limit(stdin.lock().take(u64::MAX), MAX_TEXT_BYTES, "a text")
+                .context("standard input")?;
+            ("standard input".to_owned(), bytes)
+        }
+    };
+    let text = String::from_utf8(bytes).map_err(|e| {
+        let at = e.utf8_error().valid_up_to();
+        anyhow::anyhow!("{shown}: not UTF-8 text (invalid byte at offset {at})")
+    })?;
+    Ok((shown, text))
+}
+
+/// A glyph set by embedded name, plan file or font/drawing (fitted for `chars` only).
+fn load_glyphs(spec: &str, chars: &[char]) -> Result<(String, GlyphSet)> {
+    let path = Path::new(spec);
+    let is_file = path.extension().is_some() || path.exists();
+    if !is_file {
+        return crate::defaults::load(spec);
+    }
+    let is_plan = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    if is_plan {
+        return crate::trajectory::load_plan(path);
+    }
+    let shown = path.display().to_string();
+    let source = crate::plan::load_source(path, 0, &[]).context(shown.clone())?;
+    let mut wanted: Vec<char> = chars
+        .iter()
+        .copied()
+        .filter(|c| source.glyphs.contains_key(c))
+        .collect();
+    if source.glyphs.contains_key(&' ') {
+        wanted.push(' ');
+    }
+    if wanted.is_empty() {
+        bail!("{shown}: has none of the text's characters");
+    }
+    let fit = crate::plan::fit_parallel(&source, Some(&wanted), &FitOptions::default())
+        .context(shown.clone())?;
+    Ok((shown, fit.set))
+}
+
+/// What the first pass learns: enough to size the page.
+struct Measure {
+    lines: u64,
+    words: u64,
+    /// Widest line, mm.
+    widest: f64,
+}
+
+fn measure(writer: &Writer<'_>, text: &str) -> Measure {
+    let mut m = Measure {
+        lines: 0,
+        words: 0,
+        widest: 0.0,
+    };
+    for paragraph in paragraphs(text) {
+        for line in writer.layout().paragraph(paragraph) {
+            m.lines += 1;
+            m.words += line.words.len() as u64;
+            m.widest = m.widest.max(line.width);
+        }
+    }
+    m
+}
+
+/// The page: the text block, room for the slant and the margins.
+fn page_of(writer: &Writer<'_>, m: &Measure, margin: f64) -> Result<Page> {
+    let layout = writer.layout();
+    let block = layout.options().width.unwrap_or(m.widest).max(m.widest);
+    let lean = layout.ascent() * layout.options().slant.to_radians().tan().abs();
+    let height =
+        layout.ascent() + layout.descent() + (m.lines.max(1) - 1) as f64 * layout.line_height();
+    // Whole tenths of a millimetre, rounded up: a page size that reads well in any tool.
+    let tenths = |mm: f64| (mm * 10.0).ceil() / 10.0;
+    Ok(Page {
+        width: tenths(block + lean + 2.0 * margin),
+        height: tenths(height + 2.0 * margin),
+    })
+}
+
+/// Everything the second pass needs.
+struct Job<'a> {
+    writer: &'a Writer<'a>,
+    text: &'a str,
+    measure: &'a Measure,
+    page: Page,
+    svg: &'a SvgOptions,
+    margin: f64,
+    variants: u64,
+    interrupted: &'a AtomicBool,
+    progress: ProgressBar,
+    title: String,
+    description: String,
+}
+
+impl Job<'_> {
+    /// How many variants are written together: all of a short text's, one at a time otherwise.
+    fn group(&self) -> u64 {
+        let words = self.measure.words.max(1);
+        (CHUNK_WORDS as u64 / words).clamp(1, self.variants)
+    }
+
+    /// Every variant as a layer of one SVG.
+    fn write_layers(&self, path: Option<&Path>) -> Result<String> {
+        match path {
+            Some(path) => {
+                let (staged, file) = Staged::create(path)?;
+                let shown = path.display().to_string();
+                let mut svg = self.svg_writer(file, &shown)?;
+                self.write_variants(0..self.variants, &mut |v, event| {
+                    layer_event(&mut svg, v, event)
+                })
+                .with_context(|| shown.clone())?;
+                let file = svg
+                    .finish()
+                    .with_context(|| format!("{shown}: cannot write"))?;
+                staged.commit(file)?;
+                Ok(shown)
+            }
+            None => {
+                let mut svg = self.svg_writer(Vec::new(), "standard output")?;
+                self.write_variants(0..self.variants, &mut |v, event| {
+                    layer_event(&mut svg, v, event)
+                })?;
+                let bytes = svg.finish().context("cannot write the SVG")?;
+                write_stdout(&bytes)?;
+                Ok("standard output".to_owned())
+            }
+        }
+    }
+
+    /// Each variant to its own file in `dir`.
+    fn write_folder(&self, dir: &Path) -> Result<String> {
+        std::fs::create_dir_all(dir)
+            .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
+        let digits = self.variants.to_string().len();
+        let name = |v: u64| dir.join(format!("variant-{:0digits$}.svg", v + 1));
+        let mut open: Vec<(u64, Staged, SvgWriter<BufWriter<File>>)> = Vec::new();
+        self.write_variants(0..self.variants, &mut |v, event| match event {
+            Event::Begin => {
+                let path = name(v);
+                let (staged, file) = Staged::create(&path)?;
+                let mut svg = self.svg_writer(file, &path.display().to_string())?;
+                svg.begin_layer(&format!("variant {}", v + 1))?;
+                open.push((v, staged, svg));
+                Ok(())
+            }
+            Event::Strokes(strokes) => {
+                let Some((_, _, svg)) = open.iter_mut().find(|(w, _, _)| *w == v) else {
+                    bail!("variant {v} written before it began");
+                };
+                strokes.iter().try_for_each(|s| svg.stroke(&s.points))?;
+                Ok(())
+            }
+            Event::End => {
+                let Some(i) = open.iter().position(|(w, _, _)| *w == v) else {
+                    bail!("variant {v} ended before it began");
+                };
+                let (_, staged, mut svg) = open.swap_remove(i);
+                svg.end_layer()?;
+                let file = svg.finish()?;
+                staged
+                    .commit(file)
+                    .with_context(|| name(v).display().to_string())
+            }
+        })?;
+        Ok(format!(
+            "{}{}",
+            dir.display(),
+            if self.variants == 1 {
+                "/variant-1.svg".to_owned()
+            } else {
+                format!(" ({} files)", self.variants)
+            }
+        ))
+    }
+
+    fn svg_writer<W: io::Write>(&self, out: W, shown: &str) -> Result<SvgWriter<W>> {
+        SvgWriter::new(
+            out,
+            self.page,
+            self.svg,
+            Some(&self.title),
+            Some(&self.description),
+        )
+        .with_context(|| format!("{shown}: cannot write"))
+    }
+
+    /// Writes `variants`, calling `sink` with each variant's begin, strokes (in writing order)
+    /// and end, variants in order.
+    fn write_variants(
+        &self,
+        variants: std::ops::Range<u64>,
+        sink: &mut dyn FnMut(u64, Event<'_>) -> Result<()>,
+    ) -> Result<()> {
+        let group = self.group();
+        let mut first = variants.start;
+        while first < variants.end {
+            let last = (first + group).min(variants.end);
+            let together = first..last;
+            if together.end - together.start > 1 {
+                // A short text: one chunk, every variant of the group at once.
+                let slots: Vec<WordSlot> = self.chunks().flatten().collect();
+                let ink = self.write_block(&slots, together.clone())?;
+                for (v, words) in together.clone().zip(ink) {
+                    sink(v, Event::Begin)?;
+                    for strokes in &words {
+                        sink(v, Event::Strokes(strokes))?;
+                    }
+                    sink(v, Event::End)?;
+                }
+            } else {
+                let v = together.start;
+                sink(v, Event::Begin)?;
+                for slots in self.chunks() {
+                    let ink = self.write_block(&slots, v..v + 1)?;
+                    for words in ink {
+                        for strokes in &words {
+                            sink(v, Event::Strokes(strokes))?;
+                        }
+                    }
+                }
+                sink(v, Event::End)?;
+            }
+            first = last;
+        }
+        Ok(())
+    }
+
+    fn write_block(
+        &self,
+        slots: &[WordSlot],
+        variants: std::ops::Range<u64>,
+    ) -> Result<Vec<Vec<Vec<InkStroke>>>> {
+        if self.interrupted.load(Ordering::Relaxed) {
+            bail!("interrupted: no file written");
+        }
+        let count = variants.end - variants.start;
+        let ink = self.writer.write_block(slots, variants)?;
+        self.progress.inc(slots.len() as u64 * count);
+        Ok(ink)
+    }
+
+    /// The words of the text on the page, [`CHUNK_WORDS`] at a time, in order.
+    fn chunks(&self) -> impl Iterator<Item = Vec<WordSlot>> + '_ {
+        let layout = self.writer.layout();
+        let align = layout.options().align;
+        let block = layout
+            .options()
+            .width
+            .unwrap_or(self.measure.widest)
+            .max(self.measure.widest);
+        let top = self.margin + layout.ascent();
+        let mut lines = paragraphs(self.text).flat_map(|p| layout.paragraph(p));
+        let (mut line_index, mut word_index) = (0u64, 0u64);
+        std::iter::from_fn(move || {
+            let mut chunk = Vec::new();
+            while chunk.len() < CHUNK_WORDS {
+                let Some(line) = lines.next() else {
+                    break;
+                };
+                let start = self.margin + line.offset(align, block);
+                let baseline = top + line_index as f64 * layout.line_height();
+                for word in line.words {
+                    chunk.push(WordSlot {
+                        chars: word.chars,
+                        x: start + word.x,
+                        baseline,
+                        line_start: start,
+                        line: line_index,
+                        index: word_index,
+                    });
+                    word_index += 1;
+                }
+                line_index += 1;
+            }
+            (!chunk.is_empty()).then_some(chunk)
+        })
+    }
+}
+
+/// What a sink of written variants receives.
+enum Event<'a> {
+    Begin,
+    Strokes(&'a [InkStroke]),
+    End,
+}
+
+fn layer_event<W: io::Write>(svg: &mut SvgWriter<W>, v: u64, event: Event<'_>) -> Result<()> {
+    match event {
+        Event::Begin => svg.begin_layer(&format!("variant {}", v + 1))?,
+        Event::Strokes(strokes) => strokes.iter().try_for_each(|s| svg.stroke(&s.points))?,
+        Event::End => svg.end_layer()?,
+    }
+    Ok(())
+}
+
+/// The SVG title: the text's first line, shortened.
+fn title_of(text: &str) -> String {
+    let first = paragraphs(text)
+        .find(|p| !p.trim().is_empty())
+        .unwrap_or("");
+    let mut title: String = first.trim().chars().take(60).collect();
+    if first.trim().chars().count() > 60 {
+        title.push('…');
+    }
+    title
+}
+
+fn progress_bar(total: u64) -> ProgressBar {
+    let bar = if total >= PROGRESS_MIN_WORDS {
+        ProgressBar::new(total)
+    } else {
+        ProgressBar::hidden()
+    };
+    bar.set_style(
+        ProgressStyle::with_template("writing {bar:40} {pos}/{len} words, {eta} left")
+            .unwrap_or_else(|_| ProgressStyle::default_bar()),
+    );
+    bar
+}
+
+/// A flag raised by Ctrl-C: the run stops at the next chunk and removes its unfinished files.
+fn interrupt_flag() -> Arc<AtomicBool> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let raised = Arc::clone(&flag);
+    // Without a handler (one is already installed), Ctrl-C kills the process; the temporary
+    // files it leaves are hidden and never carry an output's name.
+    let _ = ctrlc::set_handler(move || raised.store(true, Ordering::Relaxed));
+    flag
+}

@@ -1,0 +1,268 @@
+//! Words written on the page: determinism, variants as pure functions of their index, the
+//! variability knobs, and the smoothness of joins.
+
+use super::word::{chars, scripts};
+use crate::{
+    GlyphSet, InkStroke, Join, Layout, LayoutOptions, StrokeKind, Variation, WordSlot,
+    WriteOptions, Writer, stroke_problem, word_plan,
+};
+
+fn slots(words: &[&str]) -> Vec<WordSlot> {
+    words
+        .iter()
+        .enumerate()
+        .map(|(i, w)| WordSlot {
+            chars: chars(w),
+            x: 10.0 + 30.0 * i as f64,
+            baseline: 20.0,
+            line_start: 10.0,
+            line: 0,
+            index: i as u64,
+        })
+        .collect()
+}
+
+fn writer(set: &GlyphSet, variation: Variation, seed: u64) -> Writer<'_> {
+    let layout = Layout::new(set, LayoutOptions::default()).unwrap();
+    let options = WriteOptions {
+        join: Join::Auto,
+        variation,
+        seed,
+    };
+    Writer::new(layout, options).unwrap()
+}
+
+/// Largest distance between corresponding points of two writings of the same words.
+fn gap(a: &[Vec<InkStroke>], b: &[Vec<InkStroke>]) -> f64 {
+    let mut worst: f64 = 0.0;
+    for (wa, wb) in a.iter().zip(b) {
+        assert_eq!(wa.len(), wb.len());
+        for (sa, sb) in wa.iter().zip(wb) {
+            assert_eq!(sa.points.len(), sb.points.len());
+            for (p, q) in sa.points.iter().zip(&sb.points) {
+                worst = worst.max((p[0] - q[0]).hypot(p[1] - q[1]));
+            }
+        }
+    }
+    worst
+}
+
+#[test]
+fn variants_are_pure_functions_of_seed_and_index_at_any_thread_count() {
+    let set = scripts();
+    let w = writer(&set, Variation::from_neatness(0.3).unwrap(), 11);
+    let words = slots(&["minimum", "handwriting", "the", "minimum"]);
+    let pool = |n| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(n)
+            .build()
+            .unwrap()
+    };
+    let one = pool(1).install(|| w.write_block(&words, 0..4).unwrap());
+    let two = pool(2).install(|| w.write_block(&words, 0..4).unwrap());
+    assert_eq!(one, two);
+    // Variant 2 alone is variant 2 of the group; other variants and seeds differ.
+    let alone = w.write_block(&words, 2..3).unwrap();
+    assert_eq!(alone[0], one[2]);
+    assert!(gap(&one[0], &one[1]) > 0.05);
+    let other = writer(&set, Variation::from_neatness(0.3).unwrap(), 12);
+    assert!(gap(&other.write_block(&words, 0..1).unwrap()[0], &one[0]) > 0.05);
+    // The same word at two places is written differently (its own stream).
+    assert_ne!(
+        one[0][0][0].points[10][1] - 20.0,
+        one[0][3][0].points[10][1] - 20.0
+    );
+}
+
+#[test]
+fn without_variability_every_variant_is_the_plans_mean_placed_on_the_page() {
+    let set = scripts();
+    let w = writer(&set, Variation::NONE, 3);
+    let words = slots(&["minimum"]);
+    let ink = w.write_block(&words, 0..3).unwrap();
+    assert_eq!(ink[0], ink[1]);
+    assert_eq!(ink[0], ink[2]);
+    // One body and the two dots, in that order.
+    let strokes = &ink[0][0];
+    let kinds: Vec<StrokeKind> = strokes.iter().map(|s| s.kind).collect();
+    assert_eq!(
+        kinds,
+        [StrokeKind::Main, StrokeKind::Delayed, StrokeKind::Delayed]
+    );
+    // The body is the word plan's mean movement, scaled to mm and flipped to y down.
+    let plan = word_plan(&set, &chars("minimum"), Join::Auto, 0.0).unwrap();
+    let motion = stroke_problem(&plan.strokes[0].plan, &set.dynamics, set.units_per_em, 1.0)
+        .unwrap()
+        .mean()
+        .unwrap();
+    let scale = w.layout().scale();
+    assert_eq!(motion.len(), strokes[0].points.len());
+    for (p, q) in motion.positions.iter().zip(&strokes[0].points) {
+        let expected = [10.0 + scale * p[0], 20.0 - scale * p[1]];
+        assert!((expected[0] - q[0]).abs() < 1e-9 && (expected[1] - q[1]).abs() < 1e-9);
+    }
+    assert_eq!(strokes[0].dt, set.dynamics.dt);
+}
+
+/// The movement is affine in the target means and linear in the noise: with one knob on and
+/// the same seed, doubling the perturbation of the means (or quadrupling the sampler's variance)
+/// doubles the deviation from the mean movement, step by step.
+#[test]
+fn target_and_sampling_spread_scale_as_their_knobs() {
+    let set = scripts();
+    let words = slots(&["handwriting"]);
+    let mean = writer(&set, Variation::NONE, 5)
+        .write_block(&words, 0..1)
+        .unwrap();
+    for (knob, small, large) in [("targets", 0.3, 0.6), ("sampling", 0.5, 2.0)] {
+        let with = |value: f64| {
+            let mut v = Variation::NONE;
+            match knob {
+                "targets" => v.targets = value,
+                _ => v.sampling = value,
+            }
+            writer(&set, v, 5).write_block(&words, 0..1).unwrap()
+        };
+        let (a, b) = (with(small), with(large));
+        let (da, db) = (gap(&a[0], &mean[0]), gap(&b[0], &mean[0]));
+        assert!(da > 0.01, "{knob}: deviation {da} mm");
+        assert!((db / da - 2.0).abs() < 1e-6, "{knob}: {da} → {db}");
+        for (sa, (sb, sm)) in a[0][0].iter().zip(b[0][0].iter().zip(&mean[0][0])) {
+            for (p, (q, m)) in sa.points.iter().zip(sb.points.iter().zip(&sm.points)) {
+                for d in 0..2 {
+                    let expected = m[d] + 2.0 * (p[d] - m[d]);
+                    assert!((q[d] - expected).abs() < 1e-6, "{knob}");
+                }
+            }
+        }
+    }
+}
+
+/// Page variability moves whole words: baseline jitter shifts a word up or down, within a few
+/// standard deviations of the knob.
+#[test]
+fn baseline_jitter_moves_words_by_its_spread() {
+    let set = scripts();
+    let words = slots(&["a"; 200]);
+    let mean = writer(&set, Variation::NONE, 1)
+        .write_block(&words[..1], 0..1)
+        .unwrap();
+    let v = Variation {
+        baseline: 0.1,
+        ..Variation::NONE
+    };
+    let w = writer(&set, v, 1);
+    let ink = w.write_block(&words, 0..1).unwrap();
+    let x_height = w.layout().x_height();
+    let offsets: Vec<f64> = ink[0]
+        .iter()
+        .map(|word| word[0].points[0][1] - mean[0][0][0].points[0][1])
+        .collect();
+    let n = offsets.len() as f64;
+    let avg = offsets.iter().sum::<f64>() / n;
+    let sd = (offsets.iter().map(|o| (o - avg).powi(2)).sum::<f64>() / n).sqrt();
+    assert!(avg.abs() < 0.3 * 0.1 * x_height, "mean offset {avg}");
+    assert!((sd / (0.1 * x_height) - 1.0).abs() < 0.2, "sd {sd}");
+}
+
+/// Joined letters are one movement of the integrator chain: through every join the pen keeps
+/// moving (no stop) and its velocity, acceleration and jerk (finite differences of the
+/// positions) change no faster than inside the letters — the ligature is C^(n−1), here for the
+/// order-4 pen of the default set, for the mean and for a messy sample.
+#[test]
+fn joins_are_smooth_to_the_order_of_the_system() {
+    let set = scripts();
+    let order = set.dynamics.order;
+    for variation in [Variation::NONE, Variation::from_neatness(0.0).unwrap()] {
+        let w = writer(&set, variation, 9);
+        let word = "minimum";
+        let ink = w.write_block(&slots(&[word]), 0..1).unwrap();
+        let body = &ink[0][0][0];
+        // Where the letters join: the first step of each letter's first target.
+        let plan = word_plan(&set, &chars(word), Join::Auto, 0.0).unwrap();
+        let stroke = &plan.strokes[0];
+        let problem = stroke_problem(&stroke.plan, &set.dynamics, set.units_per_em, 1.0).unwrap();
+        let joins: Vec<usize> = (1..stroke.target_letters.len())
+            .filter(|&i| stroke.target_letters[i] != stroke.target_letters[i - 1])
+            .map(|i| problem.boundaries[i])
+            .collect();
+        assert_eq!(joins.len(), word.len() - 1);
+        let mut signal: Vec<[f64; 2]> = body.points.clone();
+        let speed: Vec<f64> = signal
+            .windows(2)
+            .map(|p| (p[1][0] - p[0][0]).hypot(p[1][1] - p[0][1]))
+            .collect();
+        let mut sorted = speed.clone();
+        sorted.sort_by(f64::total_cmp);
+        let median = sorted[sorted.len() / 2];
+        for &j in &joins {
+            let around = speed[j.saturating_sub(3)..(j + 3).min(speed.len())]
+                .iter()
+                .copied()
+                .fold(f64::INFINITY, f64::min);
+            // A lone letter comes to rest (speed 0); a joined one slows at most (0.09 of the
+            // median speed measured at a cusp of the mean).
+            assert!(around > 0.05 * median, "join at step {j}: the pen stops");
+        }
+        for k in 1..order {
+            signal = signal
+                .windows(2)
+                .map(|p| [p[1][0] - p[0][0], p[1][1] - p[0][1]])
+                .collect();
+            let jumps: Vec<f64> = signal
+                .windows(2)
+                .map(|p| (p[1][0] - p[0][0]).hypot(p[1][1] - p[0][1]))
+                .collect();
+            let mut inside: Vec<f64> = jumps
+                .iter()
+                .enumerate()
+                .filter(|(t, _)| joins.iter().all(|j| t.abs_diff(*j) > 5))
+                .map(|(_, v)| *v)
+                .collect();
+            inside.sort_by(f64::total_cmp);
+            let typical = inside[inside.len() * 99 / 100];
+            for &j in &joins {
+                let near = jumps[j.saturating_sub(5)..(j + 5).min(jumps.len())]
+                    .iter()
+                    .copied()
+                    .fold(0.0, f64::max);
+                assert!(
+                    near <= 2.0 * typical,
+                    "derivative {k} jumps by {near} at the join at step {j} (99 % inside: {typical})"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn bad_knobs_and_missing_letters_are_errors() {
+    let set = scripts();
+    let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
+    for v in [
+        Variation {
+            sampling: -1.0,
+            ..Variation::NONE
+        },
+        Variation {
+            slant: f64::NAN,
+            ..Variation::NONE
+        },
+        Variation {
+            size: 10.0,
+            ..Variation::NONE
+        },
+    ] {
+        let options = WriteOptions {
+            variation: v,
+            ..WriteOptions::default()
+        };
+        assert!(Writer::new(layout.clone(), options).is_err());
+    }
+    assert!(Variation::from_neatness(1.5).is_err());
+    assert!(Variation::from_neatness(f64::NAN).is_err());
+    assert_eq!(Variation::from_neatness(1.0).unwrap(), Variation::NONE);
+    let w = writer(&set, Variation::NONE, 0);
+    let e = w.write_block(&slots(&["naïve"]), 0..1).unwrap_err();
+    assert!(e.to_string().contains("'ï'"), "{e}");
+}

@@ -1,0 +1,369 @@
+//! Handwriting on the page: laid-out words → pen movements in millimetres, many seeded variants.
+//!
+//! Each word is one [`word_plan`] (letters joined by concatenation, delayed strokes after the
+//! body); each of its strokes one minimal-intervention problem whose backward pass is computed
+//! once per word and smoothness level and shared by every variant and every occurrence of the
+//! word: a variant only moves target means (letter spacing, Fig. 8 perturbations) — a new
+//! feed-forward through the same gains, `O(N)` — and draws its own noise (the exact sampler).
+//! Baseline, size and slant are applied to the movement on the page.
+//!
+//! Every draw comes from a stream named by the seed, the variant and the word's or line's index
+//! in the text ([`ductus_mpc::seeded_rng`]), so a variant is a pure function of (text, options,
+//! seed, variant index), whatever the number of threads.
+
+use std::collections::HashMap;
+use std::ops::Range;
+
+use ductus_mpc::{DuctusRng, Riccati, seeded_rng};
+use rand_distr::{Distribution, StandardNormal};
+use rayon::prelude::*;
+
+use crate::hand::Variation;
+use crate::layout::Layout;
+use crate::model::{Dynamics, StrokeKind, Target};
+use crate::solve::{StrokeProblem, stroke_problem};
+use crate::word::{Join, WordStroke, word_plan};
+use crate::{Error, Result};
+
+/// Smoothness levels per standard deviation: a variant's smoothness is drawn from a normal law
+/// and rounded to a level, so that the backward passes of a word are shared by every variant
+/// with the same level (at most `4 · LEVELS_PER_SD + 1` of them).
+pub const LEVELS_PER_SD: f64 = 2.0;
+
+/// Smoothness draws are clamped to this many standard deviations.
+const LEVEL_CLAMP: f64 = 2.0;
+
+/// Correlation time of the target perturbations, seconds: about one sub-movement, so that
+/// neighbouring targets move together and a letter bends as a whole.
+pub const PERTURBATION_TIME: f64 = 1.0;
+
+/// Stream names of [`seeded_rng`] paths: `[variant, stream, index]`.
+const HAND_STREAM: u64 = 0;
+const LINE_STREAM: u64 = 1;
+const WORD_STREAM: u64 = 2;
+
+/// How words are written.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WriteOptions {
+    /// Which strokes of a word are joined.
+    pub join: Join,
+    /// The spread of every source of variability.
+    pub variation: Variation,
+    /// The user's seed.
+    pub seed: u64,
+}
+
+impl Default for WriteOptions {
+    fn default() -> Self {
+        Self {
+            join: Join::Auto,
+            variation: Variation::default(),
+            seed: 0,
+        }
+    }
+}
+
+/// One word to write and its place on the page (mm, x right, y down).
+#[derive(Clone, Debug, PartialEq)]
+pub struct WordSlot {
+    /// Its characters (all in the set).
+    pub chars: Vec<char>,
+    /// Page x of its first letter's origin, mm.
+    pub x: f64,
+    /// Page y of its baseline, mm.
+    pub baseline: f64,
+    /// Page x where its line starts, mm (the baseline drifts from there).
+    pub line_start: f64,
+    /// Index of its line in the text (names the line's random stream).
+    pub line: u64,
+    /// Index of the word in the text (names the word's random stream).
+    pub index: u64,
+}
+
+/// One pen-down movement on the page.
+#[derive(Clone, Debug, PartialEq)]
+pub struct InkStroke {
+    /// Pen positions every `dt`, mm, x right, y down.
+    pub points: Vec<[f64; 2]>,
+    /// Time step, seconds.
+    pub dt: f64,
+    /// Body or delayed stroke.
+    pub kind: StrokeKind,
+}
+
+/// What is drawn once per variant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Hand {
+    /// Slant added to the layout's, degrees.
+    pub slant: f64,
+    /// Size factor.
+    pub size: f64,
+    /// Smoothness level (`d · exp(smoothness · level / LEVELS_PER_SD)`).
+    pub level: i32,
+}
+
+/// The strokes of one word under one smoothness level: plans, problems and backward passes.
+#[derive(Debug)]
+pub struct PreparedWord {
+    strokes: Vec<PreparedStroke>,
+}
+
+#[derive(Debug)]
+struct PreparedStroke {
+    stroke: WordStroke,
+    problem: StrokeProblem,
+    riccati: Riccati,
+    /// The sampler's covariance scale at variability 1: `J*/(D·N)`.
+    sigma: f64,
+    /// Principal axes of the targets' covariances (font units): `[cos θ, sin θ, a, b]`.
+    axes: Vec<[f64; 4]>,
+    /// Correlation of each target's perturbation with the previous one's:
+    /// `exp(−duration / PERTURBATION_TIME)`.
+    correlation: Vec<f64>,
+}
+
+/// A layout and writing options: writes words and blocks of words.
+#[derive(Clone, Debug)]
+pub struct Writer<'a> {
+    layout: Layout<'a>,
+    options: WriteOptions,
+}
+
+impl<'a> Writer<'a> {
+    /// Checks the options and prepares the writer.
+    pub fn new(layout: Layout<'a>, options: WriteOptions) -> Result<Self> {
+        options.variation.validate()?;
+        Ok(Self { layout, options })
+    }
+
+    /// The layout.
+    pub fn layout(&self) -> &Layout<'a> {
+        &self.layout
+    }
+
+    /// The options.
+    pub fn options(&self) -> &WriteOptions {
+        &self.options
+    }
+
+    /// The draws of variant `variant`.
+    pub fn hand(&self, variant: u64) -> Hand {
+        let v = &self.options.variation;
+        let mut rng = seeded_rng(self.options.seed, &[variant, HAND_STREAM]);
+        let slant = v.slant * normal(&mut rng);
+        let size = (v.size * normal(&mut rng)).exp();
+        let z = normal(&mut rng).clamp(-LEVEL_CLAMP, LEVEL_CLAMP);
+        let level = if v.smoothness > 0.0 {
+            (z * LEVELS_PER_SD).round() as i32
+        } else {
+            0
+        };
+        Hand { slant, size, level }
+    }
+
+    /// The dynamics of smoothness level `level`.
+    fn dynamics(&self, level: i32) -> Dynamics {
+        let mut dynamics = self.layout.set().dynamics.clone();
+        let factor = (self.options.variation.smoothness * f64::from(level) / LEVELS_PER_SD).exp();
+        dynamics.max_displacement *= factor;
+        dynamics
+    }
+
+    /// Plans, problems and backward passes of `word` at smoothness level `level`.
+    pub fn prepare(&self, word: &[char], level: i32) -> Result<PreparedWord> {
+        let set = self.layout.set();
+        let plan = word_plan(set, word, self.options.join, self.layout.letter_spacing())?;
+        let dynamics = self.dynamics(level);
+        let solver = |stroke: usize, source: ductus_mpc::Error| Error::Solver {
+            glyph: word.first().copied().unwrap_or('\0'),
+            stroke,
+            source,
+        };
+        let mut strokes = Vec::with_capacity(plan.strokes.len());
+        for (i, stroke) in plan.strokes.into_iter().enumerate() {
+            let problem = stroke_problem(&stroke.plan, &dynamics, set.units_per_em, 1.0)
+                .map_err(|e| solver(i, e))?;
+            let riccati = Riccati::new(&problem.problem).map_err(|e| solver(i, e))?;
+            let steps = problem.problem.steps() as f64;
+            let sigma = (riccati.optimal_cost() / (2.0 * steps)).max(0.0);
+            let axes = stroke.plan.targets.iter().map(principal_axes).collect();
+            let correlation = stroke
+                .plan
+                .targets
+                .iter()
+                .map(|t| (-t.duration / PERTURBATION_TIME).exp())
+                .collect();
+            strokes.push(PreparedStroke {
+                stroke,
+                problem,
+                riccati,
+                sigma,
+                axes,
+                correlation,
+            });
+        }
+        Ok(PreparedWord { strokes })
+    }
+
+    /// Variant `variant` (with hand `hand`) of the word in `slot`, prepared at `hand.level`.
+    pub fn write_word(
+        &self,
+        prepared: &PreparedWord,
+        slot: &WordSlot,
+        variant: u64,
+        hand: &Hand,
+    ) -> Result<Vec<InkStroke>> {
+        let v = &self.options.variation;
+        let layout = &self.layout;
+        let em = layout.set().units_per_em;
+        let seed = self.options.seed;
+        let mut line_rng = seeded_rng(seed, &[variant, LINE_STREAM, slot.line]);
+        let drift = (v.drift * normal(&mut line_rng)).to_radians().tan();
+        let line_slant = 0.5 * v.slant * normal(&mut line_rng);
+        let mut rng = seeded_rng(seed, &[variant, WORD_STREAM, slot.index]);
+        let baseline = slot.baseline + v.baseline * layout.x_height() * normal(&mut rng);
+        let size = hand.size * (1.0 + 0.5 * v.size * normal(&mut rng)).max(0.5);
+        let origin = slot.x + v.spacing * layout.em() * normal(&mut rng);
+        // Letter spacing: the offset of each letter from its nominal place, font units.
+        let mut shifts = vec![0.0; slot.chars.len()];
+        for i in 1..shifts.len() {
+            shifts[i] = shifts[i - 1] + v.spacing * em * normal(&mut rng);
+        }
+        let slant = (layout.options().slant + hand.slant + line_slant)
+            .to_radians()
+            .tan();
+        let scale = layout.scale() * size;
+        let mut out = Vec::with_capacity(prepared.strokes.len());
+        for (i, prepared) in prepared.strokes.iter().enumerate() {
+            let plan = &prepared.stroke.plan;
+            // Perturbations in each ellipse's frame, correlated from one target to the next
+            // (an AR(1) process in time): the shape bends smoothly instead of kinking at every
+            // target.
+            let mut z = [normal(&mut rng), normal(&mut rng)];
+            let means: Vec<[f64; 2]> = plan
+                .targets
+                .iter()
+                .enumerate()
+                .map(|(t, target)| {
+                    let rho = prepared.correlation[t];
+                    if t > 0 {
+                        let fresh = (1.0 - rho * rho).sqrt();
+                        z = [
+                            rho * z[0] + fresh * normal(&mut rng),
+                            rho * z[1] + fresh * normal(&mut rng),
+                        ];
+                    }
+                    let [c, s, a, b] = prepared.axes[t];
+                    let (along, across) = (v.targets * a * z[0], v.targets * b * z[1]);
+                    let letter = prepared.stroke.target_letters[t];
+                    let shift = shifts.get(letter).copied().unwrap_or(0.0);
+                    [
+                        target.mean[0] + shift + c * along - s * across,
+                        target.mean[1] + s * along + c * across,
+                    ]
+                })
+                .collect();
+            let (linear, start) = prepared.problem.moved_references(plan, &means, 1.0);
+            let solver = |source| Error::Solver {
+                glyph: slot.chars.first().copied().unwrap_or('\0'),
+                stroke: i,
+                source,
+            };
+            let feedforward = prepared
+                .riccati
+                .feedforward(&linear, &start)
+                .map_err(solver)?;
+            let trajectory = prepared
+                .riccati
+                .sample_feedforward(&feedforward, v.sampling * prepared.sigma, &mut rng)
+                .map_err(solver)?;
+            let points = trajectory
+                .positions()
+                .map(|p| {
+                    let (x, y) = (p[0] * em, p[1] * em);
+                    let px = origin + scale * (x + slant * y);
+                    let py = baseline - scale * y + drift * (px - slot.line_start);
+                    [px, py]
+                })
+                .collect();
+            out.push(InkStroke {
+                points,
+                dt: trajectory.dt(),
+                kind: plan.kind,
+            });
+        }
+        Ok(out)
+    }
+
+    /// Variants `variants` of the words `words`, in parallel across variants and words:
+    /// `result[v][w]` holds the strokes of word `w` in variant `variants.start + v`.
+    ///
+    /// Each distinct word is prepared once per smoothness level in use.
+    pub fn write_block(
+        &self,
+        words: &[WordSlot],
+        variants: Range<u64>,
+    ) -> Result<Vec<Vec<Vec<InkStroke>>>> {
+        let hands: Vec<Hand> = variants.clone().map(|v| self.hand(v)).collect();
+        let mut keys: Vec<(&[char], i32)> = Vec::new();
+        let mut seen: HashMap<(&[char], i32), ()> = HashMap::new();
+        for hand in &hands {
+            for word in words {
+                let key = (word.chars.as_slice(), hand.level);
+                if seen.insert(key, ()).is_none() {
+                    keys.push(key);
+                }
+            }
+        }
+        let prepared: Vec<PreparedWord> = keys
+            .par_iter()
+            .map(|(chars, level)| self.prepare(chars, *level))
+            .collect::<Result<_>>()?;
+        let cache: HashMap<(&[char], i32), &PreparedWord> =
+            keys.iter().copied().zip(prepared.iter()).collect();
+        let jobs: Vec<(usize, usize)> = (0..hands.len())
+            .flat_map(|v| (0..words.len()).map(move |w| (v, w)))
+            .collect();
+        let written: Vec<Vec<InkStroke>> = jobs
+            .par_iter()
+            .map(|&(v, w)| {
+                let hand = &hands[v];
+                let word = &words[w];
+                let prepared = cache[&(word.chars.as_slice(), hand.level)];
+                self.write_word(prepared, word, variants.start + v as u64, hand)
+            })
+            .collect::<Result<_>>()?;
+        let mut out: Vec<Vec<Vec<InkStroke>>> = Vec::with_capacity(hands.len());
+        let mut written = written.into_iter();
+        for _ in 0..hands.len() {
+            out.push(written.by_ref().take(words.len()).collect());
+        }
+        Ok(out)
+    }
+}
+
+/// A standard normal draw.
+fn normal(rng: &mut DuctusRng) -> f64 {
+    StandardNormal.sample(rng)
+}
+
+/// The principal axes `[cos θ, sin θ, a, b]` of a target's covariance: the ellipse as given,
+/// or the eigenvectors and square-rooted eigenvalues of the matrix.
+fn principal_axes(target: &Target) -> [f64; 4] {
+    if let (Some(e), None) = (target.ellipse, target.covariance) {
+        let (s, c) = e.theta.sin_cos();
+        return [c, s, e.a, e.b];
+    }
+    let m = target.covariance_matrix();
+    let (xx, xy, yy) = (m[0][0], 0.5 * (m[0][1] + m[1][0]), m[1][1]);
+    let theta = 0.5 * (2.0 * xy).atan2(xx - yy);
+    let mid = 0.5 * (xx + yy);
+    let half = (0.25 * (xx - yy) * (xx - yy) + xy * xy).sqrt();
+    let (s, c) = theta.sin_cos();
+    [
+        c,
+        s,
+        (mid + half).max(0.0).sqrt(),
+        (mid - half).max(0.0).sqrt(),
+    ]
+}
