@@ -4,6 +4,7 @@ mod bench;
 mod glyphs;
 mod plan;
 mod trajectory;
+mod write;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;

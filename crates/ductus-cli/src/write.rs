@@ -18,8 +18,8 @@ use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use ductus_plan::layout::{find_control_character, paragraphs};
 use ductus_plan::{
-    Align, FitOptions, GlyphSet, InkStroke, Join, Layout, LayoutOptions, Size, Variation, WordSlot,
-    WriteOptions, Writer,
+    Align, Extent, FitOptions, GlyphSet, InkStroke, Join, Layout, LayoutOptions, Size, Variation,
+    WordSlot, WriteOptions, Writer, place,
 };
 use ductus_render::svg::{Page, SvgOptions, SvgWriter};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -324,7 +324,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     };
     let keep = |c: &char| !missing.contains(c);
     let text: String = text.chars().filter(keep).collect();
-    let measure = measure(&writer, &text);
+    let measure = Extent::of(writer.layout(), &text);
     let page = page_of(&writer, &measure, args.margin)?;
 
     let pool = rayon::ThreadPoolBuilder::new()
@@ -459,37 +459,12 @@ fn load_glyphs(spec: &str, chars: &[char]) -> Result<(String, GlyphSet)> {
     Ok((shown, fit.set))
 }
 
-/// What the first pass learns: enough to size the page.
-struct Measure {
-    lines: u64,
-    words: u64,
-    /// Widest line, mm.
-    widest: f64,
-}
-
-fn measure(writer: &Writer<'_>, text: &str) -> Measure {
-    let mut m = Measure {
-        lines: 0,
-        words: 0,
-        widest: 0.0,
-    };
-    for paragraph in paragraphs(text) {
-        for line in writer.layout().paragraph(paragraph) {
-            m.lines += 1;
-            m.words += line.words.len() as u64;
-            m.widest = m.widest.max(line.width);
-        }
-    }
-    m
-}
-
 /// The page: the text block, room for the slant and the margins.
-fn page_of(writer: &Writer<'_>, m: &Measure, margin: f64) -> Result<Page> {
+fn page_of(writer: &Writer<'_>, m: &Extent, margin: f64) -> Result<Page> {
     let layout = writer.layout();
-    let block = layout.options().width.unwrap_or(m.widest).max(m.widest);
+    let block = m.block(layout);
     let lean = layout.ascent() * layout.options().slant.to_radians().tan().abs();
-    let height =
-        layout.ascent() + layout.descent() + (m.lines.max(1) - 1) as f64 * layout.line_height();
+    let height = m.height(layout);
     // Whole tenths of a millimetre, rounded up: a page size that reads well in any tool.
     let tenths = |mm: f64| (mm * 10.0).ceil() / 10.0;
     Ok(Page {
@@ -502,7 +477,7 @@ fn page_of(writer: &Writer<'_>, m: &Measure, margin: f64) -> Result<Page> {
 struct Job<'a> {
     writer: &'a Writer<'a>,
     text: &'a str,
-    measure: &'a Measure,
+    measure: &'a Extent,
     page: Page,
     svg: &'a SvgOptions,
     margin: f64,
@@ -664,36 +639,10 @@ impl Job<'_> {
     /// The words of the text on the page, [`CHUNK_WORDS`] at a time, in order.
     fn chunks(&self) -> impl Iterator<Item = Vec<WordSlot>> + '_ {
         let layout = self.writer.layout();
-        let align = layout.options().align;
-        let block = layout
-            .options()
-            .width
-            .unwrap_or(self.measure.widest)
-            .max(self.measure.widest);
-        let top = self.margin + layout.ascent();
-        let mut lines = paragraphs(self.text).flat_map(|p| layout.paragraph(p));
-        let (mut line_index, mut word_index) = (0u64, 0u64);
+        let block = self.measure.block(layout);
+        let mut words = place(layout, self.text, self.margin, self.margin, block);
         std::iter::from_fn(move || {
-            let mut chunk = Vec::new();
-            while chunk.len() < CHUNK_WORDS {
-                let Some(line) = lines.next() else {
-                    break;
-                };
-                let start = self.margin + line.offset(align, block);
-                let baseline = top + line_index as f64 * layout.line_height();
-                for word in line.words {
-                    chunk.push(WordSlot {
-                        chars: word.chars,
-                        x: start + word.x,
-                        baseline,
-                        line_start: start,
-                        line: line_index,
-                        index: word_index,
-                    });
-                    word_index += 1;
-                }
-                line_index += 1;
-            }
+            let chunk: Vec<WordSlot> = words.by_ref().take(CHUNK_WORDS).collect();
             (!chunk.is_empty()).then_some(chunk)
         })
     }

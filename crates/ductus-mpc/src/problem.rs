@@ -272,10 +272,17 @@ impl ProblemBuilder {
                 stage_of_step.push(None);
                 continue;
             }
-            let index = *by_terms.entry(list.clone()).or_insert_with(|| {
-                stages.push(merge(&terms, list, nx));
-                (stages.len() - 1) as u32
-            });
+            // Looked up before inserting: a stepwise reference repeats its list for every step
+            // of a target, and a clone per step is most of the cost of building a long problem.
+            let index = match by_terms.get(&list) {
+                Some(&index) => index,
+                None => {
+                    stages.push(merge(&terms, list.clone(), nx));
+                    let index = (stages.len() - 1) as u32;
+                    by_terms.insert(list, index);
+                    index
+                }
+            };
             stage_of_step.push(Some(index));
         }
 

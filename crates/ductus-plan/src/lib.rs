@@ -55,7 +55,7 @@ pub use model::{
 };
 pub use solve::{Motion, StrokeProblem, stroke_problem};
 pub use word::{Join, WordPlan, WordStroke, word_plan};
-pub use writer::{Hand, InkStroke, PreparedWord, WordSlot, WriteOptions, Writer};
+pub use writer::{Extent, Hand, InkStroke, PreparedWord, WordSlot, WriteOptions, Writer, place};
 
 #[cfg(test)]
 mod tests;

@@ -19,7 +19,7 @@ use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
 
 use crate::hand::Variation;
-use crate::layout::Layout;
+use crate::layout::{Layout, paragraphs};
 use crate::model::{Dynamics, StrokeKind, Target};
 use crate::solve::{StrokeProblem, stroke_problem};
 use crate::word::{Join, WordStroke, word_plan};
@@ -339,6 +339,80 @@ impl<'a> Writer<'a> {
             out.push(written.by_ref().take(words.len()).collect());
         }
         Ok(out)
+    }
+}
+
+/// The words of `text` placed on a page: lines from [`Layout::paragraph`] for each paragraph,
+/// aligned within a block `block` mm wide whose left edge is at `left` and top at `top` (the
+/// first baseline is one ascent lower), indices counted from 0. Lazy: a book streams through.
+pub fn place<'t>(
+    layout: &'t Layout<'t>,
+    text: &'t str,
+    left: f64,
+    top: f64,
+    block: f64,
+) -> impl Iterator<Item = WordSlot> + 't {
+    let align = layout.options().align;
+    let first = top + layout.ascent();
+    let line_height = layout.line_height();
+    paragraphs(text)
+        .flat_map(|p| layout.paragraph(p))
+        .enumerate()
+        .flat_map(move |(line, l)| {
+            let start = left + l.offset(align, block);
+            let baseline = first + line as f64 * line_height;
+            l.words.into_iter().map(move |w| (line, start, baseline, w))
+        })
+        .enumerate()
+        .map(|(index, (line, start, baseline, w))| WordSlot {
+            chars: w.chars,
+            x: start + w.x,
+            baseline,
+            line_start: start,
+            line: line as u64,
+            index: index as u64,
+        })
+}
+
+/// The size of a text's layout: enough to size its page before writing it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Extent {
+    /// Lines.
+    pub lines: u64,
+    /// Words.
+    pub words: u64,
+    /// The widest line, mm.
+    pub widest: f64,
+}
+
+impl Extent {
+    /// Measures `text` laid out by `layout` (one pass, nothing kept).
+    pub fn of(layout: &Layout<'_>, text: &str) -> Self {
+        let mut m = Extent::default();
+        for paragraph in paragraphs(text) {
+            for line in layout.paragraph(paragraph) {
+                m.lines += 1;
+                m.words += line.words.len() as u64;
+                m.widest = m.widest.max(line.width);
+            }
+        }
+        m
+    }
+
+    /// The width of the block lines align in: the wrap width, or the widest line if wider.
+    pub fn block(&self, layout: &Layout<'_>) -> f64 {
+        layout
+            .options()
+            .width
+            .unwrap_or(self.widest)
+            .max(self.widest)
+    }
+
+    /// Height from the block's top to the lowest descender of the last line, mm.
+    pub fn height(&self, layout: &Layout<'_>) -> f64 {
+        layout.ascent()
+            + layout.descent()
+            + self.lines.saturating_sub(1) as f64 * layout.line_height()
     }
 }
 
