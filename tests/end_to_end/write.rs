@@ -298,3 +298,64 @@ fn bad_input_is_refused_before_anything_is_written() {
         }
     }
 }
+
+/// With --page, lines flow onto as many pages as they need, one file per page (and variant),
+/// each the page's size with every stroke inside it; the words are those of the one-page text
+/// wrapped at the same width.
+#[test]
+fn long_texts_flow_onto_pages() {
+    let dir = scratch("write-pages");
+    let text: String = (1..=12)
+        .map(|i| format!("this is line {i} of a text that needs pages\n"))
+        .collect();
+    ok(&[&text, "--page", "150x60", "-o", "doc.svg"], &dir);
+    let files: Vec<String> = entries(&dir)
+        .into_iter()
+        .filter(|n| n.starts_with("doc-page-"))
+        .collect();
+    assert!(files.len() >= 3, "{files:?}");
+    assert_eq!(files[0], "doc-page-01.svg");
+    let mut paths = 0;
+    for name in &files {
+        let svg = std::fs::read_to_string(dir.join(name)).unwrap();
+        let (found, (w, h)) = layers(&svg);
+        assert_eq!((w, h), (150.0, 60.0), "{name}");
+        paths += found[0].1;
+        let tree = usvg::Tree::from_str(&svg, &usvg::Options::default()).unwrap();
+        let bounds = tree.root().abs_bounding_box().unwrap();
+        let size = tree.size();
+        assert!(
+            bounds.top() > 0.0 && bounds.bottom() < size.height(),
+            "{name}: {bounds:?}"
+        );
+        assert!(
+            bounds.left() > 0.0 && bounds.right() < size.width(),
+            "{name}: {bounds:?}"
+        );
+    }
+    ok(&[&text, "--width", "130", "-o", "one.svg"], &dir);
+    let one = std::fs::read_to_string(dir.join("one.svg")).unwrap();
+    assert_eq!(layers(&one).0[0].1, paths);
+    // Several variants of several pages go to a folder, one file each.
+    fails(
+        &[&text, "--page", "150x60", "-k", "2", "-o", "x.svg"],
+        &dir,
+        "--out-dir",
+    );
+    ok(
+        &[&text, "--page", "150x60", "-k", "2", "--out-dir", "both"],
+        &dir,
+    );
+    let both = entries(&dir.join("both"));
+    assert_eq!(both.len(), 2 * files.len(), "{both:?}");
+    assert!(
+        both.contains(&"variant-2-page-01.svg".to_owned()),
+        "{both:?}"
+    );
+    fails(&["hello", "--page", "a4x", "-o", "x.svg"], &dir, "--page");
+    fails(
+        &["hello", "--page", "15x15", "-o", "x.svg"],
+        &dir,
+        "no room",
+    );
+}

@@ -35,9 +35,17 @@ pub(crate) const MAX_TEXT_BYTES: usize = 8 << 20;
 /// Most variants in one run: each is a full copy of the text's pen movement.
 pub(crate) const MAX_VARIANTS: u64 = 100_000;
 
-/// Words written per chunk: the unit of streaming (memory is bounded by one chunk's movements)
-/// and of sharing (variants written together share the chunk's backward passes).
-pub(crate) const CHUNK_WORDS: usize = 2_000;
+/// Words written per chunk: the unit of streaming. Memory is bounded by one chunk's prepared
+/// words (plans, problems and backward passes, about 0.3 MB for a word of six letters) and
+/// movements.
+pub(crate) const CHUNK_WORDS: usize = 400;
+
+/// Most (word, smoothness level) preparations held at once when variants of a short text are
+/// written together (about 0.3 MB each): the bound on sharing backward passes across variants.
+pub(crate) const MAX_PREPARED: u64 = 800;
+
+/// Most word-variants written in one parallel block (their movements are held until written).
+const MAX_BLOCK_JOBS: u64 = 4_000;
 
 /// Fewest word-variants for which a progress bar is shown (on a terminal only).
 const PROGRESS_MIN_WORDS: u64 = 5_000;
@@ -148,6 +156,11 @@ pub(crate) struct WriteArgs {
     /// Width of a space, as a multiple of the set's.
     #[arg(long, value_name = "F", default_value_t = 1.0, help_heading = "Layout")]
     word_spacing: f64,
+    /// Page size: `a3`, `a4`, `a5`, `letter` or `WxH` in mm (e.g. `150x100`). The text wraps at
+    /// the page's width (or --width) and flows onto as many pages as it needs, one file each.
+    /// Default: one page the size of the text.
+    #[arg(long, value_name = "SIZE", value_parser = parse_page, help_heading = "Layout")]
+    page: Option<Page>,
     /// Page margin around the text, mm.
     #[arg(
         long,
@@ -204,10 +217,49 @@ pub(crate) struct WriteArgs {
 
 /// Where the variants go.
 enum Destination {
-    /// One SVG, one layer per variant.
+    /// One SVG (or standard output), one layer per variant.
     Layers(Option<PathBuf>),
-    /// One SVG per variant in this folder.
+    /// One variant over several pages: one SVG per page, named after this one.
+    Pages(PathBuf),
+    /// One SVG per variant (and page) in this folder.
     Folder(PathBuf),
+}
+
+/// Most pages in one run: a long novel at A5 is about 400.
+pub(crate) const MAX_PAGES: u64 = 10_000;
+
+/// A page size for `--page`.
+fn parse_page(s: &str) -> Result<Page, String> {
+    let page = match s.to_ascii_lowercase().as_str() {
+        "a3" => Page::A3,
+        "a4" => Page::A4,
+        "a5" => Page {
+            width: 148.0,
+            height: 210.0,
+        },
+        "letter" => Page::LETTER,
+        other => {
+            let (w, h) = other
+                .split_once('x')
+                .ok_or_else(|| format!("`{s}`: give a3, a4, a5, letter or WxH in mm"))?;
+            let mm = |v: &str| -> Result<f64, String> {
+                let v: f64 = v.trim().parse().map_err(|e| format!("`{s}`: {e}"))?;
+                if v.is_finite() && v > 0.0 && v <= ductus_render::svg::MAX_PAGE_SIZE {
+                    Ok(v)
+                } else {
+                    Err(format!(
+                        "`{s}`: sides must be positive and at most {} mm",
+                        ductus_render::svg::MAX_PAGE_SIZE
+                    ))
+                }
+            };
+            Page {
+                width: mm(w)?,
+                height: mm(h)?,
+            }
+        }
+    };
+    Ok(page)
 }
 
 pub(crate) fn run(args: &WriteArgs) -> Result<()> {
@@ -280,6 +332,29 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     if used.iter().all(|c| missing.contains(c)) {
         bail!("{shown_text}: nothing to write: {shown} has none of the text's characters");
     }
+    if !(args.margin.is_finite() && (0.0..=1000.0).contains(&args.margin)) {
+        bail!(
+            "--margin must be between 0 and 1000 mm, found {}",
+            args.margin
+        );
+    }
+    if let Some(page) = args.page {
+        let room = page.width.min(page.height) - 2.0 * args.margin;
+        if room <= 0.0 {
+            bail!(
+                "--page {} × {} mm has no room inside the {} mm margins",
+                page.width,
+                page.height,
+                args.margin
+            );
+        }
+        if args
+            .width
+            .is_some_and(|w| w > page.width - 2.0 * args.margin)
+        {
+            bail!("--width is wider than the page inside its margins");
+        }
+    }
     let layout = Layout::new(
         &set,
         LayoutOptions {
@@ -288,7 +363,9 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
                 None => Size::XHeight(args.size),
             },
             line_height: args.line_height,
-            width: args.width,
+            width: args
+                .width
+                .or(args.page.map(|p| p.width - 2.0 * args.margin)),
             align: match args.align {
                 AlignArg::Left => Align::Left,
                 AlignArg::Center => Align::Center,
@@ -299,12 +376,6 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             word_spacing: args.word_spacing,
         },
     )?;
-    if !(args.margin.is_finite() && (0.0..=1000.0).contains(&args.margin)) {
-        bail!(
-            "--margin must be between 0 and 1000 mm, found {}",
-            args.margin
-        );
-    }
     let writer = Writer::new(
         layout,
         WriteOptions {
@@ -325,7 +396,33 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     let keep = |c: &char| !missing.contains(c);
     let text: String = text.chars().filter(keep).collect();
     let measure = Extent::of(writer.layout(), &text);
-    let page = page_of(&writer, &measure, args.margin)?;
+    let (page, lines_per_page) = match args.page {
+        Some(page) => {
+            let per_page = Extent::lines_per_page(writer.layout(), page.height - 2.0 * args.margin);
+            (page, Some(per_page))
+        }
+        None => (page_of(&writer, &measure, args.margin), None),
+    };
+    let pages = lines_per_page.map_or(1, |n| measure.lines.div_ceil(n).max(1));
+    if pages > MAX_PAGES {
+        bail!("the text needs {pages} pages, more than the limit of {MAX_PAGES}");
+    }
+    let destination = match destination {
+        Destination::Layers(Some(path)) if pages > 1 => {
+            if args.variants > 1 {
+                bail!(
+                    "the text fills {pages} pages: write its {} variants with --out-dir DIR \
+                     (one file per variant and page)",
+                    args.variants
+                );
+            }
+            Destination::Pages(path)
+        }
+        Destination::Layers(None) if pages > 1 => {
+            bail!("the text fills {pages} pages: write them to files (-o FILE or --out-dir DIR)")
+        }
+        other => other,
+    };
 
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
@@ -342,6 +439,8 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         page,
         svg: &svg_options,
         margin: args.margin,
+        lines_per_page,
+        pages,
         variants: args.variants,
         interrupted: &interrupted,
         progress: progress_bar(measure.words * args.variants),
@@ -356,16 +455,22 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     };
     let written = pool.install(|| match &destination {
         Destination::Layers(path) => job.write_layers(path.as_deref()),
+        Destination::Pages(path) => job.write_pages(path),
         Destination::Folder(dir) => job.write_folder(dir),
     });
     job.progress.finish_and_clear();
     let files = written?;
     eprintln!(
-        "wrote {} variant{} of {} words on {} lines ({:.0} × {:.0} mm) to {}, {:.2} s",
+        "wrote {} variant{} of {} words on {} lines{} ({:.0} × {:.0} mm) to {}, {:.2} s",
         args.variants,
         if args.variants == 1 { "" } else { "s" },
         measure.words,
         measure.lines,
+        if pages > 1 {
+            format!(" and {pages} pages")
+        } else {
+            String::new()
+        },
         page.width,
         page.height,
         files,
@@ -460,17 +565,17 @@ fn load_glyphs(spec: &str, chars: &[char]) -> Result<(String, GlyphSet)> {
 }
 
 /// The page: the text block, room for the slant and the margins.
-fn page_of(writer: &Writer<'_>, m: &Extent, margin: f64) -> Result<Page> {
+fn page_of(writer: &Writer<'_>, m: &Extent, margin: f64) -> Page {
     let layout = writer.layout();
     let block = m.block(layout);
     let lean = layout.ascent() * layout.options().slant.to_radians().tan().abs();
     let height = m.height(layout);
     // Whole tenths of a millimetre, rounded up: a page size that reads well in any tool.
     let tenths = |mm: f64| (mm * 10.0).ceil() / 10.0;
-    Ok(Page {
+    Page {
         width: tenths(block + lean + 2.0 * margin),
         height: tenths(height + 2.0 * margin),
-    })
+    }
 }
 
 /// Everything the second pass needs.
@@ -481,6 +586,8 @@ struct Job<'a> {
     page: Page,
     svg: &'a SvgOptions,
     margin: f64,
+    lines_per_page: Option<u64>,
+    pages: u64,
     variants: u64,
     interrupted: &'a AtomicBool,
     progress: ProgressBar,
@@ -490,9 +597,21 @@ struct Job<'a> {
 
 impl Job<'_> {
     /// How many variants are written together: all of a short text's, one at a time otherwise.
+    ///
+    /// A group shares each word's preparation at each smoothness level in use (at most
+    /// [`ductus_plan::writer::LEVELS`]), so it holds about `words × min(group, LEVELS)` of them.
     fn group(&self) -> u64 {
         let words = self.measure.words.max(1);
-        (CHUNK_WORDS as u64 / words).clamp(1, self.variants)
+        if words > CHUNK_WORDS as u64 {
+            return 1;
+        }
+        let levels = ductus_plan::writer::LEVELS;
+        let group = if words * levels <= MAX_PREPARED {
+            MAX_BLOCK_JOBS / words
+        } else {
+            MAX_PREPARED / words
+        };
+        group.clamp(1, self.variants)
     }
 
     /// Every variant as a layer of one SVG.
@@ -524,50 +643,87 @@ impl Job<'_> {
         }
     }
 
-    /// Each variant to its own file in `dir`.
+    /// One variant, one file per page named after `path` (`name-page-1.svg`, …).
+    fn write_pages(&self, path: &Path) -> Result<String> {
+        let stem = path
+            .file_stem()
+            .map_or_else(|| "page".into(), |s| s.to_string_lossy().into_owned());
+        let ext = path
+            .extension()
+            .map_or_else(|| "svg".into(), |s| s.to_string_lossy().into_owned());
+        let dir = path.parent().unwrap_or(Path::new(""));
+        let digits = self.pages.to_string().len();
+        let name = |_: u64, page: u64| dir.join(format!("{stem}-page-{:0digits$}.{ext}", page + 1));
+        self.write_files(&name)?;
+        Ok(format!(
+            "{} … {}",
+            name(0, 0).display(),
+            name(0, self.pages - 1).display()
+        ))
+    }
+
+    /// Each variant (and page) to its own file in `dir`.
     fn write_folder(&self, dir: &Path) -> Result<String> {
         std::fs::create_dir_all(dir)
             .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
         let digits = self.variants.to_string().len();
-        let name = |v: u64| dir.join(format!("variant-{:0digits$}.svg", v + 1));
-        let mut open: Vec<(u64, Staged, SvgWriter<BufWriter<File>>)> = Vec::new();
-        self.write_variants(0..self.variants, &mut |v, event| match event {
-            Event::Begin => {
-                let path = name(v);
-                let (staged, file) = Staged::create(&path)?;
-                let mut svg = self.svg_writer(file, &path.display().to_string())?;
-                svg.begin_layer(&format!("variant {}", v + 1))?;
-                open.push((v, staged, svg));
-                Ok(())
-            }
-            Event::Strokes(strokes) => {
-                let Some((_, _, svg)) = open.iter_mut().find(|(w, _, _)| *w == v) else {
-                    bail!("variant {v} written before it began");
-                };
-                strokes.iter().try_for_each(|s| svg.stroke(&s.points))?;
-                Ok(())
-            }
-            Event::End => {
-                let Some(i) = open.iter().position(|(w, _, _)| *w == v) else {
-                    bail!("variant {v} ended before it began");
-                };
-                let (_, staged, mut svg) = open.swap_remove(i);
-                svg.end_layer()?;
-                let file = svg.finish()?;
-                staged
-                    .commit(file)
-                    .with_context(|| name(v).display().to_string())
-            }
-        })?;
-        Ok(format!(
-            "{}{}",
-            dir.display(),
-            if self.variants == 1 {
-                "/variant-1.svg".to_owned()
+        let page_digits = self.pages.to_string().len();
+        let paged = self.pages > 1;
+        let name = |v: u64, page: u64| {
+            dir.join(if paged {
+                format!(
+                    "variant-{:0digits$}-page-{:0page_digits$}.svg",
+                    v + 1,
+                    page + 1
+                )
             } else {
-                format!(" ({} files)", self.variants)
+                format!("variant-{:0digits$}.svg", v + 1)
+            })
+        };
+        let count = self.variants * self.pages;
+        self.write_files(&name)?;
+        Ok(if count == 1 {
+            name(0, 0).display().to_string()
+        } else {
+            format!("{} ({count} files)", dir.display())
+        })
+    }
+
+    /// Writes every variant, one file per variant and page named by `name(variant, page)`, each
+    /// moved into place as soon as it is complete.
+    fn write_files(&self, name: &dyn Fn(u64, u64) -> PathBuf) -> Result<()> {
+        let mut current: Option<(u64, u64, Staged, SvgWriter<BufWriter<File>>)> = None;
+        let close =
+            |open: &mut Option<(u64, u64, Staged, SvgWriter<BufWriter<File>>)>| -> Result<()> {
+                if let Some((v, page, staged, mut svg)) = open.take() {
+                    let shown = name(v, page).display().to_string();
+                    svg.end_layer().with_context(|| shown.clone())?;
+                    let file = svg.finish().with_context(|| shown.clone())?;
+                    staged.commit(file)?;
+                }
+                Ok(())
+            };
+        self.write_variants(0..self.variants, &mut |v, event| match event {
+            Event::Begin => Ok(()),
+            Event::Strokes(page, strokes) => {
+                if current
+                    .as_ref()
+                    .is_none_or(|(w, p, _, _)| (*w, *p) != (v, page))
+                {
+                    close(&mut current)?;
+                    let path = name(v, page);
+                    let (staged, file) = Staged::create(&path)?;
+                    let mut svg = self.svg_writer(file, &path.display().to_string())?;
+                    svg.begin_layer(&format!("variant {}", v + 1))?;
+                    current = Some((v, page, staged, svg));
+                }
+                if let Some((_, _, _, svg)) = current.as_mut() {
+                    strokes.iter().try_for_each(|s| svg.stroke(&s.points))?;
+                }
+                Ok(())
             }
-        ))
+            Event::End => close(&mut current),
+        })
     }
 
     fn svg_writer<W: io::Write>(&self, out: W, shown: &str) -> Result<SvgWriter<W>> {
@@ -599,8 +755,8 @@ impl Job<'_> {
                 let ink = self.write_block(&slots, together.clone())?;
                 for (v, words) in together.clone().zip(ink) {
                     sink(v, Event::Begin)?;
-                    for strokes in &words {
-                        sink(v, Event::Strokes(strokes))?;
+                    for (slot, strokes) in slots.iter().zip(&words) {
+                        sink(v, Event::Strokes(slot.page, strokes))?;
                     }
                     sink(v, Event::End)?;
                 }
@@ -610,8 +766,8 @@ impl Job<'_> {
                 for slots in self.chunks() {
                     let ink = self.write_block(&slots, v..v + 1)?;
                     for words in ink {
-                        for strokes in &words {
-                            sink(v, Event::Strokes(strokes))?;
+                        for (slot, strokes) in slots.iter().zip(&words) {
+                            sink(v, Event::Strokes(slot.page, strokes))?;
                         }
                     }
                 }
@@ -640,7 +796,14 @@ impl Job<'_> {
     fn chunks(&self) -> impl Iterator<Item = Vec<WordSlot>> + '_ {
         let layout = self.writer.layout();
         let block = self.measure.block(layout);
-        let mut words = place(layout, self.text, self.margin, self.margin, block);
+        let mut words = place(
+            layout,
+            self.text,
+            self.margin,
+            self.margin,
+            block,
+            self.lines_per_page,
+        );
         std::iter::from_fn(move || {
             let chunk: Vec<WordSlot> = words.by_ref().take(CHUNK_WORDS).collect();
             (!chunk.is_empty()).then_some(chunk)
@@ -648,17 +811,18 @@ impl Job<'_> {
     }
 }
 
-/// What a sink of written variants receives.
+/// What a sink of written variants receives, for one variant.
 enum Event<'a> {
     Begin,
-    Strokes(&'a [InkStroke]),
+    /// A word's strokes, in writing order, and its page.
+    Strokes(u64, &'a [InkStroke]),
     End,
 }
 
 fn layer_event<W: io::Write>(svg: &mut SvgWriter<W>, v: u64, event: Event<'_>) -> Result<()> {
     match event {
         Event::Begin => svg.begin_layer(&format!("variant {}", v + 1))?,
-        Event::Strokes(strokes) => strokes.iter().try_for_each(|s| svg.stroke(&s.points))?,
+        Event::Strokes(_, strokes) => strokes.iter().try_for_each(|s| svg.stroke(&s.points))?,
         Event::End => svg.end_layer()?,
     }
     Ok(())
@@ -689,7 +853,8 @@ fn progress_bar(total: u64) -> ProgressBar {
     bar
 }
 
-/// A flag raised by Ctrl-C: the run stops at the next chunk and removes its unfinished files.
+/// A flag raised by Ctrl-C (or a termination signal): the run stops at the next chunk and
+/// removes its unfinished files.
 fn interrupt_flag() -> Arc<AtomicBool> {
     let flag = Arc::new(AtomicBool::new(false));
     let raised = Arc::clone(&flag);

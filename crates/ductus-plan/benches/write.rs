@@ -42,7 +42,7 @@ fn fresh_text(chars: usize) -> String {
 }
 
 fn slots<'a>(layout: &'a Layout<'a>, text: &'a str) -> Vec<WordSlot> {
-    place(layout, text, 10.0, 10.0, 180.0).collect()
+    place(layout, text, 10.0, 10.0, 180.0, None).collect()
 }
 
 fn write(c: &mut Criterion) {

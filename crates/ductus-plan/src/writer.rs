@@ -33,6 +33,9 @@ pub const LEVELS_PER_SD: f64 = 2.0;
 /// Smoothness draws are clamped to this many standard deviations.
 const LEVEL_CLAMP: f64 = 2.0;
 
+/// How many smoothness levels there are: `2 · LEVEL_CLAMP · LEVELS_PER_SD + 1`.
+pub const LEVELS: u64 = 9;
+
 /// Correlation time of the target perturbations, seconds: about one sub-movement, so that
 /// neighbouring targets move together and a letter bends as a whole.
 pub const PERTURBATION_TIME: f64 = 1.0;
@@ -76,6 +79,8 @@ pub struct WordSlot {
     pub line_start: f64,
     /// Index of its line in the text (names the line's random stream).
     pub line: u64,
+    /// Index of its page (0 when the text is on one page).
+    pub page: u64,
     /// Index of the word in the text (names the word's random stream).
     pub index: u64,
 }
@@ -342,34 +347,41 @@ impl<'a> Writer<'a> {
     }
 }
 
-/// The words of `text` placed on a page: lines from [`Layout::paragraph`] for each paragraph,
+/// The words of `text` placed on pages: lines from [`Layout::paragraph`] for each paragraph,
 /// aligned within a block `block` mm wide whose left edge is at `left` and top at `top` (the
-/// first baseline is one ascent lower), indices counted from 0. Lazy: a book streams through.
+/// first baseline is one ascent lower), `lines_per_page` lines to a page (all on one page for
+/// `None`), indices counted from 0. Lazy: a book streams through.
 pub fn place<'t>(
     layout: &'t Layout<'t>,
     text: &'t str,
     left: f64,
     top: f64,
     block: f64,
+    lines_per_page: Option<u64>,
 ) -> impl Iterator<Item = WordSlot> + 't {
     let align = layout.options().align;
     let first = top + layout.ascent();
     let line_height = layout.line_height();
+    let per_page = lines_per_page.unwrap_or(u64::MAX).max(1);
     paragraphs(text)
         .flat_map(|p| layout.paragraph(p))
         .enumerate()
         .flat_map(move |(line, l)| {
+            let line = line as u64;
             let start = left + l.offset(align, block);
-            let baseline = first + line as f64 * line_height;
-            l.words.into_iter().map(move |w| (line, start, baseline, w))
+            let baseline = first + (line % per_page) as f64 * line_height;
+            l.words
+                .into_iter()
+                .map(move |w| (line, line / per_page, start, baseline, w))
         })
         .enumerate()
-        .map(|(index, (line, start, baseline, w))| WordSlot {
+        .map(|(index, (line, page, start, baseline, w))| WordSlot {
             chars: w.chars,
             x: start + w.x,
             baseline,
             line_start: start,
-            line: line as u64,
+            line,
+            page,
             index: index as u64,
         })
 }
@@ -406,6 +418,15 @@ impl Extent {
             .width
             .unwrap_or(self.widest)
             .max(self.widest)
+    }
+
+    /// Lines that fit on a page whose text block is `height` mm tall (at least one).
+    pub fn lines_per_page(layout: &Layout<'_>, height: f64) -> u64 {
+        let room = height - layout.ascent() - layout.descent();
+        if room <= 0.0 {
+            return 1;
+        }
+        (room / layout.line_height()).floor() as u64 + 1
     }
 
     /// Height from the block's top to the lowest descender of the last line, mm.

@@ -17,6 +17,7 @@ fn slots(words: &[&str]) -> Vec<WordSlot> {
             baseline: 20.0,
             line_start: 10.0,
             line: 0,
+            page: 0,
             index: i as u64,
         })
         .collect()
@@ -265,4 +266,25 @@ fn bad_knobs_and_missing_letters_are_errors() {
     let w = writer(&set, Variation::NONE, 0);
     let e = w.write_block(&slots(&["naïve"]), 0..1).unwrap_err();
     assert!(e.to_string().contains("'ï'"), "{e}");
+}
+
+/// A variant's smoothness is one of `LEVELS` levels (so that variants share backward passes),
+/// spread as a normal law rounded to half standard deviations: about 20 % of the variants at the
+/// middle level, every level in use over many variants.
+#[test]
+fn smoothness_levels_are_few_and_spread() {
+    let set = scripts();
+    let w = writer(&set, Variation::from_neatness(0.0).unwrap(), 2);
+    let levels: Vec<i32> = (0..4000).map(|v| w.hand(v).level).collect();
+    let mut distinct = levels.clone();
+    distinct.sort_unstable();
+    distinct.dedup();
+    assert_eq!(distinct, (-4..=4).collect::<Vec<_>>());
+    assert_eq!(distinct.len() as u64, crate::writer::LEVELS);
+    let middle = levels.iter().filter(|&&l| l == 0).count() as f64 / 4000.0;
+    // P(|z| < 0.25) = 0.197 for a standard normal: level 0 is z·2 rounded to 0.
+    assert!((middle - 0.197).abs() < 0.03, "{middle}");
+    // Without the knob every variant has the middle level.
+    let neat = writer(&set, Variation::NONE, 2);
+    assert!((0..100).all(|v| neat.hand(v).level == 0));
 }

@@ -1,0 +1,26 @@
+#!/usr/bin/env bash
+# Regenerates the handwriting pictures of README.md and docs/ with the release binary:
+#   docs/images/make.sh
+# Every picture is a plain `ductus write` run on the embedded glyph sets (seeded: the same files
+# come out every time).
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+cargo build --release --quiet -p ductus-cli
+ductus=target/release/ductus
+out=docs/images
+
+three=$'Sphinx of black quartz, judge my vow.\nSphinx of black quartz, judge my vow.\nSphinx of black quartz, judge my vow.'
+
+# The README's main command.
+$ductus write "hello world" -o $out/hello.svg
+# The same sentence three times on one page: every word draws from its own random stream.
+for set in scripts readability; do
+    $ductus write "$three" --glyphs $set -o $out/$set-default.svg
+    $ductus write "$three" --glyphs $set --neatness 0.2 -o $out/$set-messy.svg
+done
+# Eight variants of one line on top of each other (one Inkscape layer each): the spread of the
+# handwriting's distribution at the default neatness.
+$ductus write "handwriting by optimal control" -k 8 --stroke-width 0.15 -o $out/scripts-variants.svg
+# A paragraph wrapped at 120 mm, centred.
+$ductus write "Letters are joined into words by the optimal control itself: the motor plans of consecutive letters are concatenated, and the pen's movement through them makes the ligatures." \
+    --width 120 --align center -o $out/paragraph.svg
