@@ -54,7 +54,7 @@ pub use model::{
     Target, VERSION, VelocityTarget,
 };
 pub use solve::{Motion, StrokeProblem, stroke_problem};
-pub use word::{Join, WordPlan, WordStroke, word_plan};
+pub use word::{Join, WordPlan, WordStroke, auto_join_distance, word_plan};
 pub use writer::{Extent, Hand, InkStroke, PreparedWord, WordSlot, WriteOptions, Writer, place};
 
 #[cfg(test)]

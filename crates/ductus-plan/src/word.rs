@@ -11,16 +11,28 @@ use crate::{Error, Result};
 /// larger one.
 pub const JOIN_DISTANCE: f64 = 0.25;
 
+/// Between two letters of a script (a set most of whose lower-case pairs meet within
+/// [`JOIN_DISTANCE`]), [`Join::Auto`] keeps the pen down up to this gap (em): the connection
+/// from a Hershey `o`'s hook to the next letter is 0.28 em; gaps beyond it (0.66 em into a `d`
+/// drawn from its ascender) are lifts.
+pub const SCRIPT_JOIN_DISTANCE: f64 = 0.5;
+
+/// Fraction of lower-case pairs meeting within [`JOIN_DISTANCE`] from which a set is a script
+/// (84 % for Hershey scripts, 10 % for the print EMS Readability).
+const SCRIPT_PAIRS: f64 = 0.5;
+
 /// Shortest time the pen takes for a join, in steps of the set's `dt`.
 const MIN_JOIN_STEPS: f64 = 3.0;
 
 /// Which strokes of a word are joined into one pen-down movement.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub enum Join {
-    /// Join consecutive main strokes whose exit and entry are within [`JOIN_DISTANCE`], within a
-    /// letter or between letters (alphabetic characters).
+    /// [`Join::Within`] the set's [`auto_join_distance`].
     #[default]
     Auto,
+    /// Join consecutive main strokes whose exit and entry are within this many em, within a
+    /// letter or between letters (alphabetic characters).
+    Within(f64),
     /// Join every main stroke of the word into one.
     Always,
     /// Keep every stroke of every glyph on its own.
@@ -72,6 +84,10 @@ pub fn word_plan(
     if !missing.is_empty() {
         return Err(Error::MissingGlyphs { chars: missing });
     }
+    let join = match join {
+        Join::Auto => Join::Within(auto_join_distance(set)),
+        other => other,
+    };
     let em = set.units_per_em;
     let mut body: Vec<WordStroke> = Vec::new();
     let mut delayed: Vec<WordStroke> = Vec::new();
@@ -118,7 +134,9 @@ fn joins(join: Join, current: &WordStroke, next: &WordStroke, word: &[char], em:
     match join {
         Join::Never => false,
         Join::Always => true,
-        Join::Auto => {
+        // Resolved by `word_plan`.
+        Join::Auto => false,
+        Join::Within(limit) => {
             let (last, first) = (
                 current.letters.last().copied().unwrap_or(0),
                 next.letters[0],
@@ -126,9 +144,45 @@ fn joins(join: Join, current: &WordStroke, next: &WordStroke, word: &[char], em:
             let letters = last == first
                 || (word.get(last).is_some_and(|c| c.is_alphabetic())
                     && word.get(first).is_some_and(|c| c.is_alphabetic()));
-            letters
-                && distance(current.plan.exit.point, next.plan.entry.point) <= JOIN_DISTANCE * em
+            let limit = if last == first {
+                limit.min(JOIN_DISTANCE)
+            } else {
+                limit
+            };
+            letters && distance(current.plan.exit.point, next.plan.entry.point) <= limit * em
         }
+    }
+}
+
+/// The gap (em) up to which [`Join::Auto`] joins two letters of `set`: [`SCRIPT_JOIN_DISTANCE`]
+/// for a script, [`JOIN_DISTANCE`] otherwise. A set is a script when at least half of its
+/// lower-case pairs (a–z, where present) meet within [`JOIN_DISTANCE`], the exit of the first's
+/// last main stroke to the entry of the second's first.
+pub fn auto_join_distance(set: &GlyphSet) -> f64 {
+    let ends = |c: char| {
+        let glyph = set.glyphs.get(&c)?;
+        let main = || glyph.strokes.iter().filter(|s| s.kind == StrokeKind::Main);
+        Some((glyph, main().next()?.entry.point, main().last()?.exit.point))
+    };
+    let letters: Vec<_> = ('a'..='z').filter_map(|c| Some((c, ends(c)?))).collect();
+    if letters.len() < 2 {
+        return JOIN_DISTANCE;
+    }
+    let em = set.units_per_em;
+    let mut close = 0usize;
+    for (_, (glyph, _, exit)) in &letters {
+        for (b, (_, entry, _)) in &letters {
+            let x = glyph.advance + glyph.kerning.get(b).copied().unwrap_or(0.0);
+            if distance(*exit, [entry[0] + x, entry[1]]) <= JOIN_DISTANCE * em {
+                close += 1;
+            }
+        }
+    }
+    let pairs = (letters.len() * letters.len()) as f64;
+    if close as f64 >= SCRIPT_PAIRS * pairs {
+        SCRIPT_JOIN_DISTANCE
+    } else {
+        JOIN_DISTANCE
     }
 }
 

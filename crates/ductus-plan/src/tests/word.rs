@@ -137,3 +137,39 @@ fn punctuation_is_not_joined_to_letters() {
     let always = word_plan(&set, &chars("minimum."), Join::Always, 0.0).unwrap();
     assert_eq!(always.strokes[0].letters, (0..8).collect::<Vec<_>>());
 }
+
+/// The cursive set is a script (most lower-case pairs meet), the print set is not; in the
+/// script `Join::Auto` joins the 0.28 em gap from `o` to `g`, which the 0.25 em rule of print
+/// sets keeps apart.
+#[test]
+fn scripts_join_wider_gaps_than_print() {
+    let set = scripts();
+    assert_eq!(
+        crate::auto_join_distance(&set),
+        crate::word::SCRIPT_JOIN_DISTANCE
+    );
+    let dog = word_plan(&set, &chars("dog"), Join::Auto, 0.0).unwrap();
+    let main: Vec<&Vec<usize>> = dog
+        .strokes
+        .iter()
+        .filter(|s| s.plan.kind == crate::StrokeKind::Main)
+        .map(|s| &s.letters)
+        .collect();
+    assert!(
+        main.iter().any(|l| l.contains(&1) && l.contains(&2)),
+        "{main:?}"
+    );
+    // 0.25 em keeps them apart.
+    let strict = word_plan(&set, &chars("dog"), Join::Within(0.25), 0.0).unwrap();
+    assert!(strict.strokes.len() > dog.strokes.len());
+
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../glyphs/ems-readability.json"
+    );
+    let print = GlyphSet::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
+    assert_eq!(
+        crate::auto_join_distance(&print),
+        crate::word::JOIN_DISTANCE
+    );
+}
