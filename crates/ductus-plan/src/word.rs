@@ -162,7 +162,11 @@ pub fn auto_join_distance(set: &GlyphSet) -> f64 {
     let ends = |c: char| {
         let glyph = set.glyphs.get(&c)?;
         let main = || glyph.strokes.iter().filter(|s| s.kind == StrokeKind::Main);
-        Some((glyph, main().next()?.entry.point, main().last()?.exit.point))
+        Some((
+            glyph,
+            main().next()?.entry.point,
+            main().next_back()?.exit.point,
+        ))
     };
     let letters: Vec<_> = ('a'..='z').filter_map(|c| Some((c, ends(c)?))).collect();
     if letters.len() < 2 {

@@ -138,13 +138,13 @@ impl<'a> Writer<'a> {
     /// Checks the options and prepares the writer.
     pub fn new(layout: Layout<'a>, mut options: WriteOptions) -> Result<Self> {
         options.variation.validate()?;
-        if let Join::Within(limit) = options.join {
-            if !(limit.is_finite() && limit >= 0.0) {
-                return Err(Error::Option {
-                    name: "join distance",
-                    reason: format!("must be finite and non-negative, found {limit}"),
-                });
-            }
+        if let Join::Within(limit) = options.join
+            && !(limit.is_finite() && limit >= 0.0)
+        {
+            return Err(Error::Option {
+                name: "join distance",
+                reason: format!("must be finite and non-negative, found {limit}"),
+            });
         }
         // Resolved once for the set rather than for every word.
         if options.join == Join::Auto {
