@@ -8,7 +8,7 @@
 
 use std::collections::BTreeSet;
 use std::fs::File;
-use std::io::{self, BufWriter, IsTerminal, Read};
+use std::io::{self, BufWriter, IsTerminal};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -520,8 +520,8 @@ fn read_text(args: &WriteArgs) -> Result<(String, String)> {
             if input.is_none() && stdin.is_terminal() {
                 bail!("no text: give it as an argument, with --input FILE, or on standard input");
             }
-            let bytes = read_to_limit(stdin.lock().take(u64::MAX), MAX_TEXT_BYTES, "a text")
-                .context("standard input")?;
+            let bytes =
+                read_to_limit(stdin.lock(), MAX_TEXT_BYTES, "a text").context("standard input")?;
             ("standard input".to_owned(), bytes)
         }
     };
