@@ -40,6 +40,12 @@ pub const LEVELS: u64 = 9;
 /// neighbouring targets move together and a letter bends as a whole.
 pub const PERTURBATION_TIME: f64 = 1.0;
 
+/// Largest standard deviation (em) along an ellipse used for its mean's perturbation. The long
+/// ellipses of straight runs (0.2 em by default) let the pen pass without slowing down; moved by
+/// their full spread, their means would leave the ends of short strokes and pull the pen past
+/// them (a tail, then a retrace).
+pub const ALONG_LIMIT: f64 = 0.05;
+
 /// Stream names of [`seeded_rng`] paths: `[variant, stream, index]`.
 const HAND_STREAM: u64 = 0;
 const LINE_STREAM: u64 = 1;
@@ -271,6 +277,7 @@ impl<'a> Writer<'a> {
                         ];
                     }
                     let [c, s, a, b] = prepared.axes[t];
+                    let a = a.min(ALONG_LIMIT * em);
                     let (along, across) = (v.targets * a * z[0], v.targets * b * z[1]);
                     let letter = prepared.stroke.target_letters[t];
                     let shift = shifts.get(letter).copied().unwrap_or(0.0);
