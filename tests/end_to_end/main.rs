@@ -2,6 +2,7 @@
 
 mod bench;
 mod glyphs;
+mod ocr;
 mod plan;
 mod trajectory;
 
