@@ -424,13 +424,14 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         other => other,
     };
 
+    if args.jobs == Some(0) {
+        bail!("--jobs 0: give at least one thread");
+    }
+    // 0: rayon's default, one thread per core.
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()
         .context("cannot start the worker threads")?;
-    if args.jobs == Some(0) {
-        bail!("--jobs 0: give at least one thread");
-    }
     let interrupted = interrupt_flag();
     let job = Job {
         writer: &writer,

@@ -329,22 +329,22 @@ impl<'a> Writer<'a> {
         variants: Range<u64>,
     ) -> Result<Vec<Vec<Vec<InkStroke>>>> {
         let hands: Vec<Hand> = variants.clone().map(|v| self.hand(v)).collect();
+        // Each distinct (word, level), in order of first use, and where it is in `keys`.
         let mut keys: Vec<(&[char], i32)> = Vec::new();
-        let mut seen: HashMap<(&[char], i32), ()> = HashMap::new();
+        let mut index: HashMap<(&[char], i32), usize> = HashMap::new();
         for hand in &hands {
             for word in words {
                 let key = (word.chars.as_slice(), hand.level);
-                if seen.insert(key, ()).is_none() {
+                index.entry(key).or_insert_with(|| {
                     keys.push(key);
-                }
+                    keys.len() - 1
+                });
             }
         }
         let prepared: Vec<PreparedWord> = keys
             .par_iter()
             .map(|(chars, level)| self.prepare(chars, *level))
             .collect::<Result<_>>()?;
-        let cache: HashMap<(&[char], i32), &PreparedWord> =
-            keys.iter().copied().zip(prepared.iter()).collect();
         let jobs: Vec<(usize, usize)> = (0..hands.len())
             .flat_map(|v| (0..words.len()).map(move |w| (v, w)))
             .collect();
@@ -353,7 +353,7 @@ impl<'a> Writer<'a> {
             .map(|&(v, w)| {
                 let hand = &hands[v];
                 let word = &words[w];
-                let prepared = cache[&(word.chars.as_slice(), hand.level)];
+                let prepared = &prepared[index[&(word.chars.as_slice(), hand.level)]];
                 self.write_word(prepared, word, variants.start + v as u64, hand)
             })
             .collect::<Result<_>>()?;
