@@ -43,6 +43,24 @@ pub const BAR_CROSS_MARGIN: f64 = 0.1;
 /// hanging from the middle of its bar is not crossed).
 pub const STEM_END_MARGIN: f64 = 0.05;
 
+/// Cross rule: in a glyph of exactly two strokes, each at most this many x-heights tall (a
+/// lower-case x, not a capital X or a '+' of the full height) ...
+pub const CROSS_MAX_HEIGHT_XH: f64 = 1.3;
+
+/// ... that cross each other at least this fraction of each one's length from its ends (an x,
+/// not a 'v' or a 'k' whose strokes meet at an end), the crossing stroke is written after the
+/// word: the straighter of the two (the body of a cursive x is its curved, joining stroke), or,
+/// for two equally straight ones, the one rising to the right (the '/' of a print x), provided
+/// it is a diagonal (not the bar of a '+').
+pub const CROSS_MARGIN: f64 = 0.2;
+
+/// Straightness (chord over length) within which two strokes count as equally straight.
+const CROSS_STRAIGHTNESS_TIE: f64 = 0.02;
+
+/// The crossing stroke is a diagonal: its chord lies between these angles from the horizontal
+/// (degrees), which leaves out the bars of a '+'.
+const CROSS_DIAGONAL_DEG: (f64, f64) = (25.0, 75.0);
+
 /// Points per curve segment when curves are flattened for the crossing test: crossings are
 /// judged with margins of a tenth of a stroke, so a coarse polyline suffices.
 const CROSS_SAMPLES_PER_CURVE: usize = 16;
@@ -55,7 +73,9 @@ const CROSS_SAMPLES_PER_CURVE: usize = 16;
 ///   [`MARK_DOMINANCE`] times its size; or
 /// - a **bar** (t, f, ŧ, đ): flat ([`BAR_MAX_FLATNESS`]), narrow ([`BAR_MAX_WIDTH_XH`]), and
 ///   crossing a stroke [`BAR_STEM_RATIO`] times taller than the bar is wide, away from the
-///   bar's and the stem's ends ([`BAR_CROSS_MARGIN`], [`STEM_END_MARGIN`]).
+///   bar's and the stem's ends ([`BAR_CROSS_MARGIN`], [`STEM_END_MARGIN`]); or
+/// - the **crossing stroke of an x**: one of exactly two strokes of at most
+///   [`CROSS_MAX_HEIGHT_XH`] that cross in their middles ([`CROSS_MARGIN`]).
 ///
 /// Everything else is main, and so is every stroke of a glyph with more than
 /// [`MAX_RULE_PIECES`] strokes. Punctuation follows from the same rules: the dot of '!' or '?' sits on
@@ -73,6 +93,9 @@ pub(super) fn classify(pieces: &[Piece], scale: &Scale) -> Vec<StrokeKind> {
         if is_mark(i, &boxes, scale) || is_bar(i, pieces, &boxes, scale) {
             kinds[i] = StrokeKind::Delayed;
         }
+    }
+    if let Some(i) = crossing_stroke(pieces, &boxes, scale) {
+        kinds[i] = StrokeKind::Delayed;
     }
     if kinds.iter().all(|k| *k == StrokeKind::Delayed) {
         let largest = (0..pieces.len())
@@ -119,6 +142,44 @@ fn is_bar(i: usize, pieces: &[Piece], boxes: &[Rect], scale: &Scale) -> bool {
     })
 }
 
+/// The cross rule of [`classify`]: which of an x's two strokes is written after the word.
+fn crossing_stroke(pieces: &[Piece], boxes: &[Rect], scale: &Scale) -> Option<usize> {
+    if pieces.len() != 2
+        || boxes
+            .iter()
+            .any(|b| b.height() > CROSS_MAX_HEIGHT_XH * scale.x_height || size(b) <= scale.eps)
+    {
+        return None;
+    }
+    let (a, b) = (Polyline::new(&pieces[0]), Polyline::new(&pieces[1]));
+    if !a.crosses_with(&b, CROSS_MARGIN, CROSS_MARGIN) {
+        return None;
+    }
+    let straightness = |p: &Polyline| {
+        let chord = p.points[0].distance(p.points[p.points.len() - 1]);
+        chord / p.total()
+    };
+    let (sa, sb) = (straightness(&a), straightness(&b));
+    let chosen = if (sa - sb).abs() > CROSS_STRAIGHTNESS_TIE {
+        if sa > sb { 0 } else { 1 }
+    } else {
+        let rises = |p: &Piece| {
+            let d = p.end() - p.start();
+            d.x * d.y > 0.0
+        };
+        if rises(&pieces[1]) || !rises(&pieces[0]) {
+            1
+        } else {
+            0
+        }
+    };
+    let d = pieces[chosen].end() - pieces[chosen].start();
+    let angle = d.y.abs().atan2(d.x.abs()).to_degrees();
+    (CROSS_DIAGONAL_DEG.0..=CROSS_DIAGONAL_DEG.1)
+        .contains(&angle)
+        .then_some(chosen)
+}
+
 /// A stroke flattened to points with their arc length from the start.
 struct Polyline {
     points: Vec<Point>,
@@ -155,6 +216,12 @@ impl Polyline {
 
     /// Whether `self` (the bar) crosses `stem` away from the ends of both.
     fn crosses(&self, stem: &Polyline) -> bool {
+        self.crosses_with(stem, BAR_CROSS_MARGIN, STEM_END_MARGIN)
+    }
+
+    /// Whether `self` crosses `other` at least `own` of its length from its ends and `others`
+    /// of the other's from its ends.
+    fn crosses_with(&self, stem: &Polyline, own: f64, others: f64) -> bool {
         let (bar_total, stem_total) = (self.total(), stem.total());
         if bar_total <= 0.0 || stem_total <= 0.0 {
             return false;
@@ -171,8 +238,8 @@ impl Polyline {
                 };
                 let along_bar = lerp(self.lengths[a - 1], self.lengths[a], u) / bar_total;
                 let along_stem = lerp(stem.lengths[b - 1], stem.lengths[b], v) / stem_total;
-                if (BAR_CROSS_MARGIN..=1.0 - BAR_CROSS_MARGIN).contains(&along_bar)
-                    && (STEM_END_MARGIN..=1.0 - STEM_END_MARGIN).contains(&along_stem)
+                if (own..=1.0 - own).contains(&along_bar)
+                    && (others..=1.0 - others).contains(&along_stem)
                 {
                     return true;
                 }

@@ -277,10 +277,12 @@ fn letter_x() -> Vec<BezPath> {
     ]
 }
 
+/// The two diagonals of an x: the backslash is the body, the '/' crosses it in the middle and is
+/// written after the word (the cross rule); each is drawn down.
 #[test]
 fn x_diagonals_top_left_first_each_drawn_down() {
     let out = strokes(letter_x());
-    assert_eq!(kinds(&out), [StrokeKind::Main; 2]);
+    assert_eq!(kinds(&out), [StrokeKind::Main, StrokeKind::Delayed]);
     assert_point(out[0].entry, (0.0, 500.0));
     assert_dir(out[0].entry_tangent, (400.0, -500.0));
     assert_point(out[1].entry, (400.0, 500.0));
@@ -516,6 +518,30 @@ fn acute_accent_is_delayed_and_drawn_down() {
     assert_eq!(kinds(&out), [StrokeKind::Main, StrokeKind::Delayed]);
     assert_point(out[0].entry, (0.0, 250.0));
     assert_point(out[1].entry, (300.0, 750.0));
+}
+
+/// A cursive x: a curved body and a straight crossing diagonal, given first; a 'v' whose strokes
+/// meet at an end is not crossed; a capital X (taller than the rule's limit) keeps both.
+#[test]
+fn the_crossing_stroke_of_an_x_is_delayed() {
+    let mut body = BezPath::new();
+    body.move_to((0.0, 300.0));
+    body.curve_to((150.0, 550.0), (250.0, -50.0), (450.0, 200.0));
+    let cross = polyline(&[(50.0, 0.0), (400.0, 500.0)]);
+    let out = strokes(vec![cross.clone(), body.clone()]);
+    assert_eq!(kinds(&out), [StrokeKind::Main, StrokeKind::Delayed]);
+    assert_point(out[1].entry, (400.0, 500.0));
+    let v = strokes(vec![
+        polyline(&[(0.0, 500.0), (200.0, 0.0)]),
+        polyline(&[(200.0, 0.0), (400.0, 500.0)]),
+    ]);
+    assert_eq!(kinds(&v).len(), v.len());
+    assert!(kinds(&v).iter().all(|k| *k == StrokeKind::Main));
+    let capital = strokes(vec![
+        polyline(&[(0.0, 0.0), (500.0, 700.0)]),
+        polyline(&[(500.0, 0.0), (0.0, 700.0)]),
+    ]);
+    assert_eq!(kinds(&capital), [StrokeKind::Main; 2]);
 }
 
 #[test]
