@@ -49,6 +49,7 @@ fn test_set() -> GlyphSet {
         },
         glyphs: BTreeMap::new(),
         kerning: BTreeMap::new(),
+        filled: false,
     };
     let options = FitOptions::default();
     let mut set = fit_source(&source, Some(&[][..]), &options).unwrap().set;

@@ -88,7 +88,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     let start = Instant::now();
     let shown = args.source.display().to_string();
     let source = load_source(&args.source, args.face, &args.variations).context(shown.clone())?;
-    if source.format == SourceFormat::OpenType && mostly_closed(&source) {
+    if source.filled {
         eprintln!(
             "note: {shown}: filled outlines are traced as-is (each contour is taken as a pen path)"
         );
@@ -165,20 +165,6 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     }
     eprintln!("{}", summary(&fit, start));
     Ok(())
-}
-
-/// Whether most paths of the source are closed contours: a filled-outline font rather than a
-/// single-line one (whose strokes the reader gives as open paths).
-fn mostly_closed(source: &GlyphSource) -> bool {
-    let (mut closed, mut open) = (0usize, 0usize);
-    for path in source.glyphs.values().flat_map(|g| &g.paths) {
-        if matches!(path.elements().last(), Some(kurbo::PathEl::ClosePath)) {
-            closed += 1;
-        } else {
-            open += 1;
-        }
-    }
-    closed > open
 }
 
 /// Whether `a` names the existing file `b` (so that an output never replaces its source).

@@ -333,6 +333,7 @@ mod tests {
                 ('<', glyph(vec![])),
             ]),
             kerning: BTreeMap::new(),
+            filled: false,
         };
         let pen = |path: &BezPath, kind| {
             let first = path.segments().next().unwrap();

@@ -56,6 +56,10 @@ pub struct GlyphSource {
     pub glyphs: BTreeMap<char, SourceGlyph>,
     /// Pair kerning in font units (added to the first glyph's advance), where the source has it.
     pub kerning: BTreeMap<(char, char), f64>,
+    /// Whether the glyphs' paths are the outlines of filled shapes (a filled TrueType/OpenType
+    /// font) rather than pen paths: their pen paths are then the centerlines of the filled
+    /// regions.
+    pub filled: bool,
 }
 
 impl GlyphSource {

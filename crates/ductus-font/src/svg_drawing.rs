@@ -132,6 +132,7 @@ pub fn read(text: &str) -> Result<GlyphSource> {
         metrics,
         glyphs,
         kerning: BTreeMap::new(),
+        filled: false,
     })
 }
 

@@ -98,6 +98,7 @@ pub fn read(text: &str) -> Result<GlyphSource> {
         metrics,
         glyphs,
         kerning,
+        filled: false,
     })
 }
 

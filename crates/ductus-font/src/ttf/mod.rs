@@ -68,7 +68,7 @@ pub fn read(data: &[u8], options: &Options) -> Result<GlyphSource> {
     let mut face = parse_face(data, options.index)?;
     apply_variations(&mut face, &options.variations)?;
     let cmap = character_map(&face)?;
-    let glyphs = glyphs(&face, &cmap)?;
+    let (glyphs, filled) = glyphs(&face, &cmap)?;
     let kerning = kerning::kerning(&face, &cmap)
         .into_iter()
         .filter(|((l, r), _)| glyphs.contains_key(l) && glyphs.contains_key(r))
@@ -80,12 +80,17 @@ pub fn read(data: &[u8], options: &Options) -> Result<GlyphSource> {
         metrics: metrics(&face),
         glyphs,
         kerning,
+        filled,
     })
 }
 
-/// The glyph of every mapped character; characters whose outline is refused are left out.
-fn glyphs(face: &Face<'_>, cmap: &BTreeMap<char, GlyphId>) -> Result<BTreeMap<char, SourceGlyph>> {
-    let paths = glyph_paths(face, cmap);
+/// The glyph of every mapped character (characters whose outline is refused are left out), and
+/// whether they are filled outlines rather than a single-line font's pen paths.
+fn glyphs(
+    face: &Face<'_>,
+    cmap: &BTreeMap<char, GlyphId>,
+) -> Result<(BTreeMap<char, SourceGlyph>, bool)> {
+    let (paths, single_line) = glyph_paths(face, cmap);
     let names = glyph_names::GlyphNames::new(face);
     let mut glyphs = BTreeMap::new();
     for (&c, &id) in cmap {
@@ -112,12 +117,16 @@ fn glyphs(face: &Face<'_>, cmap: &BTreeMap<char, GlyphId>) -> Result<BTreeMap<ch
             ),
         });
     }
-    Ok(glyphs)
+    Ok((glyphs, !single_line))
 }
 
 /// The paths of every mapped glyph that could be read, each glyph once: its contours as they
-/// are in a filled font, its pen paths in a single-line font.
-fn glyph_paths(face: &Face<'_>, cmap: &BTreeMap<char, GlyphId>) -> BTreeMap<GlyphId, Vec<BezPath>> {
+/// are in a filled font, its pen paths in a single-line font; and whether the font is a
+/// single-line one.
+fn glyph_paths(
+    face: &Face<'_>,
+    cmap: &BTreeMap<char, GlyphId>,
+) -> (BTreeMap<GlyphId, Vec<BezPath>>, bool) {
     let units_per_em = f64::from(face.units_per_em());
     let mut outlines = BTreeMap::new();
     for &id in cmap.values() {
@@ -127,14 +136,15 @@ fn glyph_paths(face: &Face<'_>, cmap: &BTreeMap<char, GlyphId>) -> BTreeMap<Glyp
             entry.insert(contours);
         }
     }
-    if is_single_line(&outlines, units_per_em) {
+    let single_line = is_single_line(&outlines, units_per_em);
+    if single_line {
         for contours in outlines.values_mut() {
             for contour in contours.iter_mut() {
                 *contour = single_line::pen_path(contour, units_per_em);
             }
         }
     }
-    outlines
+    (outlines, single_line)
 }
 
 /// Parses face `index` of a font or collection.

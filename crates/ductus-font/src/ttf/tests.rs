@@ -476,3 +476,18 @@ fn variable_truetype_gvar_hvar_and_gpos_deltas() {
     let (_, quads, cubics) = segment_kinds(glyph(&font, 'o'));
     assert!(quads > 0 && cubics == 0, "glyf outlines are quadratic");
 }
+
+/// Filled fonts say so (their pen paths are the centerlines of their outlines); single-line fonts
+/// stored as outlines do not.
+#[test]
+fn filled_fonts_are_marked_filled() {
+    for (name, filled) in [
+        ("outline/DancingScript-Regular.otf", true),
+        ("outline/Ecolier-court.ttf", true),
+        ("outline/DejaVuSans.ttf", true),
+        ("outline/SingleLine-Double.ttf", false),
+        ("outline/SingleLine-Open.ttf", false),
+    ] {
+        assert_eq!(read_font(name).filled, filled, "{name}");
+    }
+}
