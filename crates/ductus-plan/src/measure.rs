@@ -213,6 +213,183 @@ impl PowerLawFit {
     }
 }
 
+/// A similarity transform of the plane: `p ↦ scale · R(angle) · p + translation`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Similarity {
+    /// Uniform scale.
+    pub scale: f64,
+    /// Rotation, radians, counter-clockwise.
+    pub angle: f64,
+    /// Translation, applied after scaling and rotating.
+    pub translation: kurbo::Vec2,
+}
+
+impl Similarity {
+    /// The identity.
+    pub const IDENTITY: Similarity = Similarity {
+        scale: 1.0,
+        angle: 0.0,
+        translation: kurbo::Vec2::ZERO,
+    };
+
+    /// The image of `p`.
+    pub fn apply(&self, p: Point) -> Point {
+        let (s, c) = self.angle.sin_cos();
+        Point::new(
+            self.scale * (c * p.x - s * p.y) + self.translation.x,
+            self.scale * (s * p.x + c * p.y) + self.translation.y,
+        )
+    }
+}
+
+/// Iterations of [`fit_similarity`] at most, from each start.
+const SIMILARITY_ITERATIONS: usize = 100;
+
+/// Starting rotations of [`fit_similarity`] (radians): closest-point iterations find the nearest
+/// local optimum, and a tilt of a few tenths of a radian is already far for them.
+const SIMILARITY_STARTS: [f64; 5] = [-0.5, -0.25, 0.0, 0.25, 0.5];
+
+/// The similarity that best maps the drawing `moving` onto `fixed` (both point samples of a
+/// drawing): iterative closest points, each step the least-squares similarity (Umeyama's closed
+/// form) between every point and its nearest neighbour in the other set, both ways, started from
+/// matching centroids and spreads at a few rotations ([`SIMILARITY_STARTS`]); the best result
+/// (least mean squared distance) wins. The symmetric correspondences keep a part of one drawing
+/// from collapsing onto a part of the other.
+pub fn fit_similarity(moving: &[Point], fixed: &[Point]) -> Similarity {
+    if moving.is_empty() || fixed.is_empty() {
+        return Similarity::IDENTITY;
+    }
+    SIMILARITY_STARTS
+        .iter()
+        .map(|&angle| closest_points(moving, fixed, angle))
+        .min_by(|a, b| a.1.total_cmp(&b.1))
+        .map_or(Similarity::IDENTITY, |(t, _)| t)
+}
+
+/// Closest-point iterations from rotation `angle`: the similarity and its mean squared distance.
+fn closest_points(moving: &[Point], fixed: &[Point], angle: f64) -> (Similarity, f64) {
+    let centroid = |ps: &[Point]| {
+        let n = ps.len() as f64;
+        let (x, y) = ps.iter().fold((0.0, 0.0), |(x, y), p| (x + p.x, y + p.y));
+        Point::new(x / n, y / n)
+    };
+    let spread = |ps: &[Point], c: Point| {
+        (ps.iter().map(|p| p.distance_squared(c)).sum::<f64>() / ps.len() as f64).sqrt()
+    };
+    let (cm, cf) = (centroid(moving), centroid(fixed));
+    let (sm, sf) = (spread(moving, cm), spread(fixed, cf));
+    let scale = if sm > 0.0 && sf > 0.0 { sf / sm } else { 1.0 };
+    let turned = Similarity {
+        scale,
+        angle,
+        translation: kurbo::Vec2::ZERO,
+    }
+    .apply(cm);
+    let mut t = Similarity {
+        scale,
+        angle,
+        translation: cf - turned,
+    };
+    let mut last = f64::INFINITY;
+    for _ in 0..SIMILARITY_ITERATIONS {
+        let moved: Vec<Point> = moving.iter().map(|&p| t.apply(p)).collect();
+        let mut pairs: Vec<(Point, Point)> = Vec::with_capacity(moving.len() + fixed.len());
+        let mut error = 0.0;
+        for (p, q) in moving.iter().zip(&moved) {
+            let (n, d) = nearest(*q, fixed);
+            pairs.push((*p, n));
+            error += d;
+        }
+        for f in fixed {
+            let (i, d) = nearest_index(*f, &moved);
+            pairs.push((moving[i], *f));
+            error += d;
+        }
+        t = umeyama(&pairs).unwrap_or(t);
+        if (last - error).abs() <= 1e-12 * last.max(1.0) {
+            break;
+        }
+        last = error;
+    }
+    let moved: Vec<Point> = moving.iter().map(|&p| t.apply(p)).collect();
+    let error = moved.iter().map(|&q| nearest(q, fixed).1).sum::<f64>()
+        + fixed
+            .iter()
+            .map(|&f| nearest_index(f, &moved).1)
+            .sum::<f64>();
+    (t, error / (moving.len() + fixed.len()) as f64)
+}
+
+/// The least-squares similarity mapping the first point of each pair onto the second.
+fn umeyama(pairs: &[(Point, Point)]) -> Option<Similarity> {
+    let n = pairs.len() as f64;
+    if pairs.is_empty() {
+        return None;
+    }
+    let (mut ax, mut ay, mut bx, mut by) = (0.0, 0.0, 0.0, 0.0);
+    for (a, b) in pairs {
+        ax += a.x;
+        ay += a.y;
+        bx += b.x;
+        by += b.y;
+    }
+    let (ca, cb) = (Point::new(ax / n, ay / n), Point::new(bx / n, by / n));
+    // Σ b'·a' (dot) and Σ a' × b' (cross) give the rotation; Σ |a'|² the scale.
+    let (mut dot, mut cross, mut var) = (0.0, 0.0, 0.0);
+    for (a, b) in pairs {
+        let (a, b) = (*a - ca, *b - cb);
+        dot += a.x * b.x + a.y * b.y;
+        cross += a.x * b.y - a.y * b.x;
+        var += a.hypot2();
+    }
+    if var <= 0.0 {
+        return None;
+    }
+    let angle = cross.atan2(dot);
+    let scale = dot.hypot(cross) / var;
+    let rotated = Similarity {
+        scale,
+        angle,
+        translation: kurbo::Vec2::ZERO,
+    }
+    .apply(ca);
+    Some(Similarity {
+        scale,
+        angle,
+        translation: cb - rotated,
+    })
+}
+
+fn nearest(p: Point, to: &[Point]) -> (Point, f64) {
+    let (i, d) = nearest_index(p, to);
+    (to[i], d)
+}
+
+fn nearest_index(p: Point, to: &[Point]) -> (usize, f64) {
+    let mut best = (0, f64::INFINITY);
+    for (i, q) in to.iter().enumerate() {
+        let d = p.distance_squared(*q);
+        if d < best.1 {
+            best = (i, d);
+        }
+    }
+    best
+}
+
+/// The symmetric Hausdorff distance between two point sets (infinite if either is empty).
+pub fn point_hausdorff(a: &[Point], b: &[Point]) -> f64 {
+    if a.is_empty() || b.is_empty() {
+        return f64::INFINITY;
+    }
+    let one_way = |from: &[Point], to: &[Point]| {
+        from.iter()
+            .map(|p| nearest_index(*p, to).1)
+            .fold(0.0, f64::max)
+            .sqrt()
+    };
+    one_way(a, b).max(one_way(b, a))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -280,5 +457,29 @@ mod tests {
             0.0,
         );
         assert!(flat.fit().is_none());
+    }
+
+    /// A drawing moved by a known similarity is mapped back onto itself: the fit recovers the
+    /// transform and leaves no distance.
+    #[test]
+    fn similarity_fit_recovers_a_known_transform() {
+        // An asymmetric drawing: an L with a dot.
+        let mut drawing: Vec<Point> = (0..=20).map(|i| Point::new(0.0, i as f64 * 0.05)).collect();
+        drawing.extend((1..=10).map(|i| Point::new(i as f64 * 0.05, 0.0)));
+        drawing.push(Point::new(0.4, 0.8));
+        let truth = Similarity {
+            scale: 1.3,
+            angle: 0.2,
+            translation: kurbo::Vec2::new(0.5, -0.25),
+        };
+        let moved: Vec<Point> = drawing.iter().map(|&p| truth.apply(p)).collect();
+        assert!(point_hausdorff(&drawing, &moved) > 0.3);
+        let fit = fit_similarity(&drawing, &moved);
+        assert!((fit.scale - 1.3).abs() < 1e-6, "{fit:?}");
+        assert!((fit.angle - 0.2).abs() < 1e-6, "{fit:?}");
+        let back: Vec<Point> = drawing.iter().map(|&p| fit.apply(p)).collect();
+        assert!(point_hausdorff(&back, &moved) < 1e-6);
+        assert_eq!(point_hausdorff(&[], &moved), f64::INFINITY);
+        assert_eq!(fit_similarity(&[], &moved), Similarity::IDENTITY);
     }
 }
