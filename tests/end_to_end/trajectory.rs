@@ -24,6 +24,7 @@ fn pen(path: BezPath, kind: StrokeKind) -> PenStroke {
         exit_tangent: Vec2::new(1.0, 0.0),
         path,
         kind,
+        width: None,
     }
 }
 

@@ -345,6 +345,7 @@ mod tests {
                 entry_tangent: Vec2::new(0.0, -1.0),
                 exit: last.eval(1.0),
                 exit_tangent: Vec2::new(1.0, 0.0),
+                width: None,
             }
         };
         use kurbo::ParamCurve;

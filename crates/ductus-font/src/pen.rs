@@ -104,6 +104,9 @@ pub struct PenStroke {
     pub exit: Point,
     /// Unit direction of travel at the exit.
     pub exit_tangent: Vec2,
+    /// The pen's width along the stroke (the median, font units), where the source gives one:
+    /// the stroke width of a filled outline whose centerline this is.
+    pub width: Option<f64>,
 }
 
 /// Lengths the rules are measured in, from the metrics.
@@ -276,5 +279,6 @@ fn to_stroke(piece: &Piece, kind: StrokeKind, scale: &Scale) -> PenStroke {
         entry_tangent: piece.entry_tangent(scale.eps),
         exit: piece.end(),
         exit_tangent: piece.exit_tangent(scale.eps),
+        width: None,
     }
 }

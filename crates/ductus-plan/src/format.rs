@@ -301,6 +301,9 @@ fn validate_stroke(path: &str, stroke: &StrokePlan, dynamics: &Dynamics) -> Resu
     finite_pair(&format!("{path}.entry.tangent"), stroke.entry.tangent)?;
     finite_pair(&format!("{path}.exit.point"), stroke.exit.point)?;
     finite_pair(&format!("{path}.exit.tangent"), stroke.exit.tangent)?;
+    if let Some(width) = stroke.width {
+        positive(&format!("{path}.width"), width)?;
+    }
     if stroke.targets.is_empty() {
         return invalid(
             format!("{path}.targets"),

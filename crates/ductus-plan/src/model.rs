@@ -99,6 +99,10 @@ pub struct StrokePlan {
     pub exit: Anchor,
     /// The targets in order; the pen starts at rest at the first one and ends at rest.
     pub targets: Vec<Target>,
+    /// The pen's width along the stroke (font units), where the source gives one: the median
+    /// stroke width of a filled outline the stroke is the centerline of.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub width: Option<f64>,
 }
 
 /// A point and a unit tangent.
@@ -248,6 +252,7 @@ impl GlyphPlan {
                             }),
                         })
                         .collect(),
+                    width: s.width.map(|w| w * k),
                 })
                 .collect(),
         }

@@ -230,5 +230,6 @@ fn translated(stroke: &StrokePlan, dx: f64) -> StrokePlan {
                 ..t.clone()
             })
             .collect(),
+        width: stroke.width,
     }
 }

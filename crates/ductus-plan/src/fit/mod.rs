@@ -214,6 +214,10 @@ pub fn fit_stroke(
         entry: anchors.0,
         exit: anchors.1,
         targets: fit.targets.iter().map(|t| t.scaled(em)).collect(),
+        width: stroke
+            .width
+            .filter(|w| w.is_finite() && *w > 0.0)
+            .map(|w| round(w, 1e3)),
     };
     Ok(StrokeFit {
         plan,
@@ -316,6 +320,7 @@ fn em_plan(targets: Vec<Target>) -> StrokePlan {
         entry: a,
         exit: a,
         targets,
+        width: None,
     }
 }
 

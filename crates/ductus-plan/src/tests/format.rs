@@ -26,6 +26,7 @@ pub(crate) fn small_set() -> GlyphSet {
         entry: anchor,
         exit: anchor,
         targets: vec![target(0.0, 0.0), target(100.0, 300.0), target(200.0, 0.0)],
+        width: Some(40.0),
     };
     let mut glyphs = BTreeMap::new();
     glyphs.insert(

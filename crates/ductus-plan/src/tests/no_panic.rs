@@ -31,6 +31,7 @@ fn stroke(points: &[(f64, f64)], closed: bool) -> PenStroke {
         entry_tangent: Vec2::new(1.0, 0.0),
         exit: last,
         exit_tangent: Vec2::new(1.0, 0.0),
+        width: None,
     }
 }
 
