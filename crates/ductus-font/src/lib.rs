@@ -6,6 +6,10 @@
 //! small marks (i/j dots, t bars, accents) as [`StrokeKind::Delayed`] and records where each stroke
 //! enters and leaves, for joining letters later.
 //!
+//! Filled fonts draw each stroke as an outline; [`centerlines`] recovers their pen paths (the
+//! medial axis of the filled region, split into strokes as a writer draws them, with the local
+//! stroke width).
+//!
 //! | Source | Reader |
 //! |---|---|
 //! | TrueType / OpenType (glyf or CFF/CFF2), TrueType collections, variable fonts | [`ttf::read`] |
@@ -19,6 +23,7 @@
 mod error;
 mod source;
 
+pub mod centerline;
 pub mod jhf;
 pub mod pen;
 pub mod svg_drawing;
@@ -30,6 +35,7 @@ mod corpus_tests;
 #[cfg(test)]
 mod test_support;
 
+pub use centerline::{Centerline, CenterlineError, CenterlineOptions, centerlines};
 pub use error::{Error, Result};
 pub use pen::{PenStroke, StrokeKind, pen_strokes};
 pub use source::{

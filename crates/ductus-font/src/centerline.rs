@@ -1,0 +1,432 @@
+//! Centerlines: the pen paths of a filled glyph outline.
+//!
+//! Most fonts draw a stroke as the filled region between its two sides. [`centerlines`] recovers
+//! what a pen would have followed: the centerlines (medial axis) of the filled region, split into
+//! strokes the way a writer draws them, with the local stroke width at every vertex. The result
+//! is in font units, y up, like the outline; the strokes are not yet ordered or oriented (that is
+//! [`pen_strokes`](crate::pen_strokes)' job once they are pen paths).
+//!
+//! # Method: a raster medial axis
+//!
+//! Real outlines overlap and intersect themselves (Ecolier draws every letter as overlapping
+//! pieces), so the method works on pixels, where a union is free and nothing is degenerate:
+//!
+//! 1. **Fill.** The paths are flattened (to [`FLATTEN_TOLERANCE_PX`]) and rasterised at
+//!    [`CenterlineOptions::resolution`] pixels per em (default [`DEFAULT_RESOLUTION`]) with a
+//!    [`MARGIN_PX`] border, sampling the **non-zero winding rule** at every pixel centre. Non-zero
+//!    filling is exactly how fonts are rendered, and it makes overlapping contours of the same
+//!    orientation one region: the union. Holes smaller than [`MIN_HOLE_EM`] square (slivers
+//!    where contours nearly touch) are filled.
+//! 2. **Distance.** The exact Euclidean distance from each inside pixel to the nearest outside
+//!    pixel (a column scan, then the Felzenszwalb–Huttenlocher lower envelope of parabolas along
+//!    the rows). The distance to the outline is that minus [`RADIUS_OFFSET_PX`]; the stroke
+//!    width is twice the distance to the outline.
+//! 3. **Skeleton.** Distance-ordered homotopic thinning: inside pixels are visited from the
+//!    outline inwards (by increasing distance, exactly), and a pixel is removed when that keeps
+//!    the topology (a *simple* pixel: 8-connected foreground, 4-connected background) and it is
+//!    not the end of a line. Removal in distance order leaves a one-pixel-wide, connected
+//!    skeleton on the ridge of the distance map: the medial axis, without the corner branches
+//!    parallel thinning grows (a line end is kept only where it is on the θ-medial axis,
+//!    [`MEDIAL_ANGLE_DEG`]). The skeleton is traced into a graph: nodes are line ends and
+//!    junctions (adjacent junction pixels are one node), edges the pixel chains between them,
+//!    and closed chains without a junction (an 'o') are cycles.
+//! 4. **Prune.** Branches from a junction to a free end that reach (to the outline) less than
+//!    [`CenterlineOptions::spur_factor`] × the stroke width at the junction are corner
+//!    artifacts and are removed, repeatedly; junctions joined by an edge shorter than
+//!    [`JUNCTION_MERGE_FACTOR`] × their mean width become one node (the skeleton of an 'x'
+//!    crossing is two 3-way junctions with a short edge between them: it becomes one 4-way
+//!    junction).
+//! 5. **Strokes.** At each junction the branches are paired by the smoothest continuation,
+//!    greedily best pair first, when the turn is below [`MAX_TURN_DEG`]; the directions are
+//!    measured between one and two junction radii out, where the skeleton is no longer bent by
+//!    the junction. Edges joined through paired branches form one stroke, an unpaired branch
+//!    ends its stroke at the junction, and every edge belongs to exactly one stroke: an 'x'
+//!    gives two strokes straight through, a 't' its stem and its bar. Through a junction a
+//!    stroke is bridged by a cubic that keeps the two branch directions, since the skeleton
+//!    inside a junction bends towards the other branches.
+//! 6. **Ends and output.** A free end that runs into a corner is cut back to where its
+//!    distance to the outline is the stroke's ([`END_CUT_RATIO`]).
+//!    Thinning stops about half a stroke width short of a stroke's end, so every free end is
+//!    extended along its end direction to the outline. The pixel chains are
+//!    smoothed by a moving average (radius [`SMOOTH_RADIUS_PX`], ends kept), simplified to
+//!    [`SIMPLIFY_TOLERANCE_PX`] (and widths to [`WIDTH_TOLERANCE_PX`]) and mapped back to
+//!    font units. A dot (an i's dot) whose skeleton
+//!    is a single pixel comes out as a one-point path (a `MoveTo` and a `LineTo` to the same
+//!    point).
+//!
+//! # Accuracy
+//!
+//! At the default 256 pixels per em, on shapes whose medial axis is known (bars, arcs, a ring,
+//! crossings, see the tests), every centerline vertex lies within about 0.5 % of the em of the
+//! true axis (one to two pixels, from the pixel grid and the raster outline), ends within about
+//! 1 % of the em of the true stroke ends, and widths along the middle of strokes within a few
+//! percent of the true width (half a pixel of the raster outline on each side). Errors scale
+//! with one over the resolution. Near junctions the distance measures the junction, not the
+//! stroke: widths there are larger (across a bridged junction they are interpolated between
+//! the branches). At an extended free end the vertex is on the outline and its width is 0.
+//!
+//! # Limits
+//!
+//! Never panics: non-finite coordinates, an image above [`MAX_PIXELS`] and an exceeded
+//! [`CenterlineOptions::time_limit`] are errors; degenerate, zero-area and self-intersecting
+//! outlines give their (possibly empty) centerlines.
+
+mod distance;
+mod graph;
+mod raster;
+mod stroke;
+#[cfg(test)]
+mod tests;
+mod thin;
+
+use std::time::{Duration, Instant};
+
+use kurbo::BezPath;
+
+/// Pixels per em of the raster by default: a stroke of a text font (0.08–0.15 em) is 20–40
+/// pixels wide, so a pixel is 0.4 % of the em and each glyph takes well under 2 ms.
+pub const DEFAULT_RESOLUTION: f64 = 256.0;
+
+/// Default [`CenterlineOptions::spur_factor`]: corner artifacts reach at most about 0.7 of
+/// the junction width (the corner of a square end), real branches of a letter much further.
+pub const DEFAULT_SPUR_FACTOR: f64 = 1.2;
+
+/// Most pixels a glyph's raster may have: 4096 × 4096, sixteen ems square at the default
+/// resolution (far beyond any glyph), about 100 MB of working memory at six bytes a pixel.
+pub const MAX_PIXELS: usize = 1 << 24;
+
+/// Empty pixels around the glyph's box, so that every inside pixel has an outside pixel beyond
+/// it and all its neighbours inside the image.
+pub const MARGIN_PX: usize = 3;
+
+/// Largest distance, in pixels, between a curve and the line segments it is flattened into.
+pub const FLATTEN_TOLERANCE_PX: f64 = 0.1;
+
+/// Holes (outside regions enclosed by the glyph) smaller in area than a square of this side
+/// (in ems) are filled: slivers where contours nearly touch. Real counters, even the eye of a
+/// bold 'e', are several times larger.
+pub const MIN_HOLE_EM: f64 = 0.02;
+
+/// Line ends survive thinning only where, seen from the end, its nearest outline point and a
+/// neighbour's are at least this many degrees apart (the θ-medial axis): 180° on the axis of a
+/// stroke, 180° − 2β on the bisector of a corner of angle 2β. So the axis runs into wedges
+/// sharper than 40° (tapering ends) but not towards wider corners (the corners of a square end).
+pub const MEDIAL_ANGLE_DEG: f64 = 140.0;
+
+/// A free end of the skeleton is cut back to the first point whose distance to the outline is
+/// this fraction of the stroke's half width next to the end: the branches of the medial axis
+/// into the corners of a square end are narrower than the stroke all along, and raster noise
+/// often keeps one of them (a hook).
+pub const END_CUT_RATIO: f64 = 0.9;
+
+/// Pixels from the centre of an inside pixel to the outline, less than the distance to the
+/// nearest outside pixel's centre: the outline lies on average half a pixel before that
+/// centre; the skeleton pixel being up to half a pixel off the axis takes a quarter back.
+pub const RADIUS_OFFSET_PX: f64 = 0.25;
+
+/// Junctions joined by an edge shorter than this times the mean of their widths are one
+/// junction (the two 3-way junctions of a crossing).
+pub const JUNCTION_MERGE_FACTOR: f64 = 1.0;
+
+/// Largest turn, in degrees, between the two branches at a junction for the pen to go straight
+/// through; branches that only continue each other at a sharper turn end their strokes there.
+pub const MAX_TURN_DEG: f64 = 60.0;
+
+/// Radius, in pixels, of the moving average that smooths the pixel chains (ends kept).
+pub const SMOOTH_RADIUS_PX: usize = 2;
+
+/// Largest distance, in pixels, between the smoothed chain and the simplified polyline.
+pub const SIMPLIFY_TOLERANCE_PX: f64 = 0.25;
+
+/// Largest difference, in pixels, between the smoothed widths and those interpolated along
+/// the simplified polyline.
+pub const WIDTH_TOLERANCE_PX: f64 = 1.0;
+
+/// One pen path recovered from a filled outline.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Centerline {
+    /// The centerline in font units, y up: a polyline (`MoveTo` then `LineTo`s), closed with
+    /// `ClosePath` when it is a loop. A dot is a `MoveTo` and a `LineTo` to the same point.
+    pub path: BezPath,
+    /// The local stroke width (twice the distance to the outline, font units) at each vertex
+    /// of `path` (its `MoveTo` and `LineTo` points, in order; `ClosePath` adds none).
+    pub widths: Vec<f64>,
+    /// Whether the path is a loop (closed with `ClosePath`).
+    pub closed: bool,
+}
+
+/// How [`centerlines`] rasterises and prunes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct CenterlineOptions {
+    /// Pixels per em of the raster ([`DEFAULT_RESOLUTION`]): accuracy and cost grow with it.
+    pub resolution: f64,
+    /// Branches from a junction to a free end reaching less than this times the stroke width
+    /// at the junction are removed ([`DEFAULT_SPUR_FACTOR`]).
+    pub spur_factor: f64,
+    /// Give up with [`CenterlineError::TimeLimit`] after this long (checked between stages
+    /// and while filling and thinning); no limit by default.
+    pub time_limit: Option<Duration>,
+}
+
+impl Default for CenterlineOptions {
+    fn default() -> Self {
+        CenterlineOptions {
+            resolution: DEFAULT_RESOLUTION,
+            spur_factor: DEFAULT_SPUR_FACTOR,
+            time_limit: None,
+        }
+    }
+}
+
+/// What can go wrong recovering centerlines.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum CenterlineError {
+    /// A coordinate of the outline is NaN or infinite.
+    #[error("path {path} of the outline has a non-finite coordinate")]
+    NonFinite {
+        /// Index of the path in the outline.
+        path: usize,
+    },
+    /// The units per em or an option is not usable.
+    #[error("{what} is {value}: {reason}")]
+    InvalidParameter {
+        /// Which parameter.
+        what: &'static str,
+        /// Its value.
+        value: f64,
+        /// What it must be.
+        reason: &'static str,
+    },
+    /// The glyph's raster would exceed [`MAX_PIXELS`].
+    #[error(
+        "the glyph needs a {width:.0} × {height:.0} pixel raster at this resolution, more than \
+         the limit of {limit} pixels (about 16 ems square at 256 pixels per em)"
+    )]
+    TooLarge {
+        /// Raster width in pixels (may be infinite for absurd coordinates).
+        width: f64,
+        /// Raster height in pixels.
+        height: f64,
+        /// [`MAX_PIXELS`].
+        limit: usize,
+    },
+    /// [`CenterlineOptions::time_limit`] was exceeded.
+    #[error("time limit of {limit:?} exceeded after {elapsed:?} ({stage})")]
+    TimeLimit {
+        /// Time spent when the clock was checked.
+        elapsed: Duration,
+        /// The limit.
+        limit: Duration,
+        /// The stage that was running or had just finished.
+        stage: &'static str,
+    },
+}
+
+/// The centerlines of a filled outline: one per stroke, as a writer would draw them.
+///
+/// `outline` is the glyph's contours in font units (any number of subpaths per path; open
+/// subpaths are closed for filling), filled with the non-zero rule. See the
+/// [module documentation](self) for the method and its accuracy.
+///
+/// ```
+/// use ductus_font::centerline::{CenterlineOptions, centerlines};
+/// use kurbo::{PathEl, Rect, Shape};
+///
+/// // A bar 600 units long and 100 wide: one stroke along its middle, 100 wide.
+/// let bar = Rect::new(100.0, 100.0, 700.0, 200.0).to_path(0.1);
+/// let lines = centerlines(&[bar], 1000.0, &CenterlineOptions::default())?;
+/// assert_eq!(lines.len(), 1);
+/// let ends: Vec<_> = lines[0].path.elements().iter().filter_map(PathEl::end_point).collect();
+/// let (first, last) = (ends[0], ends[ends.len() - 1]);
+/// assert!((first.x.min(last.x) - 100.0).abs() < 10.0 && (first.x.max(last.x) - 700.0).abs() < 10.0);
+/// assert!((first.y - 150.0).abs() < 10.0 && (last.y - 150.0).abs() < 10.0);
+/// let widest = lines[0].widths.iter().copied().fold(0.0, f64::max);
+/// assert!((widest - 100.0).abs() < 10.0);
+/// # Ok::<(), ductus_font::centerline::CenterlineError>(())
+/// ```
+///
+/// # Errors
+///
+/// [`CenterlineError::NonFinite`] for a NaN or infinite coordinate,
+/// [`CenterlineError::InvalidParameter`] for units per em, a resolution or a spur factor that
+/// is not a positive finite number, [`CenterlineError::TooLarge`] when the raster would exceed
+/// [`MAX_PIXELS`] and [`CenterlineError::TimeLimit`] when the time limit is exceeded. An empty
+/// outline (a space) gives no centerlines, not an error.
+pub fn centerlines(
+    outline: &[BezPath],
+    units_per_em: f64,
+    options: &CenterlineOptions,
+) -> Result<Vec<Centerline>, CenterlineError> {
+    centerlines_timed(outline, units_per_em, options).0
+}
+
+/// Time spent in each stage of one [`centerlines`] call.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub(crate) struct StageTimes {
+    /// Validation, flattening, filling and hole filling.
+    pub(crate) fill: Duration,
+    /// The distance transform.
+    pub(crate) distance: Duration,
+    /// Thinning.
+    pub(crate) skeleton: Duration,
+    /// Tracing, pruning, merging, pairing and output.
+    pub(crate) graph: Duration,
+}
+
+impl std::ops::AddAssign for StageTimes {
+    fn add_assign(&mut self, other: Self) {
+        self.fill += other.fill;
+        self.distance += other.distance;
+        self.skeleton += other.skeleton;
+        self.graph += other.graph;
+    }
+}
+
+/// [`centerlines`], with the time each stage took.
+pub(crate) fn centerlines_timed(
+    outline: &[BezPath],
+    units_per_em: f64,
+    options: &CenterlineOptions,
+) -> (Result<Vec<Centerline>, CenterlineError>, StageTimes) {
+    let mut times = StageTimes::default();
+    let result = run(outline, units_per_em, options, &mut times);
+    (result, times)
+}
+
+fn run(
+    outline: &[BezPath],
+    units_per_em: f64,
+    options: &CenterlineOptions,
+    times: &mut StageTimes,
+) -> Result<Vec<Centerline>, CenterlineError> {
+    let clock = Clock::new(options.time_limit);
+    check_parameter("units per em", units_per_em)?;
+    check_parameter("the resolution", options.resolution)?;
+    check_parameter("the spur factor", options.spur_factor)?;
+    let mut lap = Instant::now();
+    let mut split = |slot: &mut Duration| {
+        let now = Instant::now();
+        *slot += now - lap;
+        lap = now;
+    };
+
+    let Some(grid) = raster::grid(outline, units_per_em, options.resolution)? else {
+        return Ok(Vec::new());
+    };
+    let mut mask = raster::fill(outline, &grid, &clock)?;
+    let min_hole = MIN_HOLE_EM * options.resolution;
+    raster::fill_small_holes(&mut mask, grid.width, grid.height, min_hole * min_hole);
+    split(&mut times.fill);
+    clock.check("filling")?;
+    if !mask.iter().any(|&m| m != 0) {
+        return Ok(Vec::new());
+    }
+
+    let distances = distance::squared_distances(&mask, grid.width, grid.height);
+    split(&mut times.distance);
+    clock.check("the distance transform")?;
+
+    let skeleton = thin::skeleton(&mask, &distances, grid.width, &clock)?;
+    split(&mut times.skeleton);
+    clock.check("thinning")?;
+
+    let field = Field {
+        mask: &mask,
+        d2: &distances.d2,
+        width: grid.width,
+        height: grid.height,
+    };
+    let mut graph = graph::Graph::trace(&skeleton, &field);
+    clock.check("tracing")?;
+    graph.simplify(&field, options.spur_factor);
+    clock.check("pruning")?;
+    let lines = stroke::strokes(&graph, &field)
+        .into_iter()
+        .map(|line| line.to_font(&grid))
+        .collect();
+    split(&mut times.graph);
+    clock.check("pairing")?;
+    Ok(lines)
+}
+
+fn check_parameter(what: &'static str, value: f64) -> Result<(), CenterlineError> {
+    if value.is_finite() && value > 0.0 {
+        Ok(())
+    } else {
+        Err(CenterlineError::InvalidParameter {
+            what,
+            value,
+            reason: "it must be a positive finite number",
+        })
+    }
+}
+
+/// The time limit, checked between stages and inside the long loops.
+#[derive(Clone, Copy, Debug)]
+struct Clock {
+    start: Instant,
+    limit: Option<Duration>,
+}
+
+impl Clock {
+    fn new(limit: Option<Duration>) -> Self {
+        Clock {
+            start: Instant::now(),
+            limit,
+        }
+    }
+
+    fn check(&self, stage: &'static str) -> Result<(), CenterlineError> {
+        let Some(limit) = self.limit else {
+            return Ok(());
+        };
+        let elapsed = self.start.elapsed();
+        if elapsed > limit {
+            Err(CenterlineError::TimeLimit {
+                elapsed,
+                limit,
+                stage,
+            })
+        } else {
+            Ok(())
+        }
+    }
+}
+
+/// The filled region and its distance map, which the later stages look things up in.
+#[derive(Clone, Copy, Debug)]
+struct Field<'a> {
+    /// 1 for inside pixels, row-major, row 0 at the bottom.
+    mask: &'a [u8],
+    /// Squared distance (pixels²) from each pixel to the nearest outside pixel.
+    d2: &'a [u32],
+    width: usize,
+    height: usize,
+}
+
+impl Field<'_> {
+    /// Distance from the centre of pixel `index` to the outline, in pixels.
+    fn radius(&self, index: u32) -> f64 {
+        let d2 = self.d2.get(index as usize).copied().unwrap_or(0);
+        (f64::from(d2).sqrt() - RADIUS_OFFSET_PX).max(0.0)
+    }
+
+    /// Whether the pixel containing point `p` (pixel coordinates) is inside.
+    fn inside(&self, p: kurbo::Point) -> bool {
+        if !(p.x >= 0.0 && p.y >= 0.0) {
+            return false;
+        }
+        let (i, j) = (p.x as usize, p.y as usize);
+        i < self.width && j < self.height && self.mask[j * self.width + i] != 0
+    }
+
+    /// The centre of pixel `index`, in pixel coordinates.
+    fn centre(&self, index: u32) -> kurbo::Point {
+        let index = index as usize;
+        kurbo::Point::new(
+            (index % self.width) as f64 + 0.5,
+            (index / self.width) as f64 + 0.5,
+        )
+    }
+}

@@ -1,0 +1,226 @@
+//! Stage 3: distance-ordered homotopic thinning.
+//!
+//! Inside pixels are visited by increasing distance to the outline (ties in raster order); a
+//! pixel is removed when it is *simple* (removing it changes neither the 8-connected components
+//! of the foreground nor the 4-connected components of the background), unless it is the end
+//! of a line **and** on the medial axis proper. When a pixel is removed, its neighbours already
+//! visited are visited again, so pixels that only become removable later are not left behind.
+//! (Pudney, "Distance-ordered homotopic thinning", Computer Vision and Image Understanding 72,
+//! 1998, in two dimensions.)
+//!
+//! "On the medial axis proper" is the θ-medial axis: seen from the pixel, its nearest outside
+//! pixel and that of one of its neighbours are at least [`MEDIAL_ANGLE_DEG`] apart. In a
+//! stroke they are on opposite sides (180°); on the bisector of a corner of angle 2β they are
+//! 180° − 2β apart (90° for a square corner). So line ends survive in strokes and in sharp
+//! wedges (tapering ends), while the branches towards the corners of square ends, which the
+//! medial axis also has, are eroded; and which of them survives never depends on the order of
+//! visits.
+
+use std::collections::VecDeque;
+
+use super::distance::Distances;
+use super::{CenterlineError, Clock, MEDIAL_ANGLE_DEG};
+
+/// Nearest outside pixels closer together than this (pixels) never make a pixel medial.
+const MIN_SPREAD_PX: f64 = 2.0;
+
+/// The eight neighbours `(dx, dy)` in ring order: E, NE, N, NW, W, SW, S, SE. Bit `k` of a
+/// neighbourhood configuration is neighbour `k`.
+pub(super) const RING: [(isize, isize); 8] = [
+    (1, 0),
+    (1, 1),
+    (0, 1),
+    (-1, 1),
+    (-1, 0),
+    (-1, -1),
+    (0, -1),
+    (1, -1),
+];
+
+/// Index offsets of the [`RING`] neighbours in a row-major image `w` pixels wide.
+pub(super) fn ring_offsets(w: usize) -> [isize; 8] {
+    RING.map(|(dx, dy)| dx + dy * w as isize)
+}
+
+/// The neighbour configuration of pixel `p` (which must not be on the image border).
+pub(super) fn config(img: &[u8], p: usize, offsets: &[isize; 8]) -> u8 {
+    let mut c = 0u8;
+    for (k, &o) in offsets.iter().enumerate() {
+        if img[p.wrapping_add_signed(o)] != 0 {
+            c |= 1 << k;
+        }
+    }
+    c
+}
+
+/// Neighbours `a` and `b` (ring positions) are 8-adjacent to each other, or 4-adjacent when
+/// `eight` is false.
+const fn adjacent(a: usize, b: usize, eight: bool) -> bool {
+    let d = (a + 8 - b) % 8;
+    d == 1 || d == 7 || (eight && a.is_multiple_of(2) && b.is_multiple_of(2) && (d == 2 || d == 6))
+}
+
+/// The connected components of the ring positions in `set`; with `touching`, only those that
+/// contain a 4-neighbour (an even position) are counted.
+const fn components(set: u8, eight: bool, touching: bool) -> u32 {
+    let mut label = [false; 8];
+    let mut count = 0;
+    let mut start = 0;
+    while start < 8 {
+        if set & (1 << start) != 0 && !label[start] {
+            let mut stack = [0usize; 8];
+            let mut top = 1;
+            stack[0] = start;
+            label[start] = true;
+            let mut has_even = false;
+            while top > 0 {
+                top -= 1;
+                let a = stack[top];
+                if a.is_multiple_of(2) {
+                    has_even = true;
+                }
+                let mut b = 0;
+                while b < 8 {
+                    if set & (1 << b) != 0 && !label[b] && adjacent(a, b, eight) {
+                        label[b] = true;
+                        stack[top] = b;
+                        top += 1;
+                    }
+                    b += 1;
+                }
+            }
+            if has_even || !touching {
+                count += 1;
+            }
+        }
+        start += 1;
+    }
+    count
+}
+
+const fn simple_table() -> [bool; 256] {
+    let mut table = [false; 256];
+    let mut c = 0;
+    while c < 256 {
+        let set = c as u8;
+        table[c] = components(set, true, false) == 1 && components(!set, false, true) == 1;
+        c += 1;
+    }
+    table
+}
+
+const fn end_table() -> [bool; 256] {
+    let mut table = [false; 256];
+    let mut c = 0;
+    while c < 256 {
+        let n = (c as u8).count_ones();
+        // One neighbour, or two that touch side by side (the tip of a staircase line).
+        table[c] = n == 1 || (n == 2 && components(c as u8, false, false) == 1);
+        c += 1;
+    }
+    table
+}
+
+const fn chain_table() -> [bool; 256] {
+    let mut table = [false; 256];
+    let mut c = 0;
+    while c < 256 {
+        let n = (c as u8).count_ones();
+        table[c] = n == 2 && components(c as u8, true, false) == 2;
+        c += 1;
+    }
+    table
+}
+
+/// Configurations in which the centre pixel is simple.
+const SIMPLE: [bool; 256] = simple_table();
+
+/// Configurations in which the centre pixel ends a line.
+const END: [bool; 256] = end_table();
+
+/// Configurations of a pixel inside a skeleton line: exactly two neighbours, not touching each
+/// other (so the line goes through it one way only).
+pub(super) const CHAIN: [bool; 256] = chain_table();
+
+/// Whether pixel `p` is on the θ-medial axis (see the module documentation).
+pub(super) fn medial(p: usize, distances: &Distances, w: usize, offsets: &[isize; 8]) -> bool {
+    let at = |q: usize| ((q % w) as f64, (q / w) as f64);
+    let (x, y) = at(p);
+    let (fx, fy) = at(distances.feature[p] as usize);
+    let (ax, ay) = (fx - x, fy - y);
+    let a = ax.hypot(ay);
+    let cos_min = MEDIAL_ANGLE_DEG.to_radians().cos();
+    offsets.iter().any(|&o| {
+        let (gx, gy) = at(distances.feature[p.wrapping_add_signed(o)] as usize);
+        let (bx, by) = (gx - x, gy - y);
+        let spread = (gx - fx).hypot(gy - fy);
+        spread >= MIN_SPREAD_PX && ax * bx + ay * by <= cos_min * a * bx.hypot(by)
+    })
+}
+
+/// The skeleton (1) of the inside pixels of `mask`; the distances order them.
+pub(super) fn skeleton(
+    mask: &[u8],
+    distances: &Distances,
+    w: usize,
+    clock: &Clock,
+) -> Result<Vec<u8>, CenterlineError> {
+    let d2 = &distances.d2;
+    /// Pixels visited between two looks at the clock.
+    const CLOCK_EVERY: usize = 4096;
+    let key = |p: usize| (u64::from(d2[p]) << 32) | p as u64;
+    let mut order: Vec<u64> = (0..mask.len()).filter(|&p| mask[p] != 0).map(key).collect();
+    order.sort_unstable();
+    let offsets = ring_offsets(w);
+    let mut img = mask.to_vec();
+    let mut queue = VecDeque::new();
+    for (n, &k) in order.iter().enumerate() {
+        if n % CLOCK_EVERY == 0 {
+            clock.check("thinning")?;
+        }
+        queue.push_back((k & 0xFFFF_FFFF) as usize);
+        while let Some(p) = queue.pop_front() {
+            if img[p] == 0 {
+                continue;
+            }
+            let c = usize::from(config(&img, p, &offsets));
+            if !SIMPLE[c] || (END[c] && medial(p, distances, w, &offsets)) {
+                continue;
+            }
+            img[p] = 0;
+            for &o in &offsets {
+                let q = p.wrapping_add_signed(o);
+                if img[q] != 0 && key(q) < k {
+                    queue.push_back(q);
+                }
+            }
+        }
+    }
+    Ok(img)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn tables_classify_known_neighbourhoods() {
+        // (configuration, simple, end, chain)
+        let cases: [(u8, bool, bool, bool); 8] = [
+            (0b0000_0000, false, false, false), // isolated
+            (0b1111_1111, false, false, false), // interior
+            (0b0000_0001, true, true, false),   // end of a line (E)
+            (0b0001_0001, false, false, true),  // middle of a line (E, W)
+            (0b0000_0011, true, true, false),   // tip of a staircase (E, NE)
+            (0b0000_0101, true, false, false),  // corner of a staircase (E, N)
+            (0b0000_0111, true, false, false),  // on a straight edge (E, NE, N)
+            (0b0101_0101, false, false, false), // crossing of 4-neighbours
+        ];
+        for (c, simple, end, chain) in cases {
+            let c8 = usize::from(c);
+            assert_eq!(SIMPLE[c8], simple, "simple {c:08b}");
+            assert_eq!(END[c8], end, "end {c:08b}");
+            assert_eq!(CHAIN[c8], chain, "chain {c:08b}");
+        }
+    }
+}
