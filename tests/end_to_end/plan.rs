@@ -345,11 +345,9 @@ fn faces_and_variations_reach_the_reader() {
     let inter = path("outline/Inter-roman-subset.var.ttf");
     let out = plan(&[&inter, "--chars", "AVTo"]);
     assert!(out.status.success(), "{}", stderr(&out));
-    assert!(
-        stderr(&out).contains("note: ") && stderr(&out).contains("filled outlines"),
-        "{}",
-        stderr(&out)
-    );
+    // A filled font: its strokes are centerlines, with the outline's stroke width.
+    let planned = String::from_utf8(out.stdout.clone()).unwrap();
+    assert!(planned.contains("\"width\""), "{planned}");
     let source = ductus_font::read(
         &std::fs::read(&inter).unwrap(),
         ductus_font::SourceFormat::OpenType,

@@ -88,11 +88,6 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     let start = Instant::now();
     let shown = args.source.display().to_string();
     let source = load_source(&args.source, args.face, &args.variations).context(shown.clone())?;
-    if source.filled {
-        eprintln!(
-            "note: {shown}: filled outlines are traced as-is (each contour is taken as a pen path)"
-        );
-    }
     let chars: Option<Vec<char>> = args.chars.as_ref().map(|t| t.chars().collect());
     if chars.as_ref().is_some_and(Vec::is_empty) {
         bail!("--chars is empty: give the characters to plan, or leave it out for all");

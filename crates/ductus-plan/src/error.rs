@@ -51,6 +51,15 @@ pub enum Error {
         /// [`crate::fit::MAX_STROKE_LENGTH`].
         limit: f64,
     },
+    /// The centerlines of a filled glyph could not be recovered (a non-finite or absurd outline,
+    /// the per-glyph time limit).
+    #[error("glyph {}: its centerlines: {source}", list_chars(&[*.glyph]))]
+    Centerline {
+        /// The character.
+        glyph: char,
+        /// What went wrong.
+        source: ductus_font::CenterlineError,
+    },
     /// The solver refused a stroke's problem.
     #[error("glyph {glyph:?}, stroke {stroke}: {source}")]
     Solver {

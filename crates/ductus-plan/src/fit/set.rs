@@ -71,7 +71,8 @@ pub fn wanted_chars(source: &GlyphSource, chars: Option<&[char]>) -> Result<Vec<
     }
 }
 
-/// Fits the glyph of `c`: its pen strokes ([`ductus_font::pen_strokes`]), each fitted, and the
+/// Fits the glyph of `c`: its pen strokes ([`ductus_font::glyph_strokes`]: the paths, or the
+/// centerlines of a filled glyph), each fitted, and the
 /// source's kerning from `c` towards the characters of `planned`.
 ///
 /// Independent per character: [`fit_source`] calls it in order; a caller may call it in
@@ -86,7 +87,9 @@ pub fn fit_char(
     let glyph = source
         .glyph(c)
         .ok_or(Error::MissingGlyphs { chars: vec![c] })?;
-    let strokes = ductus_font::pen_strokes(glyph, &source.metrics);
+    let strokes =
+        ductus_font::glyph_strokes(source, glyph, &ductus_font::default_centerline_options())
+            .map_err(|source| Error::Centerline { glyph: c, source })?;
     let mut fit = fit_glyph(
         c,
         &strokes,
