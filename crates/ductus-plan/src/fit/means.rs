@@ -19,6 +19,12 @@ const MEAN_PULL: f64 = 0.03;
 /// Weight of the last step in the fit, relative to all steps together: the pen lifts there.
 const END_WEIGHT: f64 = 0.25;
 
+/// Shortest target duration, in time steps. The plan format rounds durations to whole steps and
+/// refuses those that round to none (under half a step); 0.6 keeps the written, rounded value
+/// clear of that edge. Long strokes with many salient points (the double-struck capitals of
+/// DejaVu Sans) otherwise give targets of 0.45 steps.
+const MIN_DURATION_STEPS: f64 = 0.6;
+
 /// Builds the targets at `points` (arclengths), fits their means, and measures the result.
 pub(super) fn fit_means(
     samples: &[Point],
@@ -50,7 +56,7 @@ pub(super) fn fit_means(
         let duration = if i == 0 {
             timing::DWELL
         } else {
-            times[i] - times[i - 1]
+            (times[i] - times[i - 1]).max(MIN_DURATION_STEPS * options.dynamics.dt)
         };
         targets.push(Target {
             mean: [p.x, p.y],
