@@ -50,9 +50,9 @@
 //!    extended along its end direction to the outline. The pixel chains are
 //!    smoothed by a moving average (radius [`SMOOTH_RADIUS_PX`], ends kept), simplified to
 //!    [`SIMPLIFY_TOLERANCE_PX`] (and widths to [`WIDTH_TOLERANCE_PX`]) and mapped back to
-//!    font units. A dot (an i's dot) whose skeleton
-//!    is a single pixel comes out as a one-point path (a `MoveTo` and a `LineTo` to the same
-//!    point).
+//!    font units. A dot (an i's dot: a blob whose skeleton is shorter than its half width,
+//!    [`DOT_MAX_LENGTH`]) comes out as a one-point path (a `MoveTo` and a `LineTo` to the
+//!    same point); an elongated dot as a short stroke.
 //!
 //! # Accuracy
 //!
@@ -99,6 +99,12 @@ pub const MAX_PIXELS: usize = 1 << 24;
 /// it and all its neighbours inside the image.
 pub const MARGIN_PX: usize = 3;
 
+/// Pixels covered at least this much by the filled outline are inside. Below one half, so that
+/// hairlines thinner than a pixel stay connected (Ecolier's are 0.003 em, 0.8 pixel at the
+/// default resolution); the outline moves out by about half a pixel less this, which
+/// [`RADIUS_OFFSET_PX`] allows for.
+pub const MIN_COVERAGE: f32 = 0.25;
+
 /// Largest distance, in pixels, between a curve and the line segments it is flattened into.
 pub const FLATTEN_TOLERANCE_PX: f64 = 0.1;
 
@@ -119,9 +125,15 @@ pub const MEDIAL_ANGLE_DEG: f64 = 140.0;
 /// often keeps one of them (a hook).
 pub const END_CUT_RATIO: f64 = 0.9;
 
+/// A stroke with two free ends whose skeleton, once cut back at its ends
+/// ([`END_CUT_RATIO`]), is shorter than this many half widths is a dot (a round or square blob,
+/// whose medial axis is a point and its corner branches): one point at its widest.
+pub const DOT_MAX_LENGTH: f64 = 1.0;
+
 /// Pixels from the centre of an inside pixel to the outline, less than the distance to the
 /// nearest outside pixel's centre: the outline lies on average half a pixel before that
-/// centre; the skeleton pixel being up to half a pixel off the axis takes a quarter back.
+/// centre, and [`MIN_COVERAGE`] moves it out by a quarter. Calibrated on bars of many widths,
+/// angles and offsets (mean width error 0.04 pixel, the test `widths_are_unbiased`).
 pub const RADIUS_OFFSET_PX: f64 = 0.25;
 
 /// Junctions joined by an edge shorter than this times the mean of their widths are one

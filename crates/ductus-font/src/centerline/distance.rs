@@ -20,32 +20,38 @@ pub(super) struct Distances {
 /// an outside pixel in every row and column (the raster margin).
 pub(super) fn squared_distances(mask: &[u8], w: usize, h: usize) -> Distances {
     // Column pass: g = rows to the nearest outside pixel of the column, near = its row.
+    // Scanned a row at a time (cache friendly), each column with its own running count.
     let far = (w + h) as u32;
     let mut g = vec![0u32; w * h];
     let mut near = vec![0u32; w * h];
-    for i in 0..w {
-        let (mut run, mut row) = (far, 0);
-        for j in 0..h {
-            let p = j * w + i;
-            (run, row) = if mask[p] == 0 {
-                (0, j as u32)
+    let mut run = vec![far; w];
+    let mut row_of = vec![0u32; w];
+    for j in 0..h {
+        let row = j * w..(j + 1) * w;
+        for (i, (p, &m)) in row.clone().zip(&mask[row]).enumerate() {
+            if m == 0 {
+                run[i] = 0;
+                row_of[i] = j as u32;
             } else {
-                (run.saturating_add(1), row)
-            };
-            g[p] = run;
-            near[p] = row;
+                run[i] = run[i].saturating_add(1);
+            }
+            g[p] = run[i];
+            near[p] = row_of[i];
         }
-        let (mut run, mut row) = (far, (h - 1) as u32);
-        for j in (0..h).rev() {
-            let p = j * w + i;
-            (run, row) = if mask[p] == 0 {
-                (0, j as u32)
+    }
+    run.fill(far);
+    for j in (0..h).rev() {
+        let row = j * w..(j + 1) * w;
+        for (i, (p, &m)) in row.clone().zip(&mask[row]).enumerate() {
+            if m == 0 {
+                run[i] = 0;
+                row_of[i] = j as u32;
             } else {
-                (run.saturating_add(1), row)
-            };
-            if run < g[p] {
-                g[p] = run;
-                near[p] = row;
+                run[i] = run[i].saturating_add(1);
+            }
+            if run[i] < g[p] {
+                g[p] = run[i];
+                near[p] = row_of[i];
             }
         }
     }
@@ -56,22 +62,31 @@ pub(super) fn squared_distances(mask: &[u8], w: usize, h: usize) -> Distances {
     let mut v = vec![0usize; w];
     let mut z = vec![0.0f64; w + 1];
     for j in 0..h {
-        let row = j * w..(j + 1) * w;
-        if mask[row.clone()].iter().all(|&m| m == 0) {
+        let row = &mask[j * w..(j + 1) * w];
+        // Sites beyond the outside pixels just past the row's inside span are further from
+        // every inside pixel than those: the envelope needs only the span.
+        let (Some(first), Some(last)) = (
+            row.iter().position(|&m| m != 0),
+            row.iter().rposition(|&m| m != 0),
+        ) else {
             continue;
-        }
-        for (fi, &gi) in f.iter_mut().zip(&g[row]) {
+        };
+        let (from, to) = (first.saturating_sub(1), (last + 2).min(w));
+        let span = &mut f[..to - from];
+        for (fi, &gi) in span.iter_mut().zip(&g[j * w + from..j * w + to]) {
             *fi = f64::from(gi) * f64::from(gi);
         }
-        lower_envelope(&f, &mut v, &mut z);
+        lower_envelope(span, &mut v, &mut z);
         let mut k = 0;
-        for q in 0..w {
+        for q in 0..to - from {
             while z[k + 1] < q as f64 {
                 k += 1;
             }
             let dx = q as f64 - v[k] as f64;
-            out[j * w + q] = (dx * dx + f[v[k]]).min(f64::from(u32::MAX)) as u32;
-            feature[j * w + q] = near[j * w + v[k]] * w as u32 + v[k] as u32;
+            let p = j * w + from + q;
+            out[p] = (dx * dx + span[v[k]]).min(f64::from(u32::MAX)) as u32;
+            let site = j * w + from + v[k];
+            feature[p] = near[site] * w as u32 + (from + v[k]) as u32;
         }
     }
     Distances { d2: out, feature }

@@ -1,8 +1,9 @@
-//! Stage 1: the glyph's filled region as pixels, by the non-zero winding rule.
+//! Stage 1: the glyph's filled region as pixels, by the non-zero winding rule, with the exact
+//! coverage of each pixel.
 
 use kurbo::{Affine, BezPath, PathEl, Point, Rect};
 
-use super::{CenterlineError, Clock, FLATTEN_TOLERANCE_PX, MARGIN_PX, MAX_PIXELS};
+use super::{CenterlineError, Clock, FLATTEN_TOLERANCE_PX, MARGIN_PX, MAX_PIXELS, MIN_COVERAGE};
 
 /// Where the pixels are. Pixel `(i, j)` covers `[i, i + 1) × [j, j + 1)` of pixel space (y up,
 /// row 0 at the bottom); a point of pixel space is `origin + p / scale` in font units.
@@ -90,16 +91,23 @@ pub(super) fn grid(
     }))
 }
 
-/// The inside pixels (1) of the outline by the non-zero rule, sampled at pixel centres.
+/// The inside pixels (1) of the outline: those at least [`MIN_COVERAGE`] covered by the
+/// non-zero fill.
+///
+/// Coverage is the exact signed area of the outline in each pixel, accumulated along each row
+/// (the method of font rasterisers such as font-rs), clamped to 1 in magnitude: overlapping
+/// contours of the same orientation add up to full coverage (their union), opposite ones cancel
+/// (a counter, or a zero-area contour), as the non-zero rule has it for whole pixels.
 pub(super) fn fill(
     outline: &[BezPath],
     grid: &Grid,
     clock: &Clock,
 ) -> Result<Vec<u8>, CenterlineError> {
     let (w, h) = (grid.width, grid.height);
+    let stride = w + 2;
     let mut filler = Filler {
-        delta: vec![0; w * h],
-        width: w,
+        area: vec![0.0; stride * h],
+        stride,
         height: h,
         start: None,
         current: None,
@@ -117,21 +125,22 @@ pub(super) fn fill(
         clock.check("filling")?;
     }
     let mut mask = vec![0u8; w * h];
-    for (row_delta, row_mask) in filler.delta.chunks(w).zip(mask.chunks_mut(w)) {
-        let mut winding = 0i32;
-        for (d, m) in row_delta.iter().zip(row_mask) {
-            winding = winding.wrapping_add(*d);
-            *m = u8::from(winding != 0);
+    for (row_area, row_mask) in filler.area.chunks(stride).zip(mask.chunks_mut(w)) {
+        let mut coverage = 0.0f32;
+        for (a, m) in row_area.iter().zip(row_mask) {
+            coverage += *a;
+            *m = u8::from(coverage.abs() >= MIN_COVERAGE);
         }
     }
     Ok(mask)
 }
 
-/// Accumulates the winding changes of the flattened edges: `delta[j][i]` is the sum of the
-/// directions of the edges crossing row `j`'s centre line just left of pixel `i`'s centre.
+/// Accumulates the signed area each flattened edge adds to the pixels of each row: the running
+/// sum of a row's values is the coverage of each pixel (font-rs's accumulation buffer).
 struct Filler {
-    delta: Vec<i32>,
-    width: usize,
+    /// `stride` values a row (two beyond the image, where edges at its right end spill).
+    area: Vec<f32>,
+    stride: usize,
     height: usize,
     start: Option<Point>,
     current: Option<Point>,
@@ -173,24 +182,55 @@ impl Filler {
             return;
         }
         let (dir, a, b) = if p0.y < p1.y {
-            (1, p0, p1)
+            (1.0, p0, p1)
         } else {
-            (-1, p1, p0)
+            (-1.0, p1, p0)
         };
-        // Rows whose centre line y = j + 0.5 is in [a.y, b.y).
+        let dxdy = (b.x - a.x) / (b.y - a.y);
         let h = self.height as f64;
-        let j0 = (a.y - 0.5).ceil().clamp(0.0, h) as usize;
-        let j1 = (b.y - 0.5).ceil().clamp(0.0, h) as usize;
-        let slope = (b.x - a.x) / (b.y - a.y);
-        let w = self.width as f64;
-        for j in j0..j1 {
-            let x = a.x + (j as f64 + 0.5 - a.y) * slope;
-            // The first pixel whose centre is right of the crossing.
-            let i = ((x - 0.5).floor() + 1.0).clamp(0.0, w) as usize;
-            if i < self.width {
-                let cell = &mut self.delta[j * self.width + i];
-                *cell = cell.wrapping_add(dir);
+        let last = (self.stride - 1) as f64;
+        let cell = |x: f64| x.clamp(0.0, last) as usize;
+        let y_start = a.y.clamp(0.0, h);
+        let y_end = b.y.clamp(0.0, h);
+        let mut x = a.x + (y_start - a.y) * dxdy;
+        let mut y = y_start;
+        while y < y_end {
+            let row = y.floor();
+            let next_y = (row + 1.0).min(y_end);
+            let dy = next_y - y;
+            let next_x = x + dxdy * dy;
+            let d = dy * dir;
+            let line = &mut self.area[row as usize * self.stride..][..self.stride];
+            let (x0, x1) = if x < next_x { (x, next_x) } else { (next_x, x) };
+            let (x0_floor, x1_ceil) = (x0.floor(), x1.ceil());
+            let (i0, i1) = (cell(x0_floor), cell(x1_ceil));
+            if x1_ceil <= x0_floor + 1.0 {
+                // Within one pixel: the part right of the edge's mid x spills to the next.
+                let right = 0.5 * (x + next_x) - x0_floor;
+                line[i0] += (d - d * right) as f32;
+                line[cell(x0_floor + 1.0)] += (d * right) as f32;
+            } else {
+                let s = (x1 - x0).recip();
+                let x0f = x0 - x0_floor;
+                let a0 = 0.5 * s * (1.0 - x0f) * (1.0 - x0f);
+                let x1f = x1 - x1_ceil + 1.0;
+                let am = 0.5 * s * x1f * x1f;
+                line[i0] += (d * a0) as f32;
+                if x1_ceil == x0_floor + 2.0 {
+                    line[cell(x0_floor + 1.0)] += (d * (1.0 - a0 - am)) as f32;
+                } else {
+                    let a1 = s * (1.5 - x0f);
+                    line[cell(x0_floor + 1.0)] += (d * (a1 - a0)) as f32;
+                    for xi in i0 + 2..i1.saturating_sub(1) {
+                        line[xi] += (d * s) as f32;
+                    }
+                    let a2 = a1 + (x1_ceil - x0_floor - 3.0) * s;
+                    line[cell(x1_ceil - 1.0)] += (d * (1.0 - a2 - am)) as f32;
+                }
+                line[i1] += (d * am) as f32;
             }
+            x = next_x;
+            y = next_y;
         }
     }
 }
@@ -199,12 +239,15 @@ impl Filler {
 /// `max_area` pixels.
 pub(super) fn fill_small_holes(mask: &mut [u8], w: usize, h: usize, max_area: f64) {
     const OUT: u8 = 2;
-    let mut stack = Vec::new();
-    let flood = |mask: &mut [u8], seed: usize, stack: &mut Vec<usize>, mark: u8| {
-        let mut region = vec![seed];
+    const HOLE: u8 = 3;
+    // Marks the 4-connected outside pixels from `seed` with `mark`; returns them if asked.
+    let flood = |mask: &mut [u8], seed: usize, mark: u8, region: &mut Option<Vec<usize>>| {
+        let mut stack = vec![seed];
         mask[seed] = mark;
-        stack.push(seed);
         while let Some(p) = stack.pop() {
+            if let Some(region) = region.as_mut() {
+                region.push(p);
+            }
             let (i, j) = (p % w, p / w);
             let neighbours = [
                 (i > 0).then(|| p - 1),
@@ -216,20 +259,19 @@ pub(super) fn fill_small_holes(mask: &mut [u8], w: usize, h: usize, max_area: f6
                 if mask[q] == 0 {
                     mask[q] = mark;
                     stack.push(q);
-                    region.push(q);
                 }
             }
         }
-        region
     };
     // Outside pixels reachable from the border (the margin is outside).
     if mask.first() == Some(&0) {
-        flood(mask, 0, &mut stack, OUT);
+        flood(mask, 0, OUT, &mut None);
     }
     for seed in 0..mask.len() {
         if mask[seed] == 0 {
-            const HOLE: u8 = 3;
-            let region = flood(mask, seed, &mut stack, HOLE);
+            let mut region = Some(Vec::new());
+            flood(mask, seed, HOLE, &mut region);
+            let region = region.unwrap_or_default();
             let fill = if (region.len() as f64) < max_area {
                 1
             } else {

@@ -7,8 +7,8 @@ use kurbo::{BezPath, CubicBez, ParamCurve, Point, Vec2};
 use super::graph::Graph;
 use super::raster::Grid;
 use super::{
-    Centerline, END_CUT_RATIO, Field, MAX_TURN_DEG, SIMPLIFY_TOLERANCE_PX, SMOOTH_RADIUS_PX,
-    WIDTH_TOLERANCE_PX,
+    Centerline, DOT_MAX_LENGTH, END_CUT_RATIO, Field, MAX_TURN_DEG, SIMPLIFY_TOLERANCE_PX,
+    SMOOTH_RADIUS_PX, WIDTH_TOLERANCE_PX,
 };
 
 /// Step (pixels) of the march from a free end to the outline.
@@ -334,7 +334,8 @@ fn bridge(
 }
 
 /// Cuts corner branches off the free ends, smooths, extends the free ends to the outline and
-/// simplifies.
+/// simplifies; a line between two free ends shorter than [`DOT_MAX_LENGTH`] half widths is a
+/// dot, one point at its widest.
 fn finish(
     mut points: Vec<Point>,
     mut widths: Vec<f64>,
@@ -352,6 +353,18 @@ fn finish(
             let cut = corner_tip(points.iter().rev().copied(), widths.iter().rev().copied());
             points.truncate(points.len() - cut);
             widths.truncate(widths.len() - cut);
+        }
+        let length: f64 = points.windows(2).map(|p| (p[1] - p[0]).hypot()).sum();
+        let widest = (0..widths.len()).max_by(|&a, &b| widths[a].total_cmp(&widths[b]));
+        if let Some(widest) = widest
+            && free_ends == [true, true]
+            && length < DOT_MAX_LENGTH * widths[widest] / 2.0
+        {
+            return PixelLine {
+                points: vec![points[widest]],
+                widths: vec![widths[widest]],
+                closed: false,
+            };
         }
     }
     let (mut points, mut widths) = smooth(&points, &widths, closed);

@@ -2,6 +2,7 @@
 //! the time limit, and real fonts.
 
 use kurbo::{Arc, BezPath, PathEl, Point, Shape, Vec2};
+use proptest::prelude::*;
 
 use super::*;
 
@@ -400,6 +401,11 @@ fn dump_cases() {
             &format!("/tmp/centerline-{}.txt", case.name),
         );
     }
+    dump(
+        &[bar((260.0, 660.0), (340.0, 740.0), 90.0)],
+        EM,
+        "/tmp/centerline-slanted-dot.txt",
+    );
 }
 
 /// The font of `tests/fonts/outline/` named `name`.
@@ -410,6 +416,30 @@ fn font(name: &str) -> crate::GlyphSource {
     );
     let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
     crate::ttf::read(&data, &crate::ttf::Options::default()).unwrap()
+}
+
+/// Dumps letters of a font of the repository for a look (debugging).
+#[test]
+#[ignore = "debugging: writes /tmp/<font>-<c>.txt"]
+fn dump_font_letters() {
+    let name = std::env::var("FONT").unwrap_or_else(|_| "DancingScript-Regular.otf".to_owned());
+    let letters =
+        std::env::var("LETTERS").unwrap_or_else(|_| "abcdefghijklmnopqrstuvwxyz".to_owned());
+    let font = font(&name);
+    for c in letters.chars() {
+        let Some(glyph) = font.glyph(c) else { continue };
+        let lines = run_em(&glyph.paths, font.metrics.units_per_em);
+        println!("{c}: {} strokes", lines.len());
+        dump(
+            &glyph.paths,
+            font.metrics.units_per_em,
+            &format!("/tmp/{}-{c}.txt", &name[..4]),
+        );
+    }
+}
+
+fn run_em(outline: &[BezPath], em: f64) -> Vec<Centerline> {
+    centerlines(outline, em, &CenterlineOptions::default()).unwrap()
 }
 
 /// DejaVu Sans, from outside the repository: stroke counts of letters with a known answer.
@@ -431,6 +461,26 @@ fn dejavu_stroke_counts() {
             dump(&glyph.paths, em, &format!("/tmp/dejavu-{c}.txt"));
         }
     }
+    // Every mapped glyph, timed.
+    let start = std::time::Instant::now();
+    let mut times = StageTimes::default();
+    let mut failures = Vec::new();
+    for (c, glyph) in &font.glyphs {
+        let (lines, t) = centerlines_timed(&glyph.paths, em, &CenterlineOptions::default());
+        times += t;
+        match lines {
+            Ok(lines) => lines.iter().for_each(check_well_formed),
+            Err(e) => failures.push(format!("{c:?}: {e}")),
+        }
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    println!(
+        "all {} glyphs: {:.0} glyphs/s, {:.3} ms a glyph; {times:?}; failures: {failures:?}",
+        font.glyphs.len(),
+        font.glyphs.len() as f64 / elapsed,
+        1e3 * elapsed / font.glyphs.len() as f64
+    );
+    assert!(failures.is_empty());
 }
 
 /// Every mapped glyph of the outline fonts in the repository: no error, and every centerline
@@ -479,4 +529,279 @@ fn check_well_formed(line: &Centerline) {
     );
     let closes = line.path.elements().last() == Some(&PathEl::ClosePath);
     assert_eq!(line.closed, closes, "{line:?}");
+}
+
+#[test]
+fn empty_outlines_give_nothing() {
+    let lone_move = {
+        let mut p = BezPath::new();
+        p.move_to((10.0, 10.0));
+        p
+    };
+    for outline in [vec![], vec![BezPath::new()], vec![lone_move]] {
+        assert_eq!(run(&outline), vec![], "{outline:?}");
+    }
+}
+
+#[test]
+fn degenerate_outlines_give_nothing_or_well_formed_lines() {
+    let cases: Vec<(&str, Vec<BezPath>)> = vec![
+        ("point", vec![polygon(&[(100.0, 100.0), (100.0, 100.0)])]),
+        ("segment", vec![polygon(&[(0.0, 0.0), (500.0, 500.0)])]),
+        (
+            "zero-area sliver",
+            vec![polygon(&[(0.0, 0.0), (500.0, 0.0), (1000.0, 0.0)])],
+        ),
+        (
+            "hairline sliver",
+            vec![polygon(&[
+                (0.0, 0.0),
+                (600.0, 0.0),
+                (600.0, 0.5),
+                (0.0, 0.5),
+            ])],
+        ),
+        (
+            "figure 8",
+            vec![polygon(&[
+                (100.0, 100.0),
+                (500.0, 500.0),
+                (500.0, 100.0),
+                (100.0, 500.0),
+            ])],
+        ),
+        (
+            "cancelling contours",
+            vec![
+                circle((300.0, 300.0), 200.0, true),
+                circle((300.0, 300.0), 200.0, false),
+            ],
+        ),
+        ("open subpath", {
+            let mut p = BezPath::new();
+            p.move_to((0.0, 0.0));
+            p.line_to((400.0, 0.0));
+            p.line_to((400.0, 100.0));
+            vec![p]
+        }),
+        ("far away", vec![bar((1e9, 1e9), (1e9 + 500.0, 1e9), 80.0)]),
+    ];
+    for (name, outline) in cases {
+        let lines = centerlines(&outline, EM, &CenterlineOptions::default())
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        for line in &lines {
+            check_well_formed(line);
+        }
+        match name {
+            "point"
+            | "segment"
+            | "zero-area sliver"
+            | "hairline sliver"
+            | "cancelling contours" => {
+                assert!(lines.is_empty(), "{name}: {lines:?}")
+            }
+            // Two triangles meeting at a point: a dot or a stroke each, maybe one through the
+            // waist.
+            "figure 8" => assert!(matches!(lines.len(), 1..=3), "{name}: {lines:?}"),
+            // Filled as the triangle it closes to.
+            "open subpath" | "far away" => assert_eq!(lines.len(), 1, "{name}: {lines:?}"),
+            _ => unreachable!(),
+        }
+    }
+}
+
+#[test]
+fn bad_input_gives_clear_errors() {
+    let nan = polygon(&[(0.0, 0.0), (f64::NAN, 100.0), (100.0, 0.0)]);
+    let infinite = polygon(&[(0.0, 0.0), (f64::INFINITY, 100.0), (100.0, 0.0)]);
+    let huge = bar((0.0, 0.0), (1e9, 0.0), 100.0);
+    let absurd = polygon(&[(-1e300, -1e300), (1e300, -1e300), (1e300, 1e300)]);
+    let square = bar((0.0, 0.0), (100.0, 0.0), 100.0);
+    let options = CenterlineOptions::default();
+    let cases: Vec<(Vec<BezPath>, f64, CenterlineOptions, &str)> = vec![
+        (vec![square.clone(), nan], EM, options.clone(), "non-finite"),
+        (vec![infinite], EM, options.clone(), "non-finite"),
+        (vec![huge], EM, options.clone(), "too large"),
+        (vec![absurd], EM, options.clone(), "too large"),
+        (vec![square.clone()], 0.0, options.clone(), "invalid"),
+        (vec![square.clone()], f64::NAN, options.clone(), "invalid"),
+        (
+            vec![square.clone()],
+            EM,
+            CenterlineOptions {
+                resolution: -1.0,
+                ..options.clone()
+            },
+            "invalid",
+        ),
+        (
+            vec![square],
+            EM,
+            CenterlineOptions {
+                spur_factor: f64::INFINITY,
+                ..options
+            },
+            "invalid",
+        ),
+    ];
+    for (outline, em, options, kind) in cases {
+        let error = centerlines(&outline, em, &options).unwrap_err();
+        let ok = match (&error, kind) {
+            (CenterlineError::NonFinite { path }, "non-finite") => *path == outline.len() - 1,
+            (CenterlineError::TooLarge { limit, .. }, "too large") => *limit == MAX_PIXELS,
+            (CenterlineError::InvalidParameter { .. }, "invalid") => true,
+            _ => false,
+        };
+        assert!(ok, "{kind}: {error}");
+        assert!(!error.to_string().is_empty());
+    }
+}
+
+#[test]
+fn a_tiny_time_limit_is_exceeded() {
+    let options = CenterlineOptions {
+        time_limit: Some(Duration::from_nanos(1)),
+        ..CenterlineOptions::default()
+    };
+    let outline = [bar((100.0, 150.0), (700.0, 150.0), 100.0)];
+    match centerlines(&outline, EM, &options) {
+        Err(CenterlineError::TimeLimit { elapsed, limit, .. }) => {
+            assert_eq!(limit, Duration::from_nanos(1));
+            assert!(elapsed > limit);
+        }
+        other => panic!("{other:?}"),
+    }
+    // A generous limit is not.
+    let options = CenterlineOptions {
+        time_limit: Some(Duration::from_secs(60)),
+        ..CenterlineOptions::default()
+    };
+    assert_eq!(centerlines(&outline, EM, &options).unwrap().len(), 1);
+}
+
+/// Dots (round, square, slanted, tiny) come out as one short stroke or a one-point path, never
+/// vanish, and stay inside the dot.
+#[test]
+fn dots_are_kept() {
+    let dots: Vec<(&str, BezPath, f64)> = vec![
+        ("round", circle((300.0, 700.0), 50.0, true), 50.0),
+        ("square", bar((250.0, 700.0), (350.0, 700.0), 100.0), 71.0),
+        ("slanted", bar((260.0, 660.0), (340.0, 740.0), 90.0), 90.0),
+        ("tiny", circle((300.0, 700.0), 4.0, true), 4.0),
+    ];
+    for (name, dot, reach) in dots {
+        let lines = run(&[dot]);
+        assert_eq!(lines.len(), 1, "{name}: {lines:?}");
+        check_well_formed(&lines[0]);
+        for p in vertices(&lines[0]) {
+            let d = (p - Point::new(300.0, 700.0)).hypot();
+            assert!(d <= reach + 5.0, "{name}: {p:?} is {d} from the centre");
+        }
+    }
+}
+
+#[test]
+fn strokes_do_not_depend_on_contour_direction_or_start() {
+    // The T with both contours clockwise and started at another corner: the same region
+    // (non-zero), the same strokes.
+    let t = cases().into_iter().find(|c| c.name == "T").unwrap();
+    let clockwise = |points: [(f64, f64); 4]| {
+        let mut points = points.to_vec();
+        points.rotate_left(2);
+        points.reverse();
+        polygon(&points)
+    };
+    let outline = [
+        clockwise([
+            (100.0, 600.0),
+            (700.0, 600.0),
+            (700.0, 700.0),
+            (100.0, 700.0),
+        ]),
+        clockwise([
+            (350.0, 100.0),
+            (450.0, 100.0),
+            (450.0, 650.0),
+            (350.0, 650.0),
+        ]),
+    ];
+    assert!(outline.iter().all(|p| p.area() < 0.0));
+    let errors = measure(&t, &run(&outline));
+    assert!(errors.axis < 0.01 && errors.ends < 0.03, "{errors:?}");
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig { cases: 64, ..ProptestConfig::default() })]
+
+    /// Random polygons (self-intersecting, overlapping, degenerate): never a panic, always
+    /// well-formed centerlines.
+    #[test]
+    fn random_polygons_never_panic(
+        polygons in prop::collection::vec(
+            prop::collection::vec((-300.0f64..1300.0, -300.0f64..1300.0), 0..12),
+            0..4,
+        )
+    ) {
+        let outline: Vec<BezPath> = polygons.iter().filter(|p| !p.is_empty()).map(|p| polygon(p)).collect();
+        let lines = centerlines(&outline, EM, &CenterlineOptions::default()).unwrap();
+        for line in &lines {
+            check_well_formed(line);
+        }
+    }
+}
+/// Bars of many widths, angles and offsets against the pixel grid: the width in the middle is
+/// unbiased (mean error under 0.15 pixel) and never off by more than a pixel.
+#[test]
+fn widths_are_unbiased() {
+    let scale = DEFAULT_RESOLUTION / EM;
+    let errors: Vec<f64> = (0..40)
+        .map(|k| {
+            let k = f64::from(k);
+            let width = 40.0 + 3.7 * k;
+            let centre = Point::new(500.0, 500.0 + 0.37 * k);
+            let half = Vec2::from_angle((7.0 * k).to_radians()) * 300.0;
+            let lines = run(&[bar((centre - half).into(), (centre + half).into(), width)]);
+            assert_eq!(lines.len(), 1, "bar {k}");
+            (along(&lines[0], 0.5).1 - width) * scale
+        })
+        .collect();
+    let mean = errors.iter().sum::<f64>() / errors.len() as f64;
+    let worst = errors.iter().map(|e| e.abs()).fold(0.0, f64::max);
+    println!("width error (pixels): mean {mean:.3}, worst {worst:.3}");
+    assert!(
+        mean.abs() < 0.15 && worst < 1.0,
+        "mean {mean}, worst {worst}"
+    );
+}
+
+/// The split of time between the stages on a–z of Dancing Script (run with `--release`).
+#[test]
+#[ignore = "timing: run with --release --nocapture"]
+fn stage_times() {
+    let font = font("DancingScript-Regular.otf");
+    let em = font.metrics.units_per_em;
+    let glyphs: Vec<&crate::SourceGlyph> = ('a'..='z').filter_map(|c| font.glyph(c)).collect();
+    let rounds = 20;
+    let mut times = StageTimes::default();
+    let start = std::time::Instant::now();
+    for _ in 0..rounds {
+        for glyph in &glyphs {
+            let (lines, t) = centerlines_timed(&glyph.paths, em, &CenterlineOptions::default());
+            assert!(!lines.unwrap().is_empty());
+            times += t;
+        }
+    }
+    let total = start.elapsed().as_secs_f64();
+    let n = (rounds * glyphs.len()) as f64;
+    let share = |d: Duration| 100.0 * d.as_secs_f64() / total;
+    println!(
+        "{:.0} glyphs/s ({:.3} ms a glyph): fill {:.0} %, distance {:.0} %, skeleton {:.0} %, \
+         graph/prune/pair {:.0} %",
+        n / total,
+        1e3 * total / n,
+        share(times.fill),
+        share(times.distance),
+        share(times.skeleton),
+        share(times.graph)
+    );
 }

@@ -169,16 +169,34 @@ pub(super) fn skeleton(
     /// Pixels visited between two looks at the clock.
     const CLOCK_EVERY: usize = 4096;
     let key = |p: usize| (u64::from(d2[p]) << 32) | p as u64;
-    let mut order: Vec<u64> = (0..mask.len()).filter(|&p| mask[p] != 0).map(key).collect();
-    order.sort_unstable();
+    // Inside pixels by distance, then in raster order: a counting sort on the distance.
+    let max = (0..mask.len())
+        .filter(|&p| mask[p] != 0)
+        .map(|p| d2[p] as usize)
+        .max()
+        .unwrap_or(0);
+    let mut start = vec![0usize; max + 2];
+    for p in (0..mask.len()).filter(|&p| mask[p] != 0) {
+        start[d2[p] as usize + 1] += 1;
+    }
+    for i in 1..start.len() {
+        start[i] += start[i - 1];
+    }
+    let mut order = vec![0usize; start[max + 1]];
+    for p in (0..mask.len()).filter(|&p| mask[p] != 0) {
+        let slot = &mut start[d2[p] as usize];
+        order[*slot] = p;
+        *slot += 1;
+    }
     let offsets = ring_offsets(w);
     let mut img = mask.to_vec();
     let mut queue = VecDeque::new();
-    for (n, &k) in order.iter().enumerate() {
+    for (n, &cursor) in order.iter().enumerate() {
         if n % CLOCK_EVERY == 0 {
             clock.check("thinning")?;
         }
-        queue.push_back((k & 0xFFFF_FFFF) as usize);
+        let k = key(cursor);
+        queue.push_back(cursor);
         while let Some(p) = queue.pop_front() {
             if img[p] == 0 {
                 continue;
