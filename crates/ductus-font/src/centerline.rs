@@ -91,9 +91,10 @@ pub const DEFAULT_RESOLUTION: f64 = 256.0;
 /// the junction width (the corner of a square end), real branches of a letter much further.
 pub const DEFAULT_SPUR_FACTOR: f64 = 1.2;
 
-/// Most pixels a glyph's raster may have: 4096 × 4096, sixteen ems square at the default
-/// resolution (far beyond any glyph), about 100 MB of working memory at six bytes a pixel.
-pub const MAX_PIXELS: usize = 1 << 24;
+/// Most pixels a glyph's raster may have: 2048 × 2048, eight ems square at the default
+/// resolution (the largest glyph of DejaVu Sans needs 341 × 341), which bounds the working
+/// memory (about 15 bytes a pixel) to some 60 MB.
+pub const MAX_PIXELS: usize = 1 << 22;
 
 /// Empty pixels around the glyph's box, so that every inside pixel has an outside pixel beyond
 /// it and all its neighbours inside the image.
@@ -213,7 +214,7 @@ pub enum CenterlineError {
     /// The glyph's raster would exceed [`MAX_PIXELS`].
     #[error(
         "the glyph needs a {width:.0} × {height:.0} pixel raster at this resolution, more than \
-         the limit of {limit} pixels (about 16 ems square at 256 pixels per em)"
+         the limit of {limit} pixels (eight ems square at 256 pixels per em)"
     )]
     TooLarge {
         /// Raster width in pixels (may be infinite for absurd coordinates).
@@ -351,8 +352,7 @@ fn run(
     };
     let mut graph = graph::Graph::trace(&skeleton, &field);
     clock.check("tracing")?;
-    graph.simplify(&field, options.spur_factor);
-    clock.check("pruning")?;
+    graph.simplify(&field, options.spur_factor, &clock)?;
     let lines = stroke::strokes(&graph, &field)
         .into_iter()
         .map(|line| line.to_font(&grid))

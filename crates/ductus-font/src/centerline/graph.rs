@@ -4,7 +4,7 @@
 use kurbo::Point;
 
 use super::thin::{CHAIN, config, ring_offsets};
-use super::{Field, JUNCTION_MERGE_FACTOR};
+use super::{CenterlineError, Clock, Field, JUNCTION_MERGE_FACTOR};
 
 /// Self-loops shorter than this (pixels) enclose no pixel: thinning leftovers, dropped.
 const MIN_LOOP_PX: f64 = 4.0;
@@ -187,10 +187,16 @@ impl Graph {
 
     /// Prunes spurs and merges close junctions until nothing changes; every node then has
     /// one edge end (a free end), none (a dot) or at least three (a junction).
-    pub(super) fn simplify(&mut self, field: &Field<'_>, spur_factor: f64) {
+    pub(super) fn simplify(
+        &mut self,
+        field: &Field<'_>,
+        spur_factor: f64,
+        clock: &Clock,
+    ) -> Result<(), CenterlineError> {
         self.dissolve(field);
         // Each round removes an edge or a node, so this ends; the bound is a safeguard.
         for _ in 0..=self.edges.len() + self.nodes.len() {
+            clock.check("pruning")?;
             let pruned = self.prune_spurs(field, spur_factor);
             self.dissolve(field);
             let merged = self.merge_junctions();
@@ -199,6 +205,7 @@ impl Graph {
                 break;
             }
         }
+        Ok(())
     }
 
     /// One round of spur pruning: the branches from a junction to a free end that reach, to
@@ -250,32 +257,44 @@ impl Graph {
         changed
     }
 
-    /// Merges the junctions joined by the shortest edge shorter than [`JUNCTION_MERGE_FACTOR`]
-    /// × their mean width, one at a time.
+    /// Merges the junctions joined by an edge shorter than [`JUNCTION_MERGE_FACTOR`] × their
+    /// mean width, shortest edge first.
     fn merge_junctions(&mut self) -> bool {
+        let within = |edge: &Edge, nodes: &[Node]| {
+            let [a, b] = edge.ends;
+            edge.length < JUNCTION_MERGE_FACTOR * (nodes[a].radius + nodes[b].radius)
+        };
+        let mut incident: Vec<Vec<usize>> = vec![Vec::new(); self.nodes.len()];
+        let mut degree = vec![0usize; self.nodes.len()];
+        for (e, edge) in self.edges.iter().enumerate().filter(|(_, e)| e.alive) {
+            for &n in &edge.ends {
+                degree[n] += 1;
+            }
+            incident[edge.ends[0]].push(e);
+            if edge.ends[1] != edge.ends[0] {
+                incident[edge.ends[1]].push(e);
+            }
+        }
+        let mut candidates: Vec<usize> = (0..self.edges.len())
+            .filter(|&e| {
+                let edge = &self.edges[e];
+                let [a, b] = edge.ends;
+                edge.alive && a != b && degree[a] >= 3 && degree[b] >= 3
+            })
+            .filter(|&e| within(&self.edges[e], &self.nodes))
+            .collect();
+        candidates.sort_by(|&x, &y| {
+            let (lx, ly) = (self.edges[x].length, self.edges[y].length);
+            lx.total_cmp(&ly).then(x.cmp(&y))
+        });
         let mut changed = false;
-        loop {
-            let ends = self.incidence();
-            let shortest = self
-                .edges
-                .iter()
-                .enumerate()
-                .filter(|(_, e)| {
-                    let [a, b] = e.ends;
-                    e.alive
-                        && a != b
-                        && ends[a].len() >= 3
-                        && ends[b].len() >= 3
-                        && e.length
-                            < JUNCTION_MERGE_FACTOR * (self.nodes[a].radius + self.nodes[b].radius)
-                })
-                .min_by(|x, y| x.1.length.total_cmp(&y.1.length).then(x.0.cmp(&y.0)))
-                .map(|(i, _)| i);
-            let Some(e) = shortest else {
-                return changed;
-            };
-            changed = true;
+        for e in candidates {
             let [a, b] = self.edges[e].ends;
+            // Earlier merges may have made it a loop; radii only grow.
+            if !self.edges[e].alive || a == b || !within(&self.edges[e], &self.nodes) {
+                continue;
+            }
+            changed = true;
             self.edges[e].alive = false;
             let (na, nb) = (self.nodes[a].clone(), self.nodes[b].clone());
             let centre = na.centre.midpoint(nb.centre);
@@ -287,28 +306,32 @@ impl Graph {
                 alive: true,
             };
             self.nodes[b].alive = false;
-            for edge in &mut self.edges {
-                for end in &mut edge.ends {
+            for f in std::mem::take(&mut incident[b]) {
+                for end in &mut self.edges[f].ends {
                     if *end == b {
                         *end = a;
                     }
                 }
+                if !incident[a].contains(&f) {
+                    incident[a].push(f);
+                }
             }
+            degree[a] = degree[a] + degree[b] - 2;
         }
+        changed
     }
 
     /// Removes the nodes with exactly two edge ends: two edges become one, a loop through the
-    /// node becomes a cycle.
+    /// node becomes a cycle. (No other node's degree changes, so one pass does.)
     fn dissolve(&mut self, field: &Field<'_>) {
-        loop {
-            let ends = self.incidence();
-            let Some(n) =
-                (0..self.nodes.len()).find(|&n| self.nodes[n].alive && ends[n].len() == 2)
-            else {
-                return;
-            };
+        let mut ends = self.incidence();
+        for n in 0..self.nodes.len() {
+            if !self.nodes[n].alive || ends[n].len() != 2 {
+                continue;
+            }
             let [(e1, s1), (e2, s2)] = [ends[n][0], ends[n][1]];
             self.nodes[n].alive = false;
+            ends[n].clear();
             self.edges[e1].alive = false;
             if e1 == e2 {
                 let mut pixels = std::mem::take(&mut self.edges[e1].pixels);
@@ -338,12 +361,19 @@ impl Graph {
             let start = usize::from(first.last() == second.first());
             first.extend_from_slice(&second[start..]);
             let length = chain_length(&first, field);
+            let e3 = self.edges.len();
             self.edges.push(Edge {
                 ends: [other1, other2],
                 pixels: first,
                 length,
                 alive: true,
             });
+            // The other ends now belong to the new edge.
+            for (other, old, side) in [(other1, (e1, 1 - s1), 0), (other2, (e2, 1 - s2), 1)] {
+                if let Some(end) = ends[other].iter_mut().find(|end| **end == old) {
+                    *end = (e3, side);
+                }
+            }
         }
     }
 }

@@ -132,6 +132,15 @@ pub(super) fn fill(
             *m = u8::from(coverage.abs() >= MIN_COVERAGE);
         }
     }
+    // The margin is outside by construction (rounding residue aside): make it certain, since
+    // the later stages look at every inside pixel's neighbours.
+    for j in 0..h {
+        for i in 0..w {
+            if i < MARGIN_PX || j < MARGIN_PX || i + MARGIN_PX >= w || j + MARGIN_PX >= h {
+                mask[j * w + i] = 0;
+            }
+        }
+    }
     Ok(mask)
 }
 

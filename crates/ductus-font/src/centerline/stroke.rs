@@ -11,6 +11,10 @@ use super::{
     SMOOTH_RADIUS_PX, WIDTH_TOLERANCE_PX,
 };
 
+/// Junctions with more branches than this are not a writer's (hatching, noise): their
+/// branches all end there, and pairing stays linear in the size of the graph.
+const MAX_PAIRED_BRANCHES: usize = 16;
+
 /// Step (pixels) of the march from a free end to the outline.
 const MARCH_STEP_PX: f64 = 0.5;
 
@@ -110,6 +114,7 @@ pub(super) fn strokes(graph: &Graph, field: &Field<'_>) -> Vec<PixelLine> {
             });
         }
     }
+    lines.retain(|line| !line.points.is_empty());
     lines
 }
 
@@ -142,6 +147,9 @@ fn pair(
     branch: &[[Option<Branch>; 2]],
     partner: &mut [[Option<(usize, usize)>; 2]],
 ) {
+    if list.len() > MAX_PAIRED_BRANCHES {
+        return;
+    }
     let direction = |&(e, side): &(usize, usize)| branch[e][side].map(|b| b.direction);
     let mut candidates = Vec::new();
     for i in 0..list.len() {

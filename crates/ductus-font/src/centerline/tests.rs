@@ -348,7 +348,7 @@ fn dump(outline: &[BezPath], em: f64, file: &str) {
     };
     let mut graph = graph::Graph::trace(&skeleton, &field);
     let raw = graph.clone();
-    graph.simplify(&field, options.spur_factor);
+    graph.simplify(&field, options.spur_factor, &clock).unwrap();
     let lines = stroke::strokes(&graph, &field);
     let mut out = String::new();
     writeln!(out, "{} {}", grid.width, grid.height).unwrap();
@@ -728,6 +728,39 @@ fn strokes_do_not_depend_on_contour_direction_or_start() {
     assert!(outline.iter().all(|p| p.area() < 0.0));
     let errors = measure(&t, &run(&outline));
     assert!(errors.axis < 0.01 && errors.ends < 0.03, "{errors:?}");
+}
+
+/// A lattice of overlapping bars: every bar one stroke straight through all its crossings
+/// (the bars overhang the outer ones by three widths, more than a spur).
+#[test]
+fn a_lattice_gives_one_stroke_a_bar() {
+    let (count, pitch, width) = (10, 80.0, 24.0);
+    let (from, to) = (
+        100.0 - 3.0 * width,
+        100.0 + pitch * f64::from(count - 1) + 3.0 * width,
+    );
+    let mut outline = Vec::new();
+    let mut axes = Vec::new();
+    for k in 0..count {
+        let at = 100.0 + pitch * f64::from(k);
+        outline.push(bar((from, at), (to, at), width));
+        outline.push(bar((at, from), (at, to), width));
+        axes.push(line((from, at), (to, at)));
+        axes.push(line((at, from), (at, to)));
+    }
+    if std::env::var("DUMP").is_ok() {
+        dump(&outline, EM, "/tmp/centerline-lattice.txt");
+    }
+    let lines = run(&outline);
+    assert_eq!(lines.len(), axes.len());
+    for line in &lines {
+        let v = vertices(line);
+        let worst = axes
+            .iter()
+            .map(|axis| v.iter().map(|p| distance_to(*p, axis)).fold(0.0, f64::max))
+            .fold(f64::INFINITY, f64::min);
+        assert!(worst < 0.01 * EM, "{worst}: {v:?}");
+    }
 }
 
 proptest! {

@@ -182,10 +182,10 @@ pub(super) fn skeleton(
     for i in 1..start.len() {
         start[i] += start[i - 1];
     }
-    let mut order = vec![0usize; start[max + 1]];
+    let mut order = vec![0u32; start[max + 1]];
     for p in (0..mask.len()).filter(|&p| mask[p] != 0) {
         let slot = &mut start[d2[p] as usize];
-        order[*slot] = p;
+        order[*slot] = p as u32;
         *slot += 1;
     }
     let offsets = ring_offsets(w);
@@ -195,6 +195,7 @@ pub(super) fn skeleton(
         if n % CLOCK_EVERY == 0 {
             clock.check("thinning")?;
         }
+        let cursor = cursor as usize;
         let k = key(cursor);
         queue.push_back(cursor);
         while let Some(p) = queue.pop_front() {
