@@ -89,3 +89,106 @@ fn points(path: &kurbo::BezPath) -> Vec<Point> {
         })
         .collect()
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::StrokeKind;
+
+    fn font(name: &str) -> GlyphSource {
+        let path = format!(
+            "{}/../../tests/fonts/outline/{name}",
+            env!("CARGO_MANIFEST_DIR")
+        );
+        let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
+        crate::ttf::read(&data, &crate::ttf::Options::default()).unwrap()
+    }
+
+    /// Pen strokes of DejaVu Sans from its centerlines: how many, and which are delayed (`d`)
+    /// or main (`m`), in writing order.
+    #[test]
+    fn dejavu_sans_letters_have_a_writers_strokes() {
+        let source = font("DejaVuSans.ttf");
+        let cases: &[(&str, &str)] = &[
+            // One movement each: open curves, loops, lines, zigzags (the c e l o s, and
+            // letters drawn the same way, in Latin, Greek and Cyrillic).
+            ("celosuvwzCGOSIL27-.,", "m"),
+            ("οςσΟΣосг", "m"),
+            // A stem or body and a mark written after the word: the dots of i and j, the bars
+            // of t and f (at the x-height), the crossing stroke of x, accents.
+            ("ijtfxéà", "md"),
+            ("öü", "mdd"),
+            // Two strokes of the letter itself: a T's bar hangs from the stem's end, an X is a
+            // capital (not a lower-case x); the dot of '!' and '?' sits on the baseline and the
+            // cedilla below it (part of the glyph, not a mark); ':' has two equal dots.
+            ("TX!?ç:", "mm"),
+        ];
+        let options = default_centerline_options();
+        for (chars, kinds) in cases {
+            for c in chars.chars() {
+                let glyph = source.glyph(c).unwrap();
+                let strokes = glyph_strokes(&source, glyph, &options).unwrap();
+                let found: String = strokes
+                    .iter()
+                    .map(|s| match s.kind {
+                        StrokeKind::Main => 'm',
+                        StrokeKind::Delayed => 'd',
+                    })
+                    .collect();
+                assert_eq!(&found, kinds, "{c:?}");
+                // The width of a filled stroke comes with it: DejaVu's stems are about 0.09 em.
+                for s in &strokes {
+                    let w = s.width.unwrap() / source.metrics.units_per_em;
+                    assert!((0.02..0.2).contains(&w), "{c:?}: width {w} em");
+                }
+            }
+        }
+    }
+
+    /// Every mapped glyph of every filled test font gives pen strokes without error; glyphs with
+    /// nothing to draw (space) give none.
+    #[test]
+    fn every_glyph_of_every_filled_font_converts() {
+        let options = default_centerline_options();
+        for name in [
+            "DejaVuSans.ttf",
+            "DancingScript-Regular.otf",
+            "Allura-Regular.ttf",
+            "Ecolier-court.ttf",
+        ] {
+            let source = font(name);
+            assert!(source.filled, "{name}");
+            let mut drawn = 0;
+            for (c, glyph) in &source.glyphs {
+                let strokes = glyph_strokes(&source, glyph, &options)
+                    .unwrap_or_else(|e| panic!("{name} {c:?}: {e}"));
+                if glyph.paths.is_empty() {
+                    assert!(strokes.is_empty(), "{name} {c:?}");
+                } else {
+                    drawn += usize::from(!strokes.is_empty());
+                }
+            }
+            assert!(
+                glyph_strokes(&source, &source.glyphs[&' '], &options)
+                    .unwrap()
+                    .is_empty()
+            );
+            assert!(drawn > 100, "{name}: {drawn} glyphs drawn");
+        }
+    }
+
+    /// Pen-path sources are taken as they are, without widths.
+    #[test]
+    fn single_line_sources_keep_their_paths() {
+        let source = font("SingleLine-Open.ttf");
+        assert!(!source.filled);
+        let (c, glyph) = source
+            .glyphs
+            .iter()
+            .find(|(_, g)| !g.paths.is_empty())
+            .unwrap();
+        let strokes = glyph_strokes(&source, glyph, &default_centerline_options()).unwrap();
+        assert_eq!(strokes, pen_strokes(glyph, &source.metrics), "{c:?}");
+        assert!(strokes.iter().all(|s| s.width.is_none()));
+    }
+}

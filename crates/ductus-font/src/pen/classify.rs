@@ -34,6 +34,16 @@ pub const BAR_MAX_WIDTH_XH: f64 = 1.0;
 /// a t stem is, the vertical of a '+' is not.
 pub const BAR_STEM_RATIO: f64 = 1.5;
 
+/// Bar rule, for a bar that ends at the stem instead of crossing it (the side of a t or f bar
+/// too short to survive as a centerline of a filled glyph): the bar must sit at the x-height,
+/// within this many x-heights (a t bar does; the middle bars of E, F and H, at about 0.7, do
+/// not) ...
+pub const TOUCH_BAR_LEVEL_XH: f64 = 0.2;
+
+/// ... and one of its ends, not both, lies within this many x-heights of the stem, away from the
+/// stem's ends ([`STEM_END_MARGIN`]).
+pub const TOUCH_DISTANCE_XH: f64 = 0.05;
+
 /// Bar rule: a crossing counts when it lies at least this fraction of the bar's length from
 /// either end of the bar (the bar reaches out on both sides of the stem; an H bar that ends at
 /// the stems does not cross them) ...
@@ -73,7 +83,8 @@ const CROSS_SAMPLES_PER_CURVE: usize = 16;
 ///   [`MARK_DOMINANCE`] times its size; or
 /// - a **bar** (t, f, ŧ, đ): flat ([`BAR_MAX_FLATNESS`]), narrow ([`BAR_MAX_WIDTH_XH`]), and
 ///   crossing a stroke [`BAR_STEM_RATIO`] times taller than the bar is wide, away from the
-///   bar's and the stem's ends ([`BAR_CROSS_MARGIN`], [`STEM_END_MARGIN`]); or
+///   bar's and the stem's ends ([`BAR_CROSS_MARGIN`], [`STEM_END_MARGIN`]) — or, at the
+///   x-height ([`TOUCH_BAR_LEVEL_XH`]), ending on it with one end ([`TOUCH_DISTANCE_XH`]); or
 /// - the **crossing stroke of an x**: one of exactly two strokes of at most
 ///   [`CROSS_MAX_HEIGHT_XH`] that cross in their middles ([`CROSS_MARGIN`]).
 ///
@@ -135,11 +146,38 @@ fn is_bar(i: usize, pieces: &[Piece], boxes: &[Rect], scale: &Scale) -> bool {
         return false;
     }
     let bar_line = Polyline::new(&pieces[i]);
-    (0..pieces.len()).any(|j| {
-        j != i
-            && boxes[j].height() >= BAR_STEM_RATIO * bar.width()
-            && bar_line.crosses(&Polyline::new(&pieces[j]))
-    })
+    let others: Vec<(usize, Polyline)> = (0..pieces.len())
+        .filter(|&j| j != i)
+        .map(|j| (j, Polyline::new(&pieces[j])))
+        .collect();
+    let is_stem = |j: usize| boxes[j].height() >= BAR_STEM_RATIO * bar.width();
+    if others
+        .iter()
+        .any(|(j, stem)| is_stem(*j) && bar_line.crosses(stem))
+    {
+        return true;
+    }
+    let level = (bar.y0 + bar.y1) / 2.0 / scale.x_height;
+    if (level - 1.0).abs() > TOUCH_BAR_LEVEL_XH {
+        return false;
+    }
+    // One end on a stem, the other free: an H's bar, ending on a stem at both ends, is not.
+    let (Some(&first), Some(&last)) = (bar_line.points.first(), bar_line.points.last()) else {
+        return false;
+    };
+    let near = TOUCH_DISTANCE_XH * scale.x_height;
+    let on_stem = |p: Point| {
+        others.iter().any(|(j, stem)| {
+            let (distance, along) = stem.nearest(p);
+            let total = stem.total();
+            is_stem(*j)
+                && total > 0.0
+                && distance <= near
+                && (STEM_END_MARGIN..=1.0 - STEM_END_MARGIN).contains(&(along / total))
+        })
+    };
+    let free = |p: Point| others.iter().all(|(_, other)| other.nearest(p).0 > near);
+    (on_stem(first) && free(last)) || (on_stem(last) && free(first))
 }
 
 /// The cross rule of [`classify`]: which of an x's two strokes is written after the word.
@@ -212,6 +250,27 @@ impl Polyline {
 
     fn total(&self) -> f64 {
         self.lengths.last().copied().unwrap_or(0.0)
+    }
+
+    /// Distance from `p` to the polyline and the arc length of the nearest point.
+    fn nearest(&self, p: Point) -> (f64, f64) {
+        let mut best = (f64::INFINITY, 0.0);
+        for k in 1..self.points.len() {
+            let (a, b) = (self.points[k - 1], self.points[k]);
+            let d = b - a;
+            let len2 = d.hypot2();
+            let u = if len2 > 0.0 {
+                ((p - a).dot(d) / len2).clamp(0.0, 1.0)
+            } else {
+                0.0
+            };
+            let q = a + d * u;
+            let distance = q.distance(p);
+            if distance < best.0 {
+                best = (distance, lerp(self.lengths[k - 1], self.lengths[k], u));
+            }
+        }
+        best
     }
 
     /// Whether `self` (the bar) crosses `stem` away from the ends of both.

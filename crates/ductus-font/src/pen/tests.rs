@@ -199,6 +199,30 @@ fn t_bar_is_delayed_and_drawn_left_to_right() {
     assert_reversal_invariant(&letter_t());
 }
 
+/// A bar at the x-height that starts on the stem (the centerline of a filled t whose left stub
+/// is too short to keep) is delayed like a crossing one; the same bar lower down (the middle bar
+/// of an F), or ending on the stem at both ends (an H's bar between two stems), is main.
+#[test]
+fn a_bar_ending_on_the_stem_at_the_x_height_is_delayed() {
+    let stem = polyline(&[(100.0, 700.0), (100.0, 0.0)]);
+    let t = strokes(vec![
+        stem.clone(),
+        polyline(&[(100.0, 500.0), (300.0, 500.0)]),
+    ]);
+    assert_eq!(kinds(&t), [StrokeKind::Main, StrokeKind::Delayed]);
+    let f_middle = strokes(vec![
+        stem.clone(),
+        polyline(&[(100.0, 300.0), (300.0, 300.0)]),
+    ]);
+    assert_eq!(kinds(&f_middle), [StrokeKind::Main; 2]);
+    let h = strokes(vec![
+        stem,
+        polyline(&[(400.0, 700.0), (400.0, 0.0)]),
+        polyline(&[(100.0, 500.0), (400.0, 500.0)]),
+    ]);
+    assert!(kinds(&h).iter().all(|k| *k == StrokeKind::Main));
+}
+
 /// Vertex `k` of a 12-gon of radius 250 around (250, 250), vertex 0 on the right.
 fn dodecagon_vertex(k: usize) -> (f64, f64) {
     let angle = (k as f64 * 30.0).to_radians();
