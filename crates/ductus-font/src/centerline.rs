@@ -13,61 +13,72 @@
 //!
 //! 1. **Fill.** The paths are flattened (to [`FLATTEN_TOLERANCE_PX`]) and rasterised at
 //!    [`CenterlineOptions::resolution`] pixels per em (default [`DEFAULT_RESOLUTION`]) with a
-//!    [`MARGIN_PX`] border, sampling the **non-zero winding rule** at every pixel centre. Non-zero
-//!    filling is exactly how fonts are rendered, and it makes overlapping contours of the same
-//!    orientation one region: the union. Holes smaller than [`MIN_HOLE_EM`] square (slivers
-//!    where contours nearly touch) are filled.
+//!    [`MARGIN_PX`] border by the **non-zero winding rule**: the exact signed area of the
+//!    outline in each pixel is accumulated along the rows, as font rasterisers do, and pixels
+//!    at least [`MIN_COVERAGE`] covered are inside. Non-zero filling is how fonts are rendered,
+//!    and it makes overlapping contours of the same orientation one region: their **union**
+//!    (opposite ones cancel: counters). The low coverage threshold keeps hairlines thinner
+//!    than a pixel connected. Holes smaller than [`MIN_HOLE_EM`] square (slivers where
+//!    contours nearly touch) are filled.
 //! 2. **Distance.** The exact Euclidean distance from each inside pixel to the nearest outside
-//!    pixel (a column scan, then the Felzenszwalb–Huttenlocher lower envelope of parabolas along
-//!    the rows). The distance to the outline is that minus [`RADIUS_OFFSET_PX`]; the stroke
-//!    width is twice the distance to the outline.
+//!    pixel, with which pixel that is (a column scan, then the Felzenszwalb–Huttenlocher lower
+//!    envelope of parabolas along the rows). The distance to the outline is that less
+//!    [`RADIUS_OFFSET_PX`]; the stroke width is twice the distance to the outline.
 //! 3. **Skeleton.** Distance-ordered homotopic thinning: inside pixels are visited from the
 //!    outline inwards (by increasing distance, exactly), and a pixel is removed when that keeps
-//!    the topology (a *simple* pixel: 8-connected foreground, 4-connected background) and it is
-//!    not the end of a line. Removal in distance order leaves a one-pixel-wide, connected
-//!    skeleton on the ridge of the distance map: the medial axis, without the corner branches
-//!    parallel thinning grows (a line end is kept only where it is on the θ-medial axis,
-//!    [`MEDIAL_ANGLE_DEG`]). The skeleton is traced into a graph: nodes are line ends and
-//!    junctions (adjacent junction pixels are one node), edges the pixel chains between them,
-//!    and closed chains without a junction (an 'o') are cycles.
+//!    the topology (a *simple* pixel: 8-connected foreground, 4-connected background), unless
+//!    it ends a line and is on the θ-medial axis ([`MEDIAL_ANGLE_DEG`]). What is left is a
+//!    one-pixel-wide, connected skeleton on the ridge of the distance map: the medial axis,
+//!    mostly without its branches into the corners of square ends. The skeleton is traced into
+//!    a graph: nodes are line ends and junctions (adjacent junction pixels are one node),
+//!    edges the pixel chains between them, and closed chains without a junction (an 'o') are
+//!    cycles.
 //! 4. **Prune.** Branches from a junction to a free end that reach (to the outline) less than
 //!    [`CenterlineOptions::spur_factor`] × the stroke width at the junction are corner
-//!    artifacts and are removed, repeatedly; junctions joined by an edge shorter than
+//!    artifacts and are removed, repeatedly (all of a junction's at once, so that a square
+//!    end's two corner branches go together); junctions joined by an edge shorter than
 //!    [`JUNCTION_MERGE_FACTOR`] × their mean width become one node (the skeleton of an 'x'
 //!    crossing is two 3-way junctions with a short edge between them: it becomes one 4-way
-//!    junction).
+//!    junction). Nodes left with two branches are dissolved: the pen goes on.
 //! 5. **Strokes.** At each junction the branches are paired by the smoothest continuation,
 //!    greedily best pair first, when the turn is below [`MAX_TURN_DEG`]; the directions are
-//!    measured between one and two junction radii out, where the skeleton is no longer bent by
-//!    the junction. Edges joined through paired branches form one stroke, an unpaired branch
-//!    ends its stroke at the junction, and every edge belongs to exactly one stroke: an 'x'
-//!    gives two strokes straight through, a 't' its stem and its bar. Through a junction a
-//!    stroke is bridged by a cubic that keeps the two branch directions, since the skeleton
-//!    inside a junction bends towards the other branches.
+//!    measured from the edge of the junction region (its radius) to one branch width further
+//!    out, where the skeleton is no longer bent by the junction. Edges joined through paired
+//!    branches form one stroke, an unpaired branch ends its stroke at the junction, and every
+//!    edge belongs to exactly one stroke: an 'x' gives two strokes straight through, a 't' its
+//!    stem and its bar, an 'e' one stroke from the end of its bar round the bowl to its tail.
+//!    Through a junction a stroke is bridged by a cubic that keeps the two branch directions,
+//!    since the skeleton inside a junction bends towards the other branches.
 //! 6. **Ends and output.** A free end that runs into a corner is cut back to where its
-//!    distance to the outline is the stroke's ([`END_CUT_RATIO`]).
-//!    Thinning stops about half a stroke width short of a stroke's end, so every free end is
-//!    extended along its end direction to the outline. The pixel chains are
-//!    smoothed by a moving average (radius [`SMOOTH_RADIUS_PX`], ends kept), simplified to
-//!    [`SIMPLIFY_TOLERANCE_PX`] (and widths to [`WIDTH_TOLERANCE_PX`]) and mapped back to
-//!    font units. A dot (an i's dot: a blob whose skeleton is shorter than its half width,
-//!    [`DOT_MAX_LENGTH`]) comes out as a one-point path (a `MoveTo` and a `LineTo` to the
-//!    same point); an elongated dot as a short stroke.
+//!    distance to the outline is the stroke's ([`END_CUT_RATIO`]). Thinning stops about half a
+//!    stroke width short of a stroke's end, so every free end is extended to the outline along
+//!    a quadratic fitted to its last three radii (which keeps a curved stroke's curvature).
+//!    The pixel chains are smoothed by a moving average (radius [`SMOOTH_RADIUS_PX`], ends
+//!    kept), simplified to [`SIMPLIFY_TOLERANCE_PX`] (and widths to [`WIDTH_TOLERANCE_PX`])
+//!    and mapped back to font units. A dot (an i's dot: a blob whose skeleton is shorter than
+//!    its half width, [`DOT_MAX_LENGTH`]) comes out as a one-point path (a `MoveTo` and a
+//!    `LineTo` to the same point); an elongated dot as a short stroke.
+//!
+//! Strokes come in no particular order or direction: they are pen paths for
+//! [`pen_strokes`](crate::pen_strokes).
 //!
 //! # Accuracy
 //!
-//! At the default 256 pixels per em, on shapes whose medial axis is known (bars, arcs, a ring,
-//! crossings, see the tests), every centerline vertex lies within about 0.5 % of the em of the
-//! true axis (one to two pixels, from the pixel grid and the raster outline), ends within about
-//! 1 % of the em of the true stroke ends, and widths along the middle of strokes within a few
-//! percent of the true width (half a pixel of the raster outline on each side). Errors scale
-//! with one over the resolution. Near junctions the distance measures the junction, not the
-//! stroke: widths there are larger (across a bridged junction they are interpolated between
-//! the branches). At an extended free end the vertex is on the outline and its width is 0.
+//! Measured at the default 256 pixels per em on shapes whose axis is known (the tests: bars,
+//! an arc of a band, a ring, an X, a T, a plus, an L): every vertex lies within 0.4 % of the
+//! em of the true axis, free ends within 0.4 % of the true ends (the end of a stem at a 'T'
+//! junction 1.7 %: the medial axis meets the bar below its axis), and widths along the middle
+//! of strokes within 4 % of the true width, unbiased (over 40 bars of many widths and angles
+//! the mean error is 0.04 pixel, the worst 0.74 pixel). Errors scale with one over the
+//! resolution. Near junctions the distance measures the junction, not the stroke, so widths
+//! there are larger (across a bridged junction they are interpolated between the branches);
+//! at an extended free end the vertex is on the outline and its width is 0.
 //!
-//! # Limits
+//! # Cost and limits
 //!
-//! Never panics: non-finite coordinates, an image above [`MAX_PIXELS`] and an exceeded
+//! About half a millisecond a glyph of a text font at the default resolution (fill, distance,
+//! thinning and graph in shares of roughly 25, 33, 29 and 13 %). Never panics: non-finite
+//! coordinates, a raster above [`MAX_PIXELS`], unusable parameters and an exceeded
 //! [`CenterlineOptions::time_limit`] are errors; degenerate, zero-area and self-intersecting
 //! outlines give their (possibly empty) centerlines.
 
@@ -87,8 +98,13 @@ use kurbo::BezPath;
 /// pixels wide, so a pixel is 0.4 % of the em and each glyph takes well under 2 ms.
 pub const DEFAULT_RESOLUTION: f64 = 256.0;
 
-/// Default [`CenterlineOptions::spur_factor`]: corner artifacts reach at most about 0.7 of
-/// the junction width (the corner of a square end), real branches of a letter much further.
+/// Default [`CenterlineOptions::spur_factor`]. Corner artifacts left by thinning reach up to
+/// about half the junction width, typographic overhangs about one (the bar of DejaVu's 't'
+/// left of its stem 0.9, the foot of a 'b' below its bowl 1.1), strokes much further. At 1.2
+/// overhangs go: a 't' is its stem and a bar from it, a 'b' one stroke down the stem and round
+/// the bowl. At 0.8 they stay: the 't' bar crosses its stem (which
+/// [`pen_strokes`](crate::pen_strokes) then delays as a crossing bar) and a 'b' is a stem and
+/// a bowl.
 pub const DEFAULT_SPUR_FACTOR: f64 = 1.2;
 
 /// Most pixels a glyph's raster may have: 2048 × 2048, eight ems square at the default

@@ -456,7 +456,20 @@ fn dejavu_stroke_counts() {
         let glyph = font.glyph(c).unwrap();
         let lines = centerlines(&glyph.paths, em, &CenterlineOptions::default()).unwrap();
         let closed = lines.iter().filter(|l| l.closed).count();
-        println!("{c}: {} strokes ({closed} closed)", lines.len());
+        // As pen paths: the writer's order, and which strokes are delayed marks.
+        let pen = crate::pen_strokes(
+            &crate::SourceGlyph {
+                name: None,
+                advance: glyph.advance,
+                paths: lines.iter().map(|l| l.path.clone()).collect(),
+            },
+            &font.metrics,
+        );
+        let kinds: Vec<_> = pen.iter().map(|s| s.kind).collect();
+        println!(
+            "{c}: {} strokes ({closed} closed); pen strokes {kinds:?}",
+            lines.len()
+        );
         if std::env::var("DUMP").is_ok() {
             dump(&glyph.paths, em, &format!("/tmp/dejavu-{c}.txt"));
         }
