@@ -48,7 +48,9 @@
 //!    edge belongs to exactly one stroke: an 'x' gives two strokes straight through, a 't' its
 //!    stem and its bar, an 'e' one stroke from the end of its bar round the bowl to its tail.
 //!    Through a junction a stroke is bridged by a cubic that keeps the two branch directions,
-//!    since the skeleton inside a junction bends towards the other branches.
+//!    since the skeleton inside a junction bends towards the other branches; an unpaired
+//!    branch ends where it meets such a bridge (the stem of a 'T' on the bar's axis, the arch
+//!    of an 'n' on the stem's), else at the junction.
 //! 6. **Ends and output.** A free end that runs into a corner is cut back to where its
 //!    distance to the outline is the stroke's ([`END_CUT_RATIO`]). Thinning stops about half a
 //!    stroke width short of a stroke's end, so every free end is extended to the outline along
@@ -66,8 +68,8 @@
 //!
 //! Measured at the default 256 pixels per em on shapes whose axis is known (the tests: bars,
 //! an arc of a band, a ring, an X, a T, a plus, an L): every vertex lies within 0.4 % of the
-//! em of the true axis, free ends within 0.4 % of the true ends (the end of a stem at a 'T'
-//! junction 1.7 %: the medial axis meets the bar below its axis), and widths along the middle
+//! em of the true axis, ends within 0.4 % of the true ends (free ends, and the stem's end on
+//! the bar of the 'T'), and widths along the middle
 //! of strokes within 4 % of the true width, unbiased (over 40 bars of many widths and angles
 //! the mean error is 0.04 pixel, the worst 0.74 pixel). Errors scale with one over the
 //! resolution. Near junctions the distance measures the junction, not the stroke, so widths

@@ -2,7 +2,7 @@
 //! through paired branches, junctions bridged, free ends extended to the outline, then
 //! smoothing and simplification.
 
-use kurbo::{BezPath, CubicBez, ParamCurve, Point, Vec2};
+use kurbo::{BezPath, CubicBez, Line, ParamCurve, PathSeg, Point, Vec2};
 
 use super::graph::Graph;
 use super::raster::Grid;
@@ -64,6 +64,8 @@ struct Branch {
     /// Points of the branch (counted from the junction) inside the junction region, dropped
     /// when a stroke goes through.
     trim: usize,
+    /// The first point kept: where a bridge through the junction starts or ends.
+    start: Point,
 }
 
 /// The strokes of a pruned graph, in pixel coordinates.
@@ -84,6 +86,18 @@ pub(super) fn strokes(graph: &Graph, field: &Field<'_>) -> Vec<PixelLine> {
         }
         pair(list, &branch, &mut partner);
     }
+    // The bridges through each junction, where unpaired branches there end.
+    let mut through: Vec<Vec<CubicBez>> = vec![Vec::new(); graph.nodes.len()];
+    for (n, list) in ends.iter().enumerate() {
+        for &(e, side) in list {
+            if let Some((e2, s2)) = partner[e][side]
+                && (e, side) < (e2, s2)
+                && let Some(curve) = bridge_curve(branch[e][side], branch[e2][s2])
+            {
+                through[n].push(curve);
+            }
+        }
+    }
 
     let mut lines = Vec::new();
     let mut used = vec![false; edges.len()];
@@ -96,7 +110,12 @@ pub(super) fn strokes(graph: &Graph, field: &Field<'_>) -> Vec<PixelLine> {
                     continue;
                 }
                 let (walk, closed) = walk(e, side, &partner, &mut used);
-                lines.push(assemble(graph, &ends, &walk, closed, &branch, field));
+                let junctions = Junctions {
+                    ends: &ends,
+                    branch: &branch,
+                    through: &through,
+                };
+                lines.push(assemble(graph, &junctions, &walk, closed, field));
             }
         }
     }
@@ -209,6 +228,7 @@ fn measure_branch(points: &[Point], centre: Point, reach: f64, field: &Field<'_>
     Branch {
         direction,
         trim: near,
+        start: points.get(near).copied().unwrap_or(centre),
     }
 }
 
@@ -224,15 +244,46 @@ fn radius_at(field: &Field<'_>, p: Point) -> f64 {
     field.radius((j * field.width + i) as u32)
 }
 
-/// The polyline of one walk: its edges' pixels, bridged through the junctions between them.
+/// What [`assemble`] needs to know of the junctions.
+#[derive(Clone, Copy, Debug)]
+struct Junctions<'a> {
+    /// Edge ends at each node.
+    ends: &'a [Vec<(usize, usize)>],
+    /// `branch[e][side]`, at junctions.
+    branch: &'a [[Option<Branch>; 2]],
+    /// The bridges of the strokes going through each node.
+    through: &'a [Vec<CubicBez>],
+}
+
+/// The polyline of one walk: its edges' pixels, bridged through the junctions between them;
+/// an end at a junction that another stroke goes through is taken to that stroke's bridge
+/// (the stem of a 'T' starts on the bar's axis, not at the junction's centre below it).
 fn assemble(
     graph: &Graph,
-    ends: &[Vec<(usize, usize)>],
+    junctions: &Junctions<'_>,
     walk: &[(usize, usize)],
     closed: bool,
-    branch: &[[Option<Branch>; 2]],
     field: &Field<'_>,
 ) -> PixelLine {
+    let Junctions {
+        ends,
+        branch,
+        through,
+    } = *junctions;
+    let node_at = |e: usize, side: usize| graph.edges[e].ends[side];
+    // Where the ends of an open walk meet another stroke's bridge.
+    let snap_at = |e: usize, side: usize| {
+        let b = branch[e][side]?;
+        snap(
+            b,
+            &through[node_at(e, side)],
+            graph.nodes[node_at(e, side)].reach,
+        )
+    };
+    let (snap_start, snap_end) = match (walk.first(), walk.last()) {
+        (Some(&(e0, s0)), Some(&(e1, s1))) if !closed => (snap_at(e0, s0), snap_at(e1, 1 - s1)),
+        _ => (None, None),
+    };
     // Each edge's points in walking order, with its widths, trimmed at pass-through junctions.
     let mut pieces: Vec<(Vec<Point>, Vec<f64>)> = Vec::with_capacity(walk.len());
     for (k, &(e, side)) in walk.iter().enumerate() {
@@ -242,8 +293,8 @@ fn assemble(
         if side == 1 {
             widths.reverse();
         }
-        let through_start = k > 0 || closed;
-        let through_end = k + 1 < walk.len() || closed;
+        let through_start = k > 0 || closed || snap_start.is_some();
+        let through_end = k + 1 < walk.len() || closed || snap_end.is_some();
         let head = if through_start {
             branch[e][side].map_or(0, |b| b.trim)
         } else {
@@ -297,7 +348,16 @@ fn assemble(
             branch[e1][s1],
         );
     }
-    let node_at = |e: usize, side: usize| graph.edges[e].ends[side];
+    if let Some(q) = snap_start {
+        points.reverse();
+        widths.reverse();
+        approach(&mut points, &mut widths, q);
+        points.reverse();
+        widths.reverse();
+    }
+    if let Some(q) = snap_end {
+        approach(&mut points, &mut widths, q);
+    }
     let free = |e: usize, side: usize| ends[node_at(e, side)].len() == 1;
     let free_ends = match (walk.first(), walk.last()) {
         (Some(&(e0, s0)), Some(&(e1, s1))) if !closed => [free(e0, s0), free(e1, 1 - s1)],
@@ -330,14 +390,61 @@ fn bridge(
     if steps < 2 {
         return;
     }
-    // The incoming branch points away from the junction: the stroke arrives against it.
-    let t0 = incoming.map_or(Vec2::ZERO, |b| -b.direction);
-    let t1 = outgoing.map_or(Vec2::ZERO, |b| b.direction);
-    let curve = CubicBez::new(p0, p0 + t0 * (d / 3.0), p3 - t1 * (d / 3.0), p3);
+    let curve = hermite(
+        p0,
+        incoming.map(|b| -b.direction),
+        p3,
+        outgoing.map(|b| b.direction),
+    );
     for k in 1..steps {
         let t = k as f64 / steps as f64;
         points.push(curve.eval(t));
         widths.push(w0 + (w3 - w0) * t);
+    }
+}
+
+/// The cubic from `p0` leaving along `t0` to `p3` arriving along `t1` (unit vectors; none for
+/// straight), its control arms a third of the distance.
+fn hermite(p0: Point, t0: Option<Vec2>, p3: Point, t1: Option<Vec2>) -> CubicBez {
+    let d = (p3 - p0).hypot() / 3.0;
+    let (t0, t1) = (t0.unwrap_or(Vec2::ZERO), t1.unwrap_or(Vec2::ZERO));
+    CubicBez::new(p0, p0 + t0 * d, p3 - t1 * d, p3)
+}
+
+/// The bridge through a junction between two paired branches.
+fn bridge_curve(a: Option<Branch>, b: Option<Branch>) -> Option<CubicBez> {
+    let (a, b) = (a?, b?);
+    Some(hermite(
+        a.start,
+        Some(-a.direction),
+        b.start,
+        Some(b.direction),
+    ))
+}
+
+/// Where an unpaired branch, continued from its first kept point towards its junction (at
+/// most three junction radii), first meets a bridge through the junction.
+fn snap(branch: Branch, through: &[CubicBez], reach: f64) -> Option<Point> {
+    let reach = 3.0 * reach.max(1.0);
+    let line = Line::new(branch.start, branch.start - branch.direction * reach);
+    through
+        .iter()
+        .flat_map(|&curve| PathSeg::Cubic(curve).intersect_line(line))
+        .map(|hit| hit.line_t)
+        .min_by(f64::total_cmp)
+        .map(|t| line.eval(t))
+}
+
+/// Continues the line from its last point straight to `q` (points about a pixel apart, the
+/// last width kept).
+fn approach(points: &mut Vec<Point>, widths: &mut Vec<f64>, q: Point) {
+    let (Some(&p), Some(&w)) = (points.last(), widths.last()) else {
+        return;
+    };
+    let steps = (q - p).hypot().ceil().max(1.0) as usize;
+    for k in 1..=steps {
+        points.push(p.lerp(q, k as f64 / steps as f64));
+        widths.push(w);
     }
 }
 
