@@ -325,89 +325,6 @@ fn known_axes() {
     }
 }
 
-/// Writes the raster, skeleton and strokes of `outline` (pixel coordinates) for a look with
-/// `scripts/show.py`-style tools: debugging only.
-#[allow(dead_code)]
-fn dump(outline: &[BezPath], em: f64, file: &str) {
-    use std::fmt::Write;
-    let options = CenterlineOptions::default();
-    let grid = raster::grid(outline, em, options.resolution)
-        .unwrap()
-        .unwrap();
-    let clock = Clock::new(None);
-    let mut mask = raster::fill(outline, &grid, &clock).unwrap();
-    let min_hole = MIN_HOLE_EM * options.resolution;
-    raster::fill_small_holes(&mut mask, grid.width, grid.height, min_hole * min_hole);
-    let distances = distance::squared_distances(&mask, grid.width, grid.height);
-    let skeleton = thin::skeleton(&mask, &distances, grid.width, &clock).unwrap();
-    let field = Field {
-        mask: &mask,
-        d2: &distances.d2,
-        width: grid.width,
-        height: grid.height,
-    };
-    let mut graph = graph::Graph::trace(&skeleton, &field);
-    let raw = graph.clone();
-    graph.simplify(&field, options.spur_factor, &clock).unwrap();
-    let lines = stroke::strokes(&graph, &field);
-    let mut out = String::new();
-    writeln!(out, "{} {}", grid.width, grid.height).unwrap();
-    for j in 0..grid.height {
-        let row: String = (0..grid.width)
-            .map(|i| {
-                let p = j * grid.width + i;
-                let offsets = thin::ring_offsets(grid.width);
-                let m = mask[p] != 0 && thin::medial(p, &distances, grid.width, &offsets);
-                match (mask[p], skeleton[p]) {
-                    (_, 1) if m => 'M',
-                    (_, 1) => '#',
-                    (1, _) if m => 'm',
-                    (1, _) => '.',
-                    _ => ' ',
-                }
-            })
-            .collect();
-        writeln!(out, "{row}").unwrap();
-    }
-    for (name, g) in [("raw", &raw), ("pruned", &graph)] {
-        for n in g.nodes.iter().filter(|n| n.alive) {
-            writeln!(
-                out,
-                "node {name} {} {} {} {}",
-                n.centre.x, n.centre.y, n.radius, n.reach
-            )
-            .unwrap();
-        }
-    }
-    for l in &lines {
-        let pts: Vec<String> = l
-            .points
-            .iter()
-            .zip(&l.widths)
-            .map(|(p, w)| format!("{:.2},{:.2},{:.2}", p.x, p.y, w))
-            .collect();
-        writeln!(out, "line {} {}", l.closed, pts.join(" ")).unwrap();
-    }
-    std::fs::write(file, out).unwrap();
-}
-
-#[test]
-#[ignore = "debugging: writes /tmp/centerline-*.txt"]
-fn dump_cases() {
-    for case in cases() {
-        dump(
-            &case.outline,
-            EM,
-            &format!("/tmp/centerline-{}.txt", case.name),
-        );
-    }
-    dump(
-        &[bar((260.0, 660.0), (340.0, 740.0), 90.0)],
-        EM,
-        "/tmp/centerline-slanted-dot.txt",
-    );
-}
-
 /// The font of `tests/fonts/outline/` named `name`.
 fn font(name: &str) -> crate::GlyphSource {
     let path = format!(
@@ -418,45 +335,35 @@ fn font(name: &str) -> crate::GlyphSource {
     crate::ttf::read(&data, &crate::ttf::Options::default()).unwrap()
 }
 
-/// Dumps letters of a font of the repository for a look (debugging).
+/// DejaVu Sans, from outside the repository (skipped when it is missing): the stroke counts of
+/// letters whose answer is known, and every mapped glyph without an error, timed.
 #[test]
-#[ignore = "debugging: writes /tmp/<font>-<c>.txt"]
-fn dump_font_letters() {
-    let name = std::env::var("FONT").unwrap_or_else(|_| "DancingScript-Regular.otf".to_owned());
-    let letters =
-        std::env::var("LETTERS").unwrap_or_else(|_| "abcdefghijklmnopqrstuvwxyz".to_owned());
-    let font = font(&name);
-    for c in letters.chars() {
-        let Some(glyph) = font.glyph(c) else { continue };
-        let lines = run_em(&glyph.paths, font.metrics.units_per_em);
-        println!("{c}: {} strokes", lines.len());
-        dump(
-            &glyph.paths,
-            font.metrics.units_per_em,
-            &format!("/tmp/{}-{c}.txt", &name[..4]),
-        );
-    }
-}
-
-fn run_em(outline: &[BezPath], em: f64) -> Vec<Centerline> {
-    centerlines(outline, em, &CenterlineOptions::default()).unwrap()
-}
-
-/// DejaVu Sans, from outside the repository: stroke counts of letters with a known answer.
-#[test]
-#[ignore = "needs /work/shared/fonts/outline/DejaVuSans.ttf; prints stroke counts"]
+#[ignore = "needs /work/shared/fonts/outline/DejaVuSans.ttf; run with --release --nocapture"]
 fn dejavu_stroke_counts() {
     let Ok(data) = std::fs::read("/work/shared/fonts/outline/DejaVuSans.ttf") else {
+        println!("DejaVuSans.ttf not found: skipped");
         return;
     };
     let font = crate::ttf::read(&data, &crate::ttf::Options::default()).unwrap();
     let em = font.metrics.units_per_em;
-    let letters = std::env::var("LETTERS").unwrap_or_else(|_| "celosijtxf".to_owned());
-    for c in letters.chars() {
+    // (letter, strokes, closed ones)
+    let expected = [
+        ('c', 1, 0),
+        ('e', 1, 0),
+        ('l', 1, 0),
+        ('o', 1, 1),
+        ('s', 1, 0),
+        ('i', 2, 0),
+        ('j', 2, 0),
+        ('t', 2, 0),
+        ('x', 2, 0),
+        ('f', 2, 0),
+    ];
+    let mut wrong = Vec::new();
+    for (c, strokes, closed) in expected {
         let glyph = font.glyph(c).unwrap();
-        let lines = centerlines(&glyph.paths, em, &CenterlineOptions::default()).unwrap();
-        let closed = lines.iter().filter(|l| l.closed).count();
-        // As pen paths: the writer's order, and which strokes are delayed marks.
+        let lines = run_em(&glyph.paths, em);
+        // As pen paths: which strokes pen_strokes delays.
         let pen = crate::pen_strokes(
             &crate::SourceGlyph {
                 name: None,
@@ -466,15 +373,15 @@ fn dejavu_stroke_counts() {
             &font.metrics,
         );
         let kinds: Vec<_> = pen.iter().map(|s| s.kind).collect();
+        let found = (lines.len(), lines.iter().filter(|l| l.closed).count());
         println!(
-            "{c}: {} strokes ({closed} closed); pen strokes {kinds:?}",
-            lines.len()
+            "{c}: {} strokes ({} closed); pen strokes {kinds:?}",
+            found.0, found.1
         );
-        if std::env::var("DUMP").is_ok() {
-            dump(&glyph.paths, em, &format!("/tmp/dejavu-{c}.txt"));
+        if found != (strokes, closed) {
+            wrong.push((c, found));
         }
     }
-    // Every mapped glyph, timed.
     let start = std::time::Instant::now();
     let mut times = StageTimes::default();
     let mut failures = Vec::new();
@@ -488,12 +395,17 @@ fn dejavu_stroke_counts() {
     }
     let elapsed = start.elapsed().as_secs_f64();
     println!(
-        "all {} glyphs: {:.0} glyphs/s, {:.3} ms a glyph; {times:?}; failures: {failures:?}",
+        "all {} glyphs: {:.0} glyphs/s, {:.3} ms a glyph; {times:?}",
         font.glyphs.len(),
         font.glyphs.len() as f64 / elapsed,
         1e3 * elapsed / font.glyphs.len() as f64
     );
-    assert!(failures.is_empty());
+    assert!(wrong.is_empty(), "wrong stroke counts: {wrong:?}");
+    assert!(failures.is_empty(), "{failures:?}");
+}
+
+fn run_em(outline: &[BezPath], em: f64) -> Vec<Centerline> {
+    centerlines(outline, em, &CenterlineOptions::default()).unwrap()
 }
 
 /// Every mapped glyph of the outline fonts in the repository: no error, and every centerline
@@ -760,9 +672,6 @@ fn a_lattice_gives_one_stroke_a_bar() {
         outline.push(bar((at, from), (at, to), width));
         axes.push(line((from, at), (to, at)));
         axes.push(line((at, from), (at, to)));
-    }
-    if std::env::var("DUMP").is_ok() {
-        dump(&outline, EM, "/tmp/centerline-lattice.txt");
     }
     let lines = run(&outline);
     assert_eq!(lines.len(), axes.len());
