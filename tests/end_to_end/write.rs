@@ -359,3 +359,33 @@ fn long_texts_flow_onto_pages() {
         "no room",
     );
 }
+
+/// A filled font end to end: `ductus plan` traces its centerlines (with the stroke width, the
+/// t bar and the i dot delayed), `ductus write` writes with it directly.
+#[test]
+fn a_filled_font_plans_and_writes() {
+    let dir = scratch("write-filled");
+    let dejavu = font("outline/DejaVuSans.ttf");
+    let dejavu = dejavu.to_str().unwrap();
+    let out = ductus()
+        .args(["plan", dejavu, "--chars", "tix", "-o", "set.json"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    let set =
+        ductus_plan::GlyphSet::from_json(&std::fs::read_to_string(dir.join("set.json")).unwrap())
+            .unwrap();
+    for c in ['t', 'i', 'x'] {
+        let strokes = &set.glyphs[&c].strokes;
+        assert_eq!(strokes.len(), 2, "{c:?}");
+        assert_eq!(strokes[1].kind, ductus_plan::StrokeKind::Delayed, "{c:?}");
+        assert!(strokes.iter().all(|s| s.width.is_some()), "{c:?}");
+    }
+    for f in [dejavu, font("outline/Allura-Regular.ttf").to_str().unwrap()] {
+        ok(&["Hello, world", "-g", f, "-o", "filled.svg"], &dir);
+        let svg = std::fs::read_to_string(dir.join("filled.svg")).unwrap();
+        let paths = layers(&svg).0[0].1;
+        assert!(paths >= 2, "{f}: {paths} paths");
+    }
+}

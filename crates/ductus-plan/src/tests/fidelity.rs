@@ -261,3 +261,42 @@ fn missing_characters_are_listed() {
         })
     ));
 }
+
+/// The bar for filled fonts: the regenerated movement within 4 % of the em of the
+/// centerline it was fitted to (the fit's deviation is measured against the pen strokes, here
+/// the centerlines), for every glyph of a–z and A–Z of three filled fonts (print, script,
+/// script).
+#[test]
+fn filled_fonts_follow_their_centerlines_within_four_percent() {
+    let chars: Vec<char> = ('a'..='z').chain('A'..='Z').collect();
+    for name in [
+        "outline/DejaVuSans.ttf",
+        "outline/DancingScript-Regular.otf",
+        "outline/Allura-Regular.ttf",
+    ] {
+        let source = font(name);
+        assert!(source.filled, "{name}");
+        let fit = fit_source(&source, Some(&chars), &FitOptions::default()).unwrap();
+        let em = source.metrics.units_per_em;
+        let mut worst = (0.0, ' ');
+        for (c, glyph) in &fit.glyphs {
+            assert!(!glyph.strokes.is_empty(), "{name} {c:?}: no strokes");
+            // The outline's stroke width travels with the plan.
+            assert!(
+                glyph.plan.strokes.iter().all(|s| s.width.is_some()),
+                "{name} {c:?}"
+            );
+            let d = glyph.deviation() / em;
+            if d > worst.0 {
+                worst = (d, *c);
+            }
+        }
+        eprintln!("{name}: worst {:.2} % em ({:?})", 100.0 * worst.0, worst.1);
+        assert!(
+            worst.0 <= 0.04,
+            "{name}: {:?} at {:.2} % em",
+            worst.1,
+            100.0 * worst.0
+        );
+    }
+}
