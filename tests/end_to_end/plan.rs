@@ -372,3 +372,34 @@ fn faces_and_variations_reach_the_reader() {
         );
     }
 }
+
+/// Every mapped glyph of every filled test font plans without error (DejaVu Sans: 5 918 glyphs
+/// of Latin, Greek, Cyrillic and symbols), and the sets validate.
+#[test]
+fn every_glyph_of_every_filled_font_plans() {
+    let dir = scratch("plan-filled-all");
+    for name in [
+        "DejaVuSans.ttf",
+        "DancingScript-Regular.otf",
+        "Allura-Regular.ttf",
+        "Ecolier-court.ttf",
+    ] {
+        let path = font(&format!("outline/{name}"));
+        let out = ductus()
+            .args(["plan", path.to_str().unwrap(), "-o", "all.json"])
+            .current_dir(&dir)
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{name}: {}", stderr(&out));
+        let set = ductus_plan::GlyphSet::from_json(
+            &std::fs::read_to_string(dir.join("all.json")).unwrap(),
+        )
+        .unwrap();
+        let source = ductus_font::read(
+            &std::fs::read(&path).unwrap(),
+            ductus_font::SourceFormat::OpenType,
+        )
+        .unwrap();
+        assert_eq!(set.glyphs.len(), source.glyphs.len(), "{name}");
+    }
+}

@@ -1,4 +1,4 @@
-//! Fitting speed: a–z of single-line fonts to motor plans, one thread.
+//! Fitting speed: a–z of single-line and filled fonts to motor plans, one thread.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use ductus_font::{GlyphSource, SourceFormat};
@@ -24,6 +24,9 @@ fn a_to_z(c: &mut Criterion) {
         ("hershey-futural", "hershey/futural.jhf"),
         ("ems-allure", "svg-fonts/EMSAllure.svg"),
         ("ems-readability", "svg-fonts/EMSReadability.svg"),
+        // Filled fonts: centerlines, then the fit of the traced strokes.
+        ("dejavu-sans (filled)", "outline/DejaVuSans.ttf"),
+        ("allura (filled)", "outline/Allura-Regular.ttf"),
     ] {
         let source = font(file);
         group.bench_function(name, |b| {
