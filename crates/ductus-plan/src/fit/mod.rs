@@ -77,6 +77,9 @@ pub struct FitOptions {
     pub sigma_across: f64,
     /// Duration of a sub-movement [`timing::REFERENCE_LENGTH`] long, seconds.
     pub segment_time: f64,
+    /// How the pen paths of a filled font are traced (resolution, spur pruning, the per-glyph
+    /// time limit): [`ductus_font::default_centerline_options`].
+    pub centerline: ductus_font::CenterlineOptions,
 }
 
 /// Default fidelity: under 1 % of the em (the tolerance is 0.86 % em).
@@ -97,6 +100,7 @@ impl Default for FitOptions {
             sigma_along_straight: 0.2,
             sigma_across: 0.012,
             segment_time: 0.22,
+            centerline: ductus_font::default_centerline_options(),
         }
     }
 }

@@ -87,9 +87,8 @@ pub fn fit_char(
     let glyph = source
         .glyph(c)
         .ok_or(Error::MissingGlyphs { chars: vec![c] })?;
-    let strokes =
-        ductus_font::glyph_strokes(source, glyph, &ductus_font::default_centerline_options())
-            .map_err(|source| Error::Centerline { glyph: c, source })?;
+    let strokes = ductus_font::glyph_strokes(source, glyph, &options.centerline)
+        .map_err(|source| Error::Centerline { glyph: c, source })?;
     let mut fit = fit_glyph(
         c,
         &strokes,
