@@ -24,3 +24,6 @@ $ductus write "handwriting by optimal control" -k 8 --stroke-width 0.15 -o $out/
 # A paragraph wrapped at 120 mm, centred.
 $ductus write "Letters are joined into words by the optimal control itself: the motor plans of consecutive letters are concatenated, and the pen's movement through them makes the ligatures." \
     --width 120 --align center -o $out/paragraph.svg
+# Filled fonts, traced to their centerlines and fitted on the fly.
+$ductus write "Sphinx of black quartz, judge my vow." -g tests/fonts/outline/Allura-Regular.ttf -o $out/allura-write.svg
+$ductus write "Sphinx of black quartz, judge my vow." -g tests/fonts/outline/DejaVuSans.ttf -o $out/dejavu-write.svg
