@@ -133,14 +133,13 @@ impl<'a> Layout<'a> {
     pub fn new(set: &'a GlyphSet, options: LayoutOptions) -> Result<Self> {
         let em = set.units_per_em;
         let (mm, height, what) = match options.size {
-            Size::XHeight(mm) => (
-                mm,
-                set.metrics.x_height.unwrap_or(FALLBACK_X_HEIGHT * em),
-                "size",
-            ),
+            Size::XHeight(mm) => (mm, x_height_units(set), "size"),
             Size::CapHeight(mm) => (
                 mm,
-                set.metrics.cap_height.unwrap_or(FALLBACK_CAP_HEIGHT * em),
+                set.metrics
+                    .cap_height
+                    .filter(|h| *h > 0.0)
+                    .unwrap_or(FALLBACK_CAP_HEIGHT * em),
                 "cap height",
             ),
         };
@@ -172,11 +171,6 @@ impl<'a> Layout<'a> {
                 options.word_spacing,
             ));
         }
-        let height = if height > 0.0 {
-            height
-        } else {
-            FALLBACK_X_HEIGHT * em
-        };
         let space = set
             .glyphs
             .get(&' ')
@@ -231,12 +225,7 @@ impl<'a> Layout<'a> {
 
     /// Height of the lower-case letters, mm.
     pub fn x_height(&self) -> f64 {
-        let set = self.set;
-        set.metrics
-            .x_height
-            .filter(|h| *h > 0.0)
-            .unwrap_or(FALLBACK_X_HEIGHT * set.units_per_em)
-            * self.scale
+        x_height_units(self.set) * self.scale
     }
 
     /// One em, mm.
@@ -311,6 +300,14 @@ impl<'a> Layout<'a> {
         lines.push(current);
         lines
     }
+}
+
+/// The set's x-height in font units, or [`FALLBACK_X_HEIGHT`] em where it records none.
+fn x_height_units(set: &GlyphSet) -> f64 {
+    set.metrics
+        .x_height
+        .filter(|h| *h > 0.0)
+        .unwrap_or(FALLBACK_X_HEIGHT * set.units_per_em)
 }
 
 fn positive(name: &'static str, value: f64, max: f64) -> Result<()> {

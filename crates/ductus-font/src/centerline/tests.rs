@@ -335,16 +335,11 @@ fn font(name: &str) -> crate::GlyphSource {
     crate::ttf::read(&data, &crate::ttf::Options::default()).unwrap()
 }
 
-/// DejaVu Sans, from outside the repository (skipped when it is missing): the stroke counts of
-/// letters whose answer is known, and every mapped glyph without an error, timed.
+/// DejaVu Sans: the stroke counts of letters whose answer is known, and every mapped glyph
+/// (5 918) well formed and without an error, timed (`--nocapture` prints the figures).
 #[test]
-#[ignore = "needs /work/shared/fonts/outline/DejaVuSans.ttf; run with --release --nocapture"]
 fn dejavu_stroke_counts() {
-    let Ok(data) = std::fs::read("/work/shared/fonts/outline/DejaVuSans.ttf") else {
-        println!("DejaVuSans.ttf not found: skipped");
-        return;
-    };
-    let font = crate::ttf::read(&data, &crate::ttf::Options::default()).unwrap();
+    let font = font("DejaVuSans.ttf");
     let em = font.metrics.units_per_em;
     // (letter, strokes, closed ones)
     let expected = [
