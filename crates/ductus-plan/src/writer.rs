@@ -14,7 +14,7 @@
 use std::collections::HashMap;
 use std::ops::Range;
 
-use ductus_mpc::{DuctusRng, Riccati, seeded_rng};
+use ductus_mpc::{DuctusRng, Riccati, Trajectory, seeded_rng};
 use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
 
@@ -96,6 +96,11 @@ pub struct WordSlot {
 pub struct InkStroke {
     /// Pen positions every `dt`, mm, x right, y down.
     pub points: Vec<[f64; 2]>,
+    /// Pen velocities at the same samples, mm/s: the solver's state, not finite differences.
+    pub velocities: Vec<[f64; 2]>,
+    /// Pen accelerations at the same samples, mm/s² (the solver's state for a system of
+    /// order 3 or more, central differences of the velocities otherwise).
+    pub accelerations: Vec<[f64; 2]>,
     /// Time step, seconds.
     pub dt: f64,
     /// Body or delayed stroke.
@@ -310,8 +315,17 @@ impl<'a> Writer<'a> {
                     [px, py]
                 })
                 .collect();
+            // The page transform is affine: derivatives go through its linear part.
+            let linear = |d: &[f64]| {
+                let (x, y) = (d[0] * em, d[1] * em);
+                let px = scale * (x + slant * y);
+                [px, -scale * y + drift * px]
+            };
+            let (velocities, accelerations) = derivatives(&trajectory, linear);
             out.push(InkStroke {
                 points,
+                velocities,
+                accelerations,
                 dt: trajectory.dt(),
                 kind: plan.kind,
             });
@@ -480,4 +494,42 @@ fn principal_axes(target: &Target) -> [f64; 4] {
         (mid + half).max(0.0).sqrt(),
         (mid - half).max(0.0).sqrt(),
     ]
+}
+
+/// The velocities and accelerations of `trajectory`, each mapped by `linear`: the state's own
+/// blocks where it has them (an integrator chain of order 2 for velocities, 3 for
+/// accelerations), differences of the level below otherwise.
+fn derivatives(
+    trajectory: &Trajectory,
+    linear: impl Fn(&[f64]) -> [f64; 2],
+) -> (Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    let n = trajectory.steps();
+    let d = trajectory.position_dim();
+    let block = |k: usize| -> Option<Vec<[f64; 2]>> {
+        (trajectory.state_dim() >= (k + 1) * d)
+            .then(|| (0..n).map(|t| linear(&trajectory.state(t)[k * d..(k + 1) * d])).collect())
+    };
+    let positions: Vec<[f64; 2]> = trajectory.positions().map(&linear).collect();
+    let velocities = block(1).unwrap_or_else(|| differences(&positions, trajectory.dt()));
+    let accelerations = block(2).unwrap_or_else(|| differences(&velocities, trajectory.dt()));
+    (velocities, accelerations)
+}
+
+/// Central differences of `values` sampled every `dt` (one-sided at the ends; zeros for a
+/// single sample).
+fn differences(values: &[[f64; 2]], dt: f64) -> Vec<[f64; 2]> {
+    let n = values.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n - 1));
+            if a == b {
+                return [0.0; 2];
+            }
+            let span = (b - a) as f64 * dt;
+            [
+                (values[b][0] - values[a][0]) / span,
+                (values[b][1] - values[a][1]) / span,
+            ]
+        })
+        .collect()
 }

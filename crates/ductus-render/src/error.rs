@@ -47,6 +47,14 @@ pub enum Error {
         /// Why it is refused.
         reason: &'static str,
     },
+    /// A timed stroke whose samples do not fit together ([`crate::ink::Stroke::validate`]).
+    #[error("stroke {stroke}: {reason}")]
+    Samples {
+        /// The stroke.
+        stroke: usize,
+        /// What is wrong.
+        reason: String,
+    },
     /// Calls in an order that does not make a well-formed file (a layer inside a layer,
     /// ending a layer that was never begun).
     #[error("{0}")]

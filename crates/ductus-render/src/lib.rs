@@ -28,6 +28,7 @@
 //! ```
 
 mod error;
+pub mod ink;
 pub mod png;
 pub mod svg;
 

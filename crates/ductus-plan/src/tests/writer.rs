@@ -288,3 +288,61 @@ fn smoothness_levels_are_few_and_spread() {
     let neat = writer(&set, Variation::NONE, 2);
     assert!((0..100).all(|v| neat.hand(v).level == 0));
 }
+
+#[test]
+fn velocities_and_accelerations_are_the_derivatives_of_the_points_on_the_page() {
+    let set = scripts();
+    // Slant and line drift make the page transform a shear with a rotation-like part.
+    let mut variation = Variation::from_neatness(0.2).unwrap();
+    variation.drift = 3.0;
+    let layout = Layout::new(
+        &set,
+        LayoutOptions {
+            slant: 12.0,
+            ..LayoutOptions::default()
+        },
+    )
+    .unwrap();
+    let w = Writer::new(
+        layout,
+        WriteOptions {
+            join: Join::Auto,
+            variation,
+            seed: 5,
+        },
+    )
+    .unwrap();
+    let written = w.write_block(&slots(&["minimum", "slow"]), 0..1).unwrap();
+    let mut checked = 0;
+    for stroke in written[0].iter().flatten() {
+        let n = stroke.points.len();
+        assert_eq!(stroke.velocities.len(), n);
+        assert_eq!(stroke.accelerations.len(), n);
+        let dt = stroke.dt;
+        let peak = |v: &[[f64; 2]]| v.iter().map(|d| d[0].hypot(d[1])).fold(0.0, f64::max);
+        let (vmax, amax) = (peak(&stroke.velocities), peak(&stroke.accelerations));
+        for i in 1..n.saturating_sub(1) {
+            for axis in 0..2 {
+                // Central differences are second-order accurate: off by dt²/6 of the next
+                // derivatives, a few per cent of the peak at dt = 10 ms.
+                let v = (stroke.points[i + 1][axis] - stroke.points[i - 1][axis]) / (2.0 * dt);
+                let a = (stroke.velocities[i + 1][axis] - stroke.velocities[i - 1][axis])
+                    / (2.0 * dt);
+                assert!(
+                    (v - stroke.velocities[i][axis]).abs() < 0.03 * vmax,
+                    "velocity {v} vs {:?}",
+                    stroke.velocities[i]
+                );
+                assert!(
+                    (a - stroke.accelerations[i][axis]).abs() < 0.1 * amax,
+                    "acceleration {a} vs {:?}",
+                    stroke.accelerations[i]
+                );
+                checked += 1;
+            }
+        }
+        // Real pen speeds: tens of mm/s at 4 mm x-height.
+        assert!(vmax > 5.0 && vmax < 500.0, "peak speed {vmax} mm/s");
+    }
+    assert!(checked > 200);
+}
