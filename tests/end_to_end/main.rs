@@ -3,6 +3,7 @@
 mod bench;
 mod glyphs;
 mod ocr;
+mod outputs;
 mod plan;
 mod trajectory;
 mod write;

@@ -8,7 +8,7 @@ use std::process::{Output, Stdio};
 
 use crate::{ductus, entries, font, scratch, stderr};
 
-fn run(args: &[&str], dir: &Path) -> Output {
+pub(crate) fn run(args: &[&str], dir: &Path) -> Output {
     ductus()
         .arg("write")
         .args(args)
@@ -17,14 +17,14 @@ fn run(args: &[&str], dir: &Path) -> Output {
         .expect("run ductus write")
 }
 
-fn ok(args: &[&str], dir: &Path) -> Output {
+pub(crate) fn ok(args: &[&str], dir: &Path) -> Output {
     let out = run(args, dir);
     assert!(out.status.success(), "{args:?}: {}", stderr(&out));
     out
 }
 
 /// The run fails, says `what` on standard error, and leaves `dir` as it was.
-fn fails(args: &[&str], dir: &Path, what: &str) {
+pub(crate) fn fails(args: &[&str], dir: &Path, what: &str) {
     let before = entries(dir);
     let out = run(args, dir);
     let err = stderr(&out);
@@ -35,7 +35,7 @@ fn fails(args: &[&str], dir: &Path, what: &str) {
 }
 
 /// `(label, path count)` of each Inkscape layer, and the page size in mm.
-fn layers(svg: &str) -> (Vec<(String, usize)>, (f64, f64)) {
+pub(crate) fn layers(svg: &str) -> (Vec<(String, usize)>, (f64, f64)) {
     let doc = roxmltree::Document::parse(svg).expect("the SVG is XML");
     let root = doc.root_element();
     let ns = "http://www.inkscape.org/namespaces/inkscape";

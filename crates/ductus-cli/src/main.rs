@@ -3,6 +3,7 @@
 mod bench;
 mod defaults;
 mod files;
+mod output;
 mod plan;
 mod preview;
 mod trajectory;

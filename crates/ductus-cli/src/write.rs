@@ -21,10 +21,11 @@ use ductus_plan::{
     Align, Extent, FitOptions, GlyphSet, InkStroke, Join, Layout, LayoutOptions, Size, Variation,
     WordSlot, WriteOptions, Writer, place,
 };
-use ductus_render::svg::{Page, SvgOptions, SvgWriter};
+use ductus_render::svg::{Page, SvgOptions};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::files::{Staged, read_limited, read_to_limit, write_stdout};
+use crate::output::{Format, GuideOptions, OutputOptions, Sink};
 use crate::plan::label;
 
 /// Largest text accepted, bytes. A long novel is 1–2 MB; every megabyte takes about a minute
@@ -213,6 +214,22 @@ pub(crate) struct WriteArgs {
     /// Decimals of the coordinates, mm.
     #[arg(long, value_name = "N", default_value_t = 2, help_heading = "Output")]
     precision: usize,
+    /// What to write; by default the one -o's extension names (.svg, .png), else plotter SVG.
+    #[arg(long, value_enum, help_heading = "Output")]
+    format: Option<Format>,
+    /// Resolution of PNG pictures, dots per inch.
+    #[arg(
+        long,
+        value_name = "DPI",
+        default_value_t = 300.0,
+        help_heading = "Output"
+    )]
+    dpi: f64,
+    /// Add a documentation layer per variant (baselines, x-height lines and the Gaussian
+    /// targets at one standard deviation), named with a leading % so that plotter drivers skip
+    /// it. SVG formats only.
+    #[arg(long, help_heading = "Output")]
+    guides: bool,
 }
 
 /// Where the variants go.
@@ -388,14 +405,54 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             seed: args.seed,
         },
     )?;
+    let format = args
+        .format
+        .or(args.output.as_deref().and_then(Format::of_path))
+        .unwrap_or(Format::Plotter);
+    if args.guides && !format.is_svg() {
+        let name = format
+            .to_possible_value()
+            .map_or_else(String::new, |v| v.get_name().to_owned());
+        bail!("--guides draws a layer of an SVG: it does not apply to --format {name}");
+    }
     let svg_options = SvgOptions {
         precision: args.precision,
         stroke_width: args.stroke_width,
         ..SvgOptions::default()
     };
+    svg_options
+        .validate()
+        .context("--precision or --stroke-width")?;
     let keep = |c: &char| !missing.contains(c);
     let text: String = text.chars().filter(keep).collect();
     let measure = Extent::of(writer.layout(), &text);
+    if let Some(page) = args.page {
+        let layout = writer.layout();
+        let (room_w, room_h) = (
+            page.width - 2.0 * args.margin,
+            page.height - 2.0 * args.margin,
+        );
+        let line = layout.ascent() + layout.descent();
+        if line > room_h {
+            bail!(
+                "--page {} × {} mm is too small for the text: a line at this size is {line:.1} mm \
+                 from ascender to descender, and the page has {room_h:.1} mm inside its margins \
+                 (lower --size, --margin, or take a larger page)",
+                page.width,
+                page.height
+            );
+        }
+        if measure.widest > room_w + 1e-9 {
+            bail!(
+                "--page {} × {} mm is too small for the text: its widest line (a word longer \
+                 than the page is wide) is {:.1} mm, and the page has {room_w:.1} mm inside its \
+                 margins (lower --size, --margin, or take a larger page)",
+                page.width,
+                page.height,
+                measure.widest
+            );
+        }
+    }
     let (page, lines_per_page) = match args.page {
         Some(page) => {
             let per_page = Extent::lines_per_page(writer.layout(), page.height - 2.0 * args.margin);
@@ -438,7 +495,15 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         text: &text,
         measure: &measure,
         page,
-        svg: &svg_options,
+        output: OutputOptions {
+            format,
+            svg: svg_options,
+            dpi: args.dpi,
+            guides: args.guides.then(|| GuideOptions {
+                block: measure.block(writer.layout()),
+                x_height: writer.layout().x_height(),
+            }),
+        },
         margin: args.margin,
         lines_per_page,
         pages,
@@ -462,11 +527,13 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     job.progress.finish_and_clear();
     let files = written?;
     eprintln!(
-        "wrote {} variant{} of {} words on {} lines{} ({:.0} × {:.0} mm) to {}, {:.2} s",
+        "wrote {} variant{} of {} word{} on {} line{}{} ({:.0} × {:.0} mm) to {}, {:.2} s",
         args.variants,
-        if args.variants == 1 { "" } else { "s" },
+        plural(args.variants),
         measure.words,
+        plural(measure.words),
         measure.lines,
+        plural(measure.lines),
         if pages > 1 {
             format!(" and {pages} pages")
         } else {
@@ -585,7 +652,7 @@ struct Job<'a> {
     text: &'a str,
     measure: &'a Extent,
     page: Page,
-    svg: &'a SvgOptions,
+    output: OutputOptions,
     margin: f64,
     lines_per_page: Option<u64>,
     pages: u64,
@@ -621,23 +688,23 @@ impl Job<'_> {
             Some(path) => {
                 let (staged, file) = Staged::create(path)?;
                 let shown = path.display().to_string();
-                let mut svg = self.svg_writer(file, &shown)?;
+                let mut sink = self.sink(file, &shown, self.variants)?;
                 self.write_variants(0..self.variants, &mut |v, event| {
-                    layer_event(&mut svg, v, event)
+                    layer_event(&mut sink, v, event)
                 })
                 .with_context(|| shown.clone())?;
-                let file = svg
+                let file = sink
                     .finish()
                     .with_context(|| format!("{shown}: cannot write"))?;
                 staged.commit(file)?;
                 Ok(shown)
             }
             None => {
-                let mut svg = self.svg_writer(Vec::new(), "standard output")?;
+                let mut sink = self.sink(Vec::new(), "standard output", self.variants)?;
                 self.write_variants(0..self.variants, &mut |v, event| {
-                    layer_event(&mut svg, v, event)
+                    layer_event(&mut sink, v, event)
                 })?;
-                let bytes = svg.finish().context("cannot write the SVG")?;
+                let bytes = sink.finish().context("cannot write the output")?;
                 write_stdout(&bytes)?;
                 Ok("standard output".to_owned())
             }
@@ -649,9 +716,10 @@ impl Job<'_> {
         let stem = path
             .file_stem()
             .map_or_else(|| "page".into(), |s| s.to_string_lossy().into_owned());
-        let ext = path
-            .extension()
-            .map_or_else(|| "svg".into(), |s| s.to_string_lossy().into_owned());
+        let ext = path.extension().map_or_else(
+            || self.output.format.extension().into(),
+            |s| s.to_string_lossy().into_owned(),
+        );
         let dir = path.parent().unwrap_or(Path::new(""));
         let digits = self.pages.to_string().len();
         let name = |_: u64, page: u64| dir.join(format!("{stem}-page-{:0digits$}.{ext}", page + 1));
@@ -670,15 +738,16 @@ impl Job<'_> {
         let digits = self.variants.to_string().len();
         let page_digits = self.pages.to_string().len();
         let paged = self.pages > 1;
+        let ext = self.output.format.extension();
         let name = |v: u64, page: u64| {
             dir.join(if paged {
                 format!(
-                    "variant-{:0digits$}-page-{:0page_digits$}.svg",
+                    "variant-{:0digits$}-page-{:0page_digits$}.{ext}",
                     v + 1,
                     page + 1
                 )
             } else {
-                format!("variant-{:0digits$}.svg", v + 1)
+                format!("variant-{:0digits$}.{ext}", v + 1)
             })
         };
         let count = self.variants * self.pages;
@@ -693,33 +762,33 @@ impl Job<'_> {
     /// Writes every variant, one file per variant and page named by `name(variant, page)`, each
     /// moved into place as soon as it is complete.
     fn write_files(&self, name: &dyn Fn(u64, u64) -> PathBuf) -> Result<()> {
-        let mut current: Option<(u64, u64, Staged, SvgWriter<BufWriter<File>>)> = None;
-        let close =
-            |open: &mut Option<(u64, u64, Staged, SvgWriter<BufWriter<File>>)>| -> Result<()> {
-                if let Some((v, page, staged, mut svg)) = open.take() {
-                    let shown = name(v, page).display().to_string();
-                    svg.end_layer().with_context(|| shown.clone())?;
-                    let file = svg.finish().with_context(|| shown.clone())?;
-                    staged.commit(file)?;
-                }
-                Ok(())
-            };
+        type Open = Option<(u64, u64, Staged, Sink<BufWriter<File>>)>;
+        let close = |open: &mut Open| -> Result<()> {
+            if let Some((v, page, staged, mut sink)) = open.take() {
+                let shown = name(v, page).display().to_string();
+                sink.end().with_context(|| shown.clone())?;
+                let file = sink.finish().with_context(|| shown.clone())?;
+                staged.commit(file)?;
+            }
+            Ok(())
+        };
+        let mut current: Open = None;
         self.write_variants(0..self.variants, &mut |v, event| match event {
             Event::Begin => Ok(()),
-            Event::Strokes(page, strokes) => {
+            Event::Strokes(slot, strokes) => {
                 if current
                     .as_ref()
-                    .is_none_or(|(w, p, _, _)| (*w, *p) != (v, page))
+                    .is_none_or(|(w, p, _, _)| (*w, *p) != (v, slot.page))
                 {
                     close(&mut current)?;
-                    let path = name(v, page);
+                    let path = name(v, slot.page);
                     let (staged, file) = Staged::create(&path)?;
-                    let mut svg = self.svg_writer(file, &path.display().to_string())?;
-                    svg.begin_layer(&format!("variant {}", v + 1))?;
-                    current = Some((v, page, staged, svg));
+                    let mut sink = self.sink(file, &path.display().to_string(), 1)?;
+                    sink.begin(&format!("variant {}", v + 1))?;
+                    current = Some((v, slot.page, staged, sink));
                 }
-                if let Some((_, _, _, svg)) = current.as_mut() {
-                    strokes.iter().try_for_each(|s| svg.stroke(&s.points))?;
+                if let Some((_, _, _, sink)) = current.as_mut() {
+                    sink.word(slot, strokes)?;
                 }
                 Ok(())
             }
@@ -727,13 +796,14 @@ impl Job<'_> {
         })
     }
 
-    fn svg_writer<W: io::Write>(&self, out: W, shown: &str) -> Result<SvgWriter<W>> {
-        SvgWriter::new(
+    fn sink<W: io::Write>(&self, out: W, shown: &str, variants: u64) -> Result<Sink<W>> {
+        Sink::new(
             out,
             self.page,
-            self.svg,
-            Some(&self.title),
-            Some(&self.description),
+            variants,
+            &self.output,
+            &self.title,
+            &self.description,
         )
         .with_context(|| format!("{shown}: cannot write"))
     }
@@ -757,7 +827,7 @@ impl Job<'_> {
                 for (v, words) in together.clone().zip(ink) {
                     sink(v, Event::Begin)?;
                     for (slot, strokes) in slots.iter().zip(&words) {
-                        sink(v, Event::Strokes(slot.page, strokes))?;
+                        sink(v, Event::Strokes(slot, strokes))?;
                     }
                     sink(v, Event::End)?;
                 }
@@ -768,7 +838,7 @@ impl Job<'_> {
                     let ink = self.write_block(&slots, v..v + 1)?;
                     for words in ink {
                         for (slot, strokes) in slots.iter().zip(&words) {
-                            sink(v, Event::Strokes(slot.page, strokes))?;
+                            sink(v, Event::Strokes(slot, strokes))?;
                         }
                     }
                 }
@@ -815,18 +885,22 @@ impl Job<'_> {
 /// What a sink of written variants receives, for one variant.
 enum Event<'a> {
     Begin,
-    /// A word's strokes, in writing order, and its page.
-    Strokes(u64, &'a [InkStroke]),
+    /// A word's place and strokes, in writing order.
+    Strokes(&'a WordSlot, &'a [InkStroke]),
     End,
 }
 
-fn layer_event<W: io::Write>(svg: &mut SvgWriter<W>, v: u64, event: Event<'_>) -> Result<()> {
+fn layer_event<W: io::Write>(sink: &mut Sink<W>, v: u64, event: Event<'_>) -> Result<()> {
     match event {
-        Event::Begin => svg.begin_layer(&format!("variant {}", v + 1))?,
-        Event::Strokes(_, strokes) => strokes.iter().try_for_each(|s| svg.stroke(&s.points))?,
-        Event::End => svg.end_layer()?,
+        Event::Begin => sink.begin(&format!("variant {}", v + 1)),
+        Event::Strokes(slot, strokes) => sink.word(slot, strokes),
+        Event::End => sink.end(),
     }
-    Ok(())
+}
+
+/// The plural ending for `n` things.
+fn plural(n: u64) -> &'static str {
+    if n == 1 { "" } else { "s" }
 }
 
 /// The SVG title: the text's first line, shortened.

@@ -55,7 +55,9 @@ pub use model::{
 };
 pub use solve::{Motion, StrokeProblem, stroke_problem};
 pub use word::{Join, WordPlan, WordStroke, auto_join_distance, word_plan};
-pub use writer::{Extent, Hand, InkStroke, PreparedWord, WordSlot, WriteOptions, Writer, place};
+pub use writer::{
+    Extent, Hand, InkStroke, PageTarget, PreparedWord, WordSlot, WriteOptions, Writer, place,
+};
 
 #[cfg(test)]
 mod tests;

@@ -101,10 +101,22 @@ pub struct InkStroke {
     /// Pen accelerations at the same samples, mm/s² (the solver's state for a system of
     /// order 3 or more, central differences of the velocities otherwise).
     pub accelerations: Vec<[f64; 2]>,
+    /// The stroke's Gaussian targets as this variant drew them (moved means), on the page.
+    pub targets: Vec<PageTarget>,
     /// Time step, seconds.
     pub dt: f64,
     /// Body or delayed stroke.
     pub kind: StrokeKind,
+}
+
+/// A Gaussian target on the page: mean and covariance in mm (y down), after the variant's
+/// perturbation of the mean and the page transform (scale, slant, drift).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PageTarget {
+    /// Mean, mm.
+    pub mean: [f64; 2],
+    /// Covariance, mm², `[[xx, xy], [xy, yy]]`.
+    pub covariance: [[f64; 2]; 2],
 }
 
 /// What is drawn once per variant.
@@ -322,10 +334,37 @@ impl<'a> Writer<'a> {
                 [px, -scale * y + drift * px]
             };
             let (velocities, accelerations) = derivatives(&trajectory, linear);
+            let targets = plan
+                .targets
+                .iter()
+                .zip(&means)
+                .map(|(target, mean)| {
+                    let [px, py] = linear(&[mean[0] / em, mean[1] / em]);
+                    // Σ' = A Σ Aᵀ, with A's columns the images of the unit vectors.
+                    let (a, b) = (linear(&[1.0 / em, 0.0]), linear(&[0.0, 1.0 / em]));
+                    let [[sxx, sxy], [_, syy]] = target.covariance_matrix();
+                    let m = [
+                        [a[0] * sxx + b[0] * sxy, a[0] * sxy + b[0] * syy],
+                        [a[1] * sxx + b[1] * sxy, a[1] * sxy + b[1] * syy],
+                    ];
+                    let xy = m[0][0] * a[1] + m[0][1] * b[1];
+                    PageTarget {
+                        mean: [
+                            origin + px,
+                            baseline + py + drift * (origin - slot.line_start),
+                        ],
+                        covariance: [
+                            [m[0][0] * a[0] + m[0][1] * b[0], xy],
+                            [xy, m[1][0] * a[1] + m[1][1] * b[1]],
+                        ],
+                    }
+                })
+                .collect();
             out.push(InkStroke {
                 points,
                 velocities,
                 accelerations,
+                targets,
                 dt: trajectory.dt(),
                 kind: plan.kind,
             });
@@ -506,8 +545,11 @@ fn derivatives(
     let n = trajectory.steps();
     let d = trajectory.position_dim();
     let block = |k: usize| -> Option<Vec<[f64; 2]>> {
-        (trajectory.state_dim() >= (k + 1) * d)
-            .then(|| (0..n).map(|t| linear(&trajectory.state(t)[k * d..(k + 1) * d])).collect())
+        (trajectory.state_dim() >= (k + 1) * d).then(|| {
+            (0..n)
+                .map(|t| linear(&trajectory.state(t)[k * d..(k + 1) * d]))
+                .collect()
+        })
     };
     let positions: Vec<[f64; 2]> = trajectory.positions().map(&linear).collect();
     let velocities = block(1).unwrap_or_else(|| differences(&positions, trajectory.dt()));

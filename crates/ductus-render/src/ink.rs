@@ -213,7 +213,9 @@ impl Clock {
 mod tests {
     use super::*;
 
-    fn line(n: usize) -> (Vec<[f64; 2]>, Vec<[f64; 2]>, Vec<[f64; 2]>) {
+    type Samples = Vec<[f64; 2]>;
+
+    fn line(n: usize) -> (Samples, Samples, Samples) {
         let points = (0..n).map(|i| [i as f64, 0.0]).collect();
         (points, vec![[100.0, 0.0]; n], vec![[0.0; 2]; n])
     }
@@ -236,17 +238,17 @@ mod tests {
         };
         let e = short.validate(4).unwrap_err().to_string();
         assert!(e.contains("stroke 4") && e.contains("2 velocities"), "{e}");
-        let e = Stroke { dt: 10.0, ..ok }.validate(0).unwrap_err().to_string();
+        let e = Stroke { dt: 10.0, ..ok }
+            .validate(0)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("time step 10"), "{e}");
         let mut bad = p.clone();
         bad[2][1] = f64::NAN;
-        let e = Stroke {
-            points: &bad,
-            ..ok
-        }
-        .validate(1)
-        .unwrap_err()
-        .to_string();
+        let e = Stroke { points: &bad, ..ok }
+            .validate(1)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("point 2") && e.contains("not finite"), "{e}");
         let e = Stroke {
             points: &[],
@@ -263,14 +265,7 @@ mod tests {
     fn clock_adds_lifts_between_strokes() {
         let lift = PenLift::default();
         lift.validate().unwrap();
-        assert!(
-            PenLift {
-                speed: 0.0,
-                ..lift
-            }
-            .validate()
-            .is_err()
-        );
+        assert!(PenLift { speed: 0.0, ..lift }.validate().is_err());
         let mut clock = Clock::new(lift);
         let (p, v, a) = line(11);
         let s = Stroke {

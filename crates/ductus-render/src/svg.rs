@@ -213,6 +213,8 @@ pub struct SvgWriter<W: Write> {
     /// Layers begun so far (the id of the last one).
     layers: usize,
     in_layer: bool,
+    /// Style groups opened inside the open layer ([`SvgWriter::begin_guide_layer`]).
+    guide_groups: usize,
     /// Strokes asked for so far, failed ones included (the index of the next one).
     strokes: usize,
     /// The line being written.
@@ -253,6 +255,7 @@ impl<W: Write> SvgWriter<W> {
             simplify: options.simplify,
             layers: 0,
             in_layer: false,
+            guide_groups: 0,
             strokes: 0,
             line: Vec::with_capacity(4096),
             scratch: simplify::Scratch::default(),
@@ -309,6 +312,99 @@ impl<W: Write> SvgWriter<W> {
         self.layers += 1;
         self.in_layer = true;
         Ok(())
+    }
+
+    /// Opens a documentation layer: a layer as [`begin_layer`](Self::begin_layer) opens, with
+    /// thin, light-blue, unfilled lines, and a label that begins with `%` (a `%` is put in
+    /// front of `label` when it has none). Plotter drivers (AxiDraw's Inkscape extensions)
+    /// skip layers named so; screen viewers show them.
+    pub fn begin_guide_layer(&mut self, label: &str) -> Result<()> {
+        let label = if label.starts_with('%') {
+            label.to_owned()
+        } else {
+            format!("% {label}")
+        };
+        self.begin_layer(&label)?;
+        // The style in a group of its own inside the layer, closed with it.
+        self.line.clear();
+        self.line.extend_from_slice(
+            b"<g fill=\"none\" stroke=\"#4f86c6\" stroke-width=\"0.05\" opacity=\"0.7\">\n",
+        );
+        self.flush_line()?;
+        self.guide_groups += 1;
+        Ok(())
+    }
+
+    /// Writes the ellipse of a Gaussian: centre `mean` (mm) and the `k`-standard-deviation
+    /// contour of `covariance` (mm², `[[xx, xy], [xy, yy]]`), as an `<ellipse>` rotated to its
+    /// major axis. A covariance that is not symmetric positive semi-definite and finite, or
+    /// a `k` that is not positive, is an [`Error::Option`].
+    pub fn ellipse(&mut self, mean: [f64; 2], covariance: [[f64; 2]; 2], k: f64) -> Result<()> {
+        let [[xx, xy], [yx, yy]] = covariance;
+        let finite = [mean[0], mean[1], xx, xy, yy, k]
+            .iter()
+            .all(|v| v.is_finite());
+        if !finite
+            || xy != yx
+            || xx < 0.0
+            || yy < 0.0
+            || xx * yy < xy * xy * (1.0 - 1e-9)
+            || k <= 0.0
+        {
+            return Err(Error::Option {
+                name: "ellipse",
+                reason: format!(
+                    "covariance {covariance:?} at k = {k}: it must be finite, symmetric and \
+                     positive semi-definite, and k positive"
+                ),
+            });
+        }
+        if mean[0].abs().max(mean[1].abs()) > MAX_COORDINATE {
+            return Err(Error::Option {
+                name: "ellipse",
+                reason: format!("centre {mean:?} is beyond MAX_COORDINATE"),
+            });
+        }
+        let half = 0.5 * (xx - yy);
+        let root = half.hypot(xy);
+        let mid = 0.5 * (xx + yy);
+        let (major, minor) = ((mid + root).max(0.0).sqrt(), (mid - root).max(0.0).sqrt());
+        let angle = 0.5 * xy.atan2(half);
+        let q = |v: f64| {
+            (v.clamp(-MAX_COORDINATE, MAX_COORDINATE) * self.scale).round_ties_even() as i64
+        };
+        let (cx, cy) = (q(mean[0]), q(mean[1]));
+        let (rx, ry) = (q(k * major), q(k * minor));
+        // Tenths of a degree: finer than any plotter or screen shows.
+        let degrees = (angle.to_degrees() * 10.0).round_ties_even() as i64;
+        let precision = self.precision;
+        let line = &mut self.line;
+        line.clear();
+        let number = |line: &mut Vec<u8>, v: i64, p: usize| {
+            let start = line.len();
+            line.resize(start + MAX_NUMBER_LEN, 0);
+            let end = put_fixed(line, start, v, p);
+            line.truncate(end);
+        };
+        line.extend_from_slice(b"<ellipse cx=\"");
+        number(line, cx, precision);
+        line.extend_from_slice(b"\" cy=\"");
+        number(line, cy, precision);
+        line.extend_from_slice(b"\" rx=\"");
+        number(line, rx, precision);
+        line.extend_from_slice(b"\" ry=\"");
+        number(line, ry, precision);
+        if degrees != 0 {
+            line.extend_from_slice(b"\" transform=\"rotate(");
+            number(line, degrees, 1);
+            line.push(b' ');
+            number(line, cx, precision);
+            line.push(b' ');
+            number(line, cy, precision);
+            line.push(b')');
+        }
+        line.extend_from_slice(b"\"/>\n");
+        self.flush_line()
     }
 
     /// Writes one pen-down polyline (mm, y down, in drawing order) as one `<path>`.
@@ -378,6 +474,10 @@ impl<W: Write> SvgWriter<W> {
             return Err(Error::Layer("end_layer without an open layer"));
         }
         self.in_layer = false;
+        for _ in 0..self.guide_groups {
+            self.out.write_all(b"</g>\n")?;
+        }
+        self.guide_groups = 0;
         self.out.write_all(b"</g>\n")?;
         Ok(())
     }

@@ -326,8 +326,8 @@ fn velocities_and_accelerations_are_the_derivatives_of_the_points_on_the_page() 
                 // Central differences are second-order accurate: off by dt²/6 of the next
                 // derivatives, a few per cent of the peak at dt = 10 ms.
                 let v = (stroke.points[i + 1][axis] - stroke.points[i - 1][axis]) / (2.0 * dt);
-                let a = (stroke.velocities[i + 1][axis] - stroke.velocities[i - 1][axis])
-                    / (2.0 * dt);
+                let a =
+                    (stroke.velocities[i + 1][axis] - stroke.velocities[i - 1][axis]) / (2.0 * dt);
                 assert!(
                     (v - stroke.velocities[i][axis]).abs() < 0.03 * vmax,
                     "velocity {v} vs {:?}",
@@ -345,4 +345,73 @@ fn velocities_and_accelerations_are_the_derivatives_of_the_points_on_the_page() 
         assert!(vmax > 5.0 && vmax < 500.0, "peak speed {vmax} mm/s");
     }
     assert!(checked > 200);
+}
+
+#[test]
+fn page_targets_follow_the_page_transform() {
+    let set = scripts();
+    let words = slots(&["minimum", "away"]);
+    // Nearest distance from each target's mean to the stroke's points, mm.
+    let nearness = |written: &[Vec<InkStroke>]| -> Vec<f64> {
+        written
+            .iter()
+            .flatten()
+            .flat_map(|s| {
+                s.targets.iter().map(|t| {
+                    s.points
+                        .iter()
+                        .map(|p| (p[0] - t.mean[0]).hypot(p[1] - t.mean[1]))
+                        .fold(f64::INFINITY, f64::min)
+                })
+            })
+            .collect()
+    };
+    let still = writer(&set, Variation::from_neatness(1.0).unwrap(), 3);
+    let written = still.write_block(&words, 0..1).unwrap();
+    let scale = still.layout().scale();
+    let plans: Vec<_> = words
+        .iter()
+        .map(|w| word_plan(&set, &w.chars, Join::Auto, 0.0).unwrap())
+        .collect();
+    for ((slot, strokes), plan) in words.iter().zip(&written[0]).zip(&plans) {
+        for (stroke, planned) in strokes.iter().zip(&plan.strokes) {
+            assert_eq!(stroke.targets.len(), planned.plan.targets.len());
+            for (page, target) in stroke.targets.iter().zip(&planned.plan.targets) {
+                // No variability, no slant: x scaled from the word's origin, y flipped.
+                let x = slot.x + scale * target.mean[0];
+                let y = slot.baseline - scale * target.mean[1];
+                assert!((page.mean[0] - x).abs() < 1e-9 && (page.mean[1] - y).abs() < 1e-9);
+                let [[xx, xy], [_, yy]] = target.covariance_matrix();
+                let s2 = scale * scale;
+                let c = page.covariance;
+                assert!((c[0][0] - s2 * xx).abs() < 1e-9 * s2 * xx.abs().max(1.0));
+                assert!((c[1][1] - s2 * yy).abs() < 1e-9 * s2 * yy.abs().max(1.0));
+                assert!((c[0][1] + s2 * xy).abs() < 1e-9 * s2 * xx.abs().max(1.0));
+                assert_eq!(c[0][1], c[1][0]);
+            }
+        }
+    }
+    // With a strong line drift and a slant the targets stay where the pen passes them.
+    let mut variation = Variation::from_neatness(1.0).unwrap();
+    variation.drift = 4.0;
+    let layout = Layout::new(
+        &set,
+        LayoutOptions {
+            slant: 15.0,
+            ..LayoutOptions::default()
+        },
+    )
+    .unwrap();
+    let options = WriteOptions {
+        join: Join::Auto,
+        variation,
+        seed: 3,
+    };
+    let drifting = Writer::new(layout, options).unwrap();
+    let leaning = drifting.write_block(&words, 0..1).unwrap();
+    let (a, b) = (nearness(&written[0]), nearness(&leaning[0]));
+    assert_eq!(a.len(), b.len());
+    for (a, b) in a.iter().zip(&b) {
+        assert!((a - b).abs() < 0.1 + 0.3 * a, "{a} vs {b} mm");
+    }
 }

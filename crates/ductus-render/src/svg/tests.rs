@@ -683,3 +683,54 @@ fn simplify_a_million_points_without_recursion() {
         "the start, the last point on the ground, the end"
     );
 }
+
+#[test]
+fn guide_layers_are_marked_for_plotters_and_ellipses_follow_their_covariance() {
+    let mut svg = SvgWriter::new(Vec::new(), Page::A4, &SvgOptions::default(), None, None).unwrap();
+    svg.begin_layer("variant 1").unwrap();
+    svg.stroke(&[[10.0, 20.0], [30.0, 20.0]]).unwrap();
+    svg.end_layer().unwrap();
+    svg.begin_guide_layer("guides").unwrap();
+    // Standard deviations 2 and 1 mm with the major axis at 30° (y down: clockwise on paper).
+    let (s, c) = 30f64.to_radians().sin_cos();
+    let (a2, b2) = (4.0, 1.0);
+    let cov = [
+        [a2 * c * c + b2 * s * s, (a2 - b2) * s * c],
+        [(a2 - b2) * s * c, a2 * s * s + b2 * c * c],
+    ];
+    svg.ellipse([50.0, 60.0], cov, 2.0).unwrap();
+    svg.ellipse([70.0, 60.0], [[1.0, 0.0], [0.0, 1.0]], 1.0)
+        .unwrap();
+    let bad = [[1.0, 2.0], [2.0, 1.0]];
+    assert!(svg.ellipse([0.0, 0.0], bad, 1.0).is_err());
+    assert!(
+        svg.ellipse([0.0, 0.0], [[1.0, 0.0], [0.0, 1.0]], 0.0)
+            .is_err()
+    );
+    assert!(
+        svg.ellipse([f64::NAN, 0.0], [[1.0, 0.0], [0.0, 1.0]], 1.0)
+            .is_err()
+    );
+    svg.end_layer().unwrap();
+    let text = String::from_utf8(svg.finish().unwrap()).unwrap();
+    assert!(
+        text.contains(r#"<ellipse cx="50.00" cy="60.00" rx="4.00" ry="2.00" transform="rotate(30.0 50.00 60.00)"/>"#),
+        "{text}"
+    );
+    assert!(text.contains(r#"<ellipse cx="70.00" cy="60.00" rx="1.00" ry="1.00"/>"#));
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let labels: Vec<&str> = doc
+        .descendants()
+        .filter_map(|n| n.attribute((INKSCAPE, "label")))
+        .collect();
+    assert_eq!(labels, ["variant 1", "% guides"]);
+    // The guides' ink is the thin blue of their group, and usvg reads the ellipses.
+    let tree = usvg::Tree::from_str(&text, &usvg::Options::default()).unwrap();
+    assert!(tree.root().has_children());
+    let gray = crate::svg_to_gray(text.as_bytes(), 300.0).unwrap();
+    let px = |mm: f64| (mm / 25.4 * 300.0).round() as u32;
+    // The top of the 30° ellipse's major axis, 4 mm from its centre.
+    let tip = [50.0 + 4.0 * c, 60.0 + 4.0 * s];
+    assert!(gray.get(px(tip[0]), px(tip[1])).unwrap() < 250);
+    assert_eq!(gray.get(px(50.0), px(60.0)).unwrap(), 255);
+}

@@ -1,0 +1,309 @@
+//! The output formats of `ductus write`: one [`Sink`] per file, fed variant by variant and word
+//! by word in writing order.
+//!
+//! Every format streams: a sink holds at most one variant's guides and, for PNG, the SVG it
+//! draws (pixels need the whole page).
+
+use std::io::Write;
+use std::path::Path;
+
+use anyhow::{Context, Result, bail};
+use clap::ValueEnum;
+use ductus_plan::{InkStroke, WordSlot};
+use ductus_render::ink;
+use ductus_render::svg::{Page, SvgOptions, SvgWriter};
+
+/// The Gaussians of the guide layer are drawn at this many standard deviations.
+pub(crate) const GUIDE_SDS: f64 = 1.0;
+
+/// What `ductus write` writes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum Format {
+    /// Plotter SVG: single-line paths in writing order, one layer per variant.
+    Plotter,
+    /// PNG pictures through resvg (--dpi); the variants of one file side by side in a
+    /// contact sheet.
+    Png,
+}
+
+impl Format {
+    /// The file extension of the format.
+    pub(crate) fn extension(self) -> &'static str {
+        match self {
+            Format::Plotter => "svg",
+            Format::Png => "png",
+        }
+    }
+
+    /// The format an output file's extension asks for, if it names one.
+    pub(crate) fn of_path(path: &Path) -> Option<Format> {
+        let ext = path.extension()?.to_str()?.to_ascii_lowercase();
+        Some(match ext.as_str() {
+            "svg" => Format::Plotter,
+            "png" => Format::Png,
+            _ => return None,
+        })
+    }
+
+    /// Whether the format is an SVG document (which can carry guide layers).
+    pub(crate) fn is_svg(self) -> bool {
+        matches!(self, Format::Plotter)
+    }
+}
+
+/// How each format draws.
+#[derive(Debug, Clone)]
+pub(crate) struct OutputOptions {
+    /// The format.
+    pub(crate) format: Format,
+    /// Pen, precision and simplification of the SVG (and of the SVG a PNG is drawn from).
+    pub(crate) svg: SvgOptions,
+    /// Resolution of PNG pictures, dots per inch.
+    pub(crate) dpi: f64,
+    /// Guides (baselines, x-height lines and the Gaussians), when asked for.
+    pub(crate) guides: Option<GuideOptions>,
+}
+
+/// What the guide layer shows.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct GuideOptions {
+    /// Width of the text block, mm: the length of the baselines.
+    pub(crate) block: f64,
+    /// x-height, mm.
+    pub(crate) x_height: f64,
+}
+
+/// One output file: begin a variant, its words, end it; then finish.
+pub(crate) struct Sink<W: Write> {
+    kind: Kind<W>,
+    guides: Option<Guides>,
+    /// The contact sheet's layout: cell size and columns (PNG), and the cell being written.
+    cells: Cells,
+}
+
+enum Kind<W: Write> {
+    Svg(SvgWriter<W>),
+    Png {
+        svg: SvgWriter<Vec<u8>>,
+        out: W,
+        dpi: f64,
+    },
+}
+
+/// Guides gathered for the variant being written, drawn when it ends.
+struct Guides {
+    options: GuideOptions,
+    /// Baselines: start and end, one per line.
+    lines: Vec<[[f64; 2]; 2]>,
+    /// The last (page, line) seen.
+    line: Option<(u64, u64)>,
+    targets: Vec<ductus_plan::PageTarget>,
+}
+
+#[derive(Clone, Copy)]
+struct Cells {
+    page: Page,
+    columns: u64,
+    /// The cell of the variant being written (the count of variants begun, less one).
+    current: u64,
+    begun: u64,
+}
+
+impl Cells {
+    fn offset(&self) -> [f64; 2] {
+        let (row, column) = (self.current / self.columns, self.current % self.columns);
+        [
+            column as f64 * self.page.width,
+            row as f64 * self.page.height,
+        ]
+    }
+}
+
+impl<W: Write> Sink<W> {
+    /// A sink writing to `out` pages of `page`, room for `variants` variants (PNG draws them
+    /// side by side).
+    pub(crate) fn new(
+        out: W,
+        page: Page,
+        variants: u64,
+        options: &OutputOptions,
+        title: &str,
+        description: &str,
+    ) -> Result<Self> {
+        let variants = variants.max(1);
+        let columns = match options.format {
+            Format::Png => (variants as f64).sqrt().ceil() as u64,
+            _ => 1,
+        };
+        let cells = Cells {
+            page,
+            columns,
+            current: 0,
+            begun: 0,
+        };
+        let kind = match options.format {
+            Format::Plotter => Kind::Svg(SvgWriter::new(
+                out,
+                page,
+                &options.svg,
+                Some(title),
+                Some(description),
+            )?),
+            Format::Png => {
+                let rows = variants.div_ceil(columns);
+                let sheet = Page {
+                    width: page.width * columns as f64,
+                    height: page.height * rows as f64,
+                };
+                check_pixels(sheet, options.dpi)?;
+                let svg = SvgWriter::new(
+                    Vec::new(),
+                    sheet,
+                    &options.svg,
+                    Some(title),
+                    Some(description),
+                )?;
+                Kind::Png {
+                    svg,
+                    out,
+                    dpi: options.dpi,
+                }
+            }
+        };
+        let guides = options
+            .guides
+            .filter(|_| options.format.is_svg())
+            .map(|options| Guides {
+                options,
+                lines: Vec::new(),
+                line: None,
+                targets: Vec::new(),
+            });
+        Ok(Sink {
+            kind,
+            guides,
+            cells,
+        })
+    }
+
+    /// Begins variant `label`.
+    pub(crate) fn begin(&mut self, label: &str) -> Result<()> {
+        self.cells.current = self.cells.begun;
+        self.cells.begun += 1;
+        match &mut self.kind {
+            Kind::Svg(svg) => svg.begin_layer(label)?,
+            Kind::Png { svg, .. } => svg.begin_layer(label)?,
+        }
+        Ok(())
+    }
+
+    /// The strokes of the word at `slot`, in writing order.
+    pub(crate) fn word(&mut self, slot: &WordSlot, strokes: &[InkStroke]) -> Result<()> {
+        if let Some(guides) = &mut self.guides {
+            // The baselines are the same in every variant: drawn once.
+            if self.cells.begun == 1 && guides.line != Some((slot.page, slot.line)) {
+                guides.line = Some((slot.page, slot.line));
+                let (x, y) = (slot.line_start, slot.baseline);
+                guides.lines.push([[x, y], [x + guides.options.block, y]]);
+            }
+            for stroke in strokes {
+                guides.targets.extend_from_slice(&stroke.targets);
+            }
+        }
+        for (i, stroke) in strokes.iter().enumerate() {
+            view(stroke).validate(i)?;
+        }
+        match &mut self.kind {
+            Kind::Svg(svg) => strokes.iter().try_for_each(|s| svg.stroke(&s.points))?,
+            Kind::Png { svg, .. } => {
+                let [dx, dy] = self.cells.offset();
+                let mut moved = Vec::new();
+                for s in strokes {
+                    moved.clear();
+                    moved.extend(s.points.iter().map(|p| [p[0] + dx, p[1] + dy]));
+                    svg.stroke(&moved)?;
+                }
+            }
+        }
+        Ok(())
+    }
+
+    /// Ends the variant begun last.
+    pub(crate) fn end(&mut self) -> Result<()> {
+        match &mut self.kind {
+            Kind::Svg(svg) => svg.end_layer()?,
+            Kind::Png { svg, .. } => svg.end_layer()?,
+        }
+        if let Some(guides) = &mut self.guides {
+            guides.line = None;
+        }
+        Ok(())
+    }
+
+    /// Closes the document (and draws the PNG), giving the writer back to be committed. The
+    /// guides of every variant go into one last layer.
+    pub(crate) fn finish(self) -> Result<W> {
+        match self.kind {
+            Kind::Svg(mut svg) => {
+                if let Some(guides) = &self.guides {
+                    draw_guides(&mut svg, guides)?;
+                }
+                Ok(svg.finish()?)
+            }
+            Kind::Png { svg, mut out, dpi } => {
+                let text = svg.finish()?;
+                let png = ductus_render::svg_to_png(&text, dpi)?;
+                out.write_all(&png).context("cannot write the PNG")?;
+                Ok(out)
+            }
+        }
+    }
+}
+
+/// The guide layer: the baselines and x-height lines of the text, and every variant's
+/// Gaussians. Its label has no digits, so that tools numbering layers from their labels
+/// (vpype) give it a number of its own after the variants'.
+fn draw_guides<W: Write>(svg: &mut SvgWriter<W>, guides: &Guides) -> Result<()> {
+    svg.begin_guide_layer("% guides")?;
+    let x_height = guides.options.x_height;
+    for &[a, b] in &guides.lines {
+        svg.stroke(&[a, b])?;
+        svg.stroke(&[[a[0], a[1] - x_height], [b[0], b[1] - x_height]])?;
+    }
+    for t in &guides.targets {
+        svg.ellipse(t.mean, t.covariance, GUIDE_SDS)?;
+    }
+    svg.end_layer()?;
+    Ok(())
+}
+/// The renderers' view of a written stroke.
+pub(crate) fn view(stroke: &InkStroke) -> ink::Stroke<'_> {
+    ink::Stroke {
+        points: &stroke.points,
+        velocities: &stroke.velocities,
+        accelerations: &stroke.accelerations,
+        dt: stroke.dt,
+    }
+}
+
+/// Refuses a picture beyond the renderer's pixel limit before any of it is written.
+fn check_pixels(page: Page, dpi: f64) -> Result<()> {
+    if !(dpi.is_finite() && dpi > 0.0 && dpi <= ductus_render::MAX_DPI) {
+        bail!(
+            "--dpi {dpi}: the resolution must be positive and at most {} (MAX_DPI)",
+            ductus_render::MAX_DPI
+        );
+    }
+    let side = |mm: f64| (mm / 25.4 * dpi).round().max(1.0) as u64;
+    let (w, h) = (side(page.width), side(page.height));
+    if w * h > ductus_render::MAX_PIXELS {
+        bail!(
+            "a picture of {:.0} × {:.0} mm at {dpi} dpi is {w} × {h} pixels, beyond the limit of \
+             {} (MAX_PIXELS): lower --dpi, or write the variants to separate files with --out-dir",
+            page.width,
+            page.height,
+            ductus_render::MAX_PIXELS
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,278 @@
+//! `ductus write --format`: PNG pictures and contact sheets, the guide layer, the plotter SVG as
+//! vpype reads it, and bad output options refused before anything is written.
+
+use std::process::Command;
+
+use crate::scratch;
+use crate::write::{fails, layers, ok};
+
+/// Width and height of a PNG, from its header.
+fn png_size(png: &[u8]) -> (u32, u32) {
+    assert!(png.starts_with(b"\x89PNG\r\n\x1a\n"), "not a PNG");
+    let be = |at: usize| u32::from_be_bytes(png[at..at + 4].try_into().unwrap());
+    (be(16), be(20))
+}
+
+/// The dark pixels (luma < 128) of a PNG in the rectangle `[x0, x1) × [y0, y1)`.
+fn ink(png: &[u8], [x0, y0, x1, y1]: [u32; 4]) -> usize {
+    let pixmap = resvg::tiny_skia::Pixmap::decode_png(png).expect("a PNG resvg decodes");
+    let width = pixmap.width();
+    pixmap
+        .pixels()
+        .iter()
+        .enumerate()
+        .filter(|(i, p)| {
+            let (x, y) = (*i as u32 % width, *i as u32 / width);
+            (x0..x1).contains(&x) && (y0..y1).contains(&y) && p.green() < 128
+        })
+        .count()
+}
+
+/// `--format png` (or a `.png` output) is the plotter SVG of the same run drawn by resvg at
+/// `--dpi`: the same pixels as rendering that SVG.
+#[test]
+fn a_png_is_the_plotter_svg_drawn_at_its_resolution() {
+    let dir = scratch("outputs-png");
+    ok(&["hello world", "-o", "hello.svg", "--seed", "3"], &dir);
+    ok(
+        &[
+            "hello world",
+            "-o",
+            "hello.png",
+            "--seed",
+            "3",
+            "--dpi",
+            "150",
+        ],
+        &dir,
+    );
+    ok(
+        &[
+            "hello world",
+            "-o",
+            "hello.picture",
+            "--format",
+            "png",
+            "--seed",
+            "3",
+            "--dpi",
+            "150",
+        ],
+        &dir,
+    );
+    let svg = std::fs::read(dir.join("hello.svg")).unwrap();
+    let png = std::fs::read(dir.join("hello.png")).unwrap();
+    assert_eq!(png, std::fs::read(dir.join("hello.picture")).unwrap());
+    let (_, (w, h)) = layers(std::str::from_utf8(&svg).unwrap());
+    let (pw, ph) = png_size(&png);
+    assert_eq!(pw, (w / 25.4 * 150.0).round() as u32);
+    assert_eq!(ph, (h / 25.4 * 150.0).round() as u32);
+    assert_eq!(png, ductus_render::svg_to_png(&svg, 150.0).unwrap());
+    // A 84 mm line of writing at 150 dpi: thousands of dark pixels.
+    let dark = ink(&png, [0, 0, pw, ph]);
+    assert!(dark > 2_000, "{dark} dark pixels");
+}
+
+/// The variants of one PNG are a contact sheet, a grid of pages; with `--out-dir` each is a
+/// picture of its own of one page.
+#[test]
+fn variants_of_a_png_make_a_contact_sheet() {
+    let dir = scratch("outputs-sheet");
+    ok(
+        &["minimum", "-k", "4", "-o", "sheet.png", "--dpi", "100"],
+        &dir,
+    );
+    ok(
+        &[
+            "minimum",
+            "-k",
+            "4",
+            "--out-dir",
+            "each",
+            "--format",
+            "png",
+            "--dpi",
+            "100",
+        ],
+        &dir,
+    );
+    let sheet = std::fs::read(dir.join("sheet.png")).unwrap();
+    let one = std::fs::read(dir.join("each/variant-1.png")).unwrap();
+    let (cw, ch) = png_size(&one);
+    let (sw, sh) = png_size(&sheet);
+    // Two by two pages (each side rounded once).
+    assert!(
+        sw.abs_diff(2 * cw) <= 1 && sh.abs_diff(2 * ch) <= 1,
+        "{sw}×{sh} vs {cw}×{ch}"
+    );
+    let cells: Vec<usize> = (0..4)
+        .map(|i| {
+            let (x, y) = ((i % 2) * cw, (i / 2) * ch);
+            ink(&sheet, [x, y, x + cw, y + ch])
+        })
+        .collect();
+    let alone = ink(&one, [0, 0, cw, ch]);
+    // Every cell is written, and the first one is variant 1 (its ink within 2 % of the file of
+    // its own: the same strokes, on a page offset by whole cells).
+    assert!(cells.iter().all(|&c| c > 300), "{cells:?}");
+    assert!(
+        cells[0].abs_diff(alone) * 50 <= alone,
+        "{cells:?} vs {alone}"
+    );
+    let mut names = crate::entries(&dir.join("each"));
+    names.sort();
+    assert_eq!(
+        names,
+        [
+            "variant-1.png",
+            "variant-2.png",
+            "variant-3.png",
+            "variant-4.png"
+        ]
+    );
+}
+
+/// `--guides`: one last layer, named with a `%`, with two lines per line of text and an
+/// ellipse per Gaussian target of every variant.
+#[test]
+fn guides_are_one_last_layer_with_every_target() {
+    let dir = scratch("outputs-guides");
+    ok(&["hello world", "-k", "2", "-o", "plain.svg"], &dir);
+    ok(
+        &["hello world", "-k", "2", "-o", "guided.svg", "--guides"],
+        &dir,
+    );
+    let plain = std::fs::read_to_string(dir.join("plain.svg")).unwrap();
+    let guided = std::fs::read_to_string(dir.join("guided.svg")).unwrap();
+    let (plain_layers, _) = layers(&plain);
+    let (guided_layers, _) = layers(&guided);
+    assert_eq!(guided_layers.len(), 3);
+    assert_eq!(guided_layers[..2], plain_layers[..]);
+    // The baseline and the x-height line of the one line of text.
+    assert_eq!(guided_layers[2], ("% guides".to_owned(), 2));
+    let ellipses = guided.matches("<ellipse ").count();
+    let strokes: usize = plain_layers.iter().map(|(_, n)| n).sum();
+    // Each stroke has several targets (a joined word has dozens).
+    assert!(
+        ellipses > 5 * strokes,
+        "{ellipses} ellipses, {strokes} strokes"
+    );
+    // Both variants draw the same number of targets.
+    assert_eq!(ellipses % 2, 0);
+    let tree = usvg::Tree::from_str(&guided, &usvg::Options::default()).unwrap();
+    assert!(tree.root().has_children());
+    fails(
+        &["hello", "-o", "x.png", "--guides"],
+        &dir,
+        "--guides draws a layer of an SVG",
+    );
+}
+
+/// vpype, the plotter toolbox, reads the plotter SVG: one layer per variant named as written,
+/// one path per pen-down stroke, the page in millimetres. Needs vpype (`pip install vpype`;
+/// .ci/run installs it).
+#[test]
+fn vpype_reads_every_variant_as_a_layer_of_its_strokes() {
+    let dir = scratch("outputs-vpype");
+    ok(
+        &[
+            "the quick brown fox",
+            "-k",
+            "3",
+            "-o",
+            "fox.svg",
+            "--guides",
+        ],
+        &dir,
+    );
+    let svg = std::fs::read_to_string(dir.join("fox.svg")).unwrap();
+    let (ours, (w, h)) = layers(&svg);
+    let script = "import json, sys, vpype\n\
+        doc = vpype.read_multilayer_svg(sys.argv[1], 0.05)\n\
+        print(json.dumps({'page': doc.page_size, 'layers': [[i, lc.property('vp_name'), len(lc)] \
+        for i, lc in sorted(doc.layers.items())]}))\n";
+    let out = Command::new("python3")
+        .args(["-c", script, "fox.svg"])
+        .current_dir(&dir)
+        .output()
+        .expect("run python3");
+    assert!(
+        out.status.success(),
+        "vpype cannot read the SVG (is it installed? `pip install vpype`; .ci/run does this): {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let read: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let layers = read["layers"].as_array().unwrap();
+    assert_eq!(layers.len(), ours.len());
+    for (k, ((label, paths), theirs)) in ours.iter().zip(layers).enumerate() {
+        assert_eq!(theirs[0].as_u64(), Some(k as u64 + 1));
+        assert_eq!(theirs[1].as_str(), Some(label.as_str()));
+        if label.starts_with('%') {
+            // Two guide lines, and every ellipse as a path of its own.
+            assert_eq!(
+                theirs[2].as_u64(),
+                Some((2 + svg.matches("<ellipse ").count()) as u64)
+            );
+        } else {
+            assert_eq!(theirs[2].as_u64(), Some(*paths as u64), "{label}");
+        }
+    }
+    // vpype's unit is the CSS pixel, 96 to the inch.
+    let page = read["page"].as_array().unwrap();
+    let px = |mm: f64| mm / 25.4 * 96.0;
+    assert!((page[0].as_f64().unwrap() - px(w)).abs() < 0.01);
+    assert!((page[1].as_f64().unwrap() - px(h)).abs() < 0.01);
+}
+
+/// Unknown formats, absurd resolutions, pictures beyond the pixel limit, pages too small for
+/// the text and unwritable outputs: a clear error, and no file.
+#[test]
+fn bad_output_options_are_refused_before_anything_is_written() {
+    let dir = scratch("outputs-bad");
+    fails(
+        &["hello", "-o", "x.svg", "--format", "bogus"],
+        &dir,
+        "invalid value 'bogus' for '--format",
+    );
+    fails(&["hello", "-o", "x.png", "--dpi", "0"], &dir, "--dpi 0");
+    fails(&["hello", "-o", "x.png", "--dpi", "1e6"], &dir, "MAX_DPI");
+    fails(&["hello", "-o", "x.png", "--dpi", "NaN"], &dir, "--dpi NaN");
+    fails(
+        &["hello", "-k", "400", "-o", "x.png", "--dpi", "2400"],
+        &dir,
+        "beyond the limit of 100000000 (MAX_PIXELS)",
+    );
+    fails(
+        &[
+            "hello world",
+            "--page",
+            "60x20",
+            "--margin",
+            "2",
+            "--size",
+            "10",
+            "-o",
+            "x.svg",
+        ],
+        &dir,
+        "too small for the text: a line at this size",
+    );
+    fails(
+        &[
+            "supercalifragilistic",
+            "--page",
+            "60x60",
+            "--margin",
+            "5",
+            "-o",
+            "x.svg",
+        ],
+        &dir,
+        "too small for the text: its widest line",
+    );
+    fails(
+        &["hello", "-o", "/proc/ductus-test.png"],
+        &dir,
+        "/proc/ductus-test.png: cannot write",
+    );
+}
