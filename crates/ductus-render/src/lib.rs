@@ -3,7 +3,9 @@
 //! [`SvgWriter`] streams strokes into an SVG that follows plotter conventions (real units,
 //! `fill="none"` single-line paths, one Inkscape layer per pen or variant, writing order kept,
 //! fixed-precision coordinates); [`svg_to_png`] and [`svg_to_gray`] draw any SVG on white paper
-//! at a given resolution. The crate knows nothing of fonts or plans: it takes plain points.
+//! at a given resolution; [`AnimatedSvgWriter`] writes timed strokes ([`ink::Stroke`]) as an
+//! SVG that a browser plays at the speed of the movement. The crate knows nothing of fonts or
+//! plans: it takes plain points.
 //!
 //! ```
 //! use ductus_render::{Page, SvgOptions, SvgWriter};
@@ -27,11 +29,15 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod animate;
 mod error;
 pub mod ink;
 pub mod png;
 pub mod svg;
 
+pub use animate::{
+    AnimatedSvgWriter, AnimationOptions, MAX_FRAME_RATE, MAX_SPEED, MIN_FRAME_RATE, MIN_SPEED,
+};
 pub use error::{Error, Result};
 pub use png::{GrayImage, MAX_DPI, MAX_PIXELS, svg_to_gray, svg_to_png};
 pub use svg::{
