@@ -1,5 +1,6 @@
 //! End-to-end tests: the `ductus` binary as a user runs it.
 
+mod animation;
 mod bench;
 mod glyphs;
 mod ocr;

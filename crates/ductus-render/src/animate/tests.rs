@@ -185,8 +185,16 @@ fn the_static_form_is_the_plotter_drawing() {
     );
     assert_eq!((a.width, a.height), (b.width, b.height));
     let inked = b.pixels.iter().filter(|&&p| p < 128).count();
-    assert!(inked > 5000, "{inked} inked pixels: the test draws something");
-    let differ = a.pixels.iter().zip(&b.pixels).filter(|(p, q)| p != q).count();
+    assert!(
+        inked > 5000,
+        "{inked} inked pixels: the test draws something"
+    );
+    let differ = a
+        .pixels
+        .iter()
+        .zip(&b.pixels)
+        .filter(|(p, q)| p != q)
+        .count();
     assert_eq!(differ, 0, "pixels that differ from the plotter render");
 }
 
@@ -211,7 +219,11 @@ fn times_follow_the_clock_and_keys_are_monotone() {
     assert!((duration - end).abs() < 1e-12, "{duration} against {end}");
     assert_eq!(written.len(), expected.len());
     for (k, (a, &(start, length))) in written.iter().zip(&expected).enumerate() {
-        assert!((a.hidden - start).abs() <= 5e-4, "{k}: hidden until {}", a.hidden);
+        assert!(
+            (a.hidden - start).abs() <= 5e-4,
+            "{k}: hidden until {}",
+            a.hidden
+        );
         if start == 0.0 {
             assert_eq!(a.hidden, 0.0, "{k}");
         }
@@ -220,7 +232,10 @@ fn times_follow_the_clock_and_keys_are_monotone() {
             Some((begin, dur, times, values)) => {
                 assert!(!a.dot);
                 assert_eq!(*begin, a.hidden, "{k}: visible when drawing begins");
-                assert!((begin - start).abs() <= 5e-4, "{k}: begin {begin} for {start}");
+                assert!(
+                    (begin - start).abs() <= 5e-4,
+                    "{k}: begin {begin} for {start}"
+                );
                 assert!((dur - length).abs() <= 5e-4, "{k}: dur {dur} for {length}");
                 assert_eq!(times.len(), values.len());
                 assert_eq!((times[0], *times.last().unwrap()), (0.0, 1.0));
@@ -258,7 +273,10 @@ fn the_pen_slows_where_the_movement_slows() {
     let (text, _) = animated(&[vec![stroke]], &AnimationOptions::default());
     let (_, dur, times, values) = parse(&text).remove(0).dash.unwrap();
     assert!((dur - 2.0).abs() < 1e-9);
-    let half = times.iter().position(|&t| t == 0.5).expect("a key half way");
+    let half = times
+        .iter()
+        .position(|&t| t == 0.5)
+        .expect("a key half way");
     assert!((1.0 - values[half] - 0.2).abs() < 1e-3, "{}", values[half]);
     // And in the slow half, a key every 4 samples advances 0.008 of the length each.
     assert!((values[0] - values[1] - 0.008).abs() < 1e-3, "{values:?}");
@@ -279,10 +297,19 @@ fn the_speed_factor_divides_every_time() {
         let (_, real) = animated(&layers, &AnimationOptions::default());
         assert!((duration * speed - real).abs() < 1e-9, "{speed}");
         for (k, (fast, slow)) in parse(&text).iter().zip(&base).enumerate() {
-            assert!((fast.hidden * speed - slow.hidden).abs() <= 1e-3 * speed.max(1.0), "{k}");
+            assert!(
+                (fast.hidden * speed - slow.hidden).abs() <= 1e-3 * speed.max(1.0),
+                "{k}"
+            );
             if let (Some(f), Some(s)) = (&fast.dash, &slow.dash) {
-                assert!((f.0 * speed - s.0).abs() <= 1e-3 * speed.max(1.0), "{k} begin");
-                assert!((f.1 * speed - s.1).abs() <= 1e-3 * speed.max(1.0), "{k} dur");
+                assert!(
+                    (f.0 * speed - s.0).abs() <= 1e-3 * speed.max(1.0),
+                    "{k} begin"
+                );
+                assert!(
+                    (f.1 * speed - s.1).abs() <= 1e-3 * speed.max(1.0),
+                    "{k} dur"
+                );
                 // The stride is round(speed · 4) samples.
                 let stride = (speed * 4.0).round() as usize;
                 let n = (s.1 / 0.01).round() as usize;
@@ -367,7 +394,10 @@ fn bad_options_and_strokes_are_errors() {
         w.stroke(&good.stroke()).unwrap();
         if with_bad {
             let e = w.stroke(&nan.stroke()).unwrap_err().to_string();
-            assert!(e.contains("stroke 1, point 7") && e.contains("not finite"), "{e}");
+            assert!(
+                e.contains("stroke 1, point 7") && e.contains("not finite"),
+                "{e}"
+            );
             let short = Stroke {
                 velocities: &good.velocities[..3],
                 ..good.stroke()
