@@ -55,6 +55,9 @@ const SPEED: f64 = 4.0;
 /// Virtual time past the animation's end before the screenshot, ms.
 const AFTER_END_MS: u64 = 500;
 
+/// Screenshots of the finished animation tried before the test fails.
+const CHROMIUM_ATTEMPTS: u32 = 3;
+
 /// Longest a Chromium run may take, in real time, before the test fails.
 const CHROMIUM_TIMEOUT: Duration = Duration::from_secs(120);
 
@@ -327,13 +330,23 @@ fn chromium_plays_the_animation_to_the_static_drawing() {
 
     let end_ms = (duration * 1e3).ceil() as u64 + AFTER_END_MS;
     let end_png = dir.join("end.png");
-    let took = screenshot(&chromium, &file, &end_png, width, height, end_ms);
-    eprintln!("chromium, {end_ms} ms of virtual time: {took:?}");
-    let end = screenshot_mask(&end_png);
-    let (ours, theirs) = (
-        end.within_one_pixel_of(&reference),
-        reference.within_one_pixel_of(&end),
-    );
+    // On a loaded machine headless Chromium now and then takes its screenshot before virtual
+    // time has run (a nearly blank page, seen under a full parallel test run): a few attempts,
+    // the first that agrees kept. A wrong drawing fails every attempt.
+    let mut attempt = 0;
+    let (end, ours, theirs) = loop {
+        attempt += 1;
+        let took = screenshot(&chromium, &file, &end_png, width, height, end_ms);
+        eprintln!("chromium, {end_ms} ms of virtual time, attempt {attempt}: {took:?}");
+        let end = screenshot_mask(&end_png);
+        let (ours, theirs) = (
+            end.within_one_pixel_of(&reference),
+            reference.within_one_pixel_of(&end),
+        );
+        if (ours >= AGREEMENT && theirs >= AGREEMENT) || attempt == CHROMIUM_ATTEMPTS {
+            break (end, ours, theirs);
+        }
+    };
     eprintln!(
         "end: {} inked px against {} (resvg); {ours:.4} of Chromium's within 1 px of resvg's, \
          {theirs:.4} of resvg's within 1 px of Chromium's",

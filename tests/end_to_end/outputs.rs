@@ -276,3 +276,54 @@ fn bad_output_options_are_refused_before_anything_is_written() {
         "/proc/ductus-test.png: cannot write",
     );
 }
+
+/// `--format animated` is the plotter drawing with an animation on each path: viewers without
+/// SMIL (resvg here) show the finished writing, pixel for pixel; `--speed` divides every time.
+#[test]
+fn an_animated_svg_is_the_plotter_drawing_set_in_motion() {
+    let dir = scratch("outputs-animated");
+    ok(&["hello world", "-o", "still.svg"], &dir);
+    ok(
+        &["hello world", "-o", "moving.svg", "--format", "animated"],
+        &dir,
+    );
+    ok(
+        &[
+            "hello world",
+            "-o",
+            "fast.svg",
+            "--format",
+            "animated",
+            "--speed",
+            "4",
+        ],
+        &dir,
+    );
+    let still = std::fs::read(dir.join("still.svg")).unwrap();
+    let moving = std::fs::read_to_string(dir.join("moving.svg")).unwrap();
+    let fast = std::fs::read_to_string(dir.join("fast.svg")).unwrap();
+    assert_eq!(
+        ductus_render::svg_to_gray(&still, 200.0).unwrap(),
+        ductus_render::svg_to_gray(moving.as_bytes(), 200.0).unwrap()
+    );
+    let (paths, _) = layers(std::str::from_utf8(&still).unwrap());
+    let animations = moving.matches("<animate ").count();
+    assert_eq!(animations, paths[0].1, "one animation per stroke");
+    // The last stroke's end: the longest `dur`, in seconds, four times shorter at --speed 4.
+    let longest = |svg: &str| -> f64 {
+        svg.split("dur=\"")
+            .skip(1)
+            .filter_map(|rest| rest.split("s\"").next()?.parse::<f64>().ok())
+            .fold(0.0, f64::max)
+    };
+    let (real, quick) = (longest(&moving), longest(&fast));
+    assert!(real > 1.0, "{real} s");
+    assert!((real / quick - 4.0).abs() < 0.01, "{real} vs {quick} s");
+    crate::write::fails(
+        &[
+            "hello", "-o", "x.svg", "--format", "animated", "--speed", "0",
+        ],
+        &dir,
+        "--speed",
+    );
+}

@@ -10,6 +10,7 @@ use std::path::Path;
 use anyhow::{Context, Result, bail};
 use clap::ValueEnum;
 use ductus_plan::{InkStroke, WordSlot};
+use ductus_render::animate::{AnimatedSvgWriter, AnimationOptions};
 use ductus_render::ink;
 use ductus_render::svg::{Page, SvgOptions, SvgWriter};
 
@@ -21,6 +22,9 @@ pub(crate) const GUIDE_SDS: f64 = 1.0;
 pub(crate) enum Format {
     /// Plotter SVG: single-line paths in writing order, one layer per variant.
     Plotter,
+    /// Animated SVG: each stroke drawn at the speed of the pen, pausing at lifts (SMIL; plays
+    /// in browsers, shows the finished writing elsewhere).
+    Animated,
     /// PNG pictures through resvg (--dpi); the variants of one file side by side in a
     /// contact sheet.
     Png,
@@ -30,7 +34,7 @@ impl Format {
     /// The file extension of the format.
     pub(crate) fn extension(self) -> &'static str {
         match self {
-            Format::Plotter => "svg",
+            Format::Plotter | Format::Animated => "svg",
             Format::Png => "png",
         }
     }
@@ -45,9 +49,15 @@ impl Format {
         })
     }
 
-    /// Whether the format is an SVG document (which can carry guide layers).
-    pub(crate) fn is_svg(self) -> bool {
+    /// Whether the format can carry the guide layer.
+    pub(crate) fn has_guides(self) -> bool {
         matches!(self, Format::Plotter)
+    }
+
+    /// The format's name on the command line.
+    pub(crate) fn name(self) -> String {
+        self.to_possible_value()
+            .map_or_else(String::new, |v| v.get_name().to_owned())
     }
 }
 
@@ -60,6 +70,8 @@ pub(crate) struct OutputOptions {
     pub(crate) svg: SvgOptions,
     /// Resolution of PNG pictures, dots per inch.
     pub(crate) dpi: f64,
+    /// Playback of animations, and the pen lifts of every timed format.
+    pub(crate) animation: AnimationOptions,
     /// Guides (baselines, x-height lines and the Gaussians), when asked for.
     pub(crate) guides: Option<GuideOptions>,
 }
@@ -83,6 +95,7 @@ pub(crate) struct Sink<W: Write> {
 
 enum Kind<W: Write> {
     Svg(SvgWriter<W>),
+    Animated(AnimatedSvgWriter<W>),
     Png {
         svg: SvgWriter<Vec<u8>>,
         out: W,
@@ -149,6 +162,14 @@ impl<W: Write> Sink<W> {
                 Some(title),
                 Some(description),
             )?),
+            Format::Animated => Kind::Animated(AnimatedSvgWriter::new(
+                out,
+                page,
+                &options.svg,
+                &options.animation,
+                Some(title),
+                Some(description),
+            )?),
             Format::Png => {
                 let rows = variants.div_ceil(columns);
                 let sheet = Page {
@@ -172,7 +193,7 @@ impl<W: Write> Sink<W> {
         };
         let guides = options
             .guides
-            .filter(|_| options.format.is_svg())
+            .filter(|_| options.format.has_guides())
             .map(|options| Guides {
                 options,
                 lines: Vec::new(),
@@ -192,6 +213,7 @@ impl<W: Write> Sink<W> {
         self.cells.begun += 1;
         match &mut self.kind {
             Kind::Svg(svg) => svg.begin_layer(label)?,
+            Kind::Animated(svg) => svg.begin_layer(label)?,
             Kind::Png { svg, .. } => svg.begin_layer(label)?,
         }
         Ok(())
@@ -215,6 +237,7 @@ impl<W: Write> Sink<W> {
         }
         match &mut self.kind {
             Kind::Svg(svg) => strokes.iter().try_for_each(|s| svg.stroke(&s.points))?,
+            Kind::Animated(svg) => strokes.iter().try_for_each(|s| svg.stroke(&view(s)))?,
             Kind::Png { svg, .. } => {
                 let [dx, dy] = self.cells.offset();
                 let mut moved = Vec::new();
@@ -232,6 +255,7 @@ impl<W: Write> Sink<W> {
     pub(crate) fn end(&mut self) -> Result<()> {
         match &mut self.kind {
             Kind::Svg(svg) => svg.end_layer()?,
+            Kind::Animated(svg) => svg.end_layer()?,
             Kind::Png { svg, .. } => svg.end_layer()?,
         }
         if let Some(guides) = &mut self.guides {
@@ -250,6 +274,7 @@ impl<W: Write> Sink<W> {
                 }
                 Ok(svg.finish()?)
             }
+            Kind::Animated(svg) => Ok(svg.finish()?),
             Kind::Png { svg, mut out, dpi } => {
                 let text = svg.finish()?;
                 let png = ductus_render::svg_to_png(&text, dpi)?;

@@ -21,6 +21,8 @@ use ductus_plan::{
     Align, Extent, FitOptions, GlyphSet, InkStroke, Join, Layout, LayoutOptions, Size, Variation,
     WordSlot, WriteOptions, Writer, place,
 };
+use ductus_render::animate::AnimationOptions;
+use ductus_render::ink::PenLift;
 use ductus_render::svg::{Page, SvgOptions};
 use indicatif::{ProgressBar, ProgressStyle};
 
@@ -214,7 +216,7 @@ pub(crate) struct WriteArgs {
     /// Decimals of the coordinates, mm.
     #[arg(long, value_name = "N", default_value_t = 2, help_heading = "Output")]
     precision: usize,
-    /// What to write; by default the one -o's extension names (.svg, .png), else plotter SVG.
+    /// What to write; by default the one -o's extension names (.png), else plotter SVG.
     #[arg(long, value_enum, help_heading = "Output")]
     format: Option<Format>,
     /// Resolution of PNG pictures, dots per inch.
@@ -225,9 +227,18 @@ pub(crate) struct WriteArgs {
         help_heading = "Output"
     )]
     dpi: f64,
-    /// Add a documentation layer per variant (baselines, x-height lines and the Gaussian
-    /// targets at one standard deviation), named with a leading % so that plotter drivers skip
-    /// it. SVG formats only.
+    /// Playback speed of --format animated: 1 is the pen's own time, 2 twice as fast.
+    #[arg(long, value_name = "F", default_value_t = 1.0, help_heading = "Output")]
+    speed: f64,
+    /// Time to lift the pen and put it down between strokes, seconds (animation, timed ink).
+    #[arg(long, value_name = "S", default_value_t = PenLift::default().pause, help_heading = "Output")]
+    lift_pause: f64,
+    /// Speed of the pen in the air between strokes, mm/s (animation, timed ink).
+    #[arg(long, value_name = "MM/S", default_value_t = PenLift::default().speed, help_heading = "Output")]
+    lift_speed: f64,
+    /// Add a documentation layer after the variants: baselines, x-height lines and every
+    /// variant's Gaussian targets at one standard deviation, labelled "% guides" so that plotter
+    /// drivers skip it. Plotter SVG only.
     #[arg(long, help_heading = "Output")]
     guides: bool,
 }
@@ -409,12 +420,23 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         .format
         .or(args.output.as_deref().and_then(Format::of_path))
         .unwrap_or(Format::Plotter);
-    if args.guides && !format.is_svg() {
-        let name = format
-            .to_possible_value()
-            .map_or_else(String::new, |v| v.get_name().to_owned());
-        bail!("--guides draws a layer of an SVG: it does not apply to --format {name}");
+    if args.guides && !format.has_guides() {
+        bail!(
+            "--guides draws a layer of a plotter SVG: it does not apply to --format {}",
+            format.name()
+        );
     }
+    let animation = AnimationOptions {
+        speed: args.speed,
+        lift: PenLift {
+            pause: args.lift_pause,
+            speed: args.lift_speed,
+        },
+        ..AnimationOptions::default()
+    };
+    animation
+        .validate()
+        .context("--speed, --lift-pause or --lift-speed")?;
     let svg_options = SvgOptions {
         precision: args.precision,
         stroke_width: args.stroke_width,
@@ -499,6 +521,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             format,
             svg: svg_options,
             dpi: args.dpi,
+            animation,
             guides: args.guides.then(|| GuideOptions {
                 block: measure.block(writer.layout()),
                 x_height: writer.layout().x_height(),
