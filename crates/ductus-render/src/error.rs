@@ -55,6 +55,19 @@ pub enum Error {
         /// What is wrong.
         reason: String,
     },
+    /// A filled contour that cannot be written ([`crate::SvgWriter::fill`]): a point that is
+    /// NaN, infinite or beyond [`crate::svg::MAX_COORDINATE`].
+    #[error("filled path {path}, contour {contour}, point {point}: {reason}")]
+    Contour {
+        /// The path (counted with the strokes, in call order).
+        path: usize,
+        /// The contour within the path.
+        contour: usize,
+        /// The point within the contour.
+        point: usize,
+        /// Why it is refused.
+        reason: &'static str,
+    },
     /// Calls in an order that does not make a well-formed file (a layer inside a layer,
     /// ending a layer that was never begun).
     #[error("{0}")]

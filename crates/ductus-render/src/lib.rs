@@ -27,11 +27,13 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod brush;
 mod error;
 pub mod ink;
 pub mod png;
 pub mod svg;
 
+pub use brush::{Brush, Nib, SpeedBrush, outline};
 pub use error::{Error, Result};
 pub use png::{GrayImage, MAX_DPI, MAX_PIXELS, svg_to_gray, svg_to_png};
 pub use svg::{

@@ -220,6 +220,8 @@ pub struct SvgWriter<W: Write> {
     scratch: simplify::Scratch,
     /// The kept points of the stroke being written, in units of the last decimal.
     fixed: Vec<[i64; 2]>,
+    /// The pen's colour, the fill of [`fill`](Self::fill)ed paths.
+    ink: String,
 }
 
 impl<W: Write> fmt::Debug for SvgWriter<W> {
@@ -257,6 +259,7 @@ impl<W: Write> SvgWriter<W> {
             line: Vec::with_capacity(4096),
             scratch: simplify::Scratch::default(),
             fixed: Vec::new(),
+            ink: options.stroke.clone(),
         };
         let line = &mut writer.line;
         line.extend_from_slice(b"<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
@@ -369,6 +372,93 @@ impl<W: Write> SvgWriter<W> {
             push_points(line, rest, precision);
         }
         line.extend_from_slice(b"\"/>\n");
+        self.flush_line()
+    }
+
+    /// Writes closed contours (mm, y down; such as [`crate::brush::outline`]'s) as one filled
+    /// `<path>`: `M x,y L … Z` per contour, in the pen's colour ([`SvgOptions::stroke`]) with
+    /// `stroke="none"` and `fill-rule="nonzero"`, which override the root's single-line style,
+    /// so that brush outlines keep the page, layers and title of the plotter document.
+    ///
+    /// Points are rounded to [`SvgOptions::precision`] decimals (not simplified: outlines come
+    /// simplified); points that round to the one before, and a last point equal to the first,
+    /// are dropped, and a contour left with fewer than three points is skipped. No contours
+    /// (or none left) write nothing. A point that is not finite or beyond [`MAX_COORDINATE`]
+    /// is an [`Error::Contour`], and nothing is written. The path counts as a stroke in the
+    /// numbering of errors.
+    ///
+    /// ```
+    /// use ductus_render::svg::{Page, SvgOptions, SvgWriter};
+    ///
+    /// let mut svg = SvgWriter::new(Vec::new(), Page::A4, &SvgOptions::default(), None, None)?;
+    /// svg.fill(&[vec![[10.0, 10.0], [20.0, 10.0], [20.0, 15.0], [10.0, 15.0]]])?;
+    /// let text = String::from_utf8(svg.finish()?)?;
+    /// assert!(text.contains(
+    ///     r#"<path d="M 10.00,10.00 L 20.00,10.00 20.00,15.00 10.00,15.00 Z" fill="black" stroke="none" fill-rule="nonzero"/>"#
+    /// ));
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    pub fn fill<C: AsRef<[[f64; 2]]>>(&mut self, contours: &[C]) -> Result<()> {
+        let path = self.strokes;
+        self.strokes += 1;
+        for (contour, points) in contours.iter().enumerate() {
+            for (point, &[x, y]) in points.as_ref().iter().enumerate() {
+                let reason = if !(x.is_finite() && y.is_finite()) {
+                    "is not finite"
+                } else if x.abs().max(y.abs()) > MAX_COORDINATE {
+                    "is beyond 100 m from the origin (MAX_COORDINATE); is it in millimetres?"
+                } else {
+                    continue;
+                };
+                return Err(Error::Contour {
+                    path,
+                    contour,
+                    point,
+                    reason,
+                });
+            }
+        }
+        let (precision, scale) = (self.precision, self.scale);
+        let line = &mut self.line;
+        line.clear();
+        line.extend_from_slice(b"<path d=\"");
+        for points in contours {
+            self.fixed.clear();
+            for &[x, y] in points.as_ref() {
+                // Exact: |x| · scale ≤ 10¹¹ < 2⁵³ (MAX_COORDINATE, MAX_PRECISION).
+                let q = [
+                    (x * scale).round_ties_even() as i64,
+                    (y * scale).round_ties_even() as i64,
+                ];
+                if self.fixed.last() != Some(&q) {
+                    self.fixed.push(q);
+                }
+            }
+            if self.fixed.len() > 1 && self.fixed.first() == self.fixed.last() {
+                self.fixed.pop();
+            }
+            let Some((first, rest)) = self.fixed.split_first() else {
+                continue;
+            };
+            if rest.len() < 2 {
+                continue;
+            }
+            if line.len() > 9 {
+                line.push(b' ');
+            }
+            line.extend_from_slice(b"M ");
+            push_points(line, std::slice::from_ref(first), precision);
+            line.extend_from_slice(b" L ");
+            push_points(line, rest, precision);
+            line.extend_from_slice(b" Z");
+        }
+        if line.len() == 9 {
+            line.clear();
+            return Ok(());
+        }
+        line.extend_from_slice(b"\" fill=\"");
+        line.extend_from_slice(self.ink.as_bytes());
+        line.extend_from_slice(b"\" stroke=\"none\" fill-rule=\"nonzero\"/>\n");
         self.flush_line()
     }
 

@@ -1,0 +1,736 @@
+//! Brush and broad-nib outlines: timed strokes to filled, non-overlapping contours.
+//!
+//! Two pen models ([`Brush`]):
+//!
+//! - [`SpeedBrush`], the brush of the paper's section 5: paint deposited inversely to the pen's
+//!   speed, so the mark's width is an inverse power of the speed, clamped between a thin and a
+//!   full width, with smooth tapers over the first and last millimetres of every stroke. The
+//!   mark is the sweep of a disc whose diameter follows the width: round caps and joins.
+//! - [`Nib`], a broad (italic) nib: a flat edge held at a fixed angle, whose mark is as wide as
+//!   the edge's extent across the direction of travel, `width · |sin(direction − angle)|`, and
+//!   never thinner than a hairline.
+//!
+//! [`outline`] turns a group of strokes (a word) into polygons and unions them with
+//! [i_overlay](https://docs.rs/i_overlay) into clean contours that do not overlap: outer
+//! boundaries and holes, ready for [`SvgWriter::fill`](crate::SvgWriter::fill).
+//!
+//! # Geometry
+//!
+//! Each stroke's centerline is simplified first (Ramer–Douglas–Peucker within half the
+//! tolerance; for the speed brush in (x, y, half width), so that width changes are kept too).
+//! Every piece is then a polygon of positive orientation, and the union keeps the points of
+//! positive winding number, which for such pieces is exactly the points some piece covers:
+//!
+//! - speed brush: a *ribbon* — the centerline offset by ± half the width along the normal, with
+//!   mitred vertices where the line turns gently — cut wherever it would fold: at turns whose
+//!   mitre would stray more than the tolerance from a round join, at cusps, and around
+//!   segments too short for their width. Each cut and each end gets a disc of the local half
+//!   width (round joins and caps). Inner sides of turns overlap, which the union absorbs, so
+//!   cusps and sharp turns leave neither spikes nor loops.
+//! - nib: for each segment, the parallelogram the nib's edge sweeps moving straight from one
+//!   point to the next — which is *exact*: the union of these parallelograms is the Minkowski
+//!   sum of the simplified centerline and the edge. Consecutive parallelograms are merged into
+//!   one ribbon while the edge crosses the path from the same side. The hairline is a round
+//!   pen of that width swept along the same line (a rectangular nib of that thickness would
+//!   differ from it by at most half the hairline at the ends).
+//! - a dot (a stroke whose points all lie within the tolerance of each other) is a disc: of
+//!   diameter [`SpeedBrush::full`] (a resting pen deposits the most paint) or [`Nib::width`].
+//!
+//! Discs are polygons of the disc's area whose vertices and sides stray less than the
+//! tolerance outside and inside the circle. The union
+//! runs on a fixed integer grid of [`GRID`] mm in page coordinates, so results are exact in
+//! integers, deterministic, and a stroke's outline does not depend on the other strokes of the
+//! group beyond where they overlap.
+//!
+//! # Orientation
+//!
+//! Contours are closed implicitly (the last point is not repeated). In page coordinates (x
+//! right, y down) an outer boundary has a positive [`signed_area`] and a hole a negative one;
+//! on paper, outer boundaries therefore run clockwise and holes anticlockwise. Under SVG's
+//! `nonzero` fill rule (or `evenodd`: no contour overlaps another) the holes stay empty.
+
+use i_overlay::core::fill_rule::FillRule;
+use i_overlay::core::overlay::{Overlay, ShapeType};
+use i_overlay::core::overlay_rule::OverlayRule;
+use i_overlay::i_float::int::point::IntPoint;
+
+use crate::ink::Stroke;
+use crate::svg::{MAX_COORDINATE, MAX_STROKE_WIDTH};
+use crate::{Error, Result};
+
+#[cfg(test)]
+mod tests;
+
+/// The outline tolerance of [`outline`], mm: 0.02, a tenth of a fine pen's line and twice the
+/// default SVG precision (0.01 mm), so rounding and geometry errors are alike.
+pub const DEFAULT_TOLERANCE: f64 = 0.02;
+
+/// Finest outline tolerance, mm: 1 µm, ten steps of [`GRID`]; finer would only resolve the grid.
+pub const MIN_TOLERANCE: f64 = 0.001;
+
+/// Coarsest outline tolerance, mm: 1 mm, a quarter of a 4 mm x-height; coarser is not a letter.
+pub const MAX_TOLERANCE: f64 = 1.0;
+
+/// Thinnest width of any mark, mm: 10 µm, finer than any pen (and a hundred steps of [`GRID`],
+/// so a mark never collapses on the grid).
+pub const MIN_WIDTH: f64 = 0.01;
+
+/// Largest exponent of the speed brush: 4. A steeper power is a step, not a brush.
+pub const MAX_EXPONENT: f64 = 4.0;
+
+/// Largest reference speed of the speed brush, mm/s: 10 m/s, beyond any hand (a unit mistake
+/// otherwise, mm/min taken for mm/s).
+pub const MAX_SPEED: f64 = 10_000.0;
+
+/// Longest taper, mm: 1 m, longer than any stroke; a value beyond is a unit mistake.
+pub const MAX_TAPER: f64 = 1000.0;
+
+/// The grid of the union, mm: 0.1 µm. Page coordinates up to [`MAX_COORDINATE`] plus the
+/// widest mark stay below 2³⁰ grid steps, the range of i_overlay's 32-bit integer engine.
+pub const GRID: f64 = 1e-4;
+
+/// Most sides of a disc: 256, enough for a 25 mm radius at 0.005 mm tolerance; finer
+/// tolerances on wider discs are capped here.
+pub const MAX_ARC_SEGMENTS: usize = 256;
+
+/// Fewest sides of a disc: 8, so that a tiny dot still reads as round.
+const MIN_ARC_SEGMENTS: usize = 8;
+
+/// Grid steps per millimetre.
+const SCALE: f64 = 1.0 / GRID;
+
+/// Segments shorter than this, mm, are merged with their neighbours: their direction is noise.
+const MIN_SEGMENT: f64 = 10.0 * GRID;
+
+// Every offset point fits the 32-bit engine: the farthest coordinate plus a mitred half width
+// (mitres are at most √2 longer: turns beyond 90° are cut), with margin.
+const _: () = assert!((MAX_COORDINATE + MAX_STROKE_WIDTH) * SCALE < (1u64 << 30) as f64);
+
+/// A brush whose width falls with the pen's speed (paper, section 5), with tapered ends.
+///
+/// The width at speed `v` is `full · (speed / v)^exponent`, at most `full` and at least `thin`;
+/// within `taper` of either end of a stroke (along it) it blends smoothly down to `thin`.
+/// The defaults suit 4 mm x-height handwriting from ductus's writer, whose pen moves at about
+/// 2–25 mm/s (5th–95th percentile of a line of the embedded cursive set, median 8.5 mm/s):
+/// full width up to 6 mm/s, about 0.53 mm at 12 mm/s, 0.34 mm at 25 mm/s, thin from 100 mm/s.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SpeedBrush {
+    /// Widest mark, mm, where the pen is slowest; between [`MIN_WIDTH`] and
+    /// [`MAX_STROKE_WIDTH`]. Default 0.8, a medium brush pen at 4 mm x-height.
+    pub full: f64,
+    /// Thinnest mark, mm, where the pen is fastest and at the tips; at least [`MIN_WIDTH`]
+    /// and at most `full`. Default 0.15.
+    pub thin: f64,
+    /// Speed up to which the mark is `full` wide, mm/s, positive and at most [`MAX_SPEED`].
+    /// Default 6.
+    pub speed: f64,
+    /// Power of the fall with speed, positive and at most [`MAX_EXPONENT`]. Default 0.6.
+    pub exponent: f64,
+    /// Length of the taper at each end, mm, 0 (none) to [`MAX_TAPER`]. Default 1.
+    pub taper: f64,
+}
+
+impl Default for SpeedBrush {
+    fn default() -> Self {
+        SpeedBrush {
+            full: 0.8,
+            thin: 0.15,
+            speed: 6.0,
+            exponent: 0.6,
+            taper: 1.0,
+        }
+    }
+}
+
+impl SpeedBrush {
+    /// The width at pen speed `speed` (mm/s) away from the tapers, mm.
+    ///
+    /// ```
+    /// use ductus_render::brush::SpeedBrush;
+    ///
+    /// let brush = SpeedBrush::default();
+    /// assert_eq!(brush.width(0.0), 0.8);
+    /// assert!((brush.width(24.0) - 0.8 * 0.25f64.powf(0.6)).abs() < 1e-12);
+    /// assert_eq!(brush.width(1000.0), 0.15);
+    /// ```
+    pub fn width(&self, speed: f64) -> f64 {
+        if speed <= self.speed {
+            self.full
+        } else {
+            (self.full * (self.speed / speed).powf(self.exponent)).max(self.thin)
+        }
+    }
+
+    /// Checks every field.
+    pub fn validate(&self) -> Result<()> {
+        check_width("brush full width", self.full, MAX_STROKE_WIDTH)?;
+        check_width("brush thin width", self.thin, self.full)?;
+        if !(self.speed.is_finite() && self.speed > 0.0 && self.speed <= MAX_SPEED) {
+            return option(
+                "brush speed",
+                format!(
+                    "{} mm/s; it must be positive and at most {MAX_SPEED} mm/s",
+                    self.speed
+                ),
+            );
+        }
+        if !(self.exponent.is_finite() && self.exponent > 0.0 && self.exponent <= MAX_EXPONENT) {
+            return option(
+                "brush exponent",
+                format!(
+                    "{}; it must be positive and at most {MAX_EXPONENT}",
+                    self.exponent
+                ),
+            );
+        }
+        if !(self.taper.is_finite() && (0.0..=MAX_TAPER).contains(&self.taper)) {
+            return option(
+                "brush taper",
+                format!("{} mm; it must be between 0 and {MAX_TAPER} mm", self.taper),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// A broad nib: a flat edge `width` mm long held at `angle` degrees.
+///
+/// The mark is `width · |sin(direction − angle)|` wide across the direction of travel, and at
+/// least `hairline`: moving along the edge draws a hairline, moving across it the full width.
+/// Angles are measured on paper from the baseline, anticlockwise (the edge of a 35° nib rises to
+/// the right). The defaults are an italic hand at 4 mm x-height (five nib widths).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Nib {
+    /// Length of the edge, mm, between [`MIN_WIDTH`] and [`MAX_STROKE_WIDTH`]. Default 0.8.
+    pub width: f64,
+    /// Angle of the edge from the baseline, degrees anticlockwise on paper, −180 to 180.
+    /// Default 35, the italic nib angle.
+    pub angle: f64,
+    /// Thinnest mark, mm, at least [`MIN_WIDTH`] and at most `width`. Default 0.1.
+    pub hairline: f64,
+}
+
+impl Default for Nib {
+    fn default() -> Self {
+        Nib {
+            width: 0.8,
+            angle: 35.0,
+            hairline: 0.1,
+        }
+    }
+}
+
+impl Nib {
+    /// The width of the mark moving in `direction` (page coordinates, x right, y down; any
+    /// length but zero), mm: `max(width · |sin(direction − angle)|, hairline)`.
+    ///
+    /// ```
+    /// use ductus_render::brush::Nib;
+    ///
+    /// let nib = Nib { width: 1.0, angle: 30.0, hairline: 0.1 };
+    /// assert!((nib.mark_width([1.0, 0.0]) - 0.5).abs() < 1e-12); // sin 30°
+    /// assert!((nib.mark_width([0.0, 1.0]) - 0.75f64.sqrt()).abs() < 1e-12); // cos 30°
+    /// // Up and to the right along the edge (y is down on the page): a hairline.
+    /// let along = [30f64.to_radians().cos(), -30f64.to_radians().sin()];
+    /// assert!((nib.mark_width(along) - 0.1).abs() < 1e-12);
+    /// ```
+    pub fn mark_width(&self, direction: [f64; 2]) -> f64 {
+        let [ax, ay] = self.edge();
+        let length = direction[0].hypot(direction[1]);
+        let across = (direction[0] * ay - direction[1] * ax).abs() / length;
+        (self.width * across).max(self.hairline)
+    }
+
+    /// The unit vector of the edge in page coordinates (y down).
+    fn edge(&self) -> [f64; 2] {
+        let (sin, cos) = self.angle.to_radians().sin_cos();
+        [cos, -sin]
+    }
+
+    /// Checks every field.
+    pub fn validate(&self) -> Result<()> {
+        check_width("nib width", self.width, MAX_STROKE_WIDTH)?;
+        check_width("nib hairline", self.hairline, self.width)?;
+        if !(self.angle.is_finite() && (-180.0..=180.0).contains(&self.angle)) {
+            return option(
+                "nib angle",
+                format!("{}°; it must be between −180° and 180°", self.angle),
+            );
+        }
+        Ok(())
+    }
+}
+
+/// What draws the outlines: a speed-dependent round brush or a broad nib.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Brush {
+    /// Width from the pen's speed, tapered ends ([`SpeedBrush`]).
+    Speed(SpeedBrush),
+    /// Width from the direction against a nib angle ([`Nib`]).
+    Nib(Nib),
+}
+
+impl Default for Brush {
+    /// The default [`SpeedBrush`].
+    fn default() -> Self {
+        Brush::Speed(SpeedBrush::default())
+    }
+}
+
+impl Brush {
+    /// Checks the brush's fields.
+    pub fn validate(&self) -> Result<()> {
+        match self {
+            Brush::Speed(b) => b.validate(),
+            Brush::Nib(n) => n.validate(),
+        }
+    }
+}
+
+/// One closed contour, mm, page coordinates; the last point is not repeated.
+pub type Contour = Vec<[f64; 2]>;
+
+/// The outlines of a group of strokes (a word) with `brush`, unioned into contours that do not
+/// overlap, at [`DEFAULT_TOLERANCE`]; see [`outline_with_tolerance`].
+pub fn outline(strokes: &[Stroke<'_>], brush: &Brush) -> Result<Vec<Contour>> {
+    outline_with_tolerance(strokes, brush, DEFAULT_TOLERANCE)
+}
+
+/// The outlines of a group of strokes with `brush`, within `tolerance` mm of the model (see the
+/// [module documentation](self)), unioned into contours that do not overlap.
+///
+/// Each shape of the union comes as its outer boundary (positive [`signed_area`]) followed by
+/// its holes (negative), shapes in a deterministic order. No strokes give no contours. A stroke
+/// that fails [`Stroke::validate`] (numbered by its index in `strokes`), a brush that fails
+/// [`Brush::validate`] or a tolerance outside [`MIN_TOLERANCE`]..=[`MAX_TOLERANCE`] is an error.
+///
+/// ```
+/// use ductus_render::brush::{Brush, SpeedBrush, outline, signed_area};
+/// use ductus_render::ink::Stroke;
+///
+/// // 10 mm to the right at a constant 50 mm/s, sampled every 10 ms.
+/// let points: Vec<[f64; 2]> = (0..=20).map(|i| [0.5 * f64::from(i), 5.0]).collect();
+/// let velocities = vec![[50.0, 0.0]; points.len()];
+/// let accelerations = vec![[0.0; 2]; points.len()];
+/// let stroke = Stroke { points: &points, velocities: &velocities, accelerations: &accelerations, dt: 0.01 };
+/// let brush = SpeedBrush { taper: 0.0, ..SpeedBrush::default() };
+/// let contours = outline(&[stroke], &Brush::Speed(brush))?;
+/// assert_eq!(contours.len(), 1);
+/// // 10 mm long, brush.width(50) wide, plus the two half-disc caps.
+/// let w = brush.width(50.0);
+/// let area = 10.0 * w + std::f64::consts::PI * w * w / 4.0;
+/// assert!((signed_area(&contours[0]) - area).abs() < 0.02 * area);
+/// # Ok::<(), ductus_render::Error>(())
+/// ```
+pub fn outline_with_tolerance(
+    strokes: &[Stroke<'_>],
+    brush: &Brush,
+    tolerance: f64,
+) -> Result<Vec<Contour>> {
+    brush.validate()?;
+    if !(tolerance.is_finite() && (MIN_TOLERANCE..=MAX_TOLERANCE).contains(&tolerance)) {
+        return option(
+            "brush tolerance",
+            format!("{tolerance} mm; it must be between {MIN_TOLERANCE} and {MAX_TOLERANCE} mm"),
+        );
+    }
+    for (index, stroke) in strokes.iter().enumerate() {
+        stroke.validate(index)?;
+    }
+    let mut pieces = Pieces {
+        tolerance,
+        ..Pieces::default()
+    };
+    for stroke in strokes {
+        match brush {
+            Brush::Speed(b) => pieces.speed_stroke(stroke, b),
+            Brush::Nib(n) => pieces.nib_stroke(stroke, n),
+        }
+    }
+    Ok(pieces.union())
+}
+
+/// The signed area of a closed contour, mm² (the shoelace formula in page
+/// coordinates): positive for the outer boundaries of [`outline`], negative for its holes.
+///
+/// ```
+/// use ductus_render::brush::signed_area;
+///
+/// assert_eq!(signed_area(&[[0.0, 0.0], [2.0, 0.0], [2.0, 1.0], [0.0, 1.0]]), 2.0);
+/// assert_eq!(signed_area(&[[0.0, 0.0], [0.0, 1.0], [2.0, 1.0], [2.0, 0.0]]), -2.0);
+/// ```
+pub fn signed_area(contour: &[[f64; 2]]) -> f64 {
+    let Some(&last) = contour.last() else {
+        return 0.0;
+    };
+    let mut previous = last;
+    let mut twice = 0.0;
+    for &p in contour {
+        twice += previous[0] * p[1] - p[0] * previous[1];
+        previous = p;
+    }
+    twice / 2.0
+}
+
+fn option<T>(name: &'static str, reason: String) -> Result<T> {
+    Err(Error::Option { name, reason })
+}
+
+fn check_width(name: &'static str, width: f64, max: f64) -> Result<()> {
+    if width.is_finite() && (MIN_WIDTH..=max).contains(&width) {
+        return Ok(());
+    }
+    option(
+        name,
+        format!("{width} mm; it must be between {MIN_WIDTH} and {max} mm"),
+    )
+}
+
+/// The positively oriented polygons of a group, on the grid, and the scratch of building them.
+#[derive(Debug, Default)]
+struct Pieces {
+    tolerance: f64,
+    overlay_points: usize,
+    polygons: Vec<Vec<IntPoint<i32>>>,
+    /// (x, y, half width) of the stroke being outlined.
+    samples: Vec<[f64; 3]>,
+    kept: Vec<usize>,
+    stack: Vec<(usize, usize)>,
+    /// The simplified centerline and its half widths.
+    line: Vec<[f64; 2]>,
+    half: Vec<f64>,
+}
+
+impl Pieces {
+    fn speed_stroke(&mut self, stroke: &Stroke<'_>, brush: &SpeedBrush) {
+        let points = stroke.points;
+        if let Some(centre) = dot(points, self.tolerance) {
+            self.disc(centre, brush.full / 2.0);
+            return;
+        }
+        let total: f64 = points
+            .windows(2)
+            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+            .sum();
+        self.samples.clear();
+        let mut along = 0.0;
+        for (i, &p) in points.iter().enumerate() {
+            if i > 0 {
+                along += (p[0] - points[i - 1][0]).hypot(p[1] - points[i - 1][1]);
+            }
+            let mut width = brush.width(stroke.speed(i));
+            if brush.taper > 0.0 {
+                let x = (along.min(total - along) / brush.taper).clamp(0.0, 1.0);
+                width = brush.thin + (width - brush.thin) * x * x * (3.0 - 2.0 * x);
+            }
+            self.samples.push([p[0], p[1], width / 2.0]);
+        }
+        // The edges p ± h·n stray at most |Δp| + |Δh| ≤ √2 times the distance in (x, y, h).
+        simplify3(
+            &self.samples,
+            self.tolerance / 2.0,
+            &mut self.kept,
+            &mut self.stack,
+        );
+        self.line.clear();
+        self.half.clear();
+        for &i in &self.kept {
+            let [x, y, h] = self.samples[i];
+            push_distinct(&mut self.line, &mut self.half, [x, y], h);
+        }
+        self.ribbon();
+    }
+
+    fn nib_stroke(&mut self, stroke: &Stroke<'_>, nib: &Nib) {
+        let points = stroke.points;
+        if let Some(centre) = dot(points, self.tolerance) {
+            self.disc(centre, nib.width / 2.0);
+            return;
+        }
+        let simple = crate::svg::simplify(points, self.tolerance / 2.0);
+        self.line.clear();
+        self.half.clear();
+        for p in simple {
+            push_distinct(&mut self.line, &mut self.half, p, nib.hairline / 2.0);
+        }
+        // The nib's edge, swept: one ribbon per run of segments it crosses from the same side.
+        let [ex, ey] = nib.edge();
+        let a = [ex * nib.width / 2.0, ey * nib.width / 2.0];
+        let line = std::mem::take(&mut self.line);
+        let mut start = 0;
+        let mut side = 0.0;
+        for i in 0..line.len().saturating_sub(1) {
+            let d = sub(line[i + 1], line[i]);
+            let cross = d[0] * a[1] - d[1] * a[0];
+            // Positive orientation needs the forward offset e with cross(d, e) < 0.
+            let s = if cross > 0.0 { -1.0 } else { 1.0 };
+            if i == 0 {
+                side = s;
+            } else if s != side {
+                self.nib_run(&line[start..=i], a, side);
+                start = i;
+                side = s;
+            }
+        }
+        if line.len() >= 2 {
+            self.nib_run(&line[start..], a, side);
+        }
+        self.line = line;
+        // The hairline: a round pen of that width along the same line.
+        self.ribbon();
+    }
+
+    fn nib_run(&mut self, run: &[[f64; 2]], a: [f64; 2], side: f64) {
+        let e = [a[0] * side, a[1] * side];
+        let mut polygon = Vec::with_capacity(2 * run.len());
+        polygon.extend(run.iter().map(|&p| grid(add(p, e))));
+        polygon.extend(run.iter().rev().map(|&p| grid(sub(p, e))));
+        self.push(polygon);
+    }
+
+    /// The round-pen sweep of `self.line` with half widths `self.half` (at least two distinct
+    /// points): ribbons cut where they would fold, discs at the cuts and the ends.
+    fn ribbon(&mut self) {
+        let (line, half) = (&self.line, &self.half);
+        let n = line.len();
+        if n < 2 {
+            return;
+        }
+        let normals: Vec<[f64; 2]> = line
+            .windows(2)
+            .map(|w| {
+                let d = sub(w[1], w[0]);
+                let l = d[0].hypot(d[1]);
+                [d[1] / l, -d[0] / l]
+            })
+            .collect();
+        // Mitre at vertex i, between segments i − 1 and i, when the join is kept.
+        let mitre = |i: usize| -> Option<[f64; 2]> {
+            let (a, b) = (normals[i - 1], normals[i]);
+            let cos = a[0] * b[0] + a[1] * b[1];
+            if cos <= 0.0 {
+                return None;
+            }
+            let cos_half = ((1.0 + cos) / 2.0).sqrt();
+            if half[i] * (1.0 / cos_half - 1.0) > self.tolerance {
+                return None;
+            }
+            let m = add(a, b);
+            let scale = half[i] / (m[0].hypot(m[1]) * cos_half);
+            Some([m[0] * scale, m[1] * scale])
+        };
+        let mut offsets: Vec<Option<[f64; 2]>> = (0..n)
+            .map(|i| if i == 0 || i == n - 1 { None } else { mitre(i) })
+            .collect();
+        // The offsets of segment i at its start and end.
+        let ends = |offsets: &[Option<[f64; 2]>], i: usize| {
+            let n = normals[i];
+            let start = offsets[i].unwrap_or([n[0] * half[i], n[1] * half[i]]);
+            let end = offsets[i + 1].unwrap_or([n[0] * half[i + 1], n[1] * half[i + 1]]);
+            (start, end)
+        };
+        // Cut around every segment whose quadrilateral is not convex and positive; each cut
+        // only replaces a mitre by a perpendicular end, so this ends within n passes.
+        loop {
+            let mut changed = false;
+            for i in 0..n - 1 {
+                let (s, e) = ends(&offsets, i);
+                let quad = [
+                    add(line[i], s),
+                    add(line[i + 1], e),
+                    sub(line[i + 1], e),
+                    sub(line[i], s),
+                ];
+                if !convex(&quad) {
+                    for k in [i, i + 1] {
+                        changed |= offsets[k].take().is_some();
+                    }
+                }
+            }
+            if !changed {
+                break;
+            }
+        }
+        let mut polygons = Vec::new();
+        let mut start = 0;
+        for j in 1..n {
+            if offsets[j].is_some() {
+                continue;
+            }
+            let mut polygon = Vec::with_capacity(2 * (j - start + 1));
+            let offset = |k: usize| -> [f64; 2] {
+                match offsets[k] {
+                    Some(o) => o,
+                    None => {
+                        let n = if k == start {
+                            normals[k]
+                        } else {
+                            normals[k - 1]
+                        };
+                        [n[0] * half[k], n[1] * half[k]]
+                    }
+                }
+            };
+            polygon.extend((start..=j).map(|k| grid(add(line[k], offset(k)))));
+            polygon.extend((start..=j).rev().map(|k| grid(sub(line[k], offset(k)))));
+            polygons.push(polygon);
+            start = j;
+        }
+        let discs: Vec<([f64; 2], f64)> = (0..n)
+            .filter(|&i| offsets[i].is_none())
+            .map(|i| (line[i], half[i]))
+            .collect();
+        for polygon in polygons {
+            self.push(polygon);
+        }
+        for (centre, radius) in discs {
+            self.disc(centre, radius);
+        }
+    }
+
+    /// A polygon of the disc's area: vertices slightly outside the circle, sides inside.
+    fn disc(&mut self, centre: [f64; 2], radius: f64) {
+        let sides = arc_segments(radius, self.tolerance);
+        let step = std::f64::consts::TAU / sides as f64;
+        let radius = radius * (std::f64::consts::TAU / (sides as f64 * step.sin())).sqrt();
+        let polygon = (0..sides)
+            .map(|k| {
+                let (sin, cos) = (step * k as f64).sin_cos();
+                grid([centre[0] + radius * cos, centre[1] + radius * sin])
+            })
+            .collect();
+        self.push(polygon);
+    }
+
+    fn push(&mut self, polygon: Vec<IntPoint<i32>>) {
+        self.overlay_points += polygon.len();
+        self.polygons.push(polygon);
+    }
+
+    /// The union: points of positive winding number, outer boundaries positive, holes negative.
+    fn union(self) -> Vec<Contour> {
+        if self.polygons.is_empty() {
+            return Vec::new();
+        }
+        let mut overlay = Overlay::<i32>::new(self.overlay_points);
+        for polygon in &self.polygons {
+            overlay.add_contour(polygon, ShapeType::Subject);
+        }
+        let shapes = overlay.overlay(OverlayRule::Subject, FillRule::Positive);
+        shapes
+            .into_iter()
+            .flatten()
+            .map(|contour| {
+                contour
+                    .into_iter()
+                    .map(|p| [f64::from(p.x) * GRID, f64::from(p.y) * GRID])
+                    .collect()
+            })
+            .collect()
+    }
+}
+
+/// The centre of `points` when they all lie within `tolerance` of it (a dot).
+fn dot(points: &[[f64; 2]], tolerance: f64) -> Option<[f64; 2]> {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in points {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k]);
+            hi[k] = hi[k].max(p[k]);
+        }
+    }
+    let size = (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+    (size <= 2.0 * tolerance).then(|| [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0])
+}
+
+/// Appends a point unless it is within [`MIN_SEGMENT`] of the last one (then keeps the wider).
+fn push_distinct(line: &mut Vec<[f64; 2]>, half: &mut Vec<f64>, p: [f64; 2], h: f64) {
+    if let (Some(&last), Some(last_half)) = (line.last(), half.last_mut())
+        && (p[0] - last[0]).hypot(p[1] - last[1]) < MIN_SEGMENT
+    {
+        *last_half = last_half.max(h);
+        return;
+    }
+    line.push(p);
+    half.push(h);
+}
+
+/// Sides of a polygon whose inscribed sides would stray at most `tolerance` inside a circle of
+/// `radius` (the polygon of equal area strays less, on both sides).
+fn arc_segments(radius: f64, tolerance: f64) -> usize {
+    if tolerance >= radius {
+        return MIN_ARC_SEGMENTS;
+    }
+    let angle = 2.0 * (1.0 - tolerance / radius).acos();
+    let sides = (std::f64::consts::TAU / angle).ceil();
+    // A float in a known range: at least 1, capped before the conversion.
+    (sides.min(MAX_ARC_SEGMENTS as f64) as usize).max(MIN_ARC_SEGMENTS)
+}
+
+/// Whether the quadrilateral turns left (positively) at every corner.
+fn convex(quad: &[[f64; 2]; 4]) -> bool {
+    (0..4).all(|k| {
+        let (a, b, c) = (quad[k], quad[(k + 1) % 4], quad[(k + 2) % 4]);
+        let (u, v) = (sub(b, a), sub(c, b));
+        u[0] * v[1] - u[1] * v[0] > 0.0
+    })
+}
+
+fn add(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] + b[0], a[1] + b[1]]
+}
+
+fn sub(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
+    [a[0] - b[0], a[1] - b[1]]
+}
+
+/// The nearest grid point. Exact conversion: validated coordinates and widths stay within
+/// 2³⁰ steps (the assertion beside [`GRID`]).
+fn grid(p: [f64; 2]) -> IntPoint<i32> {
+    IntPoint::new(
+        (p[0] * SCALE).round_ties_even() as i32,
+        (p[1] * SCALE).round_ties_even() as i32,
+    )
+}
+
+/// Ramer–Douglas–Peucker in (x, y, half width): fills `kept` with the indices kept at
+/// `tolerance`, increasing, first and last always kept.
+fn simplify3(
+    points: &[[f64; 3]],
+    tolerance: f64,
+    kept: &mut Vec<usize>,
+    stack: &mut Vec<(usize, usize)>,
+) {
+    kept.clear();
+    stack.clear();
+    let n = points.len();
+    if n <= 2 {
+        kept.extend(0..n);
+        return;
+    }
+    let tolerance2 = tolerance * tolerance;
+    stack.push((0, n - 1));
+    while let Some((a, b)) = stack.pop() {
+        let (pa, pb) = (points[a], points[b]);
+        let d = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
+        let len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+        let inverse = if len2 > 0.0 { 1.0 / len2 } else { 0.0 };
+        let mut far = (0, -1.0);
+        for (i, p) in points.iter().enumerate().take(b).skip(a + 1) {
+            let q = [p[0] - pa[0], p[1] - pa[1], p[2] - pa[2]];
+            let t = ((q[0] * d[0] + q[1] * d[1] + q[2] * d[2]) * inverse).clamp(0.0, 1.0);
+            let e = [q[0] - t * d[0], q[1] - t * d[1], q[2] - t * d[2]];
+            let d2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
+            if d2 > far.1 {
+                far = (i, d2);
+            }
+        }
+        if far.1 >= tolerance2 {
+            stack.push((far.0, b));
+            stack.push((a, far.0));
+        } else {
+            kept.push(a);
+        }
+    }
+    kept.push(n - 1);
+}

@@ -1,0 +1,600 @@
+//! The brush models' numbers, the union's cleanliness and real handwriting.
+
+use std::f64::consts::PI;
+
+use super::*;
+use crate::svg::{Page, SvgOptions, SvgWriter};
+
+/// A timed stroke owning its samples.
+struct Owned {
+    points: Vec<[f64; 2]>,
+    velocities: Vec<[f64; 2]>,
+    accelerations: Vec<[f64; 2]>,
+    dt: f64,
+}
+
+impl Owned {
+    fn stroke(&self) -> Stroke<'_> {
+        Stroke {
+            points: &self.points,
+            velocities: &self.velocities,
+            accelerations: &self.accelerations,
+            dt: self.dt,
+        }
+    }
+
+    /// Samples every `dt` of a path given as a function of time, velocities by differences.
+    fn from_path(duration: f64, dt: f64, path: impl Fn(f64) -> [f64; 2]) -> Self {
+        let n = (duration / dt).round() as usize;
+        let points: Vec<[f64; 2]> = (0..=n).map(|i| path(i as f64 * dt)).collect();
+        let velocities = (0..=n)
+            .map(|i| {
+                let t = i as f64 * dt;
+                let (a, b) = (path(t - 1e-6), path(t + 1e-6));
+                [(b[0] - a[0]) / 2e-6, (b[1] - a[1]) / 2e-6]
+            })
+            .collect();
+        Owned {
+            accelerations: vec![[0.0; 2]; points.len()],
+            points,
+            velocities,
+            dt,
+        }
+    }
+}
+
+/// A straight stroke from `from` in direction `direction` (unit) at constant `speed` for
+/// `length` mm.
+fn straight(from: [f64; 2], direction: [f64; 2], speed: f64, length: f64) -> Owned {
+    Owned::from_path(length / speed, 0.01, move |t| {
+        [
+            from[0] + direction[0] * speed * t,
+            from[1] + direction[1] * speed * t,
+        ]
+    })
+}
+
+/// The extent of the outline along the line through `point` in direction `across` (unit): the
+/// distance between the first and the last crossing of a contour edge.
+fn extent_across(contours: &[Contour], point: [f64; 2], across: [f64; 2]) -> f64 {
+    let mut ts: Vec<f64> = Vec::new();
+    // Along-line coordinate t and signed distance from the line s of each vertex.
+    let along = [across[1], -across[0]];
+    for contour in contours {
+        for k in 0..contour.len() {
+            let (a, b) = (contour[k], contour[(k + 1) % contour.len()]);
+            let rel = |p: [f64; 2]| {
+                let q = sub(p, point);
+                (
+                    q[0] * across[0] + q[1] * across[1],
+                    q[0] * along[0] + q[1] * along[1],
+                )
+            };
+            let ((ta, sa), (tb, sb)) = (rel(a), rel(b));
+            if (sa <= 0.0) != (sb <= 0.0) {
+                ts.push(ta + (tb - ta) * sa / (sa - sb));
+            }
+        }
+    }
+    let max = ts.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+    let min = ts.iter().copied().fold(f64::INFINITY, f64::min);
+    max - min
+}
+
+fn total_area(contours: &[Contour]) -> f64 {
+    contours.iter().map(|c| signed_area(c)).sum()
+}
+
+fn no_taper() -> SpeedBrush {
+    SpeedBrush {
+        taper: 0.0,
+        ..SpeedBrush::default()
+    }
+}
+
+/// The outline as a filled SVG on a `page`, rendered at `dpi`: the inked area, mm².
+fn inked_area(contours: &[Contour], page: Page, dpi: f64) -> f64 {
+    let mut svg = SvgWriter::new(Vec::new(), page, &SvgOptions::default(), None, None).unwrap();
+    svg.fill(contours).unwrap();
+    let bytes = svg.finish().unwrap();
+    dark_area(&bytes, dpi)
+}
+
+fn dark_area(svg: &[u8], dpi: f64) -> f64 {
+    let image = crate::svg_to_gray(svg, dpi).unwrap();
+    let mut dark = 0u64;
+    for y in 0..image.height {
+        for x in 0..image.width {
+            dark += u64::from(image.get(x, y).is_some_and(|l| l < 128));
+        }
+    }
+    let pixel = 25.4 / dpi;
+    dark as f64 * pixel * pixel
+}
+
+#[test]
+fn width_at_constant_speed_is_the_formula() {
+    let brush = no_taper();
+    for speed in [3.0, 12.0, 24.0, 48.0, 1000.0] {
+        let s = straight([5.0, 5.0], [1.0, 0.0], speed, 10.0);
+        let contours = outline(&[s.stroke()], &Brush::Speed(brush)).unwrap();
+        assert_eq!(contours.len(), 1, "speed {speed}");
+        let expected = brush.width(speed);
+        for x in [7.0, 10.0, 13.0] {
+            let w = extent_across(&contours, [x, 5.0], [0.0, 1.0]);
+            assert!(
+                (w - expected).abs() < 3.0 * GRID,
+                "speed {speed}, x {x}: width {w}, formula {expected}"
+            );
+        }
+    }
+    // The formula itself: full up to the reference speed, then the inverse power, then thin.
+    assert_eq!(brush.width(6.0), 0.8);
+    assert!((brush.width(12.0) - 0.8 * 0.5f64.powf(0.6)).abs() < 1e-12);
+    assert_eq!(brush.width(100.0), 0.15);
+}
+
+#[test]
+fn tapers_make_the_ends_thin() {
+    let brush = SpeedBrush {
+        taper: 2.0,
+        ..SpeedBrush::default()
+    };
+    let s = straight([5.0, 5.0], [1.0, 0.0], 3.0, 10.0);
+    let contours = outline(&[s.stroke()], &Brush::Speed(brush)).unwrap();
+    let width = |x: f64| extent_across(&contours, [x, 5.0], [0.0, 1.0]);
+    let smooth = |x: f64| x * x * (3.0 - 2.0 * x);
+    for along in [0.5, 1.0, 1.5] {
+        let expected = brush.thin + (brush.full - brush.thin) * smooth(along / 2.0);
+        for w in [width(5.0 + along), width(15.0 - along)] {
+            // The simplification follows the taper within half the tolerance on each edge.
+            assert!(
+                (w - expected).abs() < DEFAULT_TOLERANCE,
+                "{along} mm from an end: {w}, expected {expected}"
+            );
+        }
+    }
+    // Between the tapers the simplified width follows the model within the tolerance.
+    assert!(
+        (width(10.0) - brush.full).abs() < DEFAULT_TOLERANCE,
+        "{}",
+        width(10.0)
+    );
+    // The round tips: the outline reaches thin/2 beyond the ends, within the disc's sides.
+    let xs = contours[0].iter().map(|p| p[0]);
+    let (lo, hi) = xs.fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), x| {
+        (l.min(x), h.max(x))
+    });
+    let end = 5.0 + s.points.len().saturating_sub(1) as f64 * 0.03;
+    assert!(
+        (5.0 - lo - brush.thin / 2.0).abs() < DEFAULT_TOLERANCE / 2.0,
+        "{lo}"
+    );
+    assert!(
+        (hi - end - brush.thin / 2.0).abs() < DEFAULT_TOLERANCE / 2.0,
+        "{hi}"
+    );
+}
+
+#[test]
+fn nib_width_follows_the_direction() {
+    let nib = Nib {
+        width: 1.0,
+        angle: 30.0,
+        hairline: 0.1,
+    };
+    let brush = Brush::Nib(nib);
+    let (s30, c30) = (0.5, 0.75f64.sqrt());
+    // (direction, expected width across it)
+    let cases = [
+        ([1.0, 0.0], s30),
+        ([0.0, 1.0], c30),
+        ([c30, -s30], 0.1), // along the edge, up and to the right
+        ([-c30, s30], 0.1), // along the edge, backwards
+        ([s30, c30], 1.0),  // across the edge, down and to the right
+        ([-1.0, 0.0], s30), // right to left
+    ];
+    for (direction, expected) in cases {
+        let s = straight([10.0, 10.0], direction, 20.0, 8.0);
+        let contours = outline(&[s.stroke()], &brush).unwrap();
+        assert!(
+            (nib.mark_width(direction) - expected).abs() < 1e-12,
+            "{direction:?}"
+        );
+        let middle = [10.0 + 4.0 * direction[0], 10.0 + 4.0 * direction[1]];
+        let w = extent_across(&contours, middle, [direction[1], -direction[0]]);
+        assert!(
+            (w - expected).abs() < 3.0 * GRID,
+            "{direction:?}: width {w}, expected {expected}"
+        );
+    }
+}
+
+#[test]
+fn dots_are_discs() {
+    let dot = Owned {
+        points: vec![[3.0, 4.0]],
+        velocities: vec![[0.0; 2]],
+        accelerations: vec![[0.0; 2]],
+        dt: 0.01,
+    };
+    for (brush, radius) in [
+        (Brush::Speed(SpeedBrush::default()), 0.4),
+        (Brush::Nib(Nib::default()), 0.4),
+        (
+            Brush::Speed(SpeedBrush {
+                full: 3.0,
+                ..SpeedBrush::default()
+            }),
+            1.5,
+        ),
+    ] {
+        let contours = outline(&[dot.stroke()], &brush).unwrap();
+        assert_eq!(contours.len(), 1);
+        // Vertices a little outside the circle, sides a little inside, within the tolerance.
+        for p in &contours[0] {
+            let r = (p[0] - 3.0).hypot(p[1] - 4.0);
+            assert!(r > radius && r < radius + DEFAULT_TOLERANCE, "{r}");
+        }
+        let area = signed_area(&contours[0]);
+        let disc = PI * radius * radius;
+        // The area of the disc, to the grid.
+        assert!((area - disc).abs() < 1e-3 * disc, "{area} against {disc}");
+    }
+    // A stroke that stays within the tolerance is a dot too.
+    let resting = straight([3.0, 4.0], [1.0, 0.0], 0.1, 0.01);
+    let contours = outline(&[resting.stroke()], &Brush::default()).unwrap();
+    assert_eq!(contours.len(), 1);
+    let area = signed_area(&contours[0]);
+    assert!((area - PI * 0.16).abs() < 1e-3 * PI * 0.16, "{area}");
+}
+
+#[test]
+fn overlaps_are_unioned() {
+    // An X of two strokes and a third that retraces part of the first.
+    let brush = Brush::Speed(no_taper());
+    let a = straight([2.0, 2.0], [0.6, 0.8], 12.0, 10.0);
+    let b = straight([8.0, 2.0], [-0.6, 0.8], 12.0, 10.0);
+    let c = straight([3.2, 3.6], [0.6, 0.8], 12.0, 4.0);
+    let parts: f64 = [&a, &b, &c]
+        .iter()
+        .map(|s| total_area(&outline(&[s.stroke()], &brush).unwrap()))
+        .sum();
+    let contours = outline(&[a.stroke(), b.stroke(), c.stroke()], &brush).unwrap();
+    assert_eq!(contours.len(), 1, "one shape, no holes");
+    let union = total_area(&contours);
+    assert!(union < parts - 0.5, "union {union} against parts {parts}");
+    // Rasterised, the outline covers its own area: nothing is counted twice or left out.
+    let page = Page {
+        width: 12.0,
+        height: 12.0,
+    };
+    let inked = inked_area(&contours, page, 2400.0);
+    assert!(
+        (inked - union).abs() < 0.01 * union,
+        "inked {inked} against area {union}"
+    );
+}
+
+#[test]
+fn loops_leave_holes_and_cusps_no_spikes() {
+    // One and a half turns of a 2 mm circle: the overlap is unioned, the inside is a hole.
+    let circle = Owned::from_path(1.5, 0.01, |t| {
+        let a = t * 2.0 * PI;
+        [10.0 + 2.0 * a.cos(), 10.0 + 2.0 * a.sin()]
+    });
+    let brush = Brush::Speed(no_taper());
+    let contours = outline(&[circle.stroke()], &brush).unwrap();
+    let areas: Vec<f64> = contours.iter().map(|c| signed_area(c)).collect();
+    assert_eq!(areas.len(), 2, "{areas:?}");
+    assert!(areas[0] > 0.0 && areas[1] < 0.0, "{areas:?}");
+    let w = brush_width(&brush, 4.0 * PI);
+    let ring = PI * ((2.0 + w / 2.0).powi(2) - (2.0 - w / 2.0).powi(2));
+    assert!(
+        (areas[0] + areas[1] - ring).abs() < 0.02 * ring,
+        "{areas:?}, ring {ring}"
+    );
+
+    // A cusp: right, stop, back left and down; and a zig-zag of sharp turns.
+    let cusp = Owned::from_path(2.0, 0.01, |t| {
+        let x = 5.0 * (PI * t / 2.0).sin().powi(2) * (2.0 - t).max(0.0);
+        [5.0 + x, 5.0 + 0.5 * t * t]
+    });
+    let zigzag = Owned::from_path(1.0, 0.01, |t| {
+        let phase = (t * 8.0).fract();
+        [5.0 + 10.0 * t, 5.0 + 2.0 * (phase - 0.5).abs()]
+    });
+    for owned in [&cusp, &zigzag] {
+        for brush in [
+            Brush::Speed(SpeedBrush::default()),
+            Brush::Nib(Nib::default()),
+        ] {
+            let contours = outline(&[owned.stroke()], &brush).unwrap();
+            assert_within_reach(&contours, &[&owned.points], reach(&brush));
+        }
+    }
+}
+
+/// The width of a brush at a speed (no taper).
+fn brush_width(brush: &Brush, speed: f64) -> f64 {
+    match brush {
+        Brush::Speed(b) => b.width(speed),
+        Brush::Nib(n) => n.width,
+    }
+}
+
+/// How far from the centerline an outline may reach: half the widest mark, plus the
+/// tolerance.
+fn reach(brush: &Brush) -> f64 {
+    match brush {
+        Brush::Speed(b) => b.full / 2.0 + DEFAULT_TOLERANCE,
+        Brush::Nib(n) => n.width / 2.0 + DEFAULT_TOLERANCE,
+    }
+}
+
+/// Every outline point lies within `reach` of one of the polylines (no spikes).
+fn assert_within_reach(contours: &[Contour], lines: &[&[[f64; 2]]], reach: f64) {
+    for p in contours.iter().flatten() {
+        let d = lines
+            .iter()
+            .flat_map(|line| line.windows(2))
+            .map(|w| {
+                let (a, b) = (w[0], w[1]);
+                let d = sub(b, a);
+                let q = sub(*p, a);
+                let len2 = d[0] * d[0] + d[1] * d[1];
+                let t = if len2 > 0.0 {
+                    ((q[0] * d[0] + q[1] * d[1]) / len2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                (q[0] - t * d[0]).hypot(q[1] - t * d[1])
+            })
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            d <= reach,
+            "point {p:?} is {d} mm from the centerline, reach {reach}"
+        );
+    }
+}
+
+#[test]
+fn bad_input_is_an_error() {
+    let good = straight([0.0, 0.0], [1.0, 0.0], 10.0, 1.0);
+    let mut nan = straight([0.0, 0.0], [1.0, 0.0], 10.0, 1.0);
+    nan.points[3][0] = f64::NAN;
+    let e = outline(&[good.stroke(), nan.stroke()], &Brush::default()).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::Point {
+                stroke: 1,
+                point: 3,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let empty = Owned {
+        points: vec![],
+        velocities: vec![],
+        accelerations: vec![],
+        dt: 0.01,
+    };
+    let e = outline(&[empty.stroke()], &Brush::default()).unwrap_err();
+    assert!(matches!(e, Error::EmptyStroke { stroke: 0 }), "{e}");
+    assert!(outline(&[], &Brush::default()).unwrap().is_empty());
+
+    let s = [good.stroke()];
+    let speed = SpeedBrush::default();
+    for (brush, name) in [
+        (SpeedBrush { thin: 1.0, ..speed }, "brush thin width"),
+        (
+            SpeedBrush {
+                full: f64::NAN,
+                ..speed
+            },
+            "brush full width",
+        ),
+        (
+            SpeedBrush {
+                full: 60.0,
+                ..speed
+            },
+            "brush full width",
+        ),
+        (
+            SpeedBrush {
+                exponent: 0.0,
+                ..speed
+            },
+            "brush exponent",
+        ),
+        (
+            SpeedBrush {
+                speed: -1.0,
+                ..speed
+            },
+            "brush speed",
+        ),
+        (
+            SpeedBrush {
+                taper: f64::INFINITY,
+                ..speed
+            },
+            "brush taper",
+        ),
+    ] {
+        let e = outline(&s, &Brush::Speed(brush)).unwrap_err();
+        assert!(
+            matches!(e, Error::Option { name: n, .. } if n == name),
+            "{e}"
+        );
+    }
+    let nib = Nib::default();
+    for (brush, name) in [
+        (
+            Nib {
+                angle: f64::NAN,
+                ..nib
+            },
+            "nib angle",
+        ),
+        (
+            Nib {
+                hairline: 2.0,
+                ..nib
+            },
+            "nib hairline",
+        ),
+        (Nib { width: 0.0, ..nib }, "nib width"),
+    ] {
+        let e = outline(&s, &Brush::Nib(brush)).unwrap_err();
+        assert!(
+            matches!(e, Error::Option { name: n, .. } if n == name),
+            "{e}"
+        );
+    }
+    for tolerance in [0.0, f64::NAN, 2.0] {
+        let e = outline_with_tolerance(&s, &Brush::default(), tolerance).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::Option {
+                    name: "brush tolerance",
+                    ..
+                }
+            ),
+            "{e}"
+        );
+    }
+}
+
+#[test]
+fn fill_writes_one_path_and_refuses_bad_points() {
+    let mut svg = SvgWriter::new(Vec::new(), Page::A4, &SvgOptions::default(), None, None).unwrap();
+    svg.begin_layer("brush").unwrap();
+    // A square with a square hole, a contour that rounds to a point (skipped), and a
+    // repeated closing point (dropped).
+    let contours = vec![
+        vec![[0.0, 0.0], [4.0, 0.0], [4.0, 4.0], [0.0, 4.0], [0.0, 0.0]],
+        vec![[1.0, 1.0], [1.0, 3.0], [3.0, 3.0], [3.0, 1.0]],
+        vec![[9.0, 9.0], [9.001, 9.0], [9.0, 9.001]],
+    ];
+    svg.fill(&contours).unwrap();
+    svg.fill::<Contour>(&[]).unwrap();
+    let nan = vec![vec![[0.0, 0.0], [f64::NAN, 1.0], [1.0, 1.0]]];
+    let e = svg.fill(&nan).unwrap_err();
+    assert!(
+        matches!(
+            e,
+            Error::Contour {
+                path: 2,
+                contour: 0,
+                point: 1,
+                ..
+            }
+        ),
+        "{e}"
+    );
+    let text = String::from_utf8(svg.finish().unwrap()).unwrap();
+    let expected = "<path d=\"M 0.00,0.00 L 4.00,0.00 4.00,4.00 0.00,4.00 Z \
+                    M 1.00,1.00 L 1.00,3.00 3.00,3.00 3.00,1.00 Z\" fill=\"black\" \
+                    stroke=\"none\" fill-rule=\"nonzero\"/>\n</g>\n</svg>\n";
+    assert!(text.ends_with(expected), "{text}");
+    // usvg reads it as one filled path, without a stroke.
+    let tree = usvg::Tree::from_data(text.as_bytes(), &usvg::Options::default()).unwrap();
+    let mut paths = 0;
+    visit(tree.root(), &mut |path| {
+        paths += 1;
+        assert!(path.fill().is_some() && path.stroke().is_none());
+    });
+    assert_eq!(paths, 1);
+    // The hole is empty: 16 − 4 mm² of ink.
+    let inked = dark_area(text.as_bytes(), 600.0);
+    assert!((inked - 12.0).abs() < 0.4, "{inked}");
+}
+
+fn visit(group: &usvg::Group, f: &mut impl FnMut(&usvg::Path)) {
+    for node in group.children() {
+        match node {
+            usvg::Node::Group(g) => visit(g, f),
+            usvg::Node::Path(p) => f(p),
+            _ => {}
+        }
+    }
+}
+
+/// A line of real handwriting from the embedded cursive set, one group of strokes per word.
+pub(super) fn handwriting() -> Vec<Vec<ductus_plan::InkStroke>> {
+    use ductus_plan::{GlyphSet, Layout, LayoutOptions, WriteOptions, Writer, place};
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../../glyphs/hershey-scripts.json"
+    );
+    let set = GlyphSet::from_json(&std::fs::read_to_string(path).unwrap()).unwrap();
+    let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
+    let writer = Writer::new(layout.clone(), WriteOptions::default()).unwrap();
+    let words: Vec<_> = place(&layout, "quick brown fox, jiggly", 5.0, 5.0, 200.0, None).collect();
+    writer.write_block(&words, 0..1).unwrap().remove(0)
+}
+
+fn strokes(word: &[ductus_plan::InkStroke]) -> Vec<Stroke<'_>> {
+    word.iter()
+        .map(|s| Stroke {
+            points: &s.points,
+            velocities: &s.velocities,
+            accelerations: &s.accelerations,
+            dt: s.dt,
+        })
+        .collect()
+}
+
+#[test]
+fn real_handwriting_gives_clean_outlines() {
+    let words = handwriting();
+    let page = Page {
+        width: 150.0,
+        height: 20.0,
+    };
+    let dpi = 1200.0;
+    let mut plotter = SvgWriter::new(Vec::new(), page, &SvgOptions::default(), None, None).unwrap();
+    for word in &words {
+        for s in word {
+            plotter.stroke(&s.points).unwrap();
+        }
+    }
+    let plotter_ink = dark_area(&plotter.finish().unwrap(), dpi);
+    for brush in [
+        Brush::Speed(SpeedBrush::default()),
+        Brush::Nib(Nib::default()),
+    ] {
+        let mut svg = SvgWriter::new(Vec::new(), page, &SvgOptions::default(), None, None).unwrap();
+        let mut area = 0.0;
+        for word in &words {
+            let group = strokes(word);
+            let contours = outline(&group, &brush).unwrap();
+            assert!(!contours.is_empty());
+            assert!(contours.iter().flatten().flatten().all(|x| x.is_finite()));
+            // Every shape starts with a positive outer boundary.
+            assert!(signed_area(&contours[0]) > 0.0);
+            let lines: Vec<&[[f64; 2]]> = word.iter().map(|s| s.points.as_slice()).collect();
+            assert_within_reach(&contours, &lines, reach(&brush));
+            area += total_area(&contours);
+            assert_eq!(outline(&group, &brush).unwrap(), contours, "deterministic");
+            svg.fill(&contours).unwrap();
+        }
+        let bytes = svg.finish().unwrap();
+        let inked = dark_area(&bytes, dpi);
+        assert!(
+            (inked - area).abs() < 0.02 * area,
+            "{brush:?}: inked {inked} mm², contours {area} mm²"
+        );
+        // The brushes are wider than the 0.35 mm plotter pen on average, not wildly so.
+        let ratio = inked / plotter_ink;
+        assert!(
+            (1.0..3.0).contains(&ratio),
+            "{brush:?}: {ratio} of the plotter's ink"
+        );
+    }
+}
