@@ -112,19 +112,21 @@ const _: () = assert!((MAX_COORDINATE + MAX_STROKE_WIDTH) * SCALE < (1u64 << 30)
 /// within `taper` of either end of a stroke (along it) it blends smoothly down to `thin`.
 /// The defaults suit 4 mm x-height handwriting from ductus's writer, whose pen moves at about
 /// 2–25 mm/s (5th–95th percentile of a line of the embedded cursive set, median 8.5 mm/s):
-/// full width up to 6 mm/s, about 0.53 mm at 12 mm/s, 0.34 mm at 25 mm/s, thin from 100 mm/s.
+/// full width up to 4 mm/s, about 0.53 mm at 9 mm/s, 0.37 mm at 25 mm/s, thin from 140 mm/s.
+/// A steeper fall makes beads at every slow point of the movement (the pen slows near each
+/// target of the plan).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpeedBrush {
     /// Widest mark, mm, where the pen is slowest; between [`MIN_WIDTH`] and
-    /// [`MAX_STROKE_WIDTH`]. Default 0.8, a medium brush pen at 4 mm x-height.
+    /// [`MAX_STROKE_WIDTH`]. Default 0.7, a medium brush pen at 4 mm x-height.
     pub full: f64,
     /// Thinnest mark, mm, where the pen is fastest and at the tips; at least [`MIN_WIDTH`]
-    /// and at most `full`. Default 0.15.
+    /// and at most `full`. Default 0.2.
     pub thin: f64,
     /// Speed up to which the mark is `full` wide, mm/s, positive and at most [`MAX_SPEED`].
-    /// Default 6.
+    /// Default 4.
     pub speed: f64,
-    /// Power of the fall with speed, positive and at most [`MAX_EXPONENT`]. Default 0.6.
+    /// Power of the fall with speed, positive and at most [`MAX_EXPONENT`]. Default 0.35.
     pub exponent: f64,
     /// Length of the taper at each end, mm, 0 (none) to [`MAX_TAPER`]. Default 1.
     pub taper: f64,
@@ -133,10 +135,10 @@ pub struct SpeedBrush {
 impl Default for SpeedBrush {
     fn default() -> Self {
         SpeedBrush {
-            full: 0.8,
-            thin: 0.15,
-            speed: 6.0,
-            exponent: 0.6,
+            full: 0.7,
+            thin: 0.2,
+            speed: 4.0,
+            exponent: 0.35,
             taper: 1.0,
         }
     }
@@ -149,9 +151,9 @@ impl SpeedBrush {
     /// use ductus_render::brush::SpeedBrush;
     ///
     /// let brush = SpeedBrush::default();
-    /// assert_eq!(brush.width(0.0), 0.8);
-    /// assert!((brush.width(24.0) - 0.8 * 0.25f64.powf(0.6)).abs() < 1e-12);
-    /// assert_eq!(brush.width(1000.0), 0.15);
+    /// assert_eq!(brush.width(0.0), 0.7);
+    /// assert!((brush.width(16.0) - 0.7 * 0.25f64.powf(0.35)).abs() < 1e-12);
+    /// assert_eq!(brush.width(1000.0), 0.2);
     /// ```
     pub fn width(&self, speed: f64) -> f64 {
         if speed <= self.speed {

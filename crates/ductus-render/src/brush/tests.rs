@@ -129,9 +129,9 @@ fn width_at_constant_speed_is_the_formula() {
         }
     }
     // The formula itself: full up to the reference speed, then the inverse power, then thin.
-    assert_eq!(brush.width(6.0), 0.8);
-    assert!((brush.width(12.0) - 0.8 * 0.5f64.powf(0.6)).abs() < 1e-12);
-    assert_eq!(brush.width(100.0), 0.15);
+    assert_eq!(brush.width(4.0), 0.7);
+    assert!((brush.width(8.0) - 0.7 * 0.5f64.powf(0.35)).abs() < 1e-12);
+    assert_eq!(brush.width(150.0), 0.2);
 }
 
 #[test]
@@ -219,7 +219,7 @@ fn dots_are_discs() {
         dt: 0.01,
     };
     for (brush, radius) in [
-        (Brush::Speed(SpeedBrush::default()), 0.4),
+        (Brush::Speed(SpeedBrush::default()), 0.35),
         (Brush::Nib(Nib::default()), 0.4),
         (
             Brush::Speed(SpeedBrush {
@@ -246,7 +246,7 @@ fn dots_are_discs() {
     let contours = outline(&[resting.stroke()], &Brush::default()).unwrap();
     assert_eq!(contours.len(), 1);
     let area = signed_area(&contours[0]);
-    assert!((area - PI * 0.16).abs() < 1e-3 * PI * 0.16, "{area}");
+    assert!((area - PI * 0.1225).abs() < 1e-3 * PI * 0.1225, "{area}");
 }
 
 #[test]
