@@ -30,14 +30,14 @@
 //! ```
 
 pub mod animate;
+pub mod brush;
 mod error;
 pub mod ink;
 pub mod png;
 pub mod svg;
 
-pub use animate::{
-    AnimatedSvgWriter, AnimationOptions, MAX_FRAME_RATE, MAX_SPEED, MIN_FRAME_RATE, MIN_SPEED,
-};
+pub use animate::{AnimatedSvgWriter, AnimationOptions};
+pub use brush::{Brush, Nib, SpeedBrush, outline};
 pub use error::{Error, Result};
 pub use png::{GrayImage, MAX_DPI, MAX_PIXELS, svg_to_gray, svg_to_png};
 pub use svg::{
