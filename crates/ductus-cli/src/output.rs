@@ -11,6 +11,7 @@ use anyhow::{Context, Result, bail};
 use clap::ValueEnum;
 use ductus_plan::{InkStroke, WordSlot};
 use ductus_render::animate::{AnimatedSvgWriter, AnimationOptions};
+use ductus_render::brush::Brush;
 use ductus_render::ink;
 use ductus_render::svg::{Page, SvgOptions, SvgWriter};
 
@@ -22,6 +23,11 @@ pub(crate) const GUIDE_SDS: f64 = 1.0;
 pub(crate) enum Format {
     /// Plotter SVG: single-line paths in writing order, one layer per variant.
     Plotter,
+    /// Brush SVG: filled outlines, wide where the pen is slow and thin where it is fast,
+    /// tapered at both ends (--brush-width).
+    Brush,
+    /// Broad-nib SVG: filled outlines of an italic nib held at --nib-angle (--nib-width).
+    Nib,
     /// Animated SVG: each stroke drawn at the speed of the pen, pausing at lifts (SMIL; plays
     /// in browsers, shows the finished writing elsewhere).
     Animated,
@@ -34,7 +40,7 @@ impl Format {
     /// The file extension of the format.
     pub(crate) fn extension(self) -> &'static str {
         match self {
-            Format::Plotter | Format::Animated => "svg",
+            Format::Plotter | Format::Brush | Format::Nib | Format::Animated => "svg",
             Format::Png => "png",
         }
     }
@@ -51,7 +57,7 @@ impl Format {
 
     /// Whether the format can carry the guide layer.
     pub(crate) fn has_guides(self) -> bool {
-        matches!(self, Format::Plotter)
+        matches!(self, Format::Plotter | Format::Brush | Format::Nib)
     }
 
     /// The format's name on the command line.
@@ -59,6 +65,17 @@ impl Format {
         self.to_possible_value()
             .map_or_else(String::new, |v| v.get_name().to_owned())
     }
+}
+
+/// The pen a PNG picture is drawn with.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub(crate) enum PngPen {
+    /// Single lines of --stroke-width, as the plotter SVG.
+    Line,
+    /// The brush of --format brush.
+    Brush,
+    /// The broad nib of --format nib.
+    Nib,
 }
 
 /// How each format draws.
@@ -70,6 +87,8 @@ pub(crate) struct OutputOptions {
     pub(crate) svg: SvgOptions,
     /// Resolution of PNG pictures, dots per inch.
     pub(crate) dpi: f64,
+    /// The pen of the brush and nib formats, and of PNG pictures (`None`: single lines).
+    pub(crate) brush: Option<Brush>,
     /// Playback of animations, and the pen lifts of every timed format.
     pub(crate) animation: AnimationOptions,
     /// Guides (baselines, x-height lines and the Gaussians), when asked for.
@@ -88,6 +107,7 @@ pub(crate) struct GuideOptions {
 /// One output file: begin a variant, its words, end it; then finish.
 pub(crate) struct Sink<W: Write> {
     kind: Kind<W>,
+    brush: Option<Brush>,
     guides: Option<Guides>,
     /// The contact sheet's layout: cell size and columns (PNG), and the cell being written.
     cells: Cells,
@@ -155,7 +175,7 @@ impl<W: Write> Sink<W> {
             begun: 0,
         };
         let kind = match options.format {
-            Format::Plotter => Kind::Svg(SvgWriter::new(
+            Format::Plotter | Format::Brush | Format::Nib => Kind::Svg(SvgWriter::new(
                 out,
                 page,
                 &options.svg,
@@ -202,6 +222,7 @@ impl<W: Write> Sink<W> {
             });
         Ok(Sink {
             kind,
+            brush: options.brush.clone(),
             guides,
             cells,
         })
@@ -234,6 +255,25 @@ impl<W: Write> Sink<W> {
         }
         for (i, stroke) in strokes.iter().enumerate() {
             view(stroke).validate(i)?;
+        }
+        if let Some(brush) = &self.brush {
+            // One union per word: its strokes overlap one another, never another word's.
+            let [dx, dy] = self.cells.offset();
+            let mut contours = ductus_render::brush::outline(
+                &strokes.iter().map(view).collect::<Vec<_>>(),
+                brush,
+            )?;
+            if dx != 0.0 || dy != 0.0 {
+                for p in contours.iter_mut().flatten() {
+                    *p = [p[0] + dx, p[1] + dy];
+                }
+            }
+            match &mut self.kind {
+                Kind::Svg(svg) => svg.fill(&contours)?,
+                Kind::Png { svg, .. } => svg.fill(&contours)?,
+                Kind::Animated(_) => bail!("an animation draws single lines, not brush outlines"),
+            }
+            return Ok(());
         }
         match &mut self.kind {
             Kind::Svg(svg) => strokes.iter().try_for_each(|s| svg.stroke(&s.points))?,

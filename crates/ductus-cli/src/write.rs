@@ -22,12 +22,13 @@ use ductus_plan::{
     WordSlot, WriteOptions, Writer, place,
 };
 use ductus_render::animate::AnimationOptions;
+use ductus_render::brush::{Brush, Nib, SpeedBrush};
 use ductus_render::ink::PenLift;
 use ductus_render::svg::{Page, SvgOptions};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::files::{Staged, read_limited, read_to_limit, write_stdout};
-use crate::output::{Format, GuideOptions, OutputOptions, Sink};
+use crate::output::{Format, GuideOptions, OutputOptions, PngPen, Sink};
 use crate::plan::label;
 
 /// Largest text accepted, bytes. A long novel is 1–2 MB; every megabyte takes about a minute
@@ -227,6 +228,19 @@ pub(crate) struct WriteArgs {
         help_heading = "Output"
     )]
     dpi: f64,
+    /// The pen of --format png: single lines, the brush or the broad nib.
+    #[arg(long, value_enum, default_value_t = PngPen::Line, help_heading = "Output")]
+    pen: PngPen,
+    /// Widest mark of the brush, mm, where the pen is slowest (it thins to 0.2 mm, or to
+    /// this when smaller, where the pen is fast and at the tips).
+    #[arg(long, value_name = "MM", default_value_t = SpeedBrush::default().full, help_heading = "Output")]
+    brush_width: f64,
+    /// Length of the broad nib's edge, mm: the widest mark, across the nib.
+    #[arg(long, value_name = "MM", default_value_t = Nib::default().width, help_heading = "Output")]
+    nib_width: f64,
+    /// Angle of the broad nib's edge to the baseline, degrees (italic hands hold it at 30–45).
+    #[arg(long, value_name = "DEG", default_value_t = Nib::default().angle, help_heading = "Output")]
+    nib_angle: f64,
     /// Playback speed of --format animated: 1 is the pen's own time, 2 twice as fast.
     #[arg(long, value_name = "F", default_value_t = 1.0, help_heading = "Output")]
     speed: f64,
@@ -426,6 +440,36 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             format.name()
         );
     }
+    let brush_of = |pen: PngPen| match pen {
+        PngPen::Line => None,
+        PngPen::Brush => {
+            let default = SpeedBrush::default();
+            Some(Brush::Speed(SpeedBrush {
+                full: args.brush_width,
+                thin: default.thin.min(args.brush_width),
+                ..default
+            }))
+        }
+        PngPen::Nib => {
+            let default = Nib::default();
+            Some(Brush::Nib(Nib {
+                width: args.nib_width,
+                angle: args.nib_angle,
+                hairline: default.hairline.min(args.nib_width),
+            }))
+        }
+    };
+    let brush = match format {
+        Format::Brush => brush_of(PngPen::Brush),
+        Format::Nib => brush_of(PngPen::Nib),
+        Format::Png => brush_of(args.pen),
+        _ => None,
+    };
+    if let Some(brush) = &brush {
+        brush
+            .validate()
+            .context("--brush-width, --nib-width or --nib-angle")?;
+    }
     let animation = AnimationOptions {
         speed: args.speed,
         lift: PenLift {
@@ -522,6 +566,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             svg: svg_options,
             dpi: args.dpi,
             animation,
+            brush,
             guides: args.guides.then(|| GuideOptions {
                 block: measure.block(writer.layout()),
                 x_height: writer.layout().x_height(),
