@@ -612,7 +612,7 @@ pub(crate) fn push_points(line: &mut Vec<u8>, points: &[[i64; 2]], precision: us
 
 /// Writes `value / 10^precision` with exactly `precision` decimals at `buf[pos..]` (0 has no
 /// sign) and returns the position after it. `buf` has room for [`MAX_NUMBER_LEN`] bytes there;
-/// `precision` is at most [`MAX_PRECISION`].
+/// `precision` is at most 18 (coordinates use at most [`MAX_PRECISION`], time steps 9).
 pub(crate) fn put_fixed(buf: &mut [u8], pos: usize, value: i64, precision: usize) -> usize {
     let mut magnitude = value.unsigned_abs();
     let digits = magnitude
