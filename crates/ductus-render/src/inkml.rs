@@ -22,10 +22,10 @@
 use std::fmt;
 use std::io::Write;
 
+use crate::Result;
 use crate::ink::Stroke;
 use crate::svg::escape;
-use crate::timed::{InkOptions, PRESSURE_DECIMALS, Timeline, TimedInkWriter, push_fixed};
-use crate::Result;
+use crate::timed::{InkOptions, PRESSURE_DECIMALS, TimedInkWriter, Timeline, push_fixed};
 
 #[cfg(test)]
 mod tests;
@@ -56,7 +56,7 @@ const MS_DECIMALS: usize = 3;
 ///     dt: 0.01,
 /// })?;
 /// let text = String::from_utf8(ink.finish()?)?;
-/// assert!(text.contains(r#"<channel name="T" type="decimal" units="ms" respectTo="#ts0"/>"#));
+/// assert!(text.contains(r##"<channel name="T" type="decimal" units="ms" respectTo="#ts0"/>"##));
 /// assert!(text.contains(">10.000 20.000 0.000,10.500 20.000 10.000</trace>"));
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```

@@ -44,9 +44,9 @@ pub use brush::{Brush, Nib, SpeedBrush, outline};
 pub use error::{Error, Result};
 pub use inkml::InkmlWriter;
 pub use png::{GrayImage, MAX_DPI, MAX_PIXELS, svg_to_gray, svg_to_png};
+pub use samples::{CsvInkWriter, JsonInkWriter};
 pub use svg::{
     MAX_COLOUR_LEN, MAX_COORDINATE, MAX_PAGE_SIZE, MAX_PRECISION, MAX_STROKE_WIDTH, Page,
     SvgOptions, SvgWriter, simplify,
 };
-pub use samples::{CsvInkWriter, JsonInkWriter};
 pub use timed::{InkOptions, Pressure, TimedInkWriter};

@@ -18,12 +18,12 @@
 use std::fmt;
 use std::io::Write;
 
+use crate::Result;
 use crate::ink::Stroke;
 use crate::timed::{
-    DT_DECIMALS, InkOptions, PRESSURE_DECIMALS, TIME_DECIMALS, Timeline, TimedInkWriter, nanos,
+    DT_DECIMALS, InkOptions, PRESSURE_DECIMALS, TIME_DECIMALS, TimedInkWriter, Timeline, nanos,
     push_fixed,
 };
-use crate::Result;
 
 #[cfg(test)]
 mod tests;
@@ -403,9 +403,8 @@ impl<W: Write> TimedInkWriter for CsvInkWriter<W> {
 /// holds a comma, a quote or a line break (or starts or ends with a space, which some readers
 /// trim).
 fn csv_field(line: &mut Vec<u8>, text: &str) {
-    let quote = text.contains([',', '"', '\r', '\n'])
-        || text.starts_with(' ')
-        || text.ends_with(' ');
+    let quote =
+        text.contains([',', '"', '\r', '\n']) || text.starts_with(' ') || text.ends_with(' ');
     if !quote {
         line.extend_from_slice(text.as_bytes());
         return;

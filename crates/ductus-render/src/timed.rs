@@ -58,7 +58,7 @@ pub const MAX_PRESSURE_EXPONENT: f64 = 10.0;
 /// as an inverse power of speed [5]; the `1 +` keeps it finite at rest.)
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pressure {
-    /// Speed at which the pressure is ½, mm/s, finite and positive. Default 60 mm/s, about the
+    /// Speed at which the pressure is ½, mm/s, finite and positive. Default 12 mm/s, about the
     /// mean pen speed of the embedded cursive at 4 mm x-height: slow turns press, fast
     /// strokes glide.
     pub half_speed: f64,
@@ -69,7 +69,7 @@ pub struct Pressure {
 impl Default for Pressure {
     fn default() -> Self {
         Pressure {
-            half_speed: 60.0,
+            half_speed: 12.0,
             exponent: 1.5,
         }
     }
@@ -78,8 +78,7 @@ impl Default for Pressure {
 impl Pressure {
     /// Checks both fields.
     pub fn validate(&self) -> Result<()> {
-        if !(self.half_speed.is_finite() && self.half_speed > 0.0 && self.half_speed <= MAX_RATE)
-        {
+        if !(self.half_speed.is_finite() && self.half_speed > 0.0 && self.half_speed <= MAX_RATE) {
             return Err(Error::Option {
                 name: "pressure half_speed",
                 reason: format!(
@@ -281,7 +280,7 @@ impl Timeline {
         }
         let mut clock = self.clock;
         let start = clock.start_stroke(stroke);
-        if !(clock.now() <= MAX_TIME) {
+        if !clock.now().is_finite() || clock.now() > MAX_TIME {
             return Err(Error::Samples {
                 stroke: index,
                 reason: format!(

@@ -14,7 +14,9 @@ fn write(options: &InkOptions, text: Option<&str>, variants: u64) -> (String, us
 
 fn ns<'a>(node: roxmltree::Node<'a, 'a>, name: &str) -> Vec<roxmltree::Node<'a, 'a>> {
     node.descendants()
-        .filter(|n| n.tag_name().name() == name && n.tag_name().namespace() == Some(INKML_NAMESPACE))
+        .filter(|n| {
+            n.tag_name().name() == name && n.tag_name().namespace() == Some(INKML_NAMESPACE)
+        })
         .collect()
 }
 
@@ -30,7 +32,10 @@ fn points(trace: roxmltree::Node<'_, '_>) -> Vec<Vec<f64>> {
 
 #[test]
 fn channels_and_values_per_point_with_and_without_pressure() {
-    for (pressure, channels) in [(None, ["X", "Y", "T"].as_slice()), (Some(Pressure::default()), &["X", "Y", "T", "F"])] {
+    for (pressure, channels) in [
+        (None, ["X", "Y", "T"].as_slice()),
+        (Some(Pressure::default()), &["X", "Y", "T", "F"]),
+    ] {
         let options = InkOptions {
             pressure,
             ..InkOptions::default()
@@ -53,12 +58,18 @@ fn channels_and_values_per_point_with_and_without_pressure() {
                     assert_eq!(units, Some("ms"));
                     assert_eq!(c.attribute("respectTo"), Some("#ts0"));
                 }
-                _ => assert_eq!((c.attribute("min"), c.attribute("max")), (Some("0"), Some("1"))),
+                _ => assert_eq!(
+                    (c.attribute("min"), c.attribute("max")),
+                    (Some("0"), Some("1"))
+                ),
             }
         }
         let ts = ns(root, "timestamp");
         assert_eq!(ts.len(), 1);
-        assert_eq!(ts[0].attribute(("http://www.w3.org/XML/1998/namespace", "id")), Some("ts0"));
+        assert_eq!(
+            ts[0].attribute(("http://www.w3.org/XML/1998/namespace", "id")),
+            Some("ts0")
+        );
         let groups = ns(root, "traceGroup");
         assert_eq!(groups.len(), 2);
         let traces = ns(root, "trace");
@@ -66,7 +77,12 @@ fn channels_and_values_per_point_with_and_without_pressure() {
         let mut samples = 0;
         for trace in &traces {
             for (k, p) in points(*trace).iter().enumerate() {
-                assert_eq!(p.len(), channels.len(), "trace {:?} point {k}", trace.attribute("timeOffset"));
+                assert_eq!(
+                    p.len(),
+                    channels.len(),
+                    "trace {:?} point {k}",
+                    trace.attribute("timeOffset")
+                );
                 if let Some(&f) = p.get(3) {
                     assert!((0.0..=1.0).contains(&f) && f > 0.0, "pressure {f}");
                 }
@@ -124,15 +140,24 @@ fn times_and_positions_round_trip_and_lifts_follow_the_pen_lift() {
                     let gap = (offset - t) * 1e-3;
                     let want = lift.time(at, s.points[0]);
                     // Two times rounded to the microsecond.
-                    assert!((gap - want).abs() <= 1.01e-6, "gap {gap} s, PenLift {want} s");
+                    assert!(
+                        (gap - want).abs() <= 1.01e-6,
+                        "gap {gap} s, PenLift {want} s"
+                    );
                     assert!(gap >= lift.pause);
                 }
             }
             for (k, (p, q)) in pts.iter().zip(&s.points).enumerate() {
                 // Printed to the micrometre: within half of it (and the float of the parse).
-                assert!((p[0] - q[0]).abs() <= 0.5e-3 + 1e-9 && (p[1] - q[1]).abs() <= 0.5e-3 + 1e-9);
+                assert!(
+                    (p[0] - q[0]).abs() <= 0.5e-3 + 1e-9 && (p[1] - q[1]).abs() <= 0.5e-3 + 1e-9
+                );
                 let t = offset + k as f64 * s.dt * 1e3;
-                assert!((p[2] - t).abs() <= 1.01e-3, "sample {k}: {} ms, want {t}", p[2]);
+                assert!(
+                    (p[2] - t).abs() <= 1.01e-3,
+                    "sample {k}: {} ms, want {t}",
+                    p[2]
+                );
                 if k > 0 {
                     assert!(p[2] > pts[k - 1][2]);
                 }
@@ -158,9 +183,27 @@ fn text_and_labels_are_escaped_and_control_characters_refused() {
     assert!(matches!(e, Error::Option { name: "text", .. }), "{e}");
     let mut w = InkmlWriter::new(Vec::new(), &o, None).unwrap();
     let e = w.begin_variant("\u{1}").unwrap_err();
-    assert!(matches!(e, Error::Option { name: "variant label", .. }), "{e}");
+    assert!(
+        matches!(
+            e,
+            Error::Option {
+                name: "variant label",
+                ..
+            }
+        ),
+        "{e}"
+    );
     // The refused label opened nothing.
     w.begin_variant("ok").unwrap();
     w.end_variant().unwrap();
-    assert_eq!(ns(roxmltree::Document::parse(&String::from_utf8(w.finish().unwrap()).unwrap()).unwrap().root_element(), "traceGroup").len(), 1);
+    assert_eq!(
+        ns(
+            roxmltree::Document::parse(&String::from_utf8(w.finish().unwrap()).unwrap())
+                .unwrap()
+                .root_element(),
+            "traceGroup"
+        )
+        .len(),
+        1
+    );
 }

@@ -52,7 +52,11 @@ fn check_variant(strokes: &[(f64, Vec<Vec<f64>>)], ink: &[InkStroke], pressure: 
                 s.accelerations[i][1],
             ];
             for (k, e) in exact.iter().enumerate() {
-                assert!(within(row[k + 1], *e, 3), "sample {i}, field {k}: {} vs {e}", row[k + 1]);
+                assert!(
+                    within(row[k + 1], *e, 3),
+                    "sample {i}, field {k}: {} vs {e}",
+                    row[k + 1]
+                );
             }
             if let Some(p) = pressure {
                 assert!(within(row[7], p.at(view(s).speed(i)), 3));
@@ -153,7 +157,10 @@ fn parse_csv(text: &str) -> Vec<Vec<String>> {
             (false, c) => field.push(c),
         }
     }
-    assert!(!quoted && field.is_empty() && record.is_empty(), "last line unterminated");
+    assert!(
+        !quoted && field.is_empty() && record.is_empty(),
+        "last line unterminated"
+    );
     records
 }
 
@@ -179,7 +186,9 @@ fn csv_is_rfc_4180_and_round_trips_real_handwriting() {
         let text = String::from_utf8(bytes).unwrap();
         assert!(text.contains("\"hand \"\"A\"\", neat\",1,down,0.000000,"));
         let records = parse_csv(&text);
-        let mut header = vec!["variant", "stroke", "pen", "t", "x", "y", "vx", "vy", "ax", "ay"];
+        let mut header = vec![
+            "variant", "stroke", "pen", "t", "x", "y", "vx", "vy", "ax", "ay",
+        ];
         if pressure.is_some() {
             header.push("p");
         }

@@ -101,11 +101,18 @@ fn real_handwriting_has_the_speeds_the_pressure_default_assumes() {
         }
     }
     let mean = sum / n as f64;
-    // The default half speed (60 mm/s) sits within a factor of two of the mean speed, so the
+    // The default half speed (12 mm/s) sits within a factor of two of the mean speed, so the
     // derived pressure spans most of (0, 1] along real writing.
-    assert!((30.0..120.0).contains(&mean), "mean speed {mean} mm/s");
+    assert!(
+        (6.0..24.0).contains(&mean),
+        "mean speed {mean} mm/s, fastest {fastest}"
+    );
     let p = Pressure::default();
-    assert!(p.at(fastest) < 0.35, "fastest {fastest} mm/s: {}", p.at(fastest));
+    assert!(
+        p.at(fastest) < 0.35,
+        "fastest {fastest} mm/s: {}",
+        p.at(fastest)
+    );
 }
 
 #[test]
@@ -113,11 +120,11 @@ fn pressure_follows_its_model() {
     let p = Pressure::default();
     p.validate().unwrap();
     assert_eq!(p.at(0.0), 1.0);
-    assert!((p.at(60.0) - 0.5).abs() < 1e-15);
-    assert!((p.at(120.0) - 1.0 / (1.0 + 2f64.powf(1.5))).abs() < 1e-15);
+    assert!((p.at(12.0) - 0.5).abs() < 1e-15);
+    assert!((p.at(24.0) - 1.0 / (1.0 + 2f64.powf(1.5))).abs() < 1e-15);
     // Fast: the inverse power (v½ / v)^γ within 1 %.
     let fast = 6000.0;
-    assert!((p.at(fast) / (60.0 / fast).powf(1.5) - 1.0).abs() < 0.01);
+    assert!((p.at(fast) / (12.0 / fast).powf(1.5) - 1.0).abs() < 0.01);
     let mut last = 1.0;
     for v in 1..200 {
         let now = p.at(f64::from(v));
@@ -270,7 +277,10 @@ fn check_bad_strokes<T: TimedInkWriter<Output = Vec<u8>>>(make: impl Fn() -> T) 
         w.stroke(&view(s)).unwrap();
     }
     w.end_variant().unwrap();
-    assert!(w.finish().unwrap() == clean, "a failed stroke changed the output");
+    assert!(
+        w.finish().unwrap() == clean,
+        "a failed stroke changed the output"
+    );
 }
 
 #[test]
