@@ -7,6 +7,10 @@
 //! SVG that a browser plays at the speed of the movement. The crate knows nothing of fonts or
 //! plans: it takes plain points.
 //!
+//! Timed strokes ([`ink::Stroke`]: positions, velocities, accelerations every `dt`) go to
+//! InkML ([`InkmlWriter`]), JSON ([`JsonInkWriter`]) or CSV ([`CsvInkWriter`]), each variant
+//! on its own time line with pen lifts between strokes ([`timed`], [`TimedInkWriter`]).
+//!
 //! ```
 //! use ductus_render::{Page, SvgOptions, SvgWriter};
 //!

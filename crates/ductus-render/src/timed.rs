@@ -55,7 +55,7 @@ pub const MAX_PRESSURE_EXPONENT: f64 = 10.0;
 /// with v the pen speed (mm/s), v½ = [`half_speed`](Self::half_speed) and γ =
 /// [`exponent`](Self::exponent). It is 1 at rest, ½ at the half speed, and falls as the
 /// inverse power (v½ / v)^γ when fast, always within (0, 1]. (The paper's brush renders width
-/// as an inverse power of speed [5]; the `1 +` keeps it finite at rest.)
+/// as an inverse power of speed, section 5; the `1 +` keeps it finite at rest.)
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pressure {
     /// Speed at which the pressure is ½, mm/s, finite and positive. Default 12 mm/s, about the
