@@ -7,6 +7,10 @@
 //! SVG that a browser plays at the speed of the movement. The crate knows nothing of fonts or
 //! plans: it takes plain points.
 //!
+//! Timed strokes ([`ink::Stroke`]: positions, velocities, accelerations every `dt`) go to
+//! InkML ([`InkmlWriter`]), JSON ([`JsonInkWriter`]) or CSV ([`CsvInkWriter`]), each variant
+//! on its own time line with pen lifts between strokes ([`timed`], [`TimedInkWriter`]).
+//!
 //! ```
 //! use ductus_render::{Page, SvgOptions, SvgWriter};
 //!
@@ -33,14 +37,20 @@ pub mod animate;
 pub mod brush;
 mod error;
 pub mod ink;
+pub mod inkml;
 pub mod png;
+pub mod samples;
 pub mod svg;
+pub mod timed;
 
 pub use animate::{AnimatedSvgWriter, AnimationOptions};
 pub use brush::{Brush, Nib, SpeedBrush, outline};
 pub use error::{Error, Result};
+pub use inkml::InkmlWriter;
 pub use png::{GrayImage, MAX_DPI, MAX_PIXELS, svg_to_gray, svg_to_png};
+pub use samples::{CsvInkWriter, JsonInkWriter};
 pub use svg::{
     MAX_COLOUR_LEN, MAX_COORDINATE, MAX_PAGE_SIZE, MAX_PRECISION, MAX_STROKE_WIDTH, Page,
     SvgOptions, SvgWriter, simplify,
 };
+pub use timed::{InkOptions, Pressure, TimedInkWriter};
