@@ -1,6 +1,7 @@
 //! End-to-end tests: the `ductus` binary as a user runs it.
 
 mod bench;
+mod figure;
 mod glyphs;
 mod ocr;
 mod plan;

@@ -2,6 +2,7 @@
 
 mod bench;
 mod defaults;
+mod figure;
 mod files;
 mod plan;
 mod preview;
@@ -65,6 +66,17 @@ enum Command {
     /// The sets are the files of the repository's glyphs/ folder (see glyphs/README.md for their
     /// sources, licences and the commands that regenerate them).
     Glyphs(defaults::GlyphsArgs),
+    /// Draw a figure like the paper's Fig. 2–4 (Gaussians, mean, samples, profiles).
+    ///
+    /// The text's Gaussian targets as ellipses, its mean movement in black, gray samples of the
+    /// trajectory distribution (exact sampler, seeded), and under the trace the speed and command
+    /// magnitude profiles over time. Without GLYPHS the embedded cursive set is used.
+    ///
+    /// Examples:
+    ///   ductus figure --text N -o n.svg
+    ///   ductus figure my-plan.json --text hello -k 20 --seed 3 -o hello.svg
+    #[command(verbatim_doc_comment)]
+    Figure(figure::FigureArgs),
 }
 
 fn main() -> ExitCode {
@@ -75,6 +87,7 @@ fn main() -> ExitCode {
         Command::Trajectory(args) => trajectory::run(&args),
         Command::Glyphs(args) => defaults::run(&args),
         Command::Write(args) => write::run(&args),
+        Command::Figure(args) => figure::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

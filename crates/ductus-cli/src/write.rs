@@ -534,7 +534,7 @@ fn read_text(args: &WriteArgs) -> Result<(String, String)> {
 }
 
 /// A glyph set by embedded name, plan file or font/drawing (fitted for `chars` only).
-fn load_glyphs(spec: &str, chars: &[char]) -> Result<(String, GlyphSet)> {
+pub(crate) fn load_glyphs(spec: &str, chars: &[char]) -> Result<(String, GlyphSet)> {
     let path = Path::new(spec);
     let is_file = path.extension().is_some() || path.exists();
     if !is_file {

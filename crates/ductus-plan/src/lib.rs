@@ -32,6 +32,7 @@
 //! ```
 
 mod error;
+mod figure_data;
 pub mod fit;
 pub mod format;
 pub mod hand;
@@ -43,6 +44,10 @@ pub mod word;
 pub mod writer;
 
 pub use error::{Error, Result};
+pub use figure_data::{
+    FigureOptions, MAX_FIGURE_SAMPLES, MAX_FIGURE_VARIABILITY, Profile, StrokeFigure, TargetFigure,
+    WordFigure, word_figure,
+};
 pub use fit::{
     FitOptions, GlyphFit, SetFit, StrokeFit, assemble, fit_char, fit_glyph, fit_source, fit_stroke,
     wanted_chars,

@@ -77,6 +77,15 @@ pub enum Error {
         /// [`crate::png::MAX_PIXELS`].
         limit: u64,
     },
+    /// Figure data that cannot be drawn ([`crate::figure::figure_svg`]): profiles that do not
+    /// match their points, a covariance that is not positive definite, a bad time.
+    #[error("figure, stroke {stroke}: {reason}")]
+    Figure {
+        /// The stroke.
+        stroke: usize,
+        /// What is wrong.
+        reason: String,
+    },
     /// The PNG encoder failed.
     #[error("encoding the PNG: {0}")]
     Png(String),

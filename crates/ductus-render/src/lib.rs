@@ -28,11 +28,13 @@
 //! ```
 
 mod error;
+pub mod figure;
 pub mod ink;
 pub mod png;
 pub mod svg;
 
 pub use error::{Error, Result};
+pub use figure::{Figure, FigureOptions, FigureStroke, Gaussian, Trace, figure_svg};
 pub use png::{GrayImage, MAX_DPI, MAX_PIXELS, svg_to_gray, svg_to_png};
 pub use svg::{
     MAX_COLOUR_LEN, MAX_COORDINATE, MAX_PAGE_SIZE, MAX_PRECISION, MAX_STROKE_WIDTH, Page,

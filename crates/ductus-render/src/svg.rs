@@ -399,10 +399,10 @@ impl<W: Write> SvgWriter<W> {
 }
 
 /// Longest number [`put_fixed`] writes: a sign, the 19 digits of an `i64` and a point.
-const MAX_NUMBER_LEN: usize = 21;
+pub(crate) const MAX_NUMBER_LEN: usize = 21;
 
 /// Appends `x,y x,y …`, points in units of the last decimal.
-fn push_points(line: &mut Vec<u8>, points: &[[i64; 2]], precision: usize) {
+pub(crate) fn push_points(line: &mut Vec<u8>, points: &[[i64; 2]], precision: usize) {
     // Room for the longest pairs (two numbers, the comma, the space before), then cut to what
     // was written: one bounds check per number instead of a copy.
     let start = line.len();
@@ -423,7 +423,7 @@ fn push_points(line: &mut Vec<u8>, points: &[[i64; 2]], precision: usize) {
 /// Writes `value / 10^precision` with exactly `precision` decimals at `buf[pos..]` (0 has no
 /// sign) and returns the position after it. `buf` has room for [`MAX_NUMBER_LEN`] bytes there;
 /// `precision` is at most [`MAX_PRECISION`].
-fn put_fixed(buf: &mut [u8], pos: usize, value: i64, precision: usize) -> usize {
+pub(crate) fn put_fixed(buf: &mut [u8], pos: usize, value: i64, precision: usize) -> usize {
     let mut magnitude = value.unsigned_abs();
     let digits = magnitude
         .checked_ilog10()
@@ -451,7 +451,7 @@ fn put_fixed(buf: &mut [u8], pos: usize, value: i64, precision: usize) -> usize 
 /// Appends `text` XML-escaped (`&<>"'`, and in attributes the whitespace that parsers would
 /// normalise away). Control characters cannot be written in XML 1.0 at all: they are an
 /// [`Error::Option`] naming `what`.
-fn escape(line: &mut Vec<u8>, text: &str, what: &'static str, attribute: bool) -> Result<()> {
+pub(crate) fn escape(line: &mut Vec<u8>, text: &str, what: &'static str, attribute: bool) -> Result<()> {
     let mut utf8 = [0u8; 4];
     for c in text.chars() {
         let escaped: &[u8] = match c {
