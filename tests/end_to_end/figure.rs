@@ -62,14 +62,26 @@ fn census(svg: &str) -> ((usize, usize, usize), (f64, f64)) {
 fn the_letter_n_of_the_embedded_set_is_a_figure_with_profiles() {
     let dir = scratch("figure-n");
     let out = ok(&["--text", "N", "-o", "n.svg"], &dir);
-    assert!(stderr(&out).contains("with 10 samples each"), "{}", stderr(&out));
+    assert!(
+        stderr(&out).contains("with 10 samples each"),
+        "{}",
+        stderr(&out)
+    );
     let svg = std::fs::read_to_string(dir.join("n.svg")).unwrap();
     let ((ellipses, means, samples), (w, h)) = census(&svg);
     // Hershey's script N: a few strokes, each with its targets and 10 samples.
-    assert!(means >= 1 && samples == 10 * means, "{means} means, {samples} samples");
+    assert!(
+        means >= 1 && samples == 10 * means,
+        "{means} means, {samples} samples"
+    );
     assert!(ellipses >= 3 * means, "{ellipses} ellipses");
     assert!(svg.contains(&format!("viewBox=\"0 0 {w:.2} {h:.2}\"")));
-    for label in ["speed (mm/s)", "command (snap) |u| (mm/s⁴)", "time (s)", "2 standard deviations"] {
+    for label in [
+        "speed (mm/s)",
+        "command (snap) |u| (mm/s⁴)",
+        "time (s)",
+        "2 standard deviations",
+    ] {
         assert!(svg.contains(label), "no {label:?}");
     }
     let tree = usvg::Tree::from_str(&svg, &usvg::Options::default()).unwrap();
@@ -102,15 +114,24 @@ fn a_plan_file_written_by_ductus_glyphs_draws_the_same_figure() {
         .output()
         .unwrap();
     assert!(glyphs.status.success(), "{}", stderr(&glyphs));
-    ok(&["scripts.json", "--text", "ink", "-k", "3", "-o", "file.svg"], &dir);
+    ok(
+        &["scripts.json", "--text", "ink", "-k", "3", "-o", "file.svg"],
+        &dir,
+    );
     ok(&["--text", "ink", "-k", "3", "-o", "embedded.svg"], &dir);
     let file = std::fs::read_to_string(dir.join("file.svg")).unwrap();
-    assert_eq!(file, std::fs::read_to_string(dir.join("embedded.svg")).unwrap());
+    assert_eq!(
+        file,
+        std::fs::read_to_string(dir.join("embedded.svg")).unwrap()
+    );
     let ((ellipses, means, samples), _) = census(&file);
     // i-n-k joined, the i's dot delayed: at least two movements, 3 samples each.
     assert!(means >= 2 && samples == 3 * means && ellipses > means);
     // Two words, no profiles.
-    ok(&["--text", "ink well", "--no-profiles", "-o", "two.svg"], &dir);
+    ok(
+        &["--text", "ink well", "--no-profiles", "-o", "two.svg"],
+        &dir,
+    );
     let two = std::fs::read_to_string(dir.join("two.svg")).unwrap();
     assert!(!two.contains("id=\"speed\""));
     let ((_, two_means, _), (w, _)) = census(&two);
@@ -122,26 +143,45 @@ fn a_plan_file_written_by_ductus_glyphs_draws_the_same_figure() {
 fn bad_input_names_its_cause_and_writes_nothing() {
     let dir = scratch("figure-bad");
     std::fs::write(dir.join("broken.json"), "{\"format\": \"ductus-glyph-set\"").unwrap();
-    fails(&["--text", "N€", "-o", "f.svg"], &dir, &["no glyph for", "'€'"]);
+    fails(
+        &["--text", "N€", "-o", "f.svg"],
+        &dir,
+        &["no glyph for", "'€'"],
+    );
     fails(&["--text", "  ", "-o", "f.svg"], &dir, &["--text is empty"]);
-    fails(&["broken.json", "--text", "N", "-o", "f.svg"], &dir, &["broken.json"]);
-    fails(&["missing.json", "--text", "N", "-o", "f.svg"], &dir, &["missing.json"]);
-    fails(&["nonsense", "--text", "N", "-o", "f.svg"], &dir, &["nonsense"]);
+    fails(
+        &["broken.json", "--text", "N", "-o", "f.svg"],
+        &dir,
+        &["broken.json"],
+    );
+    fails(
+        &["missing.json", "--text", "N", "-o", "f.svg"],
+        &dir,
+        &["missing.json"],
+    );
+    fails(
+        &["nonsense", "--text", "N", "-o", "f.svg"],
+        &dir,
+        &["nonsense"],
+    );
     fails(
         &["--text", "N", "-o", "no-such-dir/f.svg"],
         &dir,
         &["no-such-dir/f.svg", "cannot write"],
     );
-    fails(&["--text", "N", "--sigmas", "9", "-o", "f.svg"], &dir, &["sigmas"]);
-    fails(&["--text", "N", "--variability", "-1", "-o", "f.svg"], &dir, &["variability"]);
-    fails(&["--text", "N", "-k", "5000", "-o", "f.svg"], &dir, &["5000 samples"]);
-}
-
-#[test]
-fn zz_view() {
-    for name in ["n", "hello"] {
-        let svg = std::fs::read(format!("/tmp/figtry/{name}.svg")).unwrap();
-        let png = ductus_render::svg_to_png(&svg, 150.0).unwrap();
-        std::fs::write(format!("/tmp/figtry/{name}.png"), png).unwrap();
-    }
+    fails(
+        &["--text", "N", "--sigmas", "9", "-o", "f.svg"],
+        &dir,
+        &["sigmas"],
+    );
+    fails(
+        &["--text", "N", "--variability=-1", "-o", "f.svg"],
+        &dir,
+        &["variability"],
+    );
+    fails(
+        &["--text", "N", "-k", "5000", "-o", "f.svg"],
+        &dir,
+        &["5000 samples"],
+    );
 }

@@ -9,8 +9,7 @@ use std::time::Instant;
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
 use ductus_plan::{
-    Extent, FigureOptions, Join, Layout, LayoutOptions, Size, StrokeFigure, WordFigure,
-    word_figure,
+    Extent, FigureOptions, Join, Layout, LayoutOptions, Size, StrokeFigure, WordFigure, word_figure,
 };
 use ductus_render::ink::{Clock, PenLift};
 use ductus_render::{Figure, FigureStroke, Gaussian, Trace, figure_svg};
@@ -75,7 +74,9 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
         bail!("--text is empty: give the word to draw");
     }
     if count > MAX_FIGURE_CHARS {
-        bail!("--text has {count} characters, more than the limit of {MAX_FIGURE_CHARS} for a figure");
+        bail!(
+            "--text has {count} characters, more than the limit of {MAX_FIGURE_CHARS} for a figure"
+        );
     }
     if let Some(c) = args.text.chars().find(|c| c.is_control() && *c != '\n') {
         bail!("--text has the control character U+{:04X}", u32::from(c));

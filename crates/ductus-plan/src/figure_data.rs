@@ -113,7 +113,14 @@ impl Profile {
         let commands = trajectory
             .controls()
             .chunks_exact(trajectory.control_dim().max(1))
-            .map(|u| u[..d.min(u.len())].iter().map(|v| v * v).sum::<f64>().sqrt() * scale)
+            .map(|u| {
+                u[..d.min(u.len())]
+                    .iter()
+                    .map(|v| v * v)
+                    .sum::<f64>()
+                    .sqrt()
+                    * scale
+            })
             .collect();
         Self {
             positions,
@@ -184,8 +191,7 @@ pub fn word_figure(
             source,
         };
         let problem = stroke_problem(&stroke.plan, &set.dynamics, em, 1.0).map_err(solver)?;
-        let sampler =
-            ExactSampler::new(&problem.problem, options.variability).map_err(solver)?;
+        let sampler = ExactSampler::new(&problem.problem, options.variability).map_err(solver)?;
         let dt = problem.problem.system().dt();
         let steps = problem.problem.steps();
         let targets = stroke

@@ -8,8 +8,8 @@
 //! - the top panel: each stroke's targets as ellipses at [`FigureOptions::sigmas`] standard
 //!   deviations, filled lightly in one colour per target (the colours cycle through the
 //!   word's targets in writing order), the samples in gray, the mean in black;
-//! - below it (unless [`FigureOptions::profiles`] is off) the speed profile and the command
-//!   magnitude profile, mean black and samples gray, each with axes, ticks and tick labels in
+//! - below it (unless [`FigureOptions::profiles`] is off) the speed profile (mean black,
+//!   samples gray) and the command magnitude profile of the mean, each with axes, ticks and tick labels in
 //!   seconds and in the units given, then a band that shows when each target is tracked, in its
 //!   ellipse's colour (the schematic state vector of Fig. 2).
 //!
@@ -192,10 +192,7 @@ impl FigureOptions {
         if !(self.profile_height.is_finite() && (lo..=hi).contains(&self.profile_height)) {
             return option(
                 "profile_height",
-                format!(
-                    "{} mm; must be between {lo} and {hi}",
-                    self.profile_height
-                ),
+                format!("{} mm; must be between {lo} and {hi}", self.profile_height),
             );
         }
         if !(self.min_width.is_finite() && (0.0..=MAX_PAGE_SIZE).contains(&self.min_width)) {
@@ -392,8 +389,8 @@ pub fn figure_svg(figure: &Figure, options: &FigureOptions) -> Result<String> {
          of the trajectory distribution in gray.{}",
         if options.profiles {
             format!(
-                " Below, over time in seconds: the speed (mm/s) and the {}{unit} of the mean \
-                 (black) and the samples (gray); the bottom band shows when each target is \
+                " Below, over time in seconds: the speed (mm/s) of the mean (black) and the \
+                 samples (gray), and the {}{unit} of the mean; the bottom band shows when each target is \
                  tracked, in its ellipse's colour.",
                 if figure.command_label.is_empty() {
                     "command magnitude"
@@ -430,9 +427,8 @@ pub fn figure_svg(figure: &Figure, options: &FigureOptions) -> Result<String> {
         for g in &stroke.gaussians {
             let (rx, ry, angle) = ellipse_axes(g.covariance, k).unwrap_or((0.0, 0.0, 0.0));
             let colour = target_colour(index);
-            index += 1;
             let (cx, cy) = (g.mean[0] + dx, g.mean[1] + dy);
-            svg.push_str("<ellipse cx=\"");
+            let _ = write!(svg, "<ellipse id=\"target-{index}\" cx=\"");
             out.num(&mut svg, cx);
             svg.push_str("\" cy=\"");
             out.num(&mut svg, cy);
@@ -446,11 +442,13 @@ pub fn figure_svg(figure: &Figure, options: &FigureOptions) -> Result<String> {
             out.num(&mut svg, cx);
             svg.push(' ');
             out.num(&mut svg, cy);
-            let _ = write!(svg, ")\" fill=\"{colour}\" stroke=\"{colour}\"/>\n");
+            let _ = writeln!(svg, ")\" fill=\"{colour}\" stroke=\"{colour}\"/>");
+            index += 1;
         }
     }
     svg.push_str("</g>\n");
-    let shift = |p: &[[f64; 2]]| -> Vec<[f64; 2]> { p.iter().map(|&[x, y]| [x + dx, y + dy]).collect() };
+    let shift =
+        |p: &[[f64; 2]]| -> Vec<[f64; 2]> { p.iter().map(|&[x, y]| [x + dx, y + dy]).collect() };
     svg.push_str("<g id=\"samples\" stroke=\"");
     svg.push_str(SAMPLE_COLOUR);
     svg.push_str("\" stroke-width=\"");
@@ -475,7 +473,9 @@ pub fn figure_svg(figure: &Figure, options: &FigureOptions) -> Result<String> {
             .iter()
             .map(|s| s.start + s.mean.points.len().saturating_sub(1) as f64 * s.dt)
             .fold(0.0, f64::max);
-        let (t_step, t_top, t_decimals) = nice_ticks(end);
+        let (t_step, _, t_decimals) = nice_ticks(end);
+        // The time axis ends with the last stroke; its ticks stop at the last one within.
+        let t_top = if end > 0.0 { end } else { 1.0 };
         let time = Axis {
             lo: 0.0,
             hi: t_top,
@@ -523,7 +523,10 @@ pub fn figure_svg(figure: &Figure, options: &FigureOptions) -> Result<String> {
         let mut index = 0;
         for stroke in &figure.strokes {
             for g in &stroke.gaussians {
-                let (a, b) = (time.map(stroke.start + g.start), time.map(stroke.start + g.end));
+                let (a, b) = (
+                    time.map(stroke.start + g.start),
+                    time.map(stroke.start + g.end),
+                );
                 svg.push_str("<rect x=\"");
                 out.num(&mut svg, a);
                 svg.push_str("\" y=\"");
@@ -532,7 +535,7 @@ pub fn figure_svg(figure: &Figure, options: &FigureOptions) -> Result<String> {
                 out.num(&mut svg, (b - a).max(0.0));
                 svg.push_str("\" height=\"");
                 out.num(&mut svg, BAND_HEIGHT);
-                let _ = write!(svg, "\" fill=\"{}\"/>\n", target_colour(index));
+                let _ = writeln!(svg, "\" fill=\"{}\"/>", target_colour(index));
                 index += 1;
             }
         }
@@ -573,7 +576,7 @@ struct Ticks {
 
 impl Ticks {
     fn values(&self) -> impl Iterator<Item = f64> + '_ {
-        let n = (self.top / self.step).round() as usize;
+        let n = (self.top / self.step + 1e-9).floor() as usize;
         (0..=n).map(move |i| i as f64 * self.step)
     }
 }
@@ -591,11 +594,21 @@ struct Plot<'a> {
 }
 
 impl Plot<'_> {
+    /// The samples drawn: all for the speed; none for the command, whose samples are white
+    /// noise around the mean (the exact sampler draws each control independently given the
+    /// state) that would hide it and set the scale, as in Fig. 2 where only the mean's is shown.
+    fn samples<'s>(&self, stroke: &'s FigureStroke) -> &'s [Trace] {
+        match self.pick {
+            Pick::Speeds => &stroke.samples,
+            Pick::Commands => &[],
+        }
+    }
+
     fn draw(&self, svg: &mut String, figure: &Figure, out: &Out) -> Result<()> {
         let max = figure
             .strokes
             .iter()
-            .flat_map(|s| std::iter::once(&s.mean).chain(&s.samples))
+            .flat_map(|s| std::iter::once(&s.mean).chain(self.samples(s)))
             .flat_map(|t| self.pick.of(t).iter().copied())
             .fold(0.0, f64::max);
         let (step, top, decimals) = nice_ticks(max);
@@ -626,16 +639,36 @@ impl Plot<'_> {
             let y = values.map(v);
             out.path(svg, &[[left - TICK_LENGTH, y], [left, y]]);
         }
-        svg.push_str("</g>\n<g class=\"labels\" font-family=\"sans-serif\" fill=\"black\" font-size=\"");
+        svg.push_str(
+            "</g>\n<g class=\"labels\" font-family=\"sans-serif\" fill=\"black\" font-size=\"",
+        );
         out.num(svg, LABEL_SIZE);
         svg.push_str("\">\n");
         for t in self.time_ticks.values() {
             let x = self.time.map(t);
-            label(svg, out, x, bottom + TICK_LENGTH + LABEL_SIZE, "middle", "time", t, self.time_ticks.decimals);
+            label(
+                svg,
+                out,
+                x,
+                bottom + TICK_LENGTH + LABEL_SIZE,
+                "middle",
+                "time",
+                t,
+                self.time_ticks.decimals,
+            );
         }
         for v in ticks.values() {
             let y = values.map(v);
-            label(svg, out, left - TICK_LENGTH - 0.6, y + 0.35 * LABEL_SIZE, "end", "value", v, decimals);
+            label(
+                svg,
+                out,
+                left - TICK_LENGTH - 0.6,
+                y + 0.35 * LABEL_SIZE,
+                "end",
+                "value",
+                v,
+                decimals,
+            );
         }
         svg.push_str("<text class=\"axis-title\" x=\"");
         out.num(svg, 0.5 * (left + right));
@@ -670,7 +703,7 @@ impl Plot<'_> {
         out.num(svg, SAMPLE_WIDTH);
         svg.push_str("\">\n");
         for stroke in &figure.strokes {
-            for trace in &stroke.samples {
+            for trace in self.samples(stroke) {
                 if !self.pick.of(trace).is_empty() {
                     out.path(svg, &curve(trace, stroke));
                 }
@@ -690,7 +723,10 @@ impl Plot<'_> {
 }
 
 /// A tick label: `value` with `decimals` decimals at (x, y).
-#[allow(clippy::too_many_arguments, reason = "one call per axis, all of it position")]
+#[allow(
+    clippy::too_many_arguments,
+    reason = "one call per axis, all of it position"
+)]
 fn label(
     svg: &mut String,
     out: &Out,
@@ -777,9 +813,15 @@ fn validate(figure: &Figure) -> Result<()> {
             return bad(s, format!("time step {} s; it must be positive", stroke.dt));
         }
         if !(stroke.start.is_finite() && (0.0..=MAX_COORDINATE).contains(&stroke.start)) {
-            return bad(s, format!("start {} s; it must be finite and 0 or more", stroke.start));
+            return bad(
+                s,
+                format!("start {} s; it must be finite and 0 or more", stroke.start),
+            );
         }
-        for (t, trace) in std::iter::once(&stroke.mean).chain(&stroke.samples).enumerate() {
+        for (t, trace) in std::iter::once(&stroke.mean)
+            .chain(&stroke.samples)
+            .enumerate()
+        {
             let which = if t == 0 {
                 "the mean".to_owned()
             } else {
@@ -824,12 +866,18 @@ fn validate(figure: &Figure) -> Result<()> {
             {
                 return bad(
                     s,
-                    format!("{which}: a speed or command of {v}; they must be finite and 0 or more"),
+                    format!(
+                        "{which}: a speed or command of {v}; they must be finite and 0 or more"
+                    ),
                 );
             }
         }
         for (i, g) in stroke.gaussians.iter().enumerate() {
-            if !g.mean.iter().all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE) {
+            if !g
+                .mean
+                .iter()
+                .all(|v| v.is_finite() && v.abs() <= MAX_COORDINATE)
+            {
                 return bad(
                     s,
                     format!("target {i}: mean {:?} is not a finite point in mm", g.mean),
@@ -845,7 +893,12 @@ fn validate(figure: &Figure) -> Result<()> {
                     ),
                 );
             }
-            if !(g.start.is_finite() && g.end.is_finite() && 0.0 <= g.start && g.start <= g.end && g.end <= MAX_COORDINATE) {
+            if !(g.start.is_finite()
+                && g.end.is_finite()
+                && 0.0 <= g.start
+                && g.start <= g.end
+                && g.end <= MAX_COORDINATE)
+            {
                 return bad(
                     s,
                     format!(

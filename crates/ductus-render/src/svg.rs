@@ -451,7 +451,12 @@ pub(crate) fn put_fixed(buf: &mut [u8], pos: usize, value: i64, precision: usize
 /// Appends `text` XML-escaped (`&<>"'`, and in attributes the whitespace that parsers would
 /// normalise away). Control characters cannot be written in XML 1.0 at all: they are an
 /// [`Error::Option`] naming `what`.
-pub(crate) fn escape(line: &mut Vec<u8>, text: &str, what: &'static str, attribute: bool) -> Result<()> {
+pub(crate) fn escape(
+    line: &mut Vec<u8>,
+    text: &str,
+    what: &'static str,
+    attribute: bool,
+) -> Result<()> {
     let mut utf8 = [0u8; 4];
     for c in text.chars() {
         let escaped: &[u8] = match c {

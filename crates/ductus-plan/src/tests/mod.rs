@@ -2,6 +2,7 @@
 
 mod corpus;
 mod fidelity;
+mod figure;
 mod format;
 mod layout;
 mod no_panic;

@@ -84,15 +84,33 @@ fn the_document_is_an_svg_in_millimetres_that_usvg_reads() {
     let svg = figure_svg(&figure(vec![stroke()]), &FigureOptions::default()).unwrap();
     let doc = roxmltree::Document::parse(&svg).unwrap();
     let root = doc.root_element();
-    let w: f64 = root.attribute("width").unwrap().strip_suffix("mm").unwrap().parse().unwrap();
-    let h: f64 = root.attribute("height").unwrap().strip_suffix("mm").unwrap().parse().unwrap();
-    assert_eq!(root.attribute("viewBox"), Some(format!("0 0 {w:.2} {h:.2}").as_str()));
+    let w: f64 = root
+        .attribute("width")
+        .unwrap()
+        .strip_suffix("mm")
+        .unwrap()
+        .parse()
+        .unwrap();
+    let h: f64 = root
+        .attribute("height")
+        .unwrap()
+        .strip_suffix("mm")
+        .unwrap()
+        .parse()
+        .unwrap();
+    assert_eq!(
+        root.attribute("viewBox"),
+        Some(format!("0 0 {w:.2} {h:.2}").as_str())
+    );
     // 40 mm of stroke plus 2σ ellipses and margins is narrower than the minimum width.
     assert_eq!(w, 120.0);
     // Top panel: 4 mm of ellipse height + 10 mm margins + title; two 48 mm plots, the band.
     let panel = PLOT_TOP + 30.0 + PLOT_BOTTOM;
     let expected = 4.0 + 10.0 + TITLE_SIZE + 2.0 * panel + BAND_HEIGHT + BAND_BOTTOM;
-    assert!((h - (expected * 10.0).ceil() / 10.0).abs() < 1e-9, "{h} vs {expected}");
+    assert!(
+        (h - (expected * 10.0).ceil() / 10.0).abs() < 1e-9,
+        "{h} vs {expected}"
+    );
     assert!(svg.contains("<title>a &lt;test&gt; &amp; more</title>"));
     assert!(svg.contains("2 standard deviations"));
     assert!(svg.contains("speed (mm/s)"));
@@ -107,7 +125,10 @@ fn the_document_is_an_svg_in_millimetres_that_usvg_reads() {
     );
     // And it renders: the mean's middle is dark on white paper (labels are not drawn).
     let image = crate::svg_to_gray(svg.as_bytes(), 200.0).unwrap();
-    let mean = group(&doc, "mean").children().find(|n| n.has_tag_name("path")).unwrap();
+    let mean = group(&doc, "mean")
+        .children()
+        .find(|n| n.has_tag_name("path"))
+        .unwrap();
     let p = path_points(mean.attribute("d").unwrap());
     let [x, y] = p[p.len() / 2];
     let px = |mm: f64| (mm / 25.4 * 200.0) as u32;
@@ -155,11 +176,10 @@ fn an_ellipse_has_the_axes_and_orientation_of_its_covariance() {
     assert_eq!(ellipse.attribute("fill"), Some(target_colour(0).as_str()));
     // Through usvg: the bounding box of the rotated ellipse has half-sides 2·√Σxx, 2·√Σyy.
     let tree = usvg::Tree::from_str(&svg, &usvg::Options::default()).unwrap();
-    let group = tree.root().children().iter().find_map(|n| match n {
-        usvg::Node::Group(g) if g.id() == "gaussians" => Some(g.clone()),
-        _ => None,
-    });
-    let bounds = group.unwrap().abs_bounding_box().expect("drawn");
+    let node = tree
+        .node_by_id("target-0")
+        .expect("the ellipse keeps its id");
+    let bounds = node.abs_bounding_box().expect("drawn");
     let px = 96.0 / 25.4;
     let half_w = f64::from(bounds.width()) / px / 2.0;
     let half_h = f64::from(bounds.height()) / px / 2.0;
@@ -221,7 +241,11 @@ fn the_profile_axes_map_known_values_to_their_ticks() {
     assert!((flat[0][1] - (y40 + 48.0)).abs() < 0.006, "{flat:?}");
     // The band: the middle target from 0.5 to 1.5 s, a quarter of the width each side.
     let band = group(&doc, "targets");
-    let rect = band.children().filter(|n| n.has_tag_name("rect")).nth(1).unwrap();
+    let rect = band
+        .children()
+        .filter(|n| n.has_tag_name("rect"))
+        .nth(1)
+        .unwrap();
     let span = 120.0 - PLOT_LEFT - PLOT_RIGHT;
     assert!((attr(rect, "x") - (PLOT_LEFT + 0.25 * span)).abs() < 0.006);
     assert!((attr(rect, "width") - 0.5 * span).abs() < 0.011);
@@ -268,7 +292,10 @@ fn bad_data_is_refused_naming_the_stroke() {
     let mut singular = stroke();
     singular.gaussians[2].covariance = [[1.0, 1.0], [1.0, 1.0]];
     let e = err(figure(vec![singular]));
-    assert!(e.contains("target 2") && e.contains("positive definite"), "{e}");
+    assert!(
+        e.contains("target 2") && e.contains("positive definite"),
+        "{e}"
+    );
     let mut nan = stroke();
     nan.mean.points[7][0] = f64::NAN;
     let e = err(figure(vec![nan]));
@@ -280,7 +307,9 @@ fn bad_data_is_refused_naming_the_stroke() {
         sigmas: 6.0,
         ..FigureOptions::default()
     };
-    let e = figure_svg(&figure(vec![stroke()]), &wide).unwrap_err().to_string();
+    let e = figure_svg(&figure(vec![stroke()]), &wide)
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("sigmas"), "{e}");
     let mut huge = stroke();
     huge.mean.points[5] = [20_000.0, 30.0];
