@@ -506,11 +506,8 @@ fn derivatives(
     let n = trajectory.steps();
     let d = trajectory.position_dim();
     let block = |k: usize| -> Option<Vec<[f64; 2]>> {
-        (trajectory.state_dim() >= (k + 1) * d).then(|| {
-            (0..n)
-                .map(|t| linear(&trajectory.state(t)[k * d..(k + 1) * d]))
-                .collect()
-        })
+        (trajectory.state_dim() >= (k + 1) * d)
+            .then(|| (0..n).map(|t| linear(&trajectory.state(t)[k * d..(k + 1) * d])).collect())
     };
     let positions: Vec<[f64; 2]> = trajectory.positions().map(&linear).collect();
     let velocities = block(1).unwrap_or_else(|| differences(&positions, trajectory.dt()));

@@ -236,17 +236,17 @@ mod tests {
         };
         let e = short.validate(4).unwrap_err().to_string();
         assert!(e.contains("stroke 4") && e.contains("2 velocities"), "{e}");
-        let e = Stroke { dt: 10.0, ..ok }
-            .validate(0)
-            .unwrap_err()
-            .to_string();
+        let e = Stroke { dt: 10.0, ..ok }.validate(0).unwrap_err().to_string();
         assert!(e.contains("time step 10"), "{e}");
         let mut bad = p.clone();
         bad[2][1] = f64::NAN;
-        let e = Stroke { points: &bad, ..ok }
-            .validate(1)
-            .unwrap_err()
-            .to_string();
+        let e = Stroke {
+            points: &bad,
+            ..ok
+        }
+        .validate(1)
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("point 2") && e.contains("not finite"), "{e}");
         let e = Stroke {
             points: &[],
@@ -263,7 +263,14 @@ mod tests {
     fn clock_adds_lifts_between_strokes() {
         let lift = PenLift::default();
         lift.validate().unwrap();
-        assert!(PenLift { speed: 0.0, ..lift }.validate().is_err());
+        assert!(
+            PenLift {
+                speed: 0.0,
+                ..lift
+            }
+            .validate()
+            .is_err()
+        );
         let mut clock = Clock::new(lift);
         let (p, v, a) = line(11);
         let s = Stroke {

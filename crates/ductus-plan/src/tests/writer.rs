@@ -326,8 +326,8 @@ fn velocities_and_accelerations_are_the_derivatives_of_the_points_on_the_page() 
                 // Central differences are second-order accurate: off by dt²/6 of the next
                 // derivatives, a few per cent of the peak at dt = 10 ms.
                 let v = (stroke.points[i + 1][axis] - stroke.points[i - 1][axis]) / (2.0 * dt);
-                let a =
-                    (stroke.velocities[i + 1][axis] - stroke.velocities[i - 1][axis]) / (2.0 * dt);
+                let a = (stroke.velocities[i + 1][axis] - stroke.velocities[i - 1][axis])
+                    / (2.0 * dt);
                 assert!(
                     (v - stroke.velocities[i][axis]).abs() < 0.03 * vmax,
                     "velocity {v} vs {:?}",
