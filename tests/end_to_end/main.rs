@@ -2,6 +2,7 @@
 
 mod animation;
 mod bench;
+mod figure;
 mod glyphs;
 mod ocr;
 mod outputs;

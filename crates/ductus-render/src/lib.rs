@@ -36,6 +36,7 @@
 pub mod animate;
 pub mod brush;
 mod error;
+pub mod figure;
 pub mod ink;
 pub mod inkml;
 pub mod png;
@@ -46,6 +47,7 @@ pub mod timed;
 pub use animate::{AnimatedSvgWriter, AnimationOptions};
 pub use brush::{Brush, Nib, SpeedBrush, outline};
 pub use error::{Error, Result};
+pub use figure::{Figure, FigureOptions, FigureStroke, Gaussian, Trace, figure_svg};
 pub use inkml::InkmlWriter;
 pub use png::{GrayImage, MAX_DPI, MAX_PIXELS, svg_to_gray, svg_to_png};
 pub use samples::{CsvInkWriter, JsonInkWriter};
