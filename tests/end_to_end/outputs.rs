@@ -164,7 +164,7 @@ fn guides_are_one_last_layer_with_every_target() {
     fails(
         &["hello", "-o", "x.png", "--guides"],
         &dir,
-        "--guides draws a layer of an SVG",
+        "--guides draws a layer of a plotter SVG",
     );
 }
 
@@ -326,4 +326,147 @@ fn an_animated_svg_is_the_plotter_drawing_set_in_motion() {
         &dir,
         "--speed",
     );
+}
+
+/// `--format inkml|json|csv` (or those extensions): the same timed samples in three formats,
+/// every variant on its own time line, pressure only with `--pressure`.
+#[test]
+fn timed_ink_formats_carry_the_same_samples() {
+    let dir = scratch("outputs-timed");
+    let args = |out: &str| -> Vec<String> {
+        ["minimum", "-k", "2", "--seed", "4", "-o", out]
+            .iter()
+            .map(|s| s.to_string())
+            .collect()
+    };
+    let run = |out: &str, extra: &[&str]| {
+        let mut all = args(out);
+        all.extend(extra.iter().map(|s| s.to_string()));
+        let all: Vec<&str> = all.iter().map(String::as_str).collect();
+        ok(&all, &dir);
+    };
+    run("ink.inkml", &[]);
+    run("ink-f.inkml", &["--pressure"]);
+    run("ink.json", &[]);
+    run("ink.csv", &[]);
+    run("ink.svg", &[]);
+    // InkML: three channels, four with pressure, and as many values in every point.
+    for (file, channels) in [("ink.inkml", 3), ("ink-f.inkml", 4)] {
+        let text = std::fs::read_to_string(dir.join(file)).unwrap();
+        let doc = roxmltree::Document::parse(&text).expect("InkML is XML");
+        let ns = "http://www.w3.org/2003/InkML";
+        assert_eq!(doc.root_element().tag_name().namespace(), Some(ns));
+        let names: Vec<&str> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name((ns, "channel")))
+            .filter_map(|n| n.attribute("name"))
+            .collect();
+        assert_eq!(names.len(), channels, "{file}: {names:?}");
+        let traces: Vec<_> = doc
+            .descendants()
+            .filter(|n| n.has_tag_name((ns, "trace")))
+            .collect();
+        assert!(!traces.is_empty());
+        for trace in &traces {
+            for point in trace.text().unwrap().split(',') {
+                assert_eq!(point.split_whitespace().count(), channels, "{file}");
+            }
+        }
+        let groups = doc
+            .descendants()
+            .filter(|n| n.has_tag_name((ns, "traceGroup")))
+            .count();
+        assert_eq!(groups, 2);
+    }
+    // JSON: the strokes of the plotter SVG, as many samples as CSV rows, times increasing.
+    let json: serde_json::Value =
+        serde_json::from_slice(&std::fs::read(dir.join("ink.json")).unwrap()).unwrap();
+    assert_eq!(json["format"], "ductus-ink");
+    let variants = json["variants"].as_array().unwrap();
+    assert_eq!(variants.len(), 2);
+    let (svg_layers, _) = layers(&std::fs::read_to_string(dir.join("ink.svg")).unwrap());
+    let mut samples = 0;
+    for (variant, (_, paths)) in variants.iter().zip(&svg_layers) {
+        let strokes = variant["strokes"].as_array().unwrap();
+        assert_eq!(strokes.len(), *paths);
+        let mut last = -1.0;
+        for stroke in strokes {
+            for s in stroke["samples"].as_array().unwrap() {
+                let t = s["t"].as_f64().unwrap();
+                assert!(t > last, "time goes back: {t} after {last}");
+                last = t;
+                samples += 1;
+            }
+        }
+    }
+    let csv = std::fs::read_to_string(dir.join("ink.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    let down = rows.iter().filter(|r| r.contains(",down,")).count();
+    let up = rows.iter().filter(|r| r.contains(",up,")).count();
+    assert_eq!(down, samples);
+    assert_eq!(up, svg_layers.iter().map(|(_, n)| n).sum::<usize>());
+    fails(
+        &["hello", "-o", "x.svg", "--pressure"],
+        &dir,
+        "--pressure is a channel of timed ink",
+    );
+}
+
+/// Every SVG format parses with usvg and renders with resvg: ink where the plotter's ink is,
+/// in plausible amounts. Brush and nib files are filled outlines, one path per word.
+#[test]
+fn every_svg_format_parses_and_renders_where_the_writing_is() {
+    let dir = scratch("outputs-svg-formats");
+    let text = "Sphinx of black quartz";
+    let mut ink_of = Vec::new();
+    for format in ["plotter", "brush", "nib", "animated"] {
+        let file = format!("{format}.svg");
+        ok(
+            &[text, "-o", &file, "--format", format, "--guides"]
+                .into_iter()
+                .filter(|a| format != "animated" || *a != "--guides")
+                .collect::<Vec<_>>(),
+            &dir,
+        );
+        let svg = std::fs::read(dir.join(&file)).unwrap();
+        let tree = usvg::Tree::from_data(&svg, &usvg::Options::default())
+            .unwrap_or_else(|e| panic!("{file}: {e}"));
+        assert!(tree.root().has_children(), "{file}");
+        let gray = ductus_render::svg_to_gray(&svg, 150.0).unwrap();
+        let dark = gray.pixels.iter().filter(|&&p| p < 128).count();
+        ink_of.push((format, dark, gray));
+        if format == "brush" || format == "nib" {
+            let text = String::from_utf8(svg).unwrap();
+            let (layers, _) = layers(&text);
+            // Four words, each one filled path; nothing stroked in the writing's layer.
+            assert_eq!(layers[0].1, 4, "{file}: {layers:?}");
+            assert_eq!(text.matches("fill-rule=\"nonzero\"").count(), 4);
+        }
+    }
+    let plotter = &ink_of[0];
+    for (format, dark, gray) in &ink_of[1..] {
+        // The brush and nib are wider than the 0.35 mm pen in places and thinner in others:
+        // within a factor of three of its ink, and on the same places (the animation: exactly).
+        let ratio = *dark as f64 / plotter.1 as f64;
+        assert!((0.33..3.0).contains(&ratio), "{format}: {ratio}");
+        let near = |image: &ductus_render::GrayImage, x: u32, y: u32| {
+            (x.saturating_sub(3)..x + 4).any(|i| {
+                (y.saturating_sub(3)..y + 4).any(|j| image.get(i, j).is_some_and(|p| p < 128))
+            })
+        };
+        let (w, h) = (gray.width, gray.height);
+        let (mut inked, mut near_plotter) = (0usize, 0usize);
+        for y in 0..h {
+            for x in 0..w {
+                if gray.get(x, y).is_some_and(|p| p < 128) {
+                    inked += 1;
+                    near_plotter += usize::from(near(&plotter.2, x, y));
+                }
+            }
+        }
+        assert!(
+            near_plotter as f64 >= 0.97 * inked as f64,
+            "{format}: {near_plotter}/{inked}"
+        );
+    }
 }

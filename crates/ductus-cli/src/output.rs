@@ -14,6 +14,8 @@ use ductus_render::animate::{AnimatedSvgWriter, AnimationOptions};
 use ductus_render::brush::Brush;
 use ductus_render::ink;
 use ductus_render::svg::{Page, SvgOptions, SvgWriter};
+use ductus_render::timed::{InkOptions, Pressure};
+use ductus_render::{CsvInkWriter, InkmlWriter, JsonInkWriter};
 
 /// The Gaussians of the guide layer are drawn at this many standard deviations.
 pub(crate) const GUIDE_SDS: f64 = 1.0;
@@ -31,6 +33,14 @@ pub(crate) enum Format {
     /// Animated SVG: each stroke drawn at the speed of the pen, pausing at lifts (SMIL; plays
     /// in browsers, shows the finished writing elsewhere).
     Animated,
+    /// InkML (W3C): channels X, Y (mm) and T (ms), and F with --pressure; a trace group per
+    /// variant.
+    Inkml,
+    /// JSON ("ductus-ink"): every sample's time, position, velocity and acceleration.
+    Json,
+    /// CSV: a row per sample (variant, stroke, pen, t, x, y, vx, vy, ax, ay) and a pen-up row
+    /// after each stroke.
+    Csv,
     /// PNG pictures through resvg (--dpi); the variants of one file side by side in a
     /// contact sheet.
     Png,
@@ -42,6 +52,9 @@ impl Format {
         match self {
             Format::Plotter | Format::Brush | Format::Nib | Format::Animated => "svg",
             Format::Png => "png",
+            Format::Inkml => "inkml",
+            Format::Json => "json",
+            Format::Csv => "csv",
         }
     }
 
@@ -51,6 +64,9 @@ impl Format {
         Some(match ext.as_str() {
             "svg" => Format::Plotter,
             "png" => Format::Png,
+            "inkml" => Format::Inkml,
+            "json" => Format::Json,
+            "csv" => Format::Csv,
             _ => return None,
         })
     }
@@ -91,6 +107,8 @@ pub(crate) struct OutputOptions {
     pub(crate) brush: Option<Brush>,
     /// Playback of animations, and the pen lifts of every timed format.
     pub(crate) animation: AnimationOptions,
+    /// Pressure of the timed-ink formats, derived from speed, when asked for.
+    pub(crate) pressure: Option<Pressure>,
     /// Guides (baselines, x-height lines and the Gaussians), when asked for.
     pub(crate) guides: Option<GuideOptions>,
 }
@@ -116,6 +134,9 @@ pub(crate) struct Sink<W: Write> {
 enum Kind<W: Write> {
     Svg(SvgWriter<W>),
     Animated(AnimatedSvgWriter<W>),
+    Inkml(InkmlWriter<W>),
+    Json(JsonInkWriter<W>),
+    Csv(CsvInkWriter<W>),
     Png {
         svg: SvgWriter<Vec<u8>>,
         out: W,
@@ -162,7 +183,13 @@ impl<W: Write> Sink<W> {
         options: &OutputOptions,
         title: &str,
         description: &str,
+        text: &str,
     ) -> Result<Self> {
+        let ink = InkOptions {
+            lift: options.animation.lift,
+            pressure: options.pressure,
+            ..InkOptions::default()
+        };
         let variants = variants.max(1);
         let columns = match options.format {
             Format::Png => (variants as f64).sqrt().ceil() as u64,
@@ -190,6 +217,9 @@ impl<W: Write> Sink<W> {
                 Some(title),
                 Some(description),
             )?),
+            Format::Inkml => Kind::Inkml(InkmlWriter::new(out, &ink, Some(text))?),
+            Format::Json => Kind::Json(JsonInkWriter::new(out, &ink, Some(text))?),
+            Format::Csv => Kind::Csv(CsvInkWriter::new(out, &ink, Some(text))?),
             Format::Png => {
                 let rows = variants.div_ceil(columns);
                 let sheet = Page {
@@ -222,7 +252,7 @@ impl<W: Write> Sink<W> {
             });
         Ok(Sink {
             kind,
-            brush: options.brush.clone(),
+            brush: options.brush,
             guides,
             cells,
         })
@@ -236,6 +266,9 @@ impl<W: Write> Sink<W> {
             Kind::Svg(svg) => svg.begin_layer(label)?,
             Kind::Animated(svg) => svg.begin_layer(label)?,
             Kind::Png { svg, .. } => svg.begin_layer(label)?,
+            Kind::Inkml(ink) => ink.begin_variant(label)?,
+            Kind::Json(ink) => ink.begin_variant(label)?,
+            Kind::Csv(ink) => ink.begin_variant(label)?,
         }
         Ok(())
     }
@@ -271,13 +304,16 @@ impl<W: Write> Sink<W> {
             match &mut self.kind {
                 Kind::Svg(svg) => svg.fill(&contours)?,
                 Kind::Png { svg, .. } => svg.fill(&contours)?,
-                Kind::Animated(_) => bail!("an animation draws single lines, not brush outlines"),
+                _ => bail!("only SVG and PNG draw brush outlines"),
             }
             return Ok(());
         }
         match &mut self.kind {
             Kind::Svg(svg) => strokes.iter().try_for_each(|s| svg.stroke(&s.points))?,
             Kind::Animated(svg) => strokes.iter().try_for_each(|s| svg.stroke(&view(s)))?,
+            Kind::Inkml(ink) => strokes.iter().try_for_each(|s| ink.stroke(&view(s)))?,
+            Kind::Json(ink) => strokes.iter().try_for_each(|s| ink.stroke(&view(s)))?,
+            Kind::Csv(ink) => strokes.iter().try_for_each(|s| ink.stroke(&view(s)))?,
             Kind::Png { svg, .. } => {
                 let [dx, dy] = self.cells.offset();
                 let mut moved = Vec::new();
@@ -297,6 +333,9 @@ impl<W: Write> Sink<W> {
             Kind::Svg(svg) => svg.end_layer()?,
             Kind::Animated(svg) => svg.end_layer()?,
             Kind::Png { svg, .. } => svg.end_layer()?,
+            Kind::Inkml(ink) => ink.end_variant()?,
+            Kind::Json(ink) => ink.end_variant()?,
+            Kind::Csv(ink) => ink.end_variant()?,
         }
         if let Some(guides) = &mut self.guides {
             guides.line = None;
@@ -315,6 +354,9 @@ impl<W: Write> Sink<W> {
                 Ok(svg.finish()?)
             }
             Kind::Animated(svg) => Ok(svg.finish()?),
+            Kind::Inkml(ink) => Ok(ink.finish()?),
+            Kind::Json(ink) => Ok(ink.finish()?),
+            Kind::Csv(ink) => Ok(ink.finish()?),
             Kind::Png { svg, mut out, dpi } => {
                 let text = svg.finish()?;
                 let png = ductus_render::svg_to_png(&text, dpi)?;

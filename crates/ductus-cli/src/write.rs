@@ -25,6 +25,7 @@ use ductus_render::animate::AnimationOptions;
 use ductus_render::brush::{Brush, Nib, SpeedBrush};
 use ductus_render::ink::PenLift;
 use ductus_render::svg::{Page, SvgOptions};
+use ductus_render::timed::Pressure;
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::files::{Staged, read_limited, read_to_limit, write_stdout};
@@ -217,7 +218,8 @@ pub(crate) struct WriteArgs {
     /// Decimals of the coordinates, mm.
     #[arg(long, value_name = "N", default_value_t = 2, help_heading = "Output")]
     precision: usize,
-    /// What to write; by default the one -o's extension names (.png), else plotter SVG.
+    /// What to write; by default the one -o's extension names (.png, .inkml, .json, .csv),
+    /// else plotter SVG.
     #[arg(long, value_enum, help_heading = "Output")]
     format: Option<Format>,
     /// Resolution of PNG pictures, dots per inch.
@@ -241,6 +243,10 @@ pub(crate) struct WriteArgs {
     /// Angle of the broad nib's edge to the baseline, degrees (italic hands hold it at 30–45).
     #[arg(long, value_name = "DEG", default_value_t = Nib::default().angle, help_heading = "Output")]
     nib_angle: f64,
+    /// Derive pen pressure from speed for the timed-ink formats (InkML's F channel, the p of
+    /// JSON and CSV): 1 at rest, ½ at 12 mm/s, less when faster.
+    #[arg(long, help_heading = "Output")]
+    pressure: bool,
     /// Playback speed of --format animated: 1 is the pen's own time, 2 twice as fast.
     #[arg(long, value_name = "F", default_value_t = 1.0, help_heading = "Output")]
     speed: f64,
@@ -470,6 +476,13 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             .validate()
             .context("--brush-width, --nib-width or --nib-angle")?;
     }
+    if args.pressure && !matches!(format, Format::Inkml | Format::Json | Format::Csv) {
+        bail!(
+            "--pressure is a channel of timed ink: it applies to --format inkml, json and csv, \
+             not {}",
+            format.name()
+        );
+    }
     let animation = AnimationOptions {
         speed: args.speed,
         lift: PenLift {
@@ -566,6 +579,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             svg: svg_options,
             dpi: args.dpi,
             animation,
+            pressure: args.pressure.then(Pressure::default),
             brush,
             guides: args.guides.then(|| GuideOptions {
                 block: measure.block(writer.layout()),
@@ -872,6 +886,7 @@ impl Job<'_> {
             &self.output,
             &self.title,
             &self.description,
+            self.text,
         )
         .with_context(|| format!("{shown}: cannot write"))
     }
