@@ -26,14 +26,14 @@ const PROSE: &str = "the quick brown fox jumps over the lazy dog while a wizard 
     mixes seven bottles of strong jam and every zebra gives a polite wave to the moving \
     crowd of happy children who sing along ";
 
-/// The strokes of the first page of `text` on a `page` with 10 mm margins, or of its first
-/// line when `first_line` is set.
-fn written(set: &GlyphSet, text: &str, page: Page, first_line: bool) -> Vec<InkStroke> {
+/// The strokes of the first page of `text` on a `page` with 10 mm margins, or of all of it on
+/// one line when `one_line` is set.
+fn written(set: &GlyphSet, text: &str, page: Page, one_line: bool) -> Vec<InkStroke> {
     let margin = 10.0;
     let layout = Layout::new(
         set,
         LayoutOptions {
-            width: Some(page.width - 2.0 * margin),
+            width: (!one_line).then_some(page.width - 2.0 * margin),
             ..LayoutOptions::default()
         },
     )
@@ -41,7 +41,7 @@ fn written(set: &GlyphSet, text: &str, page: Page, first_line: bool) -> Vec<InkS
     let per_page = Extent::lines_per_page(&layout, page.height - 2.0 * margin);
     let block = page.width - 2.0 * margin;
     let slots: Vec<_> = place(&layout, text, margin, margin, block, Some(per_page))
-        .take_while(|s| s.page == 0 && (!first_line || s.line == 0))
+        .take_while(|s| s.page == 0)
         .collect();
     let writer = Writer::new(layout.clone(), WriteOptions::default()).unwrap();
     let mut words = writer.write_block(&slots, 0..1).unwrap();
@@ -68,7 +68,7 @@ fn svg(strokes: &[InkStroke], page: Page) -> Vec<u8> {
 fn render(c: &mut Criterion) {
     let set = scripts();
     let line_text: String = PROSE.chars().take(60).collect();
-    let line = written(&set, &line_text, Page::A4, true);
+    let line = written(&set, &line_text, Page::A3, true);
     let a5 = Page {
         width: 148.0,
         height: 210.0,

@@ -30,6 +30,9 @@ pub fn simplify(points: &[[f64; 2]], tolerance: f64) -> Vec<[f64; 2]> {
 #[derive(Debug, Default)]
 pub(crate) struct Scratch {
     stack: Vec<(usize, usize)>,
+    /// The points' x and y apart, so that distances are computed several at a time.
+    xs: Vec<f64>,
+    ys: Vec<f64>,
     /// The indices kept by the last call, increasing.
     pub(crate) kept: Vec<usize>,
 }
@@ -45,11 +48,15 @@ pub(crate) fn kept_indices(points: &[[f64; 2]], tolerance: f64, scratch: &mut Sc
         return;
     }
     let tolerance2 = tolerance * tolerance;
+    scratch.xs.clear();
+    scratch.ys.clear();
+    scratch.xs.extend(points.iter().map(|p| p[0]));
+    scratch.ys.extend(points.iter().map(|p| p[1]));
     scratch.stack.push((0, n - 1));
     // Depth-first, left range before right: ranges are finished in order of their start, so the
     // kept indices come out sorted.
     while let Some((a, b)) = scratch.stack.pop() {
-        match farthest(&points[a..=b]) {
+        match farthest(&scratch.xs[a..=b], &scratch.ys[a..=b]) {
             Some((m, d2)) if d2 >= tolerance2 => {
                 scratch.stack.push((a + m, b));
                 scratch.stack.push((a, a + m));
@@ -60,27 +67,56 @@ pub(crate) fn kept_indices(points: &[[f64; 2]], tolerance: f64, scratch: &mut Sc
     scratch.kept.push(n - 1);
 }
 
-/// The interior point of `points` farthest from the segment joining its ends, and its squared
-/// distance to it (to the first point when the ends coincide); `None` without interior points
-/// or when every distance is NaN.
-fn farthest(points: &[[f64; 2]]) -> Option<(usize, f64)> {
-    let (&a, &b) = (points.first()?, points.last()?);
-    let (dx, dy) = (b[0] - a[0], b[1] - a[1]);
+/// The interior point of the polyline (`xs`, `ys`) farthest from the segment joining its ends,
+/// and its squared distance to it (to the first point when the ends coincide); `None` without
+/// interior points or when every distance is NaN. The first such point when several are
+/// equally far.
+///
+/// One pass in four independent lanes over coordinates stored apart, which the compiler turns
+/// into vector arithmetic: the simplification is most of a plotter file's writing time.
+fn farthest(xs: &[f64], ys: &[f64]) -> Option<(usize, f64)> {
+    let n = xs.len().min(ys.len());
+    let inner = 1..n.checked_sub(1)?;
+    let (ax, ay) = (*xs.first()?, *ys.first()?);
+    let (dx, dy) = (xs[n - 1] - ax, ys[n - 1] - ay);
     let len2 = dx * dx + dy * dy;
     // One division per range, not per point.
     let inverse = if len2 > 0.0 { 1.0 / len2 } else { 0.0 };
-    let mut far = None;
-    let mut best = -1.0;
-    for (i, p) in points.iter().enumerate().take(points.len() - 1).skip(1) {
-        let (px, py) = (p[0] - a[0], p[1] - a[1]);
+    let distance2 = |x: f64, y: f64| {
+        let (px, py) = (x - ax, y - ay);
         // The projection onto the segment, as a fraction of it, clamped to its ends.
         let t = ((px * dx + py * dy) * inverse).clamp(0.0, 1.0);
         let (ex, ey) = (px - t * dx, py - t * dy);
-        let d2 = ex * ex + ey * ey;
-        if d2 > best {
-            best = d2;
-            far = Some(i);
+        ex * ex + ey * ey
+    };
+    let (xs, ys) = (&xs[inner.clone()], &ys[inner]);
+    // `if d > m` keeps the lane's value when `d` is NaN, as a single running maximum would;
+    // each lane keeps the first index of its maximum.
+    const LANES: usize = 4;
+    let (mut lanes, mut at) = ([-1.0f64; LANES], [0usize; LANES]);
+    let whole = xs.len() / LANES * LANES;
+    for base in (0..whole).step_by(LANES) {
+        let (x, y) = (&xs[base..base + LANES], &ys[base..base + LANES]);
+        for k in 0..LANES {
+            let d = distance2(x[k], y[k]);
+            let better = d > lanes[k];
+            lanes[k] = if better { d } else { lanes[k] };
+            at[k] = if better { base + k } else { at[k] };
         }
     }
-    far.map(|i| (i, best))
+    for (k, i) in (whole..xs.len()).enumerate() {
+        let d = distance2(xs[i], ys[i]);
+        if d > lanes[k] {
+            lanes[k] = d;
+            at[k] = i;
+        }
+    }
+    // The largest lane, the first point on ties.
+    let mut best: Option<(usize, f64)> = None;
+    for (&d, &i) in lanes.iter().zip(&at) {
+        if d >= 0.0 && best.is_none_or(|(j, m)| d > m || (d == m && i < j)) {
+            best = Some((i, d));
+        }
+    }
+    best.map(|(i, d)| (i + 1, d))
 }
