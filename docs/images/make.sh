@@ -27,3 +27,16 @@ $ductus write "Letters are joined into words by the optimal control itself: the 
 # Filled fonts, traced to their centerlines and fitted on the fly.
 $ductus write "Sphinx of black quartz, judge my vow." -g tests/fonts/outline/Allura-Regular.ttf -o $out/allura-write.svg
 $ductus write "Sphinx of black quartz, judge my vow." -g tests/fonts/outline/DejaVuSans.ttf -o $out/dejavu-write.svg
+
+# The gallery (docs/gallery.md): one sentence in every look the renderers have, the guides, a
+# figure like the paper's, an animation and a contact sheet.
+line="The quick brown fox jumps over the lazy dog."
+$ductus write "$line" -o $out/gallery-plotter.svg
+$ductus write "$line" --format brush -o $out/gallery-brush.svg
+$ductus write "$line" --format nib -o $out/gallery-nib.svg
+$ductus write "$line" --format nib -g readability -o $out/gallery-nib-print.svg
+$ductus write "minimum" --size 12 --guides --stroke-width 0.5 -o $out/gallery-guides.svg
+$ductus write "hello world" --format animated --speed 3 -o $out/gallery-animated.svg
+$ductus write "handwriting" -k 6 --dpi 100 -o $out/gallery-sheet.png
+$ductus figure readability --text N -k 10 -o $out/figure-n.svg
+$ductus figure --text hello -k 8 --seed 2 -o $out/figure-hello.svg
