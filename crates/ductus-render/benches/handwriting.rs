@@ -2,6 +2,7 @@
 //! (the writing itself is set up once, outside the timings):
 //!
 //! - `plotter SVG, 60-character line`: strokes → SVG bytes (the target: ≤ 0.2 ms);
+//! - `animated SVG, 60-character line`: the same line, each stroke animated;
 //! - `PNG 150 dpi, A5 page`: a full A5 page of writing, SVG → PNG through resvg, and the SVG
 //!   writing before it (the target: ≤ 50 ms).
 #![allow(missing_docs, reason = "criterion emits undocumented functions")]
@@ -12,7 +13,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use ductus_plan::{
     Extent, GlyphSet, InkStroke, Layout, LayoutOptions, WriteOptions, Writer, place,
 };
-use ductus_render::{Page, SvgOptions, SvgWriter, svg_to_png};
+use ductus_render::ink::Stroke;
+use ductus_render::{AnimatedSvgWriter, AnimationOptions, Page, SvgOptions, SvgWriter, svg_to_png};
 
 fn scripts() -> GlyphSet {
     let path = concat!(
@@ -86,6 +88,31 @@ fn render(c: &mut Criterion) {
     let mut group = c.benchmark_group("render");
     group.bench_function("plotter SVG, 60-character line", |b| {
         b.iter(|| svg(black_box(&line), Page::A4))
+    });
+    group.bench_function("animated SVG, 60-character line", |b| {
+        b.iter(|| {
+            let options = AnimationOptions::default();
+            let mut svg = AnimatedSvgWriter::new(
+                Vec::with_capacity(1 << 17),
+                Page::A3,
+                &SvgOptions::default(),
+                &options,
+                Some("bench"),
+                None,
+            )
+            .unwrap();
+            svg.begin_layer("variant 1").unwrap();
+            for s in black_box(&line) {
+                let view = Stroke {
+                    points: &s.points,
+                    velocities: &s.velocities,
+                    accelerations: &s.accelerations,
+                    dt: s.dt,
+                };
+                svg.stroke(&view).unwrap();
+            }
+            svg.finish().unwrap()
+        })
     });
     let page_svg = svg(&page, a5);
     group.bench_function("PNG 150 dpi, A5 page (SVG to PNG)", |b| {
