@@ -54,6 +54,8 @@ use i_overlay::core::overlay::{Overlay, ShapeType};
 use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::i_float::int::point::IntPoint;
 
+use std::f64::consts::{PI, TAU};
+
 use crate::ink::Stroke;
 use crate::svg::{MAX_COORDINATE, MAX_STROKE_WIDTH};
 use crate::{Error, Result};
@@ -95,6 +97,10 @@ pub const MAX_ARC_SEGMENTS: usize = 256;
 
 /// Fewest sides of a disc: 8, so that a tiny dot still reads as round.
 const MIN_ARC_SEGMENTS: usize = 8;
+
+/// Largest turn that may be mitred: 90°, beyond which a mitre is more than √2 times the half
+/// width long (and a round join is due anyway at any tolerance below 41 % of the half width).
+const MAX_MITRE_TURN: f64 = PI / 2.0;
 
 /// Grid steps per millimetre.
 const SCALE: f64 = 1.0 / GRID;
@@ -401,6 +407,9 @@ struct Pieces {
     /// The simplified centerline and its half widths.
     line: Vec<[f64; 2]>,
     half: Vec<f64>,
+    /// The unit normals of a run's segments and the mitres at its vertices.
+    normals: Vec<[f64; 2]>,
+    mitres: Vec<[Option<[f64; 2]>; 2]>,
 }
 
 impl Pieces {
@@ -490,111 +499,190 @@ impl Pieces {
         self.push(polygon);
     }
 
-    /// The round-pen sweep of `self.line` with half widths `self.half` (at least two distinct
-    /// points): ribbons cut where they would fold, discs at the cuts and the ends.
+    /// The round-pen sweep of `self.line` with half widths `self.half`: one closed polygon per
+    /// run of segments (see [`Pieces::run`]), cut only at *steep* segments, whose width grows
+    /// by at least their length: there the narrow end's disc lies inside the wide end's, the
+    /// segment's sweep is that disc, and it is added as one.
     fn ribbon(&mut self) {
-        let (line, half) = (&self.line, &self.half);
-        let n = line.len();
+        let n = self.line.len();
+        if n == 1 {
+            self.disc(self.line[0], self.half[0]);
+        }
         if n < 2 {
             return;
         }
-        let normals: Vec<[f64; 2]> = line
-            .windows(2)
-            .map(|w| {
-                let d = sub(w[1], w[0]);
-                let l = d[0].hypot(d[1]);
-                [d[1] / l, -d[0] / l]
-            })
-            .collect();
-        // Mitre at vertex i, between segments i − 1 and i, when the join is kept.
-        let mitre = |i: usize| -> Option<[f64; 2]> {
-            let (a, b) = (normals[i - 1], normals[i]);
-            let cos = a[0] * b[0] + a[1] * b[1];
-            if cos <= 0.0 {
-                return None;
+        let mut start = 0;
+        for i in 0..n - 1 {
+            let (h0, h1) = (self.half[i], self.half[i + 1]);
+            let d = sub(self.line[i + 1], self.line[i]);
+            if (h1 - h0).abs() >= d[0].hypot(d[1]) {
+                self.run(start, i);
+                let wide = if h1 > h0 { i + 1 } else { i };
+                self.disc(self.line[wide], self.half[wide]);
+                start = i + 1;
             }
-            let cos_half = ((1.0 + cos) / 2.0).sqrt();
-            if half[i] * (1.0 / cos_half - 1.0) > self.tolerance {
-                return None;
+        }
+        self.run(start, n - 1);
+    }
+
+    /// The closed outline of the sweep along `self.line[start..=end]`: the left offset forward,
+    /// the end cap, the right offset backward, the start cap. It is the sum of positive pieces:
+    /// each segment's trapezoid (the centerline ± the half widths along its normal), and at
+    /// each vertex a fan on the outer side of the turn (a round join); on the inner side the
+    /// outline runs through the centerline vertex (a pivot), which the neighbouring trapezoids
+    /// cancel however tight the turn. Its winding number counts the pieces covering a point.
+    fn run(&mut self, start: usize, end: usize) {
+        if start == end {
+            self.disc(self.line[start], self.half[start]);
+            return;
+        }
+        let (line, half) = (&self.line, &self.half);
+        self.normals.clear();
+        self.normals.extend(line[start..=end].windows(2).map(|w| {
+            let d = sub(w[1], w[0]);
+            let l = d[0].hypot(d[1]);
+            [d[1] / l, -d[0] / l]
+        }));
+        let normals = &self.normals;
+        let normal = |k: usize| normals[k - start];
+        // The turn at vertex k, from segment k − 1 to k, in (−π, π]: positive turns have
+        // their outer side on the left (+ normal) offset.
+        let turn = |k: usize| {
+            let (a, b) = (normal(k - 1), normal(k));
+            (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1])
+        };
+        // Joins are mitred where the mitre is sound: on the outer side of a turn where it
+        // strays at most the tolerance from the round join, on the inner side (the meeting
+        // point of the two offsets) wherever both segments' quadrilaterals stay convex.
+        let tolerance = self.tolerance;
+        self.mitres.clear();
+        self.mitres.extend((start..=end).map(|k| {
+            if k == start || k == end {
+                return [None; 2];
             }
-            let m = add(a, b);
-            let scale = half[i] / (m[0].hypot(m[1]) * cos_half);
-            Some([m[0] * scale, m[1] * scale])
+            let phi = turn(k);
+            let cos_half = (phi / 2.0).cos();
+            if phi.abs() >= MAX_MITRE_TURN {
+                return [None; 2];
+            }
+            let m = add(normal(k - 1), normal(k));
+            let scale = half[k] / (m[0].hypot(m[1]) * cos_half);
+            let (left, right) = (Some([m[0] * scale, m[1] * scale]), Some([-m[0] * scale, -m[1] * scale]));
+            let round = half[k] * (1.0 / cos_half - 1.0) > tolerance;
+            match (round, phi > 0.0) {
+                (false, _) => [left, right],
+                (true, true) => [None, right],
+                (true, false) => [left, None],
+            }
+        }));
+        let mitres = &mut self.mitres;
+        // The offsets of segment k: left at its start and end, right at its start and end.
+        let ends = |mitres: &[[Option<[f64; 2]>; 2]], k: usize| {
+            let n = normal(k);
+            let (a, b) = ([n[0] * half[k], n[1] * half[k]], [n[0] * half[k + 1], n[1] * half[k + 1]]);
+            let (s, e) = (mitres[k - start], mitres[k + 1 - start]);
+            [
+                s[0].unwrap_or(a),
+                e[0].unwrap_or(b),
+                e[1].unwrap_or([-b[0], -b[1]]),
+                s[1].unwrap_or([-a[0], -a[1]]),
+            ]
         };
-        let mut offsets: Vec<Option<[f64; 2]>> = (0..n)
-            .map(|i| if i == 0 || i == n - 1 { None } else { mitre(i) })
-            .collect();
-        // The offsets of segment i at its start and end.
-        let ends = |offsets: &[Option<[f64; 2]>], i: usize| {
-            let n = normals[i];
-            let start = offsets[i].unwrap_or([n[0] * half[i], n[1] * half[i]]);
-            let end = offsets[i + 1].unwrap_or([n[0] * half[i + 1], n[1] * half[i + 1]]);
-            (start, end)
-        };
-        // Cut around every segment whose quadrilateral is not convex and positive; each cut
-        // only replaces a mitre by a perpendicular end, so this ends within n passes.
+        // Each pass only removes mitres (the inner ones first), so this ends.
         loop {
             let mut changed = false;
-            for i in 0..n - 1 {
-                let (s, e) = ends(&offsets, i);
+            for k in start..end {
+                let o = ends(mitres, k);
                 let quad = [
-                    add(line[i], s),
-                    add(line[i + 1], e),
-                    sub(line[i + 1], e),
-                    sub(line[i], s),
+                    grid(add(line[k], o[0])),
+                    grid(add(line[k + 1], o[1])),
+                    grid(add(line[k + 1], o[2])),
+                    grid(add(line[k], o[3])),
                 ];
-                if !convex(&quad) {
-                    for k in [i, i + 1] {
-                        changed |= offsets[k].take().is_some();
+                if convex(&quad) {
+                    continue;
+                }
+                let mut inner = false;
+                for j in [k, k + 1] {
+                    if j > start && j < end {
+                        let side = usize::from(turn(j) > 0.0);
+                        inner |= mitres[j - start][side].take().is_some();
                     }
                 }
+                if !inner {
+                    for j in [k, k + 1] {
+                        for side in 0..2 {
+                            changed |= mitres[j - start][side].take().is_some();
+                        }
+                    }
+                }
+                changed |= inner;
             }
             if !changed {
                 break;
             }
         }
-        let mut polygons = Vec::new();
-        let mut start = 0;
-        for j in 1..n {
-            if offsets[j].is_some() {
+        let mitres = &self.mitres;
+        let mitre = |k: usize, side: usize| mitres[k - start][side];
+        let at = |k: usize, n: [f64; 2], sign: f64| {
+            let h = half[k] * sign;
+            grid([line[k][0] + h * n[0], line[k][1] + h * n[1]])
+        };
+        let mut polygon = Vec::with_capacity(4 * (end - start + 1) + 2 * MIN_ARC_SEGMENTS);
+        // Left offset, forward.
+        polygon.push(at(start, normal(start), 1.0));
+        for k in start + 1..end {
+            if let Some(m) = mitre(k, 0) {
+                polygon.push(grid(add(line[k], m)));
                 continue;
             }
-            let mut polygon = Vec::with_capacity(2 * (j - start + 1));
-            let offset = |k: usize| -> [f64; 2] {
-                match offsets[k] {
-                    Some(o) => o,
-                    None => {
-                        let n = if k == start {
-                            normals[k]
-                        } else {
-                            normals[k - 1]
-                        };
-                        [n[0] * half[k], n[1] * half[k]]
-                    }
-                }
-            };
-            polygon.extend((start..=j).map(|k| grid(add(line[k], offset(k)))));
-            polygon.extend((start..=j).rev().map(|k| grid(sub(line[k], offset(k)))));
-            polygons.push(polygon);
-            start = j;
+            let (before, after) = (normal(k - 1), normal(k));
+            polygon.push(at(k, before, 1.0));
+            let phi = turn(k);
+            if phi > 0.0 {
+                fan(&mut polygon, line[k], half[k], before, phi, tolerance);
+            } else {
+                polygon.push(grid(line[k]));
+                polygon.push(at(k, after, 1.0));
+            }
         }
-        let discs: Vec<([f64; 2], f64)> = (0..n)
-            .filter(|&i| offsets[i].is_none())
-            .map(|i| (line[i], half[i]))
-            .collect();
-        for polygon in polygons {
-            self.push(polygon);
+        let last = normal(end - 1);
+        polygon.push(at(end, last, 1.0));
+        // End cap: half a turn about the last point, from the left side to the right.
+        fan(&mut polygon, line[end], half[end], last, PI, tolerance);
+        // Right offset, backward.
+        for k in (start + 1..end).rev() {
+            if let Some(m) = mitre(k, 1) {
+                polygon.push(grid(add(line[k], m)));
+                continue;
+            }
+            let (before, after) = (normal(k - 1), normal(k));
+            polygon.push(at(k, after, -1.0));
+            let phi = turn(k);
+            if phi > 0.0 {
+                polygon.push(grid(line[k]));
+                polygon.push(at(k, before, -1.0));
+            } else {
+                let from = [-after[0], -after[1]];
+                fan(&mut polygon, line[k], half[k], from, -phi, tolerance);
+            }
         }
-        for (centre, radius) in discs {
-            self.disc(centre, radius);
+        let first = normal(start);
+        polygon.push(at(start, first, -1.0));
+        // Start cap, back to the first point (not repeated).
+        let from = [-first[0], -first[1]];
+        fan(&mut polygon, line[start], half[start], from, PI, tolerance);
+        if polygon.first() == polygon.last() {
+            polygon.pop();
         }
+        self.push(polygon);
     }
 
     /// A polygon of the disc's area: vertices slightly outside the circle, sides inside.
     fn disc(&mut self, centre: [f64; 2], radius: f64) {
         let sides = arc_segments(radius, self.tolerance);
-        let step = std::f64::consts::TAU / sides as f64;
-        let radius = radius * (std::f64::consts::TAU / (sides as f64 * step.sin())).sqrt();
+        let step = TAU / sides as f64;
+        let radius = radius * (TAU / (sides as f64 * step.sin())).sqrt();
         let polygon = (0..sides)
             .map(|k| {
                 let (sin, cos) = (step * k as f64).sin_cos();
@@ -664,18 +752,66 @@ fn arc_segments(radius: f64, tolerance: f64) -> usize {
         return MIN_ARC_SEGMENTS;
     }
     let angle = 2.0 * (1.0 - tolerance / radius).acos();
-    let sides = (std::f64::consts::TAU / angle).ceil();
+    let sides = (TAU / angle).ceil();
     // A float in a known range: at least 1, capped before the conversion.
     (sides.min(MAX_ARC_SEGMENTS as f64) as usize).max(MIN_ARC_SEGMENTS)
 }
 
-/// Whether the quadrilateral turns left (positively) at every corner.
-fn convex(quad: &[[f64; 2]; 4]) -> bool {
-    (0..4).all(|k| {
-        let (a, b, c) = (quad[k], quad[(k + 1) % 4], quad[(k + 2) % 4]);
-        let (u, v) = (sub(b, a), sub(c, b));
-        u[0] * v[1] - u[1] * v[0] > 0.0
-    })
+/// Continues `polygon`, whose last point is `centre + radius · from` (`from` a unit vector),
+/// along the arc of `angle` (0 to π) about `centre`, turning positively: the fan from the
+/// centre is a round join or cap. The end lies on the circle; the points between lie just
+/// outside it, as far as the sides between them lie inside, so the area is nearly the
+/// sector's. A point that would make a fan triangle degenerate on the grid is left out (the end
+/// too, when the arc is shorter than the grid resolves), so every triangle stays positive.
+fn fan(
+    polygon: &mut Vec<IntPoint<i32>>,
+    centre: [f64; 2],
+    radius: f64,
+    from: [f64; 2],
+    angle: f64,
+    tolerance: f64,
+) {
+    let Some(&first) = polygon.last() else {
+        return;
+    };
+    let start = polygon.len();
+    let c = grid(centre);
+    let step = TAU / arc_segments(radius, tolerance) as f64;
+    // A float in a known range (0 to π over a positive step), capped before the conversion.
+    let sides = ((angle / step).ceil().clamp(1.0, MAX_ARC_SEGMENTS as f64) as usize).max(1);
+    let alpha = angle / sides as f64;
+    let outside = radius * 2.0 / (1.0 + (alpha / 2.0).cos());
+    let point = |r: f64, j: usize| {
+        let (sin, cos) = (alpha * j as f64).sin_cos();
+        let u = [from[0] * cos - from[1] * sin, from[0] * sin + from[1] * cos];
+        grid([centre[0] + r * u[0], centre[1] + r * u[1]])
+    };
+    for j in 1..sides {
+        let q = point(outside, j);
+        if turns_left(c, *polygon.last().unwrap_or(&first), q) {
+            polygon.push(q);
+        }
+    }
+    let q = point(radius, sides);
+    while polygon.len() > start && !turns_left(c, polygon[polygon.len() - 1], q) {
+        polygon.pop();
+    }
+    if turns_left(c, *polygon.last().unwrap_or(&first), q) {
+        polygon.push(q);
+    }
+}
+
+/// Whether the quadrilateral turns left (positively) at every corner, on the grid.
+fn convex(quad: &[IntPoint<i32>; 4]) -> bool {
+    (0..4).all(|k| turns_left(quad[k], quad[(k + 1) % 4], quad[(k + 2) % 4]))
+}
+
+/// Whether the triangle `c`, `a`, `b` is positively oriented on the grid (exact in `i64`).
+fn turns_left(c: IntPoint<i32>, a: IntPoint<i32>, b: IntPoint<i32>) -> bool {
+    let (cx, cy) = (i64::from(c.x), i64::from(c.y));
+    let (ax, ay) = (i64::from(a.x) - cx, i64::from(a.y) - cy);
+    let (bx, by) = (i64::from(b.x) - cx, i64::from(b.y) - cy);
+    ax * by - ay * bx > 0
 }
 
 fn add(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {

@@ -598,3 +598,47 @@ fn real_handwriting_gives_clean_outlines() {
         );
     }
 }
+
+#[test]
+#[ignore]
+fn stats() {
+    let words = handwriting();
+    for brush in [Brush::Speed(SpeedBrush::default()), Brush::Nib(Nib::default())] {
+        let (mut inp, mut out, mut polys, mut verts) = (0, 0, 0, 0);
+        let mut tu = std::time::Duration::ZERO;
+        let mut ta = std::time::Duration::ZERO;
+        let t = std::time::Instant::now();
+        for word in &words {
+            let group = strokes(word);
+            let mut pieces = Pieces { tolerance: DEFAULT_TOLERANCE, ..Pieces::default() };
+            for s in &group {
+                match &brush {
+                    Brush::Speed(b) => pieces.speed_stroke(s, b),
+                    Brush::Nib(n) => pieces.nib_stroke(s, n),
+                }
+                verts += pieces.line.len();
+            }
+            inp += pieces.overlay_points;
+            polys += pieces.polygons.len();
+            let pieces2 = Pieces { polygons: pieces.polygons.clone(), overlay_points: pieces.overlay_points, ..Pieces::default() };
+            let tt = std::time::Instant::now();
+            let u = pieces.union();
+            out += u.iter().map(|c| c.len()).sum::<usize>();
+            tu += tt.elapsed();
+            for (name, solver) in [("list", i_overlay::core::solver::Solver::LIST), ("tree abs", i_overlay::core::solver::Solver::with_strategy_and_precision(i_overlay::core::solver::Strategy::Tree, i_overlay::core::solver::Precision::ABSOLUTE)), ("list abs", i_overlay::core::solver::Solver::with_strategy_and_precision(i_overlay::core::solver::Strategy::List, i_overlay::core::solver::Precision::ABSOLUTE)), ("frag", i_overlay::core::solver::Solver::FRAG)] {
+                let tt = std::time::Instant::now();
+                let mut overlay = Overlay::<i32>::new_custom(pieces2.overlay_points, Default::default(), solver);
+                for polygon in &pieces2.polygons { overlay.add_contour(polygon, ShapeType::Subject); }
+                let r = overlay.overlay(OverlayRule::Subject, FillRule::Positive);
+                eprintln!("  {name}: {:?} {}", tt.elapsed(), r.iter().flatten().map(|c| c.len()).sum::<usize>());
+            }
+            let mut again = Pieces::default();
+            for c in &u { again.push(c.iter().map(|&p| grid(p)).collect()); }
+            let tt = std::time::Instant::now();
+            let _ = again.union();
+            ta += tt.elapsed();
+        }
+        let samples: usize = words.iter().flatten().map(|s| s.points.len()).sum();
+        eprintln!("{brush:?}: {samples} samples {verts} verts {polys} polygons, {inp} points in, {out} out, {:?} union {tu:?} clean again {ta:?}", t.elapsed());
+    }
+}
