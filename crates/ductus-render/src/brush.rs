@@ -50,7 +50,8 @@
 //! `nonzero` fill rule (or `evenodd`: no contour overlaps another) the holes stay empty.
 
 use i_overlay::core::fill_rule::FillRule;
-use i_overlay::core::overlay::{Overlay, ShapeType};
+use i_overlay::core::overlay::{IntOverlayOptions, Overlay, ShapeType};
+use i_overlay::core::solver::Solver;
 use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::i_float::int::point::IntPoint;
 
@@ -101,6 +102,22 @@ const MIN_ARC_SEGMENTS: usize = 8;
 /// Largest turn that may be mitred: 90°, beyond which a mitre is more than √2 times the half
 /// width long (and a round join is due anyway at any tolerance below 41 % of the half width).
 const MAX_MITRE_TURN: f64 = PI / 2.0;
+
+/// The centerline's simplification distance, in tolerances: 2/√5 ≈ 0.89. The speed brush
+/// simplifies in (x, y, width): a distance d there moves a width by at most d and an edge
+/// p ± h·n (h half the width) by at most |Δp| + |Δh| ≤ √(1 + ¼)·d, so at d = 2/√5 of the
+/// tolerance the edges stay within the tolerance and the widths within 0.9 of it. The nib
+/// simplifies in (x, y): its exact sweep moves by at most |Δp|.
+const SIMPLIFY: f64 = 0.894_427_190_999_916;
+
+/// Most samples one simplified segment spans: 32, so the greedy simplification stays linear
+/// (at most 32² distance checks per kept point) while a long straight run costs only a vertex
+/// every 32 samples.
+const MAX_RUN: usize = 32;
+
+/// Most edges for i_overlay's list solver: 10 000, below which its documentation finds it
+/// faster than the tree solver (the words of a line have 1 000–4 000).
+const MAX_LIST_EDGES: usize = 10_000;
 
 /// Grid steps per millimetre.
 const SCALE: f64 = 1.0 / GRID;
@@ -403,7 +420,6 @@ struct Pieces {
     /// (x, y, half width) of the stroke being outlined.
     samples: Vec<[f64; 3]>,
     kept: Vec<usize>,
-    stack: Vec<(usize, usize)>,
     /// The simplified centerline and its half widths.
     line: Vec<[f64; 2]>,
     half: Vec<f64>,
@@ -434,20 +450,15 @@ impl Pieces {
                 let x = (along.min(total - along) / brush.taper).clamp(0.0, 1.0);
                 width = brush.thin + (width - brush.thin) * x * x * (3.0 - 2.0 * x);
             }
-            self.samples.push([p[0], p[1], width / 2.0]);
+            self.samples.push([p[0], p[1], width]);
         }
-        // The edges p ± h·n stray at most |Δp| + |Δh| ≤ √2 times the distance in (x, y, h).
-        simplify3(
-            &self.samples,
-            self.tolerance / 2.0,
-            &mut self.kept,
-            &mut self.stack,
-        );
+        // Simplified in (x, y, width) within SIMPLIFY · tolerance: see [`SIMPLIFY`].
+        simplify3(&self.samples, self.tolerance * SIMPLIFY, &mut self.kept);
         self.line.clear();
         self.half.clear();
         for &i in &self.kept {
-            let [x, y, h] = self.samples[i];
-            push_distinct(&mut self.line, &mut self.half, [x, y], h);
+            let [x, y, w] = self.samples[i];
+            push_distinct(&mut self.line, &mut self.half, [x, y], w / 2.0);
         }
         self.ribbon();
     }
@@ -458,11 +469,13 @@ impl Pieces {
             self.disc(centre, nib.width / 2.0);
             return;
         }
-        let simple = crate::svg::simplify(points, self.tolerance / 2.0);
+        self.samples.clear();
+        self.samples.extend(points.iter().map(|p| [p[0], p[1], 0.0]));
+        simplify3(&self.samples, self.tolerance * SIMPLIFY, &mut self.kept);
         self.line.clear();
         self.half.clear();
-        for p in simple {
-            push_distinct(&mut self.line, &mut self.half, p, nib.hairline / 2.0);
+        for &i in &self.kept {
+            push_distinct(&mut self.line, &mut self.half, points[i], nib.hairline / 2.0);
         }
         // The nib's edge, swept: one ribbon per run of segments it crosses from the same side.
         let [ex, ey] = nib.edge();
@@ -702,7 +715,15 @@ impl Pieces {
         if self.polygons.is_empty() {
             return Vec::new();
         }
-        let mut overlay = Overlay::<i32>::new(self.overlay_points);
+        // i_overlay's list solver beats its tree below about 10 000 edges (its documentation;
+        // measured here too), and a word of handwriting has a few thousand.
+        let solver = if self.overlay_points <= MAX_LIST_EDGES {
+            Solver::LIST
+        } else {
+            Solver::AUTO
+        };
+        let mut overlay =
+            Overlay::<i32>::new_custom(self.overlay_points, IntOverlayOptions::default(), solver);
         for polygon in &self.polygons {
             overlay.add_contour(polygon, ShapeType::Subject);
         }
@@ -831,44 +852,38 @@ fn grid(p: [f64; 2]) -> IntPoint<i32> {
     )
 }
 
-/// Ramer–Douglas–Peucker in (x, y, half width): fills `kept` with the indices kept at
-/// `tolerance`, increasing, first and last always kept.
-fn simplify3(
-    points: &[[f64; 3]],
-    tolerance: f64,
-    kept: &mut Vec<usize>,
-    stack: &mut Vec<(usize, usize)>,
-) {
+/// Greedy simplification in (x, y, half width): fills `kept` with the indices kept at
+/// `tolerance`, increasing, first and last always kept. From each kept point the next is the
+/// farthest (up to [`MAX_RUN`] samples on) whose chord passes within `tolerance` of every
+/// sample between — the bound of Ramer–Douglas–Peucker, in linear time.
+fn simplify3(points: &[[f64; 3]], tolerance: f64, kept: &mut Vec<usize>) {
     kept.clear();
-    stack.clear();
     let n = points.len();
-    if n <= 2 {
-        kept.extend(0..n);
+    if n == 0 {
         return;
     }
     let tolerance2 = tolerance * tolerance;
-    stack.push((0, n - 1));
-    while let Some((a, b)) = stack.pop() {
-        let (pa, pb) = (points[a], points[b]);
-        let d = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
-        let len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        let inverse = if len2 > 0.0 { 1.0 / len2 } else { 0.0 };
-        let mut far = (0, -1.0);
-        for (i, p) in points.iter().enumerate().take(b).skip(a + 1) {
-            let q = [p[0] - pa[0], p[1] - pa[1], p[2] - pa[2]];
-            let t = ((q[0] * d[0] + q[1] * d[1] + q[2] * d[2]) * inverse).clamp(0.0, 1.0);
-            let e = [q[0] - t * d[0], q[1] - t * d[1], q[2] - t * d[2]];
-            let d2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-            if d2 > far.1 {
-                far = (i, d2);
+    let mut a = 0;
+    kept.push(0);
+    while a + 1 < n {
+        let mut best = a + 1;
+        for c in a + 2..n.min(a + MAX_RUN + 1) {
+            let (pa, pc) = (points[a], points[c]);
+            let d = [pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2]];
+            let len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            let inverse = if len2 > 0.0 { 1.0 / len2 } else { 0.0 };
+            let within = points[a + 1..c].iter().all(|p| {
+                let q = [p[0] - pa[0], p[1] - pa[1], p[2] - pa[2]];
+                let t = ((q[0] * d[0] + q[1] * d[1] + q[2] * d[2]) * inverse).clamp(0.0, 1.0);
+                let e = [q[0] - t * d[0], q[1] - t * d[1], q[2] - t * d[2]];
+                e[0] * e[0] + e[1] * e[1] + e[2] * e[2] < tolerance2
+            });
+            if !within {
+                break;
             }
+            best = c;
         }
-        if far.1 >= tolerance2 {
-            stack.push((far.0, b));
-            stack.push((a, far.0));
-        } else {
-            kept.push(a);
-        }
+        kept.push(best);
+        a = best;
     }
-    kept.push(n - 1);
 }

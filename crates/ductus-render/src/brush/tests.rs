@@ -625,12 +625,16 @@ fn stats() {
             let u = pieces.union();
             out += u.iter().map(|c| c.len()).sum::<usize>();
             tu += tt.elapsed();
-            for (name, solver) in [("list", i_overlay::core::solver::Solver::LIST), ("tree abs", i_overlay::core::solver::Solver::with_strategy_and_precision(i_overlay::core::solver::Strategy::Tree, i_overlay::core::solver::Precision::ABSOLUTE)), ("list abs", i_overlay::core::solver::Solver::with_strategy_and_precision(i_overlay::core::solver::Strategy::List, i_overlay::core::solver::Precision::ABSOLUTE)), ("frag", i_overlay::core::solver::Solver::FRAG)] {
-                let tt = std::time::Instant::now();
-                let mut overlay = Overlay::<i32>::new_custom(pieces2.overlay_points, Default::default(), solver);
-                for polygon in &pieces2.polygons { overlay.add_contour(polygon, ShapeType::Subject); }
-                let r = overlay.overlay(OverlayRule::Subject, FillRule::Positive);
-                eprintln!("  {name}: {:?} {}", tt.elapsed(), r.iter().flatten().map(|c| c.len()).sum::<usize>());
+            {
+                let segs: Vec<([i64;2],[i64;2])> = pieces2.polygons.iter().flat_map(|poly| (0..poly.len()).map(move |k| { let a = poly[k]; let b = poly[(k+1)%poly.len()]; ([a.x as i64, a.y as i64],[b.x as i64, b.y as i64]) })).collect();
+                let orient = |a: [i64;2], b: [i64;2], c: [i64;2]| ((b[0]-a[0])*(c[1]-a[1]) - (b[1]-a[1])*(c[0]-a[0])).signum();
+                let mut crossings = 0;
+                for i in 0..segs.len() { for j in i+1..segs.len() {
+                    let (a,b) = segs[i]; let (c,d) = segs[j];
+                    let o1 = orient(a,b,c); let o2 = orient(a,b,d); let o3 = orient(c,d,a); let o4 = orient(c,d,b);
+                    if o1*o2 < 0 && o3*o4 < 0 { crossings += 1; }
+                }}
+                eprintln!("  word: {} segs {} crossings, {} polygons", segs.len(), crossings, pieces2.polygons.len());
             }
             let mut again = Pieces::default();
             for c in &u { again.push(c.iter().map(|&p| grid(p)).collect()); }
