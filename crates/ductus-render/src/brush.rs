@@ -51,7 +51,7 @@
 
 use i_overlay::core::fill_rule::FillRule;
 use i_overlay::core::overlay::{IntOverlayOptions, Overlay, ShapeType};
-use i_overlay::core::solver::Solver;
+use i_overlay::core::solver::{Precision, Solver, Strategy};
 use i_overlay::core::overlay_rule::OverlayRule;
 use i_overlay::i_float::int::point::IntPoint;
 
@@ -426,6 +426,7 @@ struct Pieces {
     /// The unit normals of a run's segments and the mitres at its vertices.
     normals: Vec<[f64; 2]>,
     mitres: Vec<[Option<[f64; 2]>; 2]>,
+    turns: Vec<f64>,
 }
 
 impl Pieces {
@@ -437,13 +438,13 @@ impl Pieces {
         }
         let total: f64 = points
             .windows(2)
-            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+            .map(|w| length(sub(w[1], w[0])))
             .sum();
         self.samples.clear();
         let mut along = 0.0;
         for (i, &p) in points.iter().enumerate() {
             if i > 0 {
-                along += (p[0] - points[i - 1][0]).hypot(p[1] - points[i - 1][1]);
+                along += length(sub(p, points[i - 1]));
             }
             let mut width = brush.width(stroke.speed(i));
             if brush.taper > 0.0 {
@@ -528,7 +529,7 @@ impl Pieces {
         for i in 0..n - 1 {
             let (h0, h1) = (self.half[i], self.half[i + 1]);
             let d = sub(self.line[i + 1], self.line[i]);
-            if (h1 - h0).abs() >= d[0].hypot(d[1]) {
+            if (h1 - h0).abs() >= length(d) {
                 self.run(start, i);
                 let wide = if h1 > h0 { i + 1 } else { i };
                 self.disc(self.line[wide], self.half[wide]);
@@ -553,17 +554,20 @@ impl Pieces {
         self.normals.clear();
         self.normals.extend(line[start..=end].windows(2).map(|w| {
             let d = sub(w[1], w[0]);
-            let l = d[0].hypot(d[1]);
+            let l = length(d);
             [d[1] / l, -d[0] / l]
         }));
         let normals = &self.normals;
         let normal = |k: usize| normals[k - start];
-        // The turn at vertex k, from segment k − 1 to k, in (−π, π]: positive turns have
-        // their outer side on the left (+ normal) offset.
-        let turn = |k: usize| {
-            let (a, b) = (normal(k - 1), normal(k));
+        // The turn at each inner vertex k, from segment k − 1 to k, in (−π, π]: positive turns
+        // have their outer side on the left (+ normal) offset.
+        self.turns.clear();
+        self.turns.extend(normals.windows(2).map(|w| {
+            let (a, b) = (w[0], w[1]);
             (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1])
-        };
+        }));
+        let turns = &self.turns;
+        let turn = |k: usize| turns[k - start - 1];
         // Joins are mitred where the mitre is sound: on the outer side of a turn where it
         // strays at most the tolerance from the round join, on the inner side (the meeting
         // point of the two offsets) wherever both segments' quadrilaterals stay convex.
@@ -579,7 +583,7 @@ impl Pieces {
                 return [None; 2];
             }
             let m = add(normal(k - 1), normal(k));
-            let scale = half[k] / (m[0].hypot(m[1]) * cos_half);
+            let scale = half[k] / (length(m) * cos_half);
             let (left, right) = (Some([m[0] * scale, m[1] * scale]), Some([-m[0] * scale, -m[1] * scale]));
             let round = half[k] * (1.0 / cos_half - 1.0) > tolerance;
             match (round, phi > 0.0) {
@@ -718,7 +722,7 @@ impl Pieces {
         // i_overlay's list solver beats its tree below about 10 000 edges (its documentation;
         // measured here too), and a word of handwriting has a few thousand.
         let solver = if self.overlay_points <= MAX_LIST_EDGES {
-            Solver::LIST
+            Solver::with_strategy_and_precision(Strategy::List, Precision::ABSOLUTE)
         } else {
             Solver::AUTO
         };
@@ -757,7 +761,7 @@ fn dot(points: &[[f64; 2]], tolerance: f64) -> Option<[f64; 2]> {
 /// Appends a point unless it is within [`MIN_SEGMENT`] of the last one (then keeps the wider).
 fn push_distinct(line: &mut Vec<[f64; 2]>, half: &mut Vec<f64>, p: [f64; 2], h: f64) {
     if let (Some(&last), Some(last_half)) = (line.last(), half.last_mut())
-        && (p[0] - last[0]).hypot(p[1] - last[1]) < MIN_SEGMENT
+        && length(sub(p, last)) < MIN_SEGMENT
     {
         *last_half = last_half.max(h);
         return;
@@ -833,6 +837,11 @@ fn turns_left(c: IntPoint<i32>, a: IntPoint<i32>, b: IntPoint<i32>) -> bool {
     let (ax, ay) = (i64::from(a.x) - cx, i64::from(a.y) - cy);
     let (bx, by) = (i64::from(b.x) - cx, i64::from(b.y) - cy);
     ax * by - ay * bx > 0
+}
+
+/// The length of a vector (coordinates are far from overflow: no need for `hypot`).
+fn length(v: [f64; 2]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1]).sqrt()
 }
 
 fn add(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
