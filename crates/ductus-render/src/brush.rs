@@ -16,17 +16,25 @@
 //!
 //! # Geometry
 //!
-//! Each stroke's centerline is simplified first (Ramer–Douglas–Peucker within half the
-//! tolerance; for the speed brush in (x, y, half width), so that width changes are kept too).
-//! Every piece is then a polygon of positive orientation, and the union keeps the points of
-//! positive winding number, which for such pieces is exactly the points some piece covers:
+//! Each stroke's centerline is simplified first, greedily and in linear time, within 2/√5 of
+//! the tolerance (for the speed brush in (x, y, width), so that width changes are kept too and
+//! the edges p ± h·n stay within the tolerance; see `SIMPLIFY`). The outline is then a sum of
+//! polygons of positive orientation, and the union keeps the points of positive winding number,
+//! which for such pieces is exactly the points some piece covers:
 //!
-//! - speed brush: a *ribbon* — the centerline offset by ± half the width along the normal, with
-//!   mitred vertices where the line turns gently — cut wherever it would fold: at turns whose
-//!   mitre would stray more than the tolerance from a round join, at cusps, and around
-//!   segments too short for their width. Each cut and each end gets a disc of the local half
-//!   width (round joins and caps). Inner sides of turns overlap, which the union absorbs, so
-//!   cusps and sharp turns leave neither spikes nor loops.
+//! - speed brush: *one closed polygon per stroke* — the left offset forward, a round end cap,
+//!   the right offset backward, a round start cap. As a chain it is the sum of each segment's
+//!   trapezoid (the centerline ± the half widths along its normal) and, at each vertex, a fan
+//!   on the outer side of the turn (a round join); on the inner side it runs through the
+//!   centerline vertex itself (a *pivot*: offset of the incoming segment → vertex → offset of
+//!   the outgoing one), whose edges the neighbouring trapezoids cancel, so every piece stays
+//!   positive however tight the turn — even where the radius of curvature is below the half
+//!   width and the inner offset folds. Where it is sound a join is a single mitre point
+//!   instead: on the outer side when the mitre strays at most the tolerance from the round
+//!   join, on the inner side when both neighbouring quadrilaterals stay convex. A segment whose
+//!   width grows by at least its length is swept by the disc of its wide end, which is added as
+//!   a disc; the polygon is cut there. Fan points that rounding to the grid would make
+//!   degenerate are left out, so the pieces stay positive on the grid too.
 //! - nib: for each segment, the parallelogram the nib's edge sweeps moving straight from one
 //!   point to the next — which is *exact*: the union of these parallelograms is the Minkowski
 //!   sum of the simplified centerline and the edge. Consecutive parallelograms are merged into
@@ -37,7 +45,8 @@
 //!   diameter [`SpeedBrush::full`] (a resting pen deposits the most paint) or [`Nib::width`].
 //!
 //! Discs are polygons of the disc's area whose vertices and sides stray less than the
-//! tolerance outside and inside the circle. The union
+//! tolerance outside and inside the circle; round joins and caps are arcs of such polygons.
+//! All strokes of a group go to one union (i_overlay, `Positive` fill rule), which
 //! runs on a fixed integer grid of [`GRID`] mm in page coordinates, so results are exact in
 //! integers, deterministic, and a stroke's outline does not depend on the other strokes of the
 //! group beyond where they overlap.
@@ -51,8 +60,8 @@
 
 use i_overlay::core::fill_rule::FillRule;
 use i_overlay::core::overlay::{IntOverlayOptions, Overlay, ShapeType};
-use i_overlay::core::solver::{Precision, Solver, Strategy};
 use i_overlay::core::overlay_rule::OverlayRule;
+use i_overlay::core::solver::{Precision, Solver, Strategy};
 use i_overlay::i_float::int::point::IntPoint;
 
 use std::f64::consts::{PI, TAU};
@@ -126,7 +135,8 @@ const SCALE: f64 = 1.0 / GRID;
 const MIN_SEGMENT: f64 = 10.0 * GRID;
 
 // Every offset point fits the 32-bit engine: the farthest coordinate plus a mitred half width
-// (mitres are at most √2 longer: turns beyond 90° are cut), with margin.
+// (mitres are at most √2 longer: turns of 90° or more are not mitred; arc points lie at most
+// 4 % outside their circle), with margin.
 const _: () = assert!((MAX_COORDINATE + MAX_STROKE_WIDTH) * SCALE < (1u64 << 30) as f64);
 
 /// A brush whose width falls with the pen's speed (paper, section 5), with tapered ends.
@@ -436,10 +446,7 @@ impl Pieces {
             self.disc(centre, brush.full / 2.0);
             return;
         }
-        let total: f64 = points
-            .windows(2)
-            .map(|w| length(sub(w[1], w[0])))
-            .sum();
+        let total: f64 = points.windows(2).map(|w| length(sub(w[1], w[0]))).sum();
         self.samples.clear();
         let mut along = 0.0;
         for (i, &p) in points.iter().enumerate() {
@@ -471,12 +478,18 @@ impl Pieces {
             return;
         }
         self.samples.clear();
-        self.samples.extend(points.iter().map(|p| [p[0], p[1], 0.0]));
+        self.samples
+            .extend(points.iter().map(|p| [p[0], p[1], 0.0]));
         simplify3(&self.samples, self.tolerance * SIMPLIFY, &mut self.kept);
         self.line.clear();
         self.half.clear();
         for &i in &self.kept {
-            push_distinct(&mut self.line, &mut self.half, points[i], nib.hairline / 2.0);
+            push_distinct(
+                &mut self.line,
+                &mut self.half,
+                points[i],
+                nib.hairline / 2.0,
+            );
         }
         // The nib's edge, swept: one ribbon per run of segments it crosses from the same side.
         let [ex, ey] = nib.edge();
@@ -584,8 +597,12 @@ impl Pieces {
             }
             let m = add(normal(k - 1), normal(k));
             let scale = half[k] / (length(m) * cos_half);
-            let (left, right) = (Some([m[0] * scale, m[1] * scale]), Some([-m[0] * scale, -m[1] * scale]));
-            let round = half[k] * (1.0 / cos_half - 1.0) > tolerance;
+            let (left, right) = (
+                Some([m[0] * scale, m[1] * scale]),
+                Some([-m[0] * scale, -m[1] * scale]),
+            );
+            // (Less a grid step, which rounding may add.)
+            let round = half[k] * (1.0 / cos_half - 1.0) > tolerance - GRID;
             match (round, phi > 0.0) {
                 (false, _) => [left, right],
                 (true, true) => [None, right],
@@ -596,7 +613,10 @@ impl Pieces {
         // The offsets of segment k: left at its start and end, right at its start and end.
         let ends = |mitres: &[[Option<[f64; 2]>; 2]], k: usize| {
             let n = normal(k);
-            let (a, b) = ([n[0] * half[k], n[1] * half[k]], [n[0] * half[k + 1], n[1] * half[k + 1]]);
+            let (a, b) = (
+                [n[0] * half[k], n[1] * half[k]],
+                [n[0] * half[k + 1], n[1] * half[k + 1]],
+            );
             let (s, e) = (mitres[k - start], mitres[k + 1 - start]);
             [
                 s[0].unwrap_or(a),

@@ -599,50 +599,127 @@ fn real_handwriting_gives_clean_outlines() {
     }
 }
 
-#[test]
-#[ignore]
-fn stats() {
-    let words = handwriting();
-    for brush in [Brush::Speed(SpeedBrush::default()), Brush::Nib(Nib::default())] {
-        let (mut inp, mut out, mut polys, mut verts) = (0, 0, 0, 0);
-        let mut tu = std::time::Duration::ZERO;
-        let mut ta = std::time::Duration::ZERO;
-        let t = std::time::Instant::now();
-        for word in &words {
-            let group = strokes(word);
-            let mut pieces = Pieces { tolerance: DEFAULT_TOLERANCE, ..Pieces::default() };
-            for s in &group {
-                match &brush {
-                    Brush::Speed(b) => pieces.speed_stroke(s, b),
-                    Brush::Nib(n) => pieces.nib_stroke(s, n),
-                }
-                verts += pieces.line.len();
-            }
-            inp += pieces.overlay_points;
-            polys += pieces.polygons.len();
-            let pieces2 = Pieces { polygons: pieces.polygons.clone(), overlay_points: pieces.overlay_points, ..Pieces::default() };
-            let tt = std::time::Instant::now();
-            let u = pieces.union();
-            out += u.iter().map(|c| c.len()).sum::<usize>();
-            tu += tt.elapsed();
-            {
-                let segs: Vec<([i64;2],[i64;2])> = pieces2.polygons.iter().flat_map(|poly| (0..poly.len()).map(move |k| { let a = poly[k]; let b = poly[(k+1)%poly.len()]; ([a.x as i64, a.y as i64],[b.x as i64, b.y as i64]) })).collect();
-                let orient = |a: [i64;2], b: [i64;2], c: [i64;2]| ((b[0]-a[0])*(c[1]-a[1]) - (b[1]-a[1])*(c[0]-a[0])).signum();
-                let mut crossings = 0;
-                for i in 0..segs.len() { for j in i+1..segs.len() {
-                    let (a,b) = segs[i]; let (c,d) = segs[j];
-                    let o1 = orient(a,b,c); let o2 = orient(a,b,d); let o3 = orient(c,d,a); let o4 = orient(c,d,b);
-                    if o1*o2 < 0 && o3*o4 < 0 { crossings += 1; }
-                }}
-                eprintln!("  word: {} segs {} crossings, {} polygons", segs.len(), crossings, pieces2.polygons.len());
-            }
-            let mut again = Pieces::default();
-            for c in &u { again.push(c.iter().map(|&p| grid(p)).collect()); }
-            let tt = std::time::Instant::now();
-            let _ = again.union();
-            ta += tt.elapsed();
+/// The area of the points within `radius` of a polyline, counted on a grid of `step` mm: the
+/// swept-disc model, independent of the outline's construction.
+fn swept_area(line: &[[f64; 2]], radius: f64, step: f64) -> f64 {
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for p in line {
+        for k in 0..2 {
+            lo[k] = lo[k].min(p[k] - radius - step);
+            hi[k] = hi[k].max(p[k] + radius + step);
         }
-        let samples: usize = words.iter().flatten().map(|s| s.points.len()).sum();
-        eprintln!("{brush:?}: {samples} samples {verts} verts {polys} polygons, {inp} points in, {out} out, {:?} union {tu:?} clean again {ta:?}", t.elapsed());
+    }
+    let (nx, ny) = (
+        ((hi[0] - lo[0]) / step).ceil() as usize,
+        ((hi[1] - lo[1]) / step).ceil() as usize,
+    );
+    let mut inside = vec![false; nx * ny];
+    let cell = |v: f64, lo: f64| ((v - lo) / step).floor().max(0.0) as usize;
+    for w in line.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        let (x0, x1) = (
+            cell(a[0].min(b[0]) - radius, lo[0]),
+            cell(a[0].max(b[0]) + radius, lo[0]) + 1,
+        );
+        let (y0, y1) = (
+            cell(a[1].min(b[1]) - radius, lo[1]),
+            cell(a[1].max(b[1]) + radius, lo[1]) + 1,
+        );
+        for j in y0..y1.min(ny) {
+            for i in x0..x1.min(nx) {
+                let p = [
+                    lo[0] + (i as f64 + 0.5) * step,
+                    lo[1] + (j as f64 + 0.5) * step,
+                ];
+                let d = sub(b, a);
+                let q = sub(p, a);
+                let len2 = d[0] * d[0] + d[1] * d[1];
+                let t = if len2 > 0.0 {
+                    ((q[0] * d[0] + q[1] * d[1]) / len2).clamp(0.0, 1.0)
+                } else {
+                    0.0
+                };
+                if (q[0] - t * d[0]).hypot(q[1] - t * d[1]) <= radius {
+                    inside[j * nx + i] = true;
+                }
+            }
+        }
+    }
+    inside.iter().filter(|&&x| x).count() as f64 * step * step
+}
+
+#[test]
+fn tight_turns_keep_their_area_and_reach() {
+    // Slow (full width 0.7 mm, half width 0.35), no taper: a hairpin of radius 0.05 mm and a
+    // loop of radius 0.15 mm, both far below the half width.
+    let brush = no_taper();
+    let h = brush.full / 2.0;
+    let speed = 3.0;
+    let r = 0.05;
+    let hairpin = Owned::from_path((6.0 + PI * r) / speed, 0.01, |t| {
+        let s = t * speed;
+        if s < 3.0 {
+            [2.0 + s, 3.0]
+        } else if s < 3.0 + PI * r {
+            let a = (s - 3.0) / r;
+            [5.0 + r * a.sin(), 3.0 + r - r * a.cos()]
+        } else {
+            [5.0 - (s - 3.0 - PI * r), 3.0 + 2.0 * r]
+        }
+    });
+    // A prolate trochoid with one loop: x = 2 + c·t − r·sin(ωt), y = 3 + r·cos(ωt).
+    let (loop_r, omega) = (0.15, 2.0 * PI);
+    let looped = Owned::from_path(1.6, 0.01, |t| {
+        let t = t - 0.3;
+        [
+            3.0 + 0.5 * t - loop_r * (omega * t).sin(),
+            3.0 + loop_r * (omega * t).cos(),
+        ]
+    });
+    let page = Page {
+        width: 8.0,
+        height: 6.0,
+    };
+    for (name, owned) in [("hairpin", &hairpin), ("loop", &looped)] {
+        let contours = outline(&[owned.stroke()], &Brush::Speed(brush)).unwrap();
+        assert!(
+            contours.iter().all(|c| signed_area(c) > 0.0),
+            "{name}: the turn is solid ink, no holes"
+        );
+        assert_within_reach(&contours, &[&owned.points], h + DEFAULT_TOLERANCE);
+        let area = total_area(&contours);
+        let inked = inked_area(&contours, page, 2400.0);
+        assert!(
+            (inked - area).abs() < 0.01 * area,
+            "{name}: inked {inked} against contours {area}"
+        );
+        // Against the swept disc of the unsimplified line: the outline is within the
+        // tolerance of it, and on average (the area difference over the perimeter) within half.
+        let model = swept_area(&owned.points, h, 0.004);
+        let perimeter: f64 = contours
+            .iter()
+            .map(|c| {
+                (0..c.len())
+                    .map(|k| length(sub(c[(k + 1) % c.len()], c[k])))
+                    .sum::<f64>()
+            })
+            .sum();
+        let mean = (area - model).abs() / perimeter;
+        assert!(
+            mean < DEFAULT_TOLERANCE / 2.0,
+            "{name}: contours {area} against the swept disc {model}, {mean} mm on average"
+        );
+        eprintln!(
+            "{name}: contours {area}, inked {inked}, swept disc {model}, {mean} mm on average"
+        );
+        // The nib through the same turns: clean, and within its reach.
+        let nib = Brush::Nib(Nib::default());
+        let contours = outline(&[owned.stroke()], &nib).unwrap();
+        assert_within_reach(&contours, &[&owned.points], reach(&nib));
+        let (area, inked) = (total_area(&contours), inked_area(&contours, page, 2400.0));
+        assert!(
+            (inked - area).abs() < 0.01 * area,
+            "{name}, nib: inked {inked} against contours {area}"
+        );
     }
 }
