@@ -526,11 +526,10 @@ impl Pieces {
         self.push(polygon);
     }
 
-    /// The round-pen sweep of `self.line` with half widths `self.half`: one closed polygon (see
-    /// [`Pieces::run`]), plus a disc at the wide end of each *steep* segment, whose width grows
-    /// by at least its length: there the narrow end's disc lies inside the wide end's, so the
-    /// segment's sweep is that disc, which the trapezoid alone would miss. The polygon is cut
-    /// only where a steep segment's trapezoid would not stay convex on the grid.
+    /// The round-pen sweep of `self.line` with half widths `self.half`: one closed polygon per
+    /// run of segments (see [`Pieces::run`]), cut only at *steep* segments, whose width grows
+    /// by at least their length: there the narrow end's disc lies inside the wide end's, the
+    /// segment's sweep is that disc, and it is added as one.
     fn ribbon(&mut self) {
         let n = self.line.len();
         if n == 1 {
@@ -542,23 +541,11 @@ impl Pieces {
         let mut start = 0;
         for i in 0..n - 1 {
             let (h0, h1) = (self.half[i], self.half[i + 1]);
-            let (a, b) = (self.line[i], self.line[i + 1]);
-            let d = sub(b, a);
-            let l = length(d);
-            if (h1 - h0).abs() < l {
-                continue;
-            }
-            let wide = if h1 > h0 { i + 1 } else { i };
-            self.disc(self.line[wide], self.half[wide]);
-            let n = [d[1] / l, -d[0] / l];
-            let quad = [
-                grid(add(a, [n[0] * h0, n[1] * h0])),
-                grid(add(b, [n[0] * h1, n[1] * h1])),
-                grid(sub(b, [n[0] * h1, n[1] * h1])),
-                grid(sub(a, [n[0] * h0, n[1] * h0])),
-            ];
-            if !convex(&quad) {
+            let d = sub(self.line[i + 1], self.line[i]);
+            if (h1 - h0).abs() >= length(d) {
                 self.run(start, i);
+                let wide = if h1 > h0 { i + 1 } else { i };
+                self.disc(self.line[wide], self.half[wide]);
                 start = i + 1;
             }
         }
