@@ -16,17 +16,25 @@
 //!
 //! # Geometry
 //!
-//! Each stroke's centerline is simplified first (Ramer–Douglas–Peucker within half the
-//! tolerance; for the speed brush in (x, y, half width), so that width changes are kept too).
-//! Every piece is then a polygon of positive orientation, and the union keeps the points of
-//! positive winding number, which for such pieces is exactly the points some piece covers:
+//! Each stroke's centerline is simplified first, greedily and in linear time, within 2/√5 of
+//! the tolerance (for the speed brush in (x, y, width), so that width changes are kept too and
+//! the edges p ± h·n stay within the tolerance; see `SIMPLIFY`). The outline is then a sum of
+//! polygons of positive orientation, and the union keeps the points of positive winding number,
+//! which for such pieces is exactly the points some piece covers:
 //!
-//! - speed brush: a *ribbon* — the centerline offset by ± half the width along the normal, with
-//!   mitred vertices where the line turns gently — cut wherever it would fold: at turns whose
-//!   mitre would stray more than the tolerance from a round join, at cusps, and around
-//!   segments too short for their width. Each cut and each end gets a disc of the local half
-//!   width (round joins and caps). Inner sides of turns overlap, which the union absorbs, so
-//!   cusps and sharp turns leave neither spikes nor loops.
+//! - speed brush: *one closed polygon per stroke* — the left offset forward, a round end cap,
+//!   the right offset backward, a round start cap. As a chain it is the sum of each segment's
+//!   trapezoid (the centerline ± the half widths along its normal) and, at each vertex, a fan
+//!   on the outer side of the turn (a round join); on the inner side it runs through the
+//!   centerline vertex itself (a *pivot*: offset of the incoming segment → vertex → offset of
+//!   the outgoing one), whose edges the neighbouring trapezoids cancel, so every piece stays
+//!   positive however tight the turn — even where the radius of curvature is below the half
+//!   width and the inner offset folds. Where it is sound a join is a single mitre point
+//!   instead: on the outer side when the mitre strays at most the tolerance from the round
+//!   join, on the inner side when both neighbouring quadrilaterals stay convex. A segment whose
+//!   width grows by at least its length is swept by the disc of its wide end, which is added as
+//!   a disc; the polygon is cut there. Fan points that rounding to the grid would make
+//!   degenerate are left out, so the pieces stay positive on the grid too.
 //! - nib: for each segment, the parallelogram the nib's edge sweeps moving straight from one
 //!   point to the next — which is *exact*: the union of these parallelograms is the Minkowski
 //!   sum of the simplified centerline and the edge. Consecutive parallelograms are merged into
@@ -37,7 +45,8 @@
 //!   diameter [`SpeedBrush::full`] (a resting pen deposits the most paint) or [`Nib::width`].
 //!
 //! Discs are polygons of the disc's area whose vertices and sides stray less than the
-//! tolerance outside and inside the circle. The union
+//! tolerance outside and inside the circle; round joins and caps are arcs of such polygons.
+//! All strokes of a group go to one union (i_overlay, `Positive` fill rule), which
 //! runs on a fixed integer grid of [`GRID`] mm in page coordinates, so results are exact in
 //! integers, deterministic, and a stroke's outline does not depend on the other strokes of the
 //! group beyond where they overlap.
@@ -50,9 +59,12 @@
 //! `nonzero` fill rule (or `evenodd`: no contour overlaps another) the holes stay empty.
 
 use i_overlay::core::fill_rule::FillRule;
-use i_overlay::core::overlay::{Overlay, ShapeType};
+use i_overlay::core::overlay::{IntOverlayOptions, Overlay, ShapeType};
 use i_overlay::core::overlay_rule::OverlayRule;
+use i_overlay::core::solver::{Precision, Solver, Strategy};
 use i_overlay::i_float::int::point::IntPoint;
+
+use std::f64::consts::{PI, TAU};
 
 use crate::ink::Stroke;
 use crate::svg::{MAX_COORDINATE, MAX_STROKE_WIDTH};
@@ -96,6 +108,26 @@ pub const MAX_ARC_SEGMENTS: usize = 256;
 /// Fewest sides of a disc: 8, so that a tiny dot still reads as round.
 const MIN_ARC_SEGMENTS: usize = 8;
 
+/// Largest turn that may be mitred: 90°, beyond which a mitre is more than √2 times the half
+/// width long (and a round join is due anyway at any tolerance below 41 % of the half width).
+const MAX_MITRE_TURN: f64 = PI / 2.0;
+
+/// The centerline's simplification distance, in tolerances: 2/√5 ≈ 0.89. The speed brush
+/// simplifies in (x, y, width): a distance d there moves a width by at most d and an edge
+/// p ± h·n (h half the width) by at most |Δp| + |Δh| ≤ √(1 + ¼)·d, so at d = 2/√5 of the
+/// tolerance the edges stay within the tolerance and the widths within 0.9 of it. The nib
+/// simplifies in (x, y): its exact sweep moves by at most |Δp|.
+const SIMPLIFY: f64 = 0.894_427_190_999_916;
+
+/// Most samples one simplified segment spans: 32, so the greedy simplification stays linear
+/// (at most 32² distance checks per kept point) while a long straight run costs only a vertex
+/// every 32 samples.
+const MAX_RUN: usize = 32;
+
+/// Most edges for i_overlay's list solver: 10 000, below which its documentation finds it
+/// faster than the tree solver (the words of a line have 1 000–4 000).
+const MAX_LIST_EDGES: usize = 10_000;
+
 /// Grid steps per millimetre.
 const SCALE: f64 = 1.0 / GRID;
 
@@ -103,7 +135,8 @@ const SCALE: f64 = 1.0 / GRID;
 const MIN_SEGMENT: f64 = 10.0 * GRID;
 
 // Every offset point fits the 32-bit engine: the farthest coordinate plus a mitred half width
-// (mitres are at most √2 longer: turns beyond 90° are cut), with margin.
+// (mitres are at most √2 longer: turns of 90° or more are not mitred; arc points lie at most
+// 4 % outside their circle), with margin.
 const _: () = assert!((MAX_COORDINATE + MAX_STROKE_WIDTH) * SCALE < (1u64 << 30) as f64);
 
 /// A brush whose width falls with the pen's speed (paper, section 5), with tapered ends.
@@ -397,10 +430,13 @@ struct Pieces {
     /// (x, y, half width) of the stroke being outlined.
     samples: Vec<[f64; 3]>,
     kept: Vec<usize>,
-    stack: Vec<(usize, usize)>,
     /// The simplified centerline and its half widths.
     line: Vec<[f64; 2]>,
     half: Vec<f64>,
+    /// The unit normals of a run's segments and the mitres at its vertices.
+    normals: Vec<[f64; 2]>,
+    mitres: Vec<[Option<[f64; 2]>; 2]>,
+    turns: Vec<f64>,
 }
 
 impl Pieces {
@@ -410,35 +446,27 @@ impl Pieces {
             self.disc(centre, brush.full / 2.0);
             return;
         }
-        let total: f64 = points
-            .windows(2)
-            .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
-            .sum();
+        let total: f64 = points.windows(2).map(|w| length(sub(w[1], w[0]))).sum();
         self.samples.clear();
         let mut along = 0.0;
         for (i, &p) in points.iter().enumerate() {
             if i > 0 {
-                along += (p[0] - points[i - 1][0]).hypot(p[1] - points[i - 1][1]);
+                along += length(sub(p, points[i - 1]));
             }
             let mut width = brush.width(stroke.speed(i));
             if brush.taper > 0.0 {
                 let x = (along.min(total - along) / brush.taper).clamp(0.0, 1.0);
                 width = brush.thin + (width - brush.thin) * x * x * (3.0 - 2.0 * x);
             }
-            self.samples.push([p[0], p[1], width / 2.0]);
+            self.samples.push([p[0], p[1], width]);
         }
-        // The edges p ± h·n stray at most |Δp| + |Δh| ≤ √2 times the distance in (x, y, h).
-        simplify3(
-            &self.samples,
-            self.tolerance / 2.0,
-            &mut self.kept,
-            &mut self.stack,
-        );
+        // Simplified in (x, y, width) within SIMPLIFY · tolerance: see [`SIMPLIFY`].
+        simplify3(&self.samples, self.tolerance * SIMPLIFY, &mut self.kept);
         self.line.clear();
         self.half.clear();
         for &i in &self.kept {
-            let [x, y, h] = self.samples[i];
-            push_distinct(&mut self.line, &mut self.half, [x, y], h);
+            let [x, y, w] = self.samples[i];
+            push_distinct(&mut self.line, &mut self.half, [x, y], w / 2.0);
         }
         self.ribbon();
     }
@@ -449,11 +477,19 @@ impl Pieces {
             self.disc(centre, nib.width / 2.0);
             return;
         }
-        let simple = crate::svg::simplify(points, self.tolerance / 2.0);
+        self.samples.clear();
+        self.samples
+            .extend(points.iter().map(|p| [p[0], p[1], 0.0]));
+        simplify3(&self.samples, self.tolerance * SIMPLIFY, &mut self.kept);
         self.line.clear();
         self.half.clear();
-        for p in simple {
-            push_distinct(&mut self.line, &mut self.half, p, nib.hairline / 2.0);
+        for &i in &self.kept {
+            push_distinct(
+                &mut self.line,
+                &mut self.half,
+                points[i],
+                nib.hairline / 2.0,
+            );
         }
         // The nib's edge, swept: one ribbon per run of segments it crosses from the same side.
         let [ex, ey] = nib.edge();
@@ -490,111 +526,200 @@ impl Pieces {
         self.push(polygon);
     }
 
-    /// The round-pen sweep of `self.line` with half widths `self.half` (at least two distinct
-    /// points): ribbons cut where they would fold, discs at the cuts and the ends.
+    /// The round-pen sweep of `self.line` with half widths `self.half`: one closed polygon per
+    /// run of segments (see [`Pieces::run`]), cut only at *steep* segments, whose width grows
+    /// by at least their length: there the narrow end's disc lies inside the wide end's, the
+    /// segment's sweep is that disc, and it is added as one.
     fn ribbon(&mut self) {
-        let (line, half) = (&self.line, &self.half);
-        let n = line.len();
+        let n = self.line.len();
+        if n == 1 {
+            self.disc(self.line[0], self.half[0]);
+        }
         if n < 2 {
             return;
         }
-        let normals: Vec<[f64; 2]> = line
-            .windows(2)
-            .map(|w| {
-                let d = sub(w[1], w[0]);
-                let l = d[0].hypot(d[1]);
-                [d[1] / l, -d[0] / l]
-            })
-            .collect();
-        // Mitre at vertex i, between segments i − 1 and i, when the join is kept.
-        let mitre = |i: usize| -> Option<[f64; 2]> {
-            let (a, b) = (normals[i - 1], normals[i]);
-            let cos = a[0] * b[0] + a[1] * b[1];
-            if cos <= 0.0 {
-                return None;
+        let mut start = 0;
+        for i in 0..n - 1 {
+            let (h0, h1) = (self.half[i], self.half[i + 1]);
+            let d = sub(self.line[i + 1], self.line[i]);
+            if (h1 - h0).abs() >= length(d) {
+                self.run(start, i);
+                let wide = if h1 > h0 { i + 1 } else { i };
+                self.disc(self.line[wide], self.half[wide]);
+                start = i + 1;
             }
-            let cos_half = ((1.0 + cos) / 2.0).sqrt();
-            if half[i] * (1.0 / cos_half - 1.0) > self.tolerance {
-                return None;
+        }
+        self.run(start, n - 1);
+    }
+
+    /// The closed outline of the sweep along `self.line[start..=end]`: the left offset forward,
+    /// the end cap, the right offset backward, the start cap. It is the sum of positive pieces:
+    /// each segment's trapezoid (the centerline ± the half widths along its normal), and at
+    /// each vertex a fan on the outer side of the turn (a round join); on the inner side the
+    /// outline runs through the centerline vertex (a pivot), which the neighbouring trapezoids
+    /// cancel however tight the turn. Its winding number counts the pieces covering a point.
+    fn run(&mut self, start: usize, end: usize) {
+        if start == end {
+            self.disc(self.line[start], self.half[start]);
+            return;
+        }
+        let (line, half) = (&self.line, &self.half);
+        self.normals.clear();
+        self.normals.extend(line[start..=end].windows(2).map(|w| {
+            let d = sub(w[1], w[0]);
+            let l = length(d);
+            [d[1] / l, -d[0] / l]
+        }));
+        let normals = &self.normals;
+        let normal = |k: usize| normals[k - start];
+        // The turn at each inner vertex k, from segment k − 1 to k, in (−π, π]: positive turns
+        // have their outer side on the left (+ normal) offset.
+        self.turns.clear();
+        self.turns.extend(normals.windows(2).map(|w| {
+            let (a, b) = (w[0], w[1]);
+            (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1])
+        }));
+        let turns = &self.turns;
+        let turn = |k: usize| turns[k - start - 1];
+        // Joins are mitred where the mitre is sound: on the outer side of a turn where it
+        // strays at most the tolerance from the round join, on the inner side (the meeting
+        // point of the two offsets) wherever both segments' quadrilaterals stay convex.
+        let tolerance = self.tolerance;
+        self.mitres.clear();
+        self.mitres.extend((start..=end).map(|k| {
+            if k == start || k == end {
+                return [None; 2];
             }
-            let m = add(a, b);
-            let scale = half[i] / (m[0].hypot(m[1]) * cos_half);
-            Some([m[0] * scale, m[1] * scale])
+            let phi = turn(k);
+            let cos_half = (phi / 2.0).cos();
+            if phi.abs() >= MAX_MITRE_TURN {
+                return [None; 2];
+            }
+            let m = add(normal(k - 1), normal(k));
+            let scale = half[k] / (length(m) * cos_half);
+            let (left, right) = (
+                Some([m[0] * scale, m[1] * scale]),
+                Some([-m[0] * scale, -m[1] * scale]),
+            );
+            // (Less a grid step, which rounding may add.)
+            let round = half[k] * (1.0 / cos_half - 1.0) > tolerance - GRID;
+            match (round, phi > 0.0) {
+                (false, _) => [left, right],
+                (true, true) => [None, right],
+                (true, false) => [left, None],
+            }
+        }));
+        let mitres = &mut self.mitres;
+        // The offsets of segment k: left at its start and end, right at its start and end.
+        let ends = |mitres: &[[Option<[f64; 2]>; 2]], k: usize| {
+            let n = normal(k);
+            let (a, b) = (
+                [n[0] * half[k], n[1] * half[k]],
+                [n[0] * half[k + 1], n[1] * half[k + 1]],
+            );
+            let (s, e) = (mitres[k - start], mitres[k + 1 - start]);
+            [
+                s[0].unwrap_or(a),
+                e[0].unwrap_or(b),
+                e[1].unwrap_or([-b[0], -b[1]]),
+                s[1].unwrap_or([-a[0], -a[1]]),
+            ]
         };
-        let mut offsets: Vec<Option<[f64; 2]>> = (0..n)
-            .map(|i| if i == 0 || i == n - 1 { None } else { mitre(i) })
-            .collect();
-        // The offsets of segment i at its start and end.
-        let ends = |offsets: &[Option<[f64; 2]>], i: usize| {
-            let n = normals[i];
-            let start = offsets[i].unwrap_or([n[0] * half[i], n[1] * half[i]]);
-            let end = offsets[i + 1].unwrap_or([n[0] * half[i + 1], n[1] * half[i + 1]]);
-            (start, end)
-        };
-        // Cut around every segment whose quadrilateral is not convex and positive; each cut
-        // only replaces a mitre by a perpendicular end, so this ends within n passes.
+        // Each pass only removes mitres (the inner ones first), so this ends.
         loop {
             let mut changed = false;
-            for i in 0..n - 1 {
-                let (s, e) = ends(&offsets, i);
+            for k in start..end {
+                let o = ends(mitres, k);
                 let quad = [
-                    add(line[i], s),
-                    add(line[i + 1], e),
-                    sub(line[i + 1], e),
-                    sub(line[i], s),
+                    grid(add(line[k], o[0])),
+                    grid(add(line[k + 1], o[1])),
+                    grid(add(line[k + 1], o[2])),
+                    grid(add(line[k], o[3])),
                 ];
-                if !convex(&quad) {
-                    for k in [i, i + 1] {
-                        changed |= offsets[k].take().is_some();
+                if convex(&quad) {
+                    continue;
+                }
+                let mut inner = false;
+                for j in [k, k + 1] {
+                    if j > start && j < end {
+                        let side = usize::from(turn(j) > 0.0);
+                        inner |= mitres[j - start][side].take().is_some();
                     }
                 }
+                if !inner {
+                    for j in [k, k + 1] {
+                        for side in 0..2 {
+                            changed |= mitres[j - start][side].take().is_some();
+                        }
+                    }
+                }
+                changed |= inner;
             }
             if !changed {
                 break;
             }
         }
-        let mut polygons = Vec::new();
-        let mut start = 0;
-        for j in 1..n {
-            if offsets[j].is_some() {
+        let mitres = &self.mitres;
+        let mitre = |k: usize, side: usize| mitres[k - start][side];
+        let at = |k: usize, n: [f64; 2], sign: f64| {
+            let h = half[k] * sign;
+            grid([line[k][0] + h * n[0], line[k][1] + h * n[1]])
+        };
+        let mut polygon = Vec::with_capacity(4 * (end - start + 1) + 2 * MIN_ARC_SEGMENTS);
+        // Left offset, forward.
+        polygon.push(at(start, normal(start), 1.0));
+        for k in start + 1..end {
+            if let Some(m) = mitre(k, 0) {
+                polygon.push(grid(add(line[k], m)));
                 continue;
             }
-            let mut polygon = Vec::with_capacity(2 * (j - start + 1));
-            let offset = |k: usize| -> [f64; 2] {
-                match offsets[k] {
-                    Some(o) => o,
-                    None => {
-                        let n = if k == start {
-                            normals[k]
-                        } else {
-                            normals[k - 1]
-                        };
-                        [n[0] * half[k], n[1] * half[k]]
-                    }
-                }
-            };
-            polygon.extend((start..=j).map(|k| grid(add(line[k], offset(k)))));
-            polygon.extend((start..=j).rev().map(|k| grid(sub(line[k], offset(k)))));
-            polygons.push(polygon);
-            start = j;
+            let (before, after) = (normal(k - 1), normal(k));
+            polygon.push(at(k, before, 1.0));
+            let phi = turn(k);
+            if phi > 0.0 {
+                fan(&mut polygon, line[k], half[k], before, phi, tolerance);
+            } else {
+                polygon.push(grid(line[k]));
+                polygon.push(at(k, after, 1.0));
+            }
         }
-        let discs: Vec<([f64; 2], f64)> = (0..n)
-            .filter(|&i| offsets[i].is_none())
-            .map(|i| (line[i], half[i]))
-            .collect();
-        for polygon in polygons {
-            self.push(polygon);
+        let last = normal(end - 1);
+        polygon.push(at(end, last, 1.0));
+        // End cap: half a turn about the last point, from the left side to the right.
+        fan(&mut polygon, line[end], half[end], last, PI, tolerance);
+        // Right offset, backward.
+        for k in (start + 1..end).rev() {
+            if let Some(m) = mitre(k, 1) {
+                polygon.push(grid(add(line[k], m)));
+                continue;
+            }
+            let (before, after) = (normal(k - 1), normal(k));
+            polygon.push(at(k, after, -1.0));
+            let phi = turn(k);
+            if phi > 0.0 {
+                polygon.push(grid(line[k]));
+                polygon.push(at(k, before, -1.0));
+            } else {
+                let from = [-after[0], -after[1]];
+                fan(&mut polygon, line[k], half[k], from, -phi, tolerance);
+            }
         }
-        for (centre, radius) in discs {
-            self.disc(centre, radius);
+        let first = normal(start);
+        polygon.push(at(start, first, -1.0));
+        // Start cap, back to the first point (not repeated).
+        let from = [-first[0], -first[1]];
+        fan(&mut polygon, line[start], half[start], from, PI, tolerance);
+        if polygon.first() == polygon.last() {
+            polygon.pop();
         }
+        self.push(polygon);
     }
 
     /// A polygon of the disc's area: vertices slightly outside the circle, sides inside.
     fn disc(&mut self, centre: [f64; 2], radius: f64) {
         let sides = arc_segments(radius, self.tolerance);
-        let step = std::f64::consts::TAU / sides as f64;
-        let radius = radius * (std::f64::consts::TAU / (sides as f64 * step.sin())).sqrt();
+        let step = TAU / sides as f64;
+        let radius = radius * (TAU / (sides as f64 * step.sin())).sqrt();
         let polygon = (0..sides)
             .map(|k| {
                 let (sin, cos) = (step * k as f64).sin_cos();
@@ -614,7 +739,15 @@ impl Pieces {
         if self.polygons.is_empty() {
             return Vec::new();
         }
-        let mut overlay = Overlay::<i32>::new(self.overlay_points);
+        // i_overlay's list solver beats its tree below about 10 000 edges (its documentation;
+        // measured here too), and a word of handwriting has a few thousand.
+        let solver = if self.overlay_points <= MAX_LIST_EDGES {
+            Solver::with_strategy_and_precision(Strategy::List, Precision::ABSOLUTE)
+        } else {
+            Solver::AUTO
+        };
+        let mut overlay =
+            Overlay::<i32>::new_custom(self.overlay_points, IntOverlayOptions::default(), solver);
         for polygon in &self.polygons {
             overlay.add_contour(polygon, ShapeType::Subject);
         }
@@ -648,7 +781,7 @@ fn dot(points: &[[f64; 2]], tolerance: f64) -> Option<[f64; 2]> {
 /// Appends a point unless it is within [`MIN_SEGMENT`] of the last one (then keeps the wider).
 fn push_distinct(line: &mut Vec<[f64; 2]>, half: &mut Vec<f64>, p: [f64; 2], h: f64) {
     if let (Some(&last), Some(last_half)) = (line.last(), half.last_mut())
-        && (p[0] - last[0]).hypot(p[1] - last[1]) < MIN_SEGMENT
+        && length(sub(p, last)) < MIN_SEGMENT
     {
         *last_half = last_half.max(h);
         return;
@@ -664,18 +797,71 @@ fn arc_segments(radius: f64, tolerance: f64) -> usize {
         return MIN_ARC_SEGMENTS;
     }
     let angle = 2.0 * (1.0 - tolerance / radius).acos();
-    let sides = (std::f64::consts::TAU / angle).ceil();
+    let sides = (TAU / angle).ceil();
     // A float in a known range: at least 1, capped before the conversion.
     (sides.min(MAX_ARC_SEGMENTS as f64) as usize).max(MIN_ARC_SEGMENTS)
 }
 
-/// Whether the quadrilateral turns left (positively) at every corner.
-fn convex(quad: &[[f64; 2]; 4]) -> bool {
-    (0..4).all(|k| {
-        let (a, b, c) = (quad[k], quad[(k + 1) % 4], quad[(k + 2) % 4]);
-        let (u, v) = (sub(b, a), sub(c, b));
-        u[0] * v[1] - u[1] * v[0] > 0.0
-    })
+/// Continues `polygon`, whose last point is `centre + radius · from` (`from` a unit vector),
+/// along the arc of `angle` (0 to π) about `centre`, turning positively: the fan from the
+/// centre is a round join or cap. The end lies on the circle; the points between lie just
+/// outside it, as far as the sides between them lie inside, so the area is nearly the
+/// sector's. A point that would make a fan triangle degenerate on the grid is left out (the end
+/// too, when the arc is shorter than the grid resolves), so every triangle stays positive.
+fn fan(
+    polygon: &mut Vec<IntPoint<i32>>,
+    centre: [f64; 2],
+    radius: f64,
+    from: [f64; 2],
+    angle: f64,
+    tolerance: f64,
+) {
+    let Some(&first) = polygon.last() else {
+        return;
+    };
+    let start = polygon.len();
+    let c = grid(centre);
+    let step = TAU / arc_segments(radius, tolerance) as f64;
+    // A float in a known range (0 to π over a positive step), capped before the conversion.
+    let sides = ((angle / step).ceil().clamp(1.0, MAX_ARC_SEGMENTS as f64) as usize).max(1);
+    let alpha = angle / sides as f64;
+    let outside = radius * 2.0 / (1.0 + (alpha / 2.0).cos());
+    let point = |r: f64, j: usize| {
+        let (sin, cos) = (alpha * j as f64).sin_cos();
+        let u = [from[0] * cos - from[1] * sin, from[0] * sin + from[1] * cos];
+        grid([centre[0] + r * u[0], centre[1] + r * u[1]])
+    };
+    for j in 1..sides {
+        let q = point(outside, j);
+        if turns_left(c, *polygon.last().unwrap_or(&first), q) {
+            polygon.push(q);
+        }
+    }
+    let q = point(radius, sides);
+    while polygon.len() > start && !turns_left(c, polygon[polygon.len() - 1], q) {
+        polygon.pop();
+    }
+    if turns_left(c, *polygon.last().unwrap_or(&first), q) {
+        polygon.push(q);
+    }
+}
+
+/// Whether the quadrilateral turns left (positively) at every corner, on the grid.
+fn convex(quad: &[IntPoint<i32>; 4]) -> bool {
+    (0..4).all(|k| turns_left(quad[k], quad[(k + 1) % 4], quad[(k + 2) % 4]))
+}
+
+/// Whether the triangle `c`, `a`, `b` is positively oriented on the grid (exact in `i64`).
+fn turns_left(c: IntPoint<i32>, a: IntPoint<i32>, b: IntPoint<i32>) -> bool {
+    let (cx, cy) = (i64::from(c.x), i64::from(c.y));
+    let (ax, ay) = (i64::from(a.x) - cx, i64::from(a.y) - cy);
+    let (bx, by) = (i64::from(b.x) - cx, i64::from(b.y) - cy);
+    ax * by - ay * bx > 0
+}
+
+/// The length of a vector (coordinates are far from overflow: no need for `hypot`).
+fn length(v: [f64; 2]) -> f64 {
+    (v[0] * v[0] + v[1] * v[1]).sqrt()
 }
 
 fn add(a: [f64; 2], b: [f64; 2]) -> [f64; 2] {
@@ -695,44 +881,38 @@ fn grid(p: [f64; 2]) -> IntPoint<i32> {
     )
 }
 
-/// Ramer–Douglas–Peucker in (x, y, half width): fills `kept` with the indices kept at
-/// `tolerance`, increasing, first and last always kept.
-fn simplify3(
-    points: &[[f64; 3]],
-    tolerance: f64,
-    kept: &mut Vec<usize>,
-    stack: &mut Vec<(usize, usize)>,
-) {
+/// Greedy simplification in (x, y, half width): fills `kept` with the indices kept at
+/// `tolerance`, increasing, first and last always kept. From each kept point the next is the
+/// farthest (up to [`MAX_RUN`] samples on) whose chord passes within `tolerance` of every
+/// sample between — the bound of Ramer–Douglas–Peucker, in linear time.
+fn simplify3(points: &[[f64; 3]], tolerance: f64, kept: &mut Vec<usize>) {
     kept.clear();
-    stack.clear();
     let n = points.len();
-    if n <= 2 {
-        kept.extend(0..n);
+    if n == 0 {
         return;
     }
     let tolerance2 = tolerance * tolerance;
-    stack.push((0, n - 1));
-    while let Some((a, b)) = stack.pop() {
-        let (pa, pb) = (points[a], points[b]);
-        let d = [pb[0] - pa[0], pb[1] - pa[1], pb[2] - pa[2]];
-        let len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
-        let inverse = if len2 > 0.0 { 1.0 / len2 } else { 0.0 };
-        let mut far = (0, -1.0);
-        for (i, p) in points.iter().enumerate().take(b).skip(a + 1) {
-            let q = [p[0] - pa[0], p[1] - pa[1], p[2] - pa[2]];
-            let t = ((q[0] * d[0] + q[1] * d[1] + q[2] * d[2]) * inverse).clamp(0.0, 1.0);
-            let e = [q[0] - t * d[0], q[1] - t * d[1], q[2] - t * d[2]];
-            let d2 = e[0] * e[0] + e[1] * e[1] + e[2] * e[2];
-            if d2 > far.1 {
-                far = (i, d2);
+    let mut a = 0;
+    kept.push(0);
+    while a + 1 < n {
+        let mut best = a + 1;
+        for c in a + 2..n.min(a + MAX_RUN + 1) {
+            let (pa, pc) = (points[a], points[c]);
+            let d = [pc[0] - pa[0], pc[1] - pa[1], pc[2] - pa[2]];
+            let len2 = d[0] * d[0] + d[1] * d[1] + d[2] * d[2];
+            let inverse = if len2 > 0.0 { 1.0 / len2 } else { 0.0 };
+            let within = points[a + 1..c].iter().all(|p| {
+                let q = [p[0] - pa[0], p[1] - pa[1], p[2] - pa[2]];
+                let t = ((q[0] * d[0] + q[1] * d[1] + q[2] * d[2]) * inverse).clamp(0.0, 1.0);
+                let e = [q[0] - t * d[0], q[1] - t * d[1], q[2] - t * d[2]];
+                e[0] * e[0] + e[1] * e[1] + e[2] * e[2] < tolerance2
+            });
+            if !within {
+                break;
             }
+            best = c;
         }
-        if far.1 >= tolerance2 {
-            stack.push((far.0, b));
-            stack.push((a, far.0));
-        } else {
-            kept.push(a);
-        }
+        kept.push(best);
+        a = best;
     }
-    kept.push(n - 1);
 }
