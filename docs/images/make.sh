@@ -33,6 +33,7 @@ $ductus write "Sphinx of black quartz, judge my vow." -g tests/fonts/outline/Dej
 line="The quick brown fox jumps over the lazy dog."
 $ductus write "$line" -o $out/gallery-plotter.svg
 $ductus write "$line" --format brush -o $out/gallery-brush.svg
+$ductus write "$line" --format brush -g readability -o $out/gallery-brush-print.svg
 $ductus write "$line" --format nib -o $out/gallery-nib.svg
 $ductus write "$line" --format nib -g readability -o $out/gallery-nib-print.svg
 $ductus write "minimum" --size 12 --guides --stroke-width 0.5 -o $out/gallery-guides.svg

@@ -94,6 +94,10 @@ pub const MAX_EXPONENT: f64 = 4.0;
 /// otherwise, mm/min taken for mm/s).
 pub const MAX_SPEED: f64 = 10_000.0;
 
+/// Longest speed smoothing, seconds: 1 s, the length of a whole letter's movement; beyond it
+/// the width no longer follows the pen.
+pub const MAX_SMOOTHING: f64 = 1.0;
+
 /// Longest taper, mm: 1 m, longer than any stroke; a value beyond is a unit mistake.
 pub const MAX_TAPER: f64 = 1000.0;
 
@@ -163,6 +167,11 @@ pub struct SpeedBrush {
     pub exponent: f64,
     /// Length of the taper at each end, mm, 0 (none) to [`MAX_TAPER`]. Default 1.
     pub taper: f64,
+    /// Time over which the speed is averaged before it sets the width, seconds, 0 (none) to
+    /// [`MAX_SMOOTHING`]. Default 0.1: a brush's bristles do not follow the tremor of the
+    /// sampled movement (its speed flickers from one 10 ms step to the next), only the
+    /// strokes' own slowing and speeding up, a few times a second.
+    pub smoothing: f64,
 }
 
 impl Default for SpeedBrush {
@@ -173,6 +182,7 @@ impl Default for SpeedBrush {
             speed: 4.0,
             exponent: 0.35,
             taper: 1.0,
+            smoothing: 0.1,
         }
     }
 }
@@ -222,6 +232,15 @@ impl SpeedBrush {
             return option(
                 "brush taper",
                 format!("{} mm; it must be between 0 and {MAX_TAPER} mm", self.taper),
+            );
+        }
+        if !(self.smoothing.is_finite() && (0.0..=MAX_SMOOTHING).contains(&self.smoothing)) {
+            return option(
+                "brush smoothing",
+                format!(
+                    "{} s; it must be between 0 and {MAX_SMOOTHING} s",
+                    self.smoothing
+                ),
             );
         }
         Ok(())
@@ -433,6 +452,8 @@ struct Pieces {
     /// The simplified centerline and its half widths.
     line: Vec<[f64; 2]>,
     half: Vec<f64>,
+    /// Running sums of the speed along the stroke being built.
+    speeds: Vec<f64>,
     /// The unit normals of a run's segments and the mitres at its vertices.
     normals: Vec<[f64; 2]>,
     mitres: Vec<[Option<[f64; 2]>; 2]>,
@@ -447,13 +468,26 @@ impl Pieces {
             return;
         }
         let total: f64 = points.windows(2).map(|w| length(sub(w[1], w[0]))).sum();
+        // The speed averaged over `smoothing` seconds centred on each sample (a running sum).
+        let reach = (0.5 * brush.smoothing / stroke.dt).round() as usize;
+        self.speeds.clear();
+        self.speeds.push(0.0);
+        for i in 0..points.len() {
+            let last = self.speeds[i];
+            self.speeds.push(last + stroke.speed(i));
+        }
+        let speed = |i: usize| {
+            let (a, b) = (i.saturating_sub(reach), (i + reach).min(points.len() - 1));
+            (self.speeds[b + 1] - self.speeds[a]) / (b + 1 - a) as f64
+        };
+        let speeds: Vec<f64> = (0..points.len()).map(speed).collect();
         self.samples.clear();
         let mut along = 0.0;
         for (i, &p) in points.iter().enumerate() {
             if i > 0 {
                 along += length(sub(p, points[i - 1]));
             }
-            let mut width = brush.width(stroke.speed(i));
+            let mut width = brush.width(speeds[i]);
             if brush.taper > 0.0 {
                 let x = (along.min(total - along) / brush.taper).clamp(0.0, 1.0);
                 width = brush.thin + (width - brush.thin) * x * x * (3.0 - 2.0 * x);

@@ -723,3 +723,94 @@ fn tight_turns_keep_their_area_and_reach() {
         );
     }
 }
+
+/// The width follows the speed averaged over `smoothing`: a speed that flickers from one step
+/// to the next (the tremor of a sampled movement) gives a steady width, a slow change of speed
+/// still shows.
+#[test]
+fn smoothing_removes_the_flicker_of_the_speed_from_the_width() {
+    let n = 401;
+    let dt = 0.01;
+    // 20 mm/s on average, ±60 % on alternate steps, and slowing to 5 mm/s over the last second.
+    let speed = |i: usize| {
+        let base = if i < 300 { 20.0 } else { 5.0 };
+        base * if i % 2 == 0 { 1.6 } else { 0.4 }
+    };
+    let mut points = vec![[10.0, 10.0]];
+    for i in 1..n {
+        let [x, y] = points[i - 1];
+        points.push([x + speed(i) * dt, y]);
+    }
+    let velocities: Vec<[f64; 2]> = (0..n).map(|i| [speed(i), 0.0]).collect();
+    let accelerations = vec![[0.0; 2]; n];
+    let stroke = Stroke {
+        points: &points,
+        velocities: &velocities,
+        accelerations: &accelerations,
+        dt,
+    };
+    // The outline's width across x = `at` mm: the span of its contour's crossings there.
+    let width_at = |brush: &SpeedBrush, at: f64| -> f64 {
+        let contours = outline(&[stroke], &Brush::Speed(*brush)).unwrap();
+        let mut ys = Vec::new();
+        for c in &contours {
+            for k in 0..c.len() {
+                let (a, b) = (c[k], c[(k + 1) % c.len()]);
+                if (a[0] - at) * (b[0] - at) <= 0.0 && a[0] != b[0] {
+                    let t = (at - a[0]) / (b[0] - a[0]);
+                    ys.push(a[1] + t * (b[1] - a[1]));
+                }
+            }
+        }
+        let (lo, hi) = ys
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(l, h), &y| (l.min(y), h.max(y)));
+        hi - lo
+    };
+    let smooth = SpeedBrush {
+        taper: 0.0,
+        ..SpeedBrush::default()
+    };
+    let raw = SpeedBrush {
+        smoothing: 0.0,
+        ..smooth
+    };
+    // Along the fast part (x from 20 to 60 mm), every 0.13 mm.
+    let widths = |brush: &SpeedBrush| -> Vec<f64> {
+        (0..300)
+            .map(|k| width_at(brush, 20.0 + 0.13 * f64::from(k)))
+            .collect()
+    };
+    let spread = |w: &[f64]| {
+        let (lo, hi) = w
+            .iter()
+            .fold((f64::MAX, f64::MIN), |(l, h), &x| (l.min(x), h.max(x)));
+        hi - lo
+    };
+    let (smoothed, flickering) = (widths(&smooth), widths(&raw));
+    // Without smoothing the width jumps between the widths at 32 and 8 mm/s.
+    assert!(
+        spread(&flickering) > 0.5 * (raw.width(8.0) - raw.width(32.0)),
+        "{}",
+        spread(&flickering)
+    );
+    // With it the width is that of the mean speed, within the tolerance.
+    assert!(spread(&smoothed) < 0.05, "{}", spread(&smoothed));
+    let mean = smoothed.iter().sum::<f64>() / smoothed.len() as f64;
+    assert!(
+        (mean - smooth.width(20.0)).abs() < 0.03,
+        "{mean} vs {}",
+        smooth.width(20.0)
+    );
+    // The slowing at the end still widens the mark (to the width at 5 mm/s).
+    let end = points[n - 20][0];
+    assert!((width_at(&smooth, end) - smooth.width(5.0)).abs() < 0.03);
+    assert!(
+        SpeedBrush {
+            smoothing: 2.0,
+            ..smooth
+        }
+        .validate()
+        .is_err()
+    );
+}
