@@ -30,7 +30,9 @@ use std::fmt;
 use std::io::Write;
 
 use crate::ink::{Clock, PenLift, Stroke};
-use crate::svg::{MAX_NUMBER_LEN, Page, SvgOptions, escape, push_points, put_fixed, simplify};
+use crate::svg::{
+    MAX_NUMBER_LEN, Page, SvgOptions, header, layer_start, push_points, put_fixed, simplify,
+};
 use crate::{Error, Result};
 
 #[cfg(test)]
@@ -219,32 +221,9 @@ impl<W: Write> AnimatedSvgWriter<W> {
             fixed: Vec::new(),
             arc: Vec::new(),
         };
+        // The plotter's root, attribute for attribute: the static drawing is the plotter's.
+        header(&mut writer.line, page, svg, title, description)?;
         let line = &mut writer.line;
-        line.extend_from_slice(b"<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-        // The root of `SvgWriter::new`, attribute for attribute: the static drawing is the
-        // plotter's. `write!` into a `Vec` cannot fail.
-        let _ = writeln!(
-            line,
-            "<svg xmlns=\"http://www.w3.org/2000/svg\" \
-             xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" version=\"1.1\" \
-             width=\"{w}mm\" height=\"{h}mm\" viewBox=\"0 0 {w} {h}\" \
-             fill=\"none\" stroke=\"{stroke}\" stroke-width=\"{sw}\" \
-             stroke-linecap=\"round\" stroke-linejoin=\"round\">",
-            w = page.width,
-            h = page.height,
-            stroke = svg.stroke,
-            sw = svg.stroke_width,
-        );
-        for (tag, name, text) in [
-            ("title", "title", title),
-            ("desc", "description", description),
-        ] {
-            if let Some(text) = text {
-                let _ = write!(line, "<{tag}>");
-                escape(line, text, name, false)?;
-                let _ = writeln!(line, "</{tag}>");
-            }
-        }
         // Inherited by every path, whose `pathLength="1"` makes the dash as long as the path.
         line.extend_from_slice(b"<set attributeName=\"stroke-dasharray\" to=\"1 2\"/>\n");
         writer.flush_line()?;
@@ -261,14 +240,7 @@ impl<W: Write> AnimatedSvgWriter<W> {
                  call end_layer first",
             ));
         }
-        self.line.clear();
-        let _ = write!(
-            self.line,
-            "<g inkscape:groupmode=\"layer\" id=\"layer{}\" inkscape:label=\"",
-            self.layers + 1
-        );
-        escape(&mut self.line, label, "layer label", true)?;
-        self.line.extend_from_slice(b"\">\n");
+        layer_start(&mut self.line, self.layers + 1, label)?;
         self.flush_line()?;
         self.layers += 1;
         self.in_layer = true;

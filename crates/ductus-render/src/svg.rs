@@ -264,31 +264,7 @@ impl<W: Write> SvgWriter<W> {
             fixed: Vec::new(),
             ink: options.stroke.clone(),
         };
-        let line = &mut writer.line;
-        line.extend_from_slice(b"<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
-        // `write!` into a `Vec` cannot fail.
-        let _ = writeln!(
-            line,
-            "<svg xmlns=\"http://www.w3.org/2000/svg\" \
-             xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" version=\"1.1\" \
-             width=\"{w}mm\" height=\"{h}mm\" viewBox=\"0 0 {w} {h}\" \
-             fill=\"none\" stroke=\"{stroke}\" stroke-width=\"{sw}\" \
-             stroke-linecap=\"round\" stroke-linejoin=\"round\">",
-            w = page.width,
-            h = page.height,
-            stroke = options.stroke,
-            sw = options.stroke_width,
-        );
-        for (tag, name, text) in [
-            ("title", "title", title),
-            ("desc", "description", description),
-        ] {
-            if let Some(text) = text {
-                let _ = write!(line, "<{tag}>");
-                escape(line, text, name, false)?;
-                let _ = writeln!(line, "</{tag}>");
-            }
-        }
+        header(&mut writer.line, page, options, title, description)?;
         writer.flush_line()?;
         Ok(writer)
     }
@@ -303,14 +279,7 @@ impl<W: Write> SvgWriter<W> {
                  call end_layer first",
             ));
         }
-        self.line.clear();
-        let _ = write!(
-            self.line,
-            "<g inkscape:groupmode=\"layer\" id=\"layer{}\" inkscape:label=\"",
-            self.layers + 1
-        );
-        escape(&mut self.line, label, "layer label", true)?;
-        self.line.extend_from_slice(b"\">\n");
+        layer_start(&mut self.line, self.layers + 1, label)?;
         self.flush_line()?;
         self.layers += 1;
         self.in_layer = true;
@@ -586,6 +555,58 @@ impl<W: Write> SvgWriter<W> {
         self.out.write_all(&self.line)?;
         Ok(())
     }
+}
+
+/// Puts the start of a plotter document in `line` (cleared first): the XML declaration, the
+/// root `<svg>` with the page size and the pen's style, then `<title>` and `<desc>` when given
+/// (XML-escaped). The animated writer starts its documents with the same lines, so that its
+/// static drawing is the plotter's.
+pub(crate) fn header(
+    line: &mut Vec<u8>,
+    page: Page,
+    options: &SvgOptions,
+    title: Option<&str>,
+    description: Option<&str>,
+) -> Result<()> {
+    line.clear();
+    line.extend_from_slice(b"<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    // `write!` into a `Vec` cannot fail.
+    let _ = writeln!(
+        line,
+        "<svg xmlns=\"http://www.w3.org/2000/svg\" \
+         xmlns:inkscape=\"http://www.inkscape.org/namespaces/inkscape\" version=\"1.1\" \
+         width=\"{w}mm\" height=\"{h}mm\" viewBox=\"0 0 {w} {h}\" \
+         fill=\"none\" stroke=\"{stroke}\" stroke-width=\"{sw}\" \
+         stroke-linecap=\"round\" stroke-linejoin=\"round\">",
+        w = page.width,
+        h = page.height,
+        stroke = options.stroke,
+        sw = options.stroke_width,
+    );
+    for (tag, name, text) in [
+        ("title", "title", title),
+        ("desc", "description", description),
+    ] {
+        if let Some(text) = text {
+            let _ = write!(line, "<{tag}>");
+            escape(line, text, name, false)?;
+            let _ = writeln!(line, "</{tag}>");
+        }
+    }
+    Ok(())
+}
+
+/// Puts the opening tag of Inkscape layer number `index` (from 1) labelled `label` in `line`
+/// (cleared first).
+pub(crate) fn layer_start(line: &mut Vec<u8>, index: usize, label: &str) -> Result<()> {
+    line.clear();
+    let _ = write!(
+        line,
+        "<g inkscape:groupmode=\"layer\" id=\"layer{index}\" inkscape:label=\""
+    );
+    escape(line, label, "layer label", true)?;
+    line.extend_from_slice(b"\">\n");
+    Ok(())
 }
 
 /// Longest number [`put_fixed`] writes: a sign, the 19 digits of an `i64` and a point.

@@ -734,7 +734,7 @@ fn smoothing_removes_the_flicker_of_the_speed_from_the_width() {
     // 20 mm/s on average, ±60 % on alternate steps, and slowing to 5 mm/s over the last second.
     let speed = |i: usize| {
         let base = if i < 300 { 20.0 } else { 5.0 };
-        base * if i % 2 == 0 { 1.6 } else { 0.4 }
+        base * if i.is_multiple_of(2) { 1.6 } else { 0.4 }
     };
     let mut points = vec![[10.0, 10.0]];
     for i in 1..n {
