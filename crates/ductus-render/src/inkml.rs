@@ -25,7 +25,7 @@ use std::io::Write;
 use crate::Result;
 use crate::ink::Stroke;
 use crate::svg::escape;
-use crate::timed::{InkOptions, PRESSURE_DECIMALS, TimedInkWriter, Timeline, push_fixed};
+use crate::timed::{InkOptions, PRESSURE_DECIMALS, Timeline, push_fixed};
 
 #[cfg(test)]
 mod tests;
@@ -193,22 +193,4 @@ impl<W: Write> InkmlWriter<W> {
     }
 }
 
-impl<W: Write> TimedInkWriter for InkmlWriter<W> {
-    type Output = W;
-
-    fn begin_variant(&mut self, label: &str) -> Result<()> {
-        InkmlWriter::begin_variant(self, label)
-    }
-
-    fn stroke(&mut self, stroke: &Stroke<'_>) -> Result<()> {
-        InkmlWriter::stroke(self, stroke)
-    }
-
-    fn end_variant(&mut self) -> Result<()> {
-        InkmlWriter::end_variant(self)
-    }
-
-    fn finish(self) -> Result<W> {
-        InkmlWriter::finish(self)
-    }
-}
+crate::timed::timed_ink_writer!(InkmlWriter);

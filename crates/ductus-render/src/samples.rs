@@ -21,8 +21,7 @@ use std::io::Write;
 use crate::Result;
 use crate::ink::Stroke;
 use crate::timed::{
-    DT_DECIMALS, InkOptions, PRESSURE_DECIMALS, TIME_DECIMALS, TimedInkWriter, Timeline, nanos,
-    push_fixed,
+    DT_DECIMALS, InkOptions, PRESSURE_DECIMALS, TIME_DECIMALS, Timeline, nanos, push_fixed,
 };
 
 #[cfg(test)]
@@ -206,25 +205,7 @@ impl<W: Write> JsonInkWriter<W> {
     }
 }
 
-impl<W: Write> TimedInkWriter for JsonInkWriter<W> {
-    type Output = W;
-
-    fn begin_variant(&mut self, label: &str) -> Result<()> {
-        JsonInkWriter::begin_variant(self, label)
-    }
-
-    fn stroke(&mut self, stroke: &Stroke<'_>) -> Result<()> {
-        JsonInkWriter::stroke(self, stroke)
-    }
-
-    fn end_variant(&mut self) -> Result<()> {
-        JsonInkWriter::end_variant(self)
-    }
-
-    fn finish(self) -> Result<W> {
-        JsonInkWriter::finish(self)
-    }
-}
+crate::timed::timed_ink_writer!(JsonInkWriter);
 
 /// Appends `text` as a JSON string: quotes, backslashes and control characters escaped.
 fn json_string(line: &mut Vec<u8>, text: &str) {
@@ -379,25 +360,7 @@ impl<W: Write> CsvInkWriter<W> {
     }
 }
 
-impl<W: Write> TimedInkWriter for CsvInkWriter<W> {
-    type Output = W;
-
-    fn begin_variant(&mut self, label: &str) -> Result<()> {
-        CsvInkWriter::begin_variant(self, label)
-    }
-
-    fn stroke(&mut self, stroke: &Stroke<'_>) -> Result<()> {
-        CsvInkWriter::stroke(self, stroke)
-    }
-
-    fn end_variant(&mut self) -> Result<()> {
-        CsvInkWriter::end_variant(self)
-    }
-
-    fn finish(self) -> Result<W> {
-        CsvInkWriter::finish(self)
-    }
-}
+crate::timed::timed_ink_writer!(CsvInkWriter);
 
 /// Appends `text` as one RFC 4180 field: as it is, or quoted with its quotes doubled when it
 /// holds a comma, a quote or a line break (or starts or ends with a space, which some readers

@@ -176,6 +176,32 @@ pub trait TimedInkWriter: Sized {
     fn finish(self) -> Result<Self::Output>;
 }
 
+/// Implements [`TimedInkWriter`] for a writer through its inherent methods of the same names.
+macro_rules! timed_ink_writer {
+    ($writer:ident) => {
+        impl<W: std::io::Write> $crate::timed::TimedInkWriter for $writer<W> {
+            type Output = W;
+
+            fn begin_variant(&mut self, label: &str) -> $crate::Result<()> {
+                $writer::begin_variant(self, label)
+            }
+
+            fn stroke(&mut self, stroke: &$crate::ink::Stroke<'_>) -> $crate::Result<()> {
+                $writer::stroke(self, stroke)
+            }
+
+            fn end_variant(&mut self) -> $crate::Result<()> {
+                $writer::end_variant(self)
+            }
+
+            fn finish(self) -> $crate::Result<W> {
+                $writer::finish(self)
+            }
+        }
+    };
+}
+pub(crate) use timed_ink_writer;
+
 /// A stroke placed on the time line: its number in the variant and its start, seconds.
 #[derive(Clone, Copy, Debug)]
 pub(crate) struct Placed {
