@@ -1,18 +1,24 @@
-//! Ramer–Douglas–Peucker polyline simplification, iterative.
+//! Polyline simplification in linear time: the greedy sleeve (cone intersection) algorithm.
 
-/// The points of `points` that Ramer–Douglas–Peucker keeps at `tolerance` (mm, or whatever unit
-/// the points are in), in order.
+/// The points of `points` kept at `tolerance` (mm, or whatever unit the points are in), in
+/// order.
 ///
-/// The first and the last point are always kept. A point is dropped only when its distance to
-/// the *segment* (not the infinite line) joining the kept points around it is below
-/// `tolerance`, so the simplified polyline stays within `tolerance` of every input point, and
-/// a pen that turns back on itself keeps its turning point. A `tolerance` of 0 (or negative, or
-/// NaN) keeps every point.
+/// The first and the last point are always kept. A point is dropped only when it lies within
+/// `tolerance` of the *segment* (not the infinite line) joining the kept points around it, so
+/// the simplified polyline stays within `tolerance` of every input point, and a pen that turns
+/// back on itself keeps its turning point. A `tolerance` of 0 (or negative, or NaN) keeps every
+/// point.
 ///
-/// The algorithm runs on an explicit stack: a million points cost no recursion depth. Its time
-/// is O(n log n) on curves such as handwriting and O(n²) in the worst case (a zig-zag whose
-/// amplitude grows along it). Points are expected finite; NaN coordinates give an unspecified
-/// selection of points, never a panic.
+/// The selection is greedy, in one pass: from the last kept point (the anchor), the segment's
+/// end moves on point by point for as long as every point passed lies within `tolerance` of the
+/// segment, with its projection inside it; then the last end that worked is kept and becomes the
+/// anchor. Each point passed at a distance r > `tolerance` from the anchor confines the end's
+/// direction to a wedge of half-angle asin(`tolerance` / r) around its own direction, and the
+/// end must be at least r from the anchor; the intersection of these wedges is kept as two
+/// boundary directions, so each point costs a few products and a square root. The time is
+/// linear in the number of points, whatever their shape. The result is usually as small as
+/// Ramer–Douglas–Peucker's, but it is not the fewest possible points. Points are expected
+/// finite; NaN coordinates give an unspecified selection of points, never a panic.
 ///
 /// ```
 /// use ductus_render::svg::simplify;
@@ -26,97 +32,140 @@ pub fn simplify(points: &[[f64; 2]], tolerance: f64) -> Vec<[f64; 2]> {
     scratch.kept.iter().map(|&i| points[i]).collect()
 }
 
-/// Reusable buffers of [`kept_indices`]: the stack of ranges and the kept indices.
+/// Reusable buffer of [`kept_indices`].
 #[derive(Debug, Default)]
 pub(crate) struct Scratch {
-    stack: Vec<(usize, usize)>,
-    /// The points' x and y apart, so that distances are computed several at a time.
-    xs: Vec<f64>,
-    ys: Vec<f64>,
     /// The indices kept by the last call, increasing.
     pub(crate) kept: Vec<usize>,
 }
 
-/// Fills `scratch.kept` with the indices that RDP keeps, increasing.
+/// Fills `scratch.kept` with the indices that [`simplify`] keeps, increasing.
 pub(crate) fn kept_indices(points: &[[f64; 2]], tolerance: f64, scratch: &mut Scratch) {
-    scratch.kept.clear();
-    scratch.stack.clear();
+    let kept = &mut scratch.kept;
+    kept.clear();
     let n = points.len();
     // NaN is not greater than 0 either.
     if n <= 2 || tolerance.partial_cmp(&0.0) != Some(std::cmp::Ordering::Greater) {
-        scratch.kept.extend(0..n);
+        kept.extend(0..n);
         return;
     }
     let tolerance2 = tolerance * tolerance;
-    scratch.xs.clear();
-    scratch.ys.clear();
-    scratch.xs.extend(points.iter().map(|p| p[0]));
-    scratch.ys.extend(points.iter().map(|p| p[1]));
-    scratch.stack.push((0, n - 1));
-    // Depth-first, left range before right: ranges are finished in order of their start, so the
-    // kept indices come out sorted.
-    while let Some((a, b)) = scratch.stack.pop() {
-        match farthest(&scratch.xs[a..=b], &scratch.ys[a..=b]) {
-            Some((m, d2)) if d2 >= tolerance2 => {
-                scratch.stack.push((a + m, b));
-                scratch.stack.push((a, a + m));
-            }
-            _ => scratch.kept.push(a),
+    kept.push(0);
+    let mut sleeve = Sleeve::new(points[0]);
+    for (j, &p) in points.iter().enumerate().skip(1) {
+        // `j - 1` was the last valid end: an anchor's successor is always valid (`Sleeve::new`
+        // admits anything), so `j - 1` is past the anchor and the indices increase.
+        if !sleeve.admits(p) {
+            kept.push(j - 1);
+            sleeve = Sleeve::new(points[j - 1]);
+        }
+        // `p` is now a point passed by the ends to come. When no direction is left for them,
+        // `p`, a valid end, is the next anchor.
+        if !sleeve.pass(p, tolerance, tolerance2) {
+            kept.push(j);
+            sleeve = Sleeve::new(p);
         }
     }
-    scratch.kept.push(n - 1);
+    if kept.last() != Some(&(n - 1)) {
+        kept.push(n - 1);
+    }
 }
 
-/// The interior point of the polyline (`xs`, `ys`) farthest from the segment joining its ends,
-/// and its squared distance to it (to the first point when the ends coincide); `None` without
-/// interior points or when every distance is NaN. The first such point when several are
-/// equally far.
+/// The directions and distances from an anchor that a segment's end may take so that every
+/// point passed since the anchor lies within the tolerance of the segment.
 ///
-/// One pass in four independent lanes over coordinates stored apart, which the compiler turns
-/// into vector arithmetic: the simplification is most of a plotter file's writing time.
-fn farthest(xs: &[f64], ys: &[f64]) -> Option<(usize, f64)> {
-    let n = xs.len().min(ys.len());
-    let inner = 1..n.checked_sub(1)?;
-    let (ax, ay) = (*xs.first()?, *ys.first()?);
-    let (dx, dy) = (xs[n - 1] - ax, ys[n - 1] - ay);
-    let len2 = dx * dx + dy * dy;
-    // One division per range, not per point.
-    let inverse = if len2 > 0.0 { 1.0 / len2 } else { 0.0 };
-    let distance2 = |x: f64, y: f64| {
-        let (px, py) = (x - ax, y - ay);
-        // The projection onto the segment, as a fraction of it, clamped to its ends.
-        let t = ((px * dx + py * dy) * inverse).clamp(0.0, 1.0);
-        let (ex, ey) = (px - t * dx, py - t * dy);
-        ex * ex + ey * ey
-    };
-    let (xs, ys) = (&xs[inner.clone()], &ys[inner]);
-    // `if d > m` keeps the lane's value when `d` is NaN, as a single running maximum would;
-    // each lane keeps the first index of its maximum.
-    const LANES: usize = 4;
-    let (mut lanes, mut at) = ([-1.0f64; LANES], [0usize; LANES]);
-    let whole = xs.len() / LANES * LANES;
-    for base in (0..whole).step_by(LANES) {
-        let (x, y) = (&xs[base..base + LANES], &ys[base..base + LANES]);
-        for k in 0..LANES {
-            let d = distance2(x[k], y[k]);
-            let better = d > lanes[k];
-            lanes[k] = if better { d } else { lanes[k] };
-            at[k] = if better { base + k } else { at[k] };
+/// The allowed directions are the open wedge swept counterclockwise (x right, y up: a positive
+/// cross product) from `lo` to `hi`, always less than a half-turn wide: then a direction `d` is
+/// inside exactly when `lo × d > 0` and `d × hi > 0`. The vectors are not normalized (the signs
+/// of the cross products do not depend on their lengths).
+#[derive(Debug, Clone, Copy)]
+struct Sleeve {
+    anchor: [f64; 2],
+    /// No point passed so far is farther than the tolerance from the anchor: every end works.
+    open: bool,
+    lo: [f64; 2],
+    hi: [f64; 2],
+    /// The largest squared distance from the anchor of a point that restricts the wedge.
+    reach2: f64,
+}
+
+fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
+    a[0] * b[1] - a[1] * b[0]
+}
+
+/// Whether direction `d` is in the closed wedge from `lo` to `hi` (less than a half-turn).
+fn in_closed(lo: [f64; 2], hi: [f64; 2], d: [f64; 2]) -> bool {
+    cross(lo, d) >= 0.0 && cross(d, hi) >= 0.0
+}
+
+impl Sleeve {
+    fn new(anchor: [f64; 2]) -> Self {
+        Self {
+            anchor,
+            open: true,
+            lo: [0.0; 2],
+            hi: [0.0; 2],
+            reach2: 0.0,
         }
     }
-    for (k, i) in (whole..xs.len()).enumerate() {
-        let d = distance2(xs[i], ys[i]);
-        if d > lanes[k] {
-            lanes[k] = d;
-            at[k] = i;
+
+    /// Whether `end` may end the segment from the anchor: every point passed is within the
+    /// tolerance of it. The wedge is open, so a point exactly at the tolerance is not dropped
+    /// (unless it is within the tolerance of the anchor). False when `end` has NaN coordinates,
+    /// unless no point has restricted the sleeve yet.
+    fn admits(&self, end: [f64; 2]) -> bool {
+        if self.open {
+            return true;
         }
+        let d = [end[0] - self.anchor[0], end[1] - self.anchor[1]];
+        // Far enough that every point passed projects inside the segment, and within their
+        // wedges: then each one's distance to the segment is r·sin(angle) < tolerance.
+        d[0] * d[0] + d[1] * d[1] >= self.reach2
+            && cross(self.lo, d) > 0.0
+            && cross(d, self.hi) > 0.0
     }
-    // The largest lane, the first point on ties.
-    let mut best: Option<(usize, f64)> = None;
-    for (&d, &i) in lanes.iter().zip(&at) {
-        if d >= 0.0 && best.is_none_or(|(j, m)| d > m || (d == m && i < j)) {
-            best = Some((i, d));
+
+    /// Narrows the sleeve to the ends that also keep `p` within `tolerance` (> 0, squared
+    /// `tolerance2`) of the segment; false when no direction is left (or on NaN).
+    fn pass(&mut self, p: [f64; 2], tolerance: f64, tolerance2: f64) -> bool {
+        let d = [p[0] - self.anchor[0], p[1] - self.anchor[1]];
+        let r2 = d[0] * d[0] + d[1] * d[1];
+        // Within the tolerance of the anchor, hence of any segment from it. (NaN goes on, and
+        // leaves no direction.)
+        if r2 <= tolerance2 {
+            return true;
         }
+        // The wedge's edges: `d` turned by ∓α with sin α = tolerance / r and cos α = c / r,
+        // scaled by r (their length is r²). α is less than a quarter-turn, the wedge less than a
+        // half-turn.
+        let c = (r2 - tolerance2).sqrt();
+        let lo = [d[0] * c + d[1] * tolerance, d[1] * c - d[0] * tolerance];
+        let hi = [d[0] * c - d[1] * tolerance, d[1] * c + d[0] * tolerance];
+        if self.open {
+            self.open = false;
+            (self.lo, self.hi, self.reach2) = (lo, hi, r2);
+        } else {
+            // Two wedges of less than a half-turn meet in one wedge (or none), which starts at
+            // the start of one of them lying in the other, and ends likewise.
+            let (old_lo, old_hi) = (self.lo, self.hi);
+            self.lo = if in_closed(old_lo, old_hi, lo) {
+                lo
+            } else if in_closed(lo, hi, old_lo) {
+                old_lo
+            } else {
+                return false;
+            };
+            self.hi = if in_closed(old_lo, old_hi, hi) {
+                hi
+            } else if in_closed(lo, hi, old_hi) {
+                old_hi
+            } else {
+                return false;
+            };
+            self.reach2 = self.reach2.max(r2);
+        }
+        // Empty (or a single direction, which the open wedge does not contain) when the edges
+        // do not turn counterclockwise; this also catches rounding and NaN.
+        cross(self.lo, self.hi) > 0.0
     }
-    best.map(|(i, d)| (i + 1, d))
 }

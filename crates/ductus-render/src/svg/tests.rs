@@ -555,7 +555,8 @@ fn distance_to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     ((p[0] - a[0]) * ab[1] - (p[1] - a[1]) * ab[0]).abs() / len
 }
 
-/// Checks what RDP promises for `points` at `tolerance`.
+/// Checks what [`simplify`] promises for `points` at `tolerance`: ends kept, order, and every
+/// input point within `tolerance` of its kept segment, by brute force.
 fn check_simplify(points: &[[f64; 2]], tolerance: f64) -> std::result::Result<(), TestCaseError> {
     let mut scratch = simplify::Scratch::default();
     simplify::kept_indices(points, tolerance, &mut scratch);
@@ -593,6 +594,97 @@ fn check_simplify(points: &[[f64; 2]], tolerance: f64) -> std::result::Result<()
     Ok(())
 }
 
+/// Whether the end `e` works from the anchor `a` for the points `passed` between them under the
+/// sleeve's rule, brute force and with angles: every passed point farther than `tolerance` from
+/// `a` is at most asin(tolerance / r) off the direction of `e`, and no farther from `a` than `e`.
+/// `slack` > 0 leans towards yes, < 0 towards no (rounding at the boundaries).
+fn sleeve_allows(
+    a: [f64; 2],
+    e: [f64; 2],
+    passed: &[[f64; 2]],
+    tolerance: f64,
+    slack: f64,
+) -> bool {
+    let to_e = (e[0] - a[0]).hypot(e[1] - a[1]);
+    let heading = (e[1] - a[1]).atan2(e[0] - a[0]);
+    passed.iter().all(|p| {
+        let r = (p[0] - a[0]).hypot(p[1] - a[1]);
+        if r <= tolerance * (1.0 + slack) {
+            return true;
+        }
+        let off = ((p[1] - a[1]).atan2(p[0] - a[0]) - heading).rem_euclid(std::f64::consts::TAU);
+        let off = off.min(std::f64::consts::TAU - off);
+        let half = (tolerance / r).min(1.0).asin();
+        off < half + slack && to_e >= r * (1.0 - slack)
+    })
+}
+
+/// Checks that `simplify` is the greedy sleeve against [`sleeve_allows`]: from each kept point,
+/// every end up to the next kept point works, and the one after it does not.
+fn check_greedy(points: &[[f64; 2]], tolerance: f64) -> std::result::Result<(), TestCaseError> {
+    if !(tolerance > 0.0) {
+        // Every point is kept ([`check_simplify`]).
+        return Ok(());
+    }
+    let mut scratch = simplify::Scratch::default();
+    simplify::kept_indices(points, tolerance, &mut scratch);
+    let slack = 1e-9;
+    for w in scratch.kept.windows(2) {
+        let (a, b) = (w[0], w[1]);
+        for e in a + 1..=b {
+            prop_assert!(
+                sleeve_allows(points[a], points[e], &points[a + 1..e], tolerance, slack),
+                "{} to {} kept, but {} does not work from {}",
+                a,
+                b,
+                e,
+                a
+            );
+        }
+        if b + 1 < points.len() {
+            prop_assert!(
+                !sleeve_allows(
+                    points[a],
+                    points[b + 1],
+                    &points[a + 1..=b],
+                    tolerance,
+                    -slack
+                ),
+                "{} works from {}, yet {} was kept",
+                b + 1,
+                a,
+                b
+            );
+        }
+    }
+    Ok(())
+}
+
+/// Ramer–Douglas–Peucker with segment distances, recursive, for comparison: the number of
+/// points it keeps.
+fn rdp_count(points: &[[f64; 2]], tolerance: f64) -> usize {
+    fn split(points: &[[f64; 2]], tolerance: f64) -> usize {
+        let (a, b) = (points[0], points[points.len() - 1]);
+        let far = (1..points.len() - 1)
+            .map(|i| (i, distance_to_segment(points[i], a, b)))
+            .fold(None, |m: Option<(usize, f64)>, (i, d)| match m {
+                Some((_, md)) if md >= d => m,
+                _ => Some((i, d)),
+            });
+        match far {
+            Some((i, d)) if d >= tolerance => {
+                split(&points[..=i], tolerance) + split(&points[i..], tolerance) - 1
+            }
+            _ => 2,
+        }
+    }
+    if points.len() <= 2 || !(tolerance > 0.0) {
+        points.len()
+    } else {
+        split(points, tolerance)
+    }
+}
+
 fn coordinate() -> impl Strategy<Value = f64> {
     prop_oneof![
         -100.0..100.0f64,
@@ -608,6 +700,7 @@ proptest! {
         tolerance in prop_oneof![Just(0.0), 0.0..0.1f64, 0.1..50.0f64],
     ) {
         check_simplify(&points, tolerance)?;
+        check_greedy(&points, tolerance)?;
     }
 
     #[test]
@@ -618,6 +711,7 @@ proptest! {
         let mut p = [0.0, 0.0];
         let points: Vec<[f64; 2]> = steps.iter().map(|s| { p = [p[0] + s[0], p[1] + s[1]]; p }).collect();
         check_simplify(&points, tolerance)?;
+        check_greedy(&points, tolerance)?;
     }
 }
 
