@@ -53,15 +53,17 @@ pub(crate) fn kept_indices(points: &[[f64; 2]], tolerance: f64, scratch: &mut Sc
     kept.push(0);
     let mut sleeve = Sleeve::new(points[0]);
     for (j, &p) in points.iter().enumerate().skip(1) {
+        let mut d = sleeve.offset(p);
         // `j - 1` was the last valid end: an anchor's successor is always valid (`Sleeve::new`
         // admits anything), so `j - 1` is past the anchor and the indices increase.
-        if !sleeve.admits(p) {
+        if !sleeve.admits(d) {
             kept.push(j - 1);
             sleeve = Sleeve::new(points[j - 1]);
+            d = sleeve.offset(p);
         }
         // `p` is now a point passed by the ends to come. When no direction is left for them,
         // `p`, a valid end, is the next anchor.
-        if !sleeve.pass(p, tolerance, tolerance2) {
+        if !sleeve.pass(d, tolerance, tolerance2) {
             kept.push(j);
             sleeve = Sleeve::new(p);
         }
@@ -93,11 +95,6 @@ fn cross(a: [f64; 2], b: [f64; 2]) -> f64 {
     a[0] * b[1] - a[1] * b[0]
 }
 
-/// Whether direction `d` is in the closed wedge from `lo` to `hi` (less than a half-turn).
-fn in_closed(lo: [f64; 2], hi: [f64; 2], d: [f64; 2]) -> bool {
-    cross(lo, d) >= 0.0 && cross(d, hi) >= 0.0
-}
-
 impl Sleeve {
     fn new(anchor: [f64; 2]) -> Self {
         Self {
@@ -109,27 +106,26 @@ impl Sleeve {
         }
     }
 
-    /// Whether `end` may end the segment from the anchor: every point passed is within the
-    /// tolerance of it. The wedge is open, so a point exactly at the tolerance is not dropped
-    /// (unless it is within the tolerance of the anchor). False when `end` has NaN coordinates,
-    /// unless no point has restricted the sleeve yet.
-    fn admits(&self, end: [f64; 2]) -> bool {
-        if self.open {
-            return true;
-        }
-        let d = [end[0] - self.anchor[0], end[1] - self.anchor[1]];
-        // Far enough that every point passed projects inside the segment, and within their
-        // wedges: then each one's distance to the segment is r·sin(angle) < tolerance.
-        d[0] * d[0] + d[1] * d[1] >= self.reach2
-            && cross(self.lo, d) > 0.0
-            && cross(d, self.hi) > 0.0
+    /// `p` from the anchor, and its squared length.
+    fn offset(&self, p: [f64; 2]) -> ([f64; 2], f64) {
+        let d = [p[0] - self.anchor[0], p[1] - self.anchor[1]];
+        (d, d[0] * d[0] + d[1] * d[1])
     }
 
-    /// Narrows the sleeve to the ends that also keep `p` within `tolerance` (> 0, squared
-    /// `tolerance2`) of the segment; false when no direction is left (or on NaN).
-    fn pass(&mut self, p: [f64; 2], tolerance: f64, tolerance2: f64) -> bool {
-        let d = [p[0] - self.anchor[0], p[1] - self.anchor[1]];
-        let r2 = d[0] * d[0] + d[1] * d[1];
+    /// Whether the end at `d` from the anchor (squared length `r2`) may end the segment: every
+    /// point passed is within the tolerance of it. The wedge is open, so a point exactly at the
+    /// tolerance is not dropped (unless it is within the tolerance of the anchor). False when
+    /// `d` has NaN coordinates, unless no point has restricted the sleeve yet.
+    fn admits(&self, (d, r2): ([f64; 2], f64)) -> bool {
+        // Far enough that every point passed projects inside the segment, and within their
+        // wedges: then each one's distance to the segment is r·sin(angle) < tolerance.
+        self.open || (r2 >= self.reach2 && cross(self.lo, d) > 0.0 && cross(d, self.hi) > 0.0)
+    }
+
+    /// Narrows the sleeve to the ends that also keep the point at `d` from the anchor (squared
+    /// length `r2`) within `tolerance` (> 0, squared `tolerance2`) of the segment; false when
+    /// no direction is left (or on NaN).
+    fn pass(&mut self, (d, r2): ([f64; 2], f64), tolerance: f64, tolerance2: f64) -> bool {
         // Within the tolerance of the anchor, hence of any segment from it. (NaN goes on, and
         // leaves no direction.)
         if r2 <= tolerance2 {
@@ -144,26 +140,27 @@ impl Sleeve {
         if self.open {
             self.open = false;
             (self.lo, self.hi, self.reach2) = (lo, hi, r2);
-        } else {
-            // Two wedges of less than a half-turn meet in one wedge (or none), which starts at
-            // the start of one of them lying in the other, and ends likewise.
-            let (old_lo, old_hi) = (self.lo, self.hi);
-            self.lo = if in_closed(old_lo, old_hi, lo) {
-                lo
-            } else if in_closed(lo, hi, old_lo) {
-                old_lo
-            } else {
-                return false;
-            };
-            self.hi = if in_closed(old_lo, old_hi, hi) {
-                hi
-            } else if in_closed(lo, hi, old_hi) {
-                old_hi
-            } else {
-                return false;
-            };
-            self.reach2 = self.reach2.max(r2);
+            return cross(lo, hi) > 0.0;
         }
+        // Two wedges of less than a half-turn meet in one wedge (or none), which starts at the
+        // start of one of them lying in the other (closed wedges), and ends likewise. Four
+        // cross products tell which edge lies in which wedge.
+        let (old_lo, old_hi) = (self.lo, self.hi);
+        let lo_after_old_lo = cross(old_lo, lo);
+        let lo_before_old_hi = cross(lo, old_hi);
+        let hi_after_old_lo = cross(old_lo, hi);
+        let hi_before_old_hi = cross(hi, old_hi);
+        if lo_after_old_lo >= 0.0 && lo_before_old_hi >= 0.0 {
+            self.lo = lo;
+        } else if !(lo_after_old_lo <= 0.0 && hi_after_old_lo >= 0.0) {
+            return false;
+        }
+        if hi_after_old_lo >= 0.0 && hi_before_old_hi >= 0.0 {
+            self.hi = hi;
+        } else if !(lo_before_old_hi >= 0.0 && hi_before_old_hi <= 0.0) {
+            return false;
+        }
+        self.reach2 = self.reach2.max(r2);
         // Empty (or a single direction, which the open wedge does not contain) when the edges
         // do not turn counterclockwise; this also catches rounding and NaN.
         cross(self.lo, self.hi) > 0.0

@@ -755,6 +755,35 @@ fn simplify_cases() {
 }
 
 #[test]
+fn simplify_keeps_no_more_points_than_rdp_on_smooth_strokes() {
+    // Handwriting-like loops, sampled finely, and a spiral: the greedy sleeve keeps about as
+    // many points as Ramer–Douglas–Peucker (fewer on these), never many more.
+    let spiral: Vec<[f64; 2]> = (0..20_000)
+        .map(|i| {
+            let t = f64::from(i) * 1e-3;
+            [t * t.cos(), t * t.sin()]
+        })
+        .collect();
+    for (points, tolerance) in [
+        (wobble(500, 1.0, 5.0), 0.02),
+        (wobble(2000, 1.0, 5.0), 0.01),
+        (wobble(300, 1.0, 5.0), 0.1),
+        (spiral.clone(), 0.02),
+        (spiral, 0.2),
+    ] {
+        let (sleeve, rdp) = (
+            simplify(&points, tolerance).len(),
+            rdp_count(&points, tolerance),
+        );
+        assert!(
+            sleeve <= rdp,
+            "{} points at {tolerance}: sleeve {sleeve}, RDP {rdp}",
+            points.len()
+        );
+    }
+}
+
+#[test]
 fn simplify_a_million_points_without_recursion() {
     // A spiral of a million points: no recursion, and the promise holds.
     let spiral: Vec<[f64; 2]> = (0..1_000_000)
