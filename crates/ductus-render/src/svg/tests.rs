@@ -622,7 +622,7 @@ fn sleeve_allows(
 /// Checks that `simplify` is the greedy sleeve against [`sleeve_allows`]: from each kept point,
 /// every end up to the next kept point works, and the one after it does not.
 fn check_greedy(points: &[[f64; 2]], tolerance: f64) -> std::result::Result<(), TestCaseError> {
-    if !(tolerance > 0.0) {
+    if tolerance.is_nan() || tolerance <= 0.0 {
         // Every point is kept ([`check_simplify`]).
         return Ok(());
     }
@@ -678,7 +678,7 @@ fn rdp_count(points: &[[f64; 2]], tolerance: f64) -> usize {
             _ => 2,
         }
     }
-    if points.len() <= 2 || !(tolerance > 0.0) {
+    if points.len() <= 2 || tolerance.is_nan() || tolerance <= 0.0 {
         points.len()
     } else {
         split(points, tolerance)
