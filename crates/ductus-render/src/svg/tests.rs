@@ -335,8 +335,9 @@ fn writing_simplifies_and_drops_points_that_print_the_same() {
     let n = numbers(&data[0]);
     assert_eq!(&n[..2], ["55.00", "50.00"]);
     assert_eq!(&n[n.len() - 2..], ["55.00", "50.00"]);
-    // Points spaced 1° on a 5 mm circle: the 0.02 mm tolerance keeps about one in six.
-    assert!((40..=90).contains(&(n.len() / 2)), "{} points", n.len() / 2);
+    // Points spaced 1° on a 5 mm circle: the 0.02 mm tolerance keeps about one in ten. A chord
+    // of 10° strays 0.019 mm from the arc, one of 11° 0.023 mm: 37 points are the fewest.
+    assert!((37..=90).contains(&(n.len() / 2)), "{} points", n.len() / 2);
 }
 
 #[test]
