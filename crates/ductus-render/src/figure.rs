@@ -132,7 +132,7 @@ pub struct FigureOptions {
     pub profiles: bool,
     /// Decimals of every number, at most [`MAX_PRECISION`]. Default 2 (0.01 mm).
     pub precision: usize,
-    /// Ramer–Douglas–Peucker tolerance of every line, mm (0 keeps every point). Default 0.01.
+    /// Simplification tolerance of every line, mm ([`crate::svg::simplify`]) (0 keeps every point). Default 0.01.
     pub simplify: f64,
     /// Margin around the top panel, mm, 0 to [`MAX_MARGIN`]. Default 5.
     pub margin: f64,

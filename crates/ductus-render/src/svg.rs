@@ -54,7 +54,7 @@ pub struct SvgOptions {
     /// Decimals of every coordinate (mm), at most [`MAX_PRECISION`]. Default 2, 0.01 mm: ten
     /// times finer than the step of hobby plotters.
     pub precision: usize,
-    /// Ramer–Douglas–Peucker tolerance, mm ([`simplify`]); 0 keeps every point. Default 0.02,
+    /// Simplification tolerance, mm ([`simplify`]: every point stays this close to the lines); 0 keeps every point. Default 0.02,
     /// a tenth of the width of a fine pen's line.
     pub simplify: f64,
     /// Line width, mm, positive and at most [`MAX_STROKE_WIDTH`]. Default 0.35, a fine
