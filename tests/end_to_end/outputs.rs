@@ -164,7 +164,7 @@ fn guides_are_one_last_layer_with_every_target() {
     fails(
         &["hello", "-o", "x.png", "--guides"],
         &dir,
-        "--guides draws a layer of a plotter SVG",
+        "--guides draws a layer of an SVG drawing",
     );
 }
 

@@ -16,7 +16,9 @@ use clap::{Parser, Subcommand};
 
 /// ductus: natural, connected handwriting from font outlines, by model predictive control.
 ///
-/// `ductus write` writes a text as connected handwriting (SVG for screens and pen plotters);
+/// `ductus write` writes a text as connected handwriting (SVG for screens and pen plotters,
+/// brush and nib outlines, animations, timed ink, PNG); `ductus figure` draws a word's motor
+/// plan and its distribution as in the paper;
 /// `ductus plan` fits a font or drawing into a glyph set of motor plans (Gaussian targets for a
 /// pen); `ductus trajectory` regenerates the pen movement of a text from such a set.
 #[derive(Debug, Parser)]
@@ -49,7 +51,8 @@ enum Command {
     /// Each stroke of each character is solved on its own (letters are not joined yet), from
     /// t = 0 at the stroke's start, in the set's font units with y up.
     Trajectory(trajectory::TrajectoryArgs),
-    /// Write a text as connected handwriting: plotter SVG, many seeded variants.
+    /// Write a text as connected handwriting: plotter, brush or nib SVG, animated SVG, timed ink
+    /// (InkML, JSON, CSV) or PNG, many seeded variants.
     ///
     /// Letters are joined into words by the optimal control (ligatures by concatenation of
     /// their motor plans), dots and bars written after each word, and every variant drawn from
@@ -60,6 +63,10 @@ enum Command {
     ///   ductus write "hello world" -o hello.svg
     ///   ductus write -i letter.txt --width 150 -k 20 --out-dir letters/
     ///   ductus write "Dear Ada," --glyphs readability --neatness 0.4 -k 3 -o dear.svg
+    ///   ductus write "hello" --format brush -o hello-brush.svg
+    ///   ductus write "hello" --format animated -o hello-live.svg
+    ///   ductus write "hello" -k 100 --out-dir ink/ --format inkml --pressure
+    ///   ductus write "hello" -k 9 -o sheet.png --dpi 150
     #[command(verbatim_doc_comment)]
     Write(Box<write::WriteArgs>),
     /// List the glyph sets embedded in the binary, or write one out as a starting point to edit.

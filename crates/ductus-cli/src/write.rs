@@ -1,4 +1,5 @@
-//! `ductus write`: text → connected handwriting, many seeded variants, as plotter SVG.
+//! `ductus write`: text → connected handwriting, many seeded variants, in any of the formats
+//! of [`crate::output`] (plotter, brush and nib SVG, animation, timed ink, PNG).
 //!
 //! Two passes over the text: the first lays it out to size the page (only line widths are
 //! kept), the second writes it chunk by chunk (a chunk is at most [`CHUNK_WORDS`] words), so a
@@ -258,7 +259,7 @@ pub(crate) struct WriteArgs {
     lift_speed: f64,
     /// Add a documentation layer after the variants: baselines, x-height lines and every
     /// variant's Gaussian targets at one standard deviation, labelled "% guides" so that plotter
-    /// drivers skip it. Plotter SVG only.
+    /// drivers skip it. Plotter, brush and nib SVG.
     #[arg(long, help_heading = "Output")]
     guides: bool,
 }
@@ -442,7 +443,8 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         .unwrap_or(Format::Plotter);
     if args.guides && !format.has_guides() {
         bail!(
-            "--guides draws a layer of a plotter SVG: it does not apply to --format {}",
+            "--guides draws a layer of an SVG drawing (plotter, brush or nib): it does not apply \
+             to --format {}",
             format.name()
         );
     }
