@@ -344,7 +344,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     }
     let used: BTreeSet<char> = text.chars().filter(|c| !c.is_whitespace()).collect();
     if used.is_empty() {
-        bail!("{shown_text}: the text is empty: give something to write");
+        bail!("{shown_text} is empty: give something to write");
     }
     let used: Vec<char> = used.into_iter().collect();
     let (shown, mut set) = load_glyphs(&args.glyphs, &used)?;
