@@ -21,7 +21,7 @@
 use std::fmt::Write as _;
 
 use crate::svg::{MAX_COORDINATE, MAX_NUMBER_LEN, MAX_PAGE_SIZE, MAX_PRECISION};
-use crate::svg::{escape, push_points, put_fixed, simplify};
+use crate::svg::{check_points, escape, push_points, put_fixed, simplify};
 use crate::{Error, Result};
 
 /// Most standard deviations an ellipse may be drawn at: 5, where a Gaussian's density is 4·10⁻⁶
@@ -827,25 +827,7 @@ fn validate(figure: &Figure) -> Result<()> {
             } else {
                 format!("sample {}", t - 1)
             };
-            if trace.points.is_empty() {
-                return Err(Error::EmptyStroke { stroke: s });
-            }
-            for (point, &[x, y]) in trace.points.iter().enumerate() {
-                let reason = if !(x.is_finite() && y.is_finite()) {
-                    "is not finite"
-                } else if x.abs().max(y.abs()) > MAX_COORDINATE {
-                    "is beyond 100 m from the origin (MAX_COORDINATE); is it in millimetres?"
-                } else {
-                    continue;
-                };
-                return Err(Error::Point {
-                    stroke: s,
-                    point,
-                    x,
-                    y,
-                    reason,
-                });
-            }
+            check_points(s, &trace.points)?;
             let n = trace.points.len();
             if trace.speeds.len() != n || trace.commands.len() != n - 1 {
                 return bad(

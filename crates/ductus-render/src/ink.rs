@@ -6,7 +6,7 @@
 //! long as [`PenLift`] says. [`Clock`] puts the strokes of one writer (a variant) on one
 //! time line, so that an animation and a timed-ink file agree on when each stroke starts.
 
-use crate::svg::MAX_COORDINATE;
+use crate::svg::check_points;
 use crate::{Error, Result};
 
 /// Shortest time step, seconds: 0.1 ms, a hundred times finer than the solver's 10 ms. A
@@ -72,22 +72,7 @@ impl Stroke<'_> {
                 ),
             });
         }
-        for (point, &[x, y]) in self.points.iter().enumerate() {
-            let reason = if !(x.is_finite() && y.is_finite()) {
-                "is not finite"
-            } else if x.abs().max(y.abs()) > MAX_COORDINATE {
-                "is beyond 100 m from the origin (MAX_COORDINATE); is it in millimetres?"
-            } else {
-                continue;
-            };
-            return Err(Error::Point {
-                stroke: index,
-                point,
-                x,
-                y,
-                reason,
-            });
-        }
+        check_points(index, self.points)?;
         let finite = |v: &[[f64; 2]]| v.iter().flatten().all(|x| x.is_finite());
         if !(finite(self.velocities) && finite(self.accelerations)) {
             return Err(Error::Samples {

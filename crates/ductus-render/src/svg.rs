@@ -389,25 +389,7 @@ impl<W: Write> SvgWriter<W> {
     pub fn stroke(&mut self, points: &[[f64; 2]]) -> Result<()> {
         let stroke = self.strokes;
         self.strokes += 1;
-        if points.is_empty() {
-            return Err(Error::EmptyStroke { stroke });
-        }
-        for (point, &[x, y]) in points.iter().enumerate() {
-            let reason = if !(x.is_finite() && y.is_finite()) {
-                "is not finite"
-            } else if x.abs().max(y.abs()) > MAX_COORDINATE {
-                "is beyond 100 m from the origin (MAX_COORDINATE); is it in millimetres?"
-            } else {
-                continue;
-            };
-            return Err(Error::Point {
-                stroke,
-                point,
-                x,
-                y,
-                reason,
-            });
-        }
+        check_points(stroke, points)?;
         simplify::kept_indices(points, self.simplify, &mut self.scratch);
         self.fixed.clear();
         for &i in &self.scratch.kept {
@@ -555,6 +537,32 @@ impl<W: Write> SvgWriter<W> {
         self.out.write_all(&self.line)?;
         Ok(())
     }
+}
+
+/// Checks the points of stroke number `stroke`: at least one, each finite and within
+/// [`MAX_COORDINATE`] of the origin (an [`Error::EmptyStroke`] or an [`Error::Point`] naming
+/// the first that is not). Every renderer takes its points through this.
+pub(crate) fn check_points(stroke: usize, points: &[[f64; 2]]) -> Result<()> {
+    if points.is_empty() {
+        return Err(Error::EmptyStroke { stroke });
+    }
+    for (point, &[x, y]) in points.iter().enumerate() {
+        let reason = if !(x.is_finite() && y.is_finite()) {
+            "is not finite"
+        } else if x.abs().max(y.abs()) > MAX_COORDINATE {
+            "is beyond 100 m from the origin (MAX_COORDINATE); is it in millimetres?"
+        } else {
+            continue;
+        };
+        return Err(Error::Point {
+            stroke,
+            point,
+            x,
+            y,
+            reason,
+        });
+    }
+    Ok(())
 }
 
 /// Puts the start of a plotter document in `line` (cleared first): the XML declaration, the
