@@ -372,16 +372,34 @@ fn timed_ink_formats_carry_the_same_samples() {
                 assert_eq!(point.split_whitespace().count(), channels, "{file}");
             }
         }
-        let groups = doc
+        // A group per variant, and in each one per word with its text as the truth.
+        let groups: Vec<_> = doc
             .descendants()
             .filter(|n| n.has_tag_name((ns, "traceGroup")))
-            .count();
-        assert_eq!(groups, 2);
+            .collect();
+        let variants: Vec<_> = groups
+            .iter()
+            .filter(|g| g.parent_element() == Some(doc.root_element()))
+            .collect();
+        assert_eq!(variants.len(), 2);
+        for v in variants {
+            let words: Vec<_> = v
+                .children()
+                .filter(|n| n.has_tag_name((ns, "traceGroup")))
+                .collect();
+            assert_eq!(words.len(), 1, "{file}");
+            let truth = words[0]
+                .children()
+                .find(|n| n.has_tag_name((ns, "annotation")))
+                .and_then(|n| n.text());
+            assert_eq!(truth, Some("minimum"));
+        }
     }
     // JSON: the strokes of the plotter SVG, as many samples as CSV rows, times increasing.
     let json: serde_json::Value =
         serde_json::from_slice(&std::fs::read(dir.join("ink.json")).unwrap()).unwrap();
     assert_eq!(json["format"], "ductus-ink");
+    assert_eq!(json["variants"][0]["strokes"][0]["word"], "minimum");
     let variants = json["variants"].as_array().unwrap();
     assert_eq!(variants.len(), 2);
     let (svg_layers, _) = layers(&std::fs::read_to_string(dir.join("ink.svg")).unwrap());

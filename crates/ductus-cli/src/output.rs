@@ -14,7 +14,7 @@ use ductus_render::animate::{AnimatedSvgWriter, AnimationOptions};
 use ductus_render::brush::Brush;
 use ductus_render::ink;
 use ductus_render::svg::{Page, SvgOptions, SvgWriter};
-use ductus_render::timed::{InkOptions, Pressure};
+use ductus_render::timed::{InkOptions, Pressure, TimedInkWriter};
 use ductus_render::{CsvInkWriter, InkmlWriter, JsonInkWriter};
 
 /// The Gaussians of the guide layer are drawn at this many standard deviations.
@@ -311,9 +311,9 @@ impl<W: Write> Sink<W> {
         match &mut self.kind {
             Kind::Svg(svg) => strokes.iter().try_for_each(|s| svg.stroke(&s.points))?,
             Kind::Animated(svg) => strokes.iter().try_for_each(|s| svg.stroke(&view(s)))?,
-            Kind::Inkml(ink) => strokes.iter().try_for_each(|s| ink.stroke(&view(s)))?,
-            Kind::Json(ink) => strokes.iter().try_for_each(|s| ink.stroke(&view(s)))?,
-            Kind::Csv(ink) => strokes.iter().try_for_each(|s| ink.stroke(&view(s)))?,
+            Kind::Inkml(ink) => timed_word(ink, slot, strokes)?,
+            Kind::Json(ink) => timed_word(ink, slot, strokes)?,
+            Kind::Csv(ink) => timed_word(ink, slot, strokes)?,
             Kind::Png { svg, .. } => {
                 let [dx, dy] = self.cells.offset();
                 let mut moved = Vec::new();
@@ -383,6 +383,15 @@ fn draw_guides<W: Write>(svg: &mut SvgWriter<W>, guides: &Guides) -> Result<()> 
     svg.end_layer()?;
     Ok(())
 }
+/// A word's strokes in timed ink, grouped under the word's text (its truth).
+fn timed_word(ink: &mut impl TimedInkWriter, slot: &WordSlot, strokes: &[InkStroke]) -> Result<()> {
+    let text: String = slot.chars.iter().collect();
+    ink.begin_word(&text)?;
+    strokes.iter().try_for_each(|s| ink.stroke(&view(s)))?;
+    ink.end_word()?;
+    Ok(())
+}
+
 /// The renderers' view of a written stroke.
 pub(crate) fn view(stroke: &InkStroke) -> ink::Stroke<'_> {
     ink::Stroke {

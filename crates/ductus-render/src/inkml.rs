@@ -170,6 +170,31 @@ impl<W: Write> InkmlWriter<W> {
         self.flush_line()
     }
 
+    /// Opens a word: a `<traceGroup xml:id="vNwK">` inside the variant's with an
+    /// `<annotation type="truth">` holding `text` (XML-escaped; control characters are an
+    /// error). Errors as [`TimedInkWriter::begin_word`](crate::timed::TimedInkWriter::begin_word).
+    pub fn begin_word(&mut self, text: &str) -> Result<()> {
+        self.line.clear();
+        escape(&mut self.line, text, "word", false)?;
+        let escaped = std::mem::take(&mut self.line);
+        let number = self.timeline.begin_word(text)?;
+        let _ = write!(
+            self.line,
+            "<traceGroup xml:id=\"v{}w{number}\">\n<annotation type=\"truth\">",
+            self.timeline.variants
+        );
+        self.line.extend_from_slice(&escaped);
+        self.line.extend_from_slice(b"</annotation>\n");
+        self.flush_line()
+    }
+
+    /// Closes the open word (`</traceGroup>`); none open is an [`crate::Error::Layer`].
+    pub fn end_word(&mut self) -> Result<()> {
+        self.timeline.end_word()?;
+        self.out.write_all(b"</traceGroup>\n")?;
+        Ok(())
+    }
+
     /// Closes the open variant (`</traceGroup>`); none open is an [`crate::Error::Layer`].
     pub fn end_variant(&mut self) -> Result<()> {
         self.timeline.end()?;
@@ -177,8 +202,12 @@ impl<W: Write> InkmlWriter<W> {
         Ok(())
     }
 
-    /// Closes the open variant if any and the document, flushes, and gives the writer back.
+    /// Closes the open word and variant if any and the document, flushes, and gives the writer
+    /// back.
     pub fn finish(mut self) -> Result<W> {
+        if self.timeline.word().is_some() {
+            self.end_word()?;
+        }
         if self.timeline.is_open() {
             self.end_variant()?;
         }

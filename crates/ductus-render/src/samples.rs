@@ -149,7 +149,14 @@ impl<W: Write> JsonInkWriter<W> {
         self.strokes += 1;
         let first = timeline.sample(stroke, placed.start, 0);
         let last = timeline.sample(stroke, placed.start, stroke.points.len() - 1);
-        line.extend_from_slice(b"\n{\"start\":");
+        line.push(b'\n');
+        line.push(b'{');
+        if let Some(word) = timeline.word() {
+            line.extend_from_slice(b"\"word\":");
+            json_string(line, word);
+            line.push(b',');
+        }
+        line.extend_from_slice(b"\"start\":");
         push_fixed(line, first.t, TIME_DECIMALS);
         line.extend_from_slice(b",\"end\":");
         push_fixed(line, last.t, TIME_DECIMALS);
@@ -182,6 +189,18 @@ impl<W: Write> JsonInkWriter<W> {
         self.flush_line()
     }
 
+    /// Opens a word: each stroke until [`end_word`](Self::end_word) carries `"word": text`.
+    /// Writes nothing by itself. Errors as
+    /// [`TimedInkWriter::begin_word`](crate::timed::TimedInkWriter::begin_word).
+    pub fn begin_word(&mut self, text: &str) -> Result<()> {
+        self.timeline.begin_word(text).map(|_| ())
+    }
+
+    /// Closes the open word; none open is an [`crate::Error::Layer`]. Writes nothing.
+    pub fn end_word(&mut self) -> Result<()> {
+        self.timeline.end_word()
+    }
+
     /// Closes the open variant (`]}`); none open is an [`crate::Error::Layer`].
     pub fn end_variant(&mut self) -> Result<()> {
         self.timeline.end()?;
@@ -189,8 +208,12 @@ impl<W: Write> JsonInkWriter<W> {
         Ok(())
     }
 
-    /// Closes the open variant if any and the document, flushes, and gives the writer back.
+    /// Closes the open word and variant if any and the document, flushes, and gives the writer
+    /// back.
     pub fn finish(mut self) -> Result<W> {
+        if self.timeline.word().is_some() {
+            self.end_word()?;
+        }
         if self.timeline.is_open() {
             self.end_variant()?;
         }
@@ -340,13 +363,28 @@ impl<W: Write> CsvInkWriter<W> {
         self.flush_line()
     }
 
+    /// Opens a word. CSV rows have no word column (the JSON and InkML carry the words): this
+    /// only keeps the calls in order. Errors as
+    /// [`TimedInkWriter::begin_word`](crate::timed::TimedInkWriter::begin_word).
+    pub fn begin_word(&mut self, text: &str) -> Result<()> {
+        self.timeline.begin_word(text).map(|_| ())
+    }
+
+    /// Closes the open word; none open is an [`crate::Error::Layer`]. Writes nothing.
+    pub fn end_word(&mut self) -> Result<()> {
+        self.timeline.end_word()
+    }
+
     /// Closes the open variant; none open is an [`crate::Error::Layer`]. Writes nothing.
     pub fn end_variant(&mut self) -> Result<()> {
         self.timeline.end()
     }
 
-    /// Closes the open variant if any, flushes, and gives the writer back.
+    /// Closes the open word and variant if any, flushes, and gives the writer back.
     pub fn finish(mut self) -> Result<W> {
+        if self.timeline.word().is_some() {
+            self.end_word()?;
+        }
         if self.timeline.is_open() {
             self.end_variant()?;
         }

@@ -172,6 +172,14 @@ pub trait TimedInkWriter: Sized {
     /// Closes the open variant.
     fn end_variant(&mut self) -> Result<()>;
 
+    /// Opens a word of the open variant: the strokes until [`end_word`](Self::end_word) are
+    /// its writing, and `text` its truth (the label a recognizer should read). Words do not
+    /// nest; a variant cannot end with a word open.
+    fn begin_word(&mut self, text: &str) -> Result<()>;
+
+    /// Closes the open word.
+    fn end_word(&mut self) -> Result<()>;
+
     /// Closes what is open, flushes, and gives the output back.
     fn finish(self) -> Result<Self::Output>;
 }
@@ -192,6 +200,14 @@ macro_rules! timed_ink_writer {
 
             fn end_variant(&mut self) -> $crate::Result<()> {
                 $writer::end_variant(self)
+            }
+
+            fn begin_word(&mut self, text: &str) -> $crate::Result<()> {
+                $writer::begin_word(self, text)
+            }
+
+            fn end_word(&mut self) -> $crate::Result<()> {
+                $writer::end_word(self)
             }
 
             fn finish(self) -> $crate::Result<W> {
@@ -236,6 +252,10 @@ pub(crate) struct Timeline {
     /// Strokes written in the open variant.
     in_variant: usize,
     clock: Clock,
+    /// Words begun in the open variant (the number of the open one).
+    words: usize,
+    /// The text of the open word, if one is open.
+    word: Option<String>,
 }
 
 impl Timeline {
@@ -249,6 +269,8 @@ impl Timeline {
             calls: 0,
             in_variant: 0,
             clock: Clock::new(options.lift),
+            words: 0,
+            word: None,
         })
     }
 
@@ -264,6 +286,7 @@ impl Timeline {
         self.variants += 1;
         self.in_variant = 0;
         self.clock = Clock::new(self.options.lift);
+        self.words = 0;
         Ok(self.variants)
     }
 
@@ -271,8 +294,42 @@ impl Timeline {
         if !self.open {
             return Err(Error::Layer("end_variant without an open variant"));
         }
+        if self.word.is_some() {
+            return Err(Error::Layer(
+                "end_variant while a word is open: call end_word first",
+            ));
+        }
         self.open = false;
         Ok(())
+    }
+
+    /// Opens a word of the open variant and gives its number in the variant, from 1.
+    pub(crate) fn begin_word(&mut self, text: &str) -> Result<usize> {
+        if !self.open {
+            return Err(Error::Layer(
+                "begin_word outside a variant: call begin_variant first",
+            ));
+        }
+        if self.word.is_some() {
+            return Err(Error::Layer(
+                "begin_word while a word is open: words do not nest, call end_word first",
+            ));
+        }
+        self.words += 1;
+        self.word = Some(text.to_owned());
+        Ok(self.words)
+    }
+
+    pub(crate) fn end_word(&mut self) -> Result<()> {
+        if self.word.take().is_none() {
+            return Err(Error::Layer("end_word without an open word"));
+        }
+        Ok(())
+    }
+
+    /// The text of the open word.
+    pub(crate) fn word(&self) -> Option<&str> {
+        self.word.as_deref()
     }
 
     pub(crate) fn is_open(&self) -> bool {

@@ -206,7 +206,15 @@ fn check_order<T: TimedInkWriter>(mut w: T) {
     let e = w.begin_variant("b").unwrap_err().to_string();
     assert!(e.contains("call end_variant first"), "{e}");
     w.stroke(&s).unwrap();
-    // finish closes the open variant.
+    let e = w.end_word().unwrap_err().to_string();
+    assert!(e.contains("without an open word"), "{e}");
+    w.begin_word("hi").unwrap();
+    let e = w.begin_word("there").unwrap_err().to_string();
+    assert!(e.contains("words do not nest"), "{e}");
+    let e = w.end_variant().unwrap_err().to_string();
+    assert!(e.contains("call end_word first"), "{e}");
+    w.stroke(&s).unwrap();
+    // finish closes the open word and variant.
     w.finish().unwrap();
 }
 
@@ -340,4 +348,92 @@ fn same_strokes_same_bytes() {
         // And the two variants differ (the files are not trivially equal).
         assert_ne!(ink[0][0].points, ink[1][0].points);
     }
+}
+
+/// Words group their strokes under their text: nested trace groups with a truth annotation in
+/// InkML, a `word` on each stroke in JSON; CSV rows stay as they are. Outside a word nothing
+/// changes.
+#[test]
+fn words_carry_their_text() {
+    let words = ["minimum", "wave"];
+    let ink: Vec<Vec<InkStroke>> = words.iter().map(|w| handwriting(w, 1).remove(0)).collect();
+    let o = InkOptions::default();
+    fn grouped<T: TimedInkWriter>(mut w: T, words: &[&str], ink: &[Vec<InkStroke>]) -> T::Output {
+        w.begin_variant("variant 1").unwrap();
+        for (word, strokes) in words.iter().zip(ink) {
+            w.begin_word(word).unwrap();
+            for s in strokes {
+                w.stroke(&view(s)).unwrap();
+            }
+            w.end_word().unwrap();
+        }
+        // A stroke outside any word.
+        w.stroke(&view(&ink[0][0])).unwrap();
+        w.end_variant().unwrap();
+        w.finish().unwrap()
+    }
+    let inkml = grouped(
+        InkmlWriter::new(Vec::new(), &o, None).unwrap(),
+        &words,
+        &ink,
+    );
+    let text = String::from_utf8(inkml).unwrap();
+    let doc = roxmltree::Document::parse(&text).unwrap();
+    let groups: Vec<_> = doc
+        .descendants()
+        .filter(|n| n.tag_name().name() == "traceGroup")
+        .collect();
+    // The variant's group and one per word inside it.
+    assert_eq!(groups.len(), 3);
+    for (k, (word, strokes)) in words.iter().zip(&ink).enumerate() {
+        let g = groups[k + 1];
+        assert_eq!(g.parent_element(), Some(groups[0]));
+        assert_eq!(
+            g.attribute(("http://www.w3.org/XML/1998/namespace", "id")),
+            Some(format!("v1w{}", k + 1).as_str())
+        );
+        let truth = g
+            .children()
+            .find(|n| n.tag_name().name() == "annotation")
+            .unwrap();
+        assert_eq!(truth.attribute("type"), Some("truth"));
+        assert_eq!(truth.text(), Some(*word));
+        let traces = g
+            .children()
+            .filter(|n| n.tag_name().name() == "trace")
+            .count();
+        assert_eq!(traces, strokes.len());
+    }
+    let outside = groups[0]
+        .children()
+        .filter(|n| n.tag_name().name() == "trace")
+        .count();
+    assert_eq!(outside, 1);
+
+    let json = grouped(
+        JsonInkWriter::new(Vec::new(), &o, None).unwrap(),
+        &words,
+        &ink,
+    );
+    let json: serde_json::Value = serde_json::from_slice(&json).unwrap();
+    let strokes = json["variants"][0]["strokes"].as_array().unwrap();
+    let expected: Vec<Option<&str>> = words
+        .iter()
+        .zip(&ink)
+        .flat_map(|(w, s)| std::iter::repeat_n(Some(*w), s.len()))
+        .chain([None])
+        .collect();
+    let found: Vec<Option<&str>> = strokes.iter().map(|s| s["word"].as_str()).collect();
+    assert_eq!(found, expected);
+
+    // CSV: the same rows as without words.
+    let flat: Vec<Vec<InkStroke>> =
+        vec![ink.iter().flatten().chain([&ink[0][0]]).cloned().collect()];
+    let csv = grouped(
+        CsvInkWriter::new(Vec::new(), &o, None).unwrap(),
+        &words,
+        &ink,
+    );
+    let plain = write_all(CsvInkWriter::new(Vec::new(), &o, None).unwrap(), &flat).unwrap();
+    assert_eq!(csv, plain);
 }
