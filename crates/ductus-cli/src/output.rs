@@ -286,9 +286,6 @@ impl<W: Write> Sink<W> {
                 guides.targets.extend_from_slice(&stroke.targets);
             }
         }
-        for (i, stroke) in strokes.iter().enumerate() {
-            view(stroke).validate(i)?;
-        }
         if let Some(brush) = &self.brush {
             // One union per word: its strokes overlap one another, never another word's.
             let [dx, dy] = self.cells.offset();

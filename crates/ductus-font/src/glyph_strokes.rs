@@ -91,14 +91,7 @@ mod tests {
     use super::*;
     use crate::StrokeKind;
 
-    fn font(name: &str) -> GlyphSource {
-        let path = format!(
-            "{}/../../tests/fonts/outline/{name}",
-            env!("CARGO_MANIFEST_DIR")
-        );
-        let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-        crate::ttf::read(&data, &crate::ttf::Options::default()).unwrap()
-    }
+    use crate::test_support::outline_font as font;
 
     /// Pen strokes of DejaVu Sans from its centerlines: how many, and which are delayed (`d`)
     /// or main (`m`), in writing order.

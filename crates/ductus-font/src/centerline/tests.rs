@@ -5,6 +5,7 @@ use kurbo::{Arc, BezPath, PathEl, Point, Shape, Vec2};
 use proptest::prelude::*;
 
 use super::*;
+use crate::test_support::outline_font as font;
 
 const EM: f64 = 1000.0;
 
@@ -323,16 +324,6 @@ fn known_axes() {
         assert!(errors.ends < 0.03, "{}: {errors:?}", case.name);
         assert!(errors.width < 0.10, "{}: {errors:?}", case.name);
     }
-}
-
-/// The font of `tests/fonts/outline/` named `name`.
-fn font(name: &str) -> crate::GlyphSource {
-    let path = format!(
-        "{}/../../tests/fonts/outline/{name}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    crate::ttf::read(&data, &crate::ttf::Options::default()).unwrap()
 }
 
 /// DejaVu Sans: the stroke counts of letters whose answer is known, and every mapped glyph
