@@ -178,6 +178,11 @@ pub(crate) struct WriteArgs {
     /// Which letters are joined into one pen-down movement.
     #[arg(long, value_enum, default_value_t = JoinArg::Auto, help_heading = "Layout")]
     join: JoinArg,
+    /// Writing speed relative to the plans' own pace (about 2 letters a second for the embedded
+    /// sets): 2 writes twice as fast with the same letter shapes, 0.5 half as fast. Every timed
+    /// output follows it (animation, timed ink, pressure, brush width). From 0.25 to 4.
+    #[arg(long, value_name = "F", default_value_t = 1.0, help_heading = "Layout")]
+    tempo: f64,
 
     /// Master of all variability: 1 writes the plans' mean movement, 0 is messy but legible.
     #[arg(long, value_name = "X", default_value_t = ductus_plan::DEFAULT_NEATNESS,
@@ -245,18 +250,20 @@ pub(crate) struct WriteArgs {
     #[arg(long, value_name = "DEG", default_value_t = Nib::default().angle, help_heading = "Output")]
     nib_angle: f64,
     /// Derive pen pressure from speed for the timed-ink formats (InkML's F channel, the p of
-    /// JSON and CSV): 1 at rest, ½ at 12 mm/s, less when faster.
+    /// JSON and CSV): 1 at rest, ½ at 60 mm/s, less when faster.
     #[arg(long, help_heading = "Output")]
     pressure: bool,
     /// Playback speed of --format animated: 1 is the pen's own time, 2 twice as fast.
     #[arg(long, value_name = "F", default_value_t = 1.0, help_heading = "Output")]
     speed: f64,
-    /// Time to lift the pen and put it down between strokes, seconds (animation, timed ink).
-    #[arg(long, value_name = "S", default_value_t = PenLift::default().pause, help_heading = "Output")]
-    lift_pause: f64,
-    /// Speed of the pen in the air between strokes, mm/s (animation, timed ink).
-    #[arg(long, value_name = "MM/S", default_value_t = PenLift::default().speed, help_heading = "Output")]
-    lift_speed: f64,
+    /// Time to lift the pen and put it down between strokes, seconds (animation, timed ink;
+    /// default: 0.1 divided by --tempo).
+    #[arg(long, value_name = "S", help_heading = "Output")]
+    lift_pause: Option<f64>,
+    /// Speed of the pen in the air between strokes, mm/s (animation, timed ink; default: 200
+    /// times --tempo).
+    #[arg(long, value_name = "MM/S", help_heading = "Output")]
+    lift_speed: Option<f64>,
     /// Add a documentation layer after the variants: baselines, x-height lines and every
     /// variant's Gaussian targets at one standard deviation, labelled "% guides" so that plotter
     /// drivers skip it. Plotter, brush and nib SVG.
@@ -425,6 +432,16 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             word_spacing: args.word_spacing,
         },
     )?;
+    if !(args.tempo.is_finite()
+        && (ductus_plan::writer::MIN_TEMPO..=ductus_plan::writer::MAX_TEMPO).contains(&args.tempo))
+    {
+        bail!(
+            "--tempo: must be between {} and {}, found {}",
+            ductus_plan::writer::MIN_TEMPO,
+            ductus_plan::writer::MAX_TEMPO,
+            args.tempo
+        );
+    }
     let writer = Writer::new(
         layout,
         WriteOptions {
@@ -435,6 +452,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             },
             variation,
             seed: args.seed,
+            tempo: args.tempo,
         },
     )?;
     let format = args
@@ -488,8 +506,12 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     let animation = AnimationOptions {
         speed: args.speed,
         lift: PenLift {
-            pause: args.lift_pause,
-            speed: args.lift_speed,
+            pause: args
+                .lift_pause
+                .unwrap_or(PenLift::default().pause / args.tempo),
+            speed: args
+                .lift_speed
+                .unwrap_or(PenLift::default().speed * args.tempo),
         },
         ..AnimationOptions::default()
     };

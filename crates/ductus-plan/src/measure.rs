@@ -213,6 +213,176 @@ impl PowerLawFit {
     }
 }
 
+/// Fraction of a stroke's peak speed a speed peak must stand out by (its prominence) to count
+/// as a sub-movement of its own in [`speed_peaks`].
+pub const PEAK_PROMINENCE: f64 = 0.2;
+
+/// The speed of a stroke sampled every `dt` from its positions by central differences (one-sided
+/// at the ends).
+pub fn speeds(positions: &[[f64; 2]], dt: f64) -> Vec<f64> {
+    let n = positions.len();
+    (0..n)
+        .map(|i| {
+            let (a, b) = (i.saturating_sub(1), (i + 1).min(n.saturating_sub(1)));
+            if a == b {
+                return 0.0;
+            }
+            let span = (b - a) as f64 * dt;
+            (positions[b][0] - positions[a][0]).hypot(positions[b][1] - positions[a][1]) / span
+        })
+        .collect()
+}
+
+/// The speed peaks of one stroke: local maxima of `speed` whose prominence — the height above
+/// the higher of the two lowest points separating them from higher speed on either side (or the
+/// stroke's end) — is at least [`PEAK_PROMINENCE`] of the stroke's peak speed. A movement made
+/// of `k` sub-movements with one bell of speed each has `k` peaks; a ripple at every target
+/// gives many more. A plateau counts once.
+pub fn speed_peaks(speed: &[f64]) -> usize {
+    let n = speed.len();
+    let top = speed.iter().copied().fold(0.0, f64::max);
+    if n < 3 || top <= 0.0 {
+        return 0;
+    }
+    let floor = PEAK_PROMINENCE * top;
+    let mut count = 0;
+    let mut i = 1;
+    while i + 1 < n {
+        // A maximum, possibly a plateau from i to j.
+        let mut j = i;
+        while j + 1 < n && speed[j + 1] == speed[i] {
+            j += 1;
+        }
+        let rises = speed[i] > speed[i - 1];
+        let falls = j + 1 < n && speed[j + 1] < speed[i];
+        if rises && falls {
+            let v = speed[i];
+            let mut left = v;
+            let mut k = i;
+            while k > 0 && speed[k - 1] <= v {
+                k -= 1;
+                left = left.min(speed[k]);
+            }
+            let mut right = v;
+            let mut k = j;
+            while k + 1 < n && speed[k + 1] <= v {
+                k += 1;
+                right = right.min(speed[k]);
+            }
+            if v - left.max(right) >= floor {
+                count += 1;
+            }
+        }
+        i = j + 1;
+    }
+    count
+}
+
+/// Peak speed (em per second) below which a stroke counts as still — a dot, where the pen goes
+/// down and up without moving — and gives [`Kinematics`] neither speed peaks nor samples.
+pub const STILL_SPEED: f64 = 1e-6;
+
+/// Curvature (per em) below which a sample counts as straight in [`Kinematics`]: a radius of a
+/// million em, a line to machine precision, whose `−log κ` is not a finite number to fit.
+pub const STRAIGHT_CURVATURE: f64 = 1e-6;
+
+/// The quality of motion of pen-down strokes, accumulated stroke by stroke in any unit of
+/// length whose em is given: the speed peaks ([`speed_peaks`] of the speed by central
+/// differences of the positions) and the speed–curvature power law ([`PowerLawFit`] over the
+/// samples faster than 5 % of their stroke's peak speed, κ = |v × a| / |v|³ from the given
+/// velocities and accelerations).
+#[derive(Clone, Debug)]
+pub struct Kinematics {
+    em: f64,
+    law: PowerLawFit,
+    /// Speed peaks over all strokes.
+    pub peaks: usize,
+    /// Strokes added (still ones included).
+    pub strokes: usize,
+    /// The most peaks of one stroke divided by its targets, over the strokes added with
+    /// [`Kinematics::add_planned`].
+    pub peaks_per_target: f64,
+}
+
+impl Kinematics {
+    /// An empty accumulator for lengths with `em` units to the em.
+    pub fn new(em: f64) -> Self {
+        Self {
+            em,
+            law: PowerLawFit::default(),
+            peaks: 0,
+            strokes: 0,
+            peaks_per_target: 0.0,
+        }
+    }
+
+    /// Adds one stroke sampled every `dt` seconds; returns its speed peaks.
+    pub fn add(
+        &mut self,
+        positions: &[[f64; 2]],
+        velocities: &[[f64; 2]],
+        accelerations: &[[f64; 2]],
+        dt: f64,
+    ) -> usize {
+        self.strokes += 1;
+        let speed = speeds(positions, dt);
+        let top = speed.iter().copied().fold(0.0, f64::max);
+        if !(top > STILL_SPEED * self.em) {
+            return 0;
+        }
+        let peaks = speed_peaks(&speed);
+        self.peaks += peaks;
+        let top = velocities
+            .iter()
+            .map(|v| v[0].hypot(v[1]))
+            .fold(0.0, f64::max);
+        self.law.add(
+            velocities,
+            accelerations,
+            0.05 * top,
+            STRAIGHT_CURVATURE / self.em,
+        );
+        peaks
+    }
+
+    /// [`Kinematics::add`] for a stroke planned with `targets` targets: also keeps the largest
+    /// ratio of peaks to targets.
+    pub fn add_planned(
+        &mut self,
+        positions: &[[f64; 2]],
+        velocities: &[[f64; 2]],
+        accelerations: &[[f64; 2]],
+        dt: f64,
+        targets: usize,
+    ) -> usize {
+        let peaks = self.add(positions, velocities, accelerations, dt);
+        if targets > 0 {
+            self.peaks_per_target = self.peaks_per_target.max(peaks as f64 / targets as f64);
+        }
+        peaks
+    }
+
+    /// The power law over every sample added, when there are enough.
+    pub fn power_law(&self) -> Option<PowerLaw> {
+        self.law.fit()
+    }
+}
+
+/// The symmetric mean closest-point distance between two polylines: the mean over the vertices
+/// of each of their distance to the other, averaged over the two directions (infinite when
+/// either is empty). The Hausdorff distance ([`hausdorff`]) is the largest of these distances;
+/// this is the typical one.
+pub fn mean_distance(a: &[Point], b: &[Point]) -> f64 {
+    if a.is_empty() || b.is_empty() {
+        return f64::INFINITY;
+    }
+    let one_way = |from: &[Point], to: &[Point]| {
+        let index = PolylineIndex::new(to);
+        from.iter().map(|p| index.distance(*p)).sum::<f64>() / from.len() as f64
+    };
+    0.5 * (one_way(a, b) + one_way(b, a))
+}
+
 /// A similarity transform of the plane: `p ↦ scale · R(angle) · p + translation`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Similarity {

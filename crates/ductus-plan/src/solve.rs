@@ -7,6 +7,8 @@
 //! the set's [`Dynamics`]. Problems are built in em units (lengths divided by `units_per_em`), so
 //! the same plan behaves the same at any font size, and motions are returned in font units.
 
+use std::ops::Range;
+
 use ductus_mpc::{
     DEFAULT_END_PRECISION, Discretization, LinearSystem, Matrix, Problem, Riccati, Trajectory,
     displacement_weight,
@@ -14,15 +16,30 @@ use ductus_mpc::{
 
 use crate::model::{Dynamics, StrokePlan, Target};
 
-/// The problem of one stroke and where its targets start.
+/// The problem of one stroke and when its targets act.
 #[derive(Clone, Debug)]
 pub struct StrokeProblem {
     /// The LQT problem, em units.
     pub problem: Problem,
-    /// The first step of each target, plus the step count at the end (`m + 1` entries).
+    /// The step nearest to the start of each target, plus the step count at the end (`m + 1`
+    /// entries): where each target's period begins, rounded to a step.
     pub boundaries: Vec<usize>,
     /// Font units per problem unit (`units_per_em`).
     pub scale: f64,
+    /// Which target acts at which steps, with what weight ([`schedule`]).
+    pub(crate) pieces: Vec<Piece>,
+}
+
+/// A run of steps over which one target acts with one weight: the whole of each step of a run
+/// inside the target's period (weight 1), or the share of a step its period covers.
+#[derive(Clone, Debug, PartialEq)]
+pub(crate) struct Piece {
+    /// The target's index.
+    pub(crate) target: usize,
+    /// The steps.
+    pub(crate) steps: Range<usize>,
+    /// The share of each step's time the target covers, in (0, 1].
+    pub(crate) weight: f64,
 }
 
 /// A solved movement in font units, one entry per time step.
@@ -55,20 +72,76 @@ impl Dynamics {
     }
 }
 
-/// Step boundaries of targets with the given durations (seconds) at `dt`: every target gets at
-/// least one step.
-pub(crate) fn boundaries(durations: impl Iterator<Item = f64>, dt: f64) -> Vec<usize> {
-    let mut bounds = vec![0];
+/// Step count and schedule of targets with the given durations (seconds) at `dt`.
+///
+/// Target `i` acts from `τᵢ₋₁` to `τᵢ = d₀ + … + dᵢ` (the first from the start, the last until the
+/// end); step `k` stands for the time `[(k − ½) dt, (k + ½) dt)`, and each target weighs on a step
+/// by the share of that time its period covers. The weights of a step add up to 1, and the
+/// problem changes continuously with the durations — a target that starts a fraction of a step
+/// later loses that fraction of its first step to the target before — so that timing can be
+/// optimised, and so that a plan means the same at any `dt`. The last step is at `τ_{m−1}`,
+/// rounded (at least one step after the start).
+pub(crate) fn schedule(durations: &[f64], dt: f64) -> (usize, Vec<Piece>) {
+    let m = durations.len();
+    let mut ends = Vec::with_capacity(m);
     let mut time = 0.0;
     for d in durations {
-        time += d;
-        let last = *bounds.last().unwrap_or(&0);
-        bounds.push(((time / dt).round() as usize).max(last + 1));
+        time += d / dt;
+        ends.push(time);
     }
-    // One more state than steps of movement, so that the last target is followed too.
-    if let Some(last) = bounds.last_mut() {
-        *last += 1;
+    let steps = (time.round() as usize + 1).max(2);
+    let mut pieces: Vec<Piece> = Vec::with_capacity(3 * m);
+    let mut push = |target: usize, step: usize, weight: f64| {
+        if weight <= 0.0 {
+            return;
+        }
+        if let Some(last) = pieces.last_mut()
+            && last.target == target
+            && last.weight == weight
+            && last.steps.end == step
+        {
+            last.steps.end += 1;
+            return;
+        }
+        pieces.push(Piece {
+            target,
+            steps: step..step + 1,
+            weight,
+        });
+    };
+    let mut target = 0;
+    for k in 0..steps {
+        let (lo, hi) = (k as f64 - 0.5, k as f64 + 0.5);
+        // Targets whose period overlaps the step's cell, in order.
+        let mut from = lo;
+        while from < hi {
+            let end = if target + 1 >= m {
+                f64::INFINITY
+            } else {
+                ends[target]
+            };
+            let to = end.min(hi);
+            push(target, k, to - from);
+            if end >= hi {
+                break;
+            }
+            from = to;
+            target += 1;
+        }
     }
+    (steps, pieces)
+}
+
+/// The step nearest to the start of each target and the step count (see
+/// [`StrokeProblem::boundaries`]).
+fn boundaries(durations: &[f64], dt: f64, steps: usize) -> Vec<usize> {
+    let mut bounds = vec![0];
+    let mut time = 0.0;
+    for d in &durations[..durations.len().saturating_sub(1)] {
+        time += d / dt;
+        bounds.push((time.round() as usize).min(steps - 1));
+    }
+    bounds.push(steps);
     bounds
 }
 
@@ -100,25 +173,27 @@ pub fn stroke_problem(
     let system = dynamics.system()?;
     let nx = system.state_dim();
     let scale = units_per_em;
-    let bounds = boundaries(
-        stroke.targets.iter().map(|t| t.duration / speed),
-        dynamics.dt,
-    );
-    let steps = *bounds.last().unwrap_or(&2);
-    let mut builder = Problem::builder(system, steps.max(2));
-    for (i, target) in stroke.targets.iter().enumerate() {
-        let (reference, precision) = tracking_term(target, scale, nx, speed);
-        let end = if i + 1 == stroke.targets.len() {
-            steps.max(2)
+    let durations: Vec<f64> = stroke.targets.iter().map(|t| t.duration / speed).collect();
+    let (steps, pieces) = schedule(&durations, dynamics.dt);
+    let mut builder = Problem::builder(system, steps);
+    let terms: Vec<(Vec<f64>, Matrix)> = stroke
+        .targets
+        .iter()
+        .map(|t| tracking_term(t, scale, nx, speed))
+        .collect();
+    for piece in &pieces {
+        let (reference, precision) = &terms[piece.target];
+        let precision = if piece.weight == 1.0 {
+            precision.clone()
         } else {
-            bounds[i + 1]
+            precision.scaled(piece.weight)
         };
-        builder = builder.track_steps(bounds[i]..end, reference, precision);
+        builder = builder.track_steps(piece.steps.clone(), reference.clone(), precision);
     }
     let end: Vec<f64> = (0..nx)
         .map(|k| if k < 2 { 0.0 } else { DEFAULT_END_PRECISION })
         .collect();
-    builder = builder.track(steps.max(2) - 1, vec![0.0; nx], Matrix::diagonal(&end));
+    builder = builder.track(steps - 1, vec![0.0; nx], Matrix::diagonal(&end));
     let r = dynamics.control_weight(units_per_em)?;
     builder = builder.control_weight(Matrix::scaled_identity(2, r));
     let mut start = vec![0.0; nx];
@@ -127,8 +202,9 @@ pub fn stroke_problem(
     let problem = builder.initial_state(start).build()?;
     Ok(StrokeProblem {
         problem,
-        boundaries: bounds,
+        boundaries: boundaries(&durations, dynamics.dt, steps),
         scale,
+        pieces,
     })
 }
 
@@ -169,23 +245,29 @@ impl StrokeProblem {
         let nx = self.problem.system().state_dim();
         let steps = self.problem.steps();
         let mut linear = vec![0.0; steps * nx];
-        let m = stroke.targets.len().min(means.len());
-        for (i, (target, mean)) in stroke.targets.iter().zip(means).enumerate() {
-            let moved = Target {
-                mean: *mean,
-                ..target.clone()
+        let terms: Vec<Vec<f64>> = stroke
+            .targets
+            .iter()
+            .zip(means)
+            .map(|(target, mean)| {
+                let moved = Target {
+                    mean: *mean,
+                    ..target.clone()
+                };
+                let (reference, q) = tracking_term(&moved, self.scale, nx, speed);
+                (0..nx)
+                    .map(|r| (0..nx).map(|c| q.get(r, c) * reference[c]).sum())
+                    .collect()
+            })
+            .collect();
+        for piece in &self.pieces {
+            let Some(term) = terms.get(piece.target) else {
+                continue;
             };
-            let (reference, q) = tracking_term(&moved, self.scale, nx, speed);
-            let term: Vec<f64> = (0..nx)
-                .map(|r| (0..nx).map(|c| q.get(r, c) * reference[c]).sum())
-                .collect();
-            let end = if i + 1 == m {
-                steps
-            } else {
-                self.boundaries[i + 1].min(steps)
-            };
-            for t in self.boundaries[i].min(steps)..end {
-                linear[t * nx..(t + 1) * nx].copy_from_slice(&term);
+            for t in piece.steps.clone() {
+                for (l, v) in linear[t * nx..(t + 1) * nx].iter_mut().zip(term) {
+                    *l += piece.weight * v;
+                }
             }
         }
         let mut start = vec![0.0; nx];

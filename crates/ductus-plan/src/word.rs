@@ -21,6 +21,10 @@ pub const SCRIPT_JOIN_DISTANCE: f64 = 0.5;
 /// (84 % for Hershey scripts, 10 % for the print EMS Readability).
 const SCRIPT_PAIRS: f64 = 0.5;
 
+/// Gap (em) up to which a join leaves out the first target of the next stroke: the last target
+/// of the stroke before already brings the pen to the junction.
+pub const MERGE_GAP: f64 = 0.01;
+
 /// Shortest time the pen takes for a join, in steps of the set's `dt`.
 const MIN_JOIN_STEPS: f64 = 3.0;
 
@@ -200,11 +204,16 @@ fn append(current: &mut WordStroke, next: WordStroke, set: &GlyphSet) {
     let time =
         (set.dynamics.segment_time * (gap / 0.25).sqrt()).max(MIN_JOIN_STEPS * set.dynamics.dt);
     let mut targets = next.plan.targets;
-    if let Some(first) = targets.first_mut() {
+    let mut letters = next.target_letters;
+    if gap <= MERGE_GAP && targets.len() > 1 {
+        // The pen is already there: the last target of `current` is the junction.
+        targets.remove(0);
+        letters.remove(0);
+    } else if let Some(first) = targets.first_mut() {
         first.duration = time;
     }
     current.plan.targets.extend(targets);
-    current.target_letters.extend(next.target_letters);
+    current.target_letters.extend(letters);
     current.plan.exit = next.plan.exit;
     for letter in next.letters {
         if !current.letters.contains(&letter) {

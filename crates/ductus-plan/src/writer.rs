@@ -36,9 +36,18 @@ const LEVEL_CLAMP: f64 = 2.0;
 /// How many smoothness levels there are: `2 · LEVEL_CLAMP · LEVELS_PER_SD + 1`.
 pub const LEVELS: u64 = 9;
 
-/// Correlation time of the target perturbations, seconds: about one sub-movement, so that
-/// neighbouring targets move together and a letter bends as a whole.
-pub const PERTURBATION_TIME: f64 = 1.0;
+/// Correlation time of the target perturbations, seconds of the plans' own timing (whatever the
+/// tempo): about three sub-movements, so that
+/// neighbouring targets move partly together (a letter bends rather than kinks) while each target
+/// still moves its own sub-movement.
+pub const PERTURBATION_TIME: f64 = 0.15;
+
+/// Slowest tempo accepted: a quarter of the plans' own pace.
+pub const MIN_TEMPO: f64 = 0.25;
+
+/// Fastest tempo accepted: four times the plans' own pace (at the default 5 ms steps a
+/// sub-movement is then only a couple of steps long).
+pub const MAX_TEMPO: f64 = 4.0;
 
 /// Largest standard deviation (em) along an ellipse used for its mean's perturbation. The long
 /// ellipses of straight runs (0.2 em by default) let the pen pass without slowing down; moved by
@@ -60,6 +69,13 @@ pub struct WriteOptions {
     pub variation: Variation,
     /// The user's seed.
     pub seed: u64,
+    /// Writing speed relative to the plans' own timing: the movement is the plans' own, on a
+    /// clock running `tempo` times faster — every duration divided by it, velocities multiplied
+    /// by it, accelerations by its square, samples `dt / tempo` apart. This is the plan solved
+    /// with every duration and the sub-movement time of eq. 10 divided by `tempo` (the control
+    /// weight then follows the timing) on a time step divided by it too, so the letters keep
+    /// exactly their shape and smoothness. Between [`MIN_TEMPO`] and [`MAX_TEMPO`].
+    pub tempo: f64,
 }
 
 impl Default for WriteOptions {
@@ -68,6 +84,7 @@ impl Default for WriteOptions {
             join: Join::Auto,
             variation: Variation::default(),
             seed: 0,
+            tempo: 1.0,
         }
     }
 }
@@ -167,6 +184,15 @@ impl<'a> Writer<'a> {
             return Err(Error::Option {
                 name: "join distance",
                 reason: format!("must be finite and non-negative, found {limit}"),
+            });
+        }
+        if !(options.tempo.is_finite() && (MIN_TEMPO..=MAX_TEMPO).contains(&options.tempo)) {
+            return Err(Error::Option {
+                name: "tempo",
+                reason: format!(
+                    "must be between {MIN_TEMPO} and {MAX_TEMPO}, found {}",
+                    options.tempo
+                ),
             });
         }
         // Resolved once for the set rather than for every word.
@@ -333,7 +359,17 @@ impl<'a> Writer<'a> {
                 let px = scale * (x + slant * y);
                 [px, -scale * y + drift * px]
             };
-            let (velocities, accelerations) = derivatives(&trajectory, linear);
+            // The tempo runs the clock faster: the same path, derivatives scaled.
+            let tempo = self.options.tempo;
+            let (mut velocities, mut accelerations) = derivatives(&trajectory, linear);
+            if tempo != 1.0 {
+                for v in &mut velocities {
+                    *v = [v[0] * tempo, v[1] * tempo];
+                }
+                for a in &mut accelerations {
+                    *a = [a[0] * tempo * tempo, a[1] * tempo * tempo];
+                }
+            }
             let targets = plan
                 .targets
                 .iter()
@@ -365,7 +401,7 @@ impl<'a> Writer<'a> {
                 velocities,
                 accelerations,
                 targets,
-                dt: trajectory.dt(),
+                dt: trajectory.dt() / tempo,
                 kind: plan.kind,
             });
         }

@@ -148,10 +148,9 @@ const _: () = assert!((MAX_COORDINATE + MAX_STROKE_WIDTH) * SCALE < (1u64 << 30)
 /// The width at speed `v` is `full · (speed / v)^exponent`, at most `full` and at least `thin`;
 /// within `taper` of either end of a stroke (along it) it blends smoothly down to `thin`.
 /// The defaults suit 4 mm x-height handwriting from ductus's writer, whose pen moves at about
-/// 2–25 mm/s (5th–95th percentile of a line of the embedded cursive set, median 8.5 mm/s):
-/// full width up to 4 mm/s, about 0.53 mm at 9 mm/s, 0.37 mm at 25 mm/s, thin from 140 mm/s.
-/// A steeper fall makes beads at every slow point of the movement (the pen slows near each
-/// target of the plan).
+/// 2–147 mm/s (5th–95th percentile of a line of the embedded cursive set, median 62 mm/s):
+/// full width up to 30 mm/s, about 0.53 mm at the median speed, 0.37 mm at 180 mm/s. A steeper
+/// fall makes beads at every slow point of the movement (cusps, tight turns).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SpeedBrush {
     /// Widest mark, mm, where the pen is slowest; between [`MIN_WIDTH`] and
@@ -161,7 +160,7 @@ pub struct SpeedBrush {
     /// and at most `full`. Default 0.2.
     pub thin: f64,
     /// Speed up to which the mark is `full` wide, mm/s, positive and at most [`MAX_SPEED`].
-    /// Default 4.
+    /// Default 30.
     pub speed: f64,
     /// Power of the fall with speed, positive and at most [`MAX_EXPONENT`]. Default 0.35.
     pub exponent: f64,
@@ -169,7 +168,7 @@ pub struct SpeedBrush {
     pub taper: f64,
     /// Time over which the speed is averaged before it sets the width, seconds, 0 (none) to
     /// [`MAX_SMOOTHING`]. Default 0.1: a brush's bristles do not follow the tremor of the
-    /// sampled movement (its speed flickers from one 10 ms step to the next), only the
+    /// sampled movement (its speed flickers from one step to the next), only the
     /// strokes' own slowing and speeding up, a few times a second.
     pub smoothing: f64,
 }
@@ -179,7 +178,7 @@ impl Default for SpeedBrush {
         SpeedBrush {
             full: 0.7,
             thin: 0.2,
-            speed: 4.0,
+            speed: 30.0,
             exponent: 0.35,
             taper: 1.0,
             smoothing: 0.1,

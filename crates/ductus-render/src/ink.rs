@@ -87,8 +87,9 @@ impl Stroke<'_> {
 /// How long the pen is in the air between two strokes: a fixed `pause` to lift and put it
 /// down, plus the straight travel from one stroke's end to the next one's start at `speed`.
 ///
-/// The defaults, 0.15 s and 150 mm/s, give about 0.2 s between the letters of a word and 0.25 s
-/// between words at 4 mm x-height, the order of the pauses measured in adult handwriting.
+/// The defaults, 0.1 s and 200 mm/s (about the peak speed of the writing itself at 4 mm
+/// x-height), give about 0.12 s between the strokes of a word and 0.15 s between words: an air
+/// movement takes about as long as one sub-movement on paper.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PenLift {
     /// Time to lift the pen and put it down again, seconds, finite and 0 or more.
@@ -100,8 +101,8 @@ pub struct PenLift {
 impl Default for PenLift {
     fn default() -> Self {
         PenLift {
-            pause: 0.15,
-            speed: 150.0,
+            pause: 0.1,
+            speed: 200.0,
         }
     }
 }

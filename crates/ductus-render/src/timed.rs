@@ -58,7 +58,7 @@ pub const MAX_PRESSURE_EXPONENT: f64 = 10.0;
 /// as an inverse power of speed, section 5; the `1 +` keeps it finite at rest.)
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Pressure {
-    /// Speed at which the pressure is ½, mm/s, finite and positive. Default 12 mm/s, about the
+    /// Speed at which the pressure is ½, mm/s, finite and positive. Default 60 mm/s, about the
     /// mean pen speed of the embedded cursive at 4 mm x-height: slow turns press, fast
     /// strokes glide.
     pub half_speed: f64,
@@ -69,7 +69,7 @@ pub struct Pressure {
 impl Default for Pressure {
     fn default() -> Self {
         Pressure {
-            half_speed: 12.0,
+            half_speed: 60.0,
             exponent: 1.5,
         }
     }

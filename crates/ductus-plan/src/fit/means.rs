@@ -1,169 +1,294 @@
 //! The target means by linear least squares: the mean movement is affine in them.
+//!
+//! With covariances, durations and the control weight fixed, the optimal mean movement is
+//! `x_t = Σ_j X_t^{(j)} μ_j` (the initial state is the first mean, and nothing else moves the
+//! pen). A [`Scenario`] holds the columns `X^{(j)}` of one plan in one setting — the glyph alone,
+//! or between two neighbours as in a joined word — computed together by
+//! [`ductus_mpc::Riccati::responses`]; [`solve`] finds the means whose movements, in every
+//! scenario at once, come closest to where the clock says the pen should be: across the path at
+//! full weight, along it at [`ALONG_WEIGHT`] — the minimal intervention principle applied to the
+//! fit itself, since an error along the path is a matter of timing, not of shape.
+
+use std::ops::Range;
 
 use ductus_mpc::{Matrix, Riccati};
-use kurbo::Point;
+use kurbo::{Point, Vec2};
 
-use super::polyline::tangent;
-use super::{EmFit, FitOptions, em_dynamics, em_plan, salient, timing};
-use crate::model::{Ellipse, Target};
+use crate::model::{Dynamics, Target};
 use crate::solve::{position_precision, stroke_problem};
 
-/// Weight of the pull of each mean towards its point on the stroke, relative to the data term of
-/// one target's share of the steps. Without it, means that barely move the pen drift far off the
-/// letter (up to 44 % of the em in EMS Allure at 10⁻³), which makes the Gaussians meaningless as
-/// targets; at 0.03 they stay near the letter (9–15 % of the em at most, for the long ellipses
-/// between bends, which may slide along the path) while sharp corners are still reached (a
-/// stronger pull, 0.3, cost EMS Allure's `®` 2.5 % em instead of 1.2 % with a softer pen).
-const MEAN_PULL: f64 = 0.03;
+/// Weight of the error along the path relative to the error across it (on the residual, not
+/// its square).
+pub(crate) const ALONG_WEIGHT: f64 = 0.35;
 
-/// Weight of the last step in the fit, relative to all steps together: the pen lifts there.
-const END_WEIGHT: f64 = 0.25;
+/// Weight of the pull of each mean towards its salient point, relative to one target's share of
+/// the stations: enough to keep a mean that barely moves the pen from drifting off, little enough
+/// to let the others go where the movement needs them (a virtual target beyond a bend).
+const MEAN_PULL: f64 = 0.002;
 
-/// Shortest target duration, in time steps. The plan format rounds durations to whole steps and
-/// refuses those that round to none (under half a step); 0.6 keeps the written, rounded value
-/// clear of that edge. Long strokes with many salient points (the double-struck capitals of
-/// DejaVu Sans) otherwise give targets of 0.45 steps.
-const MIN_DURATION_STEPS: f64 = 0.6;
+/// Dev: a tunable constant.
+pub(crate) fn tun(name: &str, default: f64) -> f64 {
+    std::env::var(name)
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(default)
+}
 
-/// Builds the targets at `points` (arclengths), fits their means, and measures the result.
-pub(super) fn fit_means(
-    samples: &[Point],
-    spacing: f64,
-    kappa: &[f64],
-    points: &[f64],
-    clock: &timing::Clock,
-    options: &FitOptions,
-) -> ductus_mpc::Result<EmFit> {
-    let at = |s: f64| {
-        let k = ((s / spacing).round() as usize).min(samples.len() - 1);
-        (samples[k], tangent(samples, k))
-    };
-    // Target 0 holds the start for the dwell; target i > 0 is approached over segment i.
-    let times: Vec<f64> = points.iter().map(|&s| clock.time_at(s)).collect();
-    let mut targets = Vec::with_capacity(points.len());
-    for (i, &s) in points.iter().enumerate() {
-        let (p, t) = at(s);
-        let k = ((s / spacing).round() as usize).min(samples.len() - 1);
-        let bend = kappa[k].abs() >= salient::MIN_SALIENT_CURVATURE;
-        let last = i + 1 == points.len();
-        // Ends and bends are where the pen must arrive; elsewhere only the distance across the
-        // path matters, and a long ellipse lets the pen pass without slowing down.
-        let along = if bend || i == 0 || last {
-            options.sigma_along
-        } else {
-            options.sigma_along_straight
-        };
-        let duration = if i == 0 {
-            timing::DWELL
-        } else {
-            (times[i] - times[i - 1]).max(MIN_DURATION_STEPS * options.dynamics.dt)
-        };
-        targets.push(Target {
-            mean: [p.x, p.y],
-            ellipse: Some(Ellipse {
-                theta: t.y.atan2(t.x),
-                a: along,
-                b: options.sigma_across,
-            }),
-            covariance: None,
-            duration,
-            velocity: None,
-        });
-    }
-    let dynamics = em_dynamics(options);
-    let sp = stroke_problem(&em_plan(targets.clone()), &dynamics, 1.0, 1.0)?;
-    let riccati = Riccati::new(&sp.problem)?;
-    let (n, nx) = (sp.problem.steps(), sp.problem.system().state_dim());
-    let m = targets.len();
-    // Response of the positions to each mean coordinate: the columns of the design matrix,
-    // computed together (column 2i + d is coordinate d of target i).
-    let k = 2 * m;
-    let mut linear = vec![0.0; n * nx * k];
-    let mut start = vec![0.0; nx * k];
-    for (i, target) in targets.iter().enumerate() {
-        let q = position_precision(target, 1.0);
-        let end = if i + 1 == m { n } else { sp.boundaries[i + 1] };
-        for d in 0..2 {
-            let column = 2 * i + d;
-            for t in sp.boundaries[i]..end {
-                linear[(t * nx) * k + column] = q[d];
-                linear[(t * nx + 1) * k + column] = q[2 + d];
-            }
-            if i == 0 {
-                start[d * k + column] = 1.0;
+/// Where a scenario compares its movement with the path.
+pub(crate) struct Stations<'a> {
+    /// The time the pen should pass each station, seconds from the scenario's start.
+    pub(crate) times: Vec<f64>,
+    /// The stations.
+    pub(crate) points: &'a [Point],
+    /// The path's unit tangent at each.
+    pub(crate) tangents: &'a [Vec2],
+    /// The weight of each in the fit.
+    pub(crate) weights: Vec<f64>,
+}
+
+/// The movement of one plan in one setting as an affine function of the free means.
+pub(crate) struct Scenario {
+    /// Steps of the movement.
+    steps: usize,
+    /// Unknowns: two per free target.
+    unknowns: usize,
+    /// Positions per step and unknown: `columns[(t·2 + c)·unknowns + j]`.
+    columns: Vec<f64>,
+    /// Positions per step due to the fixed targets.
+    offsets: Vec<Point>,
+    /// The same two at the stations (the pen's position when the clock says it passes each).
+    station_columns: Vec<f64>,
+    station_offsets: Vec<Point>,
+    stations: Vec<Point>,
+    tangents: Vec<Vec2>,
+    weights: Vec<f64>,
+    /// The steps that draw the glyph (a joined scenario's neighbours excluded).
+    part: Range<usize>,
+    /// Time step, seconds.
+    dt: f64,
+}
+
+
+impl Scenario {
+    /// The scenario of `targets` (their durations and covariances; the means of the free ones
+    /// ignored) under `dynamics` (em units), compared with the path at `stations`; `fixed` holds
+    /// for each target its mean when it is not an unknown. The glyph is drawn from `part.start`
+    /// to `part.end` seconds.
+    pub(crate) fn new(
+        targets: &[Target],
+        fixed: &[Option<Point>],
+        dynamics: &Dynamics,
+        stations: &Stations<'_>,
+        part: Range<f64>,
+    ) -> ductus_mpc::Result<Self> {
+        let sp = stroke_problem(&super::em_plan(targets.to_vec()), dynamics, 1.0, 1.0)?;
+        let riccati = Riccati::new(&sp.problem)?;
+        let (n, nx) = (sp.problem.steps(), sp.problem.system().state_dim());
+        // One column per coordinate of a free target, and one last column for everything the
+        // fixed targets do (their means are known), the initial state included.
+        let free: Vec<usize> = (0..targets.len()).filter(|&i| fixed[i].is_none()).collect();
+        let unknowns = 2 * free.len();
+        let k = unknowns + 1;
+        let mut column_of = vec![usize::MAX; targets.len()];
+        for (j, &i) in free.iter().enumerate() {
+            column_of[i] = 2 * j;
+        }
+        let mut linear = vec![0.0; n * nx * k];
+        let mut start = vec![0.0; nx * k];
+        let precisions: Vec<[f64; 4]> =
+            targets.iter().map(|t| position_precision(t, 1.0)).collect();
+        for piece in &sp.pieces {
+            let q = precisions[piece.target];
+            match fixed[piece.target] {
+                None => {
+                    for d in 0..2 {
+                        let column = column_of[piece.target] + d;
+                        for t in piece.steps.clone() {
+                            linear[(t * nx) * k + column] += piece.weight * q[d];
+                            linear[(t * nx + 1) * k + column] += piece.weight * q[2 + d];
+                        }
+                    }
+                }
+                Some(p) => {
+                    let (qx, qy) = (q[0] * p.x + q[1] * p.y, q[2] * p.x + q[3] * p.y);
+                    for t in piece.steps.clone() {
+                        linear[(t * nx) * k + unknowns] += piece.weight * qx;
+                        linear[(t * nx + 1) * k + unknowns] += piece.weight * qy;
+                    }
+                }
             }
         }
+        match fixed[0] {
+            None => {
+                start[0] = 1.0;
+                start[k + 1] = 1.0;
+            }
+            Some(p) => {
+                start[unknowns] = p.x;
+                start[k + unknowns] = p.y;
+            }
+        }
+        let all = riccati.responses(k, &linear, &start)?;
+        let mut columns = Vec::with_capacity(n * 2 * unknowns);
+        let mut offsets = Vec::with_capacity(n);
+        for t in 0..n {
+            let (rx, ry) = (
+                &all[(t * 2) * k..(t * 2 + 1) * k],
+                &all[(t * 2 + 1) * k..(t * 2 + 2) * k],
+            );
+            columns.extend_from_slice(&rx[..unknowns]);
+            columns.extend_from_slice(&ry[..unknowns]);
+            offsets.push(Point::new(rx[unknowns], ry[unknowns]));
+        }
+        let dt = dynamics.dt;
+        let mut out = Self {
+            steps: n,
+            unknowns,
+            columns,
+            offsets,
+            station_columns: Vec::new(),
+            station_offsets: Vec::new(),
+            stations: stations.points.to_vec(),
+            tangents: stations.tangents.to_vec(),
+            weights: stations.weights.clone(),
+            part: 0..n,
+            dt,
+        };
+        out.retime(&stations.times);
+        let step = |time: f64| ((time / dt).round().max(0.0) as usize).min(n);
+        out.part = step(part.start)..step(part.end).max(step(part.start) + 1).min(n);
+        Ok(out)
     }
-    let design = riccati.responses(k, &linear, &start)?;
-    // Where the pen should be at each step.
-    let wanted: Vec<Point> = (0..n)
-        .map(|t| clock.position_at(t as f64 * dynamics.dt, samples, spacing))
-        .collect();
-    // Weighted normal equations; the end of the stroke is where the pen lifts: it must be
-    // reached, not averaged away.
+
+    /// Compares the stations with the movement at `times` (seconds from the start).
+    fn retime(&mut self, times: &[f64]) {
+        let (n, unknowns) = (self.steps, self.unknowns);
+        let last = (n - 1) as f64;
+        self.station_columns.clear();
+        self.station_offsets.clear();
+        for &time in times {
+            let x = (time / self.dt).clamp(0.0, last);
+            let t0 = (x.floor() as usize).min(n - 1);
+            let t1 = (t0 + 1).min(n - 1);
+            let f = x - t0 as f64;
+            for c in 0..2 {
+                let (a, b) = (
+                    &self.columns[(t0 * 2 + c) * unknowns..(t0 * 2 + c + 1) * unknowns],
+                    &self.columns[(t1 * 2 + c) * unknowns..(t1 * 2 + c + 1) * unknowns],
+                );
+                self.station_columns
+                    .extend(a.iter().zip(b).map(|(a, b)| a + f * (b - a)));
+            }
+            self.station_offsets
+                .push(self.offsets[t0].lerp(self.offsets[t1], f));
+        }
+    }
+
+    /// Row `c` (0: x, 1: y) of station `i`.
+    fn row(&self, i: usize, c: usize) -> &[f64] {
+        let k = self.unknowns;
+        &self.station_columns[(i * 2 + c) * k..(i * 2 + c + 1) * k]
+    }
+
+    /// The positions of the glyph's part of the movement with the free `means`.
+    pub(crate) fn positions(&self, means: &[f64]) -> Vec<Point> {
+        let k = self.unknowns;
+        self.part
+            .clone()
+            .map(|t| {
+                let dot = |c: usize| {
+                    self.columns[(t * 2 + c) * k..(t * 2 + c + 1) * k]
+                        .iter()
+                        .zip(means)
+                        .map(|(a, b)| a * b)
+                        .sum::<f64>()
+                };
+                self.offsets[t] + Vec2::new(dot(0), dot(1))
+            })
+            .collect()
+    }
+
+    /// The steps of the movement.
+    pub(crate) fn steps(&self) -> usize {
+        self.steps
+    }
+
+    /// The fit's residuals with `means` (one pair per station: across and along the path,
+    /// weighted), divided by `scale` and multiplied by `weight`, appended to `out`.
+    pub(crate) fn residuals(&self, means: &[f64], scale: f64, weight: f64, out: &mut Vec<f64>) {
+        let count = self.stations.len();
+        let norm = weight / (scale * (count as f64).sqrt());
+        let along = tun("ALONG", ALONG_WEIGHT);
+        for i in 0..count {
+            let dot = |c: usize| {
+                self.row(i, c)
+                    .iter()
+                    .zip(means)
+                    .map(|(a, b)| a * b)
+                    .sum::<f64>()
+            };
+            let e = self.station_offsets[i] + Vec2::new(dot(0), dot(1)) - self.stations[i];
+            let tan = self.tangents[i];
+            let w = self.weights[i].sqrt() * norm;
+            out.push(w * tan.cross(e));
+            out.push(w * along * tan.dot(e));
+        }
+    }
+}
+
+/// The free means (two coordinates per free target, in order) that bring the movements of all
+/// `scenarios` (with their weights) closest to their stations, each pulled towards its anchor.
+/// `None` when the normal equations are singular.
+pub(crate) fn solve(scenarios: &[(&Scenario, f64)], anchors: &[Point]) -> Option<Vec<f64>> {
+    let k = scenarios.first()?.0.unknowns;
     let mut gram = vec![0.0; k * k];
     let mut rhs = vec![0.0; k];
-    for t in 0..n {
-        let w = if t + 1 == n {
-            END_WEIGHT * n as f64
-        } else {
-            1.0
-        };
-        for (c, goal) in [wanted[t].x, wanted[t].y].into_iter().enumerate() {
-            let row = &design[(t * 2 + c) * k..(t * 2 + c + 1) * k];
+    let along = tun("ALONG", ALONG_WEIGHT);
+    let along2 = along * along;
+    let mut count = 0.0;
+    for &(s, weight) in scenarios {
+        debug_assert_eq!(s.unknowns, k);
+        for i in 0..s.stations.len() {
+            let (rx, ry) = (s.row(i, 0), s.row(i, 1));
+            // W = w (ν νᵀ + a² τ τᵀ), ν the normal and τ the tangent.
+            let tan = s.tangents[i];
+            let w = weight * s.weights[i];
+            let (wxx, wxy, wyy) = (
+                w * (tan.y * tan.y + along2 * tan.x * tan.x),
+                w * (along2 - 1.0) * tan.x * tan.y,
+                w * (tan.x * tan.x + along2 * tan.y * tan.y),
+            );
+            let goal = s.stations[i] - s.station_offsets[i];
             for j in 0..k {
-                let wj = w * row[j];
-                if wj == 0.0 {
+                // (W X)_j, as the two components.
+                let (ax, ay) = (wxx * rx[j] + wxy * ry[j], wxy * rx[j] + wyy * ry[j]);
+                if ax == 0.0 && ay == 0.0 {
                     continue;
                 }
-                rhs[j] += wj * goal;
-                for (g, r) in gram[j * k + j..(j + 1) * k].iter_mut().zip(&row[j..]) {
-                    *g += wj * r;
+                rhs[j] += ax * goal.x + ay * goal.y;
+                for l in j..k {
+                    gram[j * k + l] += ax * rx[l] + ay * ry[l];
                 }
             }
         }
+        count += weight * s.stations.len() as f64;
     }
-    let pull = MEAN_PULL * n as f64 / m as f64;
-    // The first mean is the start of the stroke, where the pen goes down at rest: it stays
-    // there (its two unknowns are eliminated), so that strokes start exactly where they should.
-    let first = targets[0].mean;
+    let pull = tun("PULL", MEAN_PULL) * count / (k / 2).max(1) as f64;
     let mut normal = Matrix::zeros(k, k);
     for j in 0..k {
         for l in j..k {
-            let g = if j < 2 || l < 2 {
-                f64::from(u8::from(j == l))
-            } else {
-                gram[j * k + l]
-            };
-            normal.set(j, l, g);
-            normal.set(l, j, g);
+            normal.set(j, l, gram[j * k + l]);
+            normal.set(l, j, gram[j * k + l]);
         }
-        if j < 2 {
-            rhs[j] = first[j];
-        } else {
-            normal.set(j, j, gram[j * k + j] + pull);
-            let fixed = gram[j] * first[0] + gram[k + j] * first[1];
-            rhs[j] += pull * targets[j / 2].mean[j % 2] - fixed;
-        }
+        let anchor = anchors[j / 2];
+        normal.set(j, j, gram[j * k + j] + pull);
+        rhs[j] += pull * if j % 2 == 0 { anchor.x } else { anchor.y };
     }
-    let means = cholesky_solve(&normal, &rhs).ok_or(ductus_mpc::Error::NotPositiveDefinite {
-        what: "the normal equations of the target means".into(),
-    })?;
-    for (i, target) in targets.iter_mut().enumerate() {
-        target.mean = [means[2 * i], means[2 * i + 1]];
-    }
-    // The movement of the fitted means, solved afresh (not from the design), as a user gets it.
-    let motion = stroke_problem(&em_plan(targets.clone()), &dynamics, 1.0, 1.0)?.mean()?;
-    // The caller measures the deviation against the source.
-    Ok(EmFit {
-        targets,
-        deviation: f64::INFINITY,
-        motion,
-    })
+    cholesky_solve(&normal, &rhs)
 }
 
 /// Solves `a x = b` for a symmetric positive-definite `a` by its Cholesky factor.
-fn cholesky_solve(a: &Matrix, b: &[f64]) -> Option<Vec<f64>> {
+pub(crate) fn cholesky_solve(a: &Matrix, b: &[f64]) -> Option<Vec<f64>> {
     let l = a.cholesky()?;
     let n = b.len();
     let mut y = b.to_vec();

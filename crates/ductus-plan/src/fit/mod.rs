@@ -1,26 +1,24 @@
-//! Stroke → plan fitting: the paper's Fig. 10 done automatically.
+//! Stroke → plan fitting: the paper's Fig. 10 done automatically, with sparse plans.
 //!
-//! 1. The stroke is flattened and resampled by arclength; its curvature is smoothed so that the
-//!    corners of polyline fonts count as bends.
-//! 2. Targets go to the salient points ([`salient`]): the ends, curvature extrema, inflections,
-//!    no two closer than [`salient::MIN_SALIENT_GAP`] and no gap longer than
-//!    [`salient::MAX_SEGMENT`] — about one per ballistic sub-movement.
-//! 3. Timing ([`timing`]): each segment between salient points gets a duration by local
-//!    isochrony (`T ∝ ℓ^ISOCHRONY_EXPONENT`: longer sub-movements are faster, not longer in
-//!    proportion); within a segment the pen slows where the path bends (speed ∝ κ^-⅓) and it
-//!    starts and ends at rest. This gives the time at which the pen should pass each point.
-//! 4. Covariances are ellipses along the path's tangent at each target.
-//! 5. With covariances and timing fixed, the mean movement is affine in the target means
-//!    ([`ductus_mpc::Riccati::response`]): the means are the linear least-squares fit of the
-//!    movement to the timed stroke, lightly pulled towards the salient points.
-//! 6. While the regenerated mean is further from the stroke (Hausdorff) than the tolerance the
-//!    `fidelity` asks for, a target is added where it is furthest, and the means are refitted.
+//! 1. The stroke is flattened, resampled by arclength and smoothed ([`polyline::smooth_points`]):
+//!    coarse polyline sources (the integer grid of the Hershey fonts) are noisy samples of a
+//!    smooth intent, and the fit follows the intent.
+//! 2. Targets go to the salient points ([`salient`]): discrete curve evolution keeps the ends,
+//!    cusps and big turns of the letter, and loops get a target on their way round.
+//! 3. Timing ([`timing`], [`sparse`]): each segment between salient points is one sub-movement;
+//!    its duration starts at the model's (local isochrony) and is optimised by
+//!    Levenberg–Marquardt on the log durations, for shape, time and isochrony together.
+//! 4. With covariances and timing fixed the mean movement is affine in the target means: they are
+//!    the linear least-squares fit of the movement to the path ([`means`]).
+//! 5. Selection: while the regenerated mean is further from the stroke (Hausdorff) than the
+//!    tolerance, a target is added where it misses most; then targets are removed while the fit
+//!    stays within it. The smallest plan within the tolerance is kept.
 
 mod means;
 mod polyline;
-mod refine;
 mod salient;
 mod set;
+mod sparse;
 mod timing;
 
 pub use set::{SetFit, assemble, fit_char, fit_source, wanted_chars};
@@ -28,27 +26,21 @@ pub use set::{SetFit, assemble, fit_char, fit_source, wanted_chars};
 use ductus_font::{PenStroke, StrokeKind};
 use kurbo::Point;
 
-use crate::measure::{PolylineIndex, hausdorff};
+use crate::measure::hausdorff;
 use crate::model::{Anchor, Dynamics, Ellipse, GlyphPlan, StrokePlan, Target};
 use crate::solve::{Motion, stroke_problem};
 use crate::{Error, Result};
 
-use means::fit_means;
-use polyline::{Polyline, curvature};
-use refine::{misses, refine};
-
-/// Sample spacing along strokes, em.
-const SPACING: f64 = 0.0025;
-
-/// Standard deviation of the curvature smoothing, em.
-const CURVATURE_SMOOTHING: f64 = 0.01;
+use polyline::Polyline;
+use sparse::Path;
 
 /// Longest stroke the fit takes, em: twenty ems is a line of handwriting, far beyond any glyph;
 /// the fit's memory grows with the length (samples, steps and targets).
 pub const MAX_STROKE_LENGTH: f64 = 20.0;
 
-/// Strokes shorter than this (em) are dots: one target, held for [`DOT_TIME`].
-const DOT_LENGTH: f64 = 0.01;
+/// Strokes that fit in a box this wide (its diagonal, em) are dots: one target at their
+/// centre, held for [`DOT_TIME`] — a writer dabs an i's dot, whatever tiny loop the font draws.
+const DOT_SIZE: f64 = 0.05;
 
 /// How long the pen stays on a dot, seconds.
 const DOT_TIME: f64 = 0.06;
@@ -57,49 +49,59 @@ const DOT_TIME: f64 = 0.06;
 #[derive(Clone, Debug, PartialEq)]
 pub struct FitOptions {
     /// 0 to 1: how close the regenerated mean must be to the stroke. The Hausdorff tolerance is
-    /// `0.1 · 0.03^fidelity` em: 10 % of the em at 0 (salient points only, in practice), 1.7 % at
-    /// 0.5, 0.86 % at the default 0.7, 0.3 % at 1. Higher fidelity costs more targets. The
-    /// tolerance is a goal: refinement stops at `max_targets`, or when the segment to split is
-    /// shorter than twice `MIN_REFINE_GAP`, and the closest fit found is kept.
+    /// `0.1 · 0.03^fidelity` em: 10 % of the em at 0, 2.5 % at the default 0.4, 0.86 % at 0.7,
+    /// 0.3 % at 1. Higher fidelity costs more targets. The tolerance is a goal: refinement stops
+    /// at `max_targets`, or when the segment to split is too short, and the closest fit found is
+    /// kept.
     pub fidelity: f64,
-    /// Most targets per stroke that refinement adds up to (the salient points of a long stroke
-    /// alone may be more).
+    /// Most targets per stroke that refinement adds up to.
     pub max_targets: usize,
     /// The pen's dynamics, with the lengths in em (scaled by each set's units per em).
     pub dynamics: Dynamics,
-    /// Standard deviation along the path of targets at the ends and in bends, em.
+    /// Standard deviation along the path of the targets at the ends of a stroke, em.
     pub sigma_along: f64,
-    /// Standard deviation along the path of the other targets (on straight or gently curved
-    /// stretches), em: long, so that the pen passes them without slowing down — only the error
-    /// across the path matters there (the minimal intervention principle).
+    /// Standard deviation along the path of the other targets, em.
     pub sigma_along_straight: f64,
     /// Standard deviation of targets across the path, em.
     pub sigma_across: f64,
-    /// Duration of a sub-movement [`timing::REFERENCE_LENGTH`] long, seconds.
+    /// Duration the model gives a sub-movement [`timing::REFERENCE_LENGTH`] long, seconds: the
+    /// tempo of the fitted plans before their timing is optimised.
     pub segment_time: f64,
+    /// Standard deviation of the smoothing of the path before fitting, em; `None` chooses it
+    /// from the source (coarse polylines more, smooth curves hardly at all).
+    pub smoothing: Option<f64>,
+    /// Relevance threshold of the salient points (discrete curve evolution), em.
+    pub relevance: f64,
+    /// Weight of the joined scenario in the fit, relative to the glyph alone (0: fit for the
+    /// glyph alone). A sparse plan's movement depends on what comes before and after it: with
+    /// a weight, the means are chosen for both the glyph on its own and between two neighbours.
+    pub context: f64,
     /// How the pen paths of a filled font are traced (resolution, spur pruning, the per-glyph
     /// time limit): [`ductus_font::default_centerline_options`].
     pub centerline: ductus_font::CenterlineOptions,
 }
 
-/// Default fidelity: under 1 % of the em (the tolerance is 0.86 % em).
-pub const DEFAULT_FIDELITY: f64 = 0.7;
+/// Default fidelity: a tolerance of 2.5 % of the em.
+pub const DEFAULT_FIDELITY: f64 = 0.4;
 
 impl Default for FitOptions {
     fn default() -> Self {
         Self {
             fidelity: DEFAULT_FIDELITY,
-            max_targets: 128,
+            max_targets: 64,
             dynamics: Dynamics {
                 order: 4,
-                dt: 0.01,
+                dt: 0.005,
                 max_displacement: 0.03,
-                segment_time: 0.15,
+                segment_time: 0.084,
             },
-            sigma_along: 0.03,
-            sigma_along_straight: 0.2,
-            sigma_across: 0.012,
-            segment_time: 0.22,
+            sigma_along: 0.02,
+            sigma_along_straight: 0.02,
+            sigma_across: 0.04,
+            segment_time: 0.0315,
+            smoothing: None,
+            relevance: salient::RELEVANCE,
+            context: 1.0,
             centerline: ductus_font::default_centerline_options(),
         }
     }
@@ -126,7 +128,13 @@ impl FitOptions {
                 format!("must be at least 2, found {}", self.max_targets),
             );
         }
+        if let Some(v) = self.smoothing
+            && !(v.is_finite() && v >= 0.0)
+        {
+            return bad("smoothing", format!("must be 0 or more, found {v}"));
+        }
         for (name, v) in [
+            ("relevance", self.relevance),
             ("sigma_along", self.sigma_along),
             ("sigma_along_straight", self.sigma_along_straight),
             ("sigma_across", self.sigma_across),
@@ -158,6 +166,9 @@ pub struct StrokeFit {
     pub deviation: f64,
     /// The regenerated mean, font units.
     pub motion: Motion,
+    /// The pen path the plan was fitted to, font units (a glyph's strokes that a writer joins
+    /// are fitted as one: [`fit_glyph`]).
+    pub path: kurbo::BezPath,
 }
 
 /// A fitted glyph.
@@ -203,7 +214,7 @@ pub fn fit_stroke(
             limit: MAX_STROKE_LENGTH,
         });
     }
-    let fit = if line.length() < DOT_LENGTH {
+    let fit = if extent(&line.points) < means::tun("DOTSIZE", DOT_SIZE) {
         fit_dot(&line, options)
     } else {
         fit_line(&line, options)
@@ -227,6 +238,7 @@ pub fn fit_stroke(
         plan,
         deviation: fit.deviation * em,
         motion: fit.motion.scaled(em),
+        path: stroke.path.clone(),
     })
 }
 
@@ -282,8 +294,28 @@ impl Motion {
     }
 }
 
+/// The diagonal of the bounding box of `points`.
+fn extent(points: &[Point]) -> f64 {
+    let Some(first) = points.first() else {
+        return 0.0;
+    };
+    let rect = points
+        .iter()
+        .fold(kurbo::Rect::from_points(*first, *first), |r, p| {
+            r.union_pt(*p)
+        });
+    rect.width().hypot(rect.height())
+}
+
 fn fit_dot(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> {
-    let centre = line.at(line.length() / 2.0);
+    let centre = match line.points.first() {
+        Some(first) => line
+            .points
+            .iter()
+            .fold(kurbo::Rect::from_points(*first, *first), |r, p| r.union_pt(*p))
+            .center(),
+        None => Point::ZERO,
+    };
     let target = Target {
         mean: [centre.x, centre.y],
         ellipse: Some(Ellipse {
@@ -329,36 +361,232 @@ fn em_plan(targets: Vec<Target>) -> StrokePlan {
 }
 
 fn fit_line(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> {
-    let count = ((line.length() / SPACING).ceil() as usize + 1).max(8);
-    let samples = line.resample(count);
-    let spacing = line.length() / (count - 1) as f64;
-    let kappa = curvature(&samples, spacing, CURVATURE_SMOOTHING);
-    let salient = salient::salient_points(&kappa, spacing);
-    let clock = timing::Clock::new(&samples, &kappa, spacing, &salient, options);
-    let source = PolylineIndex::new(&line.points);
+    let smoothing = options
+        .smoothing
+        .unwrap_or_else(|| polyline::source_smoothing(&line.points));
+    let path = Path::new(line, smoothing);
     let tolerance = options.tolerance();
-    let mut points = salient;
-    let mut best: Option<EmFit> = None;
-    loop {
-        let mut fit = fit_means(&samples, spacing, &kappa, &points, &clock, options)?;
-        let misses = misses(&fit.motion, &samples, &source, &clock, spacing);
-        fit.deviation = misses.iter().copied().fold(0.0, f64::max);
-        let done = fit.deviation <= tolerance || points.len() >= options.max_targets;
-        let next =
-            (!done).then(|| refine(&points, &misses, spacing, tolerance, options.max_targets));
-        if best.as_ref().is_none_or(|b| fit.deviation < b.deviation) {
-            best = Some(fit);
+    let failed = || ductus_mpc::Error::NoTargets { what: "stroke" };
+    if std::env::var("PHASE").is_ok() {
+        eprintln!("PHASE start {}", sparse::SOLVES.load(std::sync::atomic::Ordering::Relaxed));
+    }
+    let mut points = path.salient(options.relevance);
+    let mut best = path.model(&points, options).ok_or_else(failed)?;
+    // Targets where the movement misses most, while it misses by more than the tolerance: with
+    // the model's timing first (cheap, and close to the optimised one), then, where that does not
+    // help, with the timing optimised.
+    // Where no target helps on its own, the next one may: up to [`LOOKAHEAD`] insertions that
+    // do not improve on the best fit are made before giving up, and the best fit is kept.
+    let mut current = (points.clone(), best.clone());
+    let mut stale = 0;
+    while best.deviation > tolerance && current.0.len() < options.max_targets {
+        let tries = [
+            insert_point(&current.0, current.1.worst_at),
+            split_segment(&current.0, current.1.worst_at),
+        ];
+        let Some(mut next) = tries
+            .into_iter()
+            .flatten()
+            .filter_map(|more| path.model(&more, options).map(|c| (more, c)))
+            .min_by(|a, b| a.1.deviation.total_cmp(&b.1.deviation))
+        else {
+            break;
+        };
+        if next.1.deviation >= best.deviation
+            && let Some(c) = path.optimise(&next.0, &next.1.timing.clone(), optimise_iterations(), options)
+            && c.deviation < next.1.deviation
+        {
+            next.1 = c;
         }
-        match next.flatten() {
-            Some(more) => points = more,
-            None => break,
+        if next.1.deviation < best.deviation {
+            points = next.0.clone();
+            best = next.1.clone();
+            stale = 0;
+        } else {
+            stale += 1;
+            if stale > LOOKAHEAD {
+                break;
+            }
+        }
+        current = next;
+    }
+    // The timing optimised.
+    if let Some(c) = path.optimise(&points, &best.timing.clone(), optimise_iterations(), options)
+        && c.deviation <= best.deviation.max(tolerance)
+    {
+        best = c;
+    }
+
+    // Then the targets the fit can do without, best first: the two segments of a removed target
+    // become one, and the timing is optimised again after each round of removals.
+    let limit = tolerance.max(best.deviation);
+    for _ in 0..REMOVAL_ROUNDS {
+        let mut removed = false;
+        // The least relevant first.
+        let mut order: Vec<(f64, f64)> = points[1..points.len() - 1]
+            .iter()
+            .enumerate()
+            .map(|(j, &p)| (path.relevance(points[j], p, points[j + 2]), p))
+            .collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0));
+        for (_, p) in order {
+            let Some(i) = points.iter().position(|&q| q == p) else {
+                continue;
+            };
+            if i == 0 || i + 1 >= points.len() {
+                continue;
+            }
+            let mut fewer = points.clone();
+            fewer.remove(i);
+            let mut timing = best.timing.clone();
+            let merged = timing.durations[i - 1] + timing.durations[i];
+            timing.durations.remove(i);
+            timing.durations[i - 1] = merged * MERGED_SEGMENT;
+            if let Some(c) = path
+                .candidate(&fewer, &timing, f64::NAN, options)
+                .filter(|c| c.deviation <= limit)
+            {
+                points = fewer;
+                best = c;
+                removed = true;
+            }
+        }
+        if !removed {
+            break;
+        }
+        match path.optimise(&points, &best.timing.clone(), optimise_iterations(), options) {
+            Some(c) if c.deviation <= limit => best = c,
+            _ => break,
         }
     }
-    // `best` is set by the first pass of the loop.
-    best.ok_or(ductus_mpc::Error::NoTargets { what: "stroke" })
+
+    if std::env::var("SEL_DEBUG").is_ok() {
+        eprintln!("  solves so far {}", sparse::SOLVES.load(std::sync::atomic::Ordering::Relaxed));
+        eprintln!(
+            "  stroke {:.3} em: salient {} -> {} targets, deviation {:.2} %",
+            path.length(),
+            path.salient(options.relevance).len(),
+            points.len(),
+            100.0 * best.deviation
+        );
+    }
+    let motion = stroke_problem(
+        &em_plan(best.targets.clone()),
+        &em_dynamics(options),
+        1.0,
+        1.0,
+    )?
+    .mean()?;
+    Ok(EmFit {
+        targets: best.targets,
+        deviation: best.deviation,
+        motion,
+    })
 }
 
-/// Fits every stroke of a glyph (strokes already ordered by [`ductus_font::pen_strokes`]).
+/// Levenberg–Marquardt iterations of the timing of the selected plan.
+const OPTIMISE_ITERATIONS: usize = 2;
+fn optimise_iterations() -> usize { means::tun("LMIT", OPTIMISE_ITERATIONS as f64) as usize }
+
+/// Insertions that do not improve the fit made before the refinement gives up.
+const LOOKAHEAD: usize = 2;
+
+/// Rounds of removals, each followed by an optimisation of the timing.
+const REMOVAL_ROUNDS: usize = 1;
+
+/// The duration of the segment left by a removed target, relative to the two it replaces.
+const MERGED_SEGMENT: f64 = 0.85;
+
+/// The points with the segment that contains `s` split where it is half done.
+fn split_segment(points: &[f64], s: f64) -> Option<Vec<f64>> {
+    let i = points
+        .partition_point(|&p| p < s)
+        .clamp(1, points.len() - 1);
+    let (lo, hi) = (points[i - 1], points[i]);
+    if hi - lo < 2.0 * MIN_REFINE_GAP {
+        return None;
+    }
+    let mut out = points.to_vec();
+    out.insert(i, 0.5 * (lo + hi));
+    Some(out)
+}
+
+/// Closest that a target added for fidelity may be to another, em.
+const MIN_REFINE_GAP: f64 = 0.02;
+
+/// Adds `s` to the sorted salient points, or the middle of its segment when `s` is too close to
+/// a point; `None` when the segment is already too short to split.
+fn insert_point(points: &[f64], s: f64) -> Option<Vec<f64>> {
+    let i = points
+        .partition_point(|&p| p < s)
+        .clamp(1, points.len() - 1);
+    let (lo, hi) = (points[i - 1], points[i]);
+    let at = if s - lo >= MIN_REFINE_GAP && hi - s >= MIN_REFINE_GAP {
+        s
+    } else if hi - lo >= 2.0 * MIN_REFINE_GAP {
+        0.5 * (lo + hi)
+    } else {
+        return None;
+    };
+    let mut out = points.to_vec();
+    out.insert(i, at);
+    Some(out)
+}
+
+/// The strokes of a glyph with the consecutive main strokes that a writer joins — the exit of
+/// one within [`crate::word::JOIN_DISTANCE`] of the next one's entry, the retrace up a stem in
+/// a cursive `m` — made one, the gap drawn straight: a sparse plan's movement depends on what
+/// comes before and after it, so the fit must see the movement the words will make.
+fn joined_strokes(strokes: &[PenStroke], units_per_em: f64) -> Vec<PenStroke> {
+    let mut out: Vec<PenStroke> = Vec::with_capacity(strokes.len());
+    for stroke in strokes {
+        if let Some(last) = out.last_mut()
+            && last.kind == StrokeKind::Main
+            && stroke.kind == StrokeKind::Main
+            && last.exit.distance(stroke.entry) <= crate::word::JOIN_DISTANCE * units_per_em
+        {
+            let mut path = open_path(&last.path);
+            path.line_to(stroke.entry);
+            for el in open_path(&stroke.path).elements().iter().skip(1) {
+                path.push(*el);
+            }
+            last.path = path;
+            last.exit = stroke.exit;
+            last.exit_tangent = stroke.exit_tangent;
+            last.width = last.width.or(stroke.width);
+            continue;
+        }
+        out.push(stroke.clone());
+    }
+    out
+}
+
+/// The first subpath of `path` with a closing segment drawn as a line back to its start.
+fn open_path(path: &kurbo::BezPath) -> kurbo::BezPath {
+    let mut out = kurbo::BezPath::new();
+    let mut start = None;
+    for el in path.elements() {
+        match *el {
+            kurbo::PathEl::MoveTo(p) => {
+                if start.is_some() {
+                    break;
+                }
+                start = Some(p);
+                out.move_to(p);
+            }
+            kurbo::PathEl::ClosePath => {
+                if let Some(p) = start {
+                    out.line_to(p);
+                }
+            }
+            other => out.push(other),
+        }
+    }
+    out
+}
+
+/// Fits every stroke of a glyph (strokes already ordered by [`ductus_font::pen_strokes`]);
+/// consecutive main strokes that a writer joins are fitted as one.
 pub fn fit_glyph(
     c: char,
     strokes: &[PenStroke],
@@ -366,6 +594,7 @@ pub fn fit_glyph(
     units_per_em: f64,
     options: &FitOptions,
 ) -> Result<GlyphFit> {
+    let strokes = joined_strokes(strokes, units_per_em);
     let mut fits = Vec::with_capacity(strokes.len());
     for (i, stroke) in strokes.iter().enumerate() {
         let fit = fit_stroke(stroke, units_per_em, options).map_err(|e| match e {

@@ -99,6 +99,45 @@ pub(crate) fn curvature(samples: &[Point], spacing: f64, smoothing: f64) -> Vec<
     gaussian_smooth(&raw, smoothing / spacing)
 }
 
+/// The points smoothed with a Gaussian of `sigma` samples, the ends kept: beyond each end the
+/// path continues as its point reflection through the end (`2p₀ − pⱼ`), so that the ends stay
+/// where they are and the path keeps its direction there.
+pub(crate) fn smooth_points(points: &[Point], sigma: f64) -> Vec<Point> {
+    let n = points.len();
+    if sigma < 0.5 || n < 3 {
+        return points.to_vec();
+    }
+    let radius = (3.0 * sigma).ceil() as isize;
+    let kernel: Vec<f64> = (-radius..=radius)
+        .map(|j| (-(j as f64).powi(2) / (2.0 * sigma * sigma)).exp())
+        .collect();
+    let total: f64 = kernel.iter().sum();
+    let last = n as isize - 1;
+    let at = |i: isize| -> Vec2 {
+        if i < 0 {
+            let j = (-i).min(last) as usize;
+            (points[0] + (points[0] - points[j])).to_vec2()
+        } else if i > last {
+            let j = (2 * last - i).max(0) as usize;
+            (points[n - 1] + (points[n - 1] - points[j])).to_vec2()
+        } else {
+            points[i as usize].to_vec2()
+        }
+    };
+    let mut out: Vec<Point> = (0..n as isize)
+        .map(|k| {
+            let mut sum = Vec2::ZERO;
+            for (j, w) in (-radius..=radius).zip(&kernel) {
+                sum += at(k + j) * *w;
+            }
+            (sum / total).to_point()
+        })
+        .collect();
+    out[0] = points[0];
+    out[n - 1] = points[n - 1];
+    out
+}
+
 /// Smooths with a Gaussian of `sigma` samples, renormalised at the ends.
 pub(crate) fn gaussian_smooth(values: &[f64], sigma: f64) -> Vec<f64> {
     if sigma < 0.5 {
@@ -139,3 +178,33 @@ pub(crate) fn tangent(samples: &[Point], k: usize) -> Vec2 {
         Vec2::new(1.0, 0.0)
     }
 }
+
+/// Smoothing of the path of a source, em: half the median length of the segments next to the
+/// polyline's moderate corners (3°–60°), clamped to 0.004–0.03 em, where the source is a coarse
+/// polyline — a curve drawn as a few straight segments, such as the integer grid of a Hershey
+/// glyph, whose corners are not the letter's — and 0.004 em otherwise (a flattened curve turns
+/// by much less than 3° at a vertex).
+pub(crate) fn source_smoothing(points: &[Point]) -> f64 {
+    const LOW: f64 = 0.004;
+    const HIGH: f64 = 0.03;
+    let mut lengths = Vec::new();
+    for w in points.windows(3) {
+        let (u, v) = (w[1] - w[0], w[2] - w[1]);
+        let (lu, lv) = (u.hypot(), v.hypot());
+        if lu == 0.0 || lv == 0.0 {
+            continue;
+        }
+        let turn = u.cross(v).atan2(u.dot(v)).abs().to_degrees();
+        if (3.0..=60.0).contains(&turn) {
+            lengths.push(lu);
+            lengths.push(lv);
+        }
+    }
+    if lengths.len() < 6 {
+        return LOW;
+    }
+    lengths.sort_by(f64::total_cmp);
+    (0.5 * lengths[lengths.len() / 2]).clamp(LOW, HIGH)
+}
+
+

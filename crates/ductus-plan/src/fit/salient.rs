@@ -1,54 +1,154 @@
-//! Salient points of a stroke: its ends, curvature extrema and inflections.
+//! Salient points of a stroke: where its sub-movements begin and end.
+//!
+//! Discrete curve evolution (Latecki and Lakämper, 1999) on the smoothed path: the vertex whose
+//! removal changes the shape least — the smallest relevance `K = β ℓ₁ ℓ₂ / (ℓ₁ + ℓ₂)`, its turning
+//! angle β weighted by the lengths of its two segments — is removed, again and again, until every
+//! vertex left matters. Small wiggles (the integer grid of a Hershey glyph, a digitiser's noise)
+//! go first, whatever their curvature; what stays are the ends, the cusps and the turning points
+//! of the letter's big curves. A segment whose path still turns by more than [`MAX_TURN`] is then
+//! split where half its turning is done: a loop needs targets on its way round.
 
-/// Curvature (per em) a bend needs to count as salient: a radius of a quarter em or tighter.
-pub(crate) const MIN_SALIENT_CURVATURE: f64 = 4.0;
+use kurbo::Point;
 
-/// Closest two salient points may be, em: about the size of a pen's smallest deliberate movement.
-pub(crate) const MIN_SALIENT_GAP: f64 = 0.04;
+/// Relevance below which a vertex is removed, em: about a 60° turn between two segments of a
+/// tenth of an em.
+pub(crate) const RELEVANCE: f64 = 0.2;
 
-/// Longest stretch without a target, em: a letter's sub-movements are rarely longer than a
-/// third of the em, and a long gap leaves the path between two targets to chance.
-pub(crate) const MAX_SEGMENT: f64 = 0.3;
+/// Most a segment between two salient points may turn, radians (about 150°).
+pub(crate) const MAX_TURN: f64 = 2.6;
+fn max_turn() -> f64 { super::means::tun("MAXTURN", MAX_TURN) }
 
-/// Arclength positions of the salient points of a stroke sampled every `spacing` (curvature
-/// `kappa` per sample, em⁻¹), ends included, in increasing order.
-pub(crate) fn salient_points(kappa: &[f64], spacing: f64) -> Vec<f64> {
-    let n = kappa.len();
-    let length = spacing * (n.saturating_sub(1)) as f64;
-    // (priority, arclength): ends first, then stronger bends, inflections last.
-    let mut candidates: Vec<(f64, f64)> = vec![(f64::INFINITY, 0.0), (f64::INFINITY, length)];
-    for k in 1..n.saturating_sub(1) {
-        let a = kappa[k].abs();
-        if a >= MIN_SALIENT_CURVATURE && a >= kappa[k - 1].abs() && a > kappa[k + 1].abs() {
-            candidates.push((a, k as f64 * spacing));
-        }
+/// Spacing of the vertices the evolution starts from, em.
+const VERTEX_SPACING: f64 = 0.01;
+
+/// Shortest segment a split may leave, em.
+const MIN_SPLIT: f64 = 0.02;
+
+/// Arclength positions of the salient points of a path sampled every `spacing` em, ends
+/// included, in increasing order, for a removal threshold `relevance` (em).
+pub(crate) fn salient_points(samples: &[Point], spacing: f64, relevance: f64) -> Vec<f64> {
+    let n = samples.len();
+    if n < 2 {
+        return vec![0.0];
     }
-    let window = (MIN_SALIENT_GAP / spacing).ceil() as usize;
-    for k in 0..n.saturating_sub(1) {
-        if kappa[k] * kappa[k + 1] < 0.0 {
-            let before = kappa[k.saturating_sub(window)..=k]
-                .iter()
-                .fold(0.0f64, |m, v| m.max(v.abs()));
-            let after = kappa[k + 1..(k + 1 + window).min(n)]
-                .iter()
-                .fold(0.0f64, |m, v| m.max(v.abs()));
-            if before.min(after) >= 0.5 * MIN_SALIENT_CURVATURE {
-                // Below every bend in priority.
-                candidates.push((0.0, (k as f64 + 0.5) * spacing));
+    let length = spacing * (n - 1) as f64;
+    let stride = ((VERTEX_SPACING / spacing).round() as usize).max(1);
+    let mut index: Vec<usize> = (0..n).step_by(stride).collect();
+    if index.last() != Some(&(n - 1)) {
+        index.push(n - 1);
+    }
+    let kept = evolve(samples, &index, relevance);
+    let mut points: Vec<f64> = kept.iter().map(|&k| k as f64 * spacing).collect();
+    let turning = cumulative_turning(samples);
+    let before = points.clone();
+    split_turns(&mut points, &turning, spacing, max_turn());
+    if std::env::var("SAL_DEBUG").is_ok() {
+        let show = |v: &[f64]| v.iter().map(|s| { let k = ((s / spacing).round() as usize).min(n - 1); format!("({:.2},{:.2})", samples[k].x, samples[k].y) }).collect::<Vec<_>>().join(" ");
+        eprintln!("salient: dce {} -> split {}", show(&before), show(&points));
+    }
+    points.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
+    if points.len() < 2 && length > 0.0 {
+        points = vec![0.0, length];
+    }
+    points
+}
+
+/// Discrete curve evolution of the vertices `samples[index[..]]` down to `relevance`: the sample
+/// indices of the vertices left, ends included.
+fn evolve(samples: &[Point], index: &[usize], relevance: f64) -> Vec<usize> {
+    let m = index.len();
+    if m <= 2 {
+        return index.to_vec();
+    }
+    let mut prev: Vec<usize> = (0..m).map(|i| i.saturating_sub(1)).collect();
+    let mut next: Vec<usize> = (0..m).map(|i| (i + 1).min(m - 1)).collect();
+    let mut alive = vec![true; m];
+    let k = |i: usize, prev: &[usize], next: &[usize]| -> f64 {
+        let (a, b, c) = (
+            samples[index[prev[i]]],
+            samples[index[i]],
+            samples[index[next[i]]],
+        );
+        let (u, v) = (b - a, c - b);
+        let (l1, l2) = (u.hypot(), v.hypot());
+        if l1 == 0.0 || l2 == 0.0 {
+            return 0.0;
+        }
+        let beta = u.cross(v).atan2(u.dot(v)).abs();
+        beta * l1 * l2 / (l1 + l2)
+    };
+    let mut relevances: Vec<f64> = (0..m)
+        .map(|i| {
+            if i == 0 || i == m - 1 {
+                f64::INFINITY
+            } else {
+                k(i, &prev, &next)
+            }
+        })
+        .collect();
+    loop {
+        let Some((i, &r)) = relevances
+            .iter()
+            .enumerate()
+            .filter(|(i, _)| alive[*i])
+            .min_by(|a, b| a.1.total_cmp(b.1))
+        else {
+            break;
+        };
+        if r >= relevance {
+            break;
+        }
+        alive[i] = false;
+        relevances[i] = f64::INFINITY;
+        let (p, q) = (prev[i], next[i]);
+        next[p] = q;
+        prev[q] = p;
+        for j in [p, q] {
+            if j != 0 && j != m - 1 {
+                relevances[j] = k(j, &prev, &next);
             }
         }
     }
-    candidates.sort_by(|a, b| b.0.total_cmp(&a.0));
-    let gap = MIN_SALIENT_GAP.min(length / 2.0);
-    let mut chosen: Vec<f64> = Vec::new();
-    for (_, s) in candidates {
-        if chosen.iter().all(|c| (c - s).abs() >= gap) {
-            chosen.push(s);
-        }
+    (0..m).filter(|&i| alive[i]).map(|i| index[i]).collect()
+}
+
+/// The absolute turning of the path up to each sample, radians.
+pub(crate) fn cumulative_turning(samples: &[Point]) -> Vec<f64> {
+    let n = samples.len();
+    let mut out = vec![0.0; n];
+    for k in 1..n {
+        let turn = if k + 1 < n {
+            let (u, v) = (samples[k] - samples[k - 1], samples[k + 1] - samples[k]);
+            if u.hypot() > 0.0 && v.hypot() > 0.0 {
+                u.cross(v).atan2(u.dot(v)).abs()
+            } else {
+                0.0
+            }
+        } else {
+            0.0
+        };
+        out[k] = out[k - 1] + turn;
     }
-    chosen.sort_by(f64::total_cmp);
-    chosen.dedup();
-    split_long_segments(&chosen, MAX_SEGMENT)
+    out
+}
+
+/// Splits every segment of `points` (arclengths) whose path turns by more than `max`, where half
+/// of its turning is done, until none does (or the pieces would be shorter than [`MIN_SPLIT`]).
+pub(crate) fn split_turns(points: &mut Vec<f64>, turning: &[f64], spacing: f64, max: f64) {
+    let at = |s: f64| turning[((s / spacing).round() as usize).min(turning.len() - 1)];
+    let mut i = 1;
+    while i < points.len() {
+        let (a, b) = (points[i - 1], points[i]);
+        let (ta, tb) = (at(a), at(b));
+        if tb - ta > max && b - a >= 2.0 * MIN_SPLIT {
+            let half = 0.5 * (ta + tb);
+            let k = turning.partition_point(|&t| t < half);
+            let s = (k as f64 * spacing).clamp(a + MIN_SPLIT, b - MIN_SPLIT);
+            points.insert(i, s);
+            continue;
+        }
+        i += 1;
+    }
 }
 
 /// Inserts equally spaced points into every gap longer than `max`.

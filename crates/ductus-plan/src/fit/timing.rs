@@ -1,21 +1,21 @@
 //! When the pen should pass each point of a stroke.
 //!
-//! Segments between salient points get durations by local isochrony; within a segment the speed
-//! follows the curvature (slower in bends) and the stroke starts and ends at rest.
+//! Each segment between two salient points is one sub-movement with a duration of its own; the
+//! model gives it one by local isochrony ([`model_durations`]) and the fit then optimises it.
+//! Within a segment the speed follows the curvature (slower in bends, the power law) and the
+//! stroke starts and ends at rest: the [`Clock`] of given segment durations.
 
 use kurbo::Point;
 
-use super::FitOptions;
-
 /// Time the pen rests on the first target before it moves, seconds.
-pub(crate) const DWELL: f64 = 0.03;
+pub(crate) const DWELL: f64 = 0.02;
 
 /// Length of a sub-movement that takes exactly `FitOptions::segment_time`, em.
 pub(crate) const REFERENCE_LENGTH: f64 = 0.25;
 
 /// Exponent of local isochrony: `T ∝ ℓ^0.5`, between perfect isochrony (0, a duration
 /// independent of length) and constant speed (1).
-pub(crate) const ISOCHRONY_EXPONENT: f64 = 0.5;
+pub(crate) const ISOCHRONY_EXPONENT: f64 = 0.3;
 
 /// Curvature added to the path's before taking its power (em⁻¹): a straight line is not
 /// infinitely fast.
@@ -27,10 +27,52 @@ const SPEED_CURVATURE_EXPONENT: f64 = 1.0 / 3.0;
 
 /// Shortest movement time of a stroke, seconds: even a short mark is a sub-movement of its own
 /// (about the duration of one ballistic stroke of handwriting).
-pub(crate) const MIN_STROKE_TIME: f64 = 0.15;
+pub(crate) const MIN_STROKE_TIME: f64 = 0.1;
 
 /// Length over which the pen accelerates from rest and brakes to rest, em.
-const RAMP_LENGTH: f64 = 0.06;
+const RAMP_LENGTH: f64 = 0.04;
+
+/// How much longer the first segment of a stroke takes than the model's duration for its length:
+/// the pen starts from rest.
+pub(crate) const FIRST_SEGMENT: f64 = 1.4;
+
+/// How much longer the last segment of a stroke takes: the pen brakes to rest.
+pub(crate) const LAST_SEGMENT: f64 = 2.2;
+
+/// The model's duration of each segment between consecutive `salient` points (arclengths, em),
+/// seconds: `segment_time · (ℓ / REFERENCE_LENGTH)^ISOCHRONY_EXPONENT`, the segments that start
+/// or end at rest longer ([`FIRST_SEGMENT`], [`LAST_SEGMENT`]) — at the stroke's ends and at the
+/// points flagged in `cusps` (one flag per salient point) — stretched so that the stroke takes at
+/// least [`MIN_STROKE_TIME`]. The factors are what the timing optimisation finds on average over
+/// the lower-case letters of the Hershey fonts, so that it starts close to its optimum.
+pub(crate) fn model_durations(salient: &[f64], cusps: &[bool], segment_time: f64) -> Vec<f64> {
+    let n = salient.len().saturating_sub(1);
+    let cusp = |i: usize| cusps.get(i).copied().unwrap_or(false);
+    let mut out: Vec<f64> = salient
+        .windows(2)
+        .enumerate()
+        .map(|(i, w)| {
+            let mut d = segment_time
+                * ((w[1] - w[0]).max(0.0) / REFERENCE_LENGTH)
+                    .powf(super::means::tun("GAMMA", ISOCHRONY_EXPONENT));
+            // A segment that ends at rest (the stroke's end, or a cusp where the pen stops to
+            // turn) brakes; one that starts at rest accelerates. A segment that does both takes
+            // the longer of the two.
+            if i + 1 == n || cusp(i + 1) {
+                d *= super::means::tun("LASTF", LAST_SEGMENT);
+            } else if i == 0 || cusp(i) {
+                d *= super::means::tun("FIRSTF", FIRST_SEGMENT);
+            }
+            d
+        })
+        .collect();
+    let total: f64 = out.iter().sum();
+    if total > 0.0 && total < MIN_STROKE_TIME {
+        let k = MIN_STROKE_TIME / total;
+        out.iter_mut().for_each(|d| *d *= k);
+    }
+    out
+}
 
 /// Time along a stroke sampled at equal arclength.
 #[derive(Clone, Debug)]
@@ -40,57 +82,44 @@ pub(crate) struct Clock {
     spacing: f64,
 }
 
+/// The slowness (1/speed, unnormalised) of each interval between samples `spacing` apart with
+/// curvature `kappa`: the power law, and the acceleration from rest and the braking to rest at
+/// the stroke's ends. It depends on the path only, so a stroke computes it once.
+pub(crate) fn slowness(kappa: &[f64], spacing: f64) -> Vec<f64> {
+    let n = kappa.len();
+    let length = spacing * (n - 1) as f64;
+    let ramp = RAMP_LENGTH.min(length / 3.0);
+    (0..n - 1)
+        .map(|k| {
+            let s = (k as f64 + 0.5) * spacing;
+            let bend = 0.5 * (kappa[k].abs() + kappa[k + 1].abs()) + STRAIGHT_CURVATURE;
+            let envelope = ((s / ramp).min(1.0) * ((length - s) / ramp).min(1.0)).sqrt();
+            bend.powf(SPEED_CURVATURE_EXPONENT) / envelope.max(1e-3)
+        })
+        .collect()
+}
+
 impl Clock {
-    /// The clock of a stroke with samples `spacing` apart, curvature `kappa` and salient points
-    /// at the arclengths `salient` (ends included).
-    pub(crate) fn new(
-        samples: &[Point],
-        kappa: &[f64],
-        spacing: f64,
-        salient: &[f64],
-        options: &FitOptions,
-    ) -> Self {
-        let n = samples.len();
-        let length = spacing * (n - 1) as f64;
-        let ramp = RAMP_LENGTH.min(length / 3.0);
-        // Slowness (1/speed, unnormalised) of each interval between samples.
-        let slowness: Vec<f64> = (0..n - 1)
-            .map(|k| {
-                let s = (k as f64 + 0.5) * spacing;
-                let bend = 0.5 * (kappa[k].abs() + kappa[k + 1].abs()) + STRAIGHT_CURVATURE;
-                let envelope = ((s / ramp).min(1.0) * ((length - s) / ramp).min(1.0)).sqrt();
-                bend.powf(SPEED_CURVATURE_EXPONENT) / envelope.max(1e-3)
-            })
-            .collect();
+    /// The clock of a stroke with samples `spacing` apart whose intervals have the given
+    /// `slowness`, salient points at the arclengths `salient` (ends included) and segment
+    /// `durations` (one per gap between salient points, seconds).
+    pub(crate) fn new(slowness: &[f64], spacing: f64, salient: &[f64], durations: &[f64]) -> Self {
+        let segments = salient.len().saturating_sub(1).max(1);
         // Each interval belongs to the segment containing its midpoint.
         let segment_of = |k: usize| {
             let s = (k as f64 + 0.5) * spacing;
-            salient
-                .partition_point(|&p| p <= s)
-                .clamp(1, salient.len() - 1)
-                - 1
+            salient.partition_point(|&p| p <= s).clamp(1, segments) - 1
         };
-        let segments = salient.len() - 1;
         let mut weight = vec![0.0; segments];
         for (k, w) in slowness.iter().enumerate() {
             weight[segment_of(k)] += w;
         }
-        let duration = |i: usize| {
-            let l = salient[i + 1] - salient[i];
-            options.segment_time * (l / REFERENCE_LENGTH).powf(ISOCHRONY_EXPONENT)
-        };
-        let total: f64 = (0..segments).map(duration).sum();
-        // Short strokes (marks, dots drawn as tiny loops) take a writer a minimum time too.
-        let stretch = (MIN_STROKE_TIME / total).max(1.0);
-        let mut times = Vec::with_capacity(n);
+        let mut times = Vec::with_capacity(slowness.len() + 1);
         times.push(DWELL);
         for (k, w) in slowness.iter().enumerate() {
             let i = segment_of(k);
-            let dt = if weight[i] > 0.0 {
-                stretch * duration(i) * w / weight[i]
-            } else {
-                0.0
-            };
+            let d = durations.get(i).copied().unwrap_or(0.0);
+            let dt = if weight[i] > 0.0 { d * w / weight[i] } else { 0.0 };
             times.push(times[k] + dt);
         }
         Self { times, spacing }
@@ -119,8 +148,8 @@ impl Clock {
     }
 
     /// Where the pen should be at time `t`.
-    pub(crate) fn position_at(&self, t: f64, samples: &[Point], spacing: f64) -> Point {
-        let x = (self.arclength_at(t) / spacing).clamp(0.0, (samples.len() - 1) as f64);
+    pub(crate) fn position_at(&self, t: f64, samples: &[Point]) -> Point {
+        let x = (self.arclength_at(t) / self.spacing).clamp(0.0, (samples.len() - 1) as f64);
         let k = (x.floor() as usize).min(samples.len().saturating_sub(2));
         samples[k].lerp(samples[(k + 1).min(samples.len() - 1)], x - k as f64)
     }
