@@ -268,7 +268,7 @@ fn bad_plans_fail_with_the_json_path_and_write_nothing() {
             "positive",
         ),
         (
-            good.replacen("\"version\": 1", "\"version\": 7", 1),
+            good.replacen("\"version\": 2", "\"version\": 7", 1),
             "at `version`",
             "not supported",
         ),

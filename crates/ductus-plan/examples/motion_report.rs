@@ -217,6 +217,43 @@ fn main() {
             println!("word {word}: source to ink {:.2} % em", 100.0 * worst / em);
         }
     }
+    // The pen at the joins: the slowest speed within 3 steps of each join over the peaks of the
+    // sub-movements on either side.
+    let mut join_ratios: Vec<(f64, String)> = Vec::new();
+    for word in PANGRAM.split(' ').chain(["minimum", "handwriting"]) {
+        let chars: Vec<char> = word.chars().filter(|c| set.glyphs.contains_key(c)).collect();
+        let plan = ductus_plan::word_plan(&set, &chars, ductus_plan::Join::Auto, 0.0).unwrap();
+        for stroke in &plan.strokes {
+            let problem = ductus_plan::stroke_problem(&stroke.plan, &set.dynamics, em, 1.0).unwrap();
+            let m = problem.mean().unwrap();
+            let v = ductus_plan::measure::speeds(&m.positions, m.dt);
+            let b = &problem.boundaries;
+            for i in 1..stroke.target_letters.len() {
+                if stroke.target_letters[i] == stroke.target_letters[i - 1] {
+                    continue;
+                }
+                let j = b[i].min(v.len() - 1);
+                let lo = v[j.saturating_sub(3)..(j + 4).min(v.len())].iter().copied().fold(f64::INFINITY, f64::min);
+                let before = v[b[i.saturating_sub(2)].min(j)..=j].iter().copied().fold(0.0, f64::max);
+                let after = v[j..b[(i + 2).min(b.len() - 1)].clamp(j + 1, v.len())].iter().copied().fold(0.0, f64::max);
+                let ratio = lo / before.min(after).max(1e-12);
+                join_ratios.push((ratio, format!("{word}:{}{}", chars[stroke.target_letters[i - 1]], chars[stroke.target_letters[i]])));
+            }
+        }
+    }
+    join_ratios.sort_by(|a, b| a.0.total_cmp(&b.0));
+    println!(
+        "joins: {} slowest speed over neighbouring peaks: min {:.2} ({}), median {:.2}",
+        join_ratios.len(),
+        join_ratios.first().map_or(f64::NAN, |r| r.0),
+        join_ratios.first().map_or("", |r| r.1.as_str()),
+        join_ratios.get(join_ratios.len() / 2).map_or(f64::NAN, |r| r.0)
+    );
+    if verbose {
+        for (r, name) in &join_ratios {
+            println!("  join {name}: {r:.2}");
+        }
+    }
     println!(
         "words: source to joined ink median {:.2} % max {:.2} %",
         percentile(&mut word_devs.clone(), 0.5),
@@ -237,7 +274,7 @@ fn main() {
         for stroke in word {
             if let Some(end) = last_end {
                 let p = stroke.points[0];
-                let lift = 0.15 + (p[0] - end[0]).hypot(p[1] - end[1]) / 150.0;
+                let lift = 0.1 + (p[0] - end[0]).hypot(p[1] - end[1]) / 200.0;
                 time += lift;
                 lifts += 1;
                 lift_time += lift;

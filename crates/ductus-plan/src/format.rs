@@ -25,7 +25,8 @@ impl GlyphSet {
     /// Reads and validates a glyph set from JSON text.
     ///
     /// Unknown fields, wrong types, NaN, non-positive durations, non-positive-definite
-    /// covariances, a foreign `format` or a newer `version` are errors naming the JSON path.
+    /// covariances, a foreign `format` or a newer `version` are errors naming the JSON path. A
+    /// version 1 set is upgraded to [`VERSION`] (see there).
     pub fn from_json(text: &str) -> Result<Self> {
         let mut de = serde_json::Deserializer::from_str(text);
         let set: GlyphSet = serde_path_to_error::deserialize(&mut de).map_err(|e| {
@@ -39,8 +40,31 @@ impl GlyphSet {
             path: ".".into(),
             reason: e.to_string(),
         })?;
+        let mut set = set;
         set.validate()?;
+        if set.version == 1 {
+            set.upgrade();
+        }
         Ok(set)
+    }
+
+    /// A version 1 set as version 2: each stroke's entry point moves to its first mean, where
+    /// version 1 started the pen, and its last target's duration loses the
+    /// [`crate::SETTLE_TIME`] version 2 adds (down to one time step), so that every movement
+    /// stays the same.
+    fn upgrade(&mut self) {
+        let dt = self.dynamics.dt;
+        for glyph in self.glyphs.values_mut() {
+            for stroke in &mut glyph.strokes {
+                if let Some(first) = stroke.targets.first() {
+                    stroke.entry.point = first.mean;
+                }
+                if let Some(last) = stroke.targets.last_mut() {
+                    last.duration = (last.duration - crate::SETTLE_TIME).max(dt);
+                }
+            }
+        }
+        self.version = VERSION;
     }
 
     /// Writes the set as pretty-printed JSON (keys in a fixed order, so files diff cleanly).

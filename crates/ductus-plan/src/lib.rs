@@ -58,7 +58,7 @@ pub use model::{
     Anchor, Dynamics, Ellipse, FORMAT, GlyphPlan, GlyphSet, Metrics, StrokeKind, StrokePlan,
     Target, VERSION, VelocityTarget,
 };
-pub use solve::{Motion, StrokeProblem, stroke_problem};
+pub use solve::{Motion, SETTLE_TIME, StrokeProblem, stroke_problem};
 pub use word::{Join, WordPlan, WordStroke, auto_join_distance, word_plan};
 pub use writer::{
     Extent, Hand, InkStroke, PageTarget, PreparedWord, WordSlot, WriteOptions, Writer, place,

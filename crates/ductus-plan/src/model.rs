@@ -13,8 +13,17 @@ pub use ductus_font::StrokeKind;
 /// The `format` tag of every glyph-set file.
 pub const FORMAT: &str = "ductus-glyph-set";
 
-/// The version of the format this crate writes and reads.
-pub const VERSION: u32 = 1;
+/// The version of the format this crate writes (it reads 1 and 2).
+///
+/// Version 2 starts the pen at rest at each stroke's `entry` point, so that every target is the
+/// aim of a sub-movement, and brakes to rest after the last target for
+/// [`SETTLE_TIME`](crate::SETTLE_TIME), so that a target's duration is its sub-movement's time
+/// whether or not the stroke ends there. In version 1 the pen started at rest on the first
+/// target's mean (which fitted plans put at the entry point: a target that only held the pen
+/// still) and stopped within the last target's duration. Version 1 files are read by moving each
+/// stroke's entry point to its first mean and shortening its last target by the settle time,
+/// which keeps their movement.
+pub const VERSION: u32 = 2;
 
 /// A set of glyph plans: what ductus writes with.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -93,11 +102,13 @@ pub struct GlyphPlan {
 pub struct StrokePlan {
     /// Written with the letter body, or after the word.
     pub kind: StrokeKind,
-    /// Where the pen goes down and its direction there (for joining).
+    /// Where the pen goes down — it starts there at rest — and its direction there (for
+    /// joining).
     pub entry: Anchor,
     /// Where the pen lifts and its direction there.
     pub exit: Anchor,
-    /// The targets in order; the pen starts at rest at the first one and ends at rest.
+    /// The targets in order: target `i` is the aim of the pen's `i`-th sub-movement, from the
+    /// entry point (at rest) to the last target, where the pen comes to rest.
     pub targets: Vec<Target>,
     /// The pen's width along the stroke (font units), where the source gives one: the median
     /// stroke width of a filled outline the stroke is the centerline of.

@@ -2,7 +2,8 @@
 //!
 //! A stroke becomes a minimal-intervention problem [4.1]: target `i` is followed for its
 //! duration (a stepwise reference with precision `Σᵢ⁻¹` on the position, and on the velocity where
-//! the target has one), the pen starts at rest on the first mean and the last step adds
+//! the target has one), the pen starts at rest at the stroke's entry point, the last target is
+//! followed [`SETTLE_TIME`] longer than its duration, and the last step adds
 //! [`ductus_mpc::DEFAULT_END_PRECISION`] on every derivative so it ends at rest; `R` is eq. 10 from
 //! the set's [`Dynamics`]. Problems are built in em units (lengths divided by `units_per_em`), so
 //! the same plan behaves the same at any font size, and motions are returned in font units.
@@ -15,6 +16,12 @@ use ductus_mpc::{
 };
 
 use crate::model::{Dynamics, StrokePlan, Target};
+
+/// Time the pen takes to come to rest after the last target of a stroke, seconds (at speed 1):
+/// the last target is followed this much longer than its duration. A target's duration is the
+/// time of its sub-movement as the pen passes through; only the end of a stroke brakes, so the
+/// letters of a joined word flow through their joins.
+pub const SETTLE_TIME: f64 = 0.05;
 
 /// The problem of one stroke and when its targets act.
 #[derive(Clone, Debug)]
@@ -173,7 +180,11 @@ pub fn stroke_problem(
     let system = dynamics.system()?;
     let nx = system.state_dim();
     let scale = units_per_em;
-    let durations: Vec<f64> = stroke.targets.iter().map(|t| t.duration / speed).collect();
+    let mut durations: Vec<f64> = stroke.targets.iter().map(|t| t.duration / speed).collect();
+    // The pen comes to rest on the last target.
+    if let Some(last) = durations.last_mut() {
+        *last += SETTLE_TIME / speed;
+    }
     let (steps, pieces) = schedule(&durations, dynamics.dt);
     let mut builder = Problem::builder(system, steps);
     let terms: Vec<(Vec<f64>, Matrix)> = stroke
@@ -197,8 +208,8 @@ pub fn stroke_problem(
     let r = dynamics.control_weight(units_per_em)?;
     builder = builder.control_weight(Matrix::scaled_identity(2, r));
     let mut start = vec![0.0; nx];
-    start[0] = stroke.targets[0].mean[0] / scale;
-    start[1] = stroke.targets[0].mean[1] / scale;
+    start[0] = stroke.entry.point[0] / scale;
+    start[1] = stroke.entry.point[1] / scale;
     let problem = builder.initial_state(start).build()?;
     Ok(StrokeProblem {
         problem,
@@ -232,13 +243,14 @@ fn tracking_term(target: &Target, scale: f64, nx: usize, speed: f64) -> (Vec<f64
 
 impl StrokeProblem {
     /// The linear terms `q_t = Q_t ξ̂_t` (em units) and the initial state of this problem with the
-    /// targets of `stroke` moved to `means` (font units, one per target): the precisions, timing
-    /// and control weights stay, so the problem's backward pass serves it through
-    /// [`ductus_mpc::Riccati::feedforward`]. `stroke` and `speed` must be the ones the problem was
-    /// built from.
+    /// targets of `stroke` moved to `means` and the pen starting at `start` (font units, one mean
+    /// per target): the precisions, timing and control weights stay, so the problem's backward
+    /// pass serves it through [`ductus_mpc::Riccati::feedforward`]. `stroke` and `speed` must be
+    /// the ones the problem was built from.
     pub fn moved_references(
         &self,
         stroke: &StrokePlan,
+        start: [f64; 2],
         means: &[[f64; 2]],
         speed: f64,
     ) -> (Vec<f64>, Vec<f64>) {
@@ -270,12 +282,10 @@ impl StrokeProblem {
                 }
             }
         }
-        let mut start = vec![0.0; nx];
-        if let Some(first) = means.first() {
-            start[0] = first[0] / self.scale;
-            start[1] = first[1] / self.scale;
-        }
-        (linear, start)
+        let mut initial = vec![0.0; nx];
+        initial[0] = start[0] / self.scale;
+        initial[1] = start[1] / self.scale;
+        (linear, initial)
     }
 
     /// Solves for the mean movement (the iterative solver), in font units.

@@ -21,8 +21,9 @@ pub const SCRIPT_JOIN_DISTANCE: f64 = 0.5;
 /// (84 % for Hershey scripts, 10 % for the print EMS Readability).
 const SCRIPT_PAIRS: f64 = 0.5;
 
-/// Gap (em) up to which a join leaves out the first target of the next stroke: the last target
-/// of the stroke before already brings the pen to the junction.
+/// Gap (em) up to which a join goes straight on to the next stroke's targets: the last target of
+/// the stroke before already brings the pen to the junction. Beyond it, the pen heads for the
+/// next stroke's entry point first.
 pub const MERGE_GAP: f64 = 0.01;
 
 /// Shortest time the pen takes for a join, in steps of the set's `dt`.
@@ -67,9 +68,9 @@ pub struct WordStroke {
 /// Places the letters of `word` with their advances and kerning, plus `letter_spacing` (font
 /// units) after each letter but the last, and joins their main strokes.
 ///
-/// A join appends the next stroke's targets to the current one; the first target of the next
-/// stroke (its start, where a lone stroke would rest) becomes the target the pen heads for
-/// during the join, for a time by local isochrony from the set's sub-movement time:
+/// A join appends the next stroke's targets to the current one; where the next stroke starts
+/// away from the current one's end, a target at its entry point (where a lone stroke would start
+/// at rest) comes first, for a time by local isochrony from the set's sub-movement time:
 /// `T_s · (gap / 0.25 em)^½`, at least three steps. Characters the set lacks are an error listing
 /// them; glyphs without strokes (space) only advance.
 pub fn word_plan(
@@ -198,22 +199,44 @@ fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
 
-/// `next` appended to `current`, its first target timed for the travel from `current`'s exit.
+/// `next` appended to `current`. Where the pen turns back at the junction (by more than a right
+/// angle), the last target of `current` keeps the [`crate::SETTLE_TIME`] of a stroke's end: the
+/// pen stops at a cusp. Where `next` starts away from `current`'s end (more than
+/// [`MERGE_GAP`]), the pen first heads for `next`'s entry point: a target there, as wide as
+/// `next`'s first, for a time by local isochrony from the set's sub-movement time.
 fn append(current: &mut WordStroke, next: WordStroke, set: &GlyphSet) {
-    let gap = distance(current.plan.exit.point, next.plan.entry.point) / set.units_per_em;
-    let time =
-        (set.dynamics.segment_time * (gap / 0.25).sqrt()).max(MIN_JOIN_STEPS * set.dynamics.dt);
-    let mut targets = next.plan.targets;
-    let mut letters = next.target_letters;
-    if gap <= MERGE_GAP && targets.len() > 1 {
-        // The pen is already there: the last target of `current` is the junction.
-        targets.remove(0);
-        letters.remove(0);
-    } else if let Some(first) = targets.first_mut() {
-        first.duration = time;
+    let em = set.units_per_em;
+    let gap = distance(current.plan.exit.point, next.plan.entry.point) / em;
+    // Where the pen turns back at the junction (a cusp), it stops there as at a stroke's end.
+    let out = if gap > MERGE_GAP {
+        let (a, b) = (current.plan.exit.point, next.plan.entry.point);
+        [b[0] - a[0], b[1] - a[1]]
+    } else {
+        next.plan.entry.tangent
+    };
+    let t = current.plan.exit.tangent;
+    if t[0] * out[0] + t[1] * out[1] < 0.0
+        && let Some(last) = current.plan.targets.last_mut()
+    {
+        last.duration += crate::SETTLE_TIME;
     }
-    current.plan.targets.extend(targets);
-    current.target_letters.extend(letters);
+    if gap > MERGE_GAP {
+        let time =
+            (set.dynamics.segment_time * (gap / 0.25).sqrt()).max(MIN_JOIN_STEPS * set.dynamics.dt);
+        let like = next.plan.targets.first();
+        current.plan.targets.push(Target {
+            mean: next.plan.entry.point,
+            ellipse: like.and_then(|t| t.ellipse),
+            covariance: like.and_then(|t| t.covariance),
+            duration: time,
+            velocity: None,
+        });
+        current
+            .target_letters
+            .push(next.letters.first().copied().unwrap_or(0));
+    }
+    current.plan.targets.extend(next.plan.targets);
+    current.target_letters.extend(next.target_letters);
     current.plan.exit = next.plan.exit;
     for letter in next.letters {
         if !current.letters.contains(&letter) {

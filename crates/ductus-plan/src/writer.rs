@@ -330,7 +330,15 @@ impl<'a> Writer<'a> {
                     ]
                 })
                 .collect();
-            let (linear, start) = prepared.problem.moved_references(plan, &means, 1.0);
+            // The pen goes down where the stroke's first letter has moved to.
+            let first = prepared.stroke.letters.first().copied().unwrap_or(0);
+            let entry = [
+                plan.entry.point[0] + shifts.get(first).copied().unwrap_or(0.0),
+                plan.entry.point[1],
+            ];
+            let (linear, start) = prepared
+                .problem
+                .moved_references(plan, entry, &means, 1.0);
             let solver = |source| Error::Solver {
                 glyph: slot.chars.first().copied().unwrap_or('\0'),
                 stroke: i,

@@ -71,17 +71,18 @@ pub(crate) struct Scenario {
 
 impl Scenario {
     /// The scenario of `targets` (their durations and covariances; the means of the free ones
-    /// ignored) under `dynamics` (em units), compared with the path at `stations`; `fixed` holds
-    /// for each target its mean when it is not an unknown. The glyph is drawn from `part.start`
-    /// to `part.end` seconds.
+    /// ignored) under `dynamics` (em units), the pen starting at rest at `start`, compared with
+    /// the path at `stations`; `fixed` holds for each target its mean when it is not an unknown.
+    /// The glyph is drawn from `part.start` to `part.end` seconds.
     pub(crate) fn new(
         targets: &[Target],
         fixed: &[Option<Point>],
+        start: Point,
         dynamics: &Dynamics,
         stations: &Stations<'_>,
         part: Range<f64>,
     ) -> ductus_mpc::Result<Self> {
-        let sp = stroke_problem(&super::em_plan(targets.to_vec()), dynamics, 1.0, 1.0)?;
+        let sp = stroke_problem(&super::em_plan(start, targets.to_vec()), dynamics, 1.0, 1.0)?;
         let riccati = Riccati::new(&sp.problem)?;
         let (n, nx) = (sp.problem.steps(), sp.problem.system().state_dim());
         // One column per coordinate of a free target, and one last column for everything the
@@ -94,7 +95,6 @@ impl Scenario {
             column_of[i] = 2 * j;
         }
         let mut linear = vec![0.0; n * nx * k];
-        let mut start = vec![0.0; nx * k];
         let precisions: Vec<[f64; 4]> =
             targets.iter().map(|t| position_precision(t, 1.0)).collect();
         for piece in &sp.pieces {
@@ -118,17 +118,10 @@ impl Scenario {
                 }
             }
         }
-        match fixed[0] {
-            None => {
-                start[0] = 1.0;
-                start[k + 1] = 1.0;
-            }
-            Some(p) => {
-                start[unknowns] = p.x;
-                start[k + unknowns] = p.y;
-            }
-        }
-        let all = riccati.responses(k, &linear, &start)?;
+        let mut initial = vec![0.0; nx * k];
+        initial[unknowns] = start.x;
+        initial[k + unknowns] = start.y;
+        let all = riccati.responses(k, &linear, &initial)?;
         let mut columns = Vec::with_capacity(n * 2 * unknowns);
         let mut offsets = Vec::with_capacity(n);
         for t in 0..n {

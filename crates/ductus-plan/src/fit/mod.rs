@@ -15,6 +15,7 @@
 //!    stays within it. The smallest plan within the tolerance is kept.
 
 mod means;
+pub(crate) use means::tun;
 mod polyline;
 mod salient;
 mod set;
@@ -327,7 +328,8 @@ fn fit_dot(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> {
         duration: DOT_TIME,
         velocity: None,
     };
-    let plan = em_plan(vec![target.clone()]);
+    let start = line.points.first().copied().unwrap_or(centre);
+    let plan = em_plan(start, vec![target.clone()]);
     let motion = stroke_problem(&plan, &em_dynamics(options), 1.0, 1.0)?.mean()?;
     let path: Vec<Point> = motion
         .positions
@@ -346,9 +348,10 @@ fn em_dynamics(options: &FitOptions) -> Dynamics {
     options.dynamics.clone()
 }
 
-fn em_plan(targets: Vec<Target>) -> StrokePlan {
+/// A plan in em units starting at `start`.
+fn em_plan(start: Point, targets: Vec<Target>) -> StrokePlan {
     let a = Anchor {
-        point: [0.0, 0.0],
+        point: [start.x, start.y],
         tangent: [1.0, 0.0],
     };
     StrokePlan {
@@ -364,7 +367,8 @@ fn fit_line(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> 
     let smoothing = options
         .smoothing
         .unwrap_or_else(|| polyline::source_smoothing(&line.points));
-    let path = Path::new(line, smoothing);
+    let mut path = Path::new(line, smoothing);
+    path.context = options.context;
     let tolerance = options.tolerance();
     let failed = || ductus_mpc::Error::NoTargets { what: "stroke" };
     if std::env::var("PHASE").is_ok() {
@@ -379,10 +383,12 @@ fn fit_line(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> 
     // do not improve on the best fit are made before giving up, and the best fit is kept.
     let mut current = (points.clone(), best.clone());
     let mut stale = 0;
+    let mut optimised = false;
     while best.deviation > tolerance && current.0.len() < options.max_targets {
         let tries = [
             insert_point(&current.0, current.1.worst_at),
             split_segment(&current.0, current.1.worst_at),
+            split_neighbour(&current.0, current.1.worst_at),
         ];
         let Some(mut next) = tries
             .into_iter()
@@ -390,9 +396,12 @@ fn fit_line(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> 
             .filter_map(|more| path.model(&more, options).map(|c| (more, c)))
             .min_by(|a, b| a.1.deviation.total_cmp(&b.1.deviation))
         else {
+            if std::env::var("INS_DEBUG").is_ok() { eprintln!("insert: no tries at {} ({:?})", current.1.worst_at, current.0); }
             break;
         };
+        if std::env::var("INS_DEBUG").is_ok() { eprintln!("insert: {} -> {:.4} (best {:.4})", next.0.len(), next.1.deviation, best.deviation); }
         if next.1.deviation >= best.deviation
+            && means::tun("LMNEXT", 0.0) > 0.0
             && let Some(c) = path.optimise(&next.0, &next.1.timing.clone(), optimise_iterations(), options)
             && c.deviation < next.1.deviation
         {
@@ -402,7 +411,20 @@ fn fit_line(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> 
             points = next.0.clone();
             best = next.1.clone();
             stale = 0;
+            optimised = false;
         } else {
+            // The best plan's own timing may be the problem.
+            if !optimised {
+                optimised = true;
+                if let Some(c) =
+                    path.optimise(&points, &best.timing.clone(), optimise_iterations(), options)
+                    && c.deviation < best.deviation
+                {
+                    best = c;
+                    current = (points.clone(), best.clone());
+                    continue;
+                }
+            }
             stale += 1;
             if stale > LOOKAHEAD {
                 break;
@@ -442,9 +464,17 @@ fn fit_line(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> 
             let merged = timing.durations[i - 1] + timing.durations[i];
             timing.durations.remove(i);
             timing.durations[i - 1] = merged * MERGED_SEGMENT;
-            if let Some(c) = path
-                .candidate(&fewer, &timing, f64::NAN, options)
-                .filter(|c| c.deviation <= limit)
+            let trial = path.candidate(&fewer, &timing, f64::NAN, options);
+            let trial = match trial {
+                Some(c) if c.deviation > limit
+                    && c.deviation < REMOVAL_SLACK * limit
+                    && means::tun("REMLM", 1.0) > 0.0 =>
+                {
+                    path.optimise(&fewer, &c.timing.clone(), optimise_iterations(), options)
+                }
+                other => other,
+            };
+            if let Some(c) = trial.filter(|c| c.deviation <= limit)
             {
                 points = fewer;
                 best = c;
@@ -471,7 +501,7 @@ fn fit_line(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> 
         );
     }
     let motion = stroke_problem(
-        &em_plan(best.targets.clone()),
+        &em_plan(line.points[0], best.targets.clone()),
         &em_dynamics(options),
         1.0,
         1.0,
@@ -485,11 +515,15 @@ fn fit_line(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> 
 }
 
 /// Levenberg–Marquardt iterations of the timing of the selected plan.
-const OPTIMISE_ITERATIONS: usize = 2;
+const OPTIMISE_ITERATIONS: usize = 4;
 fn optimise_iterations() -> usize { means::tun("LMIT", OPTIMISE_ITERATIONS as f64) as usize }
 
 /// Insertions that do not improve the fit made before the refinement gives up.
 const LOOKAHEAD: usize = 2;
+
+/// How far over the limit a removal may leave the fit for its timing to be optimised before it
+/// is given up.
+const REMOVAL_SLACK: f64 = 1.25;
 
 /// Rounds of removals, each followed by an optimisation of the timing.
 const REMOVAL_ROUNDS: usize = 1;
@@ -509,6 +543,27 @@ fn split_segment(points: &[f64], s: f64) -> Option<Vec<f64>> {
     let mut out = points.to_vec();
     out.insert(i, 0.5 * (lo + hi));
     Some(out)
+}
+
+/// The points with the longer of the two segments next to the one containing `s` split in the
+/// middle: where the worst miss is in a segment too short to split, its neighbour is likely the
+/// one the pen cannot follow.
+fn split_neighbour(points: &[f64], s: f64) -> Option<Vec<f64>> {
+    let i = points
+        .partition_point(|&p| p < s)
+        .clamp(1, points.len() - 1);
+    let length = |j: usize| -> f64 {
+        if j >= 1 && j < points.len() {
+            points[j] - points[j - 1]
+        } else {
+            0.0
+        }
+    };
+    let j = if length(i - 1) >= length(i + 1) { i - 1 } else { i + 1 };
+    if j == 0 || j >= points.len() {
+        return None;
+    }
+    split_segment(points, 0.5 * (points[j - 1] + points[j]))
 }
 
 /// Closest that a target added for fidelity may be to another, em.

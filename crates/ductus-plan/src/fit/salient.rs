@@ -21,6 +21,10 @@ fn max_turn() -> f64 { super::means::tun("MAXTURN", MAX_TURN) }
 /// Spacing of the vertices the evolution starts from, em.
 const VERTEX_SPACING: f64 = 0.01;
 
+/// Distance from a salient point within which the path's turning is the point's, not its
+/// segments', em.
+const END_REACH: f64 = 0.03;
+
 /// Shortest segment a split may leave, em.
 const MIN_SPLIT: f64 = 0.02;
 
@@ -132,18 +136,20 @@ pub(crate) fn cumulative_turning(samples: &[Point]) -> Vec<f64> {
     out
 }
 
-/// Splits every segment of `points` (arclengths) whose path turns by more than `max`, where half
-/// of its turning is done, until none does (or the pieces would be shorter than [`MIN_SPLIT`]).
+/// Splits every segment of `points` (arclengths) whose path turns by more than `max` away from
+/// its ends — the turning within [`END_REACH`] of a salient point belongs to that point (a cusp
+/// turns there, not along its segments) — where half of that turning is done, until none does
+/// (or the pieces would be shorter than [`MIN_SPLIT`]).
 pub(crate) fn split_turns(points: &mut Vec<f64>, turning: &[f64], spacing: f64, max: f64) {
-    let at = |s: f64| turning[((s / spacing).round() as usize).min(turning.len() - 1)];
+    let at = |s: f64| turning[((s / spacing).round().max(0.0) as usize).min(turning.len() - 1)];
     let mut i = 1;
     while i < points.len() {
         let (a, b) = (points[i - 1], points[i]);
-        let (ta, tb) = (at(a), at(b));
-        if tb - ta > max && b - a >= 2.0 * MIN_SPLIT {
-            let half = 0.5 * (ta + tb);
+        let (lo, hi) = (a + END_REACH, b - END_REACH);
+        if hi - lo >= 2.0 * MIN_SPLIT && at(hi) - at(lo) > max {
+            let half = 0.5 * (at(lo) + at(hi));
             let k = turning.partition_point(|&t| t < half);
-            let s = (k as f64 * spacing).clamp(a + MIN_SPLIT, b - MIN_SPLIT);
+            let s = (k as f64 * spacing).clamp(lo + MIN_SPLIT, hi - MIN_SPLIT);
             points.insert(i, s);
             continue;
         }

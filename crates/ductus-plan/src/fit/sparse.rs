@@ -5,7 +5,7 @@ use kurbo::Point;
 use super::means::{Scenario, Stations};
 use super::polyline::{Polyline, curvature, smooth_points, tangent};
 use super::salient::salient_points;
-use super::timing::{Clock, DWELL, model_durations, slowness};
+use super::timing::{Clock, model_durations, slowness};
 use super::{FitOptions, em_dynamics};
 use crate::measure::PolylineIndex;
 use crate::model::{Ellipse, Target};
@@ -68,6 +68,8 @@ pub static SOLVES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsi
 
 /// A stroke prepared for fitting, em units.
 pub(crate) struct Path {
+    /// Weight of the joined scenario in the fits (0: the glyph alone).
+    pub(crate) context: f64,
     /// Equally spaced samples of the smoothed path.
     pub(crate) samples: Vec<Point>,
     /// Their spacing, em.
@@ -187,6 +189,7 @@ impl Path {
             })
             .collect();
         Self {
+            context: 0.0,
             samples,
             spacing,
             slowness,
@@ -242,22 +245,23 @@ impl Path {
         (self.samples[k], tangent(&self.samples, k))
     }
 
-    /// The targets of salient points `points` with segment `durations`, means at the points.
+    /// The targets of salient points `points` (the first is the start, where the pen rests, and
+    /// has none) with `timing`, means at the points: target `i` is the aim of segment `i`, along
+    /// the path's tangent there.
     fn targets(&self, points: &[f64], timing: &Timing, options: &FitOptions) -> Vec<Target> {
-        let durations = &timing.durations;
         let last = points.len() - 1;
         points
             .iter()
             .enumerate()
+            .skip(1)
             .map(|(i, &s)| {
                 let (p, t) = self.at(s);
-                let end = i == 0 || i == last;
-                let (a, b) = if end {
-                    (options.sigma_along, options.sigma_across)
+                let a = if i == last {
+                    options.sigma_along
                 } else {
-                    (options.sigma_along_straight, options.sigma_across)
+                    options.sigma_along_straight
                 };
-                let (a, b) = (a * timing.along, b * timing.across);
+                let (a, b) = (a * timing.along, options.sigma_across * timing.across);
                 Target {
                     mean: [p.x, p.y],
                     ellipse: Some(Ellipse {
@@ -266,16 +270,16 @@ impl Path {
                         b,
                     }),
                     covariance: None,
-                    duration: if i == 0 { DWELL } else { durations[i - 1] },
+                    duration: timing.durations[i - 1],
                     velocity: None,
                 }
             })
             .collect()
     }
 
-    /// Solves the means for `points` and `durations`: the targets (means at their anchors),
-    /// the free means (all but the first) and the scenarios they were fitted in (alone, and
-    /// joined when the options ask for it).
+    /// Solves the means for `points` and `timing`: the targets (means at their anchors), their
+    /// means and the scenarios they were fitted in (alone, and joined when [`Path::context`] is
+    /// positive).
     fn solve(
         &self,
         points: &[f64],
@@ -292,19 +296,20 @@ impl Path {
             .map(|t| Point::new(t.mean[0], t.mean[1]))
             .collect();
         let m = targets.len();
-        let total = DWELL + durations.iter().sum::<f64>();
+        let total = durations.iter().sum::<f64>();
+        let settle = crate::SETTLE_TIME;
         let count = self.station_points.len();
         let times: Vec<f64> = self.stations.iter().map(|&s| clock.time_at(s)).collect();
         let mut weights = vec![1.0; count];
         weights[count - 1] = END_WEIGHT * count as f64;
-        // Alone: from rest at the first target to rest at the end.
-        let mut fixed = vec![None; m];
-        fixed[0] = Some(anchors[0]);
+        let (entry, t_in) = self.at(0.0);
+        // Alone: from rest at the entry to rest at the end.
         let mut alone_times = times.clone();
-        alone_times[count - 1] = total;
+        alone_times[count - 1] = total + settle;
         let alone = Scenario::new(
             &targets,
-            &fixed,
+            &vec![None; m],
+            entry,
             &dynamics,
             &Stations {
                 times: alone_times,
@@ -312,15 +317,13 @@ impl Path {
                 tangents: &self.tangents,
                 weights: weights.clone(),
             },
-            0.0..total,
+            0.0..total + settle,
         )
         .ok()?;
         let mut scenarios = vec![(alone, 1.0)];
-        let context = super::means::tun("CONTEXT", options.context);
-        if context > 0.0 && m >= 2 {
-            // Joined: a neighbour before, whose last target is the entry (the first target is
-            // then left out, as a join does), and one after, heading on along the exit.
-            let (entry, t_in) = self.at(0.0);
+        if self.context > 0.0 {
+            // Joined: a neighbour before, whose last target is the entry (the pen arrives there
+            // moving, as in a join), and one after, heading on along the exit.
             let (exit, t_out) = self.at(self.length());
             let lead = CONTEXT_LENGTH;
             let segment = model_durations(&[0.0, lead], &[], options.segment_time)[0];
@@ -337,21 +340,19 @@ impl Path {
             };
             let before = entry - t_in * lead;
             let after = exit + t_out * lead;
-            let mut joined = vec![circle(before, DWELL), circle(entry, segment)];
-            joined.extend(targets[1..].iter().cloned());
+            let mut joined = vec![circle(entry, segment)];
+            joined.extend(targets.iter().cloned());
             joined.push(circle(after, segment));
             let mut fixed = vec![None; joined.len()];
-            fixed[0] = Some(before);
-            fixed[1] = Some(entry);
+            fixed[0] = Some(entry);
             fixed[joined.len() - 1] = Some(after);
-            let offset = DWELL + segment;
-            let joined_times: Vec<f64> = times.iter().map(|t| offset + t - DWELL).collect();
-            let end = offset + total - DWELL;
+            let joined_times: Vec<f64> = times.iter().map(|t| segment + t).collect();
             let mut weights = weights;
             weights[count - 1] = 1.0;
             let scenario = Scenario::new(
                 &joined,
                 &fixed,
+                before,
                 &dynamics,
                 &Stations {
                     times: joined_times,
@@ -359,13 +360,13 @@ impl Path {
                     tangents: &self.tangents,
                     weights,
                 },
-                DWELL..end,
+                segment..segment + total,
             )
             .ok()?;
-            scenarios.push((scenario, context));
+            scenarios.push((scenario, self.context));
         }
         let refs: Vec<(&Scenario, f64)> = scenarios.iter().map(|(s, w)| (s, *w)).collect();
-        let means = super::means::solve(&refs, &anchors[1..])?;
+        let means = super::means::solve(&refs, &anchors)?;
         Some((targets, means, scenarios))
     }
 
@@ -461,7 +462,8 @@ impl Path {
         // step tried: one solve per step instead of one per duration.
         let rows = r.len();
         let mut jac = vec![0.0; rows * p];
-        for j in 0..p {
+        let free = if super::means::tun("NOCOV", 0.0) > 0.0 { model.len() } else { p };
+        for j in 0..free {
             let mut moved = logs.clone();
             moved[j] += DIFFERENCE_STEP;
             let rj = self.residuals(points, &moved, &prior, options)?;
@@ -561,7 +563,7 @@ impl Path {
         options: &FitOptions,
     ) -> Option<Candidate> {
         let (mut targets, means, scenarios) = self.solve(points, timing, options)?;
-        for (t, m) in targets.iter_mut().skip(1).zip(means.chunks(2)) {
+        for (t, m) in targets.iter_mut().zip(means.chunks(2)) {
             t.mean = [m[0], m[1]];
         }
         // The movement alone is the plan's movement (the same problem, solved by responses).

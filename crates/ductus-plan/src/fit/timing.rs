@@ -7,9 +7,6 @@
 
 use kurbo::Point;
 
-/// Time the pen rests on the first target before it moves, seconds.
-pub(crate) const DWELL: f64 = 0.02;
-
 /// Length of a sub-movement that takes exactly `FitOptions::segment_time`, em.
 pub(crate) const REFERENCE_LENGTH: f64 = 0.25;
 
@@ -33,11 +30,12 @@ pub(crate) const MIN_STROKE_TIME: f64 = 0.1;
 const RAMP_LENGTH: f64 = 0.04;
 
 /// How much longer the first segment of a stroke takes than the model's duration for its length:
-/// the pen starts from rest.
+/// the pen starts from rest (the factor a join takes away again).
 pub(crate) const FIRST_SEGMENT: f64 = 1.4;
 
-/// How much longer the last segment of a stroke takes: the pen brakes to rest.
-pub(crate) const LAST_SEGMENT: f64 = 2.2;
+/// How much longer the last segment of a stroke takes: the pen slows for the end (the braking
+/// itself is the problem's [`crate::SETTLE_TIME`]).
+pub(crate) const LAST_SEGMENT: f64 = 1.2;
 
 /// The model's duration of each segment between consecutive `salient` points (arclengths, em),
 /// seconds: `segment_time · (ℓ / REFERENCE_LENGTH)^ISOCHRONY_EXPONENT`, the segments that start
@@ -77,7 +75,7 @@ pub(crate) fn model_durations(salient: &[f64], cusps: &[bool], segment_time: f64
 /// Time along a stroke sampled at equal arclength.
 #[derive(Clone, Debug)]
 pub(crate) struct Clock {
-    /// Time at each sample, seconds (the first is [`DWELL`]).
+    /// Time at each sample, seconds from the start.
     times: Vec<f64>,
     spacing: f64,
 }
@@ -115,7 +113,7 @@ impl Clock {
             weight[segment_of(k)] += w;
         }
         let mut times = Vec::with_capacity(slowness.len() + 1);
-        times.push(DWELL);
+        times.push(0.0);
         for (k, w) in slowness.iter().enumerate() {
             let i = segment_of(k);
             let d = durations.get(i).copied().unwrap_or(0.0);

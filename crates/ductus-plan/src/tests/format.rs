@@ -141,7 +141,7 @@ fn bad_documents_name_the_path() {
             "expected",
         ),
         (
-            "\"version\": 1",
+            "\"version\": 2",
             "\"version\": 9",
             "version",
             "not supported",

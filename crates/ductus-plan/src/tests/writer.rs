@@ -29,6 +29,7 @@ fn writer(set: &GlyphSet, variation: Variation, seed: u64) -> Writer<'_> {
         join: Join::Auto,
         variation,
         seed,
+        tempo: 1.0,
     };
     Writer::new(layout, options).unwrap()
 }
@@ -309,6 +310,7 @@ fn velocities_and_accelerations_are_the_derivatives_of_the_points_on_the_page() 
             join: Join::Auto,
             variation,
             seed: 5,
+            tempo: 1.0,
         },
     )
     .unwrap();
@@ -406,6 +408,7 @@ fn page_targets_follow_the_page_transform() {
         join: Join::Auto,
         variation,
         seed: 3,
+        tempo: 1.0,
     };
     let drifting = Writer::new(layout, options).unwrap();
     let leaning = drifting.write_block(&words, 0..1).unwrap();

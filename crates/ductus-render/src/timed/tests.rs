@@ -30,6 +30,7 @@ pub(crate) fn handwriting(text: &str, variants: u64) -> Vec<Vec<InkStroke>> {
             join: Join::Auto,
             variation: Variation::from_neatness(0.3).unwrap(),
             seed: 7,
+            tempo: 1.0,
         },
     )
     .unwrap();
