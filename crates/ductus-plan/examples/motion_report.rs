@@ -16,8 +16,7 @@ use std::time::Instant;
 use ductus_font::SourceFormat;
 use ductus_plan::measure::{Kinematics, hausdorff, mean_distance};
 use ductus_plan::{
-    FitOptions, Layout, LayoutOptions, WordSlot, WriteOptions, Writer, fit_glyph, fit_source,
-    place,
+    FitOptions, Layout, LayoutOptions, WordSlot, WriteOptions, Writer, fit_glyph, fit_source, place,
 };
 use kurbo::Point;
 
@@ -162,7 +161,10 @@ fn main() {
     );
     // The pangram, written at the default options.
     let wanted: Vec<char> = {
-        let mut v: Vec<char> = PANGRAM.chars().filter(|c| source.glyph(*c).is_some()).collect();
+        let mut v: Vec<char> = PANGRAM
+            .chars()
+            .filter(|c| source.glyph(*c).is_some())
+            .collect();
         v.sort();
         v.dedup();
         v
@@ -171,7 +173,10 @@ fn main() {
     // Each word of the pangram joined (its mean movement), against its letters' sources.
     let mut word_devs = Vec::new();
     for word in PANGRAM.split(' ') {
-        let chars: Vec<char> = word.chars().filter(|c| set.glyphs.contains_key(c)).collect();
+        let chars: Vec<char> = word
+            .chars()
+            .filter(|c| set.glyphs.contains_key(c))
+            .collect();
         let plan = ductus_plan::word_plan(&set, &chars, ductus_plan::Join::Auto, 0.0).unwrap();
         let mut ink: Vec<Point> = Vec::new();
         let mut inks: Vec<Vec<Point>> = Vec::new();
@@ -221,10 +226,14 @@ fn main() {
     // sub-movements on either side.
     let mut join_ratios: Vec<(f64, String)> = Vec::new();
     for word in PANGRAM.split(' ').chain(["minimum", "handwriting"]) {
-        let chars: Vec<char> = word.chars().filter(|c| set.glyphs.contains_key(c)).collect();
+        let chars: Vec<char> = word
+            .chars()
+            .filter(|c| set.glyphs.contains_key(c))
+            .collect();
         let plan = ductus_plan::word_plan(&set, &chars, ductus_plan::Join::Auto, 0.0).unwrap();
         for stroke in &plan.strokes {
-            let problem = ductus_plan::stroke_problem(&stroke.plan, &set.dynamics, em, 1.0).unwrap();
+            let problem =
+                ductus_plan::stroke_problem(&stroke.plan, &set.dynamics, em, 1.0).unwrap();
             let m = problem.mean().unwrap();
             let v = ductus_plan::measure::speeds(&m.positions, m.dt);
             let b = &problem.boundaries;
@@ -233,11 +242,27 @@ fn main() {
                     continue;
                 }
                 let j = b[i].min(v.len() - 1);
-                let lo = v[j.saturating_sub(3)..(j + 4).min(v.len())].iter().copied().fold(f64::INFINITY, f64::min);
-                let before = v[b[i.saturating_sub(2)].min(j)..=j].iter().copied().fold(0.0, f64::max);
-                let after = v[j..b[(i + 2).min(b.len() - 1)].clamp(j + 1, v.len())].iter().copied().fold(0.0, f64::max);
+                let lo = v[j.saturating_sub(3)..(j + 4).min(v.len())]
+                    .iter()
+                    .copied()
+                    .fold(f64::INFINITY, f64::min);
+                let before = v[b[i.saturating_sub(2)].min(j)..=j]
+                    .iter()
+                    .copied()
+                    .fold(0.0, f64::max);
+                let after = v[j..b[(i + 2).min(b.len() - 1)].clamp(j + 1, v.len())]
+                    .iter()
+                    .copied()
+                    .fold(0.0, f64::max);
                 let ratio = lo / before.min(after).max(1e-12);
-                join_ratios.push((ratio, format!("{word}:{}{}", chars[stroke.target_letters[i - 1]], chars[stroke.target_letters[i]])));
+                join_ratios.push((
+                    ratio,
+                    format!(
+                        "{word}:{}{}",
+                        chars[stroke.target_letters[i - 1]],
+                        chars[stroke.target_letters[i]]
+                    ),
+                ));
             }
         }
     }
@@ -247,7 +272,9 @@ fn main() {
         join_ratios.len(),
         join_ratios.first().map_or(f64::NAN, |r| r.0),
         join_ratios.first().map_or("", |r| r.1.as_str()),
-        join_ratios.get(join_ratios.len() / 2).map_or(f64::NAN, |r| r.0)
+        join_ratios
+            .get(join_ratios.len() / 2)
+            .map_or(f64::NAN, |r| r.0)
     );
     if verbose {
         for (r, name) in &join_ratios {
@@ -263,34 +290,46 @@ fn main() {
         ("pangram", ductus_plan::Variation::default()),
         ("pangram (mean)", ductus_plan::Variation::NONE),
     ] {
-    let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
-    let writer = Writer::new(layout.clone(), WriteOptions { variation, ..WriteOptions::default() }).unwrap();
-    let slots: Vec<WordSlot> = place(&layout, PANGRAM, 10.0, 10.0, 1000.0, None).collect();
-    let ink = writer.write_block(&slots, 0..1).unwrap();
-    let (mut time, mut last_end): (f64, Option<[f64; 2]>) = (0.0, None);
-    let (mut lifts, mut lift_time) = (0usize, 0.0);
-    let mut line_law = Kinematics::new(layout.em());
-    for word in &ink[0] {
-        for stroke in word {
-            if let Some(end) = last_end {
-                let p = stroke.points[0];
-                let lift = 0.1 + (p[0] - end[0]).hypot(p[1] - end[1]) / 200.0;
-                time += lift;
-                lifts += 1;
-                lift_time += lift;
+        let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
+        let writer = Writer::new(
+            layout.clone(),
+            WriteOptions {
+                variation,
+                ..WriteOptions::default()
+            },
+        )
+        .unwrap();
+        let slots: Vec<WordSlot> = place(&layout, PANGRAM, 10.0, 10.0, 1000.0, None).collect();
+        let ink = writer.write_block(&slots, 0..1).unwrap();
+        let (mut time, mut last_end): (f64, Option<[f64; 2]>) = (0.0, None);
+        let (mut lifts, mut lift_time) = (0usize, 0.0);
+        let mut line_law = Kinematics::new(layout.em());
+        for word in &ink[0] {
+            for stroke in word {
+                if let Some(end) = last_end {
+                    let p = stroke.points[0];
+                    let lift = 0.1 + (p[0] - end[0]).hypot(p[1] - end[1]) / 200.0;
+                    time += lift;
+                    lifts += 1;
+                    lift_time += lift;
+                }
+                time += (stroke.points.len() - 1) as f64 * stroke.dt;
+                last_end = stroke.points.last().copied();
+                line_law.add(
+                    &stroke.points,
+                    &stroke.velocities,
+                    &stroke.accelerations,
+                    stroke.dt,
+                );
             }
-            time += (stroke.points.len() - 1) as f64 * stroke.dt;
-            last_end = stroke.points.last().copied();
-            line_law.add(&stroke.points, &stroke.velocities, &stroke.accelerations, stroke.dt);
         }
-    }
-    let n = PANGRAM.chars().filter(|c| c.is_alphabetic()).count() as f64;
-    println!(
-        "{label}: {lifts} lifts ({lift_time:.1} s), {:.1} s, tempo {:.2} letters/s, peaks/letter {:.2}, β {:.3}",
-        time,
-        n / time,
-        line_law.peaks as f64 / n,
-        line_law.power_law().map_or(f64::NAN, |l| l.beta)
-    );
+        let n = PANGRAM.chars().filter(|c| c.is_alphabetic()).count() as f64;
+        println!(
+            "{label}: {lifts} lifts ({lift_time:.1} s), {:.1} s, tempo {:.2} letters/s, peaks/letter {:.2}, β {:.3}",
+            time,
+            n / time,
+            line_law.peaks as f64 / n,
+            line_law.power_law().map_or(f64::NAN, |l| l.beta)
+        );
     }
 }

@@ -336,9 +336,7 @@ impl<'a> Writer<'a> {
                 plan.entry.point[0] + shifts.get(first).copied().unwrap_or(0.0),
                 plan.entry.point[1],
             ];
-            let (linear, start) = prepared
-                .problem
-                .moved_references(plan, entry, &means, 1.0);
+            let (linear, start) = prepared.problem.moved_references(plan, entry, &means, 1.0);
             let solver = |source| Error::Solver {
                 glyph: slot.chars.first().copied().unwrap_or('\0'),
                 stroke: i,

@@ -26,14 +26,6 @@ pub(crate) const ALONG_WEIGHT: f64 = 0.35;
 /// to let the others go where the movement needs them (a virtual target beyond a bend).
 const MEAN_PULL: f64 = 0.002;
 
-/// Dev: a tunable constant.
-pub(crate) fn tun(name: &str, default: f64) -> f64 {
-    std::env::var(name)
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(default)
-}
-
 /// Where a scenario compares its movement with the path.
 pub(crate) struct Stations<'a> {
     /// The time the pen should pass each station, seconds from the scenario's start.
@@ -67,7 +59,6 @@ pub(crate) struct Scenario {
     /// Time step, seconds.
     dt: f64,
 }
-
 
 impl Scenario {
     /// The scenario of `targets` (their durations and covariances; the means of the free ones
@@ -200,33 +191,6 @@ impl Scenario {
             })
             .collect()
     }
-
-    /// The steps of the movement.
-    pub(crate) fn steps(&self) -> usize {
-        self.steps
-    }
-
-    /// The fit's residuals with `means` (one pair per station: across and along the path,
-    /// weighted), divided by `scale` and multiplied by `weight`, appended to `out`.
-    pub(crate) fn residuals(&self, means: &[f64], scale: f64, weight: f64, out: &mut Vec<f64>) {
-        let count = self.stations.len();
-        let norm = weight / (scale * (count as f64).sqrt());
-        let along = tun("ALONG", ALONG_WEIGHT);
-        for i in 0..count {
-            let dot = |c: usize| {
-                self.row(i, c)
-                    .iter()
-                    .zip(means)
-                    .map(|(a, b)| a * b)
-                    .sum::<f64>()
-            };
-            let e = self.station_offsets[i] + Vec2::new(dot(0), dot(1)) - self.stations[i];
-            let tan = self.tangents[i];
-            let w = self.weights[i].sqrt() * norm;
-            out.push(w * tan.cross(e));
-            out.push(w * along * tan.dot(e));
-        }
-    }
 }
 
 /// The free means (two coordinates per free target, in order) that bring the movements of all
@@ -236,8 +200,7 @@ pub(crate) fn solve(scenarios: &[(&Scenario, f64)], anchors: &[Point]) -> Option
     let k = scenarios.first()?.0.unknowns;
     let mut gram = vec![0.0; k * k];
     let mut rhs = vec![0.0; k];
-    let along = tun("ALONG", ALONG_WEIGHT);
-    let along2 = along * along;
+    let along2 = ALONG_WEIGHT * ALONG_WEIGHT;
     let mut count = 0.0;
     for &(s, weight) in scenarios {
         debug_assert_eq!(s.unknowns, k);
@@ -266,7 +229,7 @@ pub(crate) fn solve(scenarios: &[(&Scenario, f64)], anchors: &[Point]) -> Option
         }
         count += weight * s.stations.len() as f64;
     }
-    let pull = tun("PULL", MEAN_PULL) * count / (k / 2).max(1) as f64;
+    let pull = MEAN_PULL * count / (k / 2).max(1) as f64;
     let mut normal = Matrix::zeros(k, k);
     for j in 0..k {
         for l in j..k {

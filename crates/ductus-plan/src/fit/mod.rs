@@ -5,21 +5,27 @@
 //!    smooth intent, and the fit follows the intent.
 //! 2. Targets go to the salient points ([`salient`]): discrete curve evolution keeps the ends,
 //!    cusps and big turns of the letter, and loops get a target on their way round.
-//! 3. Timing ([`timing`], [`sparse`]): each segment between salient points is one sub-movement;
+//! 3. Timing ([`timing`], [`optimise`]): each segment between salient points is one sub-movement;
 //!    its duration starts at the model's (local isochrony) and is optimised by
 //!    Levenberg–Marquardt on the log durations, for shape, time and isochrony together.
 //! 4. With covariances and timing fixed the mean movement is affine in the target means: they are
 //!    the linear least-squares fit of the movement to the path ([`means`]).
-//! 5. Selection: while the regenerated mean is further from the stroke (Hausdorff) than the
-//!    tolerance, a target is added where it misses most; then targets are removed while the fit
-//!    stays within it. The smallest plan within the tolerance is kept.
+//! 5. Selection ([`select`]): while the regenerated mean is further from the stroke (Hausdorff)
+//!    than the tolerance, a target is added where it misses most; then targets are removed while
+//!    the fit stays within it, and a glyph keeps at most its budget of targets. The smallest plan
+//!    within the tolerance is kept.
+//!
+//! The means are fitted in two scenarios at once ([`means::Scenario`]): the glyph alone, from
+//! rest to rest, and joined between two neighbours as a word writes it, so that the letters keep
+//! their shape in words.
 
 mod means;
-pub(crate) use means::tun;
+mod optimise;
+mod path;
 mod polyline;
 mod salient;
+mod select;
 mod set;
-mod sparse;
 mod timing;
 
 pub use set::{SetFit, assemble, fit_char, fit_source, wanted_chars};
@@ -33,7 +39,7 @@ use crate::solve::{Motion, stroke_problem};
 use crate::{Error, Result};
 
 use polyline::Polyline;
-use sparse::Path;
+use select::Selection;
 
 /// Longest stroke the fit takes, em: twenty ems is a line of handwriting, far beyond any glyph;
 /// the fit's memory grows with the length (samples, steps and targets).
@@ -57,6 +63,10 @@ pub struct FitOptions {
     pub fidelity: f64,
     /// Most targets per stroke that refinement adds up to.
     pub max_targets: usize,
+    /// Most targets per glyph, over all its strokes (each keeps at least one): where the fit
+    /// within the tolerance needs more, the targets whose removal costs least go. `None`: no
+    /// budget.
+    pub budget: Option<usize>,
     /// The pen's dynamics, with the lengths in em (scaled by each set's units per em).
     pub dynamics: Dynamics,
     /// Standard deviation along the path of the targets at the ends of a stroke, em.
@@ -82,6 +92,9 @@ pub struct FitOptions {
     pub centerline: ductus_font::CenterlineOptions,
 }
 
+/// Default budget of targets per glyph: a letter is a handful of sub-movements.
+pub const DEFAULT_BUDGET: usize = 12;
+
 /// Default fidelity: a tolerance of 2.5 % of the em.
 pub const DEFAULT_FIDELITY: f64 = 0.4;
 
@@ -90,6 +103,7 @@ impl Default for FitOptions {
         Self {
             fidelity: DEFAULT_FIDELITY,
             max_targets: 64,
+            budget: Some(DEFAULT_BUDGET),
             dynamics: Dynamics {
                 order: 4,
                 dt: 0.005,
@@ -128,6 +142,9 @@ impl FitOptions {
                 "max_targets",
                 format!("must be at least 2, found {}", self.max_targets),
             );
+        }
+        if self.budget == Some(0) {
+            return bad("budget", "must be at least 1".into());
         }
         if let Some(v) = self.smoothing
             && !(v.is_finite() && v >= 0.0)
@@ -188,13 +205,34 @@ impl GlyphFit {
     }
 }
 
-/// Fits one pen stroke (font units) to a stroke plan.
+/// Fits one pen stroke (font units) to a stroke plan (within the options' budget).
 pub fn fit_stroke(
     stroke: &PenStroke,
     units_per_em: f64,
     options: &FitOptions,
 ) -> Result<StrokeFit> {
     options.validate()?;
+    let mut fits = fit_strokes(std::slice::from_ref(stroke), units_per_em, options)?;
+    fits.pop().ok_or(Error::Solver {
+        glyph: '\0',
+        stroke: 0,
+        source: ductus_mpc::Error::NoTargets { what: "stroke" },
+    })
+}
+
+/// One stroke on its way: a fitted line or a dot.
+enum Fitting {
+    Line(Selection),
+    Dot(EmFit),
+}
+
+/// Fits the strokes of one glyph (font units), the budget kept over all of them; errors name
+/// the stroke (the glyph is filled in by the caller).
+fn fit_strokes(
+    strokes: &[PenStroke],
+    units_per_em: f64,
+    options: &FitOptions,
+) -> Result<Vec<StrokeFit>> {
     if !(units_per_em.is_finite() && units_per_em > 0.0) {
         return Err(Error::Option {
             name: "units_per_em",
@@ -202,45 +240,106 @@ pub fn fit_stroke(
         });
     }
     let em = units_per_em;
-    let line = Polyline::from_path(&stroke.path, 1.0 / em);
-    let anchors = (
-        anchor(stroke.entry, stroke.entry_tangent),
-        anchor(stroke.exit, stroke.exit_tangent),
-    );
-    if line.length().is_nan() || line.length() > MAX_STROKE_LENGTH {
-        return Err(Error::StrokeTooLong {
+    let failed = |stroke: usize| Error::Solver {
+        glyph: '\0',
+        stroke,
+        source: ductus_mpc::Error::NoTargets { what: "stroke" },
+    };
+    let mut lines = Vec::with_capacity(strokes.len());
+    let mut fittings = Vec::with_capacity(strokes.len());
+    for (i, stroke) in strokes.iter().enumerate() {
+        let line = Polyline::from_path(&stroke.path, 1.0 / em);
+        if line.length().is_nan() || line.length() > MAX_STROKE_LENGTH {
+            return Err(Error::StrokeTooLong {
+                glyph: '\0',
+                stroke: i,
+                length: line.length(),
+                limit: MAX_STROKE_LENGTH,
+            });
+        }
+        let fitting = if line.points.len() < 2 || extent(&line.points) < DOT_SIZE {
+            Fitting::Dot(fit_dot(&line, options).map_err(|source| Error::Solver {
+                glyph: '\0',
+                stroke: i,
+                source,
+            })?)
+        } else {
+            Fitting::Line(Selection::new(&line, options).ok_or_else(|| failed(i))?)
+        };
+        lines.push(line);
+        fittings.push(fitting);
+    }
+    if let Some(budget) = options.budget {
+        // Dots have their one target; the lines share the rest.
+        let dots = fittings
+            .iter()
+            .filter(|f| matches!(f, Fitting::Dot(_)))
+            .count();
+        let mut selections = Vec::new();
+        let mut others = Vec::new();
+        for f in fittings.drain(..) {
+            match f {
+                Fitting::Line(s) => selections.push(s),
+                dot => others.push(dot),
+            }
+        }
+        select::keep_within(&mut selections, budget.saturating_sub(dots), options);
+        let (mut selections, mut others) = (selections.into_iter(), others.into_iter());
+        for line in &lines {
+            let dot = line.points.len() < 2 || extent(&line.points) < DOT_SIZE;
+            let next = if dot {
+                others.next()
+            } else {
+                selections.next().map(Fitting::Line)
+            };
+            if let Some(f) = next {
+                fittings.push(f);
+            }
+        }
+    }
+    let dynamics = em_dynamics(options);
+    let mut out = Vec::with_capacity(strokes.len());
+    for (i, ((stroke, line), fitting)) in strokes.iter().zip(&lines).zip(fittings).enumerate() {
+        let solver = |source| Error::Solver {
             glyph: '\0',
-            stroke: 0,
-            length: line.length(),
-            limit: MAX_STROKE_LENGTH,
+            stroke: i,
+            source,
+        };
+        let fit = match fitting {
+            Fitting::Dot(d) => d,
+            Fitting::Line(s) => {
+                let motion = stroke_problem(
+                    &em_plan(select::start(line), s.best.targets.clone()),
+                    &dynamics,
+                    1.0,
+                    1.0,
+                )
+                .and_then(|p| p.mean())
+                .map_err(solver)?;
+                EmFit {
+                    targets: s.best.targets,
+                    deviation: s.best.deviation,
+                    motion,
+                }
+            }
+        };
+        out.push(StrokeFit {
+            plan: StrokePlan {
+                kind: stroke.kind,
+                entry: anchor(stroke.entry, stroke.entry_tangent),
+                exit: anchor(stroke.exit, stroke.exit_tangent),
+                targets: fit.targets.iter().map(|t| t.scaled(em)).collect(),
+                width: stroke
+                    .width
+                    .filter(|w| w.is_finite() && *w > 0.0)
+                    .map(|w| round(w, 1e3)),
+            },
+            deviation: fit.deviation * em,
+            motion: fit.motion.scaled(em),
+            path: stroke.path.clone(),
         });
     }
-    let fit = if extent(&line.points) < means::tun("DOTSIZE", DOT_SIZE) {
-        fit_dot(&line, options)
-    } else {
-        fit_line(&line, options)
-    }
-    .map_err(|source| Error::Solver {
-        glyph: '\0',
-        stroke: 0,
-        source,
-    })?;
-    let plan = StrokePlan {
-        kind: stroke.kind,
-        entry: anchors.0,
-        exit: anchors.1,
-        targets: fit.targets.iter().map(|t| t.scaled(em)).collect(),
-        width: stroke
-            .width
-            .filter(|w| w.is_finite() && *w > 0.0)
-            .map(|w| round(w, 1e3)),
-    };
-    Ok(StrokeFit {
-        plan,
-        deviation: fit.deviation * em,
-        motion: fit.motion.scaled(em),
-        path: stroke.path.clone(),
-    })
+    Ok(out)
 }
 
 fn anchor(p: Point, t: kurbo::Vec2) -> Anchor {
@@ -313,7 +412,9 @@ fn fit_dot(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> {
         Some(first) => line
             .points
             .iter()
-            .fold(kurbo::Rect::from_points(*first, *first), |r, p| r.union_pt(*p))
+            .fold(kurbo::Rect::from_points(*first, *first), |r, p| {
+                r.union_pt(*p)
+            })
             .center(),
         None => Point::ZERO,
     };
@@ -361,231 +462,6 @@ fn em_plan(start: Point, targets: Vec<Target>) -> StrokePlan {
         targets,
         width: None,
     }
-}
-
-fn fit_line(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> {
-    let smoothing = options
-        .smoothing
-        .unwrap_or_else(|| polyline::source_smoothing(&line.points));
-    let mut path = Path::new(line, smoothing);
-    path.context = options.context;
-    let tolerance = options.tolerance();
-    let failed = || ductus_mpc::Error::NoTargets { what: "stroke" };
-    if std::env::var("PHASE").is_ok() {
-        eprintln!("PHASE start {}", sparse::SOLVES.load(std::sync::atomic::Ordering::Relaxed));
-    }
-    let mut points = path.salient(options.relevance);
-    let mut best = path.model(&points, options).ok_or_else(failed)?;
-    // Targets where the movement misses most, while it misses by more than the tolerance: with
-    // the model's timing first (cheap, and close to the optimised one), then, where that does not
-    // help, with the timing optimised.
-    // Where no target helps on its own, the next one may: up to [`LOOKAHEAD`] insertions that
-    // do not improve on the best fit are made before giving up, and the best fit is kept.
-    let mut current = (points.clone(), best.clone());
-    let mut stale = 0;
-    let mut optimised = false;
-    while best.deviation > tolerance && current.0.len() < options.max_targets {
-        let tries = [
-            insert_point(&current.0, current.1.worst_at),
-            split_segment(&current.0, current.1.worst_at),
-            split_neighbour(&current.0, current.1.worst_at),
-        ];
-        let Some(mut next) = tries
-            .into_iter()
-            .flatten()
-            .filter_map(|more| path.model(&more, options).map(|c| (more, c)))
-            .min_by(|a, b| a.1.deviation.total_cmp(&b.1.deviation))
-        else {
-            if std::env::var("INS_DEBUG").is_ok() { eprintln!("insert: no tries at {} ({:?})", current.1.worst_at, current.0); }
-            break;
-        };
-        if std::env::var("INS_DEBUG").is_ok() { eprintln!("insert: {} -> {:.4} (best {:.4})", next.0.len(), next.1.deviation, best.deviation); }
-        if next.1.deviation >= best.deviation
-            && means::tun("LMNEXT", 0.0) > 0.0
-            && let Some(c) = path.optimise(&next.0, &next.1.timing.clone(), optimise_iterations(), options)
-            && c.deviation < next.1.deviation
-        {
-            next.1 = c;
-        }
-        if next.1.deviation < best.deviation {
-            points = next.0.clone();
-            best = next.1.clone();
-            stale = 0;
-            optimised = false;
-        } else {
-            // The best plan's own timing may be the problem.
-            if !optimised {
-                optimised = true;
-                if let Some(c) =
-                    path.optimise(&points, &best.timing.clone(), optimise_iterations(), options)
-                    && c.deviation < best.deviation
-                {
-                    best = c;
-                    current = (points.clone(), best.clone());
-                    continue;
-                }
-            }
-            stale += 1;
-            if stale > LOOKAHEAD {
-                break;
-            }
-        }
-        current = next;
-    }
-    // The timing optimised.
-    if let Some(c) = path.optimise(&points, &best.timing.clone(), optimise_iterations(), options)
-        && c.deviation <= best.deviation.max(tolerance)
-    {
-        best = c;
-    }
-
-    // Then the targets the fit can do without, best first: the two segments of a removed target
-    // become one, and the timing is optimised again after each round of removals.
-    let limit = tolerance.max(best.deviation);
-    for _ in 0..REMOVAL_ROUNDS {
-        let mut removed = false;
-        // The least relevant first.
-        let mut order: Vec<(f64, f64)> = points[1..points.len() - 1]
-            .iter()
-            .enumerate()
-            .map(|(j, &p)| (path.relevance(points[j], p, points[j + 2]), p))
-            .collect();
-        order.sort_by(|a, b| a.0.total_cmp(&b.0));
-        for (_, p) in order {
-            let Some(i) = points.iter().position(|&q| q == p) else {
-                continue;
-            };
-            if i == 0 || i + 1 >= points.len() {
-                continue;
-            }
-            let mut fewer = points.clone();
-            fewer.remove(i);
-            let mut timing = best.timing.clone();
-            let merged = timing.durations[i - 1] + timing.durations[i];
-            timing.durations.remove(i);
-            timing.durations[i - 1] = merged * MERGED_SEGMENT;
-            let trial = path.candidate(&fewer, &timing, f64::NAN, options);
-            let trial = match trial {
-                Some(c) if c.deviation > limit
-                    && c.deviation < REMOVAL_SLACK * limit
-                    && means::tun("REMLM", 1.0) > 0.0 =>
-                {
-                    path.optimise(&fewer, &c.timing.clone(), optimise_iterations(), options)
-                }
-                other => other,
-            };
-            if let Some(c) = trial.filter(|c| c.deviation <= limit)
-            {
-                points = fewer;
-                best = c;
-                removed = true;
-            }
-        }
-        if !removed {
-            break;
-        }
-        match path.optimise(&points, &best.timing.clone(), optimise_iterations(), options) {
-            Some(c) if c.deviation <= limit => best = c,
-            _ => break,
-        }
-    }
-
-    if std::env::var("SEL_DEBUG").is_ok() {
-        eprintln!("  solves so far {}", sparse::SOLVES.load(std::sync::atomic::Ordering::Relaxed));
-        eprintln!(
-            "  stroke {:.3} em: salient {} -> {} targets, deviation {:.2} %",
-            path.length(),
-            path.salient(options.relevance).len(),
-            points.len(),
-            100.0 * best.deviation
-        );
-    }
-    let motion = stroke_problem(
-        &em_plan(line.points[0], best.targets.clone()),
-        &em_dynamics(options),
-        1.0,
-        1.0,
-    )?
-    .mean()?;
-    Ok(EmFit {
-        targets: best.targets,
-        deviation: best.deviation,
-        motion,
-    })
-}
-
-/// Levenberg–Marquardt iterations of the timing of the selected plan.
-const OPTIMISE_ITERATIONS: usize = 4;
-fn optimise_iterations() -> usize { means::tun("LMIT", OPTIMISE_ITERATIONS as f64) as usize }
-
-/// Insertions that do not improve the fit made before the refinement gives up.
-const LOOKAHEAD: usize = 2;
-
-/// How far over the limit a removal may leave the fit for its timing to be optimised before it
-/// is given up.
-const REMOVAL_SLACK: f64 = 1.25;
-
-/// Rounds of removals, each followed by an optimisation of the timing.
-const REMOVAL_ROUNDS: usize = 1;
-
-/// The duration of the segment left by a removed target, relative to the two it replaces.
-const MERGED_SEGMENT: f64 = 0.85;
-
-/// The points with the segment that contains `s` split where it is half done.
-fn split_segment(points: &[f64], s: f64) -> Option<Vec<f64>> {
-    let i = points
-        .partition_point(|&p| p < s)
-        .clamp(1, points.len() - 1);
-    let (lo, hi) = (points[i - 1], points[i]);
-    if hi - lo < 2.0 * MIN_REFINE_GAP {
-        return None;
-    }
-    let mut out = points.to_vec();
-    out.insert(i, 0.5 * (lo + hi));
-    Some(out)
-}
-
-/// The points with the longer of the two segments next to the one containing `s` split in the
-/// middle: where the worst miss is in a segment too short to split, its neighbour is likely the
-/// one the pen cannot follow.
-fn split_neighbour(points: &[f64], s: f64) -> Option<Vec<f64>> {
-    let i = points
-        .partition_point(|&p| p < s)
-        .clamp(1, points.len() - 1);
-    let length = |j: usize| -> f64 {
-        if j >= 1 && j < points.len() {
-            points[j] - points[j - 1]
-        } else {
-            0.0
-        }
-    };
-    let j = if length(i - 1) >= length(i + 1) { i - 1 } else { i + 1 };
-    if j == 0 || j >= points.len() {
-        return None;
-    }
-    split_segment(points, 0.5 * (points[j - 1] + points[j]))
-}
-
-/// Closest that a target added for fidelity may be to another, em.
-const MIN_REFINE_GAP: f64 = 0.02;
-
-/// Adds `s` to the sorted salient points, or the middle of its segment when `s` is too close to
-/// a point; `None` when the segment is already too short to split.
-fn insert_point(points: &[f64], s: f64) -> Option<Vec<f64>> {
-    let i = points
-        .partition_point(|&p| p < s)
-        .clamp(1, points.len() - 1);
-    let (lo, hi) = (points[i - 1], points[i]);
-    let at = if s - lo >= MIN_REFINE_GAP && hi - s >= MIN_REFINE_GAP {
-        s
-    } else if hi - lo >= 2.0 * MIN_REFINE_GAP {
-        0.5 * (lo + hi)
-    } else {
-        return None;
-    };
-    let mut out = points.to_vec();
-    out.insert(i, at);
-    Some(out)
 }
 
 /// The strokes of a glyph with the consecutive main strokes that a writer joins — the exit of
@@ -649,25 +525,27 @@ pub fn fit_glyph(
     units_per_em: f64,
     options: &FitOptions,
 ) -> Result<GlyphFit> {
+    options.validate()?;
     let strokes = joined_strokes(strokes, units_per_em);
-    let mut fits = Vec::with_capacity(strokes.len());
-    for (i, stroke) in strokes.iter().enumerate() {
-        let fit = fit_stroke(stroke, units_per_em, options).map_err(|e| match e {
-            Error::Solver { source, .. } => Error::Solver {
-                glyph: c,
-                stroke: i,
-                source,
-            },
-            Error::StrokeTooLong { length, limit, .. } => Error::StrokeTooLong {
-                glyph: c,
-                stroke: i,
-                length,
-                limit,
-            },
-            other => other,
-        })?;
-        fits.push(fit);
-    }
+    let fits = fit_strokes(&strokes, units_per_em, options).map_err(|e| match e {
+        Error::Solver { source, stroke, .. } => Error::Solver {
+            glyph: c,
+            stroke,
+            source,
+        },
+        Error::StrokeTooLong {
+            length,
+            limit,
+            stroke,
+            ..
+        } => Error::StrokeTooLong {
+            glyph: c,
+            stroke,
+            length,
+            limit,
+        },
+        other => other,
+    })?;
     Ok(GlyphFit {
         plan: GlyphPlan {
             advance: round(advance, 1e3),

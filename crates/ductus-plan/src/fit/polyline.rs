@@ -206,5 +206,3 @@ pub(crate) fn source_smoothing(points: &[Point]) -> f64 {
     lengths.sort_by(f64::total_cmp);
     (0.5 * lengths[lengths.len() / 2]).clamp(LOW, HIGH)
 }
-
-

@@ -16,7 +16,6 @@ pub(crate) const RELEVANCE: f64 = 0.2;
 
 /// Most a segment between two salient points may turn, radians (about 150°).
 pub(crate) const MAX_TURN: f64 = 2.6;
-fn max_turn() -> f64 { super::means::tun("MAXTURN", MAX_TURN) }
 
 /// Spacing of the vertices the evolution starts from, em.
 const VERTEX_SPACING: f64 = 0.01;
@@ -44,12 +43,7 @@ pub(crate) fn salient_points(samples: &[Point], spacing: f64, relevance: f64) ->
     let kept = evolve(samples, &index, relevance);
     let mut points: Vec<f64> = kept.iter().map(|&k| k as f64 * spacing).collect();
     let turning = cumulative_turning(samples);
-    let before = points.clone();
-    split_turns(&mut points, &turning, spacing, max_turn());
-    if std::env::var("SAL_DEBUG").is_ok() {
-        let show = |v: &[f64]| v.iter().map(|s| { let k = ((s / spacing).round() as usize).min(n - 1); format!("({:.2},{:.2})", samples[k].x, samples[k].y) }).collect::<Vec<_>>().join(" ");
-        eprintln!("salient: dce {} -> split {}", show(&before), show(&points));
-    }
+    split_turns(&mut points, &turning, spacing, MAX_TURN);
     points.dedup_by(|a, b| (*a - *b).abs() < 1e-12);
     if points.len() < 2 && length > 0.0 {
         points = vec![0.0, length];
@@ -155,20 +149,4 @@ pub(crate) fn split_turns(points: &mut Vec<f64>, turning: &[f64], spacing: f64, 
         }
         i += 1;
     }
-}
-
-/// Inserts equally spaced points into every gap longer than `max`.
-pub(crate) fn split_long_segments(points: &[f64], max: f64) -> Vec<f64> {
-    let mut out = Vec::with_capacity(points.len());
-    for (i, &s) in points.iter().enumerate() {
-        if i > 0 {
-            let prev = points[i - 1];
-            let pieces = ((s - prev) / max).ceil() as usize;
-            for j in 1..pieces {
-                out.push(prev + (s - prev) * j as f64 / pieces as f64);
-            }
-        }
-        out.push(s);
-    }
-    out
 }

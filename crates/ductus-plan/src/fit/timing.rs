@@ -5,13 +5,12 @@
 //! Within a segment the speed follows the curvature (slower in bends, the power law) and the
 //! stroke starts and ends at rest: the [`Clock`] of given segment durations.
 
-use kurbo::Point;
-
 /// Length of a sub-movement that takes exactly `FitOptions::segment_time`, em.
 pub(crate) const REFERENCE_LENGTH: f64 = 0.25;
 
-/// Exponent of local isochrony: `T ∝ ℓ^0.5`, between perfect isochrony (0, a duration
-/// independent of length) and constant speed (1).
+/// Exponent of local isochrony: `T ∝ ℓ^0.3`, between perfect isochrony (0, a duration
+/// independent of length) and constant speed (1); what the timing optimisation finds on
+/// average (0.28 over the lower-case letters of the Hershey scripts).
 pub(crate) const ISOCHRONY_EXPONENT: f64 = 0.3;
 
 /// Curvature added to the path's before taking its power (em⁻¹): a straight line is not
@@ -38,30 +37,28 @@ pub(crate) const FIRST_SEGMENT: f64 = 1.4;
 pub(crate) const LAST_SEGMENT: f64 = 1.2;
 
 /// The model's duration of each segment between consecutive `salient` points (arclengths, em),
-/// seconds: `segment_time · (ℓ / REFERENCE_LENGTH)^ISOCHRONY_EXPONENT`, the segments that start
-/// or end at rest longer ([`FIRST_SEGMENT`], [`LAST_SEGMENT`]) — at the stroke's ends and at the
-/// points flagged in `cusps` (one flag per salient point) — stretched so that the stroke takes at
-/// least [`MIN_STROKE_TIME`]. The factors are what the timing optimisation finds on average over
-/// the lower-case letters of the Hershey fonts, so that it starts close to its optimum.
-pub(crate) fn model_durations(salient: &[f64], cusps: &[bool], segment_time: f64) -> Vec<f64> {
+/// seconds: `segment_time · (ℓ / REFERENCE_LENGTH)^ISOCHRONY_EXPONENT`, the first and last
+/// segments longer ([`FIRST_SEGMENT`], [`LAST_SEGMENT`]), stretched so that the stroke takes at
+/// least [`MIN_STROKE_TIME`]. The factors are about what the timing optimisation finds on
+/// average over the lower-case letters of the Hershey scripts, so that it starts close to its
+/// optimum.
+pub(crate) fn model_durations(salient: &[f64], segment_time: f64) -> Vec<f64> {
     let n = salient.len().saturating_sub(1);
-    let cusp = |i: usize| cusps.get(i).copied().unwrap_or(false);
     let mut out: Vec<f64> = salient
         .windows(2)
         .enumerate()
         .map(|(i, w)| {
-            let mut d = segment_time
-                * ((w[1] - w[0]).max(0.0) / REFERENCE_LENGTH)
-                    .powf(super::means::tun("GAMMA", ISOCHRONY_EXPONENT));
-            // A segment that ends at rest (the stroke's end, or a cusp where the pen stops to
-            // turn) brakes; one that starts at rest accelerates. A segment that does both takes
-            // the longer of the two.
-            if i + 1 == n || cusp(i + 1) {
-                d *= super::means::tun("LASTF", LAST_SEGMENT);
-            } else if i == 0 || cusp(i) {
-                d *= super::means::tun("FIRSTF", FIRST_SEGMENT);
+            let d =
+                segment_time * ((w[1] - w[0]).max(0.0) / REFERENCE_LENGTH).powf(ISOCHRONY_EXPONENT);
+            // The last segment slows for the end, the first starts from rest; a segment that
+            // does both takes the longer of the two.
+            if i + 1 == n {
+                d * LAST_SEGMENT
+            } else if i == 0 {
+                d * FIRST_SEGMENT
+            } else {
+                d
             }
-            d
         })
         .collect();
     let total: f64 = out.iter().sum();
@@ -117,7 +114,11 @@ impl Clock {
         for (k, w) in slowness.iter().enumerate() {
             let i = segment_of(k);
             let d = durations.get(i).copied().unwrap_or(0.0);
-            let dt = if weight[i] > 0.0 { d * w / weight[i] } else { 0.0 };
+            let dt = if weight[i] > 0.0 {
+                d * w / weight[i]
+            } else {
+                0.0
+            };
             times.push(times[k] + dt);
         }
         Self { times, spacing }
@@ -129,26 +130,5 @@ impl Clock {
         let k = (x.floor() as usize).min(self.times.len().saturating_sub(2));
         let f = x - k as f64;
         self.times[k] + f * (self.times[(k + 1).min(self.times.len() - 1)] - self.times[k])
-    }
-
-    /// The arclength the pen should have reached at time `t`.
-    pub(crate) fn arclength_at(&self, t: f64) -> f64 {
-        let i = self.times.partition_point(|&x| x <= t);
-        if i == 0 {
-            return 0.0;
-        }
-        if i >= self.times.len() {
-            return self.spacing * (self.times.len() - 1) as f64;
-        }
-        let (t0, t1) = (self.times[i - 1], self.times[i]);
-        let f = if t1 > t0 { (t - t0) / (t1 - t0) } else { 0.0 };
-        self.spacing * ((i - 1) as f64 + f)
-    }
-
-    /// Where the pen should be at time `t`.
-    pub(crate) fn position_at(&self, t: f64, samples: &[Point]) -> Point {
-        let x = (self.arclength_at(t) / self.spacing).clamp(0.0, (samples.len() - 1) as f64);
-        let k = (x.floor() as usize).min(samples.len().saturating_sub(2));
-        samples[k].lerp(samples[(k + 1).min(samples.len() - 1)], x - k as f64)
     }
 }

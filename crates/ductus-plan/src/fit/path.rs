@@ -1,0 +1,330 @@
+//! One stroke prepared for fitting, and its candidate plans: targets at salient points, means by
+//! least squares in two scenarios, the result measured against the source.
+
+use kurbo::{Point, Vec2};
+
+use super::means::{Scenario, Stations};
+use super::optimise::Timing;
+use super::polyline::{Polyline, curvature, smooth_points, tangent};
+use super::salient::salient_points;
+use super::timing::{Clock, model_durations, slowness};
+use super::{FitOptions, em_dynamics};
+use crate::measure::PolylineIndex;
+use crate::model::{Ellipse, Target};
+
+/// Sample spacing along strokes, em.
+const SPACING: f64 = 0.0025;
+
+/// Spacing of the points of the source where a plan's distance to it is measured, em.
+const PROBE_SPACING: f64 = 0.005;
+
+/// Spacing of the stations where the fit compares the movement with the path, em.
+const STATION_SPACING: f64 = 0.01;
+
+/// Standard deviation of the curvature smoothing (for the timing), em.
+const CURVATURE_SMOOTHING: f64 = 0.01;
+
+/// Weight of the stroke's last station in the fit, relative to all stations together: the pen
+/// lifts there, so the stroke must end where its source does.
+const END_WEIGHT: f64 = 0.25;
+
+/// Length of the neighbours' movements in the joined scenario of the fit, em.
+const CONTEXT_LENGTH: f64 = 0.15;
+
+/// A stroke prepared for fitting, em units.
+pub(crate) struct Path {
+    /// Weight of the joined scenario in the fits (0: the glyph alone).
+    pub(crate) context: f64,
+    /// Equally spaced samples of the smoothed path.
+    samples: Vec<Point>,
+    /// Their spacing, em.
+    spacing: f64,
+    /// The slowness of each interval (the clock's shape).
+    slowness: Vec<f64>,
+    /// Arclengths of the stations.
+    stations: Vec<f64>,
+    /// The stations on the smoothed path.
+    pub(crate) station_points: Vec<Point>,
+    /// The path's unit tangent at each station.
+    tangents: Vec<Vec2>,
+    /// The smoothed path, indexed for distances.
+    pub(crate) path_index: PolylineIndex,
+    /// Points of the source every [`PROBE_SPACING`] and their arclengths: where a movement's
+    /// distance to the source is measured.
+    probes: Vec<(f64, Point)>,
+    /// The source, indexed for distances.
+    source_index: PolylineIndex,
+}
+
+/// One candidate plan of a stroke and how it fits.
+#[derive(Clone, Debug)]
+pub(crate) struct Candidate {
+    /// Its timing and ellipses.
+    pub(crate) timing: Timing,
+    /// The targets, em, their means fitted.
+    pub(crate) targets: Vec<Target>,
+    /// Hausdorff distance between the regenerated mean and the source, em.
+    pub(crate) deviation: f64,
+    /// Where along the path (arclength, em) the movement misses the source most.
+    pub(crate) worst_at: f64,
+}
+
+impl Path {
+    /// The path of `line` smoothed with a Gaussian of `smoothing` em.
+    pub(crate) fn new(line: &Polyline, smoothing: f64) -> Self {
+        let length = line.length();
+        let count = ((length / SPACING).ceil() as usize + 1).max(8);
+        let raw = line.resample(count);
+        let spacing = length / (count - 1) as f64;
+        let samples = smooth_points(&raw, smoothing / spacing);
+        let kappa = curvature(&samples, spacing, CURVATURE_SMOOTHING);
+        let stations_count = ((length / STATION_SPACING).ceil() as usize).max(8);
+        let stations: Vec<f64> = (0..=stations_count)
+            .map(|i| length * i as f64 / stations_count as f64)
+            .collect();
+        // Stations index the samples by arclength along the source, as the clock does.
+        let station_points = stations
+            .iter()
+            .map(|&s| {
+                let x = (s / spacing).clamp(0.0, (samples.len() - 1) as f64);
+                let k = (x.floor() as usize).min(samples.len() - 2);
+                samples[k].lerp(samples[k + 1], x - k as f64)
+            })
+            .collect();
+        let tangents = stations
+            .iter()
+            .map(|&s| tangent(&samples, ((s / spacing).round() as usize).min(count - 1)))
+            .collect();
+        let probes_count = ((length / PROBE_SPACING).ceil() as usize).max(2);
+        let probes = (0..=probes_count)
+            .map(|i| {
+                let s = length * i as f64 / probes_count as f64;
+                (s, line.at(s))
+            })
+            .collect();
+        Self {
+            context: 0.0,
+            slowness: slowness(&kappa, spacing),
+            path_index: PolylineIndex::new(&samples),
+            samples,
+            spacing,
+            stations,
+            station_points,
+            tangents,
+            probes,
+            source_index: PolylineIndex::new(&line.points),
+        }
+    }
+
+    /// Total length, em.
+    pub(crate) fn length(&self) -> f64 {
+        self.spacing * (self.samples.len() - 1) as f64
+    }
+
+    /// The salient points for a removal threshold `relevance`.
+    pub(crate) fn salient(&self, relevance: f64) -> Vec<f64> {
+        salient_points(&self.samples, self.spacing, relevance)
+    }
+
+    /// The model's segment durations of salient points `points`.
+    pub(crate) fn model_durations(&self, points: &[f64], options: &FitOptions) -> Vec<f64> {
+        model_durations(points, options.segment_time)
+    }
+
+    /// The relevance of the salient point at `s` between those at `before` and `after`: its
+    /// turning angle times the harmonic length of its two segments (chords of the smoothed
+    /// path), as in the discrete curve evolution.
+    pub(crate) fn relevance(&self, before: f64, s: f64, after: f64) -> f64 {
+        let (a, b, c) = (self.at(before).0, self.at(s).0, self.at(after).0);
+        let (u, v) = (b - a, c - b);
+        let (l1, l2) = (u.hypot(), v.hypot());
+        if l1 == 0.0 || l2 == 0.0 {
+            return 0.0;
+        }
+        u.cross(v).atan2(u.dot(v)).abs() * l1 * l2 / (l1 + l2)
+    }
+
+    fn at(&self, s: f64) -> (Point, Vec2) {
+        let k = ((s / self.spacing).round() as usize).min(self.samples.len() - 1);
+        (self.samples[k], tangent(&self.samples, k))
+    }
+
+    /// The targets of salient points `points` (the first is the start, where the pen rests, and
+    /// has none) with `timing`, means at the points: target `i` is the aim of segment `i`, its
+    /// ellipse along the path's tangent there.
+    fn targets(&self, points: &[f64], timing: &Timing, options: &FitOptions) -> Vec<Target> {
+        let last = points.len() - 1;
+        points
+            .iter()
+            .enumerate()
+            .skip(1)
+            .map(|(i, &s)| {
+                let (p, t) = self.at(s);
+                let along = if i == last {
+                    options.sigma_along
+                } else {
+                    options.sigma_along_straight
+                };
+                Target {
+                    mean: [p.x, p.y],
+                    ellipse: Some(Ellipse {
+                        theta: t.y.atan2(t.x),
+                        a: along * timing.along,
+                        b: options.sigma_across * timing.across,
+                    }),
+                    covariance: None,
+                    duration: timing.durations[i - 1],
+                    velocity: None,
+                }
+            })
+            .collect()
+    }
+
+    /// The targets of `points` with `timing`, their means fitted, and the scenarios they were
+    /// fitted in: alone, from rest at the entry to rest at the end, and joined (when
+    /// [`Path::context`] is positive), the pen arriving at the entry from a neighbour before and
+    /// heading on along the exit to one after, as in a word.
+    pub(crate) fn solve(
+        &self,
+        points: &[f64],
+        timing: &Timing,
+        options: &FitOptions,
+    ) -> Option<(Vec<Target>, Vec<(Scenario, f64)>)> {
+        let durations = &timing.durations;
+        let clock = Clock::new(&self.slowness, self.spacing, points, durations);
+        let mut targets = self.targets(points, timing, options);
+        let dynamics = em_dynamics(options);
+        let anchors: Vec<Point> = targets
+            .iter()
+            .map(|t| Point::new(t.mean[0], t.mean[1]))
+            .collect();
+        let total: f64 = durations.iter().sum();
+        let end = total + crate::SETTLE_TIME;
+        let count = self.station_points.len();
+        let times: Vec<f64> = self.stations.iter().map(|&s| clock.time_at(s)).collect();
+        let mut weights = vec![1.0; count];
+        weights[count - 1] = END_WEIGHT * count as f64;
+        let (entry, t_in) = self.at(0.0);
+        let mut alone_times = times.clone();
+        alone_times[count - 1] = end;
+        let alone = Scenario::new(
+            &targets,
+            &vec![None; targets.len()],
+            entry,
+            &dynamics,
+            &Stations {
+                times: alone_times,
+                points: &self.station_points,
+                tangents: &self.tangents,
+                weights: weights.clone(),
+            },
+            0.0..end,
+        )
+        .ok()?;
+        let mut scenarios = vec![(alone, 1.0)];
+        if self.context > 0.0 {
+            let (exit, t_out) = self.at(self.length());
+            let segment = model_durations(&[0.0, CONTEXT_LENGTH], options.segment_time)[0];
+            let circle = |p: Point| Target {
+                mean: [p.x, p.y],
+                ellipse: Some(Ellipse {
+                    theta: 0.0,
+                    a: options.sigma_along,
+                    b: options.sigma_along,
+                }),
+                covariance: None,
+                duration: segment,
+                velocity: None,
+            };
+            let before = entry - t_in * CONTEXT_LENGTH;
+            let after = exit + t_out * CONTEXT_LENGTH;
+            let mut joined = vec![circle(entry)];
+            joined.extend(targets.iter().cloned());
+            joined.push(circle(after));
+            let mut fixed = vec![None; joined.len()];
+            fixed[0] = Some(entry);
+            fixed[joined.len() - 1] = Some(after);
+            weights[count - 1] = 1.0;
+            let joined = Scenario::new(
+                &joined,
+                &fixed,
+                before,
+                &dynamics,
+                &Stations {
+                    times: times.iter().map(|t| segment + t).collect(),
+                    points: &self.station_points,
+                    tangents: &self.tangents,
+                    weights,
+                },
+                segment..segment + total,
+            )
+            .ok()?;
+            scenarios.push((joined, self.context));
+        }
+        let refs: Vec<(&Scenario, f64)> = scenarios.iter().map(|(s, w)| (s, *w)).collect();
+        let means = super::means::solve(&refs, &anchors)?;
+        for (t, m) in targets.iter_mut().zip(means.chunks(2)) {
+            t.mean = [m[0], m[1]];
+        }
+        Some((targets, scenarios))
+    }
+
+    /// The plan of `points` with the model's timing, measured.
+    pub(crate) fn model(&self, points: &[f64], options: &FitOptions) -> Option<Candidate> {
+        self.candidate(points, &Timing::model(self, points, options), options)
+    }
+
+    /// The plan of `points` with `timing`, measured against the source: the movement alone is
+    /// the plan's own (the same problem, solved through the responses to the means).
+    pub(crate) fn candidate(
+        &self,
+        points: &[f64],
+        timing: &Timing,
+        options: &FitOptions,
+    ) -> Option<Candidate> {
+        let (targets, scenarios) = self.solve(points, timing, options)?;
+        let means: Vec<f64> = targets.iter().flat_map(|t| t.mean).collect();
+        let positions = scenarios[0].0.positions(&means);
+        let index = PolylineIndex::new(&positions);
+        let (mut worst, mut worst_at) = (0.0, 0.0);
+        for &(s, p) in &self.probes {
+            let d = index.distance(p);
+            if d > worst {
+                worst = d;
+                worst_at = s;
+            }
+        }
+        let mut deviation = worst;
+        let mut worst_step = None;
+        for (t, p) in positions.iter().enumerate() {
+            let d = self.source_index.distance(*p);
+            deviation = deviation.max(d);
+            if d > worst {
+                worst = d;
+                worst_step = Some(t);
+            }
+        }
+        if let Some(t) = worst_step {
+            worst_at = self.nearest_arclength(positions[t]);
+        }
+        Some(Candidate {
+            timing: timing.clone(),
+            targets,
+            deviation,
+            worst_at,
+        })
+    }
+
+    /// The arclength of the smoothed path's sample nearest to `p`.
+    fn nearest_arclength(&self, p: Point) -> f64 {
+        let (mut best, mut at) = (f64::INFINITY, 0);
+        for (k, q) in self.samples.iter().enumerate() {
+            let d = q.distance_squared(p);
+            if d < best {
+                best = d;
+                at = k;
+            }
+        }
+        at as f64 * self.spacing
+    }
+}
