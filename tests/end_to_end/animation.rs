@@ -134,7 +134,7 @@ fn plotter(strokes: &[InkStroke], page: Page) -> Vec<u8> {
         SvgWriter::new(Vec::new(), page, &SvgOptions::default(), Some(LINE), None).unwrap();
     svg.begin_layer("variant 1").unwrap();
     for stroke in strokes {
-        svg.stroke(&stroke.points).unwrap();
+        svg.timed_stroke(&ink(stroke)).unwrap();
     }
     svg.finish().unwrap()
 }

@@ -306,7 +306,9 @@ impl<W: Write> Sink<W> {
             return Ok(());
         }
         match &mut self.kind {
-            Kind::Svg(svg) => strokes.iter().try_for_each(|s| svg.stroke(&s.points))?,
+            Kind::Svg(svg) => strokes
+                .iter()
+                .try_for_each(|s| svg.timed_stroke(&view(s)))?,
             Kind::Animated(svg) => strokes.iter().try_for_each(|s| svg.stroke(&view(s)))?,
             Kind::Inkml(ink) => timed_word(ink, slot, strokes)?,
             Kind::Json(ink) => timed_word(ink, slot, strokes)?,
@@ -316,7 +318,12 @@ impl<W: Write> Sink<W> {
                 let mut moved = Vec::new();
                 for s in strokes {
                     moved.clear();
-                    moved.extend(s.points.iter().map(|p| [p[0] + dx, p[1] + dy]));
+                    moved.extend(
+                        view(s)
+                            .curve_points(ink::CURVE_TOLERANCE)
+                            .iter()
+                            .map(|p| [p[0] + dx, p[1] + dy]),
+                    );
                     svg.stroke(&moved)?;
                 }
             }

@@ -50,9 +50,12 @@ const LIMITS: Variation = Variation {
     smoothness: 1.0,
 };
 
-/// The knobs at neatness 0: messy but legible.
+/// The knobs at neatness 0: messy but legible. The sampler's scale, `J*/(D·N)`, is that of the
+/// plans' own tracking cost, which sparse plans with their targets beyond the path make large:
+/// 0.1 gives a tremor of about 0.05 mm (mean distance from the mean movement at 4 mm x-height)
+/// at the default neatness.
 const MESSY: Variation = Variation {
-    sampling: 0.5,
+    sampling: 0.1,
     targets: 1.5,
     baseline: 0.12,
     drift: 1.2,

@@ -221,8 +221,14 @@ fn append(current: &mut WordStroke, next: WordStroke, set: &GlyphSet) {
         last.duration += crate::SETTLE_TIME;
     }
     if gap > MERGE_GAP {
-        let time =
+        let mut time =
             (set.dynamics.segment_time * (gap / 0.25).sqrt()).max(MIN_JOIN_STEPS * set.dynamics.dt);
+        // Where the next stroke sets off back the way the pen came (a cusp at its entry), the pen
+        // stops there first, as a lone stroke starts from rest.
+        let t = next.plan.entry.tangent;
+        if t[0] * out[0] + t[1] * out[1] < 0.0 {
+            time += crate::SETTLE_TIME;
+        }
         let like = next.plan.targets.first();
         current.plan.targets.push(Target {
             mean: next.plan.entry.point,

@@ -174,6 +174,8 @@ pub struct AnimatedSvgWriter<W: Write> {
     fixed: Vec<[i64; 2]>,
     /// Cumulative arc length of the stroke being written at each sample, mm.
     arc: Vec<f64>,
+    /// The smooth path of the stroke being written ([`Stroke::curve`]).
+    curve: Vec<[f64; 2]>,
 }
 
 impl<W: Write> fmt::Debug for AnimatedSvgWriter<W> {
@@ -220,6 +222,7 @@ impl<W: Write> AnimatedSvgWriter<W> {
             scratch: simplify::Scratch::default(),
             fixed: Vec::new(),
             arc: Vec::new(),
+            curve: Vec::new(),
         };
         // The plotter's root, attribute for attribute: the static drawing is the plotter's.
         header(&mut writer.line, page, svg, title, description)?;
@@ -257,7 +260,22 @@ impl<W: Write> AnimatedSvgWriter<W> {
         let index = self.strokes;
         self.strokes += 1;
         stroke.validate(index)?;
-        let points = stroke.points;
+        // The pen's smooth path between the samples, and how far along it each sample is.
+        let curve = stroke.curve(crate::ink::CURVE_TOLERANCE);
+        self.curve.clear();
+        self.arc.clear();
+        let mut total = 0.0;
+        for (k, &(t, p)) in curve.iter().enumerate() {
+            if k > 0 {
+                let q = self.curve[k - 1];
+                total += (p[0] - q[0]).hypot(p[1] - q[1]);
+            }
+            self.curve.push(p);
+            if t == self.arc.len() as f64 * stroke.dt {
+                self.arc.push(total);
+            }
+        }
+        let points = &self.curve;
         simplify::kept_indices(points, self.simplify, &mut self.scratch);
         self.fixed.clear();
         for &i in &self.scratch.kept {
@@ -314,7 +332,7 @@ impl<W: Write> AnimatedSvgWriter<W> {
                 TIME_DECIMALS,
             );
             line.extend_from_slice(b"s\" fill=\"freeze\"");
-            push_keyframes(line, &mut self.arc, stroke, &self.options);
+            push_keyframes(line, &self.arc, stroke, &self.options);
             line.extend_from_slice(b"/>");
         }
         line.extend_from_slice(b"</path>\n");
@@ -373,18 +391,12 @@ fn push_fixed(line: &mut Vec<u8>, value: i64, precision: usize) {
 /// previous key are skipped, so the keys increase strictly from 0 to 1.
 fn push_keyframes(
     line: &mut Vec<u8>,
-    arc: &mut Vec<f64>,
+    arc: &[f64],
     stroke: &Stroke<'_>,
     options: &AnimationOptions,
 ) {
     let points = stroke.points;
-    arc.clear();
-    let mut total = 0.0;
-    arc.push(0.0);
-    for pair in points.windows(2) {
-        total += (pair[1][0] - pair[0][0]).hypot(pair[1][1] - pair[0][1]);
-        arc.push(total);
-    }
+    let total = arc.last().copied().unwrap_or(0.0);
     // Samples per keyframe: one keyframe every 1/frame_rate s of playback, each sample lasting
     // dt/speed. At least 1; both factors are bounded, so the quotient fits.
     let stride = (options.speed / (options.frame_rate * stroke.dt))

@@ -194,8 +194,8 @@ impl SpeedBrush {
     ///
     /// let brush = SpeedBrush::default();
     /// assert_eq!(brush.width(0.0), 0.7);
-    /// assert!((brush.width(16.0) - 0.7 * 0.25f64.powf(0.35)).abs() < 1e-12);
-    /// assert_eq!(brush.width(1000.0), 0.2);
+    /// assert!((brush.width(4.0 * brush.speed) - 0.7 * 0.25f64.powf(0.35)).abs() < 1e-12);
+    /// assert_eq!(brush.width(10_000.0), 0.2);
     /// ```
     pub fn width(&self, speed: f64) -> f64 {
         if speed <= self.speed {

@@ -311,7 +311,8 @@ pub fn figure_svg(figure: &Figure, options: &FigureOptions) -> Result<String> {
         simplify: options.simplify,
     };
     let k = options.sigmas;
-    // The extent of the top panel's content.
+    // The extent of the top panel's content: the mean and the Gaussians, not the samples, so that
+    // another seed moves the samples and nothing else (the margin leaves them room).
     let (mut x0, mut y0, mut x1, mut y1) = (
         f64::INFINITY,
         f64::INFINITY,
@@ -325,10 +326,8 @@ pub fn figure_svg(figure: &Figure, options: &FigureOptions) -> Result<String> {
         y1 = y1.max(y + ry);
     };
     for stroke in &figure.strokes {
-        for trace in std::iter::once(&stroke.mean).chain(&stroke.samples) {
-            for &[x, y] in &trace.points {
-                grow(x, y, 0.0, 0.0);
-            }
+        for &[x, y] in &stroke.mean.points {
+            grow(x, y, 0.0, 0.0);
         }
         for g in &stroke.gaussians {
             // The bounding box of an ellipse k·σ: half-sides k·√Σxx and k·√Σyy.

@@ -16,6 +16,14 @@ pub const MIN_DT: f64 = 1e-4;
 /// Longest time step, seconds: 1 s. A coarser sampling is not a movement.
 pub const MAX_DT: f64 = 1.0;
 
+/// Most pieces [`Stroke::curve`] cuts one step into: enough for a hundredth of a millimetre at
+/// the speeds of handwriting; a bound on the output of accelerations out of scale.
+pub const MAX_PIECES: usize = 64;
+
+/// Tolerance of [`Stroke::curve`] the writers use by default, mm: 5 µm, far below a pen's width,
+/// and four times finer than the plotter SVG's simplification.
+pub const CURVE_TOLERANCE: f64 = 0.005;
+
 /// One pen-down stroke with its derivatives, sampled every `dt` seconds.
 ///
 /// The three slices have the same length, one entry per sample: sample `i` is at time `i·dt`
@@ -36,6 +44,54 @@ impl Stroke<'_> {
     /// Time from the first sample to the last, seconds.
     pub fn duration(&self) -> f64 {
         self.points.len().saturating_sub(1) as f64 * self.dt
+    }
+
+    /// The stroke's path between its samples: from each sample to the next, the cubic with their
+    /// positions and velocities at its ends (Hermite interpolation of the solver's state), cut
+    /// into pieces short enough that no chord strays from it by more than `tolerance` mm — the
+    /// pen's smooth movement instead of the polygon of its samples, which shows its corners where
+    /// the pen is fast. Each point comes with its time from the stroke's start, seconds. A
+    /// `tolerance` that is not positive keeps the samples as they are.
+    pub fn curve(&self, tolerance: f64) -> Vec<(f64, [f64; 2])> {
+        let n = self.points.len();
+        let mut out = Vec::with_capacity(n);
+        for i in 0..n {
+            if i > 0 {
+                let (p0, p1) = (self.points[i - 1], self.points[i]);
+                let (v0, v1) = (self.velocities[i - 1], self.velocities[i]);
+                let h = self.dt;
+                // A chord of a curve of curvature-scale |x''| ≤ A over time τ strays A τ² / 8.
+                let a = self.accelerations[i - 1]
+                    .iter()
+                    .chain(&self.accelerations[i])
+                    .fold(0.0f64, |m, v| m.max(v.abs()))
+                    * std::f64::consts::SQRT_2;
+                let pieces = if tolerance > 0.0 && a.is_finite() {
+                    ((h * (a / (8.0 * tolerance)).sqrt()).ceil() as usize).clamp(1, MAX_PIECES)
+                } else {
+                    1
+                };
+                for k in 1..pieces {
+                    let u = k as f64 / pieces as f64;
+                    let (h00, h10, h01, h11) = (
+                        (1.0 + 2.0 * u) * (1.0 - u) * (1.0 - u),
+                        u * (1.0 - u) * (1.0 - u),
+                        u * u * (3.0 - 2.0 * u),
+                        u * u * (u - 1.0),
+                    );
+                    let at =
+                        |c: usize| h00 * p0[c] + h10 * h * v0[c] + h01 * p1[c] + h11 * h * v1[c];
+                    out.push(((i as f64 - 1.0 + u) * h, [at(0), at(1)]));
+                }
+            }
+            out.push((i as f64 * self.dt, self.points[i]));
+        }
+        out
+    }
+
+    /// The points of [`Stroke::curve`].
+    pub fn curve_points(&self, tolerance: f64) -> Vec<[f64; 2]> {
+        self.curve(tolerance).into_iter().map(|(_, p)| p).collect()
     }
 
     /// Pen speed at sample `i`, mm/s (0 past the end).
@@ -263,7 +319,53 @@ mod tests {
         assert_eq!(clock.start_stroke(&s), 0.0);
         // Back from (10, 0) to (0, 0): 10 mm in the air.
         let second = clock.start_stroke(&s);
-        assert!((second - (0.1 + 0.15 + 10.0 / 150.0)).abs() < 1e-12);
+        // The defaults: 0.1 s to lift and put down, 200 mm/s in the air.
+        assert!((second - (0.1 + 0.1 + 10.0 / 200.0)).abs() < 1e-12);
         assert!((clock.now() - (second + 0.1)).abs() < 1e-12);
+    }
+
+    /// A circle sampled coarsely, with its exact velocities and accelerations: the curve keeps
+    /// every sample, its times run on, and every point it adds is on the circle within the
+    /// tolerance — where the chords of the samples cut it by far more.
+    #[test]
+    fn the_curve_follows_the_movement_between_its_samples() {
+        let (r, omega, dt) = (5.0, 8.0, 0.04);
+        let n = 20;
+        let at = |t: f64| [r * (omega * t).cos(), r * (omega * t).sin()];
+        let points: Vec<[f64; 2]> = (0..n).map(|i| at(i as f64 * dt)).collect();
+        let velocities: Vec<[f64; 2]> = (0..n)
+            .map(|i| {
+                let t = i as f64 * dt;
+                [
+                    -r * omega * (omega * t).sin(),
+                    r * omega * (omega * t).cos(),
+                ]
+            })
+            .collect();
+        let accelerations: Vec<[f64; 2]> = points
+            .iter()
+            .map(|p| [-omega * omega * p[0], -omega * omega * p[1]])
+            .collect();
+        let stroke = Stroke {
+            points: &points,
+            velocities: &velocities,
+            accelerations: &accelerations,
+            dt,
+        };
+        let tolerance = 0.005;
+        let curve = stroke.curve(tolerance);
+        assert!(curve.len() > 2 * n, "{} points", curve.len());
+        assert!(curve.windows(2).all(|w| w[1].0 > w[0].0));
+        for (i, p) in points.iter().enumerate() {
+            assert!(curve.iter().any(|(t, q)| *t == i as f64 * dt && q == p));
+        }
+        let off = |p: [f64; 2]| (p[0].hypot(p[1]) - r).abs();
+        let worst = curve.iter().map(|(_, p)| off(*p)).fold(0.0, f64::max);
+        assert!(worst < tolerance, "{worst} mm off the circle");
+        // The chords between the samples stray much further.
+        let sagitta = r * (1.0 - (0.5 * omega * dt).cos());
+        assert!(sagitta > 4.0 * tolerance, "{sagitta}");
+        // No tolerance: the samples as they are.
+        assert_eq!(stroke.curve_points(0.0), points);
     }
 }

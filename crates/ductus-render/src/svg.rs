@@ -18,6 +18,7 @@
 use std::fmt;
 use std::io::Write;
 
+use crate::ink::{CURVE_TOLERANCE, Stroke};
 use crate::{Error, Result};
 
 pub(crate) mod simplify;
@@ -377,6 +378,15 @@ impl<W: Write> SvgWriter<W> {
         }
         line.extend_from_slice(b"\"/>\n");
         self.flush_line()
+    }
+
+    /// Writes a timed stroke as the pen's smooth path: its [`Stroke::curve`] at
+    /// [`CURVE_TOLERANCE`] through [`SvgWriter::stroke`] — what
+    /// [`AnimatedSvgWriter`](crate::AnimatedSvgWriter) draws too. A stroke that
+    /// [`Stroke::validate`] refuses is an error and nothing is written.
+    pub fn timed_stroke(&mut self, stroke: &Stroke<'_>) -> Result<()> {
+        stroke.validate(self.strokes)?;
+        self.stroke(&stroke.curve_points(CURVE_TOLERANCE))
     }
 
     /// Writes one pen-down polyline (mm, y down, in drawing order) as one `<path>`.

@@ -28,6 +28,18 @@ const CURVATURE_SMOOTHING: f64 = 0.01;
 /// lifts there, so the stroke must end where its source does.
 const END_WEIGHT: f64 = 0.25;
 
+/// A target is at a corner where the smoothed path turns by more than this within
+/// [`CORNER_REACH`] of it, radians (about 57°).
+const CORNER_TURN: f64 = 1.0;
+
+/// Half the length over which a corner's turn is measured, em.
+const CORNER_REACH: f64 = 0.03;
+
+/// The standard deviations of a target at a corner, relative to the others': a tighter target
+/// keeps the corner. Without it the letters of Hershey scripts read 0.78 by OCR against the
+/// source font's 0.82; with it 0.83 (`docs/legibility.md`).
+const CORNER_TIGHTNESS: f64 = 0.7;
+
 /// Length of the neighbours' movements in the joined scenario of the fit, em.
 const CONTEXT_LENGTH: f64 = 0.15;
 
@@ -144,6 +156,16 @@ impl Path {
         u.cross(v).atan2(u.dot(v)).abs() * l1 * l2 / (l1 + l2)
     }
 
+    /// How much the smoothed path turns within [`CORNER_REACH`] of arclength `s`, radians.
+    fn turn_at(&self, s: f64) -> f64 {
+        let (a, b) = (
+            self.at((s - CORNER_REACH).max(0.0)),
+            self.at((s + CORNER_REACH).min(self.length())),
+        );
+        let (u, v) = (a.1, b.1);
+        u.cross(v).atan2(u.dot(v)).abs()
+    }
+
     fn at(&self, s: f64) -> (Point, Vec2) {
         let k = ((s / self.spacing).round() as usize).min(self.samples.len() - 1);
         (self.samples[k], tangent(&self.samples, k))
@@ -165,12 +187,19 @@ impl Path {
                 } else {
                     options.sigma_along_straight
                 };
+                // Where the path turns sharply, a tighter target: the pen keeps the corner that
+                // makes the letter (an r's shoulder, the point of a v) rather than rounding it.
+                let k = if i != last && self.turn_at(s) > CORNER_TURN {
+                    CORNER_TIGHTNESS
+                } else {
+                    1.0
+                };
                 Target {
                     mean: [p.x, p.y],
                     ellipse: Some(Ellipse {
                         theta: t.y.atan2(t.x),
-                        a: along * timing.along,
-                        b: options.sigma_across * timing.across,
+                        a: along * timing.along * k,
+                        b: options.sigma_across * timing.across * k,
                     }),
                     covariance: None,
                     duration: timing.durations[i - 1],

@@ -5,6 +5,7 @@ mod fidelity;
 mod figure;
 mod format;
 mod layout;
+mod motion;
 mod no_panic;
 mod word;
 mod writer;

@@ -83,8 +83,11 @@ fn the_body_is_one_movement_through_every_letter() {
             for p in &alone.positions {
                 let d =
                     crate::measure::distance_to_polyline(kurbo::Point::new(p[0] + x, p[1]), &path);
+                // A sparse plan's movement depends on its neighbours: a letter in the word keeps
+                // its shape within 5 % of the em of the letter alone (the fit chooses the means
+                // for both, `fit::means`).
                 assert!(
-                    d < 0.03 * em,
+                    d < 0.05 * em,
                     "{c:?}: the joined word is {:.1} % em away",
                     100.0 * d / em
                 );

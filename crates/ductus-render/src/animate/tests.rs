@@ -106,7 +106,7 @@ fn plotter(layers: &[Vec<Timed>]) -> String {
     for (k, layer) in layers.iter().enumerate() {
         svg.begin_layer(&format!("variant {}", k + 1)).unwrap();
         for stroke in layer {
-            svg.stroke(&stroke.points).unwrap();
+            svg.timed_stroke(&stroke.stroke()).unwrap();
         }
         svg.end_layer().unwrap();
     }

@@ -129,9 +129,9 @@ fn width_at_constant_speed_is_the_formula() {
         }
     }
     // The formula itself: full up to the reference speed, then the inverse power, then thin.
-    assert_eq!(brush.width(4.0), 0.7);
-    assert!((brush.width(8.0) - 0.7 * 0.5f64.powf(0.35)).abs() < 1e-12);
-    assert_eq!(brush.width(150.0), 0.2);
+    assert_eq!(brush.width(brush.speed), 0.7);
+    assert!((brush.width(2.0 * brush.speed) - 0.7 * 0.5f64.powf(0.35)).abs() < 1e-12);
+    assert_eq!(brush.width(50.0 * brush.speed), 0.2);
 }
 
 #[test]
@@ -767,8 +767,10 @@ fn smoothing_removes_the_flicker_of_the_speed_from_the_width() {
             .fold((f64::MAX, f64::MIN), |(l, h), &y| (l.min(y), h.max(y)));
         hi - lo
     };
+    // A brush full up to 4 mm/s: the speeds of this stroke span its fall.
     let smooth = SpeedBrush {
         taper: 0.0,
+        speed: 4.0,
         ..SpeedBrush::default()
     };
     let raw = SpeedBrush {

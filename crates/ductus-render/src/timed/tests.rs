@@ -102,10 +102,11 @@ fn real_handwriting_has_the_speeds_the_pressure_default_assumes() {
         }
     }
     let mean = sum / n as f64;
-    // The default half speed (12 mm/s) sits within a factor of two of the mean speed, so the
+    // The default half speed (60 mm/s) sits within a factor of two of the mean speed, so the
     // derived pressure spans most of (0, 1] along real writing.
+    let half = Pressure::default().half_speed;
     assert!(
-        (6.0..24.0).contains(&mean),
+        (0.5 * half..2.0 * half).contains(&mean),
         "mean speed {mean} mm/s, fastest {fastest}"
     );
     let p = Pressure::default();
@@ -121,11 +122,12 @@ fn pressure_follows_its_model() {
     let p = Pressure::default();
     p.validate().unwrap();
     assert_eq!(p.at(0.0), 1.0);
-    assert!((p.at(12.0) - 0.5).abs() < 1e-15);
-    assert!((p.at(24.0) - 1.0 / (1.0 + 2f64.powf(1.5))).abs() < 1e-15);
+    let half = p.half_speed;
+    assert!((p.at(half) - 0.5).abs() < 1e-15);
+    assert!((p.at(2.0 * half) - 1.0 / (1.0 + 2f64.powf(1.5))).abs() < 1e-15);
     // Fast: the inverse power (v½ / v)^γ within 1 %.
-    let fast = 6000.0;
-    assert!((p.at(fast) / (12.0 / fast).powf(1.5) - 1.0).abs() < 0.01);
+    let fast = 500.0 * half;
+    assert!((p.at(fast) / (half / fast).powf(1.5) - 1.0).abs() < 0.01);
     let mut last = 1.0;
     for v in 1..200 {
         let now = p.at(f64::from(v));
