@@ -36,10 +36,15 @@ pub(crate) struct PlanArgs {
     preview: Option<PathBuf>,
     /// How closely the regenerated movement must follow each stroke, 0 to 1. The tolerance on
     /// the Hausdorff distance is 0.1 · 0.03^F em: 10 % of the em at 0 (targets at salient
-    /// points only), 1.7 % at 0.5, 0.86 % at the default 0.7, 0.3 % at 1. Higher fidelity adds
-    /// targets.
+    /// points only), 2.5 % at the default 0.4, 1.7 % at 0.5, 0.86 % at 0.7, 0.3 % at 1. Higher
+    /// fidelity adds targets.
     #[arg(long, value_name = "F", default_value_t = DEFAULT_FIDELITY, value_parser = parse_fidelity)]
     fidelity: f64,
+    /// Most targets a glyph may have, over all its strokes (0: no limit). Where the fidelity
+    /// needs more, the targets whose removal costs least go: raise it for fonts of many strokes
+    /// per letter (serifed "complex" Hershey fonts).
+    #[arg(long, value_name = "N", default_value_t = ductus_plan::fit::DEFAULT_BUDGET)]
+    budget: usize,
     /// Name of the glyph set (default: the name the source gives).
     #[arg(long, value_name = "N")]
     name: Option<String>,
@@ -94,6 +99,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     }
     let options = FitOptions {
         fidelity: args.fidelity,
+        budget: (args.budget > 0).then_some(args.budget),
         ..FitOptions::default()
     };
     let licence = match &args.licence_file {

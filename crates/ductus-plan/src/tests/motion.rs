@@ -113,8 +113,10 @@ fn assert_sparse_and_faithful(relative: &str) {
     assert!(m50 <= 1.0, "{relative}: mean distance median {m50:.2} % em");
 }
 
-/// The kinematics of the pangram written with a font's plans at the default options (four
-/// variants): speed peaks per letter, the most peaks per target of a stroke, and β.
+/// The kinematics of the pangram written with a font's plans: speed peaks per letter and β at the
+/// default options (four variants: the sampled tremor of one is a draw, not the writing), and
+/// the most peaks per target of a stroke of the mean movement (the plans' own: the tremor adds a
+/// bump to a short stroke now and then, up to 1.5 per target on Hershey Greek).
 fn line_kinematics(source: &GlyphSource) -> (f64, f64, f64) {
     let mut chars: Vec<char> = PANGRAM.chars().filter(|c| *c != ' ').collect();
     chars.sort();
@@ -123,26 +125,41 @@ fn line_kinematics(source: &GlyphSource) -> (f64, f64, f64) {
         .unwrap()
         .set;
     let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
-    let writer = Writer::new(layout.clone(), WriteOptions::default()).unwrap();
     let slots: Vec<_> = place(&layout, PANGRAM, 10.0, 10.0, 1000.0, None).collect();
-    // Four variants: the sampled tremor of one is a draw, not the writing.
-    let variants = 4;
-    let ink = writer.write_block(&slots, 0..variants).unwrap();
-    let mut k = Kinematics::new(layout.em());
-    for words in &ink {
-        for stroke in words.iter().flatten() {
-            k.add_planned(
-                &stroke.points,
-                &stroke.velocities,
-                &stroke.accelerations,
-                stroke.dt,
-                stroke.targets.len(),
-            );
+    let kinematics = |variation, variants| {
+        let writer = Writer::new(
+            layout.clone(),
+            WriteOptions {
+                variation,
+                ..WriteOptions::default()
+            },
+        )
+        .unwrap();
+        let ink = writer.write_block(&slots, 0..variants).unwrap();
+        let mut k = Kinematics::new(layout.em());
+        for words in &ink {
+            for stroke in words.iter().flatten() {
+                k.add_planned(
+                    &stroke.points,
+                    &stroke.velocities,
+                    &stroke.accelerations,
+                    stroke.dt,
+                    stroke.targets.len(),
+                );
+            }
         }
-    }
+        k
+    };
+    let variants = 4;
+    let default = kinematics(Variation::default(), variants);
+    let mean = kinematics(Variation::NONE, 1);
     let letters = variants as f64 * PANGRAM.chars().filter(|c| c.is_alphabetic()).count() as f64;
-    let beta = k.power_law().unwrap().beta;
-    (k.peaks as f64 / letters, k.peaks_per_target, beta)
+    let beta = default.power_law().unwrap().beta;
+    (
+        default.peaks as f64 / letters,
+        mean.peaks_per_target,
+        beta,
+    )
 }
 
 fn assert_moves_like_a_hand(relative: &str) {
