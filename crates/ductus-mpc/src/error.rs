@@ -102,11 +102,36 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 
 /// Checks that every value is finite, naming `what` otherwise.
 pub(crate) fn check_finite(values: &[f64], what: impl FnOnce() -> String) -> Result<()> {
-    if values.iter().all(|v| v.is_finite()) {
+    if all_finite(values) {
         Ok(())
     } else {
         Err(Error::NotFinite { what: what() })
     }
+}
+
+/// Whether every value is finite. It runs on every input of every solver, so it has no branch per
+/// value (it vectorises) and runs on the best instruction set of the machine.
+pub(crate) fn all_finite(values: &[f64]) -> bool {
+    struct Op<'a>(&'a [f64]);
+    impl pulp::WithSimd for Op<'_> {
+        type Output = bool;
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _: S) -> bool {
+            // `0·v` is ±0 for a finite `v` and NaN otherwise, and NaN stays in a sum.
+            let mut sums = [0.0f64; 16];
+            let mut chunks = self.0.chunks_exact(16);
+            for chunk in &mut chunks {
+                for (s, v) in sums.iter_mut().zip(chunk) {
+                    *s += 0.0 * v;
+                }
+            }
+            sums.iter().all(|&s| s == 0.0) && chunks.remainder().iter().all(|v| v.is_finite())
+        }
+    }
+    if values.len() < 16 {
+        return values.iter().all(|v| v.is_finite());
+    }
+    pulp::Arch::new().dispatch(Op(values))
 }
 
 /// Checks a length, naming `what` otherwise.
@@ -123,5 +148,29 @@ pub(crate) fn check_len(
             expected: expected.to_string(),
             found: found.to_string(),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::all_finite;
+
+    #[test]
+    fn all_finite_finds_every_non_finite_value() {
+        for len in [0usize, 1, 15, 16, 17, 40, 1000] {
+            let values: Vec<f64> = (0..len).map(|i| (i as f64 - 7.5) * 1e300).collect();
+            assert!(all_finite(&values), "len {len}");
+            for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN, -f64::NAN] {
+                for at in [0, len / 2, len.saturating_sub(1)]
+                    .into_iter()
+                    .filter(|&i| i < len)
+                {
+                    let mut values = values.clone();
+                    values[at] = bad;
+                    assert!(!all_finite(&values), "len {len}, {bad} at {at}");
+                }
+            }
+        }
+        assert!(all_finite(&[-0.0, f64::MAX, f64::MIN, f64::MIN_POSITIVE]));
     }
 }
