@@ -19,7 +19,7 @@
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};
 
-use crate::error::{Error, Result, check_finite, check_len};
+use crate::error::{Error, Result, all_finite, check_finite, check_len};
 use crate::matrix::dot;
 use crate::problem::Problem;
 use crate::system::LinearSystem;
@@ -82,6 +82,15 @@ macro_rules! with_dims {
 trait Dims: Copy {
     fn nx(self) -> usize;
     fn nu(self) -> usize;
+    /// [`Riccati::responses`] after its checks, on the instruction set `arch`.
+    fn responses(
+        self,
+        arch: pulp::Arch,
+        riccati: &Riccati,
+        k: usize,
+        linear: &[f64],
+        initial: &[f64],
+    ) -> Result<Vec<f64>>;
 }
 
 #[derive(Clone, Copy)]
@@ -95,6 +104,16 @@ impl<const NX: usize, const NU: usize> Dims for Fixed<NX, NU> {
     #[inline(always)]
     fn nu(self) -> usize {
         NU
+    }
+    fn responses(
+        self,
+        arch: pulp::Arch,
+        riccati: &Riccati,
+        k: usize,
+        linear: &[f64],
+        initial: &[f64],
+    ) -> Result<Vec<f64>> {
+        responses_fixed::<NX, NU>(arch, riccati, k, linear, initial)
     }
 }
 
@@ -112,6 +131,16 @@ impl Dims for Dynamic {
     #[inline(always)]
     fn nu(self) -> usize {
         self.nu
+    }
+    fn responses(
+        self,
+        _: pulp::Arch,
+        riccati: &Riccati,
+        k: usize,
+        linear: &[f64],
+        initial: &[f64],
+    ) -> Result<Vec<f64>> {
+        riccati.responses_general(k, linear, initial)
     }
 }
 
@@ -560,21 +589,54 @@ impl Riccati {
     /// The result holds, for each step, the `D × k` positions (`out[(t·D + i)·k + j]`). The
     /// columns are independent; computing them together lets the loops run over contiguous
     /// columns, which is several times faster than `k` separate responses.
+    ///
+    /// Systems of the sizes of integrator chains of order 1–8 in 1–3 dimensions run a kernel with
+    /// constant sizes that takes a block of columns through the whole recursion in fixed-size
+    /// arrays; it performs, for every entry, the same floating-point operations in the same order
+    /// as the general kernel, so both give the same bits.
     pub fn responses(&self, k: usize, linear: &[f64], initial: &[f64]) -> Result<Vec<f64>> {
+        let (nx, n) = (self.system.state_dim(), self.steps);
+        // Saturating: a size that overflows cannot be the length of a slice.
+        check_len(linear.len(), (n * nx).saturating_mul(k), || {
+            "linear terms of the responses".into()
+        })?;
+        check_len(initial.len(), nx.saturating_mul(k), || {
+            "initial states of the responses".into()
+        })?;
+        check_finite(linear, || "linear terms of the responses".into())?;
+        check_finite(initial, || "initial states of the responses".into())?;
+        self.responses_on(pulp::Arch::new(), k, linear, initial)
+    }
+
+    /// [`Riccati::responses`] after its checks, on the instruction set `arch` (the tests compare
+    /// them).
+    pub(crate) fn responses_on(
+        &self,
+        arch: pulp::Arch,
+        k: usize,
+        linear: &[f64],
+        initial: &[f64],
+    ) -> Result<Vec<f64>> {
+        let (nx, nu) = (self.system.state_dim(), self.system.control_dim());
+        with_dims!(nx, nu, d => d.responses(arch, self, k, linear, initial))
+    }
+
+    /// [`Riccati::responses`] after its checks, for any sizes: `k` columns at a time, each loop
+    /// over contiguous columns, skipping zero coefficients. This is the original kernel and the
+    /// reference that the fixed-size kernel ([`responses_fixed`]) must match bit for bit (see the
+    /// tests): its operations and their order are the specification, not to be changed.
+    pub(crate) fn responses_general(
+        &self,
+        k: usize,
+        linear: &[f64],
+        initial: &[f64],
+    ) -> Result<Vec<f64>> {
         let (nx, nu, n) = (
             self.system.state_dim(),
             self.system.control_dim(),
             self.steps,
         );
         let d = self.system.position_dim();
-        check_len(linear.len(), n * nx * k, || {
-            "linear terms of the responses".into()
-        })?;
-        check_len(initial.len(), nx * k, || {
-            "initial states of the responses".into()
-        })?;
-        check_finite(linear, || "linear terms of the responses".into())?;
-        check_finite(initial, || "initial states of the responses".into())?;
         let a = self.system.a_columns.transpose();
         let b = self.system.b_columns.transpose();
         let (a, b) = (a.as_slice(), b.as_slice());
@@ -731,6 +793,314 @@ impl Riccati {
             }
         }
     }
+}
+
+/// Columns per block of the fixed-size responses kernel: two AVX2 vectors of `f64`. A block runs
+/// through the whole recursion; a wider one shares the loads of the coefficients among more
+/// columns.
+const BLOCK: usize = 8;
+
+/// The narrower block for the last columns: one AVX2 vector.
+const TAIL_BLOCK: usize = 4;
+
+/// The non-zero coefficients of `A` and `B` in the orders in which [`Riccati::responses_general`]
+/// adds their products (it skips zero coefficients): by column of `A` and `B` for the backward
+/// pass (`Aᵀp`, `Bᵀp`), by row for the forward pass (`Ax + Bu`), each with increasing index.
+struct Pattern<const NX: usize, const NU: usize> {
+    /// Column `j` of `A`: `(i, A_ij)` for `A_ij ≠ 0`.
+    a_columns: [([(usize, f64); NX], usize); NX],
+    /// Row `i` of `A`: `(j, A_ij)` for `A_ij ≠ 0`.
+    a_rows: [([(usize, f64); NX], usize); NX],
+    /// Column `l` of `B`: `(i, B_il)` for `B_il ≠ 0`.
+    b_columns: [([(usize, f64); NX], usize); NU],
+    /// Row `i` of `B`: `(l, B_il)` for `B_il ≠ 0`.
+    b_rows: [([(usize, f64); NU], usize); NX],
+}
+
+impl<const NX: usize, const NU: usize> Pattern<NX, NU> {
+    fn of(system: &LinearSystem) -> Self {
+        let (a, b) = (system.a().as_slice(), system.b().as_slice());
+        let mut out = Self {
+            a_columns: [([(0, 0.0); NX], 0); NX],
+            a_rows: [([(0, 0.0); NX], 0); NX],
+            b_columns: [([(0, 0.0); NX], 0); NU],
+            b_rows: [([(0, 0.0); NU], 0); NX],
+        };
+        fn push<const N: usize>(list: &mut ([(usize, f64); N], usize), index: usize, v: f64) {
+            if v != 0.0 {
+                list.0[list.1] = (index, v);
+                list.1 += 1;
+            }
+        }
+        for i in 0..NX {
+            for j in 0..NX {
+                push(&mut out.a_columns[j], i, a[i * NX + j]);
+                push(&mut out.a_rows[i], j, a[i * NX + j]);
+            }
+            for l in 0..NU {
+                push(&mut out.b_columns[l], i, b[i * NU + l]);
+                push(&mut out.b_rows[i], l, b[i * NU + l]);
+            }
+        }
+        out
+    }
+}
+
+/// The entries of a list of [`Pattern`].
+#[inline(always)]
+fn entries<const N: usize>(list: &([(usize, f64); N], usize)) -> &[(usize, f64)] {
+    &list.0[..list.1]
+}
+
+/// `y += alpha · x` on one block of columns.
+#[inline(always)]
+fn axpy_lanes<const W: usize>(alpha: f64, x: &[f64; W], y: &mut [f64; W]) {
+    for c in 0..W {
+        y[c] += alpha * x[c];
+    }
+}
+
+/// Columns `c0..c0 + W` of row `row` of a row-major matrix with `stride` columns.
+#[inline(always)]
+fn load_lanes<const W: usize>(m: &[f64], row: usize, stride: usize, c0: usize) -> [f64; W] {
+    let mut v = [0.0; W];
+    v.copy_from_slice(&m[row * stride + c0..row * stride + c0 + W]);
+    v
+}
+
+/// The responses of an `NX × NU` system a block of columns at a time, on the instruction set
+/// `arch` (the tests compare them).
+///
+/// For each entry this performs exactly the operations of [`Riccati::responses_general`] in the
+/// same order, with the same zero coefficients skipped: the accumulators start from the same values
+/// (zero, the linear term or the offset) and add the same products in the same sequence; only the
+/// loops are rearranged (one block of columns through every step instead of every column through
+/// one step), which the columns' independence allows. Rust never contracts `a * b + c` into a
+/// fused multiply-add, so the vectorised copies compute the same bits.
+#[inline(never)]
+fn responses_fixed<const NX: usize, const NU: usize>(
+    arch: pulp::Arch,
+    riccati: &Riccati,
+    k: usize,
+    linear: &[f64],
+    initial: &[f64],
+) -> Result<Vec<f64>> {
+    struct Op<'a, const NX: usize, const NU: usize> {
+        riccati: &'a Riccati,
+        k: usize,
+        linear: &'a [f64],
+        initial: &'a [f64],
+    }
+    impl<const NX: usize, const NU: usize> pulp::WithSimd for Op<'_, NX, NU> {
+        type Output = Result<Vec<f64>>;
+        #[inline(always)]
+        fn with_simd<S: pulp::Simd>(self, _: S) -> Self::Output {
+            responses_blocks::<NX, NU>(self.riccati, self.k, self.linear, self.initial)
+        }
+    }
+    arch.dispatch(Op::<NX, NU> {
+        riccati,
+        k,
+        linear,
+        initial,
+    })
+}
+
+/// Blocks of [`BLOCK`] columns, then one of [`TAIL_BLOCK`], then the rest padded with zero columns
+/// to [`TAIL_BLOCK`] (the columns are independent, and a zero column stays zero).
+#[inline(always)]
+fn responses_blocks<const NX: usize, const NU: usize>(
+    riccati: &Riccati,
+    k: usize,
+    linear: &[f64],
+    initial: &[f64],
+) -> Result<Vec<f64>> {
+    let (n, d) = (riccati.steps, riccati.system.position_dim());
+    let pattern = Pattern::<NX, NU>::of(&riccati.system);
+    let mut out = vec![0.0; n * d * k];
+    let widest = if k >= BLOCK { BLOCK } else { TAIL_BLOCK };
+    let mut offsets = vec![0.0; (n - 1) * NU * widest];
+    let direct = |c0| Block {
+        linear,
+        initial,
+        stride: k,
+        c0,
+    };
+    let mut c0 = 0;
+    while c0 + BLOCK <= k {
+        responses_block::<NX, NU, BLOCK>(riccati, &pattern, &direct(c0), &mut offsets, &mut out)?;
+        c0 += BLOCK;
+    }
+    if c0 + TAIL_BLOCK <= k {
+        responses_block::<NX, NU, TAIL_BLOCK>(
+            riccati,
+            &pattern,
+            &direct(c0),
+            &mut offsets,
+            &mut out,
+        )?;
+        c0 += TAIL_BLOCK;
+    }
+    if c0 < k {
+        let w = k - c0;
+        let pad = |m: &[f64]| {
+            let mut padded = vec![0.0; m.len() / k * TAIL_BLOCK];
+            for (dst, src) in padded.chunks_exact_mut(TAIL_BLOCK).zip(m.chunks_exact(k)) {
+                dst[..w].copy_from_slice(&src[c0..]);
+            }
+            padded
+        };
+        let (padded_linear, padded_initial) = (pad(linear), pad(initial));
+        let mut padded_out = vec![0.0; n * d * TAIL_BLOCK];
+        let block = Block {
+            linear: &padded_linear,
+            initial: &padded_initial,
+            stride: TAIL_BLOCK,
+            c0: 0,
+        };
+        responses_block::<NX, NU, TAIL_BLOCK>(
+            riccati,
+            &pattern,
+            &block,
+            &mut offsets,
+            &mut padded_out,
+        )?;
+        for (dst, src) in out
+            .chunks_exact_mut(k)
+            .zip(padded_out.chunks_exact(TAIL_BLOCK))
+        {
+            dst[c0..].copy_from_slice(&src[..w]);
+        }
+    }
+    Ok(out)
+}
+
+/// Where one block of columns comes from and goes to: columns `c0..c0 + W` of the row-major
+/// `linear` (`N·nx` rows) and `initial` (`nx` rows), and of the positions (`N·D` rows), all with
+/// `stride` columns.
+struct Block<'a> {
+    linear: &'a [f64],
+    initial: &'a [f64],
+    stride: usize,
+    c0: usize,
+}
+
+/// One block of `W` columns through the backward recursion of the offsets (kept in `offsets`,
+/// `(N − 1)·NU` rows of `W`) and the forward rollout, whose positions go to `out`. The comments
+/// give the statement of [`Riccati::responses_general`] that each loop reproduces.
+#[inline(always)]
+fn responses_block<const NX: usize, const NU: usize, const W: usize>(
+    riccati: &Riccati,
+    pattern: &Pattern<NX, NU>,
+    block: &Block<'_>,
+    offsets: &mut [f64],
+    out: &mut [f64],
+) -> Result<()> {
+    let (n, d) = (riccati.steps, riccati.system.position_dim());
+    let (s, c0) = (block.stride, block.c0);
+    let offsets = &mut offsets[..(n - 1) * NU * W];
+    // Two buffers for the state of the recursion, swapped (not copied) after each step.
+    let (mut first, mut second) = ([[0.0; W]; NX], [[0.0; W]; NX]);
+    let (mut p, mut next) = (&mut first, &mut second);
+    // p = linear[N − 1]
+    for (i, p) in p.iter_mut().enumerate() {
+        *p = load_lanes(block.linear, (n - 1) * NX + i, s, c0);
+    }
+    for t in (0..n - 1).rev() {
+        // bp = 0; bp[l] += B_il p[i] for i ascending, B_il ≠ 0.
+        let mut bp = [[0.0; W]; NU];
+        for (bp, column) in bp.iter_mut().zip(&pattern.b_columns) {
+            for &(i, b) in entries(column) {
+                axpy_lanes(b, &p[i], bp);
+            }
+        }
+        // half = 0; half[j] += M_ij bp[i] for i ascending; k_t = 0; k_t[i] += M_ij half[j] for
+        // j ascending; M_ij ≠ 0.
+        let m = &riccati.input_noise[t * NU * NU..(t + 1) * NU * NU];
+        let mut half = [[0.0; W]; NU];
+        for (j, half) in half.iter_mut().enumerate() {
+            for (i, bp) in bp.iter().enumerate() {
+                let coefficient = m[i * NU + j];
+                if coefficient != 0.0 {
+                    axpy_lanes(coefficient, bp, half);
+                }
+            }
+        }
+        let offset = &mut offsets[t * NU * W..(t + 1) * NU * W];
+        for (i, offset) in offset.chunks_exact_mut(W).enumerate() {
+            let mut v = [0.0; W];
+            for (j, half) in half.iter().enumerate() {
+                let coefficient = m[i * NU + j];
+                if coefficient != 0.0 {
+                    axpy_lanes(coefficient, half, &mut v);
+                }
+            }
+            offset.copy_from_slice(&v);
+        }
+        // next[j] = q_t[j]; += A_ij p[i] for i ascending, A_ij ≠ 0; += (−K_lj) bp[l] for l
+        // ascending, K_lj ≠ 0.
+        let gain = &riccati.gains[t * NU * NX..(t + 1) * NU * NX];
+        for (j, next) in next.iter_mut().enumerate() {
+            let mut v = load_lanes(block.linear, t * NX + j, s, c0);
+            for &(i, a) in entries(&pattern.a_columns[j]) {
+                axpy_lanes(a, &p[i], &mut v);
+            }
+            for (l, bp) in bp.iter().enumerate() {
+                let coefficient = -gain[l * NX + j];
+                if coefficient != 0.0 {
+                    axpy_lanes(coefficient, bp, &mut v);
+                }
+            }
+            *next = v;
+        }
+        std::mem::swap(&mut p, &mut next);
+    }
+    if !all_finite(offsets) {
+        return Err(Error::NotFinite {
+            what: "the response recursion (overflow)".into(),
+        });
+    }
+    // x = initial
+    let (mut x, mut next) = (p, next);
+    for (i, x) in x.iter_mut().enumerate() {
+        *x = load_lanes(block.initial, i, s, c0);
+    }
+    for t in 0..n {
+        for (i, x) in x[..d].iter().enumerate() {
+            let row = (t * d + i) * s + c0;
+            out[row..row + W].copy_from_slice(x);
+        }
+        if t + 1 == n {
+            break;
+        }
+        // u[l] = k_t[l]; += (−K_li) x[i] for i ascending, K_li ≠ 0.
+        let gain = &riccati.gains[t * NU * NX..(t + 1) * NU * NX];
+        let mut u = [[0.0; W]; NU];
+        for (l, u) in u.iter_mut().enumerate() {
+            let mut v = load_lanes(offsets, t * NU + l, W, 0);
+            for (i, x) in x.iter().enumerate() {
+                let coefficient = -gain[l * NX + i];
+                if coefficient != 0.0 {
+                    axpy_lanes(coefficient, x, &mut v);
+                }
+            }
+            *u = v;
+        }
+        // next[i] = 0; += A_ij x[j] for j ascending, A_ij ≠ 0; += B_il u[l] for l ascending,
+        // B_il ≠ 0.
+        for (i, next) in next.iter_mut().enumerate() {
+            let mut v = [0.0; W];
+            for &(j, a) in entries(&pattern.a_rows[i]) {
+                axpy_lanes(a, &x[j], &mut v);
+            }
+            for &(l, b) in entries(&pattern.b_rows[i]) {
+                axpy_lanes(b, &u[l], &mut v);
+            }
+            *next = v;
+        }
+        std::mem::swap(&mut x, &mut next);
+    }
+    Ok(())
 }
 
 /// `y += alpha · x`, skipping structural zeros (most of `A`, `B` and the gains of a chain).

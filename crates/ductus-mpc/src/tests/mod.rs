@@ -8,4 +8,5 @@ mod errors;
 mod kinematics;
 mod minimum_jerk;
 mod no_panic;
+mod responses;
 mod sampling;
