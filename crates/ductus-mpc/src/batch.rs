@@ -249,7 +249,7 @@ fn square_root(
     let (nx, nu, n) = (system.state_dim(), system.control_dim(), problem.steps());
     let unknowns = (n - 1) * nu;
     let tracking_rows: usize = (1..n)
-        .map(|t| problem.stage(t).map_or(0, |s| s.sqrt_rows.len()))
+        .map(|t| problem.stage(t).map_or(0, |s| s.sqrt_rows().len()))
         .sum();
     let rows = (tracking_rows + unknowns).max(unknowns + 1);
     let mut m = Mat::<f64>::zeros(rows, unknowns + 1);
@@ -259,7 +259,7 @@ fn square_root(
             continue;
         };
         let z = &free.states[t * nx..(t + 1) * nx];
-        for (w, b) in &stage.sqrt_rows {
+        for (w, b) in stage.sqrt_rows() {
             for j in 0..t {
                 let p = &psi[(t - 1 - j) * nx * nu..(t - j) * nx * nu];
                 for l in 0..nu {

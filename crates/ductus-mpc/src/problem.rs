@@ -1,7 +1,9 @@
 //! Linear-quadratic tracking problems [3.2, eq. 3], validated on construction.
 
 use std::collections::HashMap;
+use std::fmt;
 use std::ops::Range;
+use std::sync::OnceLock;
 
 use crate::error::{Error, Result, check_finite, check_len};
 use crate::matrix::{Matrix, dot};
@@ -19,18 +21,47 @@ pub const MAX_STEPS: usize = 1_000_000;
 ///
 /// Kept in expanded form `ξᵀQξ − 2qᵀξ + c` (with `q = Qξ̂`, `c = ξ̂ᵀQξ̂`) for the solvers, and as the
 /// list of its terms for evaluating the cost directly.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone)]
 pub struct StageCost {
     pub(crate) precision: Matrix,
     pub(crate) linear: Vec<f64>,
     pub(crate) constant: f64,
-    /// Rows `wᵢ = √λᵢ vᵢ` with `Q = Σ wᵢwᵢᵀ` and `bᵢ = wᵢᵀ ξ̂` (for the square-root form of the
-    /// batch solver).
-    pub(crate) sqrt_rows: Vec<(Vec<f64>, f64)>,
+    /// The rows of [`StageCost::sqrt_rows`], computed on first use: only the square-root form of
+    /// the batch solver needs them, and their eigendecomposition would otherwise be a sizeable
+    /// part of building a small problem.
+    sqrt_rows: OnceLock<Vec<(Vec<f64>, f64)>>,
     terms: Vec<u32>,
 }
 
+/// The stored fields; the rows of the square-root form are a function of them, computed or not.
+impl PartialEq for StageCost {
+    fn eq(&self, other: &Self) -> bool {
+        self.precision == other.precision
+            && self.linear == other.linear
+            && self.constant == other.constant
+            && self.terms == other.terms
+    }
+}
+
+impl fmt::Debug for StageCost {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("StageCost")
+            .field("precision", &self.precision)
+            .field("linear", &self.linear)
+            .field("constant", &self.constant)
+            .field("terms", &self.terms)
+            .finish_non_exhaustive()
+    }
+}
+
 impl StageCost {
+    /// Rows `wᵢ = √λᵢ vᵢ` with `Q = Σ wᵢwᵢᵀ` and `bᵢ = wᵢᵀ ξ̂` (for the square-root form of the
+    /// batch solver), from the eigendecomposition `Q = V Λ Vᵀ` on first use.
+    pub(crate) fn sqrt_rows(&self) -> &[(Vec<f64>, f64)] {
+        self.sqrt_rows
+            .get_or_init(|| square_root_rows(&self.precision, &self.linear))
+    }
+
     /// The total precision `Q_t`.
     pub fn precision(&self) -> &Matrix {
         &self.precision
@@ -359,10 +390,21 @@ fn merge(terms: &[TrackingTerm], list: Vec<u32>, nx: usize) -> StageCost {
         constant += dot(&q, &term.reference);
         linear.iter_mut().zip(&q).for_each(|(l, v)| *l += v);
     }
-    // Square-root form: Q = V Λ Vᵀ, rows √λ v, and the matching right-hand side vᵀq/√λ = √λ vᵀξ̂.
+    StageCost {
+        precision,
+        linear,
+        constant,
+        sqrt_rows: OnceLock::new(),
+        terms: list,
+    }
+}
+
+/// Square-root form of a stage: `Q = V Λ Vᵀ`, rows `√λ v` for the eigenvalues above the rank
+/// tolerance, and the matching right-hand sides `vᵀq/√λ = √λ vᵀξ̂`.
+fn square_root_rows(precision: &Matrix, linear: &[f64]) -> Vec<(Vec<f64>, f64)> {
     let (values, vectors) = precision.symmetric_eigen();
     let largest = values.iter().fold(0.0f64, |m, v| m.max(*v));
-    let sqrt_rows = values
+    values
         .iter()
         .enumerate()
         .filter(|&(_, &l)| l > RANK_TOLERANCE * largest)
@@ -370,17 +412,10 @@ fn merge(terms: &[TrackingTerm], list: Vec<u32>, nx: usize) -> StageCost {
             let v = vectors.row(i);
             (
                 v.iter().map(|x| x * l.sqrt()).collect(),
-                dot(v, &linear) / l.sqrt(),
+                dot(v, linear) / l.sqrt(),
             )
         })
-        .collect();
-    StageCost {
-        precision,
-        linear,
-        constant,
-        sqrt_rows,
-        terms: list,
-    }
+        .collect()
 }
 
 #[cfg(test)]
@@ -474,5 +509,57 @@ mod tests {
         // Steps 0..4 share one stage.
         assert!(std::ptr::eq(p.stage(0).unwrap(), p.stage(3).unwrap()));
         assert_eq!(p.terms_at(4).count(), 2);
+    }
+
+    /// The square-root rows are left to the batch square-root solver: building and the iterative
+    /// solver compute none, and the rows that solver computes factor the precision.
+    #[test]
+    fn square_root_rows_are_computed_on_first_use() {
+        let q = Matrix::from_rows(&[
+            [4.0, 1.0, 0.0, 0.0],
+            [1.0, 3.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+        ])
+        .unwrap();
+        let p = Problem::builder(system(), 12)
+            .initial_state(vec![0.0; 4])
+            .control_weight(Matrix::scaled_identity(2, 1e-2))
+            .track_steps(0..6, vec![1.0, -1.0, 0.0, 0.0], q.clone())
+            .track_steps(6..12, vec![2.0, 0.5, 0.0, 0.0], Matrix::identity(4))
+            .build()
+            .unwrap();
+        let computed = |p: &Problem| {
+            p.stages
+                .iter()
+                .filter(|s| s.sqrt_rows.get().is_some())
+                .count()
+        };
+        crate::solve_iterative(&p).unwrap();
+        crate::Batch::with_method(&p, crate::BatchMethod::NormalEquations).unwrap();
+        assert_eq!(computed(&p), 0);
+        crate::Batch::with_method(&p, crate::BatchMethod::SquareRoot).unwrap();
+        assert_eq!(computed(&p), 2);
+        let stage = p.stage(0).unwrap();
+        assert_eq!(stage.sqrt_rows().len(), 2, "Q has rank 2");
+        for i in 0..4 {
+            for j in 0..4 {
+                let sum: f64 = stage.sqrt_rows().iter().map(|(w, _)| w[i] * w[j]).sum();
+                assert!((sum - q.get(i, j)).abs() < 1e-12);
+            }
+        }
+        for (w, b) in stage.sqrt_rows() {
+            assert!((b - dot(w, &[1.0, -1.0, 0.0, 0.0])).abs() < 1e-12);
+        }
+        // A copy keeps them, and equality does not depend on them.
+        let copy = p.clone();
+        assert_eq!(computed(&copy), 2);
+        let fresh = Problem::builder(system(), 12)
+            .initial_state(vec![0.0; 4])
+            .control_weight(Matrix::scaled_identity(2, 1e-2))
+            .track_steps(0..6, vec![1.0, -1.0, 0.0, 0.0], q)
+            .build()
+            .unwrap();
+        assert_eq!(fresh.stage(0), copy.stage(0));
     }
 }
