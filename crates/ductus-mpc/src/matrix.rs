@@ -209,11 +209,13 @@ impl Matrix {
 
     /// Whether `self` equals its transpose within `tolerance` relative to its largest entry.
     pub fn is_symmetric(&self, tolerance: f64) -> bool {
-        if !self.is_square() {
-            return false;
-        }
-        let bound = tolerance * self.max_abs().max(f64::MIN_POSITIVE);
-        (0..self.rows).all(|i| (0..i).all(|j| (self.get(i, j) - self.get(j, i)).abs() <= bound))
+        self.is_square() && self.symmetric_within(tolerance * self.max_abs().max(f64::MIN_POSITIVE))
+    }
+
+    /// Whether the square `self` equals its transpose within the absolute `bound`.
+    fn symmetric_within(&self, bound: f64) -> bool {
+        let (n, m) = (self.rows, &self.data);
+        (0..n).all(|i| (0..i).all(|j| (m[i * n + j] - m[j * n + i]).abs() <= bound))
     }
 
     /// The lower Cholesky factor `L` with `self = L Lᵀ`, or `None` if `self` is not (numerically)
@@ -334,19 +336,52 @@ impl Matrix {
     }
 
     /// Checks that the matrix is finite, square of size `n`, symmetric and positive semidefinite.
-    pub(crate) fn check_psd(&self, n: usize, what: impl Fn() -> String) -> Result<()> {
+    /// `buffer` holds the factor of the test (one buffer serves many checks).
+    pub(crate) fn check_psd(
+        &self,
+        n: usize,
+        what: impl Fn() -> String,
+        buffer: &mut Vec<f64>,
+    ) -> Result<()> {
         self.check_square(n, &what)?;
         // Positive semidefinite within rounding: shifting by a tiny multiple of the largest entry
         // must leave it positive definite.
-        let mut shifted = self.clone();
-        let shift = PSD_SHIFT * self.max_abs().max(f64::MIN_POSITIVE);
-        for i in 0..n {
-            shifted.data[i * n + i] += shift;
-        }
-        if !self.is_symmetric(SYMMETRY_TOLERANCE) || shifted.cholesky().is_none() {
+        let scale = self.max_abs().max(f64::MIN_POSITIVE);
+        if !self.symmetric_within(SYMMETRY_TOLERANCE * scale)
+            || !self.shifted_cholesky_exists(PSD_SHIFT * scale, buffer)
+        {
             return Err(Error::NotPositiveSemidefinite { what: what() });
         }
         Ok(())
+    }
+
+    /// Whether `self + shift·I` has a Cholesky factor: [`Matrix::cholesky`] of the shifted matrix,
+    /// the same operations (the shift is added to each diagonal entry where it is read) into
+    /// `buffer`, without a copy of the matrix.
+    fn shifted_cholesky_exists(&self, shift: f64, buffer: &mut Vec<f64>) -> bool {
+        let (n, m) = (self.rows, &self.data);
+        buffer.clear();
+        buffer.resize(n * n, 0.0);
+        let l = buffer.as_mut_slice();
+        for j in 0..n {
+            let mut d = m[j * n + j] + shift;
+            for k in 0..j {
+                d -= l[j * n + k] * l[j * n + k];
+            }
+            if d <= 0.0 || !d.is_finite() {
+                return false;
+            }
+            let d = d.sqrt();
+            l[j * n + j] = d;
+            for i in j + 1..n {
+                let mut s = m[i * n + j];
+                for k in 0..j {
+                    s -= l[i * n + k] * l[j * n + k];
+                }
+                l[i * n + j] = s / d;
+            }
+        }
+        true
     }
 
     fn check_square(&self, n: usize, what: &impl Fn() -> String) -> Result<()> {
@@ -430,16 +465,90 @@ mod tests {
         }
     }
 
+    /// The positive semidefiniteness test factors in place exactly as the Cholesky factor of a
+    /// shifted copy (its definition): the same verdict on matrices at the edge of the tolerance.
+    #[test]
+    fn psd_test_is_the_factor_of_the_shifted_copy() {
+        let definition = |m: &Matrix| {
+            let n = m.rows();
+            let mut shifted = m.clone();
+            let shift = PSD_SHIFT * m.max_abs().max(f64::MIN_POSITIVE);
+            for i in 0..n {
+                shifted.data[i * n + i] += shift;
+            }
+            m.is_symmetric(SYMMETRY_TOLERANCE) && shifted.cholesky().is_some()
+        };
+        let mut state = 0x2545_f491_4f6c_dd1du64;
+        let mut uniform = move || {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            (state >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        let mut buffer = Vec::new();
+        let (mut accepted, mut rejected) = (0, 0);
+        for case in 0..4000 {
+            let n = 1 + case % 8;
+            // V diag(λ) Vᵀ with random V and λ from clearly negative to clearly positive,
+            // many at the size of the shift, some exactly zero; an asymmetric nudge sometimes.
+            let v: Vec<f64> = (0..n * n).map(|_| uniform()).collect();
+            let lambda: Vec<f64> = (0..n)
+                .map(|_| match (uniform() * 4.0 + 4.0) as usize {
+                    0 => 0.0,
+                    1 => uniform() * 1e-9,
+                    2 => -1e-11 * uniform().abs(),
+                    _ => uniform().abs() * 10.0,
+                })
+                .collect();
+            let mut m = Matrix::zeros(n, n);
+            for i in 0..n {
+                for j in 0..n {
+                    let x: f64 = (0..n)
+                        .map(|k| v[i * n + k] * lambda[k] * v[j * n + k])
+                        .sum();
+                    m.set(i, j, x);
+                }
+            }
+            m.symmetrize();
+            if case % 17 == 0 && n > 1 {
+                m.set(0, 1, m.get(0, 1) * (1.0 + 1e-8));
+            }
+            let fast = m.check_psd(n, || "m".into(), &mut buffer).is_ok();
+            assert_eq!(fast, definition(&m), "case {case}: {m:?}");
+            if fast {
+                accepted += 1;
+            } else {
+                rejected += 1;
+            }
+        }
+        assert!(
+            accepted > 500 && rejected > 500,
+            "{accepted} accepted, {rejected} rejected"
+        );
+    }
+
     #[test]
     fn definiteness_checks() {
         let indefinite = Matrix::from_rows(&[[1.0, 2.0], [2.0, 1.0]]).unwrap();
         assert!(indefinite.check_spd(2, || "m".into()).is_err());
-        assert!(indefinite.check_psd(2, || "m".into()).is_err());
+        assert!(
+            indefinite
+                .check_psd(2, || "m".into(), &mut Vec::new())
+                .is_err()
+        );
         let singular = Matrix::from_rows(&[[1.0, 1.0], [1.0, 1.0]]).unwrap();
         assert!(singular.check_spd(2, || "m".into()).is_err());
-        assert!(singular.check_psd(2, || "m".into()).is_ok());
+        assert!(
+            singular
+                .check_psd(2, || "m".into(), &mut Vec::new())
+                .is_ok()
+        );
         let asymmetric = Matrix::from_rows(&[[1.0, 0.5], [0.0, 1.0]]).unwrap();
-        assert!(asymmetric.check_psd(2, || "m".into()).is_err());
+        assert!(
+            asymmetric
+                .check_psd(2, || "m".into(), &mut Vec::new())
+                .is_err()
+        );
         assert!(Matrix::from_rows(&[vec![1.0, 2.0], vec![1.0]]).is_err());
     }
 }

@@ -272,6 +272,7 @@ impl ProblemBuilder {
         })?;
         check_len(initial_state.len(), nx, || "initial state".into())?;
         check_finite(&initial_state, || "initial state".into())?;
+        let mut buffer = Vec::new();
         for (i, term) in terms.iter().enumerate() {
             check_len(term.reference.len(), nx, || {
                 format!("reference of tracking term {i}")
@@ -279,41 +280,65 @@ impl ProblemBuilder {
             check_finite(&term.reference, || {
                 format!("reference of tracking term {i}")
             })?;
-            term.precision
-                .check_psd(nx, || format!("precision of tracking term {i}"))?;
+            term.precision.check_psd(
+                nx,
+                || format!("precision of tracking term {i}"),
+                &mut buffer,
+            )?;
         }
         for (i, w) in weights.iter().enumerate() {
             w.check_spd(nu, || format!("control weight {i}"))?;
         }
 
-        // Which terms act at each step.
-        let mut step_terms: Vec<Vec<u32>> = vec![Vec::new(); steps];
+        // Which terms act at each step, in the order given: step t has
+        // `step_terms[first[t]..first[t + 1]]` (one array for all steps, not a list per step).
+        let mut first = vec![0usize; steps + 1];
         for (range, index) in &tracked {
             check_range(range, steps, || format!("tracking term {index}"))?;
-            for list in &mut step_terms[range.clone()] {
-                list.push(*index);
+            first[range.start + 1..range.end + 1]
+                .iter_mut()
+                .for_each(|c| *c += 1);
+        }
+        for t in 0..steps {
+            first[t + 1] += first[t];
+        }
+        let mut step_terms = vec![0u32; first[steps]];
+        let mut filled = first[..steps].to_vec();
+        for (range, index) in &tracked {
+            for slot in &mut filled[range.clone()] {
+                step_terms[*slot] = *index;
+                *slot += 1;
             }
         }
-        // Merge the terms of each step into one stage cost, sharing identical combinations.
+        // Merge the terms of each step into one stage cost, sharing identical combinations. A
+        // stepwise reference repeats its list for every step of a target: the step before is
+        // compared first, the map only when the list changes.
         let mut stages = Vec::new();
-        let mut by_terms: HashMap<Vec<u32>, u32> = HashMap::new();
+        // At most one combination per piece between the ends of the ranges.
+        let mut by_terms: HashMap<&[u32], u32> =
+            HashMap::with_capacity((2 * tracked.len() + 1).min(steps));
+        let mut q = vec![0.0; nx];
         let mut stage_of_step = Vec::with_capacity(steps);
-        for list in step_terms {
+        let mut previous: Option<(&[u32], u32)> = None;
+        for t in 0..steps {
+            let list = &step_terms[first[t]..first[t + 1]];
             if list.is_empty() {
                 stage_of_step.push(None);
                 continue;
             }
-            // Looked up before inserting: a stepwise reference repeats its list for every step
-            // of a target, and a clone per step is most of the cost of building a long problem.
-            let index = match by_terms.get(&list) {
-                Some(&index) => index,
-                None => {
-                    stages.push(merge(&terms, list.clone(), nx));
-                    let index = (stages.len() - 1) as u32;
-                    by_terms.insert(list, index);
-                    index
-                }
+            let index = match previous {
+                Some((before, index)) if before == list => index,
+                _ => match by_terms.get(list) {
+                    Some(&index) => index,
+                    None => {
+                        stages.push(merge(&terms, list, nx, &mut q));
+                        let index = (stages.len() - 1) as u32;
+                        by_terms.insert(list, index);
+                        index
+                    }
+                },
             };
+            previous = Some((list, index));
             stage_of_step.push(Some(index));
         }
 
@@ -377,25 +402,29 @@ fn check_range(range: &Range<usize>, steps: usize, what: impl Fn() -> String) ->
 /// Eigenvalues of a precision below this fraction of its largest are rounding of a zero.
 const RANK_TOLERANCE: f64 = 1e-13;
 
-fn merge(terms: &[TrackingTerm], list: Vec<u32>, nx: usize) -> StageCost {
+/// The stage cost of the terms `list`; `q` (length `nx`) is a buffer.
+fn merge(terms: &[TrackingTerm], list: &[u32], nx: usize, q: &mut [f64]) -> StageCost {
     let mut precision = Matrix::zeros(nx, nx);
     let mut linear = vec![0.0; nx];
     let mut constant = 0.0;
-    for &i in &list {
+    for &i in list {
         let term = &terms[i as usize];
         precision
             .add_assign(&term.precision)
             .expect("sizes checked");
-        let q = term.precision.mul_vec(&term.reference);
-        constant += dot(&q, &term.reference);
-        linear.iter_mut().zip(&q).for_each(|(l, v)| *l += v);
+        // q = Q ξ̂, row by row as `Matrix::mul_vec`.
+        for (k, q) in q.iter_mut().enumerate() {
+            *q = dot(term.precision.row(k), &term.reference);
+        }
+        constant += dot(q, &term.reference);
+        linear.iter_mut().zip(&*q).for_each(|(l, v)| *l += v);
     }
     StageCost {
         precision,
         linear,
         constant,
         sqrt_rows: OnceLock::new(),
-        terms: list,
+        terms: list.to_vec(),
     }
 }
 
@@ -509,6 +538,34 @@ mod tests {
         // Steps 0..4 share one stage.
         assert!(std::ptr::eq(p.stage(0).unwrap(), p.stage(3).unwrap()));
         assert_eq!(p.terms_at(4).count(), 2);
+    }
+
+    /// Steps with the same list of terms share one stage, whether they follow each other or not;
+    /// stages are numbered in the order of their first step.
+    #[test]
+    fn identical_combinations_share_a_stage() {
+        let (qa, qb) = (Matrix::identity(4), Matrix::diagonal(&[2.0, 1.0, 0.0, 0.0]));
+        let p = Problem::builder(system(), 12)
+            .initial_state(vec![0.0; 4])
+            .control_weight(Matrix::identity(2))
+            .track_steps(0..10, vec![1.0, 0.0, 0.0, 0.0], qa)
+            .track_steps(3..5, vec![0.0, 1.0, 0.0, 0.0], qb.clone())
+            .track_steps(7..7, vec![0.0; 4], qb.clone())
+            .track(11, vec![0.0; 4], qb)
+            .build()
+            .unwrap();
+        assert_eq!(p.stages.len(), 3);
+        assert_eq!(
+            p.stage_of_step,
+            [0, 0, 0, 1, 1, 0, 0, 0, 0, 0]
+                .map(Some)
+                .into_iter()
+                .chain([None, Some(2)])
+                .collect::<Vec<_>>()
+        );
+        assert_eq!(p.stages[1].terms, [0, 1]);
+        assert_eq!(p.terms_at(4).count(), 2);
+        assert_eq!(p.terms_at(10).count(), 0);
     }
 
     /// The square-root rows are left to the batch square-root solver: building and the iterative
