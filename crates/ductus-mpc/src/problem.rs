@@ -1,7 +1,9 @@
 //! Linear-quadratic tracking problems [3.2, eq. 3], validated on construction.
 
 use std::collections::HashMap;
+use std::fmt;
 use std::ops::Range;
+use std::sync::OnceLock;
 
 use crate::error::{Error, Result, check_finite, check_len};
 use crate::matrix::{Matrix, dot};
@@ -19,18 +21,47 @@ pub const MAX_STEPS: usize = 1_000_000;
 ///
 /// Kept in expanded form `ξᵀQξ − 2qᵀξ + c` (with `q = Qξ̂`, `c = ξ̂ᵀQξ̂`) for the solvers, and as the
 /// list of its terms for evaluating the cost directly.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Clone)]
 pub struct StageCost {
     pub(crate) precision: Matrix,
     pub(crate) linear: Vec<f64>,
     pub(crate) constant: f64,
-    /// Rows `wᵢ = √λᵢ vᵢ` with `Q = Σ wᵢwᵢᵀ` and `bᵢ = wᵢᵀ ξ̂` (for the square-root form of the
-    /// batch solver).
-    pub(crate) sqrt_rows: Vec<(Vec<f64>, f64)>,
+    /// The rows of [`StageCost::sqrt_rows`], computed on first use: only the square-root form of
+    /// the batch solver needs them, and their eigendecomposition would otherwise be a sizeable
+    /// part of building a small problem.
+    sqrt_rows: OnceLock<Vec<(Vec<f64>, f64)>>,
     terms: Vec<u32>,
 }
 
+/// The stored fields; the rows of the square-root form are a function of them, computed or not.
+impl PartialEq for StageCost {
+    fn eq(&self, other: &Self) -> bool {
+        self.precision == other.precision
+            && self.linear == other.linear
+            && self.constant == other.constant
+            && self.terms == other.terms
+    }
+}
+
+impl fmt::Debug for StageCost {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("StageCost")
+            .field("precision", &self.precision)
+            .field("linear", &self.linear)
+            .field("constant", &self.constant)
+            .field("terms", &self.terms)
+            .finish_non_exhaustive()
+    }
+}
+
 impl StageCost {
+    /// Rows `wᵢ = √λᵢ vᵢ` with `Q = Σ wᵢwᵢᵀ` and `bᵢ = wᵢᵀ ξ̂` (for the square-root form of the
+    /// batch solver), from the eigendecomposition `Q = V Λ Vᵀ` on first use.
+    pub(crate) fn sqrt_rows(&self) -> &[(Vec<f64>, f64)] {
+        self.sqrt_rows
+            .get_or_init(|| square_root_rows(&self.precision, &self.linear))
+    }
+
     /// The total precision `Q_t`.
     pub fn precision(&self) -> &Matrix {
         &self.precision
@@ -241,6 +272,7 @@ impl ProblemBuilder {
         })?;
         check_len(initial_state.len(), nx, || "initial state".into())?;
         check_finite(&initial_state, || "initial state".into())?;
+        let mut buffer = Vec::new();
         for (i, term) in terms.iter().enumerate() {
             check_len(term.reference.len(), nx, || {
                 format!("reference of tracking term {i}")
@@ -248,41 +280,65 @@ impl ProblemBuilder {
             check_finite(&term.reference, || {
                 format!("reference of tracking term {i}")
             })?;
-            term.precision
-                .check_psd(nx, || format!("precision of tracking term {i}"))?;
+            term.precision.check_psd(
+                nx,
+                || format!("precision of tracking term {i}"),
+                &mut buffer,
+            )?;
         }
         for (i, w) in weights.iter().enumerate() {
             w.check_spd(nu, || format!("control weight {i}"))?;
         }
 
-        // Which terms act at each step.
-        let mut step_terms: Vec<Vec<u32>> = vec![Vec::new(); steps];
+        // Which terms act at each step, in the order given: step t has
+        // `step_terms[first[t]..first[t + 1]]` (one array for all steps, not a list per step).
+        let mut first = vec![0usize; steps + 1];
         for (range, index) in &tracked {
             check_range(range, steps, || format!("tracking term {index}"))?;
-            for list in &mut step_terms[range.clone()] {
-                list.push(*index);
+            first[range.start + 1..range.end + 1]
+                .iter_mut()
+                .for_each(|c| *c += 1);
+        }
+        for t in 0..steps {
+            first[t + 1] += first[t];
+        }
+        let mut step_terms = vec![0u32; first[steps]];
+        let mut filled = first[..steps].to_vec();
+        for (range, index) in &tracked {
+            for slot in &mut filled[range.clone()] {
+                step_terms[*slot] = *index;
+                *slot += 1;
             }
         }
-        // Merge the terms of each step into one stage cost, sharing identical combinations.
+        // Merge the terms of each step into one stage cost, sharing identical combinations. A
+        // stepwise reference repeats its list for every step of a target: the step before is
+        // compared first, the map only when the list changes.
         let mut stages = Vec::new();
-        let mut by_terms: HashMap<Vec<u32>, u32> = HashMap::new();
+        // At most one combination per piece between the ends of the ranges.
+        let mut by_terms: HashMap<&[u32], u32> =
+            HashMap::with_capacity((2 * tracked.len() + 1).min(steps));
+        let mut q = vec![0.0; nx];
         let mut stage_of_step = Vec::with_capacity(steps);
-        for list in step_terms {
+        let mut previous: Option<(&[u32], u32)> = None;
+        for t in 0..steps {
+            let list = &step_terms[first[t]..first[t + 1]];
             if list.is_empty() {
                 stage_of_step.push(None);
                 continue;
             }
-            // Looked up before inserting: a stepwise reference repeats its list for every step
-            // of a target, and a clone per step is most of the cost of building a long problem.
-            let index = match by_terms.get(&list) {
-                Some(&index) => index,
-                None => {
-                    stages.push(merge(&terms, list.clone(), nx));
-                    let index = (stages.len() - 1) as u32;
-                    by_terms.insert(list, index);
-                    index
-                }
+            let index = match previous {
+                Some((before, index)) if before == list => index,
+                _ => match by_terms.get(list) {
+                    Some(&index) => index,
+                    None => {
+                        stages.push(merge(&terms, list, nx, &mut q));
+                        let index = (stages.len() - 1) as u32;
+                        by_terms.insert(list, index);
+                        index
+                    }
+                },
             };
+            previous = Some((list, index));
             stage_of_step.push(Some(index));
         }
 
@@ -346,23 +402,38 @@ fn check_range(range: &Range<usize>, steps: usize, what: impl Fn() -> String) ->
 /// Eigenvalues of a precision below this fraction of its largest are rounding of a zero.
 const RANK_TOLERANCE: f64 = 1e-13;
 
-fn merge(terms: &[TrackingTerm], list: Vec<u32>, nx: usize) -> StageCost {
+/// The stage cost of the terms `list`; `q` (length `nx`) is a buffer.
+fn merge(terms: &[TrackingTerm], list: &[u32], nx: usize, q: &mut [f64]) -> StageCost {
     let mut precision = Matrix::zeros(nx, nx);
     let mut linear = vec![0.0; nx];
     let mut constant = 0.0;
-    for &i in &list {
+    for &i in list {
         let term = &terms[i as usize];
         precision
             .add_assign(&term.precision)
             .expect("sizes checked");
-        let q = term.precision.mul_vec(&term.reference);
-        constant += dot(&q, &term.reference);
-        linear.iter_mut().zip(&q).for_each(|(l, v)| *l += v);
+        // q = Q ξ̂, row by row as `Matrix::mul_vec`.
+        for (k, q) in q.iter_mut().enumerate() {
+            *q = dot(term.precision.row(k), &term.reference);
+        }
+        constant += dot(q, &term.reference);
+        linear.iter_mut().zip(&*q).for_each(|(l, v)| *l += v);
     }
-    // Square-root form: Q = V Λ Vᵀ, rows √λ v, and the matching right-hand side vᵀq/√λ = √λ vᵀξ̂.
+    StageCost {
+        precision,
+        linear,
+        constant,
+        sqrt_rows: OnceLock::new(),
+        terms: list.to_vec(),
+    }
+}
+
+/// Square-root form of a stage: `Q = V Λ Vᵀ`, rows `√λ v` for the eigenvalues above the rank
+/// tolerance, and the matching right-hand sides `vᵀq/√λ = √λ vᵀξ̂`.
+fn square_root_rows(precision: &Matrix, linear: &[f64]) -> Vec<(Vec<f64>, f64)> {
     let (values, vectors) = precision.symmetric_eigen();
     let largest = values.iter().fold(0.0f64, |m, v| m.max(*v));
-    let sqrt_rows = values
+    values
         .iter()
         .enumerate()
         .filter(|&(_, &l)| l > RANK_TOLERANCE * largest)
@@ -370,17 +441,10 @@ fn merge(terms: &[TrackingTerm], list: Vec<u32>, nx: usize) -> StageCost {
             let v = vectors.row(i);
             (
                 v.iter().map(|x| x * l.sqrt()).collect(),
-                dot(v, &linear) / l.sqrt(),
+                dot(v, linear) / l.sqrt(),
             )
         })
-        .collect();
-    StageCost {
-        precision,
-        linear,
-        constant,
-        sqrt_rows,
-        terms: list,
-    }
+        .collect()
 }
 
 #[cfg(test)]
@@ -474,5 +538,85 @@ mod tests {
         // Steps 0..4 share one stage.
         assert!(std::ptr::eq(p.stage(0).unwrap(), p.stage(3).unwrap()));
         assert_eq!(p.terms_at(4).count(), 2);
+    }
+
+    /// Steps with the same list of terms share one stage, whether they follow each other or not;
+    /// stages are numbered in the order of their first step.
+    #[test]
+    fn identical_combinations_share_a_stage() {
+        let (qa, qb) = (Matrix::identity(4), Matrix::diagonal(&[2.0, 1.0, 0.0, 0.0]));
+        let p = Problem::builder(system(), 12)
+            .initial_state(vec![0.0; 4])
+            .control_weight(Matrix::identity(2))
+            .track_steps(0..10, vec![1.0, 0.0, 0.0, 0.0], qa)
+            .track_steps(3..5, vec![0.0, 1.0, 0.0, 0.0], qb.clone())
+            .track_steps(7..7, vec![0.0; 4], qb.clone())
+            .track(11, vec![0.0; 4], qb)
+            .build()
+            .unwrap();
+        assert_eq!(p.stages.len(), 3);
+        assert_eq!(
+            p.stage_of_step,
+            [0, 0, 0, 1, 1, 0, 0, 0, 0, 0]
+                .map(Some)
+                .into_iter()
+                .chain([None, Some(2)])
+                .collect::<Vec<_>>()
+        );
+        assert_eq!(p.stages[1].terms, [0, 1]);
+        assert_eq!(p.terms_at(4).count(), 2);
+        assert_eq!(p.terms_at(10).count(), 0);
+    }
+
+    /// The square-root rows are left to the batch square-root solver: building and the iterative
+    /// solver compute none, and the rows that solver computes factor the precision.
+    #[test]
+    fn square_root_rows_are_computed_on_first_use() {
+        let q = Matrix::from_rows(&[
+            [4.0, 1.0, 0.0, 0.0],
+            [1.0, 3.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+            [0.0, 0.0, 0.0, 0.0],
+        ])
+        .unwrap();
+        let p = Problem::builder(system(), 12)
+            .initial_state(vec![0.0; 4])
+            .control_weight(Matrix::scaled_identity(2, 1e-2))
+            .track_steps(0..6, vec![1.0, -1.0, 0.0, 0.0], q.clone())
+            .track_steps(6..12, vec![2.0, 0.5, 0.0, 0.0], Matrix::identity(4))
+            .build()
+            .unwrap();
+        let computed = |p: &Problem| {
+            p.stages
+                .iter()
+                .filter(|s| s.sqrt_rows.get().is_some())
+                .count()
+        };
+        crate::solve_iterative(&p).unwrap();
+        crate::Batch::with_method(&p, crate::BatchMethod::NormalEquations).unwrap();
+        assert_eq!(computed(&p), 0);
+        crate::Batch::with_method(&p, crate::BatchMethod::SquareRoot).unwrap();
+        assert_eq!(computed(&p), 2);
+        let stage = p.stage(0).unwrap();
+        assert_eq!(stage.sqrt_rows().len(), 2, "Q has rank 2");
+        for i in 0..4 {
+            for j in 0..4 {
+                let sum: f64 = stage.sqrt_rows().iter().map(|(w, _)| w[i] * w[j]).sum();
+                assert!((sum - q.get(i, j)).abs() < 1e-12);
+            }
+        }
+        for (w, b) in stage.sqrt_rows() {
+            assert!((b - dot(w, &[1.0, -1.0, 0.0, 0.0])).abs() < 1e-12);
+        }
+        // A copy keeps them, and equality does not depend on them.
+        let copy = p.clone();
+        assert_eq!(computed(&copy), 2);
+        let fresh = Problem::builder(system(), 12)
+            .initial_state(vec![0.0; 4])
+            .control_weight(Matrix::scaled_identity(2, 1e-2))
+            .track_steps(0..6, vec![1.0, -1.0, 0.0, 0.0], q)
+            .build()
+            .unwrap();
+        assert_eq!(fresh.stage(0), copy.stage(0));
     }
 }
