@@ -327,7 +327,8 @@ impl Kinematics {
         self.strokes += 1;
         let speed = speeds(positions, dt);
         let top = speed.iter().copied().fold(0.0, f64::max);
-        if !(top > STILL_SPEED * self.em) {
+        // (A NaN speed counts as still.)
+        if top.partial_cmp(&(STILL_SPEED * self.em)) != Some(std::cmp::Ordering::Greater) {
             return 0;
         }
         let peaks = speed_peaks(&speed);

@@ -222,7 +222,7 @@ pub fn fit_stroke(
 
 /// One stroke on its way: a fitted line or a dot.
 enum Fitting {
-    Line(Selection),
+    Line(Box<Selection>),
     Dot(EmFit),
 }
 
@@ -264,7 +264,9 @@ fn fit_strokes(
                 source,
             })?)
         } else {
-            Fitting::Line(Selection::new(&line, options).ok_or_else(|| failed(i))?)
+            Fitting::Line(Box::new(
+                Selection::new(&line, options).ok_or_else(|| failed(i))?,
+            ))
         };
         lines.push(line);
         fittings.push(fitting);
@@ -279,7 +281,7 @@ fn fit_strokes(
         let mut others = Vec::new();
         for f in fittings.drain(..) {
             match f {
-                Fitting::Line(s) => selections.push(s),
+                Fitting::Line(s) => selections.push(*s),
                 dot => others.push(dot),
             }
         }
@@ -290,7 +292,7 @@ fn fit_strokes(
             let next = if dot {
                 others.next()
             } else {
-                selections.next().map(Fitting::Line)
+                selections.next().map(|s| Fitting::Line(Box::new(s)))
             };
             if let Some(f) = next {
                 fittings.push(f);

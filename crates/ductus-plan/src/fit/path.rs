@@ -43,6 +43,9 @@ const CORNER_TIGHTNESS: f64 = 0.7;
 /// Length of the neighbours' movements in the joined scenario of the fit, em.
 const CONTEXT_LENGTH: f64 = 0.15;
 
+/// A scenario of a stroke's fit and its weight in the least squares of the means.
+pub(crate) type Weighted = (Scenario, f64);
+
 /// A stroke prepared for fitting, em units.
 pub(crate) struct Path {
     /// Weight of the joined scenario in the fits (0: the glyph alone).
@@ -218,7 +221,7 @@ impl Path {
         points: &[f64],
         timing: &Timing,
         options: &FitOptions,
-    ) -> Option<(Vec<Target>, Vec<(Scenario, f64)>)> {
+    ) -> Option<(Vec<Target>, Vec<Weighted>)> {
         let durations = &timing.durations;
         let clock = Clock::new(&self.slowness, self.spacing, points, durations);
         let mut targets = self.targets(points, timing, options);

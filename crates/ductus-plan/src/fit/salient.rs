@@ -84,15 +84,12 @@ fn evolve(samples: &[Point], index: &[usize], relevance: f64) -> Vec<usize> {
             }
         })
         .collect();
-    loop {
-        let Some((i, &r)) = relevances
-            .iter()
-            .enumerate()
-            .filter(|(i, _)| alive[*i])
-            .min_by(|a, b| a.1.total_cmp(b.1))
-        else {
-            break;
-        };
+    while let Some((i, &r)) = relevances
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| alive[*i])
+        .min_by(|a, b| a.1.total_cmp(b.1))
+    {
         if r >= relevance {
             break;
         }

@@ -155,11 +155,7 @@ fn line_kinematics(source: &GlyphSource) -> (f64, f64, f64) {
     let mean = kinematics(Variation::NONE, 1);
     let letters = variants as f64 * PANGRAM.chars().filter(|c| c.is_alphabetic()).count() as f64;
     let beta = default.power_law().unwrap().beta;
-    (
-        default.peaks as f64 / letters,
-        mean.peaks_per_target,
-        beta,
-    )
+    (default.peaks as f64 / letters, mean.peaks_per_target, beta)
 }
 
 fn assert_moves_like_a_hand(relative: &str) {
