@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Regenerates the handwriting pictures of README.md and docs/ with the release binary:
 #   docs/images/make.sh
-# Every picture is a plain `ductus write` run on the embedded glyph sets (seeded: the same files
-# come out every time).
+# Every picture is a plain `ductus` run (write, plan --preview, figure) on the embedded glyph sets
+# or the test fonts, seeded: the same files come out every time.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 cargo build --release --quiet -p ductus-cli
@@ -28,6 +28,17 @@ $ductus write "Letters are joined into words by the optimal control itself: the 
 $ductus write "Sphinx of black quartz, judge my vow." -g tests/fonts/outline/Allura-Regular.ttf -o $out/allura-write.svg
 $ductus write "Sphinx of black quartz, judge my vow." -g tests/fonts/outline/DejaVuSans.ttf -o $out/dejavu-write.svg
 
+# Fitted plans (README, "From a font to motor plans"): source, Gaussians and the regenerated
+# movement per glyph; and joined words of the embedded cursive (ARCHITECTURE.md, word_sheet).
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+$ductus plan tests/fonts/svg-fonts/EMSAllure.svg --chars "ductsAg" -o "$tmp/allure.json" \
+    --preview $out/allure-preview.svg
+$ductus plan tests/fonts/hershey/scripts.jhf --chars "handwritg" \
+    --licence-file tests/fonts/hershey/COPYRIGHT -o "$tmp/scripts.json" --preview $out/scripts-preview.svg
+cargo run --release --quiet -p ductus-plan --example word_sheet -- glyphs/hershey-scripts.json \
+    minimum handwriting ductus > $out/words-preview.svg
+
 # The gallery (docs/gallery.md): one sentence in every look the renderers have, the guides, a
 # figure like the paper's, an animation and a contact sheet.
 line="The quick brown fox jumps over the lazy dog."
@@ -37,7 +48,7 @@ $ductus write "$line" --format brush -g readability -o $out/gallery-brush-print.
 $ductus write "$line" --format nib -o $out/gallery-nib.svg
 $ductus write "$line" --format nib -g readability -o $out/gallery-nib-print.svg
 $ductus write "minimum" --size 12 --guides --stroke-width 0.5 -o $out/gallery-guides.svg
-$ductus write "hello world" --format animated --speed 3 -o $out/gallery-animated.svg
+$ductus write "hello world" --format animated -o $out/gallery-animated.svg
 $ductus write "handwriting" -k 6 --dpi 100 -o $out/gallery-sheet.png
 $ductus figure readability --text N -k 10 -o $out/figure-n.svg
 $ductus figure --text hello -k 8 --seed 2 -o $out/figure-hello.svg

@@ -87,7 +87,8 @@ fn main() {
         options.context = v;
     }
     if let Some(v) = env("BUDGET") {
-        options.budget = Some(v as usize);
+        // 0: no budget, as `ductus plan --budget 0`.
+        options.budget = (v >= 1.0).then_some(v as usize);
     }
     if let Some(v) = env("REL") {
         options.relevance = v;

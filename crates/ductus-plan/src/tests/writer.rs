@@ -418,3 +418,50 @@ fn page_targets_follow_the_page_transform() {
         assert!((a - b).abs() < 0.1 + 0.3 * a, "{a} vs {b} mm");
     }
 }
+
+/// The tempo runs the clock faster and changes nothing else: the same samples at the same
+/// places (variability included), velocities times the tempo, accelerations times its square,
+/// the time step divided by it; and a tempo outside its range is refused, naming it.
+#[test]
+fn tempo_relabels_time_and_keeps_every_position() {
+    let set = scripts();
+    let words = slots(&["minimum", "the"]);
+    let at = |tempo: f64| {
+        let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
+        let options = WriteOptions {
+            join: Join::Auto,
+            variation: Variation::default(),
+            seed: 5,
+            tempo,
+        };
+        Writer::new(layout, options)
+    };
+    let base = at(1.0).unwrap().write_block(&words, 0..2).unwrap();
+    let fast = at(2.5).unwrap().write_block(&words, 0..2).unwrap();
+    let mut samples = 0;
+    for (vb, vf) in base.iter().zip(&fast) {
+        for (wb, wf) in vb.iter().zip(vf) {
+            assert_eq!(wb.len(), wf.len());
+            for (b, f) in wb.iter().zip(wf) {
+                assert_eq!(b.points, f.points);
+                assert!((f.dt * 2.5 - b.dt).abs() < 1e-15);
+                for (vb, vf) in b.velocities.iter().zip(&f.velocities) {
+                    for c in 0..2 {
+                        assert!((vf[c] - 2.5 * vb[c]).abs() <= 1e-9 * (1.0 + vb[c].abs()));
+                    }
+                }
+                for (ab, af) in b.accelerations.iter().zip(&f.accelerations) {
+                    for c in 0..2 {
+                        assert!((af[c] - 6.25 * ab[c]).abs() <= 1e-9 * (1.0 + ab[c].abs()));
+                    }
+                }
+                samples += b.points.len();
+            }
+        }
+    }
+    assert!(samples > 200, "{samples} samples");
+    for bad in [0.2, 4.5, f64::NAN] {
+        let err = at(bad).err().expect("refused").to_string();
+        assert!(err.contains("tempo"), "{err}");
+    }
+}
