@@ -461,7 +461,10 @@ fn tempo_relabels_time_and_keeps_every_position() {
     }
     assert!(samples > 200, "{samples} samples");
     for bad in [0.2, 4.5, f64::NAN] {
-        let err = at(bad).err().expect("refused").to_string();
+        let Err(err) = at(bad) else {
+            panic!("tempo {bad} accepted");
+        };
+        let err = err.to_string();
         assert!(err.contains("tempo"), "{err}");
     }
 }
