@@ -96,14 +96,12 @@ impl Path {
         options: &FitOptions,
     ) -> Option<Vec<f64>> {
         let timing = Timing::from_params(params);
-        let (targets, scenarios) = self.solve(points, &timing, options)?;
-        let means: Vec<f64> = targets.iter().flat_map(|t| t.mean).collect();
+        let movement = self.movement(points, &timing, options).0?;
         let mut out = Vec::with_capacity(
-            scenarios.len() * (RESIDUAL_STATIONS + PROBES + 3) + params.len() + 1,
+            movement.scenarios.len() * (RESIDUAL_STATIONS + PROBES + 3) + params.len() + 1,
         );
-        for (scenario, weight) in &scenarios {
-            let positions = scenario.positions(&means);
-            self.shape_residuals(&positions, options.tolerance() / weight.sqrt(), &mut out);
+        for (positions, weight) in &movement.scenarios {
+            self.shape_residuals(positions, options.tolerance() / weight.sqrt(), &mut out);
         }
         let segments = timing.durations.len();
         let (mut total, mut model) = (0.0, 0.0);

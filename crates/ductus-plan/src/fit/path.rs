@@ -1,6 +1,10 @@
 //! One stroke prepared for fitting, and its candidate plans: targets at salient points, means by
 //! least squares in two scenarios, the result measured against the source.
 
+use std::cell::RefCell;
+use std::collections::VecDeque;
+use std::rc::Rc;
+
 use kurbo::{Point, Vec2};
 
 use super::means::{Scenario, Stations};
@@ -43,6 +47,10 @@ const CORNER_TIGHTNESS: f64 = 0.7;
 /// Length of the neighbours' movements in the joined scenario of the fit, em.
 const CONTEXT_LENGTH: f64 = 0.15;
 
+/// Solves a path remembers: the search asks again for plans it solved a few solves before (the
+/// optimiser's last step measured as a candidate, the same insertion reached by two tries).
+const MEMO_SIZE: usize = 16;
+
 /// A scenario of a stroke's fit and its weight in the least squares of the means.
 pub(crate) type Weighted = (Scenario, f64);
 
@@ -69,6 +77,75 @@ pub(crate) struct Path {
     probes: Vec<(f64, Point)>,
     /// The source, indexed for distances.
     source_index: PolylineIndex,
+    /// The latest solves, for plans asked for again.
+    memo: RefCell<Memo>,
+}
+
+/// The movement of one plan: what the measures of a candidate and the optimiser's residuals use
+/// of a solve.
+pub(crate) struct Movement {
+    /// The targets, em, their means fitted.
+    pub(crate) targets: Vec<Target>,
+    /// The positions of the glyph's part of the movement in each scenario, and the scenario's
+    /// weight in the fit.
+    pub(crate) scenarios: Vec<(Vec<Point>, f64)>,
+}
+
+/// One remembered solve: its plan, its movement (`None`: it could not be solved) and, once a
+/// candidate was made of it, the candidate's deviation and worst place.
+struct Solved {
+    points: Vec<f64>,
+    timing: Timing,
+    movement: Option<Rc<Movement>>,
+    measured: Option<(f64, f64)>,
+}
+
+/// The latest solves of a path, newest last, and the options they were made with. A solve is a
+/// function of the plan's points and timing and of the options only, so a plan asked for again
+/// with the same bits gets the same movement without solving it again.
+#[derive(Default)]
+struct Memo {
+    options: Option<FitOptions>,
+    entries: VecDeque<Solved>,
+}
+
+impl Memo {
+    /// The remembered solve of `points` and `timing` with `options`, if any; forgets everything
+    /// when the options changed.
+    fn find(
+        &mut self,
+        points: &[f64],
+        timing: &Timing,
+        options: &FitOptions,
+    ) -> Option<&mut Solved> {
+        if self.options.as_ref() != Some(options) {
+            self.options = Some(options.clone());
+            self.entries.clear();
+            return None;
+        }
+        self.entries
+            .iter_mut()
+            .rev()
+            .find(|e| same_bits(&e.points, points) && same_timing(&e.timing, timing))
+    }
+
+    fn insert(&mut self, solved: Solved) {
+        if self.entries.len() == MEMO_SIZE {
+            self.entries.pop_front();
+        }
+        self.entries.push_back(solved);
+    }
+}
+
+/// Whether two slices hold the same bits (an exact comparison: `-0.0` and `0.0` differ).
+fn same_bits(a: &[f64], b: &[f64]) -> bool {
+    a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+}
+
+fn same_timing(a: &Timing, b: &Timing) -> bool {
+    same_bits(&a.durations, &b.durations)
+        && a.along.to_bits() == b.along.to_bits()
+        && a.across.to_bits() == b.across.to_bits()
 }
 
 /// One candidate plan of a stroke and how it fits.
@@ -128,6 +205,7 @@ impl Path {
             tangents,
             probes,
             source_index: PolylineIndex::new(&line.points),
+            memo: RefCell::default(),
         }
     }
 
@@ -301,6 +379,37 @@ impl Path {
         Some((targets, scenarios))
     }
 
+    /// The movement of the plan of `points` with `timing` ([`Path::solve`]), remembered: the
+    /// second of its values is the candidate's deviation and worst place when a candidate was
+    /// already measured from it.
+    pub(crate) fn movement(
+        &self,
+        points: &[f64],
+        timing: &Timing,
+        options: &FitOptions,
+    ) -> (Option<Rc<Movement>>, Option<(f64, f64)>) {
+        if let Some(e) = self.memo.borrow_mut().find(points, timing, options) {
+            return (e.movement.clone(), e.measured);
+        }
+        let movement = self
+            .solve(points, timing, options)
+            .map(|(targets, scenarios)| {
+                let means: Vec<f64> = targets.iter().flat_map(|t| t.mean).collect();
+                let scenarios = scenarios
+                    .iter()
+                    .map(|(s, w)| (s.positions(&means), *w))
+                    .collect();
+                Rc::new(Movement { targets, scenarios })
+            });
+        self.memo.borrow_mut().insert(Solved {
+            points: points.to_vec(),
+            timing: timing.clone(),
+            movement: movement.clone(),
+            measured: None,
+        });
+        (movement, None)
+    }
+
     /// The plan of `points` with the model's timing, measured.
     pub(crate) fn model(&self, points: &[f64], options: &FitOptions) -> Option<Candidate> {
         self.candidate(points, &Timing::model(self, points, options), options)
@@ -314,10 +423,19 @@ impl Path {
         timing: &Timing,
         options: &FitOptions,
     ) -> Option<Candidate> {
-        let (targets, scenarios) = self.solve(points, timing, options)?;
-        let means: Vec<f64> = targets.iter().flat_map(|t| t.mean).collect();
-        let positions = scenarios[0].0.positions(&means);
-        let index = PolylineIndex::new(&positions);
+        let (movement, measured) = self.movement(points, timing, options);
+        let movement = movement?;
+        let candidate = |(deviation, worst_at)| Candidate {
+            timing: timing.clone(),
+            targets: movement.targets.clone(),
+            deviation,
+            worst_at,
+        };
+        if let Some(measured) = measured {
+            return Some(candidate(measured));
+        }
+        let positions = &movement.scenarios[0].0;
+        let index = PolylineIndex::new(positions);
         let (mut worst, mut worst_at) = (0.0, 0.0);
         for &(s, p) in &self.probes {
             let d = index.distance(p);
@@ -339,12 +457,10 @@ impl Path {
         if let Some(t) = worst_step {
             worst_at = self.nearest_arclength(positions[t]);
         }
-        Some(Candidate {
-            timing: timing.clone(),
-            targets,
-            deviation,
-            worst_at,
-        })
+        if let Some(e) = self.memo.borrow_mut().find(points, timing, options) {
+            e.measured = Some((deviation, worst_at));
+        }
+        Some(candidate((deviation, worst_at)))
     }
 
     /// The arclength of the smoothed path's sample nearest to `p`.
