@@ -196,38 +196,68 @@ impl Scenario {
 /// The free means (two coordinates per free target, in order) that bring the movements of all
 /// `scenarios` (with their weights) closest to their stations, each pulled towards its anchor.
 /// `None` when the normal equations are singular.
+///
+/// Each entry of the normal equations is a sum over the stations of every scenario, in order.
+/// The sums run one row of the Gram matrix at a time and a few of its entries together, in
+/// registers, over all the stations ([`gram_entries`]), instead of adding every station to the
+/// whole matrix in memory: each entry still adds the same terms in the same order, so the result
+/// is the same to the bit.
 pub(crate) fn solve(scenarios: &[(&Scenario, f64)], anchors: &[Point]) -> Option<Vec<f64>> {
     let k = scenarios.first()?.0.unknowns;
-    let mut gram = vec![0.0; k * k];
-    let mut rhs = vec![0.0; k];
     let along2 = ALONG_WEIGHT * ALONG_WEIGHT;
+    // Per station of every scenario, in order: its rows and W = w (ν νᵀ + a² τ τᵀ), ν the
+    // normal and τ the tangent, and the goal.
+    let mut stations = Vec::new();
     let mut count = 0.0;
     for &(s, weight) in scenarios {
         debug_assert_eq!(s.unknowns, k);
         for i in 0..s.stations.len() {
-            let (rx, ry) = (s.row(i, 0), s.row(i, 1));
-            // W = w (ν νᵀ + a² τ τᵀ), ν the normal and τ the tangent.
             let tan = s.tangents[i];
             let w = weight * s.weights[i];
-            let (wxx, wxy, wyy) = (
-                w * (tan.y * tan.y + along2 * tan.x * tan.x),
-                w * (along2 - 1.0) * tan.x * tan.y,
-                w * (tan.x * tan.x + along2 * tan.y * tan.y),
-            );
-            let goal = s.stations[i] - s.station_offsets[i];
-            for j in 0..k {
-                // (W X)_j, as the two components.
-                let (ax, ay) = (wxx * rx[j] + wxy * ry[j], wxy * rx[j] + wyy * ry[j]);
-                if ax == 0.0 && ay == 0.0 {
-                    continue;
-                }
-                rhs[j] += ax * goal.x + ay * goal.y;
-                for l in j..k {
-                    gram[j * k + l] += ax * rx[l] + ay * ry[l];
-                }
-            }
+            stations.push(Station {
+                rx: s.row(i, 0),
+                ry: s.row(i, 1),
+                wxx: w * (tan.y * tan.y + along2 * tan.x * tan.x),
+                wxy: w * (along2 - 1.0) * tan.x * tan.y,
+                wyy: w * (tan.x * tan.x + along2 * tan.y * tan.y),
+                goal: s.stations[i] - s.station_offsets[i],
+            });
         }
         count += weight * s.stations.len() as f64;
+    }
+    let mut gram = vec![0.0; k * k];
+    let mut rhs = vec![0.0; k];
+    // (W X)_j at every station, as the two components.
+    let mut weighted = vec![(0.0, 0.0); stations.len()];
+    for j in 0..k {
+        let mut b = 0.0;
+        for (a, st) in weighted.iter_mut().zip(&stations) {
+            let (rx, ry) = (st.rx[j], st.ry[j]);
+            *a = (st.wxx * rx + st.wxy * ry, st.wxy * rx + st.wyy * ry);
+            let (ax, ay) = *a;
+            if ax == 0.0 && ay == 0.0 {
+                continue;
+            }
+            b += ax * st.goal.x + ay * st.goal.y;
+        }
+        rhs[j] = b;
+        let row = &mut gram[j * k..(j + 1) * k];
+        let mut l = j;
+        while l + 8 <= k {
+            gram_entries::<8>(&stations, &weighted, l, &mut row[l..l + 8]);
+            l += 8;
+        }
+        if l + 4 <= k {
+            gram_entries::<4>(&stations, &weighted, l, &mut row[l..l + 4]);
+            l += 4;
+        }
+        if l + 2 <= k {
+            gram_entries::<2>(&stations, &weighted, l, &mut row[l..l + 2]);
+            l += 2;
+        }
+        if l < k {
+            gram_entries::<1>(&stations, &weighted, l, &mut row[l..l + 1]);
+        }
     }
     let pull = MEAN_PULL * count / (k / 2).max(1) as f64;
     let mut normal = Matrix::zeros(k, k);
@@ -241,6 +271,39 @@ pub(crate) fn solve(scenarios: &[(&Scenario, f64)], anchors: &[Point]) -> Option
         rhs[j] += pull * if j % 2 == 0 { anchor.x } else { anchor.y };
     }
     cholesky_solve(&normal, &rhs)
+}
+
+/// One station of the normal equations: the rows of its position (x and y, one entry per
+/// unknown), its weight matrix and where the free means must take it.
+struct Station<'a> {
+    rx: &'a [f64],
+    ry: &'a [f64],
+    wxx: f64,
+    wxy: f64,
+    wyy: f64,
+    goal: Vec2,
+}
+
+/// Entries `l..l + N` of one row of the Gram matrix, `Σ (W X)_j · X_l` over the `stations` with
+/// `weighted` their `(W X)_j`: the stations where `(W X)_j` is zero add nothing.
+#[inline(always)]
+fn gram_entries<const N: usize>(
+    stations: &[Station<'_>],
+    weighted: &[(f64, f64)],
+    l: usize,
+    out: &mut [f64],
+) {
+    let mut acc = [0.0; N];
+    for (st, &(ax, ay)) in stations.iter().zip(weighted) {
+        if ax == 0.0 && ay == 0.0 {
+            continue;
+        }
+        let (rx, ry) = (&st.rx[l..l + N], &st.ry[l..l + N]);
+        for c in 0..N {
+            acc[c] += ax * rx[c] + ay * ry[c];
+        }
+    }
+    out.copy_from_slice(&acc);
 }
 
 /// Solves `a x = b` for a symmetric positive-definite `a` by its Cholesky factor.
