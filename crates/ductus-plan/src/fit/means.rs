@@ -26,6 +26,11 @@ pub(crate) const ALONG_WEIGHT: f64 = 0.35;
 /// to let the others go where the movement needs them (a virtual target beyond a bend).
 const MEAN_PULL: f64 = 0.002;
 
+thread_local! {
+    /// The linear terms of [`Scenario::new`]: all zeros between uses.
+    static LINEAR: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// Where a scenario compares its movement with the path.
 pub(crate) struct Stations<'a> {
     /// The time the pen should pass each station, seconds from the scenario's start.
@@ -85,34 +90,57 @@ impl Scenario {
         for (j, &i) in free.iter().enumerate() {
             column_of[i] = 2 * j;
         }
-        let mut linear = vec![0.0; n * nx * k];
         let precisions: Vec<[f64; 4]> =
             targets.iter().map(|t| position_precision(t, 1.0)).collect();
-        for piece in &sp.pieces {
-            let q = precisions[piece.target];
-            match fixed[piece.target] {
-                None => {
-                    for d in 0..2 {
-                        let column = column_of[piece.target] + d;
-                        for t in piece.steps.clone() {
-                            linear[(t * nx) * k + column] += piece.weight * q[d];
-                            linear[(t * nx + 1) * k + column] += piece.weight * q[2 + d];
-                        }
-                    }
-                }
-                Some(p) => {
-                    let (qx, qy) = (q[0] * p.x + q[1] * p.y, q[2] * p.x + q[3] * p.y);
-                    for t in piece.steps.clone() {
-                        linear[(t * nx) * k + unknowns] += piece.weight * qx;
-                        linear[(t * nx + 1) * k + unknowns] += piece.weight * qy;
-                    }
-                }
-            }
-        }
         let mut initial = vec![0.0; nx * k];
         initial[unknowns] = start.x;
         initial[k + unknowns] = start.y;
-        let all = riccati.responses(k, &linear, &initial)?;
+        // The linear terms are a large matrix of zeros with a few entries per step: a buffer of
+        // the thread's, all zeros between uses, saves its allocation (and the pages that the
+        // allocator would otherwise map anew for it every time).
+        let all = LINEAR.with_borrow_mut(|linear| {
+            if linear.len() < n * nx * k {
+                linear.resize(n * nx * k, 0.0);
+            }
+            let linear = &mut linear[..n * nx * k];
+            let fill = |linear: &mut [f64], keep: bool| {
+                for piece in &sp.pieces {
+                    let q = precisions[piece.target];
+                    match fixed[piece.target] {
+                        None => {
+                            for d in 0..2 {
+                                let column = column_of[piece.target] + d;
+                                for t in piece.steps.clone() {
+                                    let (x, y) = ((t * nx) * k + column, (t * nx + 1) * k + column);
+                                    if keep {
+                                        linear[x] += piece.weight * q[d];
+                                        linear[y] += piece.weight * q[2 + d];
+                                    } else {
+                                        (linear[x], linear[y]) = (0.0, 0.0);
+                                    }
+                                }
+                            }
+                        }
+                        Some(p) => {
+                            let (qx, qy) = (q[0] * p.x + q[1] * p.y, q[2] * p.x + q[3] * p.y);
+                            for t in piece.steps.clone() {
+                                let (x, y) = ((t * nx) * k + unknowns, (t * nx + 1) * k + unknowns);
+                                if keep {
+                                    linear[x] += piece.weight * qx;
+                                    linear[y] += piece.weight * qy;
+                                } else {
+                                    (linear[x], linear[y]) = (0.0, 0.0);
+                                }
+                            }
+                        }
+                    }
+                }
+            };
+            fill(linear, true);
+            let all = riccati.responses(k, linear, &initial);
+            fill(linear, false);
+            all
+        })?;
         let mut columns = Vec::with_capacity(n * 2 * unknowns);
         let mut offsets = Vec::with_capacity(n);
         for t in 0..n {
