@@ -20,12 +20,28 @@ pub fn directed(from: &[Point], to: &[Point]) -> f64 {
 #[derive(Clone, Debug)]
 pub struct PolylineIndex {
     points: Vec<Point>,
+    /// Per segment its start, its direction (end − start) and that direction's squared length,
+    /// what every distance to it needs.
+    segments: Vec<Segment>,
     origin: Point,
     cell: f64,
     columns: usize,
     rows: usize,
-    /// Segment indices per cell, row-major (`cells[r * columns + c]`).
-    cells: Vec<Vec<u32>>,
+    /// Where the segment indices of each cell (row-major, `r * columns + c`) begin in `members`;
+    /// one more entry for the end of the last.
+    first: Vec<u32>,
+    /// The segment indices of every cell, in order, each cell's in increasing order.
+    members: Vec<u32>,
+}
+
+/// One segment of a [`PolylineIndex`].
+#[derive(Clone, Copy, Debug)]
+struct Segment {
+    start: Point,
+    direction: kurbo::Vec2,
+    length2: f64,
+    /// Both ends are the same point.
+    point: bool,
 }
 
 /// Cells per side of the grid at most.
@@ -44,31 +60,71 @@ impl PolylineIndex {
         let extent = (hi.x - lo.x).max(hi.y - lo.y);
         let mut index = Self {
             points,
+            segments: Vec::new(),
             origin: lo,
             cell: 1.0,
             columns: 0,
             rows: 0,
-            cells: Vec::new(),
+            first: Vec::new(),
+            members: Vec::new(),
         };
         if index.points.len() < 3 || !(extent.is_finite() && extent > 0.0) {
             return index;
         }
+        index.segments = index
+            .points
+            .windows(2)
+            .map(|w| {
+                let direction = w[1] - w[0];
+                Segment {
+                    start: w[0],
+                    direction,
+                    length2: direction.hypot2(),
+                    point: w[0] == w[1],
+                }
+            })
+            .collect();
         // About one segment per cell, within the grid limit.
         let side = ((index.points.len() as f64).sqrt().ceil() as usize).clamp(1, GRID_SIDE);
         index.cell = extent / side as f64;
         index.columns = ((hi.x - lo.x) / index.cell).floor() as usize + 1;
         index.rows = ((hi.y - lo.y) / index.cell).floor() as usize + 1;
-        index.cells = vec![Vec::new(); index.columns * index.rows];
-        for i in 0..index.points.len() - 1 {
-            let (a, b) = (index.points[i], index.points[i + 1]);
-            let (c0, r0) = index.cell_of(Point::new(a.x.min(b.x), a.y.min(b.y)));
-            let (c1, r1) = index.cell_of(Point::new(a.x.max(b.x), a.y.max(b.y)));
+        // The cells each segment's box covers: counted, then filled in the segments' order.
+        let boxes: Vec<((usize, usize), (usize, usize))> = index
+            .points
+            .windows(2)
+            .map(|w| {
+                let (a, b) = (w[0], w[1]);
+                (
+                    index.cell_of(Point::new(a.x.min(b.x), a.y.min(b.y))),
+                    index.cell_of(Point::new(a.x.max(b.x), a.y.max(b.y))),
+                )
+            })
+            .collect();
+        let mut first = vec![0u32; index.columns * index.rows + 1];
+        for &((c0, r0), (c1, r1)) in &boxes {
             for r in r0..=r1 {
                 for c in c0..=c1 {
-                    index.cells[r * index.columns + c].push(i as u32);
+                    first[r * index.columns + c + 1] += 1;
                 }
             }
         }
+        for i in 1..first.len() {
+            first[i] += first[i - 1];
+        }
+        let mut next = first.clone();
+        let mut members = vec![0u32; first[first.len() - 1] as usize];
+        for (i, &((c0, r0), (c1, r1))) in boxes.iter().enumerate() {
+            for r in r0..=r1 {
+                for c in c0..=c1 {
+                    let slot = &mut next[r * index.columns + c];
+                    members[*slot as usize] = i as u32;
+                    *slot += 1;
+                }
+            }
+        }
+        index.first = first;
+        index.members = members;
         index
     }
 
@@ -82,47 +138,82 @@ impl PolylineIndex {
         )
     }
 
-    fn segment_distance(&self, i: usize, p: Point) -> f64 {
-        segment_distance(self.points[i], self.points[i + 1], p)
+    /// The smallest of `best` and the squared distances from `p` to the segments of cell
+    /// `(c, r)`.
+    #[inline]
+    fn cell_distance2(&self, c: usize, r: usize, p: Point, best: f64) -> f64 {
+        let cell = r * self.columns + c;
+        let members = &self.members[self.first[cell] as usize..self.first[cell + 1] as usize];
+        members.iter().fold(best, |best, &i| {
+            best.min(segment_distance2(&self.segments[i as usize], p))
+        })
     }
 
     /// Distance from `p` to the polyline (infinite when it is empty).
     ///
     /// Searches rings of cells around `p`'s cell (or the cell nearest to `p`): a segment in ring
     /// `k` is at least `(k − 1)·cell` from the projection of `p` onto the grid, hence from `p`.
+    ///
+    /// The smallest squared distance is kept and its square root taken once a ring is done: the
+    /// square root is correctly rounded, hence monotonic, so that is the smallest of the
+    /// segments' distances to the bit.
     pub fn distance(&self, p: Point) -> f64 {
-        if self.cells.is_empty() {
+        if self.first.is_empty() {
             return distance_to_polyline(p, &self.points);
         }
         let (pc, pr) = self.cell_of(p);
-        let mut best = f64::INFINITY;
+        let mut best2 = f64::INFINITY;
         for ring in 0..=self.columns.max(self.rows) {
-            let (r0, r1) = (pr.saturating_sub(ring), (pr + ring).min(self.rows - 1));
             let (c0, c1) = (pc.saturating_sub(ring), (pc + ring).min(self.columns - 1));
-            for r in r0..=r1 {
-                for c in c0..=c1 {
-                    if r.abs_diff(pr) != ring && c.abs_diff(pc) != ring {
-                        continue;
+            if ring == 0 {
+                best2 = self.cell_distance2(pc, pr, p, best2);
+            } else {
+                // The cells of the ring within the grid: its top and bottom rows, then the two
+                // ends of the rows between.
+                if pr >= ring {
+                    for c in c0..=c1 {
+                        best2 = self.cell_distance2(c, pr - ring, p, best2);
                     }
-                    for &i in &self.cells[r * self.columns + c] {
-                        best = best.min(self.segment_distance(i as usize, p));
+                }
+                if pr + ring < self.rows {
+                    for c in c0..=c1 {
+                        best2 = self.cell_distance2(c, pr + ring, p, best2);
+                    }
+                }
+                let (r0, r1) = (
+                    pr.saturating_sub(ring - 1),
+                    (pr + ring - 1).min(self.rows - 1),
+                );
+                for r in r0..=r1 {
+                    if pc >= ring {
+                        best2 = self.cell_distance2(pc - ring, r, p, best2);
+                    }
+                    if pc + ring < self.columns {
+                        best2 = self.cell_distance2(pc + ring, r, p, best2);
                     }
                 }
             }
-            if best <= ring as f64 * self.cell {
+            if best2.sqrt() <= ring as f64 * self.cell {
                 break;
             }
         }
-        best
+        best2.sqrt()
     }
 }
 
-fn segment_distance(a: Point, b: Point, p: Point) -> f64 {
-    if a == b {
-        p.distance(a)
-    } else {
-        Line::new(a, b).nearest(p, 1e-12).distance_sq.sqrt()
+/// The squared distance from `p` to a segment: the operations of [`distance_to_polyline`] for
+/// one segment (`Point::distance` of a point, `Line::nearest` of a segment) before their square
+/// root.
+#[inline]
+fn segment_distance2(s: &Segment, p: Point) -> f64 {
+    let v = p - s.start;
+    if s.point {
+        return v.hypot2();
     }
+    // `Line::nearest`: the projection clamped to the segment.
+    let t = s.direction.dot(v) / s.length2;
+    let t = t.max(0.0).min(1.0);
+    (v - t * s.direction).hypot2()
 }
 
 /// Distance from `p` to the polyline `to` (infinite when `to` is empty).
@@ -601,6 +692,32 @@ mod tests {
         }
         let far = Point::new(100.0, -50.0);
         assert!((index.distance(far) - distance_to_polyline(far, &spiral)).abs() <= 1e-12);
+    }
+
+    /// The index's distance to one segment is kurbo's to the bit, for segments of every
+    /// direction and for a segment that is a point.
+    #[test]
+    fn segment_distance_is_kurbos() {
+        for k in 0..500 {
+            let t = k as f64 * 0.61;
+            let a = Point::new(t.sin(), (1.7 * t).cos());
+            let b = if k % 7 == 0 {
+                a
+            } else {
+                Point::new((0.3 * t).cos() * 2.0, (2.3 * t).sin())
+            };
+            let p = Point::new((1.1 * t).cos() * 1.5, (0.9 * t).sin() * 1.5);
+            let direction = b - a;
+            let segment = Segment {
+                start: a,
+                direction,
+                length2: direction.hypot2(),
+                point: a == b,
+            };
+            let fast = segment_distance2(&segment, p).sqrt();
+            let slow = distance_to_polyline(p, &[a, b]);
+            assert_eq!(fast.to_bits(), slow.to_bits(), "{a:?} {b:?} {p:?}");
+        }
     }
 
     /// An ellipse traced with the harmonic parametrisation obeys the power law with β = 1/3
