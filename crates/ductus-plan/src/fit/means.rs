@@ -49,10 +49,9 @@ pub(crate) struct Scenario {
     steps: usize,
     /// Unknowns: two per free target.
     unknowns: usize,
-    /// Positions per step and unknown: `columns[(t·2 + c)·unknowns + j]`.
-    columns: Vec<f64>,
-    /// Positions per step due to the fixed targets.
-    offsets: Vec<Point>,
+    /// Positions per step and unknown, and last on each row those due to the fixed targets:
+    /// `responses[(t·2 + c)·(unknowns + 1) + j]`, as [`Riccati::responses`] gives them.
+    responses: Vec<f64>,
     /// The same two at the stations (the pen's position when the clock says it passes each).
     station_columns: Vec<f64>,
     station_offsets: Vec<Point>,
@@ -141,23 +140,11 @@ impl Scenario {
             fill(linear, false);
             all
         })?;
-        let mut columns = Vec::with_capacity(n * 2 * unknowns);
-        let mut offsets = Vec::with_capacity(n);
-        for t in 0..n {
-            let (rx, ry) = (
-                &all[(t * 2) * k..(t * 2 + 1) * k],
-                &all[(t * 2 + 1) * k..(t * 2 + 2) * k],
-            );
-            columns.extend_from_slice(&rx[..unknowns]);
-            columns.extend_from_slice(&ry[..unknowns]);
-            offsets.push(Point::new(rx[unknowns], ry[unknowns]));
-        }
         let dt = dynamics.dt;
         let mut out = Self {
             steps: n,
             unknowns,
-            columns,
-            offsets,
+            responses: all,
             station_columns: Vec::new(),
             station_offsets: Vec::new(),
             stations: stations.points.to_vec(),
@@ -177,7 +164,9 @@ impl Scenario {
         let (n, unknowns) = (self.steps, self.unknowns);
         let last = (n - 1) as f64;
         self.station_columns.clear();
+        self.station_columns.reserve(times.len() * 2 * unknowns);
         self.station_offsets.clear();
+        self.station_offsets.reserve(times.len());
         for &time in times {
             let x = (time / self.dt).clamp(0.0, last);
             let t0 = (x.floor() as usize).min(n - 1);
@@ -185,15 +174,29 @@ impl Scenario {
             let f = x - t0 as f64;
             for c in 0..2 {
                 let (a, b) = (
-                    &self.columns[(t0 * 2 + c) * unknowns..(t0 * 2 + c + 1) * unknowns],
-                    &self.columns[(t1 * 2 + c) * unknowns..(t1 * 2 + c + 1) * unknowns],
+                    step_row(&self.responses, unknowns, t0, c),
+                    step_row(&self.responses, unknowns, t1, c),
                 );
                 self.station_columns
                     .extend(a.iter().zip(b).map(|(a, b)| a + f * (b - a)));
             }
-            self.station_offsets
-                .push(self.offsets[t0].lerp(self.offsets[t1], f));
+            let offset = self.offset(t0).lerp(self.offset(t1), f);
+            self.station_offsets.push(offset);
         }
+    }
+
+    /// Row `c` (0: x, 1: y) of step `t`: the position due to each unknown.
+    fn step_row(&self, t: usize, c: usize) -> &[f64] {
+        step_row(&self.responses, self.unknowns, t, c)
+    }
+
+    /// The position of step `t` due to the fixed targets.
+    fn offset(&self, t: usize) -> Point {
+        let k = self.unknowns + 1;
+        Point::new(
+            self.responses[(t * 2) * k + self.unknowns],
+            self.responses[(t * 2 + 1) * k + self.unknowns],
+        )
     }
 
     /// Row `c` (0: x, 1: y) of station `i`.
@@ -204,18 +207,17 @@ impl Scenario {
 
     /// The positions of the glyph's part of the movement with the free `means`.
     pub(crate) fn positions(&self, means: &[f64]) -> Vec<Point> {
-        let k = self.unknowns;
         self.part
             .clone()
             .map(|t| {
                 let dot = |c: usize| {
-                    self.columns[(t * 2 + c) * k..(t * 2 + c + 1) * k]
+                    self.step_row(t, c)
                         .iter()
                         .zip(means)
                         .map(|(a, b)| a * b)
                         .sum::<f64>()
                 };
-                self.offsets[t] + Vec2::new(dot(0), dot(1))
+                self.offset(t) + Vec2::new(dot(0), dot(1))
             })
             .collect()
     }
@@ -348,4 +350,11 @@ pub(crate) fn cholesky_solve(a: &Matrix, b: &[f64]) -> Option<Vec<f64>> {
         y[i] = (y[i] - s) / l.get(i, i);
     }
     y.iter().all(|v| v.is_finite()).then_some(y)
+}
+
+/// Row `c` (0: x, 1: y) of step `t` of `responses` laid out as [`Scenario::responses`]: the
+/// position due to each of the `unknowns`.
+fn step_row(responses: &[f64], unknowns: usize, t: usize, c: usize) -> &[f64] {
+    let k = unknowns + 1;
+    &responses[(t * 2 + c) * k..(t * 2 + c) * k + unknowns]
 }
