@@ -26,6 +26,11 @@ pub(crate) const ALONG_WEIGHT: f64 = 0.35;
 /// to let the others go where the movement needs them (a virtual target beyond a bend).
 const MEAN_PULL: f64 = 0.002;
 
+thread_local! {
+    /// The linear terms of [`Scenario::new`]: all zeros between uses.
+    static LINEAR: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// Where a scenario compares its movement with the path.
 pub(crate) struct Stations<'a> {
     /// The time the pen should pass each station, seconds from the scenario's start.
@@ -44,10 +49,9 @@ pub(crate) struct Scenario {
     steps: usize,
     /// Unknowns: two per free target.
     unknowns: usize,
-    /// Positions per step and unknown: `columns[(t·2 + c)·unknowns + j]`.
-    columns: Vec<f64>,
-    /// Positions per step due to the fixed targets.
-    offsets: Vec<Point>,
+    /// Positions per step and unknown, and last on each row those due to the fixed targets:
+    /// `responses[(t·2 + c)·(unknowns + 1) + j]`, as [`Riccati::responses`] gives them.
+    responses: Vec<f64>,
     /// The same two at the stations (the pen's position when the clock says it passes each).
     station_columns: Vec<f64>,
     station_offsets: Vec<Point>,
@@ -85,51 +89,62 @@ impl Scenario {
         for (j, &i) in free.iter().enumerate() {
             column_of[i] = 2 * j;
         }
-        let mut linear = vec![0.0; n * nx * k];
         let precisions: Vec<[f64; 4]> =
             targets.iter().map(|t| position_precision(t, 1.0)).collect();
-        for piece in &sp.pieces {
-            let q = precisions[piece.target];
-            match fixed[piece.target] {
-                None => {
-                    for d in 0..2 {
-                        let column = column_of[piece.target] + d;
-                        for t in piece.steps.clone() {
-                            linear[(t * nx) * k + column] += piece.weight * q[d];
-                            linear[(t * nx + 1) * k + column] += piece.weight * q[2 + d];
-                        }
-                    }
-                }
-                Some(p) => {
-                    let (qx, qy) = (q[0] * p.x + q[1] * p.y, q[2] * p.x + q[3] * p.y);
-                    for t in piece.steps.clone() {
-                        linear[(t * nx) * k + unknowns] += piece.weight * qx;
-                        linear[(t * nx + 1) * k + unknowns] += piece.weight * qy;
-                    }
-                }
-            }
-        }
         let mut initial = vec![0.0; nx * k];
         initial[unknowns] = start.x;
         initial[k + unknowns] = start.y;
-        let all = riccati.responses(k, &linear, &initial)?;
-        let mut columns = Vec::with_capacity(n * 2 * unknowns);
-        let mut offsets = Vec::with_capacity(n);
-        for t in 0..n {
-            let (rx, ry) = (
-                &all[(t * 2) * k..(t * 2 + 1) * k],
-                &all[(t * 2 + 1) * k..(t * 2 + 2) * k],
-            );
-            columns.extend_from_slice(&rx[..unknowns]);
-            columns.extend_from_slice(&ry[..unknowns]);
-            offsets.push(Point::new(rx[unknowns], ry[unknowns]));
-        }
+        // The linear terms are a large matrix of zeros with a few entries per step: a buffer of
+        // the thread's, all zeros between uses, saves its allocation (and the pages that the
+        // allocator would otherwise map anew for it every time).
+        let all = LINEAR.with_borrow_mut(|linear| {
+            if linear.len() < n * nx * k {
+                linear.resize(n * nx * k, 0.0);
+            }
+            let linear = &mut linear[..n * nx * k];
+            let fill = |linear: &mut [f64], keep: bool| {
+                for piece in &sp.pieces {
+                    let q = precisions[piece.target];
+                    match fixed[piece.target] {
+                        None => {
+                            for d in 0..2 {
+                                let column = column_of[piece.target] + d;
+                                for t in piece.steps.clone() {
+                                    let (x, y) = ((t * nx) * k + column, (t * nx + 1) * k + column);
+                                    if keep {
+                                        linear[x] += piece.weight * q[d];
+                                        linear[y] += piece.weight * q[2 + d];
+                                    } else {
+                                        (linear[x], linear[y]) = (0.0, 0.0);
+                                    }
+                                }
+                            }
+                        }
+                        Some(p) => {
+                            let (qx, qy) = (q[0] * p.x + q[1] * p.y, q[2] * p.x + q[3] * p.y);
+                            for t in piece.steps.clone() {
+                                let (x, y) = ((t * nx) * k + unknowns, (t * nx + 1) * k + unknowns);
+                                if keep {
+                                    linear[x] += piece.weight * qx;
+                                    linear[y] += piece.weight * qy;
+                                } else {
+                                    (linear[x], linear[y]) = (0.0, 0.0);
+                                }
+                            }
+                        }
+                    }
+                }
+            };
+            fill(linear, true);
+            let all = riccati.responses(k, linear, &initial);
+            fill(linear, false);
+            all
+        })?;
         let dt = dynamics.dt;
         let mut out = Self {
             steps: n,
             unknowns,
-            columns,
-            offsets,
+            responses: all,
             station_columns: Vec::new(),
             station_offsets: Vec::new(),
             stations: stations.points.to_vec(),
@@ -149,7 +164,9 @@ impl Scenario {
         let (n, unknowns) = (self.steps, self.unknowns);
         let last = (n - 1) as f64;
         self.station_columns.clear();
+        self.station_columns.reserve(times.len() * 2 * unknowns);
         self.station_offsets.clear();
+        self.station_offsets.reserve(times.len());
         for &time in times {
             let x = (time / self.dt).clamp(0.0, last);
             let t0 = (x.floor() as usize).min(n - 1);
@@ -157,15 +174,29 @@ impl Scenario {
             let f = x - t0 as f64;
             for c in 0..2 {
                 let (a, b) = (
-                    &self.columns[(t0 * 2 + c) * unknowns..(t0 * 2 + c + 1) * unknowns],
-                    &self.columns[(t1 * 2 + c) * unknowns..(t1 * 2 + c + 1) * unknowns],
+                    step_row(&self.responses, unknowns, t0, c),
+                    step_row(&self.responses, unknowns, t1, c),
                 );
                 self.station_columns
                     .extend(a.iter().zip(b).map(|(a, b)| a + f * (b - a)));
             }
-            self.station_offsets
-                .push(self.offsets[t0].lerp(self.offsets[t1], f));
+            let offset = self.offset(t0).lerp(self.offset(t1), f);
+            self.station_offsets.push(offset);
         }
+    }
+
+    /// Row `c` (0: x, 1: y) of step `t`: the position due to each unknown.
+    fn step_row(&self, t: usize, c: usize) -> &[f64] {
+        step_row(&self.responses, self.unknowns, t, c)
+    }
+
+    /// The position of step `t` due to the fixed targets.
+    fn offset(&self, t: usize) -> Point {
+        let k = self.unknowns + 1;
+        Point::new(
+            self.responses[(t * 2) * k + self.unknowns],
+            self.responses[(t * 2 + 1) * k + self.unknowns],
+        )
     }
 
     /// Row `c` (0: x, 1: y) of station `i`.
@@ -176,18 +207,17 @@ impl Scenario {
 
     /// The positions of the glyph's part of the movement with the free `means`.
     pub(crate) fn positions(&self, means: &[f64]) -> Vec<Point> {
-        let k = self.unknowns;
         self.part
             .clone()
             .map(|t| {
                 let dot = |c: usize| {
-                    self.columns[(t * 2 + c) * k..(t * 2 + c + 1) * k]
+                    self.step_row(t, c)
                         .iter()
                         .zip(means)
                         .map(|(a, b)| a * b)
                         .sum::<f64>()
                 };
-                self.offsets[t] + Vec2::new(dot(0), dot(1))
+                self.offset(t) + Vec2::new(dot(0), dot(1))
             })
             .collect()
     }
@@ -196,38 +226,68 @@ impl Scenario {
 /// The free means (two coordinates per free target, in order) that bring the movements of all
 /// `scenarios` (with their weights) closest to their stations, each pulled towards its anchor.
 /// `None` when the normal equations are singular.
+///
+/// Each entry of the normal equations is a sum over the stations of every scenario, in order.
+/// The sums run one row of the Gram matrix at a time and a few of its entries together, in
+/// registers, over all the stations ([`gram_entries`]), instead of adding every station to the
+/// whole matrix in memory: each entry still adds the same terms in the same order, so the result
+/// is the same to the bit.
 pub(crate) fn solve(scenarios: &[(&Scenario, f64)], anchors: &[Point]) -> Option<Vec<f64>> {
     let k = scenarios.first()?.0.unknowns;
-    let mut gram = vec![0.0; k * k];
-    let mut rhs = vec![0.0; k];
     let along2 = ALONG_WEIGHT * ALONG_WEIGHT;
+    // Per station of every scenario, in order: its rows and W = w (ν νᵀ + a² τ τᵀ), ν the
+    // normal and τ the tangent, and the goal.
+    let mut stations = Vec::new();
     let mut count = 0.0;
     for &(s, weight) in scenarios {
         debug_assert_eq!(s.unknowns, k);
         for i in 0..s.stations.len() {
-            let (rx, ry) = (s.row(i, 0), s.row(i, 1));
-            // W = w (ν νᵀ + a² τ τᵀ), ν the normal and τ the tangent.
             let tan = s.tangents[i];
             let w = weight * s.weights[i];
-            let (wxx, wxy, wyy) = (
-                w * (tan.y * tan.y + along2 * tan.x * tan.x),
-                w * (along2 - 1.0) * tan.x * tan.y,
-                w * (tan.x * tan.x + along2 * tan.y * tan.y),
-            );
-            let goal = s.stations[i] - s.station_offsets[i];
-            for j in 0..k {
-                // (W X)_j, as the two components.
-                let (ax, ay) = (wxx * rx[j] + wxy * ry[j], wxy * rx[j] + wyy * ry[j]);
-                if ax == 0.0 && ay == 0.0 {
-                    continue;
-                }
-                rhs[j] += ax * goal.x + ay * goal.y;
-                for l in j..k {
-                    gram[j * k + l] += ax * rx[l] + ay * ry[l];
-                }
-            }
+            stations.push(Station {
+                rx: s.row(i, 0),
+                ry: s.row(i, 1),
+                wxx: w * (tan.y * tan.y + along2 * tan.x * tan.x),
+                wxy: w * (along2 - 1.0) * tan.x * tan.y,
+                wyy: w * (tan.x * tan.x + along2 * tan.y * tan.y),
+                goal: s.stations[i] - s.station_offsets[i],
+            });
         }
         count += weight * s.stations.len() as f64;
+    }
+    let mut gram = vec![0.0; k * k];
+    let mut rhs = vec![0.0; k];
+    // (W X)_j at every station, as the two components.
+    let mut weighted = vec![(0.0, 0.0); stations.len()];
+    for j in 0..k {
+        let mut b = 0.0;
+        for (a, st) in weighted.iter_mut().zip(&stations) {
+            let (rx, ry) = (st.rx[j], st.ry[j]);
+            *a = (st.wxx * rx + st.wxy * ry, st.wxy * rx + st.wyy * ry);
+            let (ax, ay) = *a;
+            if ax == 0.0 && ay == 0.0 {
+                continue;
+            }
+            b += ax * st.goal.x + ay * st.goal.y;
+        }
+        rhs[j] = b;
+        let row = &mut gram[j * k..(j + 1) * k];
+        let mut l = j;
+        while l + 8 <= k {
+            gram_entries::<8>(&stations, &weighted, l, &mut row[l..l + 8]);
+            l += 8;
+        }
+        if l + 4 <= k {
+            gram_entries::<4>(&stations, &weighted, l, &mut row[l..l + 4]);
+            l += 4;
+        }
+        if l + 2 <= k {
+            gram_entries::<2>(&stations, &weighted, l, &mut row[l..l + 2]);
+            l += 2;
+        }
+        if l < k {
+            gram_entries::<1>(&stations, &weighted, l, &mut row[l..l + 1]);
+        }
     }
     let pull = MEAN_PULL * count / (k / 2).max(1) as f64;
     let mut normal = Matrix::zeros(k, k);
@@ -241,6 +301,39 @@ pub(crate) fn solve(scenarios: &[(&Scenario, f64)], anchors: &[Point]) -> Option
         rhs[j] += pull * if j % 2 == 0 { anchor.x } else { anchor.y };
     }
     cholesky_solve(&normal, &rhs)
+}
+
+/// One station of the normal equations: the rows of its position (x and y, one entry per
+/// unknown), its weight matrix and where the free means must take it.
+struct Station<'a> {
+    rx: &'a [f64],
+    ry: &'a [f64],
+    wxx: f64,
+    wxy: f64,
+    wyy: f64,
+    goal: Vec2,
+}
+
+/// Entries `l..l + N` of one row of the Gram matrix, `Σ (W X)_j · X_l` over the `stations` with
+/// `weighted` their `(W X)_j`: the stations where `(W X)_j` is zero add nothing.
+#[inline(always)]
+fn gram_entries<const N: usize>(
+    stations: &[Station<'_>],
+    weighted: &[(f64, f64)],
+    l: usize,
+    out: &mut [f64],
+) {
+    let mut acc = [0.0; N];
+    for (st, &(ax, ay)) in stations.iter().zip(weighted) {
+        if ax == 0.0 && ay == 0.0 {
+            continue;
+        }
+        let (rx, ry) = (&st.rx[l..l + N], &st.ry[l..l + N]);
+        for c in 0..N {
+            acc[c] += ax * rx[c] + ay * ry[c];
+        }
+    }
+    out.copy_from_slice(&acc);
 }
 
 /// Solves `a x = b` for a symmetric positive-definite `a` by its Cholesky factor.
@@ -257,4 +350,11 @@ pub(crate) fn cholesky_solve(a: &Matrix, b: &[f64]) -> Option<Vec<f64>> {
         y[i] = (y[i] - s) / l.get(i, i);
     }
     y.iter().all(|v| v.is_finite()).then_some(y)
+}
+
+/// Row `c` (0: x, 1: y) of step `t` of `responses` laid out as [`Scenario::responses`]: the
+/// position due to each of the `unknowns`.
+fn step_row(responses: &[f64], unknowns: usize, t: usize, c: usize) -> &[f64] {
+    let k = unknowns + 1;
+    &responses[(t * 2 + c) * k..(t * 2 + c) * k + unknowns]
 }
