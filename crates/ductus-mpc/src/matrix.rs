@@ -358,27 +358,45 @@ impl Matrix {
     /// Whether `self + shift·I` has a Cholesky factor: [`Matrix::cholesky`] of the shifted matrix,
     /// the same operations (the shift is added to each diagonal entry where it is read) into
     /// `buffer`, without a copy of the matrix.
+    ///
+    /// Rows (and, the matrix being symmetric, columns) of zeros are left out: their row of the
+    /// factor is zero but for `√shift` on the diagonal, so they subtract exact zeros from every
+    /// other entry and the answer is the same as with them. A tracking weight is mostly such
+    /// rows (only the position block of an 8×8 state weight is non-zero).
     fn shifted_cholesky_exists(&self, shift: f64, buffer: &mut Vec<f64>) -> bool {
         let (n, m) = (self.rows, &self.data);
+        if shift.is_nan() || shift <= 0.0 {
+            return self.shifted_cholesky_on(shift, &(0..n).collect::<Vec<_>>(), buffer);
+        }
+        let rows: Vec<usize> = (0..n)
+            .filter(|&i| m[i * n..(i + 1) * n].iter().any(|&v| v != 0.0))
+            .collect();
+        self.shifted_cholesky_on(shift, &rows, buffer)
+    }
+
+    /// [`Matrix::shifted_cholesky_exists`] of the principal submatrix on `rows`.
+    fn shifted_cholesky_on(&self, shift: f64, rows: &[usize], buffer: &mut Vec<f64>) -> bool {
+        let (n, m) = (self.rows, &self.data);
+        let r = rows.len();
         buffer.clear();
-        buffer.resize(n * n, 0.0);
+        buffer.resize(r * r, 0.0);
         let l = buffer.as_mut_slice();
-        for j in 0..n {
-            let mut d = m[j * n + j] + shift;
+        for (j, &mj) in rows.iter().enumerate() {
+            let mut d = m[mj * n + mj] + shift;
             for k in 0..j {
-                d -= l[j * n + k] * l[j * n + k];
+                d -= l[j * r + k] * l[j * r + k];
             }
             if d <= 0.0 || !d.is_finite() {
                 return false;
             }
             let d = d.sqrt();
-            l[j * n + j] = d;
-            for i in j + 1..n {
-                let mut s = m[i * n + j];
+            l[j * r + j] = d;
+            for (i, &mi) in rows.iter().enumerate().skip(j + 1) {
+                let mut s = m[mi * n + mj];
                 for k in 0..j {
-                    s -= l[i * n + k] * l[j * n + k];
+                    s -= l[i * r + k] * l[j * r + k];
                 }
-                l[i * n + j] = s / d;
+                l[i * r + j] = s / d;
             }
         }
         true

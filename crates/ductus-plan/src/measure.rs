@@ -199,7 +199,46 @@ impl PolylineIndex {
         }
         best2.sqrt()
     }
+
+    /// The first of `points` farthest from the polyline and its distance, when farther than
+    /// `floor`: the same as computing [`PolylineIndex::distance`] of every point in order and
+    /// keeping each that is farther than all before (and than `floor`), without computing the
+    /// distance of the points that cannot be.
+    ///
+    /// A distance to a fixed set changes no faster than the point moves, so a point within
+    /// `r` of one whose distance is `d` is at most `d + r` away: a first pass over every
+    /// [`FARTHEST_STRIDE`]th point gives a distance the farthest reaches, and the second skips
+    /// each point whose bound stays below it.
+    pub fn farthest(&self, points: &[Point], floor: f64) -> Option<(usize, f64)> {
+        let mut reach = floor;
+        for p in points.iter().step_by(FARTHEST_STRIDE) {
+            reach = reach.max(self.distance(*p));
+        }
+        let mut best: Option<(usize, f64)> = None;
+        let mut last: Option<(Point, f64)> = None;
+        for (i, &p) in points.iter().enumerate() {
+            if let Some((q, d)) = last
+                && d + (p - q).hypot() + FARTHEST_MARGIN < reach
+            {
+                continue;
+            }
+            let d = self.distance(p);
+            last = Some((p, d));
+            if d > best.map_or(floor, |b| b.1) {
+                best = Some((i, d));
+            }
+        }
+        best
+    }
 }
+
+/// The stride of [`PolylineIndex::farthest`]'s first pass.
+const FARTHEST_STRIDE: usize = 8;
+
+/// How much closer than the reach a point's bound must be for [`PolylineIndex::farthest`] to
+/// skip it: far beyond the rounding of the distances (the bound holds exactly for the real
+/// numbers), far below any length that matters.
+const FARTHEST_MARGIN: f64 = 1e-9;
 
 /// The squared distance from `p` to a segment: the operations of [`distance_to_polyline`] for
 /// one segment (`Point::distance` of a point, `Line::nearest` of a segment) before their square
@@ -210,8 +249,10 @@ fn segment_distance2(s: &Segment, p: Point) -> f64 {
     if s.point {
         return v.hypot2();
     }
-    // `Line::nearest`: the projection clamped to the segment.
+    // `Line::nearest`: the projection clamped to the segment, as kurbo clamps it (`max` then
+    // `min`, which also maps a NaN to 0 where `clamp` would keep it).
     let t = s.direction.dot(v) / s.length2;
+    #[allow(clippy::manual_clamp)]
     let t = t.max(0.0).min(1.0);
     (v - t * s.direction).hypot2()
 }
@@ -692,6 +733,48 @@ mod tests {
         }
         let far = Point::new(100.0, -50.0);
         assert!((index.distance(far) - distance_to_polyline(far, &spiral)).abs() <= 1e-12);
+    }
+
+    /// `farthest` gives what the loop over every point gives — the first point farther than
+    /// all before it and than the floor, and its distance, to the bit — for paths that wander
+    /// near and far, with floors below, within and above their distances.
+    #[test]
+    fn farthest_is_the_loop_over_every_point() {
+        let curve: Vec<Point> = (0..300)
+            .map(|k| {
+                let t = k as f64 * 0.02;
+                Point::new(t, (2.0 * t).sin() * 0.3)
+            })
+            .collect();
+        let index = PolylineIndex::new(&curve);
+        for case in 0..40 {
+            let w = 0.5 + case as f64 * 0.17;
+            let points: Vec<Point> = (0..(50 + case * 13))
+                .map(|k| {
+                    let t = k as f64 * 0.011 * w;
+                    Point::new(
+                        t,
+                        (2.0 * t).sin() * 0.3 + 0.05 * (w * 7.0 * t).sin().powi(3),
+                    )
+                })
+                .collect();
+            for floor in [0.0, 0.01, 0.03, 1.0] {
+                let mut expected: Option<(usize, f64)> = None;
+                for (i, p) in points.iter().enumerate() {
+                    let d = index.distance(*p);
+                    if d > expected.map_or(floor, |e| e.1) {
+                        expected = Some((i, d));
+                    }
+                }
+                let found = index.farthest(&points, floor);
+                assert_eq!(
+                    found.map(|(i, d)| (i, d.to_bits())),
+                    expected.map(|(i, d)| (i, d.to_bits())),
+                    "case {case}, floor {floor}"
+                );
+            }
+        }
+        assert_eq!(index.farthest(&[], 0.0), None);
     }
 
     /// The index's distance to one segment is kurbo's to the bit, for segments of every

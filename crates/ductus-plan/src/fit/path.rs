@@ -22,8 +22,10 @@ const SPACING: f64 = 0.0025;
 /// Spacing of the points of the source where a plan's distance to it is measured, em.
 const PROBE_SPACING: f64 = 0.005;
 
-/// Spacing of the stations where the fit compares the movement with the path, em.
-const STATION_SPACING: f64 = 0.01;
+/// Spacing of the stations where the fit compares the movement with the path, em: a station
+/// every 2 % of the em is several per sub-movement (half as many as at 1 %, for a fifth less
+/// fitting time and the same fidelity, `docs/performance.md`).
+const STATION_SPACING: f64 = 0.02;
 
 /// Standard deviation of the curvature smoothing (for the timing), em.
 const CURVATURE_SMOOTHING: f64 = 0.01;
@@ -72,9 +74,11 @@ pub(crate) struct Path {
     tangents: Vec<Vec2>,
     /// The smoothed path, indexed for distances.
     pub(crate) path_index: PolylineIndex,
-    /// Points of the source every [`PROBE_SPACING`] and their arclengths: where a movement's
-    /// distance to the source is measured.
-    probes: Vec<(f64, Point)>,
+    /// Points of the source every [`PROBE_SPACING`]: where a movement's distance to the source
+    /// is measured.
+    probes: Vec<Point>,
+    /// Their arclengths.
+    probe_arclengths: Vec<f64>,
     /// The source, indexed for distances.
     source_index: PolylineIndex,
     /// The latest solves, for plans asked for again.
@@ -188,12 +192,10 @@ impl Path {
             .map(|&s| tangent(&samples, ((s / spacing).round() as usize).min(count - 1)))
             .collect();
         let probes_count = ((length / PROBE_SPACING).ceil() as usize).max(2);
-        let probes = (0..=probes_count)
-            .map(|i| {
-                let s = length * i as f64 / probes_count as f64;
-                (s, line.at(s))
-            })
+        let probe_arclengths: Vec<f64> = (0..=probes_count)
+            .map(|i| length * i as f64 / probes_count as f64)
             .collect();
+        let probes = probe_arclengths.iter().map(|&s| line.at(s)).collect();
         Self {
             context: 0.0,
             slowness: slowness(&kappa, spacing),
@@ -204,6 +206,7 @@ impl Path {
             station_points,
             tangents,
             probes,
+            probe_arclengths,
             source_index: PolylineIndex::new(&line.points),
             memo: RefCell::default(),
         }
@@ -436,25 +439,13 @@ impl Path {
         }
         let positions = &movement.scenarios[0].0;
         let index = PolylineIndex::new(positions);
-        let (mut worst, mut worst_at) = (0.0, 0.0);
-        for &(s, p) in &self.probes {
-            let d = index.distance(p);
-            if d > worst {
-                worst = d;
-                worst_at = s;
-            }
-        }
-        let mut deviation = worst;
-        let mut worst_step = None;
-        for (t, p) in positions.iter().enumerate() {
-            let d = self.source_index.distance(*p);
-            deviation = deviation.max(d);
-            if d > worst {
-                worst = d;
-                worst_step = Some(t);
-            }
-        }
-        if let Some(t) = worst_step {
+        // The farthest probe of the source from the movement, then the farthest step of the
+        // movement from the source if it is farther still.
+        let (mut deviation, mut worst_at) = index
+            .farthest(&self.probes, 0.0)
+            .map_or((0.0, 0.0), |(i, d)| (d, self.probe_arclengths[i]));
+        if let Some((t, d)) = self.source_index.farthest(positions, deviation) {
+            deviation = d;
             worst_at = self.nearest_arclength(positions[t]);
         }
         if let Some(e) = self.memo.borrow_mut().find(points, timing, options) {
