@@ -102,10 +102,11 @@ fn measure(glyphs: &str) -> (f64, f64, f64) {
 }
 
 /// The targets for the written line: 1.8–3 letters a second, 2–7 speed peaks per letter
-/// (the old dense plans wrote at 0.4–0.5 letters a second with 6–7 peaks per letter). β, the
-/// power law's exponent, misses the human 0.25–0.40 by a little (measured so, from the CSV: 0.230
-/// cursive, 0.236 print; `docs/fidelity.md` says why): the bar here is 0.22, against the dense
-/// plans' 0.12–0.22.
+/// (the old dense plans wrote at 0.4–0.5 letters a second with 6–7 peaks per letter), and β, the
+/// power law's exponent, within the human 0.25–0.40 for the cursive (0.273 from the CSV; its bar
+/// is 0.24, as in the library's test: one variant's spread below). Print misses it by a little
+/// (0.232: straight bars have no curvature to slow for, `docs/fidelity.md`): its bar is 0.22,
+/// against the dense plans' 0.12–0.22.
 #[test]
 fn the_embedded_sets_write_at_a_human_pace_in_a_few_bells_per_letter() {
     for glyphs in ["scripts", "readability"] {
@@ -119,7 +120,8 @@ fn the_embedded_sets_write_at_a_human_pace_in_a_few_bells_per_letter() {
             (2.0..=7.0).contains(&peaks),
             "{glyphs}: {peaks:.2} peaks/letter"
         );
-        assert!((0.22..=0.40).contains(&beta), "{glyphs}: β = {beta:.3}");
+        let floor = if glyphs == "scripts" { 0.24 } else { 0.22 };
+        assert!((floor..=0.40).contains(&beta), "{glyphs}: β = {beta:.3}");
     }
 }
 

@@ -9,6 +9,7 @@ use ductus_font::{GlyphSource, MAX_SOURCE_BYTES, SourceFormat, ttf};
 use ductus_plan::fit::DEFAULT_FIDELITY;
 use ductus_plan::{FitOptions, GlyphFit, SetFit, assemble, fit_char, wanted_chars};
 use indicatif::{ProgressBar, ProgressStyle};
+use kurbo::ParamCurve;
 use rayon::prelude::*;
 
 use crate::files::{read_limited, write_atomic_all, write_stdout};
@@ -225,19 +226,42 @@ pub(crate) fn fit_parallel(
         ProgressStyle::with_template("fitting {bar:40} {pos}/{len} glyphs, {eta} left")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let results: Vec<ductus_plan::Result<(char, GlyphFit)>> = wanted
+    // The longest glyphs first, one at a time to whichever thread is free: a long glyph started
+    // last would keep one core busy while the others idle. The fits go back into the order of
+    // `wanted` before assembly, so the output does not depend on it.
+    let mut order: Vec<usize> = (0..wanted.len()).collect();
+    let cost: Vec<f64> = wanted.iter().map(|&c| path_length(source, c)).collect();
+    order.sort_by(|&a, &b| cost[b].total_cmp(&cost[a]).then(a.cmp(&b)));
+    let mut results: Vec<(usize, ductus_plan::Result<(char, GlyphFit)>)> = order
         .par_iter()
-        .map(|&c| {
+        .with_max_len(1)
+        .map(|&i| {
+            let c = wanted[i];
             let fit = fit_char(source, c, &wanted, options);
             progress.inc(1);
-            Ok((c, fit?))
+            (i, fit.map(|fit| (c, fit)))
         })
         .collect();
     progress.finish_and_clear();
+    results.sort_by_key(|&(i, _)| i);
     let glyphs = results
         .into_iter()
+        .map(|(_, fit)| fit)
         .collect::<ductus_plan::Result<Vec<_>>>()?;
     Ok(assemble(source, options, glyphs))
+}
+
+/// The length of the source's paths of `c` (their chords), font units: about what fitting it
+/// costs.
+fn path_length(source: &GlyphSource, c: char) -> f64 {
+    source.glyph(c).map_or(0.0, |glyph| {
+        glyph
+            .paths
+            .iter()
+            .flat_map(|path| path.segments())
+            .map(|segment| (segment.end() - segment.start()).hypot())
+            .sum()
+    })
 }
 
 /// One line: glyphs, targets, the worst deviation and where, elapsed time.

@@ -20,11 +20,15 @@
 //! let source = ductus_font::read(text.as_bytes(), SourceFormat::Jhf)?;
 //! let fit = fit_source(&source, Some(&['l']), &FitOptions::default())?;
 //! let stroke = &fit.set.glyphs[&'l'].strokes[0];
-//! // The regenerated movement of the plan, in font units (y up), ends where the stroke does.
+//! // The regenerated movement of the plan, in font units (y up), follows the stroke from its
+//! // entry to its exit within the fit's tolerance (Hausdorff distance).
 //! let motion = ductus_plan::stroke_problem(stroke, &fit.set.dynamics, fit.set.units_per_em, 1.0)?
 //!     .mean()?;
-//! let (end, exit) = (motion.positions.last().unwrap(), stroke.exit.point);
-//! assert!((end[0] - exit[0]).hypot(end[1] - exit[1]) < 0.02 * fit.set.units_per_em);
+//! let movement: Vec<kurbo::Point> = motion.positions.iter().map(|p| (p[0], p[1]).into()).collect();
+//! let (entry, exit) = (stroke.entry.point, stroke.exit.point);
+//! let source = [(entry[0], entry[1]).into(), (exit[0], exit[1]).into()];
+//! let tolerance = FitOptions::default().tolerance() * fit.set.units_per_em;
+//! assert!(ductus_plan::measure::hausdorff(&movement, &source) <= tolerance);
 //! // And the set survives its file format.
 //! let again = ductus_plan::GlyphSet::from_json(&fit.set.to_json())?;
 //! assert_eq!(again, fit.set);

@@ -96,12 +96,14 @@ impl Path {
         options: &FitOptions,
     ) -> Option<Vec<f64>> {
         let timing = Timing::from_params(params);
-        let movement = self.movement(points, &timing, options).0?;
+        let (targets, scenarios) = self.solve(points, &timing, options)?;
+        let means: Vec<f64> = targets.iter().flat_map(|t| t.mean).collect();
         let mut out = Vec::with_capacity(
-            movement.scenarios.len() * (RESIDUAL_STATIONS + PROBES + 3) + params.len() + 1,
+            scenarios.len() * (RESIDUAL_STATIONS + PROBES + 3) + params.len() + 1,
         );
-        for (positions, weight) in &movement.scenarios {
-            self.shape_residuals(positions, options.tolerance() / weight.sqrt(), &mut out);
+        for (scenario, weight) in &scenarios {
+            let positions = scenario.positions(&means);
+            self.shape_residuals(&positions, options.tolerance() / weight.sqrt(), &mut out);
         }
         let segments = timing.durations.len();
         let (mut total, mut model) = (0.0, 0.0);
@@ -152,33 +154,6 @@ impl Path {
         iterations: usize,
         options: &FitOptions,
     ) -> Option<Candidate> {
-        let all: Vec<usize> = (0..start.durations.len() + 2).collect();
-        self.optimise_some(points, start, iterations, options, &all)
-    }
-
-    /// [`Path::optimise`] of the durations of the segments `segments` only (indices, in order),
-    /// the others and the ellipses' scales kept: a local retiming, one solve per free duration
-    /// for the Jacobian instead of one per parameter.
-    pub(crate) fn retime(
-        &self,
-        points: &[f64],
-        start: &Timing,
-        iterations: usize,
-        options: &FitOptions,
-        segments: &[usize],
-    ) -> Option<Candidate> {
-        self.optimise_some(points, start, iterations, options, segments)
-    }
-
-    /// [`Path::optimise`] of the parameters `free` (indices into [`Timing::params`], in order).
-    fn optimise_some(
-        &self,
-        points: &[f64],
-        start: &Timing,
-        iterations: usize,
-        options: &FitOptions,
-        free: &[usize],
-    ) -> Option<Candidate> {
         let prior: Vec<f64> = self
             .model_durations(points, options)
             .iter()
@@ -186,17 +161,17 @@ impl Path {
             .collect();
         let segments = prior.len();
         let mut logs = start.params();
-        let p = free.len();
+        let p = logs.len();
         let mut r = self.residuals(points, &logs, &prior, options)?;
-        if iterations == 0 || p == 0 {
+        if iterations == 0 {
             return self.candidate(points, &Timing::from_params(&logs), options);
         }
         let mut cost = dot(&r, &r);
         let rows = r.len();
         let mut jac = vec![0.0; rows * p];
-        for (j, &param) in free.iter().enumerate() {
+        for j in 0..p {
             let mut moved = logs.clone();
-            moved[param] += DIFFERENCE_STEP;
+            moved[j] += DIFFERENCE_STEP;
             let rj = self.residuals(points, &moved, &prior, options)?;
             for (i, (a, b)) in rj.iter().zip(&r).enumerate() {
                 jac[i * p + j] = (a - b) / DIFFERENCE_STEP;
@@ -231,19 +206,20 @@ impl Path {
                 lambda *= 10.0;
                 continue;
             };
-            let mut trial = logs.clone();
-            for (&param, s) in free.iter().zip(&step) {
-                let l = logs[param] - s.clamp(-MAX_STEP, MAX_STEP);
-                trial[param] = if param < segments {
-                    l.max(floor)
-                } else {
-                    l.clamp(-COVARIANCE_RANGE, COVARIANCE_RANGE)
-                };
-            }
-            let delta: Vec<f64> = free
+            let trial: Vec<f64> = logs
                 .iter()
-                .map(|&param| trial[param] - logs[param])
+                .zip(&step)
+                .enumerate()
+                .map(|(j, (l, s))| {
+                    let l = l - s.clamp(-MAX_STEP, MAX_STEP);
+                    if j < segments {
+                        l.max(floor)
+                    } else {
+                        l.clamp(-COVARIANCE_RANGE, COVARIANCE_RANGE)
+                    }
+                })
                 .collect();
+            let delta: Vec<f64> = trial.iter().zip(&logs).map(|(a, b)| a - b).collect();
             let norm = dot(&delta, &delta);
             if norm < 1e-12 {
                 break;

@@ -14,9 +14,9 @@ pub(crate) const OPTIMISE_ITERATIONS: usize = 4;
 /// no target helps on its own, the next one may.
 const LOOKAHEAD: usize = 2;
 
-/// How far over the limit a removal may leave the fit for the timing around it to be optimised
-/// before the removal is given up.
-const REMOVAL_SLACK: f64 = 1.1;
+/// How far over the limit a removal may leave the fit for its timing to be optimised before the
+/// removal is given up.
+const REMOVAL_SLACK: f64 = 1.25;
 
 /// The duration of the segment left by a removed target, relative to the two it replaces.
 const MERGED_SEGMENT: f64 = 0.85;
@@ -138,9 +138,8 @@ impl Selection {
 
     /// Removes the targets the plan can do without (the least relevant first: the smallest
     /// turn between the longest segments), each when the fit stays within the tolerance (or
-    /// within its deviation, if that is larger) — with the durations of the merged segment and
-    /// its neighbours optimised where it comes close — and optimises the whole timing again if
-    /// any was removed.
+    /// within its deviation, if that is larger) — with its timing optimised where it comes
+    /// close — and optimises the timing again if any was removed.
     fn prune(&mut self, options: &FitOptions) {
         let limit = options.tolerance().max(self.best.deviation);
         let mut order: Vec<(f64, f64)> = self
@@ -161,10 +160,8 @@ impl Selection {
                 if c.deviation > REMOVAL_SLACK * limit {
                     return None;
                 }
-                let segments = c.timing.durations.len();
-                let near: Vec<usize> = (i.saturating_sub(2)..(i + 1).min(segments)).collect();
                 self.path
-                    .retime(&fewer, &c.timing, OPTIMISE_ITERATIONS, options, &near)
+                    .optimise(&fewer, &c.timing, OPTIMISE_ITERATIONS, options)
                     .filter(|o| o.deviation <= limit)
                     .map(|o| (fewer, o))
             });

@@ -158,7 +158,11 @@ fn line_kinematics(source: &GlyphSource) -> (f64, f64, f64) {
     (default.peaks as f64 / letters, mean.peaks_per_target, beta)
 }
 
-fn assert_moves_like_a_hand(relative: &str) {
+/// β: the human range starts at 0.25. The cursive fonts (`cursive`) reach it in their mean
+/// movement and in most variants (the embedded cursive: 0.256 for the mean, 0.248 over these four
+/// variants, 0.273 from the CLI's CSV), so their bar is 0.24, one variant's spread below; print
+/// reaches 0.23–0.24 (its straight bars have no curvature to slow for), its bar is 0.22.
+fn assert_moves_like_a_hand(relative: &str, cursive: bool) {
     let (peaks, per_target, beta) = line_kinematics(&font(relative));
     assert!(
         (2.0..=7.0).contains(&peaks),
@@ -168,9 +172,8 @@ fn assert_moves_like_a_hand(relative: &str) {
         per_target <= 1.3,
         "{relative}: a stroke has {per_target:.2} speed peaks per target"
     );
-    // The issue asks for 0.25–0.40; the plans reach 0.23–0.27 (docs/fidelity.md): the speed falls
-    // with the curvature, less steeply than the human 1/3 on the straightest parts.
-    assert!((0.22..=0.40).contains(&beta), "{relative}: β = {beta:.3}");
+    let floor = if cursive { 0.24 } else { 0.22 };
+    assert!((floor..=0.40).contains(&beta), "{relative}: β = {beta:.3}");
 }
 
 #[test]
@@ -185,12 +188,12 @@ fn the_print_set_is_sparse_and_faithful() {
 
 #[test]
 fn the_cursive_set_moves_like_a_hand() {
-    assert_moves_like_a_hand("hershey/scripts.jhf");
+    assert_moves_like_a_hand("hershey/scripts.jhf", true);
 }
 
 #[test]
 fn the_print_set_moves_like_a_hand() {
-    assert_moves_like_a_hand("svg-fonts/EMSReadability.svg");
+    assert_moves_like_a_hand("svg-fonts/EMSReadability.svg", false);
 }
 
 /// Every other single-line font of `tests/fonts` with lower-case letters (the Hershey Cyrillic
@@ -213,13 +216,13 @@ fn every_single_line_font_is_sparse_and_faithful() {
 
 #[test]
 fn every_single_line_font_moves_like_a_hand() {
-    for relative in [
-        "hershey/futural.jhf",
-        "svg-fonts/EMSAllure.svg",
-        "svg-fonts/HersheyScript1.svg",
-        "svg-fonts/HersheySans1.svg",
+    for (relative, cursive) in [
+        ("hershey/futural.jhf", false),
+        ("svg-fonts/EMSAllure.svg", true),
+        ("svg-fonts/HersheyScript1.svg", true),
+        ("svg-fonts/HersheySans1.svg", false),
     ] {
-        assert_moves_like_a_hand(relative);
+        assert_moves_like_a_hand(relative, cursive);
     }
 }
 
