@@ -81,7 +81,7 @@
 //! About half a millisecond a glyph of a text font at the default resolution (fill, distance,
 //! thinning and graph in shares of roughly 25, 33, 29 and 13 %). Never panics: non-finite
 //! coordinates, a raster above [`MAX_PIXELS`], unusable parameters and an exceeded
-//! [`CenterlineOptions::time_limit`] are errors; degenerate, zero-area and self-intersecting
+//! [`CenterlineOptions::work_limit`] are errors; degenerate, zero-area and self-intersecting
 //! outlines give their (possibly empty) centerlines.
 
 mod distance;
@@ -194,9 +194,13 @@ pub struct CenterlineOptions {
     /// Branches from a junction to a free end reaching less than this times the stroke width
     /// at the junction are removed ([`DEFAULT_SPUR_FACTOR`]).
     pub spur_factor: f64,
-    /// Give up with [`CenterlineError::TimeLimit`] after this long (checked between stages
-    /// and while filling and thinning); no limit by default.
-    pub time_limit: Option<Duration>,
+    /// Give up with [`CenterlineError::WorkLimit`] after this much work: one unit per pixel
+    /// row an outline segment crosses while filling, per pixel of the raster for the mask and
+    /// the distance transform, per pixel thinned, and per edge and node of every pruning round.
+    /// A count, not a time, so that whether a glyph converts is the same on every machine and
+    /// under any load. No limit by default; [`crate::GLYPH_WORK_LIMIT`] is what
+    /// [`crate::glyph_strokes`] uses.
+    pub work_limit: Option<u64>,
 }
 
 impl Default for CenterlineOptions {
@@ -204,7 +208,7 @@ impl Default for CenterlineOptions {
         CenterlineOptions {
             resolution: DEFAULT_RESOLUTION,
             spur_factor: DEFAULT_SPUR_FACTOR,
-            time_limit: None,
+            work_limit: None,
         }
     }
 }
@@ -242,13 +246,16 @@ pub enum CenterlineError {
         /// [`MAX_PIXELS`].
         limit: usize,
     },
-    /// [`CenterlineOptions::time_limit`] was exceeded.
-    #[error("time limit of {limit:?} exceeded after {elapsed:?} ({stage})")]
-    TimeLimit {
-        /// Time spent when the clock was checked.
-        elapsed: Duration,
+    /// [`CenterlineOptions::work_limit`] was exceeded.
+    #[error(
+        "the outline needs more than the work limit of {limit} units ({work} when {stage} \
+         stopped): a pathological outline, such as thousands of overlapping contours"
+    )]
+    WorkLimit {
+        /// Work counted when the stage stopped.
+        work: u64,
         /// The limit.
-        limit: Duration,
+        limit: u64,
         /// The stage that was running or had just finished.
         stage: &'static str,
     },
@@ -282,17 +289,18 @@ pub enum CenterlineError {
 /// [`CenterlineError::NonFinite`] for a NaN or infinite coordinate,
 /// [`CenterlineError::InvalidParameter`] for units per em, a resolution or a spur factor that
 /// is not a positive finite number, [`CenterlineError::TooLarge`] when the raster would exceed
-/// [`MAX_PIXELS`] and [`CenterlineError::TimeLimit`] when the time limit is exceeded. An empty
+/// [`MAX_PIXELS`] and [`CenterlineError::WorkLimit`] when the work limit is exceeded. An empty
 /// outline (a space) gives no centerlines, not an error.
 pub fn centerlines(
     outline: &[BezPath],
     units_per_em: f64,
     options: &CenterlineOptions,
 ) -> Result<Vec<Centerline>, CenterlineError> {
-    centerlines_timed(outline, units_per_em, options).0
+    run(outline, units_per_em, options, None)
 }
 
-/// Time spent in each stage of one [`centerlines`] call.
+/// Time spent in each stage of one [`centerlines`] call (the tests' profile: the library itself
+/// never reads the clock), and the work counted against [`CenterlineOptions::work_limit`].
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub(crate) struct StageTimes {
     /// Validation, flattening, filling and hole filling.
@@ -303,6 +311,8 @@ pub(crate) struct StageTimes {
     pub(crate) skeleton: Duration,
     /// Tracing, pruning, merging, pairing and output.
     pub(crate) graph: Duration,
+    /// Units of work, as the work limit counts them.
+    pub(crate) work: u64,
 }
 
 impl std::ops::AddAssign for StageTimes {
@@ -311,17 +321,19 @@ impl std::ops::AddAssign for StageTimes {
         self.distance += other.distance;
         self.skeleton += other.skeleton;
         self.graph += other.graph;
+        self.work += other.work;
     }
 }
 
-/// [`centerlines`], with the time each stage took.
+/// [`centerlines`], with the time each stage took and the work counted.
+#[cfg(test)]
 pub(crate) fn centerlines_timed(
     outline: &[BezPath],
     units_per_em: f64,
     options: &CenterlineOptions,
 ) -> (Result<Vec<Centerline>, CenterlineError>, StageTimes) {
     let mut times = StageTimes::default();
-    let result = run(outline, units_per_em, options, &mut times);
+    let result = run(outline, units_per_em, options, Some(&mut times));
     (result, times)
 }
 
@@ -329,38 +341,54 @@ fn run(
     outline: &[BezPath],
     units_per_em: f64,
     options: &CenterlineOptions,
-    times: &mut StageTimes,
+    mut times: Option<&mut StageTimes>,
 ) -> Result<Vec<Centerline>, CenterlineError> {
-    let clock = Clock::new(options.time_limit);
+    let budget = Budget::new(options.work_limit);
+    let result = stages(outline, units_per_em, options, &budget, &mut times);
+    if let Some(times) = times {
+        times.work = budget.work.get();
+    }
+    result
+}
+
+/// The stages of [`centerlines`], timed into `times` when there are any.
+fn stages(
+    outline: &[BezPath],
+    units_per_em: f64,
+    options: &CenterlineOptions,
+    budget: &Budget,
+    times: &mut Option<&mut StageTimes>,
+) -> Result<Vec<Centerline>, CenterlineError> {
     check_parameter("units per em", units_per_em)?;
     check_parameter("the resolution", options.resolution)?;
     check_parameter("the spur factor", options.spur_factor)?;
-    let mut lap = Instant::now();
-    let mut split = |slot: &mut Duration| {
-        let now = Instant::now();
-        *slot += now - lap;
-        lap = now;
+    let mut lap = times.is_some().then(Instant::now);
+    let mut split = |stage: fn(&mut StageTimes) -> &mut Duration| {
+        if let (Some(times), Some(start)) = (times.as_deref_mut(), lap) {
+            let now = Instant::now();
+            *stage(times) += now - start;
+            lap = Some(now);
+        }
     };
 
     let Some(grid) = raster::grid(outline, units_per_em, options.resolution)? else {
         return Ok(Vec::new());
     };
-    let mut mask = raster::fill(outline, &grid, &clock)?;
+    let mut mask = raster::fill(outline, &grid, budget)?;
     let min_hole = MIN_HOLE_EM * options.resolution;
     raster::fill_small_holes(&mut mask, grid.width, grid.height, min_hole * min_hole);
-    split(&mut times.fill);
-    clock.check("filling")?;
+    split(|t| &mut t.fill);
+    budget.spend(mask.len() as u64, "filling")?;
     if !mask.iter().any(|&m| m != 0) {
         return Ok(Vec::new());
     }
 
     let distances = distance::squared_distances(&mask, grid.width, grid.height);
-    split(&mut times.distance);
-    clock.check("the distance transform")?;
+    split(|t| &mut t.distance);
+    budget.spend(mask.len() as u64, "the distance transform")?;
 
-    let skeleton = thin::skeleton(&mask, &distances, grid.width, &clock)?;
-    split(&mut times.skeleton);
-    clock.check("thinning")?;
+    let skeleton = thin::skeleton(&mask, &distances, grid.width, budget)?;
+    split(|t| &mut t.skeleton);
 
     let field = Field {
         mask: &mask,
@@ -369,14 +397,12 @@ fn run(
         height: grid.height,
     };
     let mut graph = graph::Graph::trace(&skeleton, &field);
-    clock.check("tracing")?;
-    graph.simplify(&field, options.spur_factor, &clock)?;
+    graph.simplify(&field, options.spur_factor, budget)?;
     let lines = stroke::strokes(&graph, &field)
         .into_iter()
         .map(|line| line.to_font(&grid))
         .collect();
-    split(&mut times.graph);
-    clock.check("pairing")?;
+    split(|t| &mut t.graph);
     Ok(lines)
 }
 
@@ -392,34 +418,28 @@ fn check_parameter(what: &'static str, value: f64) -> Result<(), CenterlineError
     }
 }
 
-/// The time limit, checked between stages and inside the long loops.
-#[derive(Clone, Copy, Debug)]
-struct Clock {
-    start: Instant,
-    limit: Option<Duration>,
+/// The work limit: the work done so far, counted by the stages as they go.
+#[derive(Debug)]
+struct Budget {
+    limit: Option<u64>,
+    work: std::cell::Cell<u64>,
 }
 
-impl Clock {
-    fn new(limit: Option<Duration>) -> Self {
-        Clock {
-            start: Instant::now(),
+impl Budget {
+    fn new(limit: Option<u64>) -> Self {
+        Budget {
             limit,
+            work: std::cell::Cell::new(0),
         }
     }
 
-    fn check(&self, stage: &'static str) -> Result<(), CenterlineError> {
-        let Some(limit) = self.limit else {
-            return Ok(());
-        };
-        let elapsed = self.start.elapsed();
-        if elapsed > limit {
-            Err(CenterlineError::TimeLimit {
-                elapsed,
-                limit,
-                stage,
-            })
-        } else {
-            Ok(())
+    /// Counts `work` more units done by `stage`; an error once the total is over the limit.
+    fn spend(&self, work: u64, stage: &'static str) -> Result<(), CenterlineError> {
+        let work = self.work.get().saturating_add(work);
+        self.work.set(work);
+        match self.limit {
+            Some(limit) if work > limit => Err(CenterlineError::WorkLimit { work, limit, stage }),
+            _ => Ok(()),
         }
     }
 }

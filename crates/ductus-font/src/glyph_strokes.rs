@@ -6,16 +6,18 @@ use kurbo::{PathEl, Point};
 use crate::centerline::{CenterlineError, CenterlineOptions, centerlines};
 use crate::{GlyphSource, PenStroke, SourceGlyph, pen_strokes};
 
-/// Time one glyph's centerlines may take before [`glyph_strokes`] gives up on it, by default:
-/// a glyph of a real font takes about a millisecond; a hundred times more is a pathological
-/// outline (thousands of self-intersecting contours), reported rather than waited for.
-pub const GLYPH_TIME_LIMIT: std::time::Duration = std::time::Duration::from_secs(2);
+/// Work one glyph's centerlines may take before [`glyph_strokes`] gives up on it, by default
+/// ([`CenterlineOptions::work_limit`] units): 200 times the heaviest glyph of DejaVu Sans,
+/// Dancing Script and Ecolier (about 245 000 units each), while twenty thousand overlapping
+/// hairline contours reach it while filling (both tested). A count rather than a time, so that
+/// a glyph converts or fails alike on every machine and under any load.
+pub const GLYPH_WORK_LIMIT: u64 = 50_000_000;
 
 /// The options [`glyph_strokes`] uses unless told otherwise: the defaults of
-/// [`CenterlineOptions`] with [`GLYPH_TIME_LIMIT`].
+/// [`CenterlineOptions`] with [`GLYPH_WORK_LIMIT`].
 pub fn default_centerline_options() -> CenterlineOptions {
     CenterlineOptions {
-        time_limit: Some(GLYPH_TIME_LIMIT),
+        work_limit: Some(GLYPH_WORK_LIMIT),
         ..CenterlineOptions::default()
     }
 }
@@ -27,7 +29,7 @@ pub fn default_centerline_options() -> CenterlineOptions {
 /// # Errors
 ///
 /// The centerline errors of a filled glyph: a non-finite coordinate, a glyph too large to
-/// rasterise, the time limit.
+/// rasterise, the work limit.
 pub fn glyph_strokes(
     source: &GlyphSource,
     glyph: &SourceGlyph,

@@ -38,7 +38,7 @@ mod test_support;
 
 pub use centerline::{Centerline, CenterlineError, CenterlineOptions, centerlines};
 pub use error::{Error, Result};
-pub use glyph_strokes::{GLYPH_TIME_LIMIT, default_centerline_options, glyph_strokes};
+pub use glyph_strokes::{GLYPH_WORK_LIMIT, default_centerline_options, glyph_strokes};
 pub use pen::{PenStroke, StrokeKind, pen_strokes};
 pub use source::{
     GlyphSource, MAX_GLYPHS, MAX_SOURCE_BYTES, Metrics, SourceFormat, SourceGlyph, missing_chars,

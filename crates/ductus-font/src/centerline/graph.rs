@@ -4,7 +4,7 @@
 use kurbo::Point;
 
 use super::thin::{CHAIN, config, ring_offsets};
-use super::{CenterlineError, Clock, Field, JUNCTION_MERGE_FACTOR};
+use super::{Budget, CenterlineError, Field, JUNCTION_MERGE_FACTOR};
 
 /// Self-loops shorter than this (pixels) enclose no pixel: thinning leftovers, dropped.
 const MIN_LOOP_PX: f64 = 4.0;
@@ -191,12 +191,12 @@ impl Graph {
         &mut self,
         field: &Field<'_>,
         spur_factor: f64,
-        clock: &Clock,
+        budget: &Budget,
     ) -> Result<(), CenterlineError> {
         self.dissolve(field);
         // Each round removes an edge or a node, so this ends; the bound is a safeguard.
         for _ in 0..=self.edges.len() + self.nodes.len() {
-            clock.check("pruning")?;
+            budget.spend((self.edges.len() + self.nodes.len()) as u64, "pruning")?;
             let pruned = self.prune_spurs(field, spur_factor);
             self.dissolve(field);
             let merged = self.merge_junctions();

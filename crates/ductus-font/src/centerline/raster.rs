@@ -3,7 +3,7 @@
 
 use kurbo::{Affine, BezPath, PathEl, Point, Rect};
 
-use super::{CenterlineError, Clock, FLATTEN_TOLERANCE_PX, MARGIN_PX, MAX_PIXELS, MIN_COVERAGE};
+use super::{Budget, CenterlineError, FLATTEN_TOLERANCE_PX, MARGIN_PX, MAX_PIXELS, MIN_COVERAGE};
 
 /// Where the pixels are. Pixel `(i, j)` covers `[i, i + 1) × [j, j + 1)` of pixel space (y up,
 /// row 0 at the bottom); a point of pixel space is `origin + p / scale` in font units.
@@ -101,7 +101,7 @@ pub(super) fn grid(
 pub(super) fn fill(
     outline: &[BezPath],
     grid: &Grid,
-    clock: &Clock,
+    budget: &Budget,
 ) -> Result<Vec<u8>, CenterlineError> {
     let (w, h) = (grid.width, grid.height);
     let stride = w + 2;
@@ -114,15 +114,24 @@ pub(super) fn fill(
     };
     let to_pixels = grid.pixel_transform();
     for path in outline {
+        // The work of a segment is the pixel rows it crosses (the filler's cost), at least one.
+        let (mut work, mut last) = (0u64, None::<kurbo::Point>);
         kurbo::flatten(
             path.iter().map(|el| to_pixels * el),
             FLATTEN_TOLERANCE_PX,
-            |el| filler.element(el),
+            |el| {
+                if let PathEl::MoveTo(p) | PathEl::LineTo(p) = el {
+                    let rows = last.map_or(0.0, |q| (p.y - q.y).abs().min(1e12));
+                    work = work.saturating_add(1 + rows as u64);
+                    last = Some(p);
+                }
+                filler.element(el)
+            },
         );
         filler.close();
         filler.start = None;
         filler.current = None;
-        clock.check("filling")?;
+        budget.spend(work, "filling")?;
     }
     let mut mask = vec![0u8; w * h];
     for (row_area, row_mask) in filler.area.chunks(stride).zip(mask.chunks_mut(w)) {

@@ -371,9 +371,11 @@ fn dejavu_stroke_counts() {
     let start = std::time::Instant::now();
     let mut times = StageTimes::default();
     let mut failures = Vec::new();
+    let mut most = 0;
     for (c, glyph) in &font.glyphs {
         let (lines, t) = centerlines_timed(&glyph.paths, em, &CenterlineOptions::default());
         times += t;
+        most = most.max(t.work);
         match lines {
             Ok(lines) => lines.iter().for_each(check_well_formed),
             Err(e) => failures.push(format!("{c:?}: {e}")),
@@ -388,6 +390,17 @@ fn dejavu_stroke_counts() {
     );
     assert!(wrong.is_empty(), "wrong stroke counts: {wrong:?}");
     assert!(failures.is_empty(), "{failures:?}");
+    assert_work_margin(most);
+}
+
+/// The most work a glyph of a real font took leaves the default limit a margin of ten.
+fn assert_work_margin(most: u64) {
+    println!("most work of a glyph: {most} units");
+    assert!(
+        most.saturating_mul(10) <= crate::GLYPH_WORK_LIMIT,
+        "a glyph took {most} units of work, within ten times of the default limit {}",
+        crate::GLYPH_WORK_LIMIT
+    );
 }
 
 fn run_em(outline: &[BezPath], em: f64) -> Vec<Centerline> {
@@ -403,11 +416,12 @@ fn real_fonts_give_centerlines_for_every_glyph() {
         let em = font.metrics.units_per_em;
         let start = std::time::Instant::now();
         let mut times = StageTimes::default();
-        let (mut glyphs, mut strokes) = (0, 0);
+        let (mut glyphs, mut strokes, mut most) = (0, 0, 0);
         for (c, glyph) in &font.glyphs {
             let (lines, t) = centerlines_timed(&glyph.paths, em, &CenterlineOptions::default());
             let lines = lines.unwrap_or_else(|e| panic!("{name} {c:?}: {e}"));
             times += t;
+            most = most.max(t.work);
             glyphs += 1;
             strokes += lines.len();
             for line in &lines {
@@ -422,6 +436,34 @@ fn real_fonts_give_centerlines_for_every_glyph() {
             "{name}: {glyphs} glyphs, {strokes} strokes, {:.0} glyphs/s; {times:?}",
             glyphs as f64 / elapsed.as_secs_f64()
         );
+        assert_work_margin(most);
+    }
+}
+
+/// A pathological outline — twenty thousand hairline contours six ems tall, over five ems —
+/// runs into the default work limit while filling, and is reported rather than waited for.
+#[test]
+fn a_pathological_outline_meets_the_work_limit() {
+    let outline: Vec<BezPath> = (0..20_000)
+        .map(|k| {
+            let x = k as f64 * 0.25;
+            bar((x, -2500.0), (x + 40.0, 3500.0), 1.0)
+        })
+        .collect();
+    let options = CenterlineOptions {
+        work_limit: Some(crate::GLYPH_WORK_LIMIT),
+        ..CenterlineOptions::default()
+    };
+    let start = std::time::Instant::now();
+    let result = centerlines(&outline, EM, &options);
+    println!("stopped after {:?}", start.elapsed());
+    match result {
+        Err(CenterlineError::WorkLimit { work, limit, stage }) => {
+            assert_eq!(limit, crate::GLYPH_WORK_LIMIT);
+            assert!(work > limit, "{work}");
+            assert_eq!(stage, "filling");
+        }
+        other => panic!("{:?}", other.map(|l| l.len())),
     }
 }
 
@@ -569,25 +611,25 @@ fn bad_input_gives_clear_errors() {
 }
 
 #[test]
-fn a_tiny_time_limit_is_exceeded() {
-    let options = CenterlineOptions {
-        time_limit: Some(Duration::from_nanos(1)),
+fn a_tiny_work_limit_is_exceeded() {
+    let outline = [bar((100.0, 150.0), (700.0, 150.0), 100.0)];
+    let (lines, times) = centerlines_timed(&outline, EM, &CenterlineOptions::default());
+    assert_eq!(lines.unwrap().len(), 1);
+    // The same count on every run: a limit one unit short of it stops the glyph, one at it not.
+    let work = times.work;
+    assert!(work > 10_000, "{work}");
+    let limited = |limit| CenterlineOptions {
+        work_limit: Some(limit),
         ..CenterlineOptions::default()
     };
-    let outline = [bar((100.0, 150.0), (700.0, 150.0), 100.0)];
-    match centerlines(&outline, EM, &options) {
-        Err(CenterlineError::TimeLimit { elapsed, limit, .. }) => {
-            assert_eq!(limit, Duration::from_nanos(1));
-            assert!(elapsed > limit);
+    match centerlines(&outline, EM, &limited(work - 1)) {
+        Err(CenterlineError::WorkLimit { work: w, limit, .. }) => {
+            assert_eq!(limit, work - 1);
+            assert!(w > limit);
         }
         other => panic!("{other:?}"),
     }
-    // A generous limit is not.
-    let options = CenterlineOptions {
-        time_limit: Some(Duration::from_secs(60)),
-        ..CenterlineOptions::default()
-    };
-    assert_eq!(centerlines(&outline, EM, &options).unwrap().len(), 1);
+    assert_eq!(centerlines(&outline, EM, &limited(work)).unwrap().len(), 1);
 }
 
 /// Dots (round, square, slanted, tiny) come out as one short stroke or a one-point path, never

@@ -19,7 +19,7 @@
 use std::collections::VecDeque;
 
 use super::distance::Distances;
-use super::{CenterlineError, Clock, MEDIAL_ANGLE_DEG};
+use super::{Budget, CenterlineError, MEDIAL_ANGLE_DEG};
 
 /// Nearest outside pixels closer together than this (pixels) never make a pixel medial.
 const MIN_SPREAD_PX: f64 = 2.0;
@@ -163,11 +163,11 @@ pub(super) fn skeleton(
     mask: &[u8],
     distances: &Distances,
     w: usize,
-    clock: &Clock,
+    budget: &Budget,
 ) -> Result<Vec<u8>, CenterlineError> {
     let d2 = &distances.d2;
-    /// Pixels visited between two looks at the clock.
-    const CLOCK_EVERY: usize = 4096;
+    /// Pixels visited between two counts of the work.
+    const COUNT_EVERY: usize = 4096;
     let key = |p: usize| (u64::from(d2[p]) << 32) | p as u64;
     // Inside pixels by distance, then in raster order: a counting sort on the distance.
     let max = (0..mask.len())
@@ -192,8 +192,8 @@ pub(super) fn skeleton(
     let mut img = mask.to_vec();
     let mut queue = VecDeque::new();
     for (n, &cursor) in order.iter().enumerate() {
-        if n % CLOCK_EVERY == 0 {
-            clock.check("thinning")?;
+        if n % COUNT_EVERY == 0 {
+            budget.spend(COUNT_EVERY.min(order.len() - n) as u64, "thinning")?;
         }
         let cursor = cursor as usize;
         let k = key(cursor);

@@ -235,17 +235,17 @@ fn filled_fonts_follow_their_centerlines() {
 /// A filled glyph whose centerlines take longer than the per-glyph time limit is an error that
 /// names the glyph (here with a limit no glyph can meet).
 #[test]
-fn the_centerline_time_limit_names_the_glyph() {
+fn the_centerline_work_limit_names_the_glyph() {
     let source = font("outline/DejaVuSans.ttf");
     let mut options = FitOptions::default();
-    options.centerline.time_limit = Some(std::time::Duration::from_nanos(1));
+    options.centerline.work_limit = Some(1);
     let e = crate::fit_char(&source, 'g', &[], &options).unwrap_err();
     assert!(
         matches!(
             e,
             crate::Error::Centerline {
                 glyph: 'g',
-                source: ductus_font::CenterlineError::TimeLimit { .. }
+                source: ductus_font::CenterlineError::WorkLimit { .. }
             }
         ),
         "{e}"
