@@ -149,7 +149,7 @@ pub(crate) fn contact_sheet(source: &GlyphSource, fit: &SetFit) -> String {
             );
             for t in &targets {
                 let (cx, cy) = at(t.mean[0], t.mean[1]);
-                let (theta, a, b) = axes(t.covariance_matrix());
+                let (theta, a, b) = ductus_mpc::covariance_ellipse(t.covariance_matrix());
                 let _ = writeln!(
                     svg,
                     r#"<ellipse cx="{x}" cy="{y}" rx="{}" ry="{}" transform="rotate({} {x} {y})"/>"#,
@@ -246,20 +246,6 @@ fn path_data(path: &BezPath, at: &impl Fn(f64, f64) -> (f64, f64)) -> String {
         }
     }
     d.trim_start().to_owned()
-}
-
-/// The 1-σ ellipse of a covariance: angle of the major axis (radians, y up) and the two standard
-/// deviations.
-fn axes(c: [[f64; 2]; 2]) -> (f64, f64, f64) {
-    let (a, b, d) = (c[0][0], 0.5 * (c[0][1] + c[1][0]), c[1][1]);
-    let mean = 0.5 * (a + d);
-    let radius = (0.25 * (a - d) * (a - d) + b * b).sqrt();
-    let theta = 0.5 * (2.0 * b).atan2(a - d);
-    (
-        theta,
-        (mean + radius).max(0.0).sqrt(),
-        (mean - radius).max(0.0).sqrt(),
-    )
 }
 
 /// A number with [`DECIMALS`] decimals, never `-0.000`.
@@ -447,7 +433,7 @@ mod tests {
             a: 3.0,
             b: 1.0,
         };
-        let (theta, a, b) = axes(e.covariance());
+        let (theta, a, b) = ductus_mpc::covariance_ellipse(e.covariance());
         assert!((theta - 0.5).abs() < 1e-12 && (a - 3.0).abs() < 1e-12 && (b - 1.0).abs() < 1e-12);
         assert_eq!(num(-0.0001), "0.000");
         assert_eq!(num(-1.5), "-1.500");

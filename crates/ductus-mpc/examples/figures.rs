@@ -62,17 +62,16 @@ impl Panel {
     fn ellipse(&self, svg: &mut String, target: &GaussianTarget) {
         // One-σ ellipse from the covariance's eigen-decomposition.
         let c = target.covariance();
-        let (a, b, d) = (c.get(0, 0), c.get(0, 1), c.get(1, 1));
-        let mean = (a + d) / 2.0;
-        let diff = ((a - d) / 2.0).hypot(b);
-        let (l1, l2) = (mean + diff, (mean - diff).max(0.0));
-        let angle = 0.5 * (2.0 * b).atan2(a - d);
+        let (angle, major, minor) = ductus_mpc::covariance_ellipse([
+            [c.get(0, 0), c.get(0, 1)],
+            [c.get(1, 0), c.get(1, 1)],
+        ]);
         let (cx, cy) = self.point(target.mean());
         let _ = writeln!(
             svg,
             r##"<ellipse cx="{cx:.2}" cy="{cy:.2}" rx="{:.2}" ry="{:.2}" transform="rotate({:.2} {cx:.2} {cy:.2})" fill="#d9534f" fill-opacity="0.18" stroke="#d9534f" stroke-width="0.8"/>"##,
-            self.scale * l1.sqrt(),
-            self.scale * l2.sqrt(),
+            self.scale * major,
+            self.scale * minor,
             -angle.to_degrees()
         );
     }

@@ -73,7 +73,7 @@ pub use crate::problem::{MAX_STEPS, Problem, ProblemBuilder, StageCost, Tracking
 pub use crate::rng::{DuctusRng, seeded_rng};
 pub use crate::sampling::{EigenSampler, ExactSampler, MAX_LANCZOS_ITERATIONS};
 pub use crate::system::{Discretization, LinearSystem, MAX_DIMENSION, MAX_ORDER};
-pub use crate::target::{GaussianTarget, Sensor, ellipse_covariance};
+pub use crate::target::{GaussianTarget, Sensor, covariance_ellipse, ellipse_covariance};
 pub use crate::trajectory::{Solution, Trajectory};
 
 #[cfg(test)]

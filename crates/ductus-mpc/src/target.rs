@@ -77,6 +77,26 @@ pub fn ellipse_covariance(theta: f64, a: f64, b: f64) -> Result<Matrix> {
     ])
 }
 
+/// The one-σ ellipse of a 2 × 2 covariance, the inverse of [`ellipse_covariance`]: the angle
+/// of the major axis (radians, from +x towards +y, within (−π/2, π/2]) and the standard
+/// deviations along the major and minor axes — the square roots of the eigenvalues, a negative
+/// one (rounding of a singular matrix) taken as 0. The off-diagonal is the mean of the two
+/// entries. The writer's target perturbations and the plan previews use it (ductus-render,
+/// which does not depend on this crate, has its own `figure::ellipse_axes` with the same
+/// arithmetic).
+pub fn covariance_ellipse(covariance: [[f64; 2]; 2]) -> (f64, f64, f64) {
+    let [[xx, xy1], [xy2, yy]] = covariance;
+    let xy = 0.5 * (xy1 + xy2);
+    let theta = 0.5 * (2.0 * xy).atan2(xx - yy);
+    let mid = 0.5 * (xx + yy);
+    let half = (0.25 * (xx - yy) * (xx - yy) + xy * xy).sqrt();
+    (
+        theta,
+        (mid + half).max(0.0).sqrt(),
+        (mid - half).max(0.0).sqrt(),
+    )
+}
+
 pub(crate) fn check_positive(value: f64, name: &'static str) -> Result<()> {
     if value.is_finite() && value > 0.0 {
         Ok(())
@@ -185,6 +205,29 @@ impl Sensor {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn covariance_ellipse_inverts_ellipse_covariance() {
+        for k in 0..200 {
+            let theta = -1.5 + 3.0 * k as f64 / 200.0;
+            let (a, b) = (0.5 + (k % 7) as f64, 0.25 + (k % 5) as f64 * 0.1);
+            let (a, b) = (a.max(b), a.min(b));
+            let m = ellipse_covariance(theta, a, b).unwrap();
+            let c = [[m.get(0, 0), m.get(0, 1)], [m.get(1, 0), m.get(1, 1)]];
+            let (t, major, minor) = covariance_ellipse(c);
+            assert!((major - a / 2.0).abs() < 1e-9 && (minor - b / 2.0).abs() < 1e-9);
+            if a - b > 1e-6 {
+                // The same axis (θ and θ ± π are one), within (−π/2, π/2].
+                let d = (t - theta).rem_euclid(std::f64::consts::PI);
+                assert!(d.min(std::f64::consts::PI - d) < 1e-9, "{theta} → {t}");
+                assert!(t > -std::f64::consts::FRAC_PI_2 - 1e-12);
+                assert!(t <= std::f64::consts::FRAC_PI_2 + 1e-12);
+            }
+        }
+        // A singular covariance: the minor deviation is 0, not NaN.
+        let (_, major, minor) = covariance_ellipse([[1.0, 1.0], [1.0, 1.0]]);
+        assert!((major - 2f64.sqrt()).abs() < 1e-12 && minor == 0.0);
+    }
 
     #[test]
     fn ellipse_axes_are_the_eigenvectors() {

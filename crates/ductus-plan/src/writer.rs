@@ -563,18 +563,9 @@ fn principal_axes(target: &Target) -> [f64; 4] {
         let (s, c) = e.theta.sin_cos();
         return [c, s, e.a, e.b];
     }
-    let m = target.covariance_matrix();
-    let (xx, xy, yy) = (m[0][0], 0.5 * (m[0][1] + m[1][0]), m[1][1]);
-    let theta = 0.5 * (2.0 * xy).atan2(xx - yy);
-    let mid = 0.5 * (xx + yy);
-    let half = (0.25 * (xx - yy) * (xx - yy) + xy * xy).sqrt();
+    let (theta, a, b) = ductus_mpc::covariance_ellipse(target.covariance_matrix());
     let (s, c) = theta.sin_cos();
-    [
-        c,
-        s,
-        (mid + half).max(0.0).sqrt(),
-        (mid - half).max(0.0).sqrt(),
-    ]
+    [c, s, a, b]
 }
 
 /// The velocities and accelerations of `trajectory`, each mapped by `linear`: the state's own
