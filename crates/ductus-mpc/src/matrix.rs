@@ -362,12 +362,11 @@ impl Matrix {
     /// Rows (and, the matrix being symmetric, columns) of zeros are left out: their row of the
     /// factor is zero but for `√shift` on the diagonal, so they subtract exact zeros from every
     /// other entry and the answer is the same as with them. A tracking weight is mostly such
-    /// rows (only the position block of an 8×8 state weight is non-zero).
+    /// rows (only the position block of an 8×8 state weight is non-zero). That needs a positive
+    /// shift (a zero row with no shift has no factor), which `check_psd` always gives.
     fn shifted_cholesky_exists(&self, shift: f64, buffer: &mut Vec<f64>) -> bool {
+        debug_assert!(shift > 0.0, "shift {shift}");
         let (n, m) = (self.rows, &self.data);
-        if shift.is_nan() || shift <= 0.0 {
-            return self.shifted_cholesky_on(shift, &(0..n).collect::<Vec<_>>(), buffer);
-        }
         let rows: Vec<usize> = (0..n)
             .filter(|&i| m[i * n..(i + 1) * n].iter().any(|&v| v != 0.0))
             .collect();

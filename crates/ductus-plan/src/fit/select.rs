@@ -82,12 +82,8 @@ impl Selection {
                 // The best plan's own timing may be what is wrong.
                 if !optimised {
                     optimised = true;
-                    if let Some(c) = path.optimise(
-                        &self.points,
-                        &self.best.timing,
-                        OPTIMISE_ITERATIONS,
-                        options,
-                    ) && c.deviation < self.best.deviation
+                    if let Some(c) = self.retimed(options)
+                        && c.deviation < self.best.deviation
                     {
                         self.best = c;
                         current = (self.points.clone(), self.best.clone());
@@ -103,16 +99,21 @@ impl Selection {
         }
     }
 
-    /// Optimises the timing of the best plan, keeping it if it does not move further from the
-    /// path than the tolerance allows.
-    fn optimise(&mut self, options: &FitOptions) -> bool {
-        let limit = options.tolerance().max(self.best.deviation);
-        match self.path.optimise(
+    /// The best plan with its timing optimised ([`OPTIMISE_ITERATIONS`]), measured.
+    fn retimed(&self, options: &FitOptions) -> Option<Candidate> {
+        self.path.optimise(
             &self.points,
             &self.best.timing,
             OPTIMISE_ITERATIONS,
             options,
-        ) {
+        )
+    }
+
+    /// Optimises the timing of the best plan, keeping it if it does not move further from the
+    /// path than the tolerance allows.
+    fn optimise(&mut self, options: &FitOptions) -> bool {
+        let limit = options.tolerance().max(self.best.deviation);
+        match self.retimed(options) {
             Some(c) if c.deviation <= limit => {
                 self.best = c;
                 true
@@ -207,12 +208,8 @@ pub(crate) fn keep_within(selections: &mut [Selection], budget: usize, options: 
         let selection = &mut selections[s];
         selection.points = fewer;
         selection.best = c;
-        if let Some(c) = selection.path.optimise(
-            &selection.points,
-            &selection.best.timing,
-            OPTIMISE_ITERATIONS,
-            options,
-        ) && c.deviation < selection.best.deviation
+        if let Some(c) = selection.retimed(options)
+            && c.deviation < selection.best.deviation
         {
             selection.best = c;
         }

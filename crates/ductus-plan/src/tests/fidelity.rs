@@ -2,19 +2,9 @@
 //! fitted movement, the fidelity knob trading targets for closeness. The sparsity, the fidelity
 //! of the median glyph and the kinematics are in `motion.rs`.
 
-use ductus_font::{GlyphSource, SourceFormat};
-
 use crate::{FitOptions, fit_source};
 
-fn font(relative: &str) -> GlyphSource {
-    let path = format!(
-        "{}/../../tests/fonts/{relative}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let ext = relative.rsplit('.').next();
-    ductus_font::read(&data, SourceFormat::detect(ext, &data).unwrap()).unwrap()
-}
+use super::font;
 
 /// Every glyph of a font within this of its source (Hausdorff, em): the median glyph is within
 /// 2.5 % (`motion.rs`); the worst are symbols of many strokes that share the budget of twelve

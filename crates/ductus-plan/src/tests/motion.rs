@@ -14,7 +14,7 @@
 //! The tempo (letters per second with the pen lifts) is measured end to end, on the timed ink of
 //! `ductus write` (`tests/end_to_end/motion.rs`).
 
-use ductus_font::{GlyphSource, SourceFormat};
+use ductus_font::GlyphSource;
 use kurbo::Point;
 
 use crate::measure::{Kinematics, mean_distance, speed_peaks, speeds};
@@ -23,18 +23,10 @@ use crate::{
     stroke_problem, word_plan,
 };
 
+use super::font;
+
 /// The pangram every measure of a written line uses.
 const PANGRAM: &str = "The quick brown fox jumps over the lazy dog";
-
-pub(super) fn font(relative: &str) -> GlyphSource {
-    let path = format!(
-        "{}/../../tests/fonts/{relative}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let ext = relative.rsplit('.').next();
-    ductus_font::read(&data, SourceFormat::detect(ext, &data).unwrap()).unwrap()
-}
 
 /// The median and the 90th percentile (nearest rank) of `values`.
 fn median_p90(values: &mut [f64]) -> (f64, f64) {
