@@ -4,6 +4,7 @@ mod animation;
 mod bench;
 mod figure;
 mod glyphs;
+mod library;
 mod motion;
 mod ocr;
 mod outputs;

@@ -6,8 +6,8 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use ductus_mpc::reference::reference_problem;
-use ductus_mpc::{Batch, EigenSampler, ExactSampler, Riccati, TrajectoryDistribution, seeded_rng};
+use ductus::mpc::reference::reference_problem;
+use ductus::mpc::{Batch, EigenSampler, ExactSampler, Riccati, TrajectoryDistribution, seeded_rng};
 
 /// Step counts of `--sweep`.
 const SWEEP_STEPS: [usize; 7] = [50, 100, 200, 400, 800, 1600, 3200];

@@ -8,11 +8,11 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use ductus_plan::{
+use ductus::plan::{
     Extent, FigureOptions, Join, Layout, LayoutOptions, Size, StrokeFigure, WordFigure, word_figure,
 };
-use ductus_render::ink::{Clock, PenLift};
-use ductus_render::{Figure, FigureStroke, Gaussian, Trace, figure_svg};
+use ductus::render::ink::{Clock, PenLift};
+use ductus::render::{Figure, FigureStroke, Gaussian, Trace, figure_svg};
 use rayon::prelude::*;
 
 use crate::files::{Staged, write_stdout};
@@ -81,19 +81,19 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
     if let Some(c) = args.text.chars().find(|c| c.is_control() && *c != '\n') {
         bail!("--text has the control character U+{:04X}", u32::from(c));
     }
-    let render_options = ductus_render::FigureOptions {
+    let render_options = ductus::render::FigureOptions {
         sigmas: args.sigmas,
         profiles: !args.no_profiles,
-        ..ductus_render::FigureOptions::default()
+        ..ductus::render::FigureOptions::default()
     };
     render_options.validate().context("--sigmas")?;
     let mut used: Vec<char> = args.text.chars().filter(|c| !c.is_whitespace()).collect();
     used.sort_unstable();
     used.dedup();
-    let (shown, set) = crate::write::load_glyphs(&args.glyphs, &used)?;
+    let (shown, set) = crate::glyphs(&args.glyphs, &used)?;
     let missing = set.missing(&used.iter().collect::<String>());
     if !missing.is_empty() {
-        return Err(ductus_plan::Error::MissingGlyphs { chars: missing })
+        return Err(ductus::plan::Error::MissingGlyphs { chars: missing })
             .context(format!("{shown}: --text"));
     }
     let layout = Layout::new(
@@ -118,11 +118,11 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
     options.validate().context("ductus figure")?;
     let extent = Extent::of(&layout, &args.text);
     let slots: Vec<_> =
-        ductus_plan::place(&layout, &args.text, 0.0, 0.0, extent.block(&layout), None).collect();
+        ductus::plan::place(&layout, &args.text, 0.0, 0.0, extent.block(&layout), None).collect();
     let words: Vec<WordFigure> = slots
         .par_iter()
         .map(|slot| word_figure(&set, &slot.chars, slot.index, &options))
-        .collect::<ductus_plan::Result<_>>()
+        .collect::<ductus::plan::Result<_>>()
         .context(shown.clone())?;
     let scale = layout.scale();
     let mut clock = Clock::new(PenLift::default());
@@ -179,7 +179,7 @@ fn plural(n: usize) -> &'static str {
 /// A stroke of font units (y up) on the page: positions through `page`, lengths times `scale`
 /// mm per font unit, covariances mirrored (y down).
 fn on_page(stroke: &StrokeFigure, scale: f64, page: impl Fn([f64; 2]) -> [f64; 2]) -> FigureStroke {
-    let trace = |p: &ductus_plan::Profile| Trace {
+    let trace = |p: &ductus::plan::Profile| Trace {
         points: p.positions.iter().map(|&q| page(q)).collect(),
         speeds: p.speeds.iter().map(|v| v * scale).collect(),
         commands: p.commands.iter().map(|v| v * scale).collect(),

@@ -159,6 +159,11 @@ impl Staged {
     }
 
     /// Flushes `writer` to disk and moves the file into place.
+    /// The file this will become.
+    pub(crate) fn path(&self) -> &Path {
+        &self.path
+    }
+
     pub(crate) fn commit(mut self, writer: io::BufWriter<File>) -> Result<()> {
         let shown = self.path.display().to_string();
         let file = writer

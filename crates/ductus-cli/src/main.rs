@@ -1,10 +1,10 @@
 //! The `ductus` command line.
 
+mod args;
 mod bench;
 mod defaults;
 mod figure;
 mod files;
-mod output;
 mod plan;
 mod preview;
 mod trajectory;
@@ -85,6 +85,13 @@ enum Command {
     ///   ductus figure my-plan.json --text hello -k 20 --seed 3 -o hello.svg
     #[command(verbatim_doc_comment)]
     Figure(figure::FigureArgs),
+}
+
+/// A glyph set by `--glyphs` (an embedded name, a plan file or a font fitted for `chars`), with
+/// the name to show for it.
+fn glyphs(spec: &str, chars: &[char]) -> anyhow::Result<(String, ductus::GlyphSet)> {
+    let loaded = ductus::glyphs::load(spec, Some(chars))?;
+    Ok((loaded.shown, loaded.set))
 }
 
 fn main() -> ExitCode {

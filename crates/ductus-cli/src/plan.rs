@@ -5,12 +5,11 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use ductus_font::{GlyphSource, MAX_SOURCE_BYTES, SourceFormat, ttf};
-use ductus_plan::fit::DEFAULT_FIDELITY;
-use ductus_plan::{FitOptions, GlyphFit, SetFit, assemble, fit_char, wanted_chars};
+use ductus::FitOptions;
+use ductus::font::GlyphSource;
+use ductus::plan::fit::DEFAULT_FIDELITY;
+use ductus::plan::{SetFit, fit_source_with_progress};
 use indicatif::{ProgressBar, ProgressStyle};
-use kurbo::ParamCurve;
-use rayon::prelude::*;
 
 use crate::files::{read_limited, write_atomic_all, write_stdout};
 use crate::preview;
@@ -44,7 +43,7 @@ pub(crate) struct PlanArgs {
     /// Most targets a glyph may have, over all its strokes (0: no limit). Where the fidelity
     /// needs more, the targets whose removal costs least go: raise it for fonts of many strokes
     /// per letter (serifed "complex" Hershey fonts).
-    #[arg(long, value_name = "N", default_value_t = ductus_plan::fit::DEFAULT_BUDGET)]
+    #[arg(long, value_name = "N", default_value_t = ductus::plan::fit::DEFAULT_BUDGET)]
     budget: usize,
     /// Name of the glyph set (default: the name the source gives).
     #[arg(long, value_name = "N")]
@@ -93,7 +92,7 @@ fn parse_variation(s: &str) -> Result<(String, f32), String> {
 pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     let start = Instant::now();
     let shown = args.source.display().to_string();
-    let source = load_source(&args.source, args.face, &args.variations).context(shown.clone())?;
+    let source = ductus::glyphs::read_source(&args.source, args.face, &args.variations)?;
     let chars: Option<Vec<char>> = args.chars.as_ref().map(|t| t.chars().collect());
     if chars.as_ref().is_some_and(Vec::is_empty) {
         bail!("--chars is empty: give the characters to plan, or leave it out for all");
@@ -116,7 +115,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
         }
         None => None,
     };
-    let mut fit = fit_parallel(&source, chars.as_deref(), &options).context(shown.clone())?;
+    let mut fit = fit_with_progress(&source, chars.as_deref(), &options).context(shown.clone())?;
 
     let set = &mut fit.set;
     set.source = args
@@ -177,91 +176,33 @@ fn same_file(a: &Path, b: &Path) -> bool {
     }
 }
 
-/// Reads a glyph source, checking its size before reading it.
-pub(crate) fn load_source(
-    path: &Path,
-    face: u32,
-    variations: &[(String, f32)],
-) -> Result<GlyphSource> {
-    let data = read_limited(path, MAX_SOURCE_BYTES, "a source file")?;
-    let ext = path.extension().and_then(|e| e.to_str());
-    let format = SourceFormat::detect(ext, &data)?;
-    if format != SourceFormat::OpenType && (face != 0 || !variations.is_empty()) {
-        bail!("--face and --variation apply to OpenType fonts only, and this is {format:?}");
-    }
-    let source = match format {
-        SourceFormat::OpenType => ttf::read(
-            &data,
-            &ttf::Options {
-                index: face,
-                variations: variations.to_vec(),
-            },
-        )?,
-        other => ductus_font::read(&data, other)?,
-    };
-    Ok(source)
-}
-
 /// Fewest glyphs for which `ductus plan` shows a progress bar (a few hundred fit in a second).
 const PROGRESS_MIN_GLYPHS: usize = 300;
 
-/// The fit of [`ductus_plan::fit_source`], with the glyphs fitted in parallel: the same
-/// per-character fits, assembled in the same order, so the output does not depend on the number
-/// of threads (the first error in character order wins).
-pub(crate) fn fit_parallel(
+/// [`ductus::plan::fit_source`] with a progress bar on a terminal, for runs long enough to want
+/// one (indicatif hides it when standard error is not a terminal).
+fn fit_with_progress(
     source: &GlyphSource,
     chars: Option<&[char]>,
     options: &FitOptions,
 ) -> Result<SetFit> {
-    options.validate()?;
-    let wanted = wanted_chars(source, chars)?;
-    // On a terminal only (indicatif hides the bar when standard error is not one), and only
-    // for runs long enough to want one.
-    let progress = if wanted.len() >= PROGRESS_MIN_GLYPHS {
-        ProgressBar::new(wanted.len() as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    progress.set_style(
+    let bar = ProgressBar::hidden();
+    bar.set_style(
         ProgressStyle::with_template("fitting {bar:40} {pos}/{len} glyphs, {eta} left")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    // The longest glyphs first, one at a time to whichever thread is free: a long glyph started
-    // last would keep one core busy while the others idle. The fits go back into the order of
-    // `wanted` before assembly, so the output does not depend on it.
-    let mut order: Vec<usize> = (0..wanted.len()).collect();
-    let cost: Vec<f64> = wanted.iter().map(|&c| path_length(source, c)).collect();
-    order.sort_by(|&a, &b| cost[b].total_cmp(&cost[a]).then(a.cmp(&b)));
-    let mut results: Vec<(usize, ductus_plan::Result<(char, GlyphFit)>)> = order
-        .par_iter()
-        .with_max_len(1)
-        .map(|&i| {
-            let c = wanted[i];
-            let fit = fit_char(source, c, &wanted, options);
-            progress.inc(1);
-            (i, fit.map(|fit| (c, fit)))
-        })
-        .collect();
-    progress.finish_and_clear();
-    results.sort_by_key(|&(i, _)| i);
-    let glyphs = results
-        .into_iter()
-        .map(|(_, fit)| fit)
-        .collect::<ductus_plan::Result<Vec<_>>>()?;
-    Ok(assemble(source, options, glyphs))
-}
-
-/// The length of the source's paths of `c` (their chords), font units: about what fitting it
-/// costs.
-fn path_length(source: &GlyphSource, c: char) -> f64 {
-    source.glyph(c).map_or(0.0, |glyph| {
-        glyph
-            .paths
-            .iter()
-            .flat_map(|path| path.segments())
-            .map(|segment| (segment.end() - segment.start()).hypot())
-            .sum()
-    })
+    let progress = |done: usize, total: usize| {
+        if total >= PROGRESS_MIN_GLYPHS {
+            if bar.is_hidden() && done == 1 {
+                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
+            }
+            bar.set_length(total as u64);
+            bar.set_position(done as u64);
+        }
+    };
+    let fit = fit_source_with_progress(source, chars, options, &progress);
+    bar.finish_and_clear();
+    Ok(fit?)
 }
 
 /// One line: glyphs, targets, the worst deviation and where, elapsed time.

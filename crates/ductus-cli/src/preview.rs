@@ -7,8 +7,8 @@
 
 use std::fmt::Write;
 
-use ductus_font::GlyphSource;
-use ductus_plan::{SetFit, StrokeKind, Target};
+use ductus::font::GlyphSource;
+use ductus::plan::{SetFit, StrokeKind, Target};
 use kurbo::{BezPath, PathEl, Point, Rect, Shape};
 
 use crate::plan::label;
@@ -149,7 +149,7 @@ pub(crate) fn contact_sheet(source: &GlyphSource, fit: &SetFit) -> String {
             );
             for t in &targets {
                 let (cx, cy) = at(t.mean[0], t.mean[1]);
-                let (theta, a, b) = ductus_mpc::covariance_ellipse(t.covariance_matrix());
+                let (theta, a, b) = ductus::mpc::covariance_ellipse(t.covariance_matrix());
                 let _ = writeln!(
                     svg,
                     r#"<ellipse cx="{x}" cy="{y}" rx="{}" ry="{}" transform="rotate({} {x} {y})"/>"#,
@@ -277,8 +277,8 @@ fn escape(text: &str) -> String {
 mod tests {
     use std::collections::BTreeMap;
 
-    use ductus_font::{Metrics, PenStroke, SourceFormat, SourceGlyph};
-    use ductus_plan::{FitOptions, fit_glyph, fit_source};
+    use ductus::font::{Metrics, PenStroke, SourceFormat, SourceGlyph};
+    use ductus::plan::{FitOptions, fit_glyph, fit_source};
     use kurbo::{BezPath, Vec2};
 
     use super::*;
@@ -428,12 +428,12 @@ mod tests {
 
     #[test]
     fn axes_of_a_rotated_ellipse() {
-        let e = ductus_plan::Ellipse {
+        let e = ductus::plan::Ellipse {
             theta: 0.5,
             a: 3.0,
             b: 1.0,
         };
-        let (theta, a, b) = ductus_mpc::covariance_ellipse(e.covariance());
+        let (theta, a, b) = ductus::mpc::covariance_ellipse(e.covariance());
         assert!((theta - 0.5).abs() < 1e-12 && (a - 3.0).abs() < 1e-12 && (b - 1.0).abs() < 1e-12);
         assert_eq!(num(-0.0001), "0.000");
         assert_eq!(num(-1.5), "-1.500");

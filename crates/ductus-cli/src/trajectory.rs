@@ -5,15 +5,13 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use ductus_plan::{GlyphSet, Motion, StrokeKind, stroke_problem};
+use ductus::plan::{GlyphSet, Motion, StrokeKind, stroke_problem};
 use rayon::prelude::*;
 
-use crate::files::{read_limited, read_to_limit, write_output};
-use crate::plan::label;
+use ductus::glyphs::MAX_PLAN_BYTES;
 
-/// Largest glyph-set file read: the largest valid sets (65 536 glyphs of many strokes) are tens
-/// of megabytes; anything far bigger is a mistake.
-pub(crate) const MAX_PLAN_BYTES: usize = 256 << 20;
+use crate::files::{read_to_limit, write_output};
+use crate::plan::label;
 
 /// Most characters in `--text`: one run writes at most this many glyphs (a long novel chapter).
 pub(crate) const MAX_TEXT_CHARS: usize = 100_000;
@@ -89,12 +87,15 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
     }
     let (shown, set) = match &args.plan {
         Some(path) => load_plan(path)?,
-        None => crate::defaults::load(&args.glyphs)?,
+        None => {
+            let loaded = ductus::glyphs::embedded(&args.glyphs)?;
+            (loaded.shown, loaded.set)
+        }
     };
     let wanted: String = text.iter().filter(|c| !c.is_whitespace()).collect();
     let missing = set.missing(&wanted);
     if !missing.is_empty() {
-        return Err(ductus_plan::Error::MissingGlyphs { chars: missing })
+        return Err(ductus::plan::Error::MissingGlyphs { chars: missing })
             .context(format!("{shown}: --text"));
     }
     let glyphs = solve(&set, &text, args.speed).context(shown)?;
@@ -108,18 +109,14 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
 /// Reads and validates a glyph set from a file, or from standard input for `-`; returns the name
 /// to show in messages with the set.
 pub(crate) fn load_plan(path: &Path) -> Result<(String, GlyphSet)> {
-    let (shown, bytes) = if path.as_os_str() == "-" {
-        let bytes = read_to_limit(std::io::stdin().lock(), MAX_PLAN_BYTES, "a glyph set")
-            .context("standard input")?;
-        ("standard input".to_owned(), bytes)
-    } else {
-        let shown = path.display().to_string();
-        let bytes = read_limited(path, MAX_PLAN_BYTES, "a glyph set").context(shown.clone())?;
-        (shown, bytes)
-    };
-    let text = std::str::from_utf8(&bytes).with_context(|| format!("{shown}: not UTF-8 text"))?;
-    let set = GlyphSet::from_json(text).context(shown.clone())?;
-    Ok((shown, set))
+    if path.as_os_str() != "-" {
+        let loaded = ductus::glyphs::read_plan(path)?;
+        return Ok((loaded.shown, loaded.set));
+    }
+    let bytes = read_to_limit(std::io::stdin().lock(), MAX_PLAN_BYTES, "a glyph set")
+        .context("standard input")?;
+    let set = ductus::glyphs::plan_from_bytes(&bytes).context("standard input")?;
+    Ok(("standard input".to_owned(), set))
 }
 
 /// The mean movement of every stroke of every character, in text order (strokes solved in

@@ -7,9 +7,9 @@
 //! parallel across variants and words and sharing every word's backward passes; those of a long
 //! one one after the other, each streamed to its file.
 
+use std::cell::RefCell;
 use std::collections::BTreeSet;
-use std::fs::File;
-use std::io::{self, BufWriter, IsTerminal};
+use std::io::{self, IsTerminal};
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -17,41 +17,22 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use ductus_plan::layout::{find_control_character, paragraphs};
-use ductus_plan::{
-    Align, Extent, FitOptions, GlyphSet, InkStroke, Join, Layout, LayoutOptions, Size, Variation,
-    WordSlot, WriteOptions, Writer, place,
+use ductus::plan::layout::find_control_character;
+use ductus::plan::stream::{MAX_TEXT_BYTES, MAX_VARIANTS};
+use ductus::render::animate::AnimationOptions;
+use ductus::render::brush::{Nib, SpeedBrush};
+use ductus::render::ink::PenLift;
+use ductus::render::svg::{Page, SvgOptions};
+use ductus::render::timed::Pressure;
+use ductus::{
+    Align, Format, Job, JobOptions, Join, Layout, LayoutOptions, OutputOptions, Size, Variation,
+    WriteOptions, Writer,
 };
-use ductus_render::animate::AnimationOptions;
-use ductus_render::brush::{Brush, Nib, SpeedBrush};
-use ductus_render::ink::PenLift;
-use ductus_render::svg::{Page, SvgOptions};
-use ductus_render::timed::Pressure;
 use indicatif::{ProgressBar, ProgressStyle};
 
+use crate::args::{FormatArg, PngPenArg};
 use crate::files::{Staged, read_limited, read_to_limit, write_stdout};
-use crate::output::{Format, GuideOptions, OutputOptions, PngPen, Sink};
 use crate::plan::label;
-
-/// Largest text accepted, bytes. A long novel is 1–2 MB; every megabyte takes about a minute
-/// per variant and writes a few hundred megabytes of SVG, so anything much larger is a mistake
-/// (split it, or write it in parts).
-pub(crate) const MAX_TEXT_BYTES: usize = 8 << 20;
-
-/// Most variants in one run: each is a full copy of the text's pen movement.
-pub(crate) const MAX_VARIANTS: u64 = 100_000;
-
-/// Words written per chunk: the unit of streaming. Memory is bounded by one chunk's prepared
-/// words (plans, problems and backward passes, about 0.3 MB for a word of six letters) and
-/// movements.
-pub(crate) const CHUNK_WORDS: usize = 400;
-
-/// Most (word, smoothness level) preparations held at once when variants of a short text are
-/// written together (about 0.3 MB each): the bound on sharing backward passes across variants.
-pub(crate) const MAX_PREPARED: u64 = 800;
-
-/// Most word-variants written in one parallel block (their movements are held until written).
-const MAX_BLOCK_JOBS: u64 = 4_000;
 
 /// Fewest word-variants for which a progress bar is shown (on a terminal only).
 const PROGRESS_MIN_WORDS: u64 = 5_000;
@@ -121,7 +102,7 @@ pub(crate) struct WriteArgs {
     jobs: Option<usize>,
 
     /// x-height of the writing, mm.
-    #[arg(long, value_name = "MM", default_value_t = ductus_plan::layout::DEFAULT_X_HEIGHT,
+    #[arg(long, value_name = "MM", default_value_t = ductus::plan::layout::DEFAULT_X_HEIGHT,
           help_heading = "Layout")]
     size: f64,
     /// Cap height instead of x-height, mm.
@@ -185,7 +166,7 @@ pub(crate) struct WriteArgs {
     tempo: f64,
 
     /// Master of all variability: 1 writes the plans' mean movement, 0 is messy but legible.
-    #[arg(long, value_name = "X", default_value_t = ductus_plan::DEFAULT_NEATNESS,
+    #[arg(long, value_name = "X", default_value_t = ductus::plan::DEFAULT_NEATNESS,
           help_heading = "Variability")]
     neatness: f64,
     /// Factor on the sampled trajectory spread (the distribution of section 4.1.1).
@@ -227,7 +208,7 @@ pub(crate) struct WriteArgs {
     /// What to write; by default the one -o's extension names (.png, .inkml, .json, .csv),
     /// else plotter SVG.
     #[arg(long, value_enum, help_heading = "Output")]
-    format: Option<Format>,
+    format: Option<FormatArg>,
     /// Resolution of PNG pictures, dots per inch.
     #[arg(
         long,
@@ -237,8 +218,8 @@ pub(crate) struct WriteArgs {
     )]
     dpi: f64,
     /// The pen of --format png: single lines, the brush or the broad nib.
-    #[arg(long, value_enum, default_value_t = PngPen::Line, help_heading = "Output")]
-    pen: PngPen,
+    #[arg(long, value_enum, default_value_t = PngPenArg::default(), help_heading = "Output")]
+    pen: PngPenArg,
     /// Widest mark of the brush, mm, where the pen is slowest (it thins to 0.2 mm, or to
     /// this when smaller, where the pen is fast and at the tips).
     #[arg(long, value_name = "MM", default_value_t = SpeedBrush::default().full, help_heading = "Output")]
@@ -281,9 +262,6 @@ enum Destination {
     Folder(PathBuf),
 }
 
-/// Most pages in one run: a long novel at A5 is about 400.
-pub(crate) const MAX_PAGES: u64 = 10_000;
-
 /// A page size for `--page`.
 fn parse_page(s: &str) -> Result<Page, String> {
     let page = match s.to_ascii_lowercase().as_str() {
@@ -300,12 +278,12 @@ fn parse_page(s: &str) -> Result<Page, String> {
                 .ok_or_else(|| format!("`{s}`: give a3, a4, a5, letter or WxH in mm"))?;
             let mm = |v: &str| -> Result<f64, String> {
                 let v: f64 = v.trim().parse().map_err(|e| format!("`{s}`: {e}"))?;
-                if v.is_finite() && v > 0.0 && v <= ductus_render::svg::MAX_PAGE_SIZE {
+                if v.is_finite() && v > 0.0 && v <= ductus::render::svg::MAX_PAGE_SIZE {
                     Ok(v)
                 } else {
                     Err(format!(
                         "`{s}`: sides must be positive and at most {} mm",
-                        ductus_render::svg::MAX_PAGE_SIZE
+                        ductus::render::svg::MAX_PAGE_SIZE
                     ))
                 }
             };
@@ -354,7 +332,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         bail!("{shown_text} is empty: give something to write");
     }
     let used: Vec<char> = used.into_iter().collect();
-    let (shown, mut set) = load_glyphs(&args.glyphs, &used)?;
+    let (shown, mut set) = crate::glyphs(&args.glyphs, &used)?;
     let policy = args.missing.unwrap_or(if args.fallback.is_some() {
         MissingPolicy::Fallback
     } else {
@@ -364,14 +342,14 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     if !missing.is_empty() {
         match policy {
             MissingPolicy::Fail => {
-                return Err(ductus_plan::Error::MissingGlyphs { chars: missing })
+                return Err(ductus::plan::Error::MissingGlyphs { chars: missing })
                     .context(format!("{shown} (--missing fail)"));
             }
             MissingPolicy::Fallback => {
                 let Some(name) = &args.fallback else {
                     bail!("--missing fallback needs a --fallback set");
                 };
-                let (_, fallback) = load_glyphs(name, &missing)?;
+                let (_, fallback) = crate::glyphs(name, &missing)?;
                 set = set.with_fallback(&fallback, &missing);
                 missing = set.missing(&used.iter().collect::<String>());
             }
@@ -433,12 +411,13 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         },
     )?;
     if !(args.tempo.is_finite()
-        && (ductus_plan::writer::MIN_TEMPO..=ductus_plan::writer::MAX_TEMPO).contains(&args.tempo))
+        && (ductus::plan::writer::MIN_TEMPO..=ductus::plan::writer::MAX_TEMPO)
+            .contains(&args.tempo))
     {
         bail!(
             "--tempo: must be between {} and {}, found {}",
-            ductus_plan::writer::MIN_TEMPO,
-            ductus_plan::writer::MAX_TEMPO,
+            ductus::plan::writer::MIN_TEMPO,
+            ductus::plan::writer::MAX_TEMPO,
             args.tempo
         );
     }
@@ -457,6 +436,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     )?;
     let format = args
         .format
+        .map(|f| f.0)
         .or(args.output.as_deref().and_then(Format::of_path))
         .unwrap_or(Format::Plotter);
     if args.guides && !format.has_guides() {
@@ -466,107 +446,96 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             format.name()
         );
     }
-    let brush_of = |pen: PngPen| match pen {
-        PngPen::Line => None,
-        PngPen::Brush => {
-            let default = SpeedBrush::default();
-            Some(Brush::Speed(SpeedBrush {
-                full: args.brush_width,
-                thin: default.thin.min(args.brush_width),
-                ..default
-            }))
-        }
-        PngPen::Nib => {
-            let default = Nib::default();
-            Some(Brush::Nib(Nib {
-                width: args.nib_width,
-                angle: args.nib_angle,
-                hairline: default.hairline.min(args.nib_width),
-            }))
-        }
-    };
-    let brush = match format {
-        Format::Brush => brush_of(PngPen::Brush),
-        Format::Nib => brush_of(PngPen::Nib),
-        Format::Png => brush_of(args.pen),
-        _ => None,
-    };
-    if let Some(brush) = &brush {
-        brush
-            .validate()
-            .context("--brush-width, --nib-width or --nib-angle")?;
-    }
-    if args.pressure && !matches!(format, Format::Inkml | Format::Json | Format::Csv) {
+    if args.pressure && !format.is_timed_ink() {
         bail!(
             "--pressure is a channel of timed ink: it applies to --format inkml, json and csv, \
              not {}",
             format.name()
         );
     }
-    let animation = AnimationOptions {
-        speed: args.speed,
-        lift: PenLift {
-            pause: args
-                .lift_pause
-                .unwrap_or(PenLift::default().pause / args.tempo),
-            speed: args
-                .lift_speed
-                .unwrap_or(PenLift::default().speed * args.tempo),
+    if format == Format::Png
+        && !(args.dpi.is_finite() && args.dpi > 0.0 && args.dpi <= ductus::render::MAX_DPI)
+    {
+        bail!(
+            "--dpi {}: the resolution must be positive and at most {} (MAX_DPI)",
+            args.dpi,
+            ductus::render::MAX_DPI
+        );
+    }
+    let output = OutputOptions {
+        format,
+        svg: SvgOptions {
+            precision: args.precision,
+            stroke_width: args.stroke_width,
+            ..SvgOptions::default()
         },
-        ..AnimationOptions::default()
+        dpi: args.dpi,
+        pen: args.pen.0,
+        brush: SpeedBrush {
+            full: args.brush_width,
+            thin: SpeedBrush::default().thin.min(args.brush_width),
+            ..SpeedBrush::default()
+        },
+        nib: Nib {
+            width: args.nib_width,
+            angle: args.nib_angle,
+            hairline: Nib::default().hairline.min(args.nib_width),
+        },
+        animation: AnimationOptions {
+            speed: args.speed,
+            lift: PenLift {
+                pause: args
+                    .lift_pause
+                    .unwrap_or(PenLift::default().pause / args.tempo),
+                speed: args
+                    .lift_speed
+                    .unwrap_or(PenLift::default().speed * args.tempo),
+            },
+            ..AnimationOptions::default()
+        },
+        pressure: args.pressure.then(Pressure::default),
+        guides: args.guides,
     };
-    animation
+    if let Some(brush) = output.brush() {
+        brush
+            .validate()
+            .context("--brush-width, --nib-width or --nib-angle")?;
+    }
+    output
+        .animation
         .validate()
         .context("--speed, --lift-pause or --lift-speed")?;
-    let svg_options = SvgOptions {
-        precision: args.precision,
-        stroke_width: args.stroke_width,
-        ..SvgOptions::default()
-    };
-    svg_options
+    output
+        .svg
         .validate()
         .context("--precision or --stroke-width")?;
     let keep = |c: &char| !missing.contains(c);
     let text: String = text.chars().filter(keep).collect();
-    let measure = Extent::of(writer.layout(), &text);
-    if let Some(page) = args.page {
-        let layout = writer.layout();
-        let (room_w, room_h) = (
-            page.width - 2.0 * args.margin,
-            page.height - 2.0 * args.margin,
-        );
-        let line = layout.ascent() + layout.descent();
-        if line > room_h {
-            bail!(
-                "--page {} × {} mm is too small for the text: a line at this size is {line:.1} mm \
-                 from ascender to descender, and the page has {room_h:.1} mm inside its margins \
-                 (lower --size, --margin, or take a larger page)",
-                page.width,
-                page.height
-            );
-        }
-        if measure.widest > room_w + 1e-9 {
-            bail!(
-                "--page {} × {} mm is too small for the text: its widest line (a word longer \
-                 than the page is wide) is {:.1} mm, and the page has {room_w:.1} mm inside its \
-                 margins (lower --size, --margin, or take a larger page)",
-                page.width,
-                page.height,
-                measure.widest
-            );
-        }
+    if args.jobs == Some(0) {
+        bail!("--jobs 0: give at least one thread");
     }
-    let (page, lines_per_page) = match args.page {
-        Some(page) => {
-            let per_page = Extent::lines_per_page(writer.layout(), page.height - 2.0 * args.margin);
-            (page, Some(per_page))
-        }
-        None => (page_of(&writer, &measure, args.margin), None),
+    let options = JobOptions {
+        variants: args.variants,
+        page: args.page,
+        margin: args.margin,
+        output,
+        title: None,
+        description: Some(ductus::description(
+            &set.name,
+            args.seed,
+            Some(args.neatness),
+        )),
     };
-    let pages = lines_per_page.map_or(1, |n| measure.lines.div_ceil(n).max(1));
-    if pages > MAX_PAGES {
-        bail!("the text needs {pages} pages, more than the limit of {MAX_PAGES}");
-    }
+    let job = Job::new(&writer, &text, options).map_err(|e| match e {
+        ductus::Error::Plan(e @ ductus::plan::Error::PageTooSmall { .. }) => {
+            let (w, h) = args.page.map_or((0.0, 0.0), |p| (p.width, p.height));
+            anyhow::anyhow!(
+                "--page {w} × {h} mm is {e} (lower --size, --margin, or take a larger page)"
+            )
+        }
+        e => e.into(),
+    })?;
+    let pages = job.pages();
     let destination = match destination {
         Destination::Layers(Some(path)) if pages > 1 => {
             if args.variants > 1 {
@@ -584,62 +553,37 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         other => other,
     };
 
-    if args.jobs == Some(0) {
-        bail!("--jobs 0: give at least one thread");
-    }
     // 0: rayon's default, one thread per core.
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(args.jobs.unwrap_or(0))
         .build()
         .context("cannot start the worker threads")?;
     let interrupted = interrupt_flag();
-    let job = Job {
-        writer: &writer,
-        text: &text,
-        measure: &measure,
-        page,
-        output: OutputOptions {
-            format,
-            svg: svg_options,
-            dpi: args.dpi,
-            animation,
-            pressure: args.pressure.then(Pressure::default),
-            brush,
-            guides: args.guides.then(|| GuideOptions {
-                block: measure.block(writer.layout()),
-                x_height: writer.layout().x_height(),
-            }),
-        },
-        margin: args.margin,
-        lines_per_page,
-        pages,
-        variants: args.variants,
-        interrupted: &interrupted,
-        progress: progress_bar(measure.words * args.variants),
-        title: title_of(&text),
-        description: format!(
-            "Written by ductus {} with {}, seed {}, neatness {}",
-            env!("CARGO_PKG_VERSION"),
-            set.name,
-            args.seed,
-            args.neatness
-        ),
-    };
+    let extent = *job.extent();
+    let bar = progress_bar(extent.words * args.variants);
+    let progress = |words: u64| bar.inc(words);
+    let job = job.cancel_on(&interrupted).progress(&progress);
     let written = pool.install(|| match &destination {
-        Destination::Layers(path) => job.write_layers(path.as_deref()),
-        Destination::Pages(path) => job.write_pages(path),
-        Destination::Folder(dir) => job.write_folder(dir),
+        Destination::Layers(path) => write_layers(&job, path.as_deref()),
+        Destination::Pages(path) => write_pages(&job, path),
+        Destination::Folder(dir) => write_folder(&job, dir),
     });
-    job.progress.finish_and_clear();
-    let files = written?;
+    bar.finish_and_clear();
+    let files = written.map_err(|e| match e.downcast_ref::<ductus::Error>() {
+        Some(ductus::Error::Plan(ductus::plan::Error::Cancelled)) => {
+            anyhow::anyhow!("interrupted: no file written")
+        }
+        _ => e,
+    })?;
+    let page = job.page();
     eprintln!(
         "wrote {} variant{} of {} word{} on {} line{}{} ({:.0} × {:.0} mm) to {}, {:.2} s",
         args.variants,
         plural(args.variants),
-        measure.words,
-        plural(measure.words),
-        measure.lines,
-        plural(measure.lines),
+        extent.words,
+        plural(extent.words),
+        extent.lines,
+        plural(extent.lines),
         if pages > 1 {
             format!(" and {pages} pages")
         } else {
@@ -706,320 +650,110 @@ fn read_text(args: &WriteArgs) -> Result<(String, String)> {
     Ok((shown, text))
 }
 
-/// A glyph set by embedded name, plan file or font/drawing (fitted for `chars` only).
-pub(crate) fn load_glyphs(spec: &str, chars: &[char]) -> Result<(String, GlyphSet)> {
-    let path = Path::new(spec);
-    let is_file = path.extension().is_some() || path.exists();
-    if !is_file {
-        return crate::defaults::load(spec);
-    }
-    let is_plan = path
-        .extension()
-        .and_then(|e| e.to_str())
-        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-    if is_plan {
-        return crate::trajectory::load_plan(path);
-    }
-    let shown = path.display().to_string();
-    let source = crate::plan::load_source(path, 0, &[]).context(shown.clone())?;
-    let mut wanted: Vec<char> = chars
-        .iter()
-        .copied()
-        .filter(|c| source.glyphs.contains_key(c))
-        .collect();
-    if source.glyphs.contains_key(&' ') {
-        wanted.push(' ');
-    }
-    if wanted.is_empty() {
-        bail!("{shown}: has none of the text's characters");
-    }
-    let fit = crate::plan::fit_parallel(&source, Some(&wanted), &FitOptions::default())
-        .context(shown.clone())?;
-    Ok((shown, fit.set))
-}
-
-/// The page: the text block, room for the slant and the margins.
-fn page_of(writer: &Writer<'_>, m: &Extent, margin: f64) -> Page {
-    let layout = writer.layout();
-    let block = m.block(layout);
-    let lean = layout.ascent() * layout.options().slant.to_radians().tan().abs();
-    let height = m.height(layout);
-    // Whole tenths of a millimetre, rounded up: a page size that reads well in any tool.
-    let tenths = |mm: f64| (mm * 10.0).ceil() / 10.0;
-    Page {
-        width: tenths(block + lean + 2.0 * margin),
-        height: tenths(height + 2.0 * margin),
-    }
-}
-
-/// Everything the second pass needs.
-struct Job<'a> {
-    writer: &'a Writer<'a>,
-    text: &'a str,
-    measure: &'a Extent,
-    page: Page,
-    output: OutputOptions,
-    margin: f64,
-    lines_per_page: Option<u64>,
-    pages: u64,
-    variants: u64,
-    interrupted: &'a AtomicBool,
-    progress: ProgressBar,
-    title: String,
-    description: String,
-}
-
-impl Job<'_> {
-    /// How many variants are written together: all of a short text's, one at a time otherwise.
-    ///
-    /// A group shares each word's preparation at each smoothness level in use (at most
-    /// [`ductus_plan::writer::LEVELS`]), so it holds about `words × min(group, LEVELS)` of them.
-    fn group(&self) -> u64 {
-        let words = self.measure.words.max(1);
-        if words > CHUNK_WORDS as u64 {
-            return 1;
+/// Every variant as a layer of one file (or of standard output).
+fn write_layers(job: &Job<'_>, path: Option<&Path>) -> Result<String> {
+    match path {
+        Some(path) => {
+            let shown = path.display().to_string();
+            let (staged, file) = Staged::create(path)?;
+            let file = job.write_document(file).context(shown.clone())?;
+            staged.commit(file)?;
+            Ok(shown)
         }
-        let levels = ductus_plan::writer::LEVELS;
-        let group = if words * levels <= MAX_PREPARED {
-            MAX_BLOCK_JOBS / words
+        None => {
+            let bytes = job.write_document(Vec::new()).context("standard output")?;
+            write_stdout(&bytes)?;
+            Ok("standard output".to_owned())
+        }
+    }
+}
+
+/// One variant, one file per page named after `path` (`name-page-1.svg`, …).
+fn write_pages(job: &Job<'_>, path: &Path) -> Result<String> {
+    let stem = path
+        .file_stem()
+        .map_or_else(|| "page".into(), |s| s.to_string_lossy().into_owned());
+    let ext = path.extension().map_or_else(
+        || job.output().format.extension().into(),
+        |s| s.to_string_lossy().into_owned(),
+    );
+    let dir = path.parent().unwrap_or(Path::new(""));
+    let digits = job.pages().to_string().len();
+    let name = |_: u64, page: u64| dir.join(format!("{stem}-page-{:0digits$}.{ext}", page + 1));
+    write_files(job, &name)?;
+    Ok(format!(
+        "{} … {}",
+        name(0, 0).display(),
+        name(0, job.pages() - 1).display()
+    ))
+}
+
+/// Each variant (and page) to its own file in `dir`.
+fn write_folder(job: &Job<'_>, dir: &Path) -> Result<String> {
+    std::fs::create_dir_all(dir)
+        .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
+    let (variants, pages) = (job.variants(), job.pages());
+    let digits = variants.to_string().len();
+    let page_digits = pages.to_string().len();
+    let ext = job.output().format.extension();
+    let name = |v: u64, page: u64| {
+        dir.join(if pages > 1 {
+            format!(
+                "variant-{:0digits$}-page-{:0page_digits$}.{ext}",
+                v + 1,
+                page + 1
+            )
         } else {
-            MAX_PREPARED / words
-        };
-        group.clamp(1, self.variants)
-    }
-
-    /// Every variant as a layer of one SVG.
-    fn write_layers(&self, path: Option<&Path>) -> Result<String> {
-        match path {
-            Some(path) => {
-                let (staged, file) = Staged::create(path)?;
-                let shown = path.display().to_string();
-                let mut sink = self.sink(file, &shown, self.variants)?;
-                self.write_variants(0..self.variants, &mut |v, event| {
-                    layer_event(&mut sink, v, event)
-                })
-                .with_context(|| shown.clone())?;
-                let file = sink
-                    .finish()
-                    .with_context(|| format!("{shown}: cannot write"))?;
-                staged.commit(file)?;
-                Ok(shown)
-            }
-            None => {
-                let mut sink = self.sink(Vec::new(), "standard output", self.variants)?;
-                self.write_variants(0..self.variants, &mut |v, event| {
-                    layer_event(&mut sink, v, event)
-                })?;
-                let bytes = sink.finish().context("cannot write the output")?;
-                write_stdout(&bytes)?;
-                Ok("standard output".to_owned())
-            }
-        }
-    }
-
-    /// One variant, one file per page named after `path` (`name-page-1.svg`, …).
-    fn write_pages(&self, path: &Path) -> Result<String> {
-        let stem = path
-            .file_stem()
-            .map_or_else(|| "page".into(), |s| s.to_string_lossy().into_owned());
-        let ext = path.extension().map_or_else(
-            || self.output.format.extension().into(),
-            |s| s.to_string_lossy().into_owned(),
-        );
-        let dir = path.parent().unwrap_or(Path::new(""));
-        let digits = self.pages.to_string().len();
-        let name = |_: u64, page: u64| dir.join(format!("{stem}-page-{:0digits$}.{ext}", page + 1));
-        self.write_files(&name)?;
-        Ok(format!(
-            "{} … {}",
-            name(0, 0).display(),
-            name(0, self.pages - 1).display()
-        ))
-    }
-
-    /// Each variant (and page) to its own file in `dir`.
-    fn write_folder(&self, dir: &Path) -> Result<String> {
-        std::fs::create_dir_all(dir)
-            .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
-        let digits = self.variants.to_string().len();
-        let page_digits = self.pages.to_string().len();
-        let paged = self.pages > 1;
-        let ext = self.output.format.extension();
-        let name = |v: u64, page: u64| {
-            dir.join(if paged {
-                format!(
-                    "variant-{:0digits$}-page-{:0page_digits$}.{ext}",
-                    v + 1,
-                    page + 1
-                )
-            } else {
-                format!("variant-{:0digits$}.{ext}", v + 1)
-            })
-        };
-        let count = self.variants * self.pages;
-        self.write_files(&name)?;
-        Ok(if count == 1 {
-            name(0, 0).display().to_string()
-        } else {
-            format!("{} ({count} files)", dir.display())
+            format!("variant-{:0digits$}.{ext}", v + 1)
         })
-    }
-
-    /// Writes every variant, one file per variant and page named by `name(variant, page)`, each
-    /// moved into place as soon as it is complete.
-    fn write_files(&self, name: &dyn Fn(u64, u64) -> PathBuf) -> Result<()> {
-        type Open = Option<(u64, u64, Staged, Sink<BufWriter<File>>)>;
-        let close = |open: &mut Open| -> Result<()> {
-            if let Some((v, page, staged, mut sink)) = open.take() {
-                let shown = name(v, page).display().to_string();
-                sink.end().with_context(|| shown.clone())?;
-                let file = sink.finish().with_context(|| shown.clone())?;
-                staged.commit(file)?;
-            }
-            Ok(())
-        };
-        let mut current: Open = None;
-        self.write_variants(0..self.variants, &mut |v, event| match event {
-            Event::Begin => Ok(()),
-            Event::Strokes(slot, strokes) => {
-                if current
-                    .as_ref()
-                    .is_none_or(|(w, p, _, _)| (*w, *p) != (v, slot.page))
-                {
-                    close(&mut current)?;
-                    let path = name(v, slot.page);
-                    let (staged, file) = Staged::create(&path)?;
-                    let mut sink = self.sink(file, &path.display().to_string(), 1)?;
-                    sink.begin(&format!("variant {}", v + 1))?;
-                    current = Some((v, slot.page, staged, sink));
-                }
-                if let Some((_, _, _, sink)) = current.as_mut() {
-                    sink.word(slot, strokes)?;
-                }
-                Ok(())
-            }
-            Event::End => close(&mut current),
-        })
-    }
-
-    fn sink<W: io::Write>(&self, out: W, shown: &str, variants: u64) -> Result<Sink<W>> {
-        Sink::new(
-            out,
-            self.page,
-            variants,
-            &self.output,
-            &self.title,
-            &self.description,
-            self.text,
-        )
-        .with_context(|| format!("{shown}: cannot write"))
-    }
-
-    /// Writes `variants`, calling `sink` with each variant's begin, strokes (in writing order)
-    /// and end, variants in order.
-    fn write_variants(
-        &self,
-        variants: std::ops::Range<u64>,
-        sink: &mut dyn FnMut(u64, Event<'_>) -> Result<()>,
-    ) -> Result<()> {
-        let group = self.group();
-        let mut first = variants.start;
-        while first < variants.end {
-            let last = (first + group).min(variants.end);
-            let together = first..last;
-            if together.end - together.start > 1 {
-                // A short text: one chunk, every variant of the group at once.
-                let slots: Vec<WordSlot> = self.chunks().flatten().collect();
-                let ink = self.write_block(&slots, together.clone())?;
-                for (v, words) in together.clone().zip(ink) {
-                    sink(v, Event::Begin)?;
-                    for (slot, strokes) in slots.iter().zip(&words) {
-                        sink(v, Event::Strokes(slot, strokes))?;
-                    }
-                    sink(v, Event::End)?;
-                }
-            } else {
-                let v = together.start;
-                sink(v, Event::Begin)?;
-                for slots in self.chunks() {
-                    let ink = self.write_block(&slots, v..v + 1)?;
-                    for words in ink {
-                        for (slot, strokes) in slots.iter().zip(&words) {
-                            sink(v, Event::Strokes(slot, strokes))?;
-                        }
-                    }
-                }
-                sink(v, Event::End)?;
-            }
-            first = last;
-        }
-        Ok(())
-    }
-
-    fn write_block(
-        &self,
-        slots: &[WordSlot],
-        variants: std::ops::Range<u64>,
-    ) -> Result<Vec<Vec<Vec<InkStroke>>>> {
-        if self.interrupted.load(Ordering::Relaxed) {
-            bail!("interrupted: no file written");
-        }
-        let count = variants.end - variants.start;
-        let ink = self.writer.write_block(slots, variants)?;
-        self.progress.inc(slots.len() as u64 * count);
-        Ok(ink)
-    }
-
-    /// The words of the text on the page, [`CHUNK_WORDS`] at a time, in order.
-    fn chunks(&self) -> impl Iterator<Item = Vec<WordSlot>> + '_ {
-        let layout = self.writer.layout();
-        let block = self.measure.block(layout);
-        let mut words = place(
-            layout,
-            self.text,
-            self.margin,
-            self.margin,
-            block,
-            self.lines_per_page,
-        );
-        std::iter::from_fn(move || {
-            let chunk: Vec<WordSlot> = words.by_ref().take(CHUNK_WORDS).collect();
-            (!chunk.is_empty()).then_some(chunk)
-        })
-    }
+    };
+    let count = variants * pages;
+    write_files(job, &name)?;
+    Ok(if count == 1 {
+        name(0, 0).display().to_string()
+    } else {
+        format!("{} ({count} files)", dir.display())
+    })
 }
 
-/// What a sink of written variants receives, for one variant.
-enum Event<'a> {
-    Begin,
-    /// A word's place and strokes, in writing order.
-    Strokes(&'a WordSlot, &'a [InkStroke]),
-    End,
-}
-
-fn layer_event<W: io::Write>(sink: &mut Sink<W>, v: u64, event: Event<'_>) -> Result<()> {
-    match event {
-        Event::Begin => sink.begin(&format!("variant {}", v + 1)),
-        Event::Strokes(slot, strokes) => sink.word(slot, strokes),
-        Event::End => sink.end(),
+/// Writes every variant, one file per variant and page named by `name(variant, page)`, each
+/// moved into place as soon as it is complete.
+fn write_files(job: &Job<'_>, name: &dyn Fn(u64, u64) -> PathBuf) -> Result<()> {
+    // The file being written, and the first error of the file system (the library's errors
+    // name no file: this one keeps the CLI's message, with the file's name).
+    let staged: RefCell<Option<Staged>> = RefCell::new(None);
+    let failed: RefCell<Option<anyhow::Error>> = RefCell::new(None);
+    let fail = |e: anyhow::Error| {
+        let message = e.to_string();
+        failed.borrow_mut().get_or_insert(e);
+        ductus::Error::Write(std::io::Error::other(message))
+    };
+    let result = job.write_each(
+        |v, page| {
+            let (s, file) = Staged::create(&name(v, page)).map_err(fail)?;
+            *staged.borrow_mut() = Some(s);
+            Ok(file)
+        },
+        |_, _, file| match staged.borrow_mut().take() {
+            Some(s) => s.commit(file).map_err(fail),
+            None => Ok(()),
+        },
+    );
+    if let Some(e) = failed.into_inner() {
+        return Err(e);
     }
+    result.map_err(|e| {
+        let at = staged
+            .borrow()
+            .as_ref()
+            .map_or_else(String::new, |s| s.path().display().to_string());
+        anyhow::Error::new(e).context(at)
+    })
 }
 
 /// The plural ending for `n` things.
 fn plural(n: u64) -> &'static str {
     if n == 1 { "" } else { "s" }
-}
-
-/// The SVG title: the text's first line, shortened.
-fn title_of(text: &str) -> String {
-    let first = paragraphs(text)
-        .find(|p| !p.trim().is_empty())
-        .unwrap_or("");
-    let mut title: String = first.trim().chars().take(60).collect();
-    if first.trim().chars().count() > 60 {
-        title.push('…');
-    }
-    title
 }
 
 fn progress_bar(total: u64) -> ProgressBar {

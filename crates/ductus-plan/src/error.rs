@@ -70,6 +70,56 @@ pub enum Error {
         /// What the solver said.
         source: ductus_mpc::Error,
     },
+    /// A page too small for the text ([`crate::stream::Pages::fit`]).
+    #[error("{}", page_too_small(*.side, *.needed, *.available))]
+    PageTooSmall {
+        /// The side that does not fit.
+        side: crate::stream::PageSide,
+        /// What the text needs on that side, mm.
+        needed: f64,
+        /// What the page has inside its margins, mm.
+        available: f64,
+    },
+    /// A text that fills more pages than [`crate::stream::MAX_PAGES`].
+    #[error("the text needs {pages} pages, more than the limit of {limit}")]
+    TooManyPages {
+        /// The pages it needs.
+        pages: u64,
+        /// The limit.
+        limit: u64,
+    },
+    /// More variants than [`crate::stream::MAX_VARIANTS`].
+    #[error("{variants} variants is more than the limit of {limit}")]
+    TooManyVariants {
+        /// The variants asked for.
+        variants: u64,
+        /// The limit.
+        limit: u64,
+    },
+    /// A text longer than [`crate::stream::MAX_TEXT_BYTES`].
+    #[error("the text is longer than the limit of {limit} bytes")]
+    TextTooLong {
+        /// Its length, bytes.
+        bytes: usize,
+        /// The limit.
+        limit: usize,
+    },
+    /// Writing was cancelled (the flag of [`crate::stream::Stream::cancel_on`] raised).
+    #[error("interrupted")]
+    Cancelled,
+}
+
+fn page_too_small(side: crate::stream::PageSide, needed: f64, available: f64) -> String {
+    match side {
+        crate::stream::PageSide::Height => format!(
+            "too small for the text: a line at this size is {needed:.1} mm from ascender to \
+             descender, and the page has {available:.1} mm inside its margins"
+        ),
+        crate::stream::PageSide::Width => format!(
+            "too small for the text: its widest line (a word longer than the page is wide) is \
+             {needed:.1} mm, and the page has {available:.1} mm inside its margins"
+        ),
+    }
 }
 
 /// `'a', 'b' and U+0301` style list of characters for messages.

@@ -44,6 +44,7 @@ pub mod layout;
 pub mod measure;
 mod model;
 mod solve;
+pub mod stream;
 pub mod word;
 pub mod writer;
 
@@ -53,8 +54,8 @@ pub use figure_data::{
     WordFigure, word_figure,
 };
 pub use fit::{
-    FitOptions, GlyphFit, SetFit, StrokeFit, assemble, fit_char, fit_glyph, fit_source, fit_stroke,
-    wanted_chars,
+    FitOptions, GlyphFit, SetFit, StrokeFit, fit_char, fit_glyph, fit_source,
+    fit_source_with_progress, fit_stroke,
 };
 pub use hand::{DEFAULT_NEATNESS, Variation};
 pub use layout::{Align, Layout, LayoutOptions, Line, PlacedWord, Size};
@@ -63,6 +64,7 @@ pub use model::{
     Target, VERSION, VelocityTarget,
 };
 pub use solve::{Motion, SETTLE_TIME, StrokeProblem, stroke_problem};
+pub use stream::{Event, PageSide, Pages, Stream};
 pub use word::{Join, WordPlan, WordStroke, auto_join_distance, word_plan};
 pub use writer::{
     Extent, Hand, InkStroke, PageTarget, PreparedWord, WordSlot, WriteOptions, Writer, place,

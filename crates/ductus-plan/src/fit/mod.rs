@@ -28,7 +28,7 @@ mod select;
 mod set;
 mod timing;
 
-pub use set::{SetFit, assemble, fit_char, fit_source, wanted_chars};
+pub use set::{SetFit, fit_char, fit_source, fit_source_with_progress};
 
 use ductus_font::{PenStroke, StrokeKind};
 use kurbo::Point;

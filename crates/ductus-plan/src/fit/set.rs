@@ -1,6 +1,10 @@
 //! Whole glyph sets: characters of a source fitted and assembled with its metadata.
 
+use std::sync::atomic::{AtomicUsize, Ordering};
+
 use ductus_font::GlyphSource;
+use kurbo::ParamCurve;
+use rayon::prelude::*;
 
 use super::{FitOptions, GlyphFit, fit_glyph, round};
 use crate::model::{GlyphSet, Metrics};
@@ -46,7 +50,7 @@ impl SetFit {
 
 /// The characters to fit: `chars` without repeats, in order, or every mapped character of the
 /// source when `None`. Characters the source lacks are an error listing them.
-pub fn wanted_chars(source: &GlyphSource, chars: Option<&[char]>) -> Result<Vec<char>> {
+pub(crate) fn wanted_chars(source: &GlyphSource, chars: Option<&[char]>) -> Result<Vec<char>> {
     let wanted: Vec<char> = match chars {
         Some(list) => {
             let mut seen = Vec::with_capacity(list.len());
@@ -75,8 +79,7 @@ pub fn wanted_chars(source: &GlyphSource, chars: Option<&[char]>) -> Result<Vec<
 /// centerlines of a filled glyph), each fitted, and the
 /// source's kerning from `c` towards the characters of `planned`.
 ///
-/// Independent per character: [`fit_source`] calls it in order; a caller may call it in
-/// parallel and [`assemble`] the results into the same set.
+/// Independent per character: [`fit_source`] calls it for every character, in parallel.
 pub fn fit_char(
     source: &GlyphSource,
     c: char,
@@ -105,7 +108,7 @@ pub fn fit_char(
 }
 
 /// The set of fitted glyphs, with the source's metadata and the options' dynamics in font units.
-pub fn assemble(
+pub(crate) fn assemble(
     source: &GlyphSource,
     options: &FitOptions,
     glyphs: Vec<(char, GlyphFit)>,
@@ -132,20 +135,64 @@ pub fn assemble(
     SetFit { set, glyphs }
 }
 
-/// Fits the glyphs of `chars` (every mapped character when `None`) of a source into a set.
+/// Fits the glyphs of `chars` (every mapped character when `None`) of a source into a set, in
+/// parallel on the current rayon pool.
 ///
 /// Characters the source lacks are an error listing them. Kerning between fitted characters is
-/// carried over.
+/// carried over. The output does not depend on the number of threads: every character is fitted
+/// on its own and the fits are assembled in the order of `chars` (the first error in that order
+/// wins).
 pub fn fit_source(
     source: &GlyphSource,
     chars: Option<&[char]>,
     options: &FitOptions,
 ) -> Result<SetFit> {
+    fit_source_with_progress(source, chars, options, &|_, _| {})
+}
+
+/// [`fit_source`], calling `progress(done, total)` after each glyph (from the worker threads, in
+/// no particular order): for a progress bar over the thousands of glyphs of a large font.
+pub fn fit_source_with_progress(
+    source: &GlyphSource,
+    chars: Option<&[char]>,
+    options: &FitOptions,
+    progress: &(dyn Fn(usize, usize) + Sync),
+) -> Result<SetFit> {
     options.validate()?;
     let wanted = wanted_chars(source, chars)?;
-    let glyphs = wanted
-        .iter()
-        .map(|&c| Ok((c, fit_char(source, c, &wanted, options)?)))
+    // The longest glyphs first, one at a time to whichever thread is free: a long glyph started
+    // last would keep one core busy while the others idle. The fits go back into the order of
+    // `wanted` before assembly, so the output does not depend on it.
+    let cost: Vec<f64> = wanted.iter().map(|&c| path_length(source, c)).collect();
+    let mut order: Vec<usize> = (0..wanted.len()).collect();
+    order.sort_by(|&a, &b| cost[b].total_cmp(&cost[a]).then(a.cmp(&b)));
+    let done = AtomicUsize::new(0);
+    let mut results: Vec<(usize, Result<GlyphFit>)> = order
+        .par_iter()
+        .with_max_len(1)
+        .map(|&i| {
+            let fit = fit_char(source, wanted[i], &wanted, options);
+            progress(done.fetch_add(1, Ordering::Relaxed) + 1, wanted.len());
+            (i, fit)
+        })
+        .collect();
+    results.sort_by_key(|&(i, _)| i);
+    let glyphs = results
+        .into_iter()
+        .map(|(i, fit)| Ok((wanted[i], fit?)))
         .collect::<Result<Vec<_>>>()?;
     Ok(assemble(source, options, glyphs))
+}
+
+/// The length of the source's paths of `c` (their chords), font units: about what fitting it
+/// costs.
+fn path_length(source: &GlyphSource, c: char) -> f64 {
+    source.glyph(c).map_or(0.0, |glyph| {
+        glyph
+            .paths
+            .iter()
+            .flat_map(|path| path.segments())
+            .map(|segment| (segment.end() - segment.start()).hypot())
+            .sum()
+    })
 }

@@ -1,28 +1,28 @@
-//! The output formats of `ductus write`: one [`Sink`] per file, fed variant by variant and word
-//! by word in writing order.
+//! The output formats: one [`Document`] per file, fed variant by variant and word by word in
+//! writing order.
 //!
-//! Every format streams: a sink holds at most one variant's guides and, for PNG, the SVG it
+//! Every format streams: a document holds at most one variant's guides and, for PNG, the SVG it
 //! draws (pixels need the whole page).
 
 use std::io::Write;
 use std::path::Path;
 
-use anyhow::{Context, Result, bail};
-use clap::ValueEnum;
 use ductus_plan::{InkStroke, WordSlot};
 use ductus_render::animate::{AnimatedSvgWriter, AnimationOptions};
-use ductus_render::brush::Brush;
+use ductus_render::brush::{Brush, Nib, SpeedBrush};
 use ductus_render::ink;
 use ductus_render::svg::{Page, SvgOptions, SvgWriter};
 use ductus_render::timed::{InkOptions, Pressure, TimedInkWriter};
 use ductus_render::{CsvInkWriter, InkmlWriter, JsonInkWriter};
 
+use crate::{Error, Result};
+
 /// The Gaussians of the guide layer are drawn at this many standard deviations.
-pub(crate) const GUIDE_SDS: f64 = 1.0;
+pub const GUIDE_SDS: f64 = 1.0;
 
 /// What `ductus write` writes.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub(crate) enum Format {
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
     /// Plotter SVG: single-line paths in writing order, one layer per variant.
     Plotter,
     /// Brush SVG: filled outlines, wide where the pen is slow and thin where it is fast,
@@ -48,7 +48,7 @@ pub(crate) enum Format {
 
 impl Format {
     /// The file extension of the format.
-    pub(crate) fn extension(self) -> &'static str {
+    pub fn extension(self) -> &'static str {
         match self {
             Format::Plotter | Format::Brush | Format::Nib | Format::Animated => "svg",
             Format::Png => "png",
@@ -59,7 +59,7 @@ impl Format {
     }
 
     /// The format an output file's extension asks for, if it names one.
-    pub(crate) fn of_path(path: &Path) -> Option<Format> {
+    pub fn of_path(path: &Path) -> Option<Format> {
         let ext = path.extension()?.to_str()?.to_ascii_lowercase();
         Some(match ext.as_str() {
             "svg" => Format::Plotter,
@@ -72,21 +72,52 @@ impl Format {
     }
 
     /// Whether the format can carry the guide layer.
-    pub(crate) fn has_guides(self) -> bool {
+    pub fn has_guides(self) -> bool {
         matches!(self, Format::Plotter | Format::Brush | Format::Nib)
     }
 
-    /// The format's name on the command line.
-    pub(crate) fn name(self) -> String {
-        self.to_possible_value()
-            .map_or_else(String::new, |v| v.get_name().to_owned())
+    /// Every format, in the order of the command line's list.
+    pub const ALL: [Format; 8] = [
+        Format::Plotter,
+        Format::Brush,
+        Format::Nib,
+        Format::Animated,
+        Format::Inkml,
+        Format::Json,
+        Format::Csv,
+        Format::Png,
+    ];
+
+    /// The format's name (`--format NAME`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Plotter => "plotter",
+            Format::Brush => "brush",
+            Format::Nib => "nib",
+            Format::Animated => "animated",
+            Format::Inkml => "inkml",
+            Format::Json => "json",
+            Format::Csv => "csv",
+            Format::Png => "png",
+        }
+    }
+
+    /// The format called `name`.
+    pub fn from_name(name: &str) -> Option<Format> {
+        Format::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// Whether the format is timed ink (InkML, JSON, CSV), which can carry pressure.
+    pub fn is_timed_ink(self) -> bool {
+        matches!(self, Format::Inkml | Format::Json | Format::Csv)
     }
 }
 
 /// The pen a PNG picture is drawn with.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub(crate) enum PngPen {
-    /// Single lines of --stroke-width, as the plotter SVG.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum PngPen {
+    /// Single lines of the SVG options' stroke width, as the plotter SVG.
+    #[default]
     Line,
     /// The brush of --format brush.
     Brush,
@@ -95,35 +126,89 @@ pub(crate) enum PngPen {
 }
 
 /// How each format draws.
-#[derive(Debug, Clone)]
-pub(crate) struct OutputOptions {
+#[derive(Debug, Clone, PartialEq)]
+pub struct OutputOptions {
     /// The format.
-    pub(crate) format: Format,
+    pub format: Format,
     /// Pen, precision and simplification of the SVG (and of the SVG a PNG is drawn from).
-    pub(crate) svg: SvgOptions,
+    pub svg: SvgOptions,
     /// Resolution of PNG pictures, dots per inch.
-    pub(crate) dpi: f64,
-    /// The pen of the brush and nib formats, and of PNG pictures (`None`: single lines).
-    pub(crate) brush: Option<Brush>,
+    pub dpi: f64,
+    /// The pen of PNG pictures.
+    pub pen: PngPen,
+    /// The brush of [`Format::Brush`] (and of PNG with [`PngPen::Brush`]).
+    pub brush: SpeedBrush,
+    /// The broad nib of [`Format::Nib`] (and of PNG with [`PngPen::Nib`]).
+    pub nib: Nib,
     /// Playback of animations, and the pen lifts of every timed format.
-    pub(crate) animation: AnimationOptions,
-    /// Pressure of the timed-ink formats, derived from speed, when asked for.
-    pub(crate) pressure: Option<Pressure>,
-    /// Guides (baselines, x-height lines and the Gaussians), when asked for.
-    pub(crate) guides: Option<GuideOptions>,
+    pub animation: AnimationOptions,
+    /// Pressure of the timed-ink formats, derived from speed (`None`: no pressure channel).
+    pub pressure: Option<Pressure>,
+    /// A last layer of guides: baselines, x-height lines and every variant's Gaussians at
+    /// [`GUIDE_SDS`] standard deviations, labelled "% guides" so that plotter drivers skip it.
+    /// Plotter, brush and nib SVG ([`Format::has_guides`]); ignored by the others.
+    pub guides: bool,
+}
+
+impl Default for OutputOptions {
+    /// Plotter SVG at the renderers' defaults, 300 dpi pictures, no pressure, no guides.
+    fn default() -> Self {
+        Self {
+            format: Format::Plotter,
+            svg: SvgOptions::default(),
+            dpi: 300.0,
+            pen: PngPen::Line,
+            brush: SpeedBrush::default(),
+            nib: Nib::default(),
+            animation: AnimationOptions::default(),
+            pressure: None,
+            guides: false,
+        }
+    }
+}
+
+impl OutputOptions {
+    /// The brush the format draws with: `None` for single lines.
+    pub fn brush(&self) -> Option<Brush> {
+        let pen = match self.format {
+            Format::Brush => PngPen::Brush,
+            Format::Nib => PngPen::Nib,
+            Format::Png => self.pen,
+            _ => PngPen::Line,
+        };
+        match pen {
+            PngPen::Line => None,
+            PngPen::Brush => Some(Brush::Speed(self.brush)),
+            PngPen::Nib => Some(Brush::Nib(self.nib)),
+        }
+    }
+
+    /// Checks the options the format uses: the SVG's, the brush's, the animation's and the
+    /// resolution.
+    pub fn validate(&self) -> Result<()> {
+        self.svg.validate()?;
+        if let Some(brush) = self.brush() {
+            brush.validate()?;
+        }
+        self.animation.validate()?;
+        if self.format == Format::Png {
+            check_dpi(self.dpi)?;
+        }
+        Ok(())
+    }
 }
 
 /// What the guide layer shows.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct GuideOptions {
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct GuideOptions {
     /// Width of the text block, mm: the length of the baselines.
-    pub(crate) block: f64,
+    pub block: f64,
     /// x-height, mm.
-    pub(crate) x_height: f64,
+    pub x_height: f64,
 }
 
 /// One output file: begin a variant, its words, end it; then finish.
-pub(crate) struct Sink<W: Write> {
+pub struct Document<W: Write> {
     kind: Kind<W>,
     brush: Option<Brush>,
     guides: Option<Guides>,
@@ -173,18 +258,29 @@ impl Cells {
     }
 }
 
-impl<W: Write> Sink<W> {
-    /// A sink writing to `out` pages of `page`, room for `variants` variants (PNG draws them
-    /// side by side).
-    pub(crate) fn new(
+impl<W: Write> std::fmt::Debug for Document<W> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Document").finish_non_exhaustive()
+    }
+}
+
+impl<W: Write> Document<W> {
+    /// A document writing to `out` pages of `page`, room for `variants` variants (PNG draws
+    /// them side by side), with the guides of `guides` when the options ask for them. `title`
+    /// and `description` go into the SVG formats' metadata, `text` into timed ink's.
+    pub fn new(
         out: W,
         page: Page,
         variants: u64,
         options: &OutputOptions,
-        title: &str,
-        description: &str,
-        text: &str,
+        guides: GuideOptions,
+        meta: &Metadata<'_>,
     ) -> Result<Self> {
+        let Metadata {
+            title,
+            description,
+            text,
+        } = *meta;
         let ink = InkOptions {
             lift: options.animation.lift,
             pressure: options.pressure,
@@ -241,25 +337,24 @@ impl<W: Write> Sink<W> {
                 }
             }
         };
-        let guides = options
-            .guides
-            .filter(|_| options.format.has_guides())
+        let guides = (options.guides && options.format.has_guides())
+            .then_some(guides)
             .map(|options| Guides {
                 options,
                 lines: Vec::new(),
                 line: None,
                 targets: Vec::new(),
             });
-        Ok(Sink {
+        Ok(Document {
             kind,
-            brush: options.brush,
+            brush: options.brush(),
             guides,
             cells,
         })
     }
 
     /// Begins variant `label`.
-    pub(crate) fn begin(&mut self, label: &str) -> Result<()> {
+    pub fn begin(&mut self, label: &str) -> Result<()> {
         self.cells.current = self.cells.begun;
         self.cells.begun += 1;
         match &mut self.kind {
@@ -274,7 +369,7 @@ impl<W: Write> Sink<W> {
     }
 
     /// The strokes of the word at `slot`, in writing order.
-    pub(crate) fn word(&mut self, slot: &WordSlot, strokes: &[InkStroke]) -> Result<()> {
+    pub fn word(&mut self, slot: &WordSlot, strokes: &[InkStroke]) -> Result<()> {
         if let Some(guides) = &mut self.guides {
             // The baselines are the same in every variant: drawn once.
             if self.cells.begun == 1 && guides.line != Some((slot.page, slot.line)) {
@@ -301,7 +396,8 @@ impl<W: Write> Sink<W> {
             match &mut self.kind {
                 Kind::Svg(svg) => svg.fill(&contours)?,
                 Kind::Png { svg, .. } => svg.fill(&contours)?,
-                _ => bail!("only SVG and PNG draw brush outlines"),
+                // Only the SVG formats and PNG have brushes (`OutputOptions::brush`).
+                _ => {}
             }
             return Ok(());
         }
@@ -332,7 +428,7 @@ impl<W: Write> Sink<W> {
     }
 
     /// Ends the variant begun last.
-    pub(crate) fn end(&mut self) -> Result<()> {
+    pub fn end(&mut self) -> Result<()> {
         match &mut self.kind {
             Kind::Svg(svg) => svg.end_layer()?,
             Kind::Animated(svg) => svg.end_layer()?,
@@ -349,7 +445,7 @@ impl<W: Write> Sink<W> {
 
     /// Closes the document (and draws the PNG), giving the writer back to be committed. The
     /// guides of every variant go into one last layer.
-    pub(crate) fn finish(self) -> Result<W> {
+    pub fn finish(self) -> Result<W> {
         match self.kind {
             Kind::Svg(mut svg) => {
                 if let Some(guides) = &self.guides {
@@ -364,7 +460,7 @@ impl<W: Write> Sink<W> {
             Kind::Png { svg, mut out, dpi } => {
                 let text = svg.finish()?;
                 let png = ductus_render::svg_to_png(&text, dpi)?;
-                out.write_all(&png).context("cannot write the PNG")?;
+                out.write_all(&png)?;
                 Ok(out)
             }
         }
@@ -406,24 +502,42 @@ pub(crate) fn view(stroke: &InkStroke) -> ink::Stroke<'_> {
     }
 }
 
+fn check_dpi(dpi: f64) -> Result<()> {
+    if dpi.is_finite() && dpi > 0.0 && dpi <= ductus_render::MAX_DPI {
+        Ok(())
+    } else {
+        Err(Error::Dpi {
+            dpi,
+            limit: ductus_render::MAX_DPI,
+        })
+    }
+}
+
 /// Refuses a picture beyond the renderer's pixel limit before any of it is written.
 fn check_pixels(page: Page, dpi: f64) -> Result<()> {
-    if !(dpi.is_finite() && dpi > 0.0 && dpi <= ductus_render::MAX_DPI) {
-        bail!(
-            "--dpi {dpi}: the resolution must be positive and at most {} (MAX_DPI)",
-            ductus_render::MAX_DPI
-        );
-    }
+    check_dpi(dpi)?;
     let side = |mm: f64| (mm / 25.4 * dpi).round().max(1.0) as u64;
-    let (w, h) = (side(page.width), side(page.height));
-    if w * h > ductus_render::MAX_PIXELS {
-        bail!(
-            "a picture of {:.0} × {:.0} mm at {dpi} dpi is {w} × {h} pixels, beyond the limit of \
-             {} (MAX_PIXELS): lower --dpi, or write the variants to separate files with --out-dir",
-            page.width,
-            page.height,
-            ductus_render::MAX_PIXELS
-        );
+    let (columns, rows) = (side(page.width), side(page.height));
+    if columns * rows > ductus_render::MAX_PIXELS {
+        return Err(Error::TooManyPixels {
+            width: page.width,
+            height: page.height,
+            dpi,
+            columns,
+            rows,
+            limit: ductus_render::MAX_PIXELS,
+        });
     }
     Ok(())
+}
+
+/// What a document says of itself.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Metadata<'a> {
+    /// The SVG formats' title.
+    pub title: &'a str,
+    /// The SVG formats' description.
+    pub description: &'a str,
+    /// The text written (its truth, in timed ink).
+    pub text: &'a str,
 }

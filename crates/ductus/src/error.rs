@@ -1,0 +1,119 @@
+//! The one error type of the facade: what each stage refused, and where.
+
+use std::path::PathBuf;
+
+/// What went wrong, from any stage of the pipeline.
+#[derive(Debug, thiserror::Error)]
+#[non_exhaustive]
+pub enum Error {
+    /// Reading a glyph source (font, SVG, Hershey file).
+    #[error(transparent)]
+    Font(#[from] ductus_font::Error),
+    /// Glyph sets, fitting, layout and writing.
+    #[error(transparent)]
+    Plan(#[from] ductus_plan::Error),
+    /// Drawing and encoding the outputs (writing to the output included).
+    #[error(transparent)]
+    Render(#[from] ductus_render::Error),
+    /// An error of the file, set or stream named `at` (a path, "standard input", "embedded
+    /// glyphs/hershey-scripts.json").
+    #[error("{at}: {error}")]
+    At {
+        /// What was being read or written.
+        at: String,
+        /// What went wrong there.
+        error: Box<Error>,
+    },
+    /// Bytes that should be UTF-8 text and are not.
+    #[error("not UTF-8 text (invalid byte at offset {offset})")]
+    NotUtf8 {
+        /// The first invalid byte.
+        offset: usize,
+    },
+    /// Writing to the output failed; what was written so far is incomplete.
+    #[error("cannot write: {0}")]
+    Write(#[from] std::io::Error),
+    /// A file that could not be read.
+    #[error("{}: {action}: {error}", .path.display())]
+    Read {
+        /// The file.
+        path: PathBuf,
+        /// What failed: "cannot open", "cannot read".
+        action: &'static str,
+        /// Why.
+        error: std::io::Error,
+    },
+    /// A file over the size limit of what it should hold.
+    #[error("{}: {what} of {bytes} bytes exceeds the limit of {limit} bytes", .path.display())]
+    TooLarge {
+        /// The file.
+        path: PathBuf,
+        /// What it should hold ("a glyph set", "a source file").
+        what: &'static str,
+        /// Its size (at least), bytes.
+        bytes: u64,
+        /// The limit, bytes.
+        limit: usize,
+    },
+    /// A face index or variations given for a source that is not an OpenType font.
+    #[error("a face and variations apply to OpenType fonts only, and this is {format}")]
+    NotOpenType {
+        /// The source's format.
+        format: String,
+    },
+    /// A glyph-set name that is not one of the embedded sets.
+    #[error(
+        "no embedded glyph set `{name}` (there are: {})",
+        crate::glyphs::names()
+    )]
+    UnknownSet {
+        /// The name asked for.
+        name: String,
+    },
+    /// A source with none of the characters asked for.
+    #[error("{}: has none of the text's characters", .path.display())]
+    NoneOfTheChars {
+        /// The source.
+        path: PathBuf,
+    },
+    /// A picture beyond the renderer's pixel limit ([`ductus_render::MAX_PIXELS`]).
+    #[error(
+        "a picture of {width:.0} × {height:.0} mm at {dpi} dpi is {columns} × {rows} pixels, \
+         beyond the limit of {limit} (MAX_PIXELS)"
+    )]
+    TooManyPixels {
+        /// Width of the picture, mm.
+        width: f64,
+        /// Height, mm.
+        height: f64,
+        /// Resolution, dots per inch.
+        dpi: f64,
+        /// Pixels across.
+        columns: u64,
+        /// Pixels down.
+        rows: u64,
+        /// The limit.
+        limit: u64,
+    },
+    /// A resolution that is not positive and at most [`ductus_render::MAX_DPI`].
+    #[error("dpi {dpi}: the resolution must be positive and at most {limit} (MAX_DPI)")]
+    Dpi {
+        /// The resolution asked for.
+        dpi: f64,
+        /// The limit.
+        limit: f64,
+    },
+}
+
+/// Result with the facade's [`Error`].
+pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl Error {
+    /// This error, said to have happened at `at` (a file name, "standard input").
+    pub fn at(self, at: impl Into<String>) -> Self {
+        Error::At {
+            at: at.into(),
+            error: Box::new(self),
+        }
+    }
+}

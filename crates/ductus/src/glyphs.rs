@@ -1,0 +1,257 @@
+//! Glyph sets by name, plan file or font: the embedded sets, reading plans and sources with
+//! their size limits, and fitting a source on the fly.
+
+use std::io::Read;
+use std::path::{Path, PathBuf};
+
+use ductus_font::{GlyphSource, MAX_SOURCE_BYTES, SourceFormat, ttf};
+use ductus_plan::{FitOptions, GlyphSet, fit_source_with_progress};
+
+use crate::{Error, Result};
+
+/// Largest glyph-set (plan) file read, bytes: the embedded sets are under 1 MB, a whole CJK font
+/// fitted is about 100 MB.
+pub const MAX_PLAN_BYTES: usize = 256 << 20;
+
+/// A glyph set embedded in the library (`glyphs/` of the repository).
+#[derive(Clone, Copy, Debug)]
+pub struct Embedded {
+    /// Its name (`--glyphs NAME`).
+    pub name: &'static str,
+    /// Its file in `glyphs/`.
+    pub file: &'static str,
+    /// What it is.
+    pub description: &'static str,
+    /// The set, as JSON.
+    pub json: &'static str,
+}
+
+/// The embedded sets; the first is the default.
+pub const EMBEDDED: &[Embedded] = &[
+    Embedded {
+        name: "scripts",
+        file: "hershey-scripts.json",
+        description: "connected cursive from Hershey scripts.jhf (printable ASCII)",
+        json: include_str!("../../../glyphs/hershey-scripts.json"),
+    },
+    Embedded {
+        name: "readability",
+        file: "ems-readability.json",
+        description: "print letters from EMS Readability (ASCII and Latin-1)",
+        json: include_str!("../../../glyphs/ems-readability.json"),
+    },
+];
+
+/// The embedded sets' names, comma-separated, for help and error texts.
+pub fn names() -> String {
+    EMBEDDED
+        .iter()
+        .map(|s| s.name)
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+/// A glyph set loaded, with the name to show for it in messages (a path, or "embedded
+/// glyphs/FILE").
+#[derive(Clone, Debug)]
+pub struct Loaded {
+    /// Where it came from, for messages.
+    pub shown: String,
+    /// The set.
+    pub set: GlyphSet,
+}
+
+/// The embedded set called `name`, parsed and validated.
+pub fn embedded(name: &str) -> Result<Loaded> {
+    let set = EMBEDDED
+        .iter()
+        .find(|s| s.name == name)
+        .ok_or_else(|| Error::UnknownSet {
+            name: name.to_owned(),
+        })?;
+    let shown = format!("embedded glyphs/{}", set.file);
+    let parsed = GlyphSet::from_json(set.json).map_err(|e| Error::from(e).at(&shown))?;
+    Ok(Loaded { shown, set: parsed })
+}
+
+/// A glyph set by `spec`: an embedded set's name, a glyph-set file (`.json`, from `ductus
+/// plan`), or a font or drawing fitted on the fly at the default options — only the characters
+/// of `chars` (and the space) when given, in parallel on the current rayon pool.
+pub fn load(spec: &str, chars: Option<&[char]>) -> Result<Loaded> {
+    let path = Path::new(spec);
+    let is_file = path.extension().is_some() || path.exists();
+    if !is_file {
+        return embedded(spec);
+    }
+    let is_plan = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("json"));
+    if is_plan {
+        return read_plan(path);
+    }
+    let shown = path.display().to_string();
+    let source = read_source(path, 0, &[])?;
+    let wanted: Option<Vec<char>> = chars.map(|chars| {
+        let mut wanted: Vec<char> = chars
+            .iter()
+            .copied()
+            .filter(|c| source.glyphs.contains_key(c))
+            .collect();
+        if source.glyphs.contains_key(&' ') {
+            wanted.push(' ');
+        }
+        wanted
+    });
+    if wanted.as_ref().is_some_and(Vec::is_empty) {
+        return Err(Error::NoneOfTheChars {
+            path: path.to_owned(),
+        });
+    }
+    let fit = fit_source_with_progress(
+        &source,
+        wanted.as_deref(),
+        &FitOptions::default(),
+        &|_, _| {},
+    )
+    .map_err(|e| Error::from(e).at(&shown))?;
+    Ok(Loaded {
+        shown,
+        set: fit.set,
+    })
+}
+
+/// Reads and validates a glyph-set file.
+pub fn read_plan(path: &Path) -> Result<Loaded> {
+    let shown = path.display().to_string();
+    let bytes = read_limited(path, MAX_PLAN_BYTES, "a glyph set")?;
+    let set = plan_from_bytes(&bytes).map_err(|e| e.at(&shown))?;
+    Ok(Loaded { shown, set })
+}
+
+/// A glyph set from the bytes of its JSON file.
+pub fn plan_from_bytes(bytes: &[u8]) -> Result<GlyphSet> {
+    let text = std::str::from_utf8(bytes).map_err(|e| Error::NotUtf8 {
+        offset: e.valid_up_to(),
+    })?;
+    Ok(GlyphSet::from_json(text)?)
+}
+
+/// Reads a glyph source (font, SVG font or drawing, Hershey file), checking its size before
+/// reading it. `face` and `variations` choose the face of a collection and the instance of a
+/// variable font (OpenType only).
+pub fn read_source(path: &Path, face: u32, variations: &[(String, f32)]) -> Result<GlyphSource> {
+    let shown = path.display().to_string();
+    let data = read_limited(path, MAX_SOURCE_BYTES, "a source file")?;
+    let ext = path.extension().and_then(|e| e.to_str());
+    let read = || -> Result<GlyphSource> {
+        let format = SourceFormat::detect(ext, &data)?;
+        if format != SourceFormat::OpenType && (face != 0 || !variations.is_empty()) {
+            return Err(Error::NotOpenType {
+                format: format!("{format:?}"),
+            });
+        }
+        Ok(match format {
+            SourceFormat::OpenType => ttf::read(
+                &data,
+                &ttf::Options {
+                    index: face,
+                    variations: variations.to_vec(),
+                },
+            )?,
+            other => ductus_font::read(&data, other)?,
+        })
+    };
+    read().map_err(|e| e.at(shown))
+}
+
+/// Reads a whole file, refusing files larger than `limit` bytes before reading them (and files
+/// that grow past it while being read). `what` names the content for the error.
+pub fn read_limited(path: &Path, limit: usize, what: &'static str) -> Result<Vec<u8>> {
+    let error = |action| {
+        move |error| Error::Read {
+            path: path.to_owned(),
+            action,
+            error,
+        }
+    };
+    let file = std::fs::File::open(path).map_err(error("cannot open"))?;
+    let len = file
+        .metadata()
+        .map_err(error("cannot read its metadata"))?
+        .len();
+    if len > limit as u64 {
+        return Err(too_large(path.to_owned(), what, len, limit));
+    }
+    let mut data = Vec::new();
+    file.take(limit as u64 + 1)
+        .read_to_end(&mut data)
+        .map_err(error("cannot read"))?;
+    if data.len() > limit {
+        return Err(too_large(path.to_owned(), what, data.len() as u64, limit));
+    }
+    Ok(data)
+}
+
+fn too_large(path: PathBuf, what: &'static str, bytes: u64, limit: usize) -> Error {
+    Error::TooLarge {
+        path,
+        what,
+        bytes,
+        limit,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_embedded_set_is_valid_and_complete() {
+        for set in EMBEDDED {
+            let loaded = embedded(set.name).unwrap();
+            for c in ('a'..='z')
+                .chain('A'..='Z')
+                .chain('0'..='9')
+                .chain(" .,;:!?'\"-()".chars())
+            {
+                assert!(
+                    loaded.set.glyphs.contains_key(&c),
+                    "{} lacks {c:?}",
+                    set.name
+                );
+            }
+            assert!(
+                !loaded.set.licence.is_empty(),
+                "{} has no licence",
+                set.name
+            );
+        }
+        let unknown = embedded("gothic").unwrap_err().to_string();
+        assert_eq!(
+            unknown,
+            "no embedded glyph set `gothic` (there are: scripts, readability)"
+        );
+    }
+
+    #[test]
+    fn files_over_their_limit_are_refused_before_they_are_read() {
+        let dir = std::env::temp_dir().join(format!("ductus-read-limited-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let path = dir.join("big.json");
+        std::fs::write(&path, vec![b' '; 100]).unwrap();
+        let e = read_limited(&path, 99, "a glyph set")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.ends_with("big.json: a glyph set of 100 bytes exceeds the limit of 99 bytes"),
+            "{e}"
+        );
+        assert_eq!(read_limited(&path, 100, "a glyph set").unwrap().len(), 100);
+        let e = read_limited(&dir.join("absent.json"), 99, "a glyph set")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("absent.json: cannot open: "), "{e}");
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}

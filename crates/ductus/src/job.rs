@@ -1,0 +1,260 @@
+//! A text's variants written as documents: the page sized or the text paged, the words
+//! streamed ([`ductus_plan::stream`]) into one [`Document`] of every variant, or one per
+//! variant and page.
+
+use std::io::Write;
+use std::sync::atomic::AtomicBool;
+
+use ductus_plan::layout::paragraphs;
+use ductus_plan::{Event, Extent, Pages, Stream, Writer};
+use ductus_render::svg::Page;
+
+use crate::Result;
+use crate::document::{Document, GuideOptions, Metadata, OutputOptions};
+
+/// Where and how a text is written.
+#[derive(Clone, Debug, PartialEq)]
+pub struct JobOptions {
+    /// How many variants (at most [`ductus_plan::stream::MAX_VARIANTS`]).
+    pub variants: u64,
+    /// The page: the text wraps at its width inside the margins (give the layout that width)
+    /// and flows onto as many pages as it needs. `None`: one page the size of the text.
+    pub page: Option<Page>,
+    /// Margin around the text, mm.
+    pub margin: f64,
+    /// The format and how it draws.
+    pub output: OutputOptions,
+    /// The SVG formats' title (`None`: the text's first line, [`title_of`]).
+    pub title: Option<String>,
+    /// The SVG formats' description (`None`: "Written by ductus", [`description`]).
+    pub description: Option<String>,
+}
+
+impl Default for JobOptions {
+    /// One variant on a page of its own size, 10 mm margins, plotter SVG.
+    fn default() -> Self {
+        Self {
+            variants: 1,
+            page: None,
+            margin: 10.0,
+            output: OutputOptions::default(),
+            title: None,
+            description: None,
+        }
+    }
+}
+
+/// A text to write: see the [module](self).
+#[derive(Debug)]
+pub struct Job<'a> {
+    writer: &'a Writer<'a>,
+    stream: Stream<'a>,
+    text: &'a str,
+    page: Page,
+    variants: u64,
+    output: OutputOptions,
+    guides: GuideOptions,
+    title: String,
+    description: String,
+}
+
+impl<'a> Job<'a> {
+    /// `text` written by `writer` as `options` say: the page sized to the text, or the text
+    /// fitted to the page ([`ductus_plan::Error::PageTooSmall`], `TooManyPages`), and every
+    /// option checked before anything is written.
+    pub fn new(writer: &'a Writer<'a>, text: &'a str, options: JobOptions) -> Result<Self> {
+        options.output.validate()?;
+        let layout = writer.layout();
+        let extent = Extent::of(layout, text);
+        let margin = options.margin;
+        let (page, pages) = match options.page {
+            Some(page) => {
+                let room = (page.width - 2.0 * margin, page.height - 2.0 * margin);
+                (page, Pages::fit(layout, &extent, margin, room.0, room.1)?)
+            }
+            None => (page_for(writer, &extent, margin), Pages::single(margin)),
+        };
+        if options.variants > ductus_plan::stream::MAX_VARIANTS {
+            return Err(ductus_plan::Error::TooManyVariants {
+                variants: options.variants,
+                limit: ductus_plan::stream::MAX_VARIANTS,
+            }
+            .into());
+        }
+        let stream = Stream::new(writer, text, extent, pages)?;
+        let set = layout.set();
+        Ok(Self {
+            writer,
+            stream,
+            text,
+            page,
+            variants: options.variants.max(1),
+            guides: GuideOptions {
+                block: extent.block(layout),
+                x_height: layout.x_height(),
+            },
+            output: options.output,
+            title: options.title.unwrap_or_else(|| title_of(text)),
+            description: options
+                .description
+                .unwrap_or_else(|| description(&set.name, writer.options().seed, None)),
+        })
+    }
+
+    /// Stops at the next chunk of words with [`ductus_plan::Error::Cancelled`] once `flag` is
+    /// raised (Ctrl-C).
+    pub fn cancel_on(mut self, flag: &'a AtomicBool) -> Self {
+        self.stream = self.stream.cancel_on(flag);
+        self
+    }
+
+    /// Calls `progress(words)` with the count of word-variants written, block by block.
+    pub fn progress(mut self, progress: &'a (dyn Fn(u64) + Sync)) -> Self {
+        self.stream = self.stream.progress(progress);
+        self
+    }
+
+    /// The page of each document.
+    pub fn page(&self) -> Page {
+        self.page
+    }
+
+    /// How many pages the text fills.
+    pub fn pages(&self) -> u64 {
+        self.stream.pages().count
+    }
+
+    /// The text's measure: lines, words, the widest line.
+    pub fn extent(&self) -> &Extent {
+        self.stream.extent()
+    }
+
+    /// The variants written.
+    pub fn variants(&self) -> u64 {
+        self.variants
+    }
+
+    /// The writer.
+    pub fn writer(&self) -> &Writer<'a> {
+        self.writer
+    }
+
+    /// The output options.
+    pub fn output(&self) -> &OutputOptions {
+        &self.output
+    }
+
+    /// A document for `variants` variants, writing to `out`.
+    pub fn document<W: Write>(&self, out: W, variants: u64) -> Result<Document<W>> {
+        Document::new(
+            out,
+            self.page,
+            variants,
+            &self.output,
+            self.guides,
+            &Metadata {
+                title: &self.title,
+                description: &self.description,
+                text: self.text,
+            },
+        )
+    }
+
+    /// Every variant in one document (a layer, a trace group or a contact-sheet cell each),
+    /// written to `out`, which is given back. One page only: a text of several pages goes to
+    /// [`Job::write_each`].
+    pub fn write_document<W: Write>(&self, out: W) -> Result<W> {
+        let mut document = self.document(out, self.variants)?;
+        self.stream
+            .write(0..self.variants, |event| layer_event(&mut document, event))?;
+        document.finish()
+    }
+
+    /// Every variant and page in a document of its own: `open(variant, page)` gives each its
+    /// output as its first word comes, `close(variant, page, out)` takes it back complete.
+    pub fn write_each<W: Write>(
+        &self,
+        mut open: impl FnMut(u64, u64) -> Result<W>,
+        mut close: impl FnMut(u64, u64, W) -> Result<()>,
+    ) -> Result<()> {
+        let mut current: Option<(u64, u64, Document<W>)> = None;
+        let mut finish = |current: &mut Option<(u64, u64, Document<W>)>| -> Result<()> {
+            if let Some((v, page, mut document)) = current.take() {
+                document.end()?;
+                close(v, page, document.finish()?)?;
+            }
+            Ok(())
+        };
+        self.stream.write(0..self.variants, |event| match event {
+            Event::Begin(_) => Ok(()),
+            Event::Word(v, slot, strokes) => {
+                if current
+                    .as_ref()
+                    .is_none_or(|(w, p, _)| (*w, *p) != (v, slot.page))
+                {
+                    finish(&mut current)?;
+                    let mut document = self.document(open(v, slot.page)?, 1)?;
+                    document.begin(&variant_label(v))?;
+                    current = Some((v, slot.page, document));
+                }
+                if let Some((_, _, document)) = current.as_mut() {
+                    document.word(slot, strokes)?;
+                }
+                Ok(())
+            }
+            Event::End(_) => finish(&mut current),
+        })
+    }
+}
+
+fn layer_event<W: Write>(document: &mut Document<W>, event: Event<'_>) -> Result<()> {
+    match event {
+        Event::Begin(v) => document.begin(&variant_label(v)),
+        Event::Word(_, slot, strokes) => document.word(slot, strokes),
+        Event::End(_) => document.end(),
+    }
+}
+
+/// The label of variant `v` (counted from 0): "variant 1", …
+fn variant_label(v: u64) -> String {
+    format!("variant {}", v + 1)
+}
+
+/// The page of a text measured by `extent`: the text block, room for the slant and the
+/// margins, in whole tenths of a millimetre (rounded up), a size that reads well in any tool.
+pub fn page_for(writer: &Writer<'_>, extent: &Extent, margin: f64) -> Page {
+    let layout = writer.layout();
+    let block = extent.block(layout);
+    let lean = layout.ascent() * layout.options().slant.to_radians().tan().abs();
+    let height = extent.height(layout);
+    let tenths = |mm: f64| (mm * 10.0).ceil() / 10.0;
+    Page {
+        width: tenths(block + lean + 2.0 * margin),
+        height: tenths(height + 2.0 * margin),
+    }
+}
+
+/// The SVG title of a text: its first non-empty line, shortened to 60 characters.
+pub fn title_of(text: &str) -> String {
+    let first = paragraphs(text)
+        .find(|p| !p.trim().is_empty())
+        .unwrap_or("");
+    let mut title: String = first.trim().chars().take(60).collect();
+    if first.trim().chars().count() > 60 {
+        title.push('…');
+    }
+    title
+}
+
+/// The SVG description of writing with the set `set`, `seed` and (when given) `neatness`:
+/// "Written by ductus VERSION with SET, seed S, neatness N".
+pub fn description(set: &str, seed: u64, neatness: Option<f64>) -> String {
+    let mut out = format!(
+        "Written by ductus {} with {set}, seed {seed}",
+        env!("CARGO_PKG_VERSION")
+    );
+    if let Some(neatness) = neatness {
+        out.push_str(&format!(", neatness {neatness}"));
+    }
+    out
+}

@@ -1,0 +1,49 @@
+//! ductus: natural, connected handwriting from font outlines.
+//!
+//! The pipeline, one crate per representation, each re-exported here:
+//!
+//! ```text
+//! font outlines ──ductus_font──▶ pen strokes ──ductus_plan::fit──▶ motor plans (GlyphSet)
+//!     ──ductus_plan::Writer──▶ pen movements on the page ──ductus_render──▶ SVG, PNG, timed ink
+//!                 (ductus_mpc: the optimal controller under every movement)
+//! ```
+//!
+//! This crate is the front door: [`glyphs::load`] gives a glyph set by name, plan file or font
+//! (fitted in parallel), a [`Job`] writes a text's variants as a [`Document`] in any [`Format`]
+//! to any [`std::io::Write`] — the bytes `ductus write` writes, since the command line is this
+//! crate's thin client.
+//!
+//! ```
+//! use ductus::{Format, Job, JobOptions, Layout, LayoutOptions, OutputOptions, Writer, WriteOptions};
+//!
+//! # fn main() -> Result<(), ductus::Error> {
+//! let set = ductus::glyphs::load("scripts", None)?.set;
+//! let layout = Layout::new(&set, LayoutOptions::default())?;
+//! let writer = Writer::new(layout, WriteOptions { seed: 7, ..WriteOptions::default() })?;
+//! let output = OutputOptions { format: Format::Brush, guides: true, ..OutputOptions::default() };
+//! let job = Job::new(&writer, "minimum", JobOptions { output, ..JobOptions::default() })?;
+//! let svg = String::from_utf8(job.write_document(Vec::new())?).unwrap();
+//! assert!(svg.starts_with("<?xml") && svg.contains("% guides"));
+//! # Ok(())
+//! # }
+//! ```
+
+mod document;
+mod error;
+pub mod glyphs;
+mod job;
+
+pub use document::{Document, Format, GUIDE_SDS, GuideOptions, Metadata, OutputOptions, PngPen};
+pub use error::{Error, Result};
+pub use job::{Job, JobOptions, description, page_for, title_of};
+
+pub use ductus_font as font;
+pub use ductus_mpc as mpc;
+pub use ductus_plan as plan;
+pub use ductus_render as render;
+
+pub use ductus_plan::{
+    Align, FitOptions, GlyphSet, InkStroke, Join, Layout, LayoutOptions, Size, Variation, WordSlot,
+    WriteOptions, Writer,
+};
+pub use ductus_render::svg::Page;

@@ -1,0 +1,131 @@
+//! The library writes what the binary writes: the same options through `ductus` (the facade
+//! crate) and through `ductus write` give the same bytes, format by format.
+
+use std::path::Path;
+
+use ductus::render::brush::SpeedBrush;
+use ductus::render::timed::Pressure;
+use ductus::{Format, Job, JobOptions, Layout, LayoutOptions, OutputOptions, WriteOptions, Writer};
+
+use crate::{ductus, scratch, stderr};
+
+/// What `ductus write TEXT -o FILE ARGS` writes.
+fn cli_bytes(dir: &Path, text: &str, file: &str, args: &[&str]) -> Vec<u8> {
+    let out = ductus()
+        .current_dir(dir)
+        .args(["write", text, "-o", file])
+        .args(args)
+        .output()
+        .expect("run ductus");
+    assert!(
+        out.status.success(),
+        "ductus write failed: {}",
+        stderr(&out)
+    );
+    std::fs::read(dir.join(file)).expect("the CLI's output")
+}
+
+/// What the library writes for `text` with the CLI's defaults (seed 1, neatness 0.7, 10 mm
+/// margins, the embedded cursive) and `variants`, `output`.
+fn library_bytes(text: &str, variants: u64, output: OutputOptions) -> Vec<u8> {
+    let set = ductus::glyphs::load("scripts", None).unwrap().set;
+    let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
+    let writer = Writer::new(
+        layout,
+        WriteOptions {
+            seed: 1,
+            ..WriteOptions::default()
+        },
+    )
+    .unwrap();
+    let options = JobOptions {
+        variants,
+        output,
+        description: Some(ductus::description(&set.name, 1, Some(0.7))),
+        ..JobOptions::default()
+    };
+    let job = Job::new(&writer, text, options).unwrap();
+    job.write_document(Vec::new()).unwrap()
+}
+
+/// The README's two examples, and the other formats: byte for byte what the binary writes.
+#[test]
+fn the_library_writes_the_bytes_the_binary_writes() {
+    let dir = scratch("library-bytes");
+    let brush = OutputOptions {
+        format: Format::Brush,
+        guides: true,
+        ..OutputOptions::default()
+    };
+    let cli = cli_bytes(
+        &dir,
+        "minimum",
+        "brush.svg",
+        &["--format", "brush", "--guides"],
+    );
+    let lib = library_bytes("minimum", 1, brush);
+    assert!(
+        cli.len() > 10_000,
+        "a brush SVG of a word: {} bytes",
+        cli.len()
+    );
+    assert!(
+        cli == lib,
+        "brush SVG with guides: the CLI's and the library's bytes differ"
+    );
+
+    let inkml = OutputOptions {
+        format: Format::Inkml,
+        ..OutputOptions::default()
+    };
+    let cli = cli_bytes(&dir, "hello", "ink.inkml", &["-k", "100"]);
+    let lib = library_bytes("hello", 100, inkml);
+    assert_eq!(
+        String::from_utf8_lossy(&cli).matches("<traceGroup").count(),
+        100 * 2,
+        "a trace group per variant and per word"
+    );
+    assert!(cli == lib, "100 variants of InkML: the bytes differ");
+
+    let csv = OutputOptions {
+        format: Format::Csv,
+        pressure: Some(Pressure::default()),
+        ..OutputOptions::default()
+    };
+    let cli = cli_bytes(&dir, "ink", "ink.csv", &["-k", "3", "--pressure"]);
+    assert!(
+        cli == library_bytes("ink", 3, csv),
+        "CSV with pressure: the bytes differ"
+    );
+
+    let png = OutputOptions {
+        format: Format::Png,
+        dpi: 100.0,
+        pen: ductus::PngPen::Brush,
+        brush: SpeedBrush {
+            full: 1.0,
+            ..SpeedBrush::default()
+        },
+        ..OutputOptions::default()
+    };
+    let cli = cli_bytes(
+        &dir,
+        "on",
+        "sheet.png",
+        &[
+            "-k",
+            "4",
+            "--dpi",
+            "100",
+            "--pen",
+            "brush",
+            "--brush-width",
+            "1",
+        ],
+    );
+    assert!(cli.starts_with(b"\x89PNG"));
+    assert!(
+        cli == library_bytes("on", 4, png),
+        "a PNG contact sheet: the bytes differ"
+    );
+}
