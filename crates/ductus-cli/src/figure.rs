@@ -8,12 +8,8 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use ductus::plan::{
-    Extent, FigureOptions, Join, Layout, LayoutOptions, Size, StrokeFigure, WordFigure, word_figure,
-};
-use ductus::render::ink::{Clock, PenLift};
-use ductus::render::{Figure, FigureStroke, Gaussian, Trace, figure_svg};
-use rayon::prelude::*;
+use ductus::plan::{FigureOptions, Join, Layout, LayoutOptions, Size};
+use ductus::render::figure_svg;
 
 use crate::files::{Staged, write_stdout};
 
@@ -116,37 +112,9 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
         seed: args.seed,
     };
     options.validate().context("ductus figure")?;
-    let extent = Extent::of(&layout, &args.text);
-    let slots: Vec<_> =
-        ductus::plan::place(&layout, &args.text, 0.0, 0.0, extent.block(&layout), None).collect();
-    let words: Vec<WordFigure> = slots
-        .par_iter()
-        .map(|slot| word_figure(&set, &slot.chars, slot.index, &options))
-        .collect::<ductus::plan::Result<_>>()
-        .context(shown.clone())?;
-    let scale = layout.scale();
-    let mut clock = Clock::new(PenLift::default());
-    let mut strokes = Vec::new();
-    for (slot, word) in slots.iter().zip(&words) {
-        for stroke in &word.strokes {
-            let page = |p: [f64; 2]| [slot.x + scale * p[0], slot.baseline - scale * p[1]];
-            let figure = on_page(stroke, scale, page);
-            let (first, last) = match (figure.mean.points.first(), figure.mean.points.last()) {
-                (Some(a), Some(b)) => (*a, *b),
-                _ => continue,
-            };
-            let duration = figure.mean.points.len().saturating_sub(1) as f64 * stroke.dt;
-            let start = clock.start(first, last, duration);
-            strokes.push(FigureStroke { start, ..figure });
-        }
-    }
-    let order = set.dynamics.order;
-    let figure = Figure {
-        title: args.text.replace('\n', " "),
-        strokes,
-        command_label: format!("command ({}) |u|", derivative_name(order)),
-        command_unit: format!("mm/s{}", superscript(order)),
-    };
+    let words = ductus::plan::Extent::of(&layout, &args.text).words as usize;
+    let figure =
+        ductus::figure::text_figure(&layout, &args.text, &options).context(shown.clone())?;
     let svg = figure_svg(&figure, &render_options).context("drawing the figure")?;
     if args.output.as_os_str() == "-" {
         write_stdout(svg.as_bytes())?;
@@ -163,8 +131,8 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
         "drew {} stroke{} of {} word{} with {} sample{} each in {:.2} s",
         figure.strokes.len(),
         plural(figure.strokes.len()),
-        words.len(),
-        plural(words.len()),
+        words,
+        plural(words),
         args.samples,
         plural(args.samples),
         started.elapsed().as_secs_f64()
@@ -174,59 +142,4 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
 
 fn plural(n: usize) -> &'static str {
     if n == 1 { "" } else { "s" }
-}
-
-/// A stroke of font units (y up) on the page: positions through `page`, lengths times `scale`
-/// mm per font unit, covariances mirrored (y down).
-fn on_page(stroke: &StrokeFigure, scale: f64, page: impl Fn([f64; 2]) -> [f64; 2]) -> FigureStroke {
-    let trace = |p: &ductus::plan::Profile| Trace {
-        points: p.positions.iter().map(|&q| page(q)).collect(),
-        speeds: p.speeds.iter().map(|v| v * scale).collect(),
-        commands: p.commands.iter().map(|v| v * scale).collect(),
-    };
-    let s2 = scale * scale;
-    FigureStroke {
-        start: 0.0,
-        dt: stroke.dt,
-        gaussians: stroke
-            .targets
-            .iter()
-            .map(|t| {
-                let [[a, b], [c, d]] = t.covariance;
-                Gaussian {
-                    mean: page(t.mean),
-                    covariance: [[a * s2, -b * s2], [-c * s2, d * s2]],
-                    start: t.start,
-                    end: t.end,
-                }
-            })
-            .collect(),
-        mean: trace(&stroke.mean),
-        samples: stroke.samples.iter().map(trace).collect(),
-    }
-}
-
-/// The name of the n-th derivative of position (the command of a chain of order n).
-fn derivative_name(order: usize) -> &'static str {
-    match order {
-        1 => "velocity",
-        2 => "acceleration",
-        3 => "jerk",
-        4 => "snap",
-        5 => "crackle",
-        6 => "pop",
-        _ => "derivative",
-    }
-}
-
-/// `n` in superscript digits (`⁴`; nothing for 1).
-fn superscript(n: usize) -> String {
-    if n == 1 {
-        return String::new();
-    }
-    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
-    n.to_string()
-        .bytes()
-        .map(|b| DIGITS[usize::from(b - b'0')])
-        .collect()
 }

@@ -6,7 +6,6 @@ mod defaults;
 mod figure;
 mod files;
 mod plan;
-mod preview;
 mod trajectory;
 mod write;
 

@@ -12,7 +12,6 @@ use ductus::plan::{SetFit, fit_source_with_progress};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::files::{read_limited, write_atomic_all, write_stdout};
-use crate::preview;
 
 /// Largest licence file `--licence-file` reads: licence texts are a few kilobytes.
 const MAX_LICENCE_BYTES: usize = 1 << 20;
@@ -92,7 +91,21 @@ fn parse_variation(s: &str) -> Result<(String, f32), String> {
 pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     let start = Instant::now();
     let shown = args.source.display().to_string();
-    let source = ductus::glyphs::read_source(&args.source, args.face, &args.variations)?;
+    let source = ductus::glyphs::read_source(&args.source, args.face, &args.variations).map_err(
+        |e| match e {
+            ductus::Error::At { error, at } => match *error {
+                ductus::Error::NotOpenType { format } => anyhow::anyhow!(
+                    "{at}: --face and --variation apply to OpenType fonts only, and this is {format}"
+                ),
+                error => ductus::Error::At {
+                    at,
+                    error: Box::new(error),
+                }
+                .into(),
+            },
+            e => e.into(),
+        },
+    )?;
     let chars: Option<Vec<char>> = args.chars.as_ref().map(|t| t.chars().collect());
     if chars.as_ref().is_some_and(Vec::is_empty) {
         bail!("--chars is empty: give the characters to plan, or leave it out for all");
@@ -143,7 +156,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     let sheet = args
         .preview
         .as_ref()
-        .map(|_| preview::contact_sheet(&source, &fit));
+        .map(|_| ductus::preview::contact_sheet(&source, &fit));
     let output = args.output.as_deref().filter(|p| p.as_os_str() != "-");
     let mut files: Vec<(&Path, &[u8])> = Vec::new();
     if let Some(path) = output {
@@ -210,7 +223,11 @@ fn summary(fit: &SetFit, start: Instant) -> String {
     let em = fit.set.units_per_em;
     let (strokes, targets) = (fit.stroke_count(), fit.target_count());
     let worst = match fit.worst() {
-        Some((c, d)) => format!("worst deviation {:.2} % em ({})", 100.0 * d / em, label(c)),
+        Some((c, d)) => format!(
+            "worst deviation {:.2} % em ({})",
+            100.0 * d / em,
+            ductus::label(c)
+        ),
         None => "no strokes to fit".to_owned(),
     };
     format!(
@@ -218,13 +235,4 @@ fn summary(fit: &SetFit, start: Instant) -> String {
         fit.glyphs.len(),
         start.elapsed().as_secs_f64()
     )
-}
-
-/// A character for messages: printable ones quoted, others as U+XXXX.
-pub(crate) fn label(c: char) -> String {
-    if c.is_control() || c.is_whitespace() {
-        format!("U+{:04X}", u32::from(c))
-    } else {
-        format!("'{c}'")
-    }
 }

@@ -32,7 +32,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::args::{FormatArg, PngPenArg};
 use crate::files::{Staged, read_limited, read_to_limit, write_stdout};
-use crate::plan::label;
+use ductus::label;
 
 /// Fewest word-variants for which a progress bar is shown (on a terminal only).
 const PROGRESS_MIN_WORDS: u64 = 5_000;
@@ -656,7 +656,10 @@ fn write_layers(job: &Job<'_>, path: Option<&Path>) -> Result<String> {
         Some(path) => {
             let shown = path.display().to_string();
             let (staged, file) = Staged::create(path)?;
-            let file = job.write_document(file).context(shown.clone())?;
+            let file = job
+                .write_document(file)
+                .map_err(with_hint)
+                .context(shown.clone())?;
             staged.commit(file)?;
             Ok(shown)
         }
@@ -665,6 +668,16 @@ fn write_layers(job: &Job<'_>, path: Option<&Path>) -> Result<String> {
             write_stdout(&bytes)?;
             Ok("standard output".to_owned())
         }
+    }
+}
+
+/// The library's error, with what to change on the command line where that helps.
+fn with_hint(e: ductus::Error) -> anyhow::Error {
+    match e {
+        e @ ductus::Error::TooManyPixels { .. } => anyhow::anyhow!(
+            "{e}: lower --dpi, or write the variants to separate files with --out-dir"
+        ),
+        e => e.into(),
     }
 }
 

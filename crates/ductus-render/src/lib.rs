@@ -42,6 +42,7 @@ pub mod inkml;
 pub mod png;
 pub mod samples;
 pub mod svg;
+pub mod text;
 pub mod timed;
 
 pub use animate::{AnimatedSvgWriter, AnimationOptions};

@@ -9,6 +9,9 @@ pub enum Error {
     /// Reading a glyph source (font, SVG, Hershey file).
     #[error(transparent)]
     Font(#[from] ductus_font::Error),
+    /// The optimal controller (solving a stroke's problem).
+    #[error(transparent)]
+    Solver(#[from] ductus_mpc::Error),
     /// Glyph sets, fitting, layout and writing.
     #[error(transparent)]
     Plan(#[from] ductus_plan::Error),

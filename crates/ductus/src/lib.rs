@@ -30,8 +30,11 @@
 
 mod document;
 mod error;
+pub mod figure;
 pub mod glyphs;
 mod job;
+pub mod preview;
+pub mod trajectory;
 
 pub use document::{Document, Format, GUIDE_SDS, GuideOptions, Metadata, OutputOptions, PngPen};
 pub use error::{Error, Result};
@@ -47,3 +50,12 @@ pub use ductus_plan::{
     WriteOptions, Writer,
 };
 pub use ductus_render::svg::Page;
+
+/// A character for messages: printable ones quoted (`'a'`), others as `U+XXXX`.
+pub fn label(c: char) -> String {
+    if c.is_control() || c.is_whitespace() {
+        format!("U+{:04X}", u32::from(c))
+    } else {
+        format!("'{c}'")
+    }
+}

@@ -1,4 +1,4 @@
-//! The `--preview` contact sheet of `ductus plan`: one cell per glyph showing the source paths,
+//! The contact sheet of a fitted set (`ductus plan --preview`): one cell per glyph showing the source paths,
 //! the fitted Gaussians and the regenerated movement.
 //!
 //! The sheet is an SVG in millimetres with a matching viewBox. Font units (y up) are scaled so
@@ -7,11 +7,13 @@
 
 use std::fmt::Write;
 
-use ductus::font::GlyphSource;
-use ductus::plan::{SetFit, StrokeKind, Target};
+use ductus_font::GlyphSource;
+use ductus_plan::{SetFit, StrokeKind, Target};
 use kurbo::{BezPath, PathEl, Point, Rect, Shape};
 
-use crate::plan::label;
+use ductus_render::text::{escape_xml as escape, fixed};
+
+use crate::label;
 
 /// Side of one cell, mm.
 const CELL: f64 = 25.0;
@@ -25,7 +27,7 @@ const LABEL_BAND: f64 = 3.5;
 const DECIMALS: usize = 3;
 
 /// The contact sheet of a fitted set as SVG text.
-pub(crate) fn contact_sheet(source: &GlyphSource, fit: &SetFit) -> String {
+pub fn contact_sheet(source: &GlyphSource, fit: &SetFit) -> String {
     let count = fit.glyphs.len();
     let columns = count.clamp(1, COLUMNS);
     let rows = count.div_ceil(columns).max(1);
@@ -149,7 +151,7 @@ pub(crate) fn contact_sheet(source: &GlyphSource, fit: &SetFit) -> String {
             );
             for t in &targets {
                 let (cx, cy) = at(t.mean[0], t.mean[1]);
-                let (theta, a, b) = ductus::mpc::covariance_ellipse(t.covariance_matrix());
+                let (theta, a, b) = ductus_mpc::covariance_ellipse(t.covariance_matrix());
                 let _ = writeln!(
                     svg,
                     r#"<ellipse cx="{x}" cy="{y}" rx="{}" ry="{}" transform="rotate({} {x} {y})"/>"#,
@@ -248,37 +250,16 @@ fn path_data(path: &BezPath, at: &impl Fn(f64, f64) -> (f64, f64)) -> String {
     d.trim_start().to_owned()
 }
 
-/// A number with [`DECIMALS`] decimals, never `-0.000`.
 fn num(v: f64) -> String {
-    let s = format!("{v:.DECIMALS$}");
-    if s.starts_with('-') && s[1..].bytes().all(|b| b == b'0' || b == b'.') {
-        s[1..].to_owned()
-    } else {
-        s
-    }
-}
-
-fn escape(text: &str) -> String {
-    let mut out = String::with_capacity(text.len());
-    for c in text.chars() {
-        match c {
-            '&' => out.push_str("&amp;"),
-            '<' => out.push_str("&lt;"),
-            '>' => out.push_str("&gt;"),
-            '"' => out.push_str("&quot;"),
-            c if c.is_control() => {}
-            c => out.push(c),
-        }
-    }
-    out
+    fixed(v, DECIMALS)
 }
 
 #[cfg(test)]
 mod tests {
     use std::collections::BTreeMap;
 
-    use ductus::font::{Metrics, PenStroke, SourceFormat, SourceGlyph};
-    use ductus::plan::{FitOptions, fit_glyph, fit_source};
+    use ductus_font::{Metrics, PenStroke, SourceFormat, SourceGlyph};
+    use ductus_plan::{FitOptions, fit_glyph, fit_source};
     use kurbo::{BezPath, Vec2};
 
     use super::*;
@@ -428,12 +409,12 @@ mod tests {
 
     #[test]
     fn axes_of_a_rotated_ellipse() {
-        let e = ductus::plan::Ellipse {
+        let e = ductus_plan::Ellipse {
             theta: 0.5,
             a: 3.0,
             b: 1.0,
         };
-        let (theta, a, b) = ductus::mpc::covariance_ellipse(e.covariance());
+        let (theta, a, b) = ductus_mpc::covariance_ellipse(e.covariance());
         assert!((theta - 0.5).abs() < 1e-12 && (a - 3.0).abs() < 1e-12 && (b - 1.0).abs() < 1e-12);
         assert_eq!(num(-0.0001), "0.000");
         assert_eq!(num(-1.5), "-1.500");

@@ -1,0 +1,103 @@
+//! A figure like the paper's Fig. 2–4 of a text: the Gaussians of its motor plans as ellipses,
+//! the mean movement, samples of its distribution, and the speed and command profiles, laid
+//! out on the page (`ductus figure`). [`ductus_render::figure_svg`] draws it.
+
+use ductus_plan::{Extent, FigureOptions, Layout, StrokeFigure, WordFigure, word_figure};
+use ductus_render::ink::{Clock, PenLift};
+use ductus_render::{Figure, FigureStroke, Gaussian, Trace};
+use rayon::prelude::*;
+
+use crate::Result;
+
+/// The figure of `text` laid out by `layout` (words in parallel, in order): every stroke on the
+/// page in millimetres, on one time line with the default pen lifts between strokes. Give
+/// `options.letter_spacing` the layout's ([`Layout::letter_spacing`]).
+pub fn text_figure(layout: &Layout<'_>, text: &str, options: &FigureOptions) -> Result<Figure> {
+    options.validate()?;
+    let set = layout.set();
+    let extent = Extent::of(layout, text);
+    let slots: Vec<_> =
+        ductus_plan::place(layout, text, 0.0, 0.0, extent.block(layout), None).collect();
+    let words: Vec<WordFigure> = slots
+        .par_iter()
+        .map(|slot| word_figure(set, &slot.chars, slot.index, options))
+        .collect::<ductus_plan::Result<_>>()?;
+    let scale = layout.scale();
+    let mut clock = Clock::new(PenLift::default());
+    let mut strokes = Vec::new();
+    for (slot, word) in slots.iter().zip(&words) {
+        for stroke in &word.strokes {
+            let page = |p: [f64; 2]| [slot.x + scale * p[0], slot.baseline - scale * p[1]];
+            let figure = on_page(stroke, scale, page);
+            let (first, last) = match (figure.mean.points.first(), figure.mean.points.last()) {
+                (Some(a), Some(b)) => (*a, *b),
+                _ => continue,
+            };
+            let duration = figure.mean.points.len().saturating_sub(1) as f64 * stroke.dt;
+            let start = clock.start(first, last, duration);
+            strokes.push(FigureStroke { start, ..figure });
+        }
+    }
+    let order = set.dynamics.order;
+    Ok(Figure {
+        title: text.replace('\n', " "),
+        strokes,
+        command_label: format!("command ({}) |u|", derivative_name(order)),
+        command_unit: format!("mm/s{}", superscript(order)),
+    })
+}
+
+/// A stroke of font units (y up) on the page: positions through `page`, lengths times `scale`
+/// mm per font unit, covariances mirrored (y down).
+fn on_page(stroke: &StrokeFigure, scale: f64, page: impl Fn([f64; 2]) -> [f64; 2]) -> FigureStroke {
+    let trace = |p: &ductus_plan::Profile| Trace {
+        points: p.positions.iter().map(|&q| page(q)).collect(),
+        speeds: p.speeds.iter().map(|v| v * scale).collect(),
+        commands: p.commands.iter().map(|v| v * scale).collect(),
+    };
+    let s2 = scale * scale;
+    FigureStroke {
+        start: 0.0,
+        dt: stroke.dt,
+        gaussians: stroke
+            .targets
+            .iter()
+            .map(|t| {
+                let [[a, b], [c, d]] = t.covariance;
+                Gaussian {
+                    mean: page(t.mean),
+                    covariance: [[a * s2, -b * s2], [-c * s2, d * s2]],
+                    start: t.start,
+                    end: t.end,
+                }
+            })
+            .collect(),
+        mean: trace(&stroke.mean),
+        samples: stroke.samples.iter().map(trace).collect(),
+    }
+}
+
+/// The name of the n-th derivative of position (the command of a chain of order n).
+fn derivative_name(order: usize) -> &'static str {
+    match order {
+        1 => "velocity",
+        2 => "acceleration",
+        3 => "jerk",
+        4 => "snap",
+        5 => "crackle",
+        6 => "pop",
+        _ => "derivative",
+    }
+}
+
+/// `n` in superscript digits (`⁴`; nothing for 1).
+fn superscript(n: usize) -> String {
+    if n == 1 {
+        return String::new();
+    }
+    const DIGITS: [char; 10] = ['⁰', '¹', '²', '³', '⁴', '⁵', '⁶', '⁷', '⁸', '⁹'];
+    n.to_string()
+        .bytes()
+        .map(|b| DIGITS[usize::from(b - b'0')])
+        .collect()
+}
