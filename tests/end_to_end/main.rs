@@ -2,6 +2,7 @@
 
 mod animation;
 mod bench;
+mod docs;
 mod figure;
 mod glyphs;
 mod library;

@@ -75,7 +75,9 @@ pub(crate) fn run(args: &BenchArgs) -> Result<()> {
             if args.json {
                 let line = serde_json::json!({
                     "case": m.case, "order": m.order, "steps": m.steps,
-                    "median_us": m.median_us, "runs": m.runs, "end": m.end,
+                    // To the nanosecond: the shortest decimal of the rounded value, not of
+                    // the binary fraction (3.413, not 3.4130000000000003).
+                    "median_us": (m.median_us * 1e3).round() / 1e3, "runs": m.runs, "end": m.end,
                 });
                 writeln!(out, "{line}")?;
             } else {

@@ -85,10 +85,14 @@ pub(crate) struct WriteArgs {
     /// given, else `skip`).
     #[arg(long, value_enum, value_name = "POLICY")]
     missing: Option<MissingPolicy>,
-    /// Write to this SVG file (`-`: standard output); K variants become K Inkscape layers.
+    /// Write to this file (`-`: standard output), in the format its extension names (.svg:
+    /// plotter, .png, .inkml, .json, .csv) unless --format says. K variants go into it as K
+    /// Inkscape layers (SVG), trace groups (timed ink) or contact-sheet cells (PNG).
     #[arg(short, long, value_name = "FILE", conflicts_with = "out_dir")]
     output: Option<PathBuf>,
-    /// Write each variant to its own file in this folder (variant-1.svg, …; created if needed).
+    /// Write each variant to its own file in this folder, created if needed: variant-1.svg …
+    /// variant-9.svg, numbers padded to the width of K (variant-01.svg … for 10 to 99), and
+    /// variant-1-page-1.svg … for a text of several pages; the extension is the format's.
     #[arg(long, value_name = "DIR")]
     out_dir: Option<PathBuf>,
     /// How many variants to write.

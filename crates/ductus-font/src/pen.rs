@@ -31,7 +31,6 @@ mod piece;
 mod tests;
 
 use kurbo::{BezPath, Point, Vec2};
-use serde::{Deserialize, Serialize};
 
 use crate::{Metrics, SourceGlyph};
 
@@ -79,8 +78,7 @@ pub const FALLBACK_UNITS_PER_EM: f64 = 1000.0;
 pub const FALLBACK_X_HEIGHT_EM: f64 = 0.5;
 
 /// Whether a stroke belongs to the letter body or is written after the word.
-#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum StrokeKind {
     /// Part of the letter body, written in order.
     #[default]

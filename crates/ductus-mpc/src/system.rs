@@ -16,8 +16,7 @@ pub const MAX_ORDER: usize = 8;
 pub const MAX_DIMENSION: usize = 16;
 
 /// How a continuous chain of integrators is turned into a discrete system [App. A].
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
-#[serde(rename_all = "snake_case")]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum Discretization {
     /// Exact zero-order hold: `A = Σ_k dtᵏ/k! Āᵏ`, `B = [dtⁿ/n!, …, dt] ⊗ I`. The default.
     #[default]

@@ -8,7 +8,26 @@ use std::collections::BTreeMap;
 
 use serde::{Deserialize, Serialize};
 
-pub use ductus_font::StrokeKind;
+/// Whether a stroke belongs to the letter body or is written after the word (`"main"`,
+/// `"delayed"` in the JSON): the plan format's own, from the pen strokes' [`ductus_font::StrokeKind`].
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum StrokeKind {
+    /// Part of the letter body, written in order.
+    #[default]
+    Main,
+    /// A small mark (i/j dot, t/f bar, accent) written after the word body.
+    Delayed,
+}
+
+impl From<ductus_font::StrokeKind> for StrokeKind {
+    fn from(kind: ductus_font::StrokeKind) -> Self {
+        match kind {
+            ductus_font::StrokeKind::Main => StrokeKind::Main,
+            ductus_font::StrokeKind::Delayed => StrokeKind::Delayed,
+        }
+    }
+}
 
 /// The `format` tag of every glyph-set file.
 pub const FORMAT: &str = "ductus-glyph-set";

@@ -28,6 +28,11 @@
 //! # }
 //! ```
 
+/// The Rust examples of the README, run as tests so that they cannot drift.
+#[cfg(doctest)]
+#[doc = include_str!("../../../README.md")]
+pub struct ReadmeExamples;
+
 mod document;
 mod error;
 pub mod figure;

@@ -319,10 +319,13 @@ mod tests {
         let options = FitOptions::default();
         let mut fit = fit_source(&source, Some(&[][..]), &options).unwrap();
         let strokes = [
-            ('l', vec![pen(&curve, StrokeKind::Main)]),
+            ('l', vec![pen(&curve, ductus_font::StrokeKind::Main)]),
             (
                 'i',
-                vec![pen(&stem, StrokeKind::Main), pen(&dot, StrokeKind::Delayed)],
+                vec![
+                    pen(&stem, ductus_font::StrokeKind::Main),
+                    pen(&dot, ductus_font::StrokeKind::Delayed),
+                ],
             ),
             ('<', vec![]),
         ];

@@ -30,11 +30,11 @@ mod timing;
 
 pub use set::{SetFit, fit_char, fit_source, fit_source_with_progress};
 
-use ductus_font::{PenStroke, StrokeKind};
+use ductus_font::PenStroke;
 use kurbo::Point;
 
 use crate::measure::hausdorff;
-use crate::model::{Anchor, Dynamics, Ellipse, GlyphPlan, StrokePlan, Target};
+use crate::model::{Anchor, Dynamics, Ellipse, GlyphPlan, StrokeKind, StrokePlan, Target};
 use crate::solve::{Motion, stroke_problem};
 use crate::{Error, Result};
 
@@ -327,7 +327,7 @@ fn fit_strokes(
         };
         out.push(StrokeFit {
             plan: StrokePlan {
-                kind: stroke.kind,
+                kind: stroke.kind.into(),
                 entry: anchor(stroke.entry, stroke.entry_tangent),
                 exit: anchor(stroke.exit, stroke.exit_tangent),
                 targets: fit.targets.iter().map(|t| t.scaled(em)).collect(),
@@ -474,8 +474,8 @@ fn joined_strokes(strokes: &[PenStroke], units_per_em: f64) -> Vec<PenStroke> {
     let mut out: Vec<PenStroke> = Vec::with_capacity(strokes.len());
     for stroke in strokes {
         if let Some(last) = out.last_mut()
-            && last.kind == StrokeKind::Main
-            && stroke.kind == StrokeKind::Main
+            && last.kind == ductus_font::StrokeKind::Main
+            && stroke.kind == ductus_font::StrokeKind::Main
             && last.exit.distance(stroke.entry) <= crate::word::JOIN_DISTANCE * units_per_em
         {
             let mut path = open_path(&last.path);
