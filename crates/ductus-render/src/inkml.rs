@@ -25,7 +25,7 @@ use std::io::Write;
 use crate::Result;
 use crate::ink::Stroke;
 use crate::svg::escape;
-use crate::timed::{InkOptions, PRESSURE_DECIMALS, Timeline, push_fixed};
+use crate::timed::{InkOptions, InkSink, PRESSURE_DECIMALS, push_fixed};
 
 #[cfg(test)]
 mod tests;
@@ -61,15 +61,13 @@ const MS_DECIMALS: usize = 3;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub struct InkmlWriter<W: Write> {
-    out: W,
-    timeline: Timeline,
-    line: Vec<u8>,
+    sink: InkSink<W>,
 }
 
 impl<W: Write> fmt::Debug for InkmlWriter<W> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("InkmlWriter")
-            .field("timeline", &self.timeline)
+            .field("timeline", &self.sink.timeline)
             .finish_non_exhaustive()
     }
 }
@@ -78,13 +76,10 @@ impl<W: Write> InkmlWriter<W> {
     /// Checks the options, then writes the header: `<ink>`, the text's annotation when given
     /// (XML-escaped; control characters are an error), and the definitions.
     pub fn new(out: W, options: &InkOptions, text: Option<&str>) -> Result<Self> {
-        let timeline = Timeline::new(options)?;
         let mut writer = InkmlWriter {
-            out,
-            timeline,
-            line: Vec::with_capacity(16 * 1024),
+            sink: InkSink::new(out, options)?,
         };
-        let line = &mut writer.line;
+        let line = &mut writer.sink.line;
         line.extend_from_slice(b"<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
         // `write!` into a `Vec` cannot fail.
         let _ = writeln!(line, "<ink xmlns=\"{INKML_NAMESPACE}\">");
@@ -101,7 +96,7 @@ impl<W: Write> InkmlWriter<W> {
               <channel name=\"Y\" type=\"decimal\" units=\"mm\" orientation=\"+ve\"/>\n\
               <channel name=\"T\" type=\"decimal\" units=\"ms\" respectTo=\"#ts0\"/>\n",
         );
-        if writer.timeline.has_pressure() {
+        if writer.sink.timeline.has_pressure() {
             line.extend_from_slice(b"<channel name=\"F\" type=\"decimal\" min=\"0\" max=\"1\"/>\n");
         }
         line.extend_from_slice(
@@ -109,7 +104,7 @@ impl<W: Write> InkmlWriter<W> {
               <context xml:id=\"ctx0\" traceFormatRef=\"#tf0\" timestampRef=\"#ts0\"/>\n\
               </definitions>\n",
         );
-        writer.flush_line()?;
+        writer.sink.flush_line()?;
         Ok(writer)
     }
 
@@ -117,28 +112,28 @@ impl<W: Write> InkmlWriter<W> {
     /// `<annotation type="variant">` holding `label`. Its time line starts at 0.
     pub fn begin_variant(&mut self, label: &str) -> Result<()> {
         // Check the label before changing any state.
-        self.line.clear();
-        escape(&mut self.line, label, "variant label", false)?;
-        let escaped = std::mem::take(&mut self.line);
-        let number = self.timeline.begin()?;
+        self.sink.line.clear();
+        escape(&mut self.sink.line, label, "variant label", false)?;
+        let escaped = std::mem::take(&mut self.sink.line);
+        let number = self.sink.timeline.begin()?;
         let _ = write!(
-            self.line,
+            self.sink.line,
             "<traceGroup xml:id=\"v{number}\" contextRef=\"#ctx0\">\n\
              <annotation type=\"variant\">"
         );
-        self.line.extend_from_slice(&escaped);
-        self.line.extend_from_slice(b"</annotation>\n");
-        self.flush_line()
+        self.sink.line.extend_from_slice(&escaped);
+        self.sink.line.extend_from_slice(b"</annotation>\n");
+        self.sink.flush_line()
     }
 
     /// Writes one stroke as a `<trace>`: `timeOffset` and `duration` in ms, then each sample
     /// as `x y t` (mm, mm, ms) and its pressure `f` when asked for. Errors as
     /// [`TimedInkWriter::stroke`].
     pub fn stroke(&mut self, stroke: &Stroke<'_>) -> Result<()> {
-        let placed = self.timeline.place(stroke)?;
-        let timeline = &self.timeline;
+        let placed = self.sink.timeline.place(stroke)?;
+        let timeline = &self.sink.timeline;
         let precision = timeline.options.precision;
-        let line = &mut self.line;
+        let line = &mut self.sink.line;
         line.clear();
         let first = timeline.sample(stroke, placed.start, 0);
         let last = timeline.sample(stroke, placed.start, stroke.points.len() - 1);
@@ -167,58 +162,42 @@ impl<W: Write> InkmlWriter<W> {
             }
         }
         line.extend_from_slice(b"</trace>\n");
-        self.flush_line()
+        self.sink.flush_line()
     }
 
     /// Opens a word: a `<traceGroup xml:id="vNwK">` inside the variant's with an
     /// `<annotation type="truth">` holding `text` (XML-escaped; control characters are an
     /// error). Errors as [`TimedInkWriter::begin_word`](crate::timed::TimedInkWriter::begin_word).
     pub fn begin_word(&mut self, text: &str) -> Result<()> {
-        self.line.clear();
-        escape(&mut self.line, text, "word", false)?;
-        let escaped = std::mem::take(&mut self.line);
-        let number = self.timeline.begin_word(text)?;
+        self.sink.line.clear();
+        escape(&mut self.sink.line, text, "word", false)?;
+        let escaped = std::mem::take(&mut self.sink.line);
+        let number = self.sink.timeline.begin_word(text)?;
         let _ = write!(
-            self.line,
+            self.sink.line,
             "<traceGroup xml:id=\"v{}w{number}\">\n<annotation type=\"truth\">",
-            self.timeline.variants
+            self.sink.timeline.variants
         );
-        self.line.extend_from_slice(&escaped);
-        self.line.extend_from_slice(b"</annotation>\n");
-        self.flush_line()
+        self.sink.line.extend_from_slice(&escaped);
+        self.sink.line.extend_from_slice(b"</annotation>\n");
+        self.sink.flush_line()
     }
 
     /// Closes the open word (`</traceGroup>`); none open is an [`crate::Error::Layer`].
     pub fn end_word(&mut self) -> Result<()> {
-        self.timeline.end_word()?;
-        self.out.write_all(b"</traceGroup>\n")?;
-        Ok(())
+        self.sink.end_word(b"</traceGroup>\n")
     }
 
     /// Closes the open variant (`</traceGroup>`); none open is an [`crate::Error::Layer`].
     pub fn end_variant(&mut self) -> Result<()> {
-        self.timeline.end()?;
-        self.out.write_all(b"</traceGroup>\n")?;
-        Ok(())
+        self.sink.end_variant(b"</traceGroup>\n")
     }
 
     /// Closes the open word and variant if any and the document, flushes, and gives the writer
     /// back.
-    pub fn finish(mut self) -> Result<W> {
-        if self.timeline.word().is_some() {
-            self.end_word()?;
-        }
-        if self.timeline.is_open() {
-            self.end_variant()?;
-        }
-        self.out.write_all(b"</ink>\n")?;
-        self.out.flush()?;
-        Ok(self.out)
-    }
-
-    fn flush_line(&mut self) -> Result<()> {
-        self.out.write_all(&self.line)?;
-        Ok(())
+    pub fn finish(self) -> Result<W> {
+        self.sink
+            .finish(b"</traceGroup>\n", b"</traceGroup>\n", b"</ink>\n")
     }
 }
 

@@ -21,7 +21,7 @@ use std::io::Write;
 use crate::Result;
 use crate::ink::Stroke;
 use crate::timed::{
-    DT_DECIMALS, InkOptions, PRESSURE_DECIMALS, TIME_DECIMALS, Timeline, nanos, push_fixed,
+    DT_DECIMALS, InkOptions, InkSink, PRESSURE_DECIMALS, TIME_DECIMALS, nanos, push_fixed,
 };
 
 #[cfg(test)]
@@ -59,9 +59,7 @@ const PRESSURE_MODEL: &str = "1 / (1 + (speed / half_speed)^exponent)";
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub struct JsonInkWriter<W: Write> {
-    out: W,
-    timeline: Timeline,
-    line: Vec<u8>,
+    sink: InkSink<W>,
     /// Strokes written in the open variant.
     strokes: usize,
 }
@@ -69,7 +67,7 @@ pub struct JsonInkWriter<W: Write> {
 impl<W: Write> fmt::Debug for JsonInkWriter<W> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("JsonInkWriter")
-            .field("timeline", &self.timeline)
+            .field("timeline", &self.sink.timeline)
             .finish_non_exhaustive()
     }
 }
@@ -79,14 +77,11 @@ impl<W: Write> JsonInkWriter<W> {
     /// (`null` when not given), the pen lift and the pressure model (`null` without
     /// pressure), and opens `variants`.
     pub fn new(out: W, options: &InkOptions, text: Option<&str>) -> Result<Self> {
-        let timeline = Timeline::new(options)?;
         let mut writer = JsonInkWriter {
-            out,
-            timeline,
-            line: Vec::with_capacity(16 * 1024),
+            sink: InkSink::new(out, options)?,
             strokes: 0,
         };
-        let line = &mut writer.line;
+        let line = &mut writer.sink.line;
         let _ = write!(
             line,
             "{{\"format\":\"{JSON_FORMAT}\",\"version\":{JSON_VERSION},\n\
@@ -117,31 +112,31 @@ impl<W: Write> JsonInkWriter<W> {
             None => line.extend_from_slice(b"null"),
         }
         line.extend_from_slice(b",\n\"variants\":[");
-        writer.flush_line()?;
+        writer.sink.flush_line()?;
         Ok(writer)
     }
 
     /// Opens a variant: `{"label": label, "strokes": [`. Its time line starts at 0.
     pub fn begin_variant(&mut self, label: &str) -> Result<()> {
-        let number = self.timeline.begin()?;
+        let number = self.sink.timeline.begin()?;
         self.strokes = 0;
-        self.line.clear();
+        self.sink.line.clear();
         if number > 1 {
-            self.line.push(b',');
+            self.sink.line.push(b',');
         }
-        self.line.extend_from_slice(b"\n{\"label\":");
-        json_string(&mut self.line, label);
-        self.line.extend_from_slice(b",\"strokes\":[");
-        self.flush_line()
+        self.sink.line.extend_from_slice(b"\n{\"label\":");
+        json_string(&mut self.sink.line, label);
+        self.sink.line.extend_from_slice(b",\"strokes\":[");
+        self.sink.flush_line()
     }
 
     /// Writes one stroke: `{"start", "end", "dt", "samples": [{t, x, y, vx, vy, ax, ay[, p]},
     /// …]}`, times in seconds. Errors as [`TimedInkWriter::stroke`].
     pub fn stroke(&mut self, stroke: &Stroke<'_>) -> Result<()> {
-        let placed = self.timeline.place(stroke)?;
-        let timeline = &self.timeline;
+        let placed = self.sink.timeline.place(stroke)?;
+        let timeline = &self.sink.timeline;
         let precision = timeline.options.precision;
-        let line = &mut self.line;
+        let line = &mut self.sink.line;
         line.clear();
         if self.strokes > 0 {
             line.push(b',');
@@ -186,45 +181,30 @@ impl<W: Write> JsonInkWriter<W> {
             line.push(b'}');
         }
         line.extend_from_slice(b"\n]}");
-        self.flush_line()
+        self.sink.flush_line()
     }
 
     /// Opens a word: each stroke until [`end_word`](Self::end_word) carries `"word": text`.
     /// Writes nothing by itself. Errors as
     /// [`TimedInkWriter::begin_word`](crate::timed::TimedInkWriter::begin_word).
     pub fn begin_word(&mut self, text: &str) -> Result<()> {
-        self.timeline.begin_word(text).map(|_| ())
+        self.sink.timeline.begin_word(text).map(|_| ())
     }
 
     /// Closes the open word; none open is an [`crate::Error::Layer`]. Writes nothing.
     pub fn end_word(&mut self) -> Result<()> {
-        self.timeline.end_word()
+        self.sink.end_word(b"")
     }
 
     /// Closes the open variant (`]}`); none open is an [`crate::Error::Layer`].
     pub fn end_variant(&mut self) -> Result<()> {
-        self.timeline.end()?;
-        self.out.write_all(b"\n]}")?;
-        Ok(())
+        self.sink.end_variant(b"\n]}")
     }
 
     /// Closes the open word and variant if any and the document, flushes, and gives the writer
     /// back.
-    pub fn finish(mut self) -> Result<W> {
-        if self.timeline.word().is_some() {
-            self.end_word()?;
-        }
-        if self.timeline.is_open() {
-            self.end_variant()?;
-        }
-        self.out.write_all(b"\n]}\n")?;
-        self.out.flush()?;
-        Ok(self.out)
-    }
-
-    fn flush_line(&mut self) -> Result<()> {
-        self.out.write_all(&self.line)?;
-        Ok(())
+    pub fn finish(self) -> Result<W> {
+        self.sink.finish(b"", b"\n]}", b"\n]}\n")
     }
 }
 
@@ -275,9 +255,7 @@ fn json_string(line: &mut Vec<u8>, text: &str) {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub struct CsvInkWriter<W: Write> {
-    out: W,
-    timeline: Timeline,
-    line: Vec<u8>,
+    sink: InkSink<W>,
     /// The open variant's label as a CSV field.
     label: Vec<u8>,
 }
@@ -285,7 +263,7 @@ pub struct CsvInkWriter<W: Write> {
 impl<W: Write> fmt::Debug for CsvInkWriter<W> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("CsvInkWriter")
-            .field("timeline", &self.timeline)
+            .field("timeline", &self.sink.timeline)
             .finish_non_exhaustive()
     }
 }
@@ -295,28 +273,26 @@ impl<W: Write> CsvInkWriter<W> {
     /// text: `text` is taken for a signature like the other writers' and not written.
     pub fn new(out: W, options: &InkOptions, text: Option<&str>) -> Result<Self> {
         let _ = text;
-        let timeline = Timeline::new(options)?;
         let mut writer = CsvInkWriter {
-            out,
-            timeline,
-            line: Vec::with_capacity(16 * 1024),
+            sink: InkSink::new(out, options)?,
             label: Vec::new(),
         };
         writer
+            .sink
             .line
             .extend_from_slice(b"variant,stroke,pen,t,x,y,vx,vy,ax,ay");
-        if writer.timeline.has_pressure() {
-            writer.line.extend_from_slice(b",p");
+        if writer.sink.timeline.has_pressure() {
+            writer.sink.line.extend_from_slice(b",p");
         }
-        writer.line.extend_from_slice(b"\r\n");
-        writer.flush_line()?;
+        writer.sink.line.extend_from_slice(b"\r\n");
+        writer.sink.flush_line()?;
         Ok(writer)
     }
 
     /// Opens a variant: its rows carry `label` in the `variant` column. Its time line starts
     /// at 0. Writes nothing by itself.
     pub fn begin_variant(&mut self, label: &str) -> Result<()> {
-        self.timeline.begin()?;
+        self.sink.timeline.begin()?;
         self.label.clear();
         csv_field(&mut self.label, label);
         Ok(())
@@ -325,10 +301,10 @@ impl<W: Write> CsvInkWriter<W> {
     /// Writes one stroke: a `down` row per sample, then the `up` row of the lift. Errors as
     /// [`TimedInkWriter::stroke`].
     pub fn stroke(&mut self, stroke: &Stroke<'_>) -> Result<()> {
-        let placed = self.timeline.place(stroke)?;
-        let timeline = &self.timeline;
+        let placed = self.sink.timeline.place(stroke)?;
+        let timeline = &self.sink.timeline;
         let precision = timeline.options.precision;
-        let line = &mut self.line;
+        let line = &mut self.sink.line;
         line.clear();
         let mut prefix = self.label.clone();
         let _ = write!(prefix, ",{},", placed.number);
@@ -360,41 +336,29 @@ impl<W: Write> CsvInkWriter<W> {
         } else {
             b",,,,\r\n"
         });
-        self.flush_line()
+        self.sink.flush_line()
     }
 
     /// Opens a word. CSV rows have no word column (the JSON and InkML carry the words): this
     /// only keeps the calls in order. Errors as
     /// [`TimedInkWriter::begin_word`](crate::timed::TimedInkWriter::begin_word).
     pub fn begin_word(&mut self, text: &str) -> Result<()> {
-        self.timeline.begin_word(text).map(|_| ())
+        self.sink.timeline.begin_word(text).map(|_| ())
     }
 
     /// Closes the open word; none open is an [`crate::Error::Layer`]. Writes nothing.
     pub fn end_word(&mut self) -> Result<()> {
-        self.timeline.end_word()
+        self.sink.end_word(b"")
     }
 
     /// Closes the open variant; none open is an [`crate::Error::Layer`]. Writes nothing.
     pub fn end_variant(&mut self) -> Result<()> {
-        self.timeline.end()
+        self.sink.end_variant(b"")
     }
 
     /// Closes the open word and variant if any, flushes, and gives the writer back.
-    pub fn finish(mut self) -> Result<W> {
-        if self.timeline.word().is_some() {
-            self.end_word()?;
-        }
-        if self.timeline.is_open() {
-            self.end_variant()?;
-        }
-        self.out.flush()?;
-        Ok(self.out)
-    }
-
-    fn flush_line(&mut self) -> Result<()> {
-        self.out.write_all(&self.line)?;
-        Ok(())
+    pub fn finish(self) -> Result<W> {
+        self.sink.finish(b"", b"", b"")
     }
 }
 

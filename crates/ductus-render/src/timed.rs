@@ -402,6 +402,73 @@ impl Timeline {
 }
 
 /// A time in seconds as whole microseconds.
+/// The state every timed-ink writer keeps: its output, the time line and the line being
+/// built; and what their calls share (closing words and variants, finishing).
+pub(crate) struct InkSink<W: std::io::Write> {
+    pub(crate) out: W,
+    pub(crate) timeline: Timeline,
+    /// The text being built before it is written in one call.
+    pub(crate) line: Vec<u8>,
+}
+
+impl<W: std::io::Write> InkSink<W> {
+    /// Checks the options; nothing is written yet.
+    pub(crate) fn new(out: W, options: &InkOptions) -> Result<Self> {
+        Ok(InkSink {
+            out,
+            timeline: Timeline::new(options)?,
+            line: Vec::with_capacity(16 * 1024),
+        })
+    }
+
+    /// Writes the line built.
+    pub(crate) fn flush_line(&mut self) -> Result<()> {
+        self.out.write_all(&self.line)?;
+        Ok(())
+    }
+
+    /// Closes the open word, then writes `tail`; none open is an [`Error::Layer`].
+    pub(crate) fn end_word(&mut self, tail: &[u8]) -> Result<()> {
+        self.timeline.end_word()?;
+        self.out.write_all(tail)?;
+        Ok(())
+    }
+
+    /// Closes the open variant, then writes `tail`; none open is an [`Error::Layer`].
+    pub(crate) fn end_variant(&mut self, tail: &[u8]) -> Result<()> {
+        self.timeline.end()?;
+        self.out.write_all(tail)?;
+        Ok(())
+    }
+
+    /// Closes the open word and variant if any (writing `word_tail` and `variant_tail`), writes
+    /// `footer`, flushes, and gives the writer back.
+    pub(crate) fn finish(
+        mut self,
+        word_tail: &[u8],
+        variant_tail: &[u8],
+        footer: &[u8],
+    ) -> Result<W> {
+        if self.timeline.word().is_some() {
+            self.end_word(word_tail)?;
+        }
+        if self.timeline.is_open() {
+            self.end_variant(variant_tail)?;
+        }
+        self.out.write_all(footer)?;
+        self.out.flush()?;
+        Ok(self.out)
+    }
+}
+
+impl<W: std::io::Write> std::fmt::Debug for InkSink<W> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("InkSink")
+            .field("timeline", &self.timeline)
+            .finish_non_exhaustive()
+    }
+}
+
 pub(crate) fn micros(seconds: f64) -> i64 {
     (seconds * 1e6).round_ties_even() as i64
 }
