@@ -15,6 +15,10 @@
 //! The gains use `P_{t+1}`, the cost-to-go of the state the control leads to. `P_t` is updated in
 //! Joseph form (equal to `Q_t + AᵀPA − KᵀSK` at the optimal gain, but a sum of positive
 //! semidefinite terms), which keeps `S_t` positive definite when `R` is tiny against `BᵀPB`.
+//!
+//!
+//! Over 800 lines: the one kernel, its constant-size instantiations per order and dimension and
+//! their SIMD dispatch must stay side by side to stay identical.
 
 use rand::Rng;
 use rand_distr::{Distribution, StandardNormal};

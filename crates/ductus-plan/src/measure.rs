@@ -1,4 +1,8 @@
 //! Measures of a regenerated movement: distance to its source and the speed–curvature law.
+//!
+//!
+//! Over 800 lines, half of it tests: the distances and the kinematics share the polyline index,
+//! and the tests check each against brute force on the same fixtures.
 
 use kurbo::{Line, ParamCurveNearest, Point};
 

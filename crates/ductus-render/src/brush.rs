@@ -57,6 +57,10 @@
 //! right, y down) an outer boundary has a positive [`signed_area`] and a hole a negative one;
 //! on paper, outer boundaries therefore run clockwise and holes anticlockwise. Under SVG's
 //! `nonzero` fill rule (or `evenodd`: no contour overlaps another) the holes stay empty.
+//!
+//!
+//! Over 800 lines: both pen models, their validation, the sweep into contours and the union;
+//! the models share the sweep and the union, so they stay together.
 
 use i_overlay::core::fill_rule::FillRule;
 use i_overlay::core::overlay::{IntOverlayOptions, Overlay, ShapeType};

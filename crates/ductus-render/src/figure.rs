@@ -17,6 +17,10 @@
 //! number of decimals ([`FigureOptions::precision`]) and the same data gives the same bytes.
 //! Labels are SVG `<text>`; a renderer without text support (this crate's PNG rendering) draws
 //! everything but them.
+//!
+//!
+//! Over 800 lines: one document of two panels with their axes, ticks and labels, and the
+//! validation of every input it draws; split, the layout constants would be shared across files.
 
 use std::fmt::Write as _;
 

@@ -1,5 +1,8 @@
 //! Tests of [`pen_strokes`] on hand-built letters (em 1000, x-height 500, y up) and on random
 //! glyphs.
+//!
+//! Over 800 lines: every rule of `pen_strokes` (merging, orientation, order, delayed marks)
+//! is tested on the same hand-built letters, defined once here.
 
 use kurbo::{
     BezPath, Circle, ParamCurve, ParamCurveArclen, ParamCurveNearest, PathEl, Point, Shape, Vec2,

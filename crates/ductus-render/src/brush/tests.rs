@@ -1,4 +1,7 @@
 //! The brush models' numbers, the union's cleanliness and real handwriting.
+//!
+//! Over 800 lines: the two pen models share their fixtures (timed strokes, extents across a
+//! contour, real handwriting), which would be repeated in smaller files.
 
 use std::f64::consts::PI;
 

@@ -1,3 +1,7 @@
+//! Tests of the plotter SVG writer: the document, layers, paths, fills, the guide layer and
+//! refused input. Over 800 lines: each refusal is checked to leave the output untouched, on
+//! the same writer fixtures.
+
 use super::*;
 use proptest::prelude::*;
 
