@@ -266,38 +266,12 @@ enum Destination {
     Folder(PathBuf),
 }
 
-/// A page size for `--page`.
+/// A page size for `--page` ([`Page::parse`]).
 fn parse_page(s: &str) -> Result<Page, String> {
-    let page = match s.to_ascii_lowercase().as_str() {
-        "a3" => Page::A3,
-        "a4" => Page::A4,
-        "a5" => Page {
-            width: 148.0,
-            height: 210.0,
-        },
-        "letter" => Page::LETTER,
-        other => {
-            let (w, h) = other
-                .split_once('x')
-                .ok_or_else(|| format!("`{s}`: give a3, a4, a5, letter or WxH in mm"))?;
-            let mm = |v: &str| -> Result<f64, String> {
-                let v: f64 = v.trim().parse().map_err(|e| format!("`{s}`: {e}"))?;
-                if v.is_finite() && v > 0.0 && v <= ductus::render::svg::MAX_PAGE_SIZE {
-                    Ok(v)
-                } else {
-                    Err(format!(
-                        "`{s}`: sides must be positive and at most {} mm",
-                        ductus::render::svg::MAX_PAGE_SIZE
-                    ))
-                }
-            };
-            Page {
-                width: mm(w)?,
-                height: mm(h)?,
-            }
-        }
-    };
-    Ok(page)
+    Page::parse(s).map_err(|e| match e {
+        ductus::render::Error::Option { reason, .. } => reason,
+        e => e.to_string(),
+    })
 }
 
 pub(crate) fn run(args: &WriteArgs) -> Result<()> {

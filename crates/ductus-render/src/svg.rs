@@ -164,6 +164,59 @@ impl Page {
         height: 279.4,
     };
 
+    /// ISO A5 portrait, 148 × 210 mm.
+    pub const A5: Page = Page {
+        width: 148.0,
+        height: 210.0,
+    };
+
+    /// A page by name — `a3`, `a4`, `a5`, `letter`, in any case — or as `WxH` in mm
+    /// (`150x100`); the sides positive and at most [`MAX_PAGE_SIZE`]. The error's reason names
+    /// the text given.
+    ///
+    /// ```
+    /// use ductus_render::Page;
+    /// assert_eq!(Page::parse("A5")?, Page::A5);
+    /// assert_eq!(Page::parse("150x100")?, Page { width: 150.0, height: 100.0 });
+    /// assert!(Page::parse("0x10").is_err() && Page::parse("tabloid").is_err());
+    /// # Ok::<(), ductus_render::Error>(())
+    /// ```
+    pub fn parse(text: &str) -> Result<Page> {
+        let refuse = |reason: String| Error::Option {
+            name: "page",
+            reason,
+        };
+        let page = match text.to_ascii_lowercase().as_str() {
+            "a3" => Page::A3,
+            "a4" => Page::A4,
+            "a5" => Page::A5,
+            "letter" => Page::LETTER,
+            other => {
+                let (w, h) = other.split_once('x').ok_or_else(|| {
+                    refuse(format!("`{text}`: give a3, a4, a5, letter or WxH in mm"))
+                })?;
+                let mm = |v: &str| -> Result<f64> {
+                    let v: f64 = v
+                        .trim()
+                        .parse()
+                        .map_err(|e| refuse(format!("`{text}`: {e}")))?;
+                    if v.is_finite() && v > 0.0 && v <= MAX_PAGE_SIZE {
+                        Ok(v)
+                    } else {
+                        Err(refuse(format!(
+                            "`{text}`: sides must be positive and at most {MAX_PAGE_SIZE} mm"
+                        )))
+                    }
+                };
+                Page {
+                    width: mm(w)?,
+                    height: mm(h)?,
+                }
+            }
+        };
+        Ok(page)
+    }
+
     pub(crate) fn validate(self) -> Result<()> {
         let reason = if ![self.width, self.height]
             .iter()
