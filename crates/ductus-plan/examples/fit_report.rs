@@ -12,7 +12,8 @@
 //! Hausdorff median and 90th percentile, mean distance median, speed peaks per letter and the
 //! most peaks per target of a stroke, β, and the fit time; and the pangram written at the default
 //! options: tempo (letters per second, pen lifts of 0.1 s plus travel at 200 mm/s, four variants), speed peaks
-//! per letter and β of the written line. `FIDELITY=f` sets the fit's fidelity.
+//! per letter and β of the written line. `FIDELITY=f` sets the fit's fidelity; `SEED=s` and
+//! `VARIANTS=k` the pangram's seed (0) and variants (4).
 
 use std::time::Instant;
 
@@ -388,12 +389,13 @@ fn main() {
             layout.clone(),
             WriteOptions {
                 variation,
+                seed: env("SEED").map_or(0, |s| s as u64),
                 ..WriteOptions::default()
             },
         )
         .unwrap();
         let slots: Vec<WordSlot> = place(&layout, PANGRAM, 10.0, 10.0, 1000.0, None).collect();
-        let variants = 4u64;
+        let variants = env("VARIANTS").map_or(4, |v| v.max(1.0) as u64);
         let ink = writer.write_block(&slots, 0..variants).unwrap();
         let (mut time, mut lifts, mut lift_time) = (0.0, 0usize, 0.0);
         let mut line_law = Kinematics::new(layout.em());
