@@ -14,7 +14,7 @@ use ductus_plan::{
     Extent, GlyphSet, InkStroke, Layout, LayoutOptions, WriteOptions, Writer, place,
 };
 use ductus_render::animate::{AnimatedSvgWriter, AnimationOptions};
-use ductus_render::ink::{Clock, Stroke};
+use ductus_render::ink::Clock;
 use ductus_render::{Page, SvgOptions, SvgWriter, svg_to_gray};
 use resvg::tiny_skia::Pixmap;
 
@@ -100,15 +100,6 @@ fn handwriting() -> (Vec<InkStroke>, Page) {
     (strokes, page)
 }
 
-fn ink(stroke: &InkStroke) -> Stroke<'_> {
-    Stroke {
-        points: &stroke.points,
-        velocities: &stroke.velocities,
-        accelerations: &stroke.accelerations,
-        dt: stroke.dt,
-    }
-}
-
 /// The animated SVG of the strokes and its duration, s.
 fn animated(strokes: &[InkStroke], page: Page, options: &AnimationOptions) -> (Vec<u8>, f64) {
     let mut svg = AnimatedSvgWriter::new(
@@ -122,7 +113,7 @@ fn animated(strokes: &[InkStroke], page: Page, options: &AnimationOptions) -> (V
     .unwrap();
     svg.begin_layer("variant 1").unwrap();
     for stroke in strokes {
-        svg.stroke(&ink(stroke)).unwrap();
+        svg.stroke(stroke).unwrap();
     }
     let duration = svg.duration();
     (svg.finish().unwrap(), duration)
@@ -134,7 +125,7 @@ fn plotter(strokes: &[InkStroke], page: Page) -> Vec<u8> {
         SvgWriter::new(Vec::new(), page, &SvgOptions::default(), Some(LINE), None).unwrap();
     svg.begin_layer("variant 1").unwrap();
     for stroke in strokes {
-        svg.timed_stroke(&ink(stroke)).unwrap();
+        svg.timed_stroke(stroke).unwrap();
     }
     svg.finish().unwrap()
 }
@@ -279,7 +270,7 @@ fn animated_handwriting_without_smil_is_the_plotter_drawing() {
     // The animation lasts until the last stroke ends on the writer's clock.
     let mut clock = Clock::new(options.lift);
     for stroke in &strokes {
-        clock.start_stroke(&ink(stroke));
+        clock.start_stroke(stroke);
     }
     assert!((duration - clock.now()).abs() < 1e-9, "{duration} s");
     let a = svg_to_gray(&svg, DPI).unwrap();

@@ -108,33 +108,7 @@ pub struct WordSlot {
     pub index: u64,
 }
 
-/// One pen-down movement on the page.
-#[derive(Clone, Debug, PartialEq)]
-pub struct InkStroke {
-    /// Pen positions every `dt`, mm, x right, y down.
-    pub points: Vec<[f64; 2]>,
-    /// Pen velocities at the same samples, mm/s: the solver's state, not finite differences.
-    pub velocities: Vec<[f64; 2]>,
-    /// Pen accelerations at the same samples, mm/s² (the solver's state for a system of
-    /// order 3 or more, central differences of the velocities otherwise).
-    pub accelerations: Vec<[f64; 2]>,
-    /// The stroke's Gaussian targets as this variant drew them (moved means), on the page.
-    pub targets: Vec<PageTarget>,
-    /// Time step, seconds.
-    pub dt: f64,
-    /// Body or delayed stroke.
-    pub kind: StrokeKind,
-}
-
-/// A Gaussian target on the page: mean and covariance in mm (y down), after the variant's
-/// perturbation of the mean and the page transform (scale, slant, drift).
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct PageTarget {
-    /// Mean, mm.
-    pub mean: [f64; 2],
-    /// Covariance, mm², `[[xx, xy], [xy, yy]]`.
-    pub covariance: [[f64; 2]; 2],
-}
+pub use ductus_ink::{InkStroke, PageTarget};
 
 /// What is drawn once per variant.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -408,7 +382,7 @@ impl<'a> Writer<'a> {
                 accelerations,
                 targets,
                 dt: trajectory.dt() / tempo,
-                kind: plan.kind,
+                delayed: plan.kind == StrokeKind::Delayed,
             });
         }
         Ok(out)

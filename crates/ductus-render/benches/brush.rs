@@ -8,7 +8,6 @@ use std::hint::black_box;
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use ductus_plan::{GlyphSet, InkStroke, Layout, LayoutOptions, WriteOptions, Writer, place};
 use ductus_render::brush::{Brush, Nib, SpeedBrush, outline};
-use ductus_render::ink::Stroke;
 use ductus_render::{Page, SvgOptions, SvgWriter};
 
 /// The words of a 60-character line, each a group of strokes.
@@ -41,16 +40,8 @@ fn write(words: &[Vec<InkStroke>], brush: &Brush) -> Vec<u8> {
     };
     let mut svg = SvgWriter::new(out, page, &SvgOptions::default(), Some("bench"), None).unwrap();
     svg.begin_layer("variant 1").unwrap();
-    let mut group = Vec::new();
     for word in words {
-        group.clear();
-        group.extend(word.iter().map(|s| Stroke {
-            points: &s.points,
-            velocities: &s.velocities,
-            accelerations: &s.accelerations,
-            dt: s.dt,
-        }));
-        svg.fill(&outline(&group, brush).unwrap()).unwrap();
+        svg.fill(&outline(word, brush).unwrap()).unwrap();
     }
     svg.finish().unwrap()
 }

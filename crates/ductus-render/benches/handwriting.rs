@@ -13,7 +13,6 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use ductus_plan::{
     Extent, GlyphSet, InkStroke, Layout, LayoutOptions, WriteOptions, Writer, place,
 };
-use ductus_render::ink::Stroke;
 use ductus_render::{AnimatedSvgWriter, AnimationOptions, Page, SvgOptions, SvgWriter, svg_to_png};
 
 fn scripts() -> GlyphSet {
@@ -103,13 +102,7 @@ fn render(c: &mut Criterion) {
             .unwrap();
             svg.begin_layer("variant 1").unwrap();
             for s in black_box(&line) {
-                let view = Stroke {
-                    points: &s.points,
-                    velocities: &s.velocities,
-                    accelerations: &s.accelerations,
-                    dt: s.dt,
-                };
-                svg.stroke(&view).unwrap();
+                svg.stroke(s).unwrap();
             }
             svg.finish().unwrap()
         })

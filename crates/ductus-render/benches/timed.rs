@@ -6,7 +6,6 @@ use std::hint::black_box;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use ductus_plan::{GlyphSet, InkStroke, Layout, LayoutOptions, WriteOptions, Writer, place};
-use ductus_render::ink::Stroke;
 use ductus_render::{
     CsvInkWriter, InkOptions, InkmlWriter, JsonInkWriter, Pressure, TimedInkWriter,
 };
@@ -35,13 +34,7 @@ fn written() -> Vec<InkStroke> {
 fn write<T: TimedInkWriter<Output = Vec<u8>>>(mut w: T, strokes: &[InkStroke]) -> Vec<u8> {
     w.begin_variant("variant 1").unwrap();
     for s in strokes {
-        w.stroke(&Stroke {
-            points: &s.points,
-            velocities: &s.velocities,
-            accelerations: &s.accelerations,
-            dt: s.dt,
-        })
-        .unwrap();
+        w.stroke(s).unwrap();
     }
     w.finish().unwrap()
 }

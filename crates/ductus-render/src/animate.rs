@@ -1,6 +1,6 @@
 //! Animated SVG: handwriting that writes itself in a browser, at the speed of the movement.
 //!
-//! [`AnimatedSvgWriter`] streams timed strokes ([`ink::Stroke`](crate::ink::Stroke)) into an
+//! [`AnimatedSvgWriter`] streams timed strokes ([`InkStroke`](crate::ink::InkStroke)) into an
 //! SVG whose paths are those of the plotter SVG ([`SvgWriter`](crate::SvgWriter)) with SMIL
 //! animations added:
 //!
@@ -29,7 +29,7 @@
 use std::fmt;
 use std::io::Write;
 
-use crate::ink::{Clock, PenLift, Stroke};
+use crate::ink::{Clock, InkStroke, PenLift};
 use crate::svg::{
     MAX_NUMBER_LEN, Page, SvgOptions, header, layer_start, push_points, put_fixed, simplify,
 };
@@ -133,7 +133,7 @@ impl AnimationOptions {
 ///
 /// ```
 /// use ductus_render::animate::{AnimatedSvgWriter, AnimationOptions};
-/// use ductus_render::ink::Stroke;
+/// use ductus_render::ink::InkStroke;
 /// use ductus_render::{Page, SvgOptions};
 ///
 /// let options = AnimationOptions { speed: 2.0, ..AnimationOptions::default() };
@@ -143,7 +143,7 @@ impl AnimationOptions {
 /// let points: Vec<[f64; 2]> = (0..=50).map(|i| [20.0 + 0.2 * f64::from(i), 100.0]).collect();
 /// let velocities = vec![[20.0, 0.0]; points.len()];
 /// let accelerations = vec![[0.0, 0.0]; points.len()];
-/// let stroke = Stroke { points: &points, velocities: &velocities, accelerations: &accelerations, dt: 0.01 };
+/// let stroke = InkStroke::new(points.to_vec(), velocities.to_vec(), accelerations.to_vec(), 0.01);
 /// svg.stroke(&stroke)?;
 /// assert_eq!(svg.duration(), 0.25); // twice as fast
 /// let text = String::from_utf8(svg.finish()?)?;
@@ -174,7 +174,7 @@ pub struct AnimatedSvgWriter<W: Write> {
     fixed: Vec<[i64; 2]>,
     /// Cumulative arc length of the stroke being written at each sample, mm.
     arc: Vec<f64>,
-    /// The smooth path of the stroke being written ([`Stroke::curve`]).
+    /// The smooth path of the stroke being written ([`InkStroke::curve`]).
     curve: Vec<[f64; 2]>,
 }
 
@@ -254,12 +254,12 @@ impl<W: Write> AnimatedSvgWriter<W> {
     /// Writes one timed stroke as one animated `<path>`: the path of
     /// [`SvgWriter::stroke`](crate::SvgWriter::stroke) (simplified, rounded; one point left
     /// makes a dot), drawn from its start on the layer's clock for its duration, both divided
-    /// by the speed. A stroke that [`Stroke::validate`] refuses is an error, nothing is written
+    /// by the speed. A stroke that [`validate`](crate::ink::validate) refuses is an error, nothing is written
     /// and the clock does not move.
-    pub fn stroke(&mut self, stroke: &Stroke<'_>) -> Result<()> {
+    pub fn stroke(&mut self, stroke: &InkStroke) -> Result<()> {
         let index = self.strokes;
         self.strokes += 1;
-        stroke.validate(index)?;
+        crate::ink::validate(stroke, index)?;
         // The pen's smooth path between the samples, and how far along it each sample is.
         let curve = stroke.curve(crate::ink::CURVE_TOLERANCE);
         self.curve.clear();
@@ -389,13 +389,8 @@ fn push_fixed(line: &mut Vec<u8>, value: i64, precision: usize) {
 /// as a fraction of the stroke's duration and the dash offset `1 − drawn`, `drawn` the
 /// fraction of the trajectory's arc length covered by then. Fractions that round to the
 /// previous key are skipped, so the keys increase strictly from 0 to 1.
-fn push_keyframes(
-    line: &mut Vec<u8>,
-    arc: &[f64],
-    stroke: &Stroke<'_>,
-    options: &AnimationOptions,
-) {
-    let points = stroke.points;
+fn push_keyframes(line: &mut Vec<u8>, arc: &[f64], stroke: &InkStroke, options: &AnimationOptions) {
+    let points = &stroke.points;
     let total = arc.last().copied().unwrap_or(0.0);
     // Samples per keyframe: one keyframe every 1/frame_rate s of playback, each sample lasting
     // dt/speed. At least 1; both factors are bounded, so the quotient fits.

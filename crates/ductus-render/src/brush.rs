@@ -70,7 +70,7 @@ use i_overlay::i_float::int::point::IntPoint;
 
 use std::f64::consts::{PI, TAU};
 
-use crate::ink::Stroke;
+use crate::ink::InkStroke;
 use crate::svg::{MAX_COORDINATE, MAX_STROKE_WIDTH};
 use crate::{Error, Result};
 
@@ -349,7 +349,7 @@ pub type Contour = Vec<[f64; 2]>;
 
 /// The outlines of a group of strokes (a word) with `brush`, unioned into contours that do not
 /// overlap, at [`DEFAULT_TOLERANCE`]; see [`outline_with_tolerance`].
-pub fn outline(strokes: &[Stroke<'_>], brush: &Brush) -> Result<Vec<Contour>> {
+pub fn outline(strokes: &[InkStroke], brush: &Brush) -> Result<Vec<Contour>> {
     outline_with_tolerance(strokes, brush, DEFAULT_TOLERANCE)
 }
 
@@ -358,18 +358,18 @@ pub fn outline(strokes: &[Stroke<'_>], brush: &Brush) -> Result<Vec<Contour>> {
 ///
 /// Each shape of the union comes as its outer boundary (positive [`signed_area`]) followed by
 /// its holes (negative), shapes in a deterministic order. No strokes give no contours. A stroke
-/// that fails [`Stroke::validate`] (numbered by its index in `strokes`), a brush that fails
+/// that fails [`validate`](crate::ink::validate) (numbered by its index in `strokes`), a brush that fails
 /// [`Brush::validate`] or a tolerance outside [`MIN_TOLERANCE`]..=[`MAX_TOLERANCE`] is an error.
 ///
 /// ```
 /// use ductus_render::brush::{Brush, SpeedBrush, outline, signed_area};
-/// use ductus_render::ink::Stroke;
+/// use ductus_render::ink::InkStroke;
 ///
 /// // 10 mm to the right at a constant 50 mm/s, sampled every 10 ms.
 /// let points: Vec<[f64; 2]> = (0..=20).map(|i| [0.5 * f64::from(i), 5.0]).collect();
 /// let velocities = vec![[50.0, 0.0]; points.len()];
 /// let accelerations = vec![[0.0; 2]; points.len()];
-/// let stroke = Stroke { points: &points, velocities: &velocities, accelerations: &accelerations, dt: 0.01 };
+/// let stroke = InkStroke::new(points.to_vec(), velocities.to_vec(), accelerations.to_vec(), 0.01);
 /// let brush = SpeedBrush { taper: 0.0, ..SpeedBrush::default() };
 /// let contours = outline(&[stroke], &Brush::Speed(brush))?;
 /// assert_eq!(contours.len(), 1);
@@ -380,7 +380,7 @@ pub fn outline(strokes: &[Stroke<'_>], brush: &Brush) -> Result<Vec<Contour>> {
 /// # Ok::<(), ductus_render::Error>(())
 /// ```
 pub fn outline_with_tolerance(
-    strokes: &[Stroke<'_>],
+    strokes: &[InkStroke],
     brush: &Brush,
     tolerance: f64,
 ) -> Result<Vec<Contour>> {
@@ -392,7 +392,7 @@ pub fn outline_with_tolerance(
         );
     }
     for (index, stroke) in strokes.iter().enumerate() {
-        stroke.validate(index)?;
+        crate::ink::validate(stroke, index)?;
     }
     let mut pieces = Pieces {
         tolerance,
@@ -464,8 +464,8 @@ struct Pieces {
 }
 
 impl Pieces {
-    fn speed_stroke(&mut self, stroke: &Stroke<'_>, brush: &SpeedBrush) {
-        let points = stroke.points;
+    fn speed_stroke(&mut self, stroke: &InkStroke, brush: &SpeedBrush) {
+        let points = &stroke.points;
         if let Some(centre) = dot(points, self.tolerance) {
             self.disc(centre, brush.full / 2.0);
             return;
@@ -508,8 +508,8 @@ impl Pieces {
         self.ribbon();
     }
 
-    fn nib_stroke(&mut self, stroke: &Stroke<'_>, nib: &Nib) {
-        let points = stroke.points;
+    fn nib_stroke(&mut self, stroke: &InkStroke, nib: &Nib) {
+        let points = &stroke.points;
         if let Some(centre) = dot(points, self.tolerance) {
             self.disc(centre, nib.width / 2.0);
             return;

@@ -47,7 +47,7 @@ pub enum Error {
         /// Why it is refused.
         reason: &'static str,
     },
-    /// A timed stroke whose samples do not fit together ([`crate::ink::Stroke::validate`]).
+    /// A timed stroke whose samples do not fit together ([`crate::ink::validate`]).
     #[error("stroke {stroke}: {reason}")]
     Samples {
         /// The stroke.

@@ -1,6 +1,6 @@
 //! Timed ink: what every renderer takes in.
 //!
-//! A [`Stroke`] is one pen-down movement on the page as the solver regenerated it: positions,
+//! An [`InkStroke`] (from `ductus-ink`, the one ink type) is one pen-down movement on the page as the solver regenerated it: positions,
 //! velocities and accelerations every `dt` seconds, in millimetres with y down (the SVG's
 //! axes). Strokes come in writing order; between two strokes the pen is in the air, for as
 //! long as [`PenLift`] says. [`Clock`] puts the strokes of one writer (a variant) on one
@@ -16,128 +16,46 @@ pub const MIN_DT: f64 = 1e-4;
 /// Longest time step, seconds: 1 s. A coarser sampling is not a movement.
 pub const MAX_DT: f64 = 1.0;
 
-/// Most pieces [`Stroke::curve`] cuts one step into: enough for a hundredth of a millimetre at
-/// the speeds of handwriting; a bound on the output of accelerations out of scale.
-pub const MAX_PIECES: usize = 64;
+pub use ductus_ink::{CURVE_TOLERANCE, InkStroke, MAX_PIECES, PageTarget};
 
-/// Tolerance of [`Stroke::curve`] the writers use by default, mm: 5 µm, far below a pen's width,
-/// and four times finer than the plotter SVG's simplification.
-pub const CURVE_TOLERANCE: f64 = 0.005;
-
-/// One pen-down stroke with its derivatives, sampled every `dt` seconds.
-///
-/// The three slices have the same length, one entry per sample: sample `i` is at time `i·dt`
-/// from the stroke's start. Units are mm, mm/s and mm/s², x right and y down.
-#[derive(Clone, Copy, Debug, PartialEq)]
-pub struct Stroke<'a> {
-    /// Pen positions, mm.
-    pub points: &'a [[f64; 2]],
-    /// Pen velocities, mm/s.
-    pub velocities: &'a [[f64; 2]],
-    /// Pen accelerations, mm/s².
-    pub accelerations: &'a [[f64; 2]],
-    /// Time step, seconds, between [`MIN_DT`] and [`MAX_DT`].
-    pub dt: f64,
-}
-
-impl Stroke<'_> {
-    /// Time from the first sample to the last, seconds.
-    pub fn duration(&self) -> f64 {
-        self.points.len().saturating_sub(1) as f64 * self.dt
+/// Checks `stroke`, numbered `index` in the errors: at least one sample, the three
+/// slices of one length, every number finite, positions within [`MAX_COORDINATE`], and a
+/// time step between [`MIN_DT`] and [`MAX_DT`].
+pub fn validate(stroke: &InkStroke, index: usize) -> Result<()> {
+    if stroke.points.is_empty() {
+        return Err(Error::EmptyStroke { stroke: index });
     }
-
-    /// The stroke's path between its samples: from each sample to the next, the cubic with their
-    /// positions and velocities at its ends (Hermite interpolation of the solver's state), cut
-    /// into pieces short enough that no chord strays from it by more than `tolerance` mm — the
-    /// pen's smooth movement instead of the polygon of its samples, which shows its corners where
-    /// the pen is fast. Each point comes with its time from the stroke's start, seconds. A
-    /// `tolerance` that is not positive keeps the samples as they are.
-    pub fn curve(&self, tolerance: f64) -> Vec<(f64, [f64; 2])> {
-        let n = self.points.len();
-        let mut out = Vec::with_capacity(n);
-        for i in 0..n {
-            if i > 0 {
-                let (p0, p1) = (self.points[i - 1], self.points[i]);
-                let (v0, v1) = (self.velocities[i - 1], self.velocities[i]);
-                let h = self.dt;
-                // A chord of a curve of curvature-scale |x''| ≤ A over time τ strays A τ² / 8.
-                let a = self.accelerations[i - 1]
-                    .iter()
-                    .chain(&self.accelerations[i])
-                    .fold(0.0f64, |m, v| m.max(v.abs()))
-                    * std::f64::consts::SQRT_2;
-                let pieces = if tolerance > 0.0 && a.is_finite() {
-                    ((h * (a / (8.0 * tolerance)).sqrt()).ceil() as usize).clamp(1, MAX_PIECES)
-                } else {
-                    1
-                };
-                for k in 1..pieces {
-                    let u = k as f64 / pieces as f64;
-                    let (h00, h10, h01, h11) = (
-                        (1.0 + 2.0 * u) * (1.0 - u) * (1.0 - u),
-                        u * (1.0 - u) * (1.0 - u),
-                        u * u * (3.0 - 2.0 * u),
-                        u * u * (u - 1.0),
-                    );
-                    let at =
-                        |c: usize| h00 * p0[c] + h10 * h * v0[c] + h01 * p1[c] + h11 * h * v1[c];
-                    out.push(((i as f64 - 1.0 + u) * h, [at(0), at(1)]));
-                }
-            }
-            out.push((i as f64 * self.dt, self.points[i]));
-        }
-        out
+    if stroke.velocities.len() != stroke.points.len()
+        || stroke.accelerations.len() != stroke.points.len()
+    {
+        return Err(Error::Samples {
+            stroke: index,
+            reason: format!(
+                "{} positions, {} velocities and {} accelerations: one of each per sample",
+                stroke.points.len(),
+                stroke.velocities.len(),
+                stroke.accelerations.len()
+            ),
+        });
     }
-
-    /// The points of [`Stroke::curve`].
-    pub fn curve_points(&self, tolerance: f64) -> Vec<[f64; 2]> {
-        self.curve(tolerance).into_iter().map(|(_, p)| p).collect()
+    if !(stroke.dt.is_finite() && (MIN_DT..=MAX_DT).contains(&stroke.dt)) {
+        return Err(Error::Samples {
+            stroke: index,
+            reason: format!(
+                "time step {} s; it must be between {MIN_DT} and {MAX_DT} s",
+                stroke.dt
+            ),
+        });
     }
-
-    /// Pen speed at sample `i`, mm/s (0 past the end).
-    pub fn speed(&self, i: usize) -> f64 {
-        self.velocities.get(i).map_or(0.0, |[x, y]| x.hypot(*y))
+    check_points(index, &stroke.points)?;
+    let finite = |v: &[[f64; 2]]| v.iter().flatten().all(|x| x.is_finite());
+    if !(finite(&stroke.velocities) && finite(&stroke.accelerations)) {
+        return Err(Error::Samples {
+            stroke: index,
+            reason: "a velocity or acceleration is not finite".to_owned(),
+        });
     }
-
-    /// Checks the stroke, numbered `index` in the errors: at least one sample, the three
-    /// slices of one length, every number finite, positions within [`MAX_COORDINATE`], and a
-    /// time step between [`MIN_DT`] and [`MAX_DT`].
-    pub fn validate(&self, index: usize) -> Result<()> {
-        if self.points.is_empty() {
-            return Err(Error::EmptyStroke { stroke: index });
-        }
-        if self.velocities.len() != self.points.len()
-            || self.accelerations.len() != self.points.len()
-        {
-            return Err(Error::Samples {
-                stroke: index,
-                reason: format!(
-                    "{} positions, {} velocities and {} accelerations: one of each per sample",
-                    self.points.len(),
-                    self.velocities.len(),
-                    self.accelerations.len()
-                ),
-            });
-        }
-        if !(self.dt.is_finite() && (MIN_DT..=MAX_DT).contains(&self.dt)) {
-            return Err(Error::Samples {
-                stroke: index,
-                reason: format!(
-                    "time step {} s; it must be between {MIN_DT} and {MAX_DT} s",
-                    self.dt
-                ),
-            });
-        }
-        check_points(index, self.points)?;
-        let finite = |v: &[[f64; 2]]| v.iter().flatten().all(|x| x.is_finite());
-        if !(finite(self.velocities) && finite(self.accelerations)) {
-            return Err(Error::Samples {
-                stroke: index,
-                reason: "a velocity or acceleration is not finite".to_owned(),
-            });
-        }
-        Ok(())
-    }
+    Ok(())
 }
 
 /// How long the pen is in the air between two strokes: a fixed `pause` to lift and put it
@@ -233,7 +151,7 @@ impl Clock {
 
     /// The start time of `stroke` (see [`Clock::start`]); a stroke with no points starts now
     /// and leaves the clock as it was.
-    pub fn start_stroke(&mut self, stroke: &Stroke<'_>) -> f64 {
+    pub fn start_stroke(&mut self, stroke: &InkStroke) -> f64 {
         match (stroke.points.first(), stroke.points.last()) {
             (Some(&first), Some(&last)) => self.start(first, last, stroke.duration()),
             _ => self.now,
@@ -265,41 +183,33 @@ mod tests {
     #[test]
     fn validate_names_the_problem() {
         let (p, v, a) = line(3);
-        let ok = Stroke {
-            points: &p,
-            velocities: &v,
-            accelerations: &a,
-            dt: 0.01,
-        };
-        ok.validate(0).unwrap();
+        let ok = InkStroke::new(p.to_vec(), v.to_vec(), a.to_vec(), 0.01);
+        validate(&ok, 0).unwrap();
         assert!((ok.duration() - 0.02).abs() < 1e-15);
         assert!((ok.speed(1) - 100.0).abs() < 1e-12);
-        let short = Stroke {
-            velocities: &v[..2],
-            ..ok
+        let short = InkStroke {
+            velocities: v[..2].to_vec(),
+            ..ok.clone()
         };
-        let e = short.validate(4).unwrap_err().to_string();
+        let e = validate(&short, 4).unwrap_err().to_string();
         assert!(e.contains("stroke 4") && e.contains("2 velocities"), "{e}");
-        let e = Stroke { dt: 10.0, ..ok }
-            .validate(0)
-            .unwrap_err()
-            .to_string();
+        let e = validate(
+            &InkStroke {
+                dt: 10.0,
+                ..ok.clone()
+            },
+            0,
+        )
+        .unwrap_err()
+        .to_string();
         assert!(e.contains("time step 10"), "{e}");
         let mut bad = p.clone();
         bad[2][1] = f64::NAN;
-        let e = Stroke { points: &bad, ..ok }
-            .validate(1)
+        let e = validate(&InkStroke { points: bad, ..ok }, 1)
             .unwrap_err()
             .to_string();
         assert!(e.contains("point 2") && e.contains("not finite"), "{e}");
-        let e = Stroke {
-            points: &[],
-            velocities: &[],
-            accelerations: &[],
-            dt: 0.01,
-        }
-        .validate(0)
-        .unwrap_err();
+        let e = validate(&InkStroke::new(vec![], vec![], vec![], 0.01), 0).unwrap_err();
         assert!(matches!(e, Error::EmptyStroke { stroke: 0 }));
     }
 
@@ -310,62 +220,12 @@ mod tests {
         assert!(PenLift { speed: 0.0, ..lift }.validate().is_err());
         let mut clock = Clock::new(lift);
         let (p, v, a) = line(11);
-        let s = Stroke {
-            points: &p,
-            velocities: &v,
-            accelerations: &a,
-            dt: 0.01,
-        };
+        let s = InkStroke::new(p.to_vec(), v.to_vec(), a.to_vec(), 0.01);
         assert_eq!(clock.start_stroke(&s), 0.0);
         // Back from (10, 0) to (0, 0): 10 mm in the air.
         let second = clock.start_stroke(&s);
         // The defaults: 0.1 s to lift and put down, 200 mm/s in the air.
         assert!((second - (0.1 + 0.1 + 10.0 / 200.0)).abs() < 1e-12);
         assert!((clock.now() - (second + 0.1)).abs() < 1e-12);
-    }
-
-    /// A circle sampled coarsely, with its exact velocities and accelerations: the curve keeps
-    /// every sample, its times run on, and every point it adds is on the circle within the
-    /// tolerance — where the chords of the samples cut it by far more.
-    #[test]
-    fn the_curve_follows_the_movement_between_its_samples() {
-        let (r, omega, dt) = (5.0, 8.0, 0.04);
-        let n = 20;
-        let at = |t: f64| [r * (omega * t).cos(), r * (omega * t).sin()];
-        let points: Vec<[f64; 2]> = (0..n).map(|i| at(i as f64 * dt)).collect();
-        let velocities: Vec<[f64; 2]> = (0..n)
-            .map(|i| {
-                let t = i as f64 * dt;
-                [
-                    -r * omega * (omega * t).sin(),
-                    r * omega * (omega * t).cos(),
-                ]
-            })
-            .collect();
-        let accelerations: Vec<[f64; 2]> = points
-            .iter()
-            .map(|p| [-omega * omega * p[0], -omega * omega * p[1]])
-            .collect();
-        let stroke = Stroke {
-            points: &points,
-            velocities: &velocities,
-            accelerations: &accelerations,
-            dt,
-        };
-        let tolerance = 0.005;
-        let curve = stroke.curve(tolerance);
-        assert!(curve.len() > 2 * n, "{} points", curve.len());
-        assert!(curve.windows(2).all(|w| w[1].0 > w[0].0));
-        for (i, p) in points.iter().enumerate() {
-            assert!(curve.iter().any(|(t, q)| *t == i as f64 * dt && q == p));
-        }
-        let off = |p: [f64; 2]| (p[0].hypot(p[1]) - r).abs();
-        let worst = curve.iter().map(|(_, p)| off(*p)).fold(0.0, f64::max);
-        assert!(worst < tolerance, "{worst} mm off the circle");
-        // The chords between the samples stray much further.
-        let sagitta = r * (1.0 - (0.5 * omega * dt).cos());
-        assert!(sagitta > 4.0 * tolerance, "{sagitta}");
-        // No tolerance: the samples as they are.
-        assert_eq!(stroke.curve_points(0.0), points);
     }
 }

@@ -23,7 +23,7 @@ use std::fmt;
 use std::io::Write;
 
 use crate::Result;
-use crate::ink::Stroke;
+use crate::ink::InkStroke;
 use crate::svg::escape;
 use crate::timed::{InkOptions, InkSink, PRESSURE_DECIMALS, push_fixed};
 
@@ -44,17 +44,17 @@ const MS_DECIMALS: usize = 3;
 /// an unterminated document.
 ///
 /// ```
-/// use ductus_render::ink::Stroke;
+/// use ductus_render::ink::InkStroke;
 /// use ductus_render::{InkOptions, InkmlWriter};
 ///
 /// let mut ink = InkmlWriter::new(Vec::new(), &InkOptions::default(), Some("i"))?;
 /// ink.begin_variant("variant 1")?;
-/// ink.stroke(&Stroke {
-///     points: &[[10.0, 20.0], [10.5, 20.0]],
-///     velocities: &[[50.0, 0.0], [50.0, 0.0]],
-///     accelerations: &[[0.0, 0.0], [0.0, 0.0]],
-///     dt: 0.01,
-/// })?;
+/// ink.stroke(&InkStroke::new(
+///     vec![[10.0, 20.0], [10.5, 20.0]],
+///     vec![[50.0, 0.0], [50.0, 0.0]],
+///     vec![[0.0, 0.0], [0.0, 0.0]],
+///     0.01,
+/// ))?;
 /// let text = String::from_utf8(ink.finish()?)?;
 /// assert!(text.contains(r##"<channel name="T" type="decimal" units="ms" respectTo="#ts0"/>"##));
 /// assert!(text.contains(">10.000 20.000 0.000,10.500 20.000 10.000</trace>"));
@@ -129,7 +129,7 @@ impl<W: Write> InkmlWriter<W> {
     /// Writes one stroke as a `<trace>`: `timeOffset` and `duration` in ms, then each sample
     /// as `x y t` (mm, mm, ms) and its pressure `f` when asked for. Errors as
     /// [`TimedInkWriter::stroke`].
-    pub fn stroke(&mut self, stroke: &Stroke<'_>) -> Result<()> {
+    pub fn stroke(&mut self, stroke: &InkStroke) -> Result<()> {
         let placed = self.sink.timeline.place(stroke)?;
         let timeline = &self.sink.timeline;
         let precision = timeline.options.precision;

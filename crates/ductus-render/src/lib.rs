@@ -3,11 +3,11 @@
 //! [`SvgWriter`] streams strokes into an SVG that follows plotter conventions (real units,
 //! `fill="none"` single-line paths, one Inkscape layer per pen or variant, writing order kept,
 //! fixed-precision coordinates); [`svg_to_png`] and [`svg_to_gray`] draw any SVG on white paper
-//! at a given resolution; [`AnimatedSvgWriter`] writes timed strokes ([`ink::Stroke`]) as an
+//! at a given resolution; [`AnimatedSvgWriter`] writes timed strokes ([`ink::InkStroke`]) as an
 //! SVG that a browser plays at the speed of the movement. The crate knows nothing of fonts or
 //! plans: it takes plain points.
 //!
-//! Timed strokes ([`ink::Stroke`]: positions, velocities, accelerations every `dt`) go to
+//! Timed strokes ([`ink::InkStroke`], the one ink type of `ductus-ink`: positions, velocities, accelerations every `dt`) go to
 //! InkML ([`InkmlWriter`]), JSON ([`JsonInkWriter`]) or CSV ([`CsvInkWriter`]), each variant
 //! on its own time line with pen lifts between strokes ([`timed`], [`TimedInkWriter`]).
 //!

@@ -19,7 +19,7 @@ use std::fmt;
 use std::io::Write;
 
 use crate::Result;
-use crate::ink::Stroke;
+use crate::ink::InkStroke;
 use crate::timed::{
     DT_DECIMALS, InkOptions, InkSink, PRESSURE_DECIMALS, TIME_DECIMALS, nanos, push_fixed,
 };
@@ -40,17 +40,17 @@ const PRESSURE_MODEL: &str = "1 / (1 + (speed / half_speed)^exponent)";
 /// [module documentation](self).
 ///
 /// ```
-/// use ductus_render::ink::Stroke;
+/// use ductus_render::ink::InkStroke;
 /// use ductus_render::{InkOptions, JsonInkWriter};
 ///
 /// let mut json = JsonInkWriter::new(Vec::new(), &InkOptions::default(), Some("i"))?;
 /// json.begin_variant("variant 1")?;
-/// json.stroke(&Stroke {
-///     points: &[[10.0, 20.0], [10.5, 20.0]],
-///     velocities: &[[50.0, 0.0], [50.0, 0.0]],
-///     accelerations: &[[0.0, 0.0], [0.0, 0.0]],
-///     dt: 0.01,
-/// })?;
+/// json.stroke(&InkStroke::new(
+///     vec![[10.0, 20.0], [10.5, 20.0]],
+///     vec![[50.0, 0.0], [50.0, 0.0]],
+///     vec![[0.0, 0.0], [0.0, 0.0]],
+///     0.01,
+/// ))?;
 /// let text = String::from_utf8(json.finish()?)?;
 /// assert!(text.starts_with(r#"{"format":"ductus-ink","version":1,"#));
 /// assert!(text.contains(
@@ -132,7 +132,7 @@ impl<W: Write> JsonInkWriter<W> {
 
     /// Writes one stroke: `{"start", "end", "dt", "samples": [{t, x, y, vx, vy, ax, ay[, p]},
     /// …]}`, times in seconds. Errors as [`TimedInkWriter::stroke`].
-    pub fn stroke(&mut self, stroke: &Stroke<'_>) -> Result<()> {
+    pub fn stroke(&mut self, stroke: &InkStroke) -> Result<()> {
         let placed = self.sink.timeline.place(stroke)?;
         let timeline = &self.sink.timeline;
         let precision = timeline.options.precision;
@@ -233,17 +233,17 @@ fn json_string(line: &mut Vec<u8>, text: &str) {
 /// Streams timed strokes into CSV, one row per sample; see the [module documentation](self).
 ///
 /// ```
-/// use ductus_render::ink::Stroke;
+/// use ductus_render::ink::InkStroke;
 /// use ductus_render::{CsvInkWriter, InkOptions};
 ///
 /// let mut csv = CsvInkWriter::new(Vec::new(), &InkOptions::default(), None)?;
 /// csv.begin_variant("variant 1")?;
-/// csv.stroke(&Stroke {
-///     points: &[[10.0, 20.0], [10.5, 20.0]],
-///     velocities: &[[50.0, 0.0], [50.0, 0.0]],
-///     accelerations: &[[0.0, 0.0], [0.0, 0.0]],
-///     dt: 0.01,
-/// })?;
+/// csv.stroke(&InkStroke::new(
+///     vec![[10.0, 20.0], [10.5, 20.0]],
+///     vec![[50.0, 0.0], [50.0, 0.0]],
+///     vec![[0.0, 0.0], [0.0, 0.0]],
+///     0.01,
+/// ))?;
 /// let text = String::from_utf8(csv.finish()?)?;
 /// assert_eq!(
 ///     text,
@@ -300,7 +300,7 @@ impl<W: Write> CsvInkWriter<W> {
 
     /// Writes one stroke: a `down` row per sample, then the `up` row of the lift. Errors as
     /// [`TimedInkWriter::stroke`].
-    pub fn stroke(&mut self, stroke: &Stroke<'_>) -> Result<()> {
+    pub fn stroke(&mut self, stroke: &InkStroke) -> Result<()> {
         let placed = self.sink.timeline.place(stroke)?;
         let timeline = &self.sink.timeline;
         let precision = timeline.options.precision;

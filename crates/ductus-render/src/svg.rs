@@ -18,7 +18,7 @@
 use std::fmt;
 use std::io::Write;
 
-use crate::ink::{CURVE_TOLERANCE, Stroke};
+use crate::ink::{CURVE_TOLERANCE, InkStroke};
 use crate::{Error, Result};
 
 pub(crate) mod simplify;
@@ -433,12 +433,12 @@ impl<W: Write> SvgWriter<W> {
         self.flush_line()
     }
 
-    /// Writes a timed stroke as the pen's smooth path: its [`Stroke::curve`] at
+    /// Writes a timed stroke as the pen's smooth path: its [`InkStroke::curve`] at
     /// [`CURVE_TOLERANCE`] through [`SvgWriter::stroke`] — what
     /// [`AnimatedSvgWriter`](crate::AnimatedSvgWriter) draws too. A stroke that
-    /// [`Stroke::validate`] refuses is an error and nothing is written.
-    pub fn timed_stroke(&mut self, stroke: &Stroke<'_>) -> Result<()> {
-        stroke.validate(self.strokes)?;
+    /// [`validate`](crate::ink::validate) refuses is an error and nothing is written.
+    pub fn timed_stroke(&mut self, stroke: &InkStroke) -> Result<()> {
+        crate::ink::validate(stroke, self.strokes)?;
         self.stroke(&stroke.curve_points(CURVE_TOLERANCE))
     }
 

@@ -2,7 +2,7 @@
 //!
 //! The three writers ([`InkmlWriter`](crate::InkmlWriter), [`JsonInkWriter`](crate::JsonInkWriter)
 //! and [`CsvInkWriter`](crate::CsvInkWriter)) take the same calls in the same order —
-//! `new`, then for each variant `begin_variant`, one `stroke` per [`Stroke`], `end_variant`,
+//! `new`, then for each variant `begin_variant`, one `stroke` per [`InkStroke`], `end_variant`,
 //! and `finish` — and implement [`TimedInkWriter`], so a caller can drive any of them. Each
 //! variant has its own time line ([`Clock`]): its first stroke starts at 0 and the pen is in
 //! the air between strokes for as long as [`PenLift`] says.
@@ -12,7 +12,7 @@
 //! decimals, times to the microsecond ([`TIME_DECIMALS`] decimals of a second), time steps
 //! to the nanosecond ([`DT_DECIMALS`]), pressure with [`PRESSURE_DECIMALS`].
 
-use crate::ink::{Clock, PenLift, Stroke};
+use crate::ink::{Clock, InkStroke, PenLift};
 use crate::svg::{MAX_NUMBER_LEN, MAX_PRECISION, put_fixed};
 use crate::{Error, Result};
 
@@ -165,9 +165,9 @@ pub trait TimedInkWriter: Sized {
     fn begin_variant(&mut self, label: &str) -> Result<()>;
 
     /// Writes one pen-down stroke at its place on the variant's time line. A stroke that
-    /// fails [`Stroke::validate`], or has a velocity or acceleration beyond [`MAX_RATE`], or
+    /// fails [`validate`](crate::ink::validate), or has a velocity or acceleration beyond [`MAX_RATE`], or
     /// would end after [`MAX_TIME`], is an error and nothing is written.
-    fn stroke(&mut self, stroke: &Stroke<'_>) -> Result<()>;
+    fn stroke(&mut self, stroke: &InkStroke) -> Result<()>;
 
     /// Closes the open variant.
     fn end_variant(&mut self) -> Result<()>;
@@ -194,7 +194,7 @@ macro_rules! timed_ink_writer {
                 $writer::begin_variant(self, label)
             }
 
-            fn stroke(&mut self, stroke: &$crate::ink::Stroke<'_>) -> $crate::Result<()> {
+            fn stroke(&mut self, stroke: &$crate::ink::InkStroke) -> $crate::Result<()> {
                 $writer::stroke(self, stroke)
             }
 
@@ -341,7 +341,7 @@ impl Timeline {
     }
 
     /// Checks `stroke` and places it on the clock; on error the clock is unchanged.
-    pub(crate) fn place(&mut self, stroke: &Stroke<'_>) -> Result<Placed> {
+    pub(crate) fn place(&mut self, stroke: &InkStroke) -> Result<Placed> {
         let index = self.calls;
         self.calls += 1;
         if !self.open {
@@ -350,9 +350,9 @@ impl Timeline {
                  begin_variant first",
             ));
         }
-        stroke.validate(index)?;
+        crate::ink::validate(stroke, index)?;
         let beyond = |v: &[[f64; 2]]| v.iter().flatten().any(|x| x.abs() > MAX_RATE);
-        if beyond(stroke.velocities) || beyond(stroke.accelerations) {
+        if beyond(&stroke.velocities) || beyond(&stroke.accelerations) {
             return Err(Error::Samples {
                 stroke: index,
                 reason: format!(
@@ -386,7 +386,7 @@ impl Timeline {
     }
 
     /// Sample `i` of a stroke that starts at `start`, in units of the last decimals.
-    pub(crate) fn sample(&self, stroke: &Stroke<'_>, start: f64, i: usize) -> Fixed {
+    pub(crate) fn sample(&self, stroke: &InkStroke, start: f64, i: usize) -> Fixed {
         let [x, y] = stroke.points[i];
         let [vx, vy] = stroke.velocities[i];
         let [ax, ay] = stroke.accelerations[i];

@@ -7,45 +7,21 @@
 use std::f64::consts::PI;
 use std::path::PathBuf;
 
-use ductus_render::ink::Stroke;
+use ductus_render::ink::InkStroke;
 use ductus_render::{
     AnimatedSvgWriter, AnimationOptions, Brush, CsvInkWriter, Figure, FigureOptions, FigureStroke,
     Gaussian, InkOptions, InkmlWriter, JsonInkWriter, Nib, Page, Pressure, SpeedBrush, SvgOptions,
     SvgWriter, TimedInkWriter, Trace, figure_svg, outline,
 };
 
-/// A timed stroke owning its samples: positions every `dt`, velocities and accelerations exact.
-struct Owned {
-    points: Vec<[f64; 2]>,
-    velocities: Vec<[f64; 2]>,
-    accelerations: Vec<[f64; 2]>,
-    dt: f64,
-}
-
-impl Owned {
-    fn view(&self) -> Stroke<'_> {
-        Stroke {
-            points: &self.points,
-            velocities: &self.velocities,
-            accelerations: &self.accelerations,
-            dt: self.dt,
-        }
-    }
-}
-
 /// A loop like an `l` (a circle of radius 4 mm entered from below) and a bar, written with a
 /// minimum-jerk time course: each starts and ends at rest.
-fn strokes() -> Vec<Owned> {
+fn strokes() -> Vec<InkStroke> {
     let dt = 0.01;
     // Minimum-jerk progress s(τ) = 10τ³ − 15τ⁴ + 6τ⁵ and its derivatives, over `duration` s.
     let timed = |duration: f64, path: &dyn Fn(f64) -> ([f64; 2], [f64; 2], [f64; 2])| {
         let n = (duration / dt).round() as usize;
-        let mut out = Owned {
-            points: Vec::new(),
-            velocities: Vec::new(),
-            accelerations: Vec::new(),
-            dt,
-        };
+        let mut out = InkStroke::new(Vec::new(), Vec::new(), Vec::new(), dt);
         for i in 0..=n {
             let tau = i as f64 / n as f64;
             let s = tau.powi(3) * (10.0 - 15.0 * tau + 6.0 * tau * tau);
@@ -125,7 +101,7 @@ fn plotter_svg_with_guides() {
     .unwrap();
     svg.begin_layer("variant 1").unwrap();
     for s in &strokes {
-        svg.timed_stroke(&s.view()).unwrap();
+        svg.timed_stroke(s).unwrap();
     }
     svg.end_layer().unwrap();
     svg.begin_guide_layer("% guides").unwrap();
@@ -139,7 +115,6 @@ fn plotter_svg_with_guides() {
 #[test]
 fn brush_and_nib_svg() {
     let strokes = strokes();
-    let views: Vec<Stroke<'_>> = strokes.iter().map(Owned::view).collect();
     for (name, brush) in [
         ("brush.svg", Brush::Speed(SpeedBrush::default())),
         ("nib.svg", Brush::Nib(Nib::default())),
@@ -147,7 +122,7 @@ fn brush_and_nib_svg() {
         let mut svg =
             SvgWriter::new(Vec::new(), PAGE, &SvgOptions::default(), Some(name), None).unwrap();
         svg.begin_layer("variant 1").unwrap();
-        svg.fill(&outline(&views, &brush).unwrap()).unwrap();
+        svg.fill(&outline(&strokes, &brush).unwrap()).unwrap();
         svg.end_layer().unwrap();
         golden(name, &svg.finish().unwrap());
     }
@@ -167,7 +142,7 @@ fn animated_svg() {
     .unwrap();
     svg.begin_layer("variant 1").unwrap();
     for s in &strokes {
-        svg.stroke(&s.view()).unwrap();
+        svg.stroke(s).unwrap();
     }
     svg.end_layer().unwrap();
     golden("animated.svg", &svg.finish().unwrap());
@@ -180,11 +155,11 @@ fn timed_ink_with_pressure() {
         pressure: Some(Pressure::default()),
         ..InkOptions::default()
     };
-    fn write(ink: &mut impl TimedInkWriter, strokes: &[Owned]) {
+    fn write(ink: &mut impl TimedInkWriter, strokes: &[InkStroke]) {
         ink.begin_variant("variant 1").unwrap();
         ink.begin_word("lo").unwrap();
         for s in strokes {
-            ink.stroke(&s.view()).unwrap();
+            ink.stroke(s).unwrap();
         }
         ink.end_word().unwrap();
         ink.end_variant().unwrap();

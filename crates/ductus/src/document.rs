@@ -384,10 +384,7 @@ impl<W: Write> Document<W> {
         if let Some(brush) = &self.brush {
             // One union per word: its strokes overlap one another, never another word's.
             let [dx, dy] = self.cells.offset();
-            let mut contours = ductus_render::brush::outline(
-                &strokes.iter().map(view).collect::<Vec<_>>(),
-                brush,
-            )?;
+            let mut contours = ductus_render::brush::outline(strokes, brush)?;
             if dx != 0.0 || dy != 0.0 {
                 for p in contours.iter_mut().flatten() {
                     *p = [p[0] + dx, p[1] + dy];
@@ -402,10 +399,8 @@ impl<W: Write> Document<W> {
             return Ok(());
         }
         match &mut self.kind {
-            Kind::Svg(svg) => strokes
-                .iter()
-                .try_for_each(|s| svg.timed_stroke(&view(s)))?,
-            Kind::Animated(svg) => strokes.iter().try_for_each(|s| svg.stroke(&view(s)))?,
+            Kind::Svg(svg) => strokes.iter().try_for_each(|s| svg.timed_stroke(s))?,
+            Kind::Animated(svg) => strokes.iter().try_for_each(|s| svg.stroke(s))?,
             Kind::Inkml(ink) => timed_word(ink, slot, strokes)?,
             Kind::Json(ink) => timed_word(ink, slot, strokes)?,
             Kind::Csv(ink) => timed_word(ink, slot, strokes)?,
@@ -415,8 +410,7 @@ impl<W: Write> Document<W> {
                 for s in strokes {
                     moved.clear();
                     moved.extend(
-                        view(s)
-                            .curve_points(ink::CURVE_TOLERANCE)
+                        s.curve_points(ink::CURVE_TOLERANCE)
                             .iter()
                             .map(|p| [p[0] + dx, p[1] + dy]),
                     );
@@ -487,19 +481,9 @@ fn draw_guides<W: Write>(svg: &mut SvgWriter<W>, guides: &Guides) -> Result<()> 
 fn timed_word(ink: &mut impl TimedInkWriter, slot: &WordSlot, strokes: &[InkStroke]) -> Result<()> {
     let text: String = slot.chars.iter().collect();
     ink.begin_word(&text)?;
-    strokes.iter().try_for_each(|s| ink.stroke(&view(s)))?;
+    strokes.iter().try_for_each(|s| ink.stroke(s))?;
     ink.end_word()?;
     Ok(())
-}
-
-/// The renderers' view of a written stroke.
-pub(crate) fn view(stroke: &InkStroke) -> ink::Stroke<'_> {
-    ink::Stroke {
-        points: &stroke.points,
-        velocities: &stroke.velocities,
-        accelerations: &stroke.accelerations,
-        dt: stroke.dt,
-    }
 }
 
 fn check_dpi(dpi: f64) -> Result<()> {

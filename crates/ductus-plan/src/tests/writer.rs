@@ -3,8 +3,8 @@
 
 use super::word::{chars, scripts};
 use crate::{
-    GlyphSet, InkStroke, Join, Layout, LayoutOptions, StrokeKind, Variation, WordSlot,
-    WriteOptions, Writer, stroke_problem, word_plan,
+    GlyphSet, InkStroke, Join, Layout, LayoutOptions, Variation, WordSlot, WriteOptions, Writer,
+    stroke_problem, word_plan,
 };
 
 fn slots(words: &[&str]) -> Vec<WordSlot> {
@@ -86,11 +86,8 @@ fn without_variability_every_variant_is_the_plans_mean_placed_on_the_page() {
     assert_eq!(ink[0], ink[2]);
     // One body and the two dots, in that order.
     let strokes = &ink[0][0];
-    let kinds: Vec<StrokeKind> = strokes.iter().map(|s| s.kind).collect();
-    assert_eq!(
-        kinds,
-        [StrokeKind::Main, StrokeKind::Delayed, StrokeKind::Delayed]
-    );
+    let delayed: Vec<bool> = strokes.iter().map(|s| s.delayed).collect();
+    assert_eq!(delayed, [false, true, true]);
     // The body is the word plan's mean movement, scaled to mm and flipped to y down.
     let plan = word_plan(&set, &chars("minimum"), Join::Auto, 0.0).unwrap();
     let motion = stroke_problem(&plan.strokes[0].plan, &set.dynamics, set.units_per_em, 1.0)

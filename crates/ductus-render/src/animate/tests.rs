@@ -3,24 +3,8 @@ use crate::{SvgWriter, svg_to_gray};
 
 const SVG: &str = "http://www.w3.org/2000/svg";
 
-/// A timed stroke's samples, owned.
-struct Timed {
-    points: Vec<[f64; 2]>,
-    velocities: Vec<[f64; 2]>,
-    accelerations: Vec<[f64; 2]>,
-    dt: f64,
-}
-
-impl Timed {
-    fn stroke(&self) -> Stroke<'_> {
-        Stroke {
-            points: &self.points,
-            velocities: &self.velocities,
-            accelerations: &self.accelerations,
-            dt: self.dt,
-        }
-    }
-}
+/// A timed stroke.
+type Timed = InkStroke;
 
 /// A stroke through `path(s)` for `s` in 0..=1 over `n` samples 10 ms apart; velocities by
 /// central differences (the animation only reads positions and dt).
@@ -39,12 +23,7 @@ fn timed(n: usize, path: impl Fn(f64) -> [f64; 2]) -> Timed {
             ]
         })
         .collect();
-    Timed {
-        points,
-        velocities,
-        accelerations: vec![[0.0; 2]; n],
-        dt,
-    }
+    InkStroke::new(points, velocities, vec![[0.0; 2]; n], dt)
 }
 
 /// A handwriting-like loop of a few millimetres starting at (x0, y0), `n` samples.
@@ -86,7 +65,7 @@ fn animated(layers: &[Vec<Timed>], options: &AnimationOptions) -> (String, f64) 
     for (k, layer) in layers.iter().enumerate() {
         svg.begin_layer(&format!("variant {}", k + 1)).unwrap();
         for stroke in layer {
-            svg.stroke(&stroke.stroke()).unwrap();
+            svg.stroke(&stroke.clone()).unwrap();
         }
         svg.end_layer().unwrap();
     }
@@ -106,7 +85,7 @@ fn plotter(layers: &[Vec<Timed>]) -> String {
     for (k, layer) in layers.iter().enumerate() {
         svg.begin_layer(&format!("variant {}", k + 1)).unwrap();
         for stroke in layer {
-            svg.timed_stroke(&stroke.stroke()).unwrap();
+            svg.timed_stroke(&stroke.clone()).unwrap();
         }
         svg.end_layer().unwrap();
     }
@@ -211,8 +190,8 @@ fn times_follow_the_clock_and_keys_are_monotone() {
     for layer in &layers {
         let mut clock = Clock::new(options.lift);
         for s in layer {
-            let start = clock.start_stroke(&s.stroke());
-            expected.push((start, s.stroke().duration()));
+            let start = clock.start_stroke(&s.clone());
+            expected.push((start, s.clone().duration()));
             end = end.max(clock.now());
         }
     }
@@ -391,21 +370,21 @@ fn bad_options_and_strokes_are_errors() {
     nan.points[7][0] = f64::NAN;
     let write = |with_bad: bool| {
         let mut w = AnimatedSvgWriter::new(Vec::new(), PAGE, &svg, &options, None, None).unwrap();
-        w.stroke(&good.stroke()).unwrap();
+        w.stroke(&good.clone()).unwrap();
         if with_bad {
-            let e = w.stroke(&nan.stroke()).unwrap_err().to_string();
+            let e = w.stroke(&nan.clone()).unwrap_err().to_string();
             assert!(
                 e.contains("stroke 1, point 7") && e.contains("not finite"),
                 "{e}"
             );
-            let short = Stroke {
-                velocities: &good.velocities[..3],
-                ..good.stroke()
+            let short = InkStroke {
+                velocities: good.velocities[..3].to_vec(),
+                ..good.clone()
             };
             let e = w.stroke(&short).unwrap_err().to_string();
             assert!(e.contains("stroke 2") && e.contains("3 velocities"), "{e}");
         }
-        w.stroke(&good.stroke()).unwrap();
+        w.stroke(&good.clone()).unwrap();
         String::from_utf8(w.finish().unwrap()).unwrap()
     };
     assert_eq!(write(true), write(false));

@@ -17,13 +17,13 @@ struct Owned {
 }
 
 impl Owned {
-    fn stroke(&self) -> Stroke<'_> {
-        Stroke {
-            points: &self.points,
-            velocities: &self.velocities,
-            accelerations: &self.accelerations,
-            dt: self.dt,
-        }
+    fn stroke(&self) -> InkStroke {
+        InkStroke::new(
+            self.points.to_vec(),
+            self.velocities.to_vec(),
+            self.accelerations.to_vec(),
+            self.dt,
+        )
     }
 
     /// Samples every `dt` of a path given as a function of time, velocities by differences.
@@ -542,13 +542,15 @@ pub(super) fn handwriting() -> Vec<Vec<ductus_plan::InkStroke>> {
     writer.write_block(&words, 0..1).unwrap().remove(0)
 }
 
-fn strokes(word: &[ductus_plan::InkStroke]) -> Vec<Stroke<'_>> {
+fn strokes(word: &[ductus_plan::InkStroke]) -> Vec<InkStroke> {
     word.iter()
-        .map(|s| Stroke {
-            points: &s.points,
-            velocities: &s.velocities,
-            accelerations: &s.accelerations,
-            dt: s.dt,
+        .map(|s| {
+            InkStroke::new(
+                s.points.to_vec(),
+                s.velocities.to_vec(),
+                s.accelerations.to_vec(),
+                s.dt,
+            )
         })
         .collect()
 }
@@ -746,15 +748,15 @@ fn smoothing_removes_the_flicker_of_the_speed_from_the_width() {
     }
     let velocities: Vec<[f64; 2]> = (0..n).map(|i| [speed(i), 0.0]).collect();
     let accelerations = vec![[0.0; 2]; n];
-    let stroke = Stroke {
-        points: &points,
-        velocities: &velocities,
-        accelerations: &accelerations,
+    let stroke = InkStroke::new(
+        points.to_vec(),
+        velocities.to_vec(),
+        accelerations.to_vec(),
         dt,
-    };
+    );
     // The outline's width across x = `at` mm: the span of its contour's crossings there.
     let width_at = |brush: &SpeedBrush, at: f64| -> f64 {
-        let contours = outline(&[stroke], &Brush::Speed(*brush)).unwrap();
+        let contours = outline(std::slice::from_ref(&stroke), &Brush::Speed(*brush)).unwrap();
         let mut ys = Vec::new();
         for c in &contours {
             for k in 0..c.len() {

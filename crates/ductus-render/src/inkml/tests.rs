@@ -2,7 +2,7 @@
 
 use super::*;
 use crate::ink::PenLift;
-use crate::timed::tests::{handwriting, view, write_all};
+use crate::timed::tests::{handwriting, write_all};
 use crate::{Error, Pressure};
 
 fn write(options: &InkOptions, text: Option<&str>, variants: u64) -> (String, usize) {
@@ -133,7 +133,7 @@ fn times_and_positions_round_trip_and_lifts_follow_the_pen_lift() {
             let offset: f64 = trace.attribute("timeOffset").unwrap().parse().unwrap();
             let duration: f64 = trace.attribute("duration").unwrap().parse().unwrap();
             assert_eq!(offset, pts[0][2]);
-            assert!((duration - view(s).duration() * 1e3).abs() <= 1.5e-3);
+            assert!((duration - s.duration() * 1e3).abs() <= 1.5e-3);
             match end {
                 None => assert_eq!(offset, 0.0),
                 Some((t, at)) => {

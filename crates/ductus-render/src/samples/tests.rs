@@ -4,7 +4,7 @@
 use super::*;
 use crate::Pressure;
 use crate::ink::PenLift;
-use crate::timed::tests::{handwriting, view, write_all};
+use crate::timed::tests::{handwriting, write_all};
 
 use ductus_plan::InkStroke;
 use serde_json::Value;
@@ -59,7 +59,7 @@ fn check_variant(strokes: &[(f64, Vec<Vec<f64>>)], ink: &[InkStroke], pressure: 
                 );
             }
             if let Some(p) = pressure {
-                assert!(within(row[7], p.at(view(s).speed(i)), 3));
+                assert!(within(row[7], p.at(s.speed(i)), 3));
             }
         }
         end = Some((samples.last().unwrap()[0], *s.points.last().unwrap()));
@@ -178,7 +178,7 @@ fn csv_is_rfc_4180_and_round_trips_real_handwriting() {
         for (label, strokes) in labels.iter().zip(&ink) {
             w.begin_variant(label).unwrap();
             for s in strokes {
-                w.stroke(&view(s)).unwrap();
+                w.stroke(s).unwrap();
             }
             w.end_variant().unwrap();
         }

@@ -42,16 +42,6 @@ pub(crate) fn handwriting(text: &str, variants: u64) -> Vec<Vec<InkStroke>> {
         .collect()
 }
 
-/// The renderer's view of a written stroke.
-pub(crate) fn view(s: &InkStroke) -> Stroke<'_> {
-    Stroke {
-        points: &s.points,
-        velocities: &s.velocities,
-        accelerations: &s.accelerations,
-        dt: s.dt,
-    }
-}
-
 /// Writes every variant (labelled `variant N`) through any of the writers.
 pub(crate) fn write_all<T: TimedInkWriter>(
     mut writer: T,
@@ -60,7 +50,7 @@ pub(crate) fn write_all<T: TimedInkWriter>(
     for (v, strokes) in variants.iter().enumerate() {
         writer.begin_variant(&format!("variant {}", v + 1))?;
         for s in strokes {
-            writer.stroke(&view(s))?;
+            writer.stroke(s)?;
         }
         writer.end_variant()?;
     }
@@ -93,8 +83,7 @@ fn real_handwriting_has_the_speeds_the_pressure_default_assumes() {
     let ink = handwriting("minimum handwriting", 1);
     let (mut sum, mut n, mut fastest) = (0.0, 0usize, 0.0f64);
     for s in &ink[0] {
-        let s = view(s);
-        s.validate(0).unwrap();
+        crate::ink::validate(s, 0).unwrap();
         for i in 0..s.points.len() {
             sum += s.speed(i);
             fastest = fastest.max(s.speed(i));
@@ -195,12 +184,7 @@ fn bad_options_are_named() {
 fn check_order<T: TimedInkWriter>(mut w: T) {
     let p = [[1.0, 2.0]];
     let z = [[0.0, 0.0]];
-    let s = Stroke {
-        points: &p,
-        velocities: &z,
-        accelerations: &z,
-        dt: 0.01,
-    };
+    let s = InkStroke::new(p.to_vec(), z.to_vec(), z.to_vec(), 0.01);
     let e = w.stroke(&s).unwrap_err().to_string();
     assert!(e.contains("begin_variant first"), "{e}");
     let e = w.end_variant().unwrap_err().to_string();
@@ -234,43 +218,35 @@ fn calls_out_of_order_are_errors() {
 fn check_bad_strokes<T: TimedInkWriter<Output = Vec<u8>>>(make: impl Fn() -> T) {
     let ink = handwriting("in", 1);
     let clean = write_all(make(), &ink).unwrap();
-    let good = view(&ink[0][0]);
+    let good = ink[0][0].clone();
     let mut nan = ink[0][0].points.clone();
     nan[3][0] = f64::NAN;
     let mut fast = ink[0][0].velocities.clone();
     fast[2][1] = 2.0 * MAX_RATE;
-    let bad: [(Stroke<'_>, &str); 5] = [
+    let bad: [(InkStroke, &str); 5] = [
         (
-            Stroke {
-                points: &nan,
-                ..good
+            InkStroke {
+                points: nan,
+                ..good.clone()
             },
             "point 3",
         ),
         (
-            Stroke {
-                velocities: &good.velocities[1..],
-                ..good
+            InkStroke {
+                velocities: good.velocities[1..].to_vec(),
+                ..good.clone()
             },
             "velocities",
         ),
         (
-            Stroke {
-                velocities: &fast,
-                ..good
+            InkStroke {
+                velocities: fast,
+                ..good.clone()
             },
             "MAX_RATE",
         ),
-        (
-            Stroke {
-                points: &[],
-                velocities: &[],
-                accelerations: &[],
-                dt: 0.01,
-            },
-            "no points",
-        ),
-        (Stroke { dt: 10.0, ..good }, "time step"),
+        (InkStroke::new(vec![], vec![], vec![], 0.01), "no points"),
+        (InkStroke { dt: 10.0, ..good }, "time step"),
     ];
     let mut w = make();
     w.begin_variant("variant 1").unwrap();
@@ -285,7 +261,7 @@ fn check_bad_strokes<T: TimedInkWriter<Output = Vec<u8>>>(make: impl Fn() -> T) 
                 );
             }
         }
-        w.stroke(&view(s)).unwrap();
+        w.stroke(s).unwrap();
     }
     w.end_variant().unwrap();
     assert!(
@@ -318,12 +294,7 @@ fn a_time_line_beyond_max_time_is_an_error() {
     let z = [[0.0; 2]];
     let mut w = JsonInkWriter::new(Vec::new(), &o, None).unwrap();
     w.begin_variant("v").unwrap();
-    let at = |p: &'static [[f64; 2]]| Stroke {
-        points: p,
-        velocities: &z,
-        accelerations: &z,
-        dt: 0.01,
-    };
+    let at = |p: &'static [[f64; 2]]| InkStroke::new(p.to_vec(), z.to_vec(), z.to_vec(), 0.01);
     w.stroke(&at(&[[0.0, 0.0]])).unwrap();
     let e = w.stroke(&at(&[[20_000.0, 0.0]])).unwrap_err().to_string();
     assert!(e.contains("stroke 1") && e.contains("MAX_TIME"), "{e}");
@@ -366,12 +337,12 @@ fn words_carry_their_text() {
         for (word, strokes) in words.iter().zip(ink) {
             w.begin_word(word).unwrap();
             for s in strokes {
-                w.stroke(&view(s)).unwrap();
+                w.stroke(s).unwrap();
             }
             w.end_word().unwrap();
         }
         // A stroke outside any word.
-        w.stroke(&view(&ink[0][0])).unwrap();
+        w.stroke(&ink[0][0]).unwrap();
         w.end_variant().unwrap();
         w.finish().unwrap()
     }
