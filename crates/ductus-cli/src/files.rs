@@ -159,11 +159,6 @@ impl Staged {
     }
 
     /// Flushes `writer` to disk and moves the file into place.
-    /// The file this will become.
-    pub(crate) fn path(&self) -> &Path {
-        &self.path
-    }
-
     pub(crate) fn commit(mut self, writer: io::BufWriter<File>) -> Result<()> {
         let shown = self.path.display().to_string();
         let file = writer
@@ -177,6 +172,36 @@ impl Staged {
             .with_context(|| format!("{shown}: cannot move the finished file"))?;
         self.committed = true;
         Ok(())
+    }
+}
+
+/// A [`Staged`] file with its writer, as one `io::Write`: written, then committed.
+#[derive(Debug)]
+pub(crate) struct StagedFile {
+    staged: Staged,
+    file: io::BufWriter<File>,
+}
+
+impl StagedFile {
+    /// Creates the temporary file for `path` ([`Staged::create`]).
+    pub(crate) fn create(path: &Path) -> Result<Self> {
+        let (staged, file) = Staged::create(path)?;
+        Ok(Self { staged, file })
+    }
+
+    /// Flushes the file to disk and moves it into place ([`Staged::commit`]).
+    pub(crate) fn commit(self) -> Result<()> {
+        self.staged.commit(self.file)
+    }
+}
+
+impl Write for StagedFile {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        self.file.write(buf)
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        self.file.flush()
     }
 }
 

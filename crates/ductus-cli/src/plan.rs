@@ -199,19 +199,22 @@ fn fit_with_progress(
     chars: Option<&[char]>,
     options: &FitOptions,
 ) -> Result<SetFit> {
-    let bar = ProgressBar::hidden();
+    // On a terminal only (indicatif hides the bar when standard error is not one), and only
+    // for runs long enough to want one.
+    let count = chars.map_or(source.glyphs.len(), <[char]>::len);
+    let bar = if count >= PROGRESS_MIN_GLYPHS {
+        ProgressBar::new(count as u64)
+    } else {
+        ProgressBar::hidden()
+    };
     bar.set_style(
         ProgressStyle::with_template("fitting {bar:40} {pos}/{len} glyphs, {eta} left")
             .unwrap_or_else(|_| ProgressStyle::default_bar()),
     );
-    let progress = |done: usize, total: usize| {
-        if total >= PROGRESS_MIN_GLYPHS {
-            if bar.is_hidden() && done == 1 {
-                bar.set_draw_target(indicatif::ProgressDrawTarget::stderr());
-            }
-            bar.set_length(total as u64);
-            bar.set_position(done as u64);
-        }
+    // (`total` is the count without repeated characters.)
+    let progress = |_: usize, total: usize| {
+        bar.set_length(total as u64);
+        bar.inc(1);
     };
     let fit = fit_source_with_progress(source, chars, options, &progress);
     bar.finish_and_clear();

@@ -7,7 +7,7 @@
 //! parallel across variants and words and sharing every word's backward passes; those of a long
 //! one one after the other, each streamed to its file.
 
-use std::cell::RefCell;
+use std::cell::Cell;
 use std::collections::BTreeSet;
 use std::io::{self, IsTerminal};
 use std::path::{Path, PathBuf};
@@ -31,7 +31,7 @@ use ductus::{
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::args::{FormatArg, PngPenArg};
-use crate::files::{Staged, read_limited, read_to_limit, write_stdout};
+use crate::files::{Staged, StagedFile, read_limited, read_to_limit, write_stdout};
 use ductus::label;
 
 /// Fewest word-variants for which a progress bar is shown (on a terminal only).
@@ -431,15 +431,6 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             format.name()
         );
     }
-    if format == Format::Png
-        && !(args.dpi.is_finite() && args.dpi > 0.0 && args.dpi <= ductus::render::MAX_DPI)
-    {
-        bail!(
-            "--dpi {}: the resolution must be positive and at most {} (MAX_DPI)",
-            args.dpi,
-            ductus::render::MAX_DPI
-        );
-    }
     let output = OutputOptions {
         format,
         svg: SvgOptions {
@@ -487,6 +478,11 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         .svg
         .validate()
         .context("--precision or --stroke-width")?;
+    // What is left to check is the resolution, whose message names its flag ("dpi …").
+    output.validate().map_err(|e| match e {
+        e @ ductus::Error::Dpi { .. } => anyhow::anyhow!("--{e}"),
+        e => e.into(),
+    })?;
     let keep = |c: &char| !missing.contains(c);
     let text: String = text.chars().filter(keep).collect();
     if args.jobs == Some(0) {
@@ -710,35 +706,20 @@ fn write_folder(job: &Job<'_>, dir: &Path) -> Result<String> {
 /// Writes every variant, one file per variant and page named by `name(variant, page)`, each
 /// moved into place as soon as it is complete.
 fn write_files(job: &Job<'_>, name: &dyn Fn(u64, u64) -> PathBuf) -> Result<()> {
-    // The file being written, and the first error of the file system (the library's errors
-    // name no file: this one keeps the CLI's message, with the file's name).
-    let staged: RefCell<Option<Staged>> = RefCell::new(None);
-    let failed: RefCell<Option<anyhow::Error>> = RefCell::new(None);
-    let fail = |e: anyhow::Error| {
-        let message = e.to_string();
-        failed.borrow_mut().get_or_insert(e);
-        ductus::Error::Write(std::io::Error::other(message))
-    };
-    let result = job.write_each(
+    // The file being written, and whether the error already names it (the file system's
+    // errors do; the library's do not).
+    let at: Cell<Option<(u64, u64)>> = Cell::new(None);
+    let named = Cell::new(false);
+    let result: Result<()> = job.write_each(
         |v, page| {
-            let (s, file) = Staged::create(&name(v, page)).map_err(fail)?;
-            *staged.borrow_mut() = Some(s);
-            Ok(file)
+            at.set(Some((v, page)));
+            StagedFile::create(&name(v, page)).inspect_err(|_| named.set(true))
         },
-        |_, _, file| match staged.borrow_mut().take() {
-            Some(s) => s.commit(file).map_err(fail),
-            None => Ok(()),
-        },
+        |_, _, file: StagedFile| file.commit().inspect_err(|_| named.set(true)),
     );
-    if let Some(e) = failed.into_inner() {
-        return Err(e);
-    }
-    result.map_err(|e| {
-        let at = staged
-            .borrow()
-            .as_ref()
-            .map_or_else(String::new, |s| s.path().display().to_string());
-        anyhow::Error::new(e).context(at)
+    result.map_err(|e| match at.get() {
+        Some((v, page)) if !named.get() => e.context(name(v, page).display().to_string()),
+        _ => e,
     })
 }
 

@@ -35,6 +35,17 @@ pub const MAX_PREPARED: u64 = 800;
 /// Most word-variants written in one parallel block (their movements are held until written).
 pub const MAX_BLOCK_JOBS: u64 = 4_000;
 
+/// [`Error::TooManyVariants`] beyond [`MAX_VARIANTS`].
+pub fn check_variants(variants: u64) -> Result<(), Error> {
+    if variants > MAX_VARIANTS {
+        return Err(Error::TooManyVariants {
+            variants,
+            limit: MAX_VARIANTS,
+        });
+    }
+    Ok(())
+}
+
 /// What a sink of written variants receives, variant by variant in order.
 #[derive(Clone, Copy, Debug)]
 pub enum Event<'a> {
@@ -210,13 +221,7 @@ impl<'a> Stream<'a> {
         mut sink: impl FnMut(Event<'_>) -> Result<(), E>,
     ) -> Result<(), E> {
         let count = variants.end.saturating_sub(variants.start);
-        if count > MAX_VARIANTS {
-            return Err(Error::TooManyVariants {
-                variants: count,
-                limit: MAX_VARIANTS,
-            }
-            .into());
-        }
+        check_variants(count)?;
         let group = self.group(count);
         let mut first = variants.start;
         while first < variants.end {

@@ -20,20 +20,20 @@ use crate::{Error, Result};
 /// The Gaussians of the guide layer are drawn at this many standard deviations.
 pub const GUIDE_SDS: f64 = 1.0;
 
-/// What `ductus write` writes.
+/// The output formats (`ductus write --format`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
     /// Plotter SVG: single-line paths in writing order, one layer per variant.
     Plotter,
     /// Brush SVG: filled outlines, wide where the pen is slow and thin where it is fast,
-    /// tapered at both ends (--brush-width).
+    /// tapered at both ends ([`OutputOptions::brush`]).
     Brush,
-    /// Broad-nib SVG: filled outlines of an italic nib held at --nib-angle (--nib-width).
+    /// Broad-nib SVG: filled outlines of an italic nib held at an angle ([`OutputOptions::nib`]).
     Nib,
     /// Animated SVG: each stroke drawn at the speed of the pen, pausing at lifts (SMIL; plays
     /// in browsers, shows the finished writing elsewhere).
     Animated,
-    /// InkML (W3C): channels X, Y (mm) and T (ms), and F with --pressure; a trace group per
+    /// InkML (W3C): channels X, Y (mm) and T (ms), and F with [`OutputOptions::pressure`]; a trace group per
     /// variant.
     Inkml,
     /// JSON ("ductus-ink"): every sample's time, position, velocity and acceleration.
@@ -41,7 +41,7 @@ pub enum Format {
     /// CSV: a row per sample (variant, stroke, pen, t, x, y, vx, vy, ax, ay) and a pen-up row
     /// after each stroke.
     Csv,
-    /// PNG pictures through resvg (--dpi); the variants of one file side by side in a
+    /// PNG pictures through resvg ([`OutputOptions::dpi`]); the variants of one file side by side in a
     /// contact sheet.
     Png,
 }
@@ -119,9 +119,9 @@ pub enum PngPen {
     /// Single lines of the SVG options' stroke width, as the plotter SVG.
     #[default]
     Line,
-    /// The brush of --format brush.
+    /// The brush of [`Format::Brush`].
     Brush,
-    /// The broad nib of --format nib.
+    /// The broad nib of [`Format::Nib`].
     Nib,
 }
 

@@ -5,7 +5,7 @@ use std::io::Read;
 use std::path::{Path, PathBuf};
 
 use ductus_font::{GlyphSource, MAX_SOURCE_BYTES, SourceFormat, ttf};
-use ductus_plan::{FitOptions, GlyphSet, fit_source_with_progress};
+use ductus_plan::{FitOptions, GlyphSet, fit_source};
 
 use crate::{Error, Result};
 
@@ -108,13 +108,8 @@ pub fn load(spec: &str, chars: Option<&[char]>) -> Result<Loaded> {
             path: path.to_owned(),
         });
     }
-    let fit = fit_source_with_progress(
-        &source,
-        wanted.as_deref(),
-        &FitOptions::default(),
-        &|_, _| {},
-    )
-    .map_err(|e| Error::from(e).at(&shown))?;
+    let fit = fit_source(&source, wanted.as_deref(), &FitOptions::default())
+        .map_err(|e| Error::from(e).at(&shown))?;
     Ok(Loaded {
         shown,
         set: fit.set,

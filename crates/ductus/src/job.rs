@@ -9,8 +9,8 @@ use ductus_plan::layout::paragraphs;
 use ductus_plan::{Event, Extent, Pages, Stream, Writer};
 use ductus_render::svg::Page;
 
-use crate::Result;
 use crate::document::{Document, GuideOptions, Metadata, OutputOptions};
+use crate::{Error, Result};
 
 /// Where and how a text is written.
 #[derive(Clone, Debug, PartialEq)]
@@ -47,7 +47,6 @@ impl Default for JobOptions {
 /// A text to write: see the [module](self).
 #[derive(Debug)]
 pub struct Job<'a> {
-    writer: &'a Writer<'a>,
     stream: Stream<'a>,
     text: &'a str,
     page: Page,
@@ -74,17 +73,10 @@ impl<'a> Job<'a> {
             }
             None => (page_for(writer, &extent, margin), Pages::single(margin)),
         };
-        if options.variants > ductus_plan::stream::MAX_VARIANTS {
-            return Err(ductus_plan::Error::TooManyVariants {
-                variants: options.variants,
-                limit: ductus_plan::stream::MAX_VARIANTS,
-            }
-            .into());
-        }
+        ductus_plan::stream::check_variants(options.variants)?;
         let stream = Stream::new(writer, text, extent, pages)?;
         let set = layout.set();
         Ok(Self {
-            writer,
             stream,
             text,
             page,
@@ -134,11 +126,6 @@ impl<'a> Job<'a> {
         self.variants
     }
 
-    /// The writer.
-    pub fn writer(&self) -> &Writer<'a> {
-        self.writer
-    }
-
     /// The output options.
     pub fn output(&self) -> &OutputOptions {
         &self.output
@@ -171,14 +158,16 @@ impl<'a> Job<'a> {
     }
 
     /// Every variant and page in a document of its own: `open(variant, page)` gives each its
-    /// output as its first word comes, `close(variant, page, out)` takes it back complete.
-    pub fn write_each<W: Write>(
+    /// output as its first word comes, `close(variant, page, out)` takes it back complete. The
+    /// callbacks' error type is the caller's (an application's error, which can hold the
+    /// library's).
+    pub fn write_each<W: Write, E: From<Error> + From<ductus_plan::Error>>(
         &self,
-        mut open: impl FnMut(u64, u64) -> Result<W>,
-        mut close: impl FnMut(u64, u64, W) -> Result<()>,
-    ) -> Result<()> {
+        mut open: impl FnMut(u64, u64) -> Result<W, E>,
+        mut close: impl FnMut(u64, u64, W) -> Result<(), E>,
+    ) -> Result<(), E> {
         let mut current: Option<(u64, u64, Document<W>)> = None;
-        let mut finish = |current: &mut Option<(u64, u64, Document<W>)>| -> Result<()> {
+        let mut finish = |current: &mut Option<(u64, u64, Document<W>)>| -> Result<(), E> {
             if let Some((v, page, mut document)) = current.take() {
                 document.end()?;
                 close(v, page, document.finish()?)?;
