@@ -4,7 +4,8 @@
 //! pipeline of them included, `\` continuing a line) runs through `sh` in document order, one
 //! scratch folder per file, where `tests/` and `glyphs/` are the repository's and `letter.txt`
 //! is a page of text; it must succeed. A ` ```console ` block shows `$ COMMAND` lines each
-//! followed by what the command prints on standard output, which must be that exactly.
+//! followed by what the command prints on standard output, which must be that exactly (CRLF
+//! line ends read as LF).
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -138,7 +139,8 @@ fn run_file(name: &str, bin_dir: &Path) -> (usize, Vec<String>) {
             continue;
         }
         if let Some(shown) = &example.shown {
-            let printed = String::from_utf8_lossy(&out.stdout);
+            // CSV ends its lines with CRLF (RFC 4180); Markdown shows them as lines.
+            let printed = String::from_utf8_lossy(&out.stdout).replace("\r\n", "\n");
             if printed != *shown {
                 failures.push(format!(
                     "{at} prints\n{printed}where the documentation shows\n{shown}"

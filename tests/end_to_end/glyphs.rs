@@ -113,12 +113,12 @@ fn the_binary_embeds_the_committed_sets() {
             .unwrap();
     let strokes: usize = "ductus".chars().map(|c| set.glyphs[&c].strokes.len()).sum();
     let text = String::from_utf8(default.stdout).unwrap();
-    assert!(text.starts_with("glyph,char,stroke,kind,step,t,x,y,vx,vy\n"));
-    let starts = text
+    assert!(text.starts_with("variant,stroke,pen,t,x,y,vx,vy,ax,ay\r\n"));
+    let lifts = text
         .lines()
-        .filter(|l| l.split(',').nth(4) == Some("0"))
+        .filter(|l| l.split(',').nth(2) == Some("up"))
         .count();
-    assert_eq!(starts, strokes, "one step 0 per stroke");
+    assert_eq!(lifts, strokes, "one pen lift per stroke");
     // An accented letter is in the print set only.
     let cursive = ductus()
         .args(["trajectory", "--text", "é"])

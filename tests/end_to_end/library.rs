@@ -29,15 +29,7 @@ fn cli_bytes(dir: &Path, text: &str, file: &str, args: &[&str]) -> Vec<u8> {
 /// margins, the embedded cursive) and `variants`, `output`.
 fn library_bytes(text: &str, variants: u64, output: OutputOptions) -> Vec<u8> {
     let set = ductus::glyphs::load("scripts", None).unwrap().set;
-    let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
-    let writer = Writer::new(
-        layout,
-        WriteOptions {
-            seed: 1,
-            ..WriteOptions::default()
-        },
-    )
-    .unwrap();
+    let writer = cli_writer(&set);
     let options = JobOptions {
         variants,
         output,
@@ -46,6 +38,16 @@ fn library_bytes(text: &str, variants: u64, output: OutputOptions) -> Vec<u8> {
     };
     let job = Job::new(&writer, text, options).unwrap();
     job.write_document(Vec::new()).unwrap()
+}
+
+/// The writer of `ductus write` with its defaults (seed 1) for `set`.
+fn cli_writer(set: &ductus::GlyphSet) -> Writer<'_> {
+    let layout = Layout::new(set, LayoutOptions::default()).unwrap();
+    let options = WriteOptions {
+        seed: 1,
+        ..WriteOptions::default()
+    };
+    Writer::new(layout, options).unwrap()
 }
 
 /// The README's two examples, and the other formats: byte for byte what the binary writes.
@@ -128,4 +130,92 @@ fn the_library_writes_the_bytes_the_binary_writes() {
         cli == library_bytes("on", 4, png),
         "a PNG contact sheet: the bytes differ"
     );
+}
+
+/// `ductus trajectory` is `ductus::trajectory`: the same mean movements, the same JSON, and
+/// the files of `ductus write --out-dir` are `Job::write_files`'.
+#[test]
+fn trajectories_and_folders_are_the_librarys_too() {
+    let dir = scratch("library-trajectory");
+    let out = ductus()
+        .current_dir(&dir)
+        .args([
+            "trajectory",
+            "--text",
+            "ink it",
+            "-o",
+            "ink.json",
+            "--size",
+            "6",
+        ])
+        .output()
+        .expect("run ductus");
+    assert!(out.status.success(), "{}", stderr(&out));
+    let cli = std::fs::read(dir.join("ink.json")).unwrap();
+    let set = ductus::glyphs::load("scripts", None).unwrap().set;
+    let layout = Layout::new(
+        &set,
+        LayoutOptions {
+            size: ductus::Size::XHeight(6.0),
+            ..LayoutOptions::default()
+        },
+    )
+    .unwrap();
+    let text: Vec<char> = "ink it".chars().collect();
+    let glyphs = ductus::trajectory::mean_motions(&set, &text, 1.0).unwrap();
+    let options = ductus::render::timed::InkOptions::default();
+    let lib = ductus::trajectory::write(
+        Vec::new(),
+        Format::Json,
+        &options,
+        &layout,
+        "ink it",
+        &glyphs,
+    )
+    .unwrap();
+    assert!(cli.len() > 10_000, "{} bytes", cli.len());
+    assert!(
+        cli == lib,
+        "trajectory JSON: the CLI's and the library's bytes differ"
+    );
+
+    // Three variants in a folder, by the binary and by the library.
+    let out = ductus()
+        .current_dir(&dir)
+        .args([
+            "write",
+            "ink",
+            "-k",
+            "3",
+            "--format",
+            "csv",
+            "--out-dir",
+            "cli",
+        ])
+        .output()
+        .expect("run ductus");
+    assert!(out.status.success(), "{}", stderr(&out));
+    let writer = cli_writer(&set);
+    let options = JobOptions {
+        variants: 3,
+        output: OutputOptions {
+            format: Format::Csv,
+            ..OutputOptions::default()
+        },
+        ..JobOptions::default()
+    };
+    let job = Job::new(&writer, "ink", options).unwrap();
+    let names = ductus::OutputFiles::folder(&dir.join("lib"), &job);
+    std::fs::create_dir_all(dir.join("lib")).unwrap();
+    job.write_files(&names).unwrap();
+    for v in 0..3 {
+        let name = format!("variant-{}.csv", v + 1);
+        let (cli, lib) = (dir.join("cli").join(&name), dir.join("lib").join(&name));
+        assert_eq!(names.name(v, 0), lib);
+        assert!(
+            std::fs::read(&cli).unwrap() == std::fs::read(&lib).unwrap(),
+            "{name}: the bytes differ"
+        );
+    }
+    assert_eq!(crate::entries(&dir.join("lib")).len(), 3);
 }

@@ -1,5 +1,5 @@
-//! `ductus trajectory`: the mean movement of a text's glyphs as CSV and JSON, and plan errors
-//! reported with the JSON path.
+//! `ductus trajectory`: the mean movement of a text's glyphs as timed ink (CSV, JSON, InkML)
+//! in mm along a line, and plan errors reported with the JSON path.
 //!
 //! The glyph set is fitted here from hand-made pen strokes (an 'l' of one curve, an 'i' of a
 //! stem and a delayed dot, an 'o'-less '-' without strokes), so these tests do not depend on
@@ -97,8 +97,16 @@ fn motions(set: &GlyphSet, c: char, speed: f64) -> Vec<Motion> {
         .collect()
 }
 
+/// mm per font unit at the default 4 mm x-height of the test set (x-height 500 units).
+const SCALE: f64 = 4.0 / 500.0;
+
+/// `x` (mm, as printed with 3 decimals) is `want` within the printing.
+fn near(x: &str, want: f64) -> bool {
+    (x.parse::<f64>().unwrap() - want).abs() <= 6e-4
+}
+
 #[test]
-fn csv_has_a_header_and_one_row_per_step() {
+fn csv_has_a_row_per_sample_and_a_lift_per_stroke() {
     let dir = scratch("trajectory-csv");
     let (set, path) = write_set(&dir);
     let run = |speed: &str| {
@@ -113,85 +121,135 @@ fn csv_has_a_header_and_one_row_per_step() {
     };
     let text = run("1");
     let mut lines = text.lines();
-    assert_eq!(
-        lines.next(),
-        Some("glyph,char,stroke,kind,step,t,x,y,vx,vy")
-    );
+    assert_eq!(lines.next(), Some("variant,stroke,pen,t,x,y,vx,vy,ax,ay"));
     let rows: Vec<Vec<&str>> = lines.map(|l| l.split(',').collect()).collect();
     let (l, i) = (motions(&set, 'l', 1.0), motions(&set, 'i', 1.0));
     let steps = |m: &[Motion]| m.iter().map(Motion::len).sum::<usize>();
-    assert_eq!(rows.len(), 2 * steps(&l) + steps(&i));
-    assert!(rows.iter().all(|r| r.len() == 10));
-    // Indices keep their place in the text: the space (1) and '-' (3) give no rows.
-    let indices: Vec<&str> = rows.iter().map(|r| r[0]).collect();
-    assert!(!indices.contains(&"1") && !indices.contains(&"3"));
-    assert_eq!(rows[0][..6], ["0", "l", "0", "main", "0", "0.000000"]);
-    let dot: Vec<&Vec<&str>> = rows.iter().filter(|r| r[0] == "2" && r[2] == "1").collect();
-    assert_eq!(dot.len(), i[1].len());
-    assert!(dot.iter().all(|r| r[1] == "i" && r[3] == "delayed"));
-    // Values are the library's mean, at fixed precision (4 decimals; t with 6).
-    let last = rows.iter().rfind(|r| r[0] == "0").unwrap();
+    let down = rows.iter().filter(|r| r[2] == "down").count();
+    let up = rows.iter().filter(|r| r[2] == "up").count();
+    // The space and '-' write nothing; l, the i's stem and dot, l again: four strokes.
+    assert_eq!(down, 2 * steps(&l) + steps(&i));
+    assert_eq!(up, 4);
+    assert!(rows.iter().all(|r| r.len() == 10 && r[0] == "mean"));
+    // The first l at the origin, y down from the baseline, at 4 mm x-height.
+    let start = l[0].positions[0];
+    assert_eq!(rows[0][..4], ["mean", "1", "down", "0.000000"]);
+    assert!(near(rows[0][4], start[0] * SCALE) && near(rows[0][5], -start[1] * SCALE));
     let end = l[0].positions[l[0].len() - 1];
-    assert_eq!(last[4], (l[0].len() - 1).to_string());
-    assert_eq!(last[6], format!("{:.4}", end[0]));
-    assert_eq!(last[7], format!("{:.4}", end[1]));
-    assert_eq!(last[5].split('.').nth(1).unwrap().len(), 6);
-    let t: f64 = last[5].parse().unwrap();
-    assert!((t - (l[0].len() - 1) as f64 * set.dynamics.dt).abs() < 1e-9);
+    let last = &rows[l[0].len() - 1];
+    assert!(
+        near(last[4], end[0] * SCALE) && near(last[5], -end[1] * SCALE),
+        "{last:?}"
+    );
+    let t: f64 = last[3].parse().unwrap();
+    assert!((t - (l[0].len() - 1) as f64 * set.dynamics.dt).abs() < 1e-6);
+    let v = l[0].velocities[3];
+    let row = &rows[3];
+    assert!(
+        near(row[6], v[0] * SCALE) && near(row[7], -v[1] * SCALE),
+        "{row:?}"
+    );
+    // The second l starts after l (400 units), the space (0.3 em), i and '-' (400 each).
+    let second: Vec<&Vec<&str>> = rows.iter().filter(|r| r[1] == "4").collect();
+    assert_eq!(second.len(), l[0].len() + 1);
+    assert!(
+        near(second[0][4], (1500.0 + start[0]) * SCALE),
+        "{:?}",
+        second[0]
+    );
+    // One time line: every stroke starts after the last one's lift.
+    let times: Vec<f64> = rows.iter().map(|r| r[3].parse().unwrap()).collect();
+    assert!(times.windows(2).all(|w| w[1] >= w[0]));
+    // The dot is the i's second stroke, right after its stem.
+    let dot: Vec<&Vec<&str>> = rows
+        .iter()
+        .filter(|r| r[1] == "3" && r[2] == "down")
+        .collect();
+    assert_eq!(dot.len(), i[1].len());
 
-    // Twice the speed: about half the steps.
-    let fast = run("2").lines().count() - 1;
+    // Twice the speed: about half the samples.
+    let fast = run("2").lines().count() - 1 - 4;
     let expected = 2 * steps(&motions(&set, 'l', 2.0)) + steps(&motions(&set, 'i', 2.0));
     assert_eq!(fast, expected);
-    assert!(fast < rows.len() * 3 / 4, "{fast} vs {}", rows.len());
+    assert!(fast < down * 3 / 4, "{fast} vs {down}");
 }
 
 #[test]
-fn json_holds_every_glyph_with_its_points() {
+fn json_and_inkml_name_each_strokes_glyph() {
     let dir = scratch("trajectory-json");
     let (set, path) = write_set(&dir);
-    let output = dir.join("out.json");
-    let out = ductus()
-        .arg("trajectory")
-        .arg(&path)
-        .args(["--text", "i l", "--format", "json", "-o"])
-        .arg(&output)
-        .output()
-        .unwrap();
-    assert!(out.status.success(), "{}", stderr(&out));
-    assert!(out.stdout.is_empty());
-    let v: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(&output).unwrap()).unwrap();
-    assert_eq!(v["format"], "ductus-trajectory");
-    assert_eq!(v["version"], 1);
-    assert_eq!(v["units_per_em"], 1000.0);
-    assert_eq!(v["dt"], set.dynamics.dt);
-    let glyphs = v["glyphs"].as_array().unwrap();
-    assert_eq!(glyphs.len(), 3);
-    assert_eq!(glyphs[1]["index"], 1);
-    assert_eq!(glyphs[1]["char"], " ");
-    assert!(glyphs[1]["strokes"].as_array().unwrap().is_empty());
-    let i = &glyphs[0]["strokes"];
-    assert_eq!(i[0]["kind"], "main");
-    assert_eq!(i[1]["kind"], "delayed");
-    let motion = &motions(&set, 'i', 1.0)[0];
-    let points = i[0]["points"].as_array().unwrap();
-    assert_eq!(points.len(), motion.len());
-    let p = points[5].as_array().unwrap();
-    assert_eq!(p.len(), 5);
+    let write = |name: &str, format: Option<&str>| {
+        let output = dir.join(name);
+        let mut cmd = ductus();
+        cmd.arg("trajectory")
+            .arg(&path)
+            .args(["--text", "i l", "-o"])
+            .arg(&output);
+        if let Some(format) = format {
+            cmd.args(["--format", format]);
+        }
+        let out = cmd.output().unwrap();
+        assert!(out.status.success(), "{}", stderr(&out));
+        assert!(out.stdout.is_empty());
+        std::fs::read_to_string(&output).unwrap()
+    };
+    // The format follows the extension unless --format says.
+    let v: serde_json::Value = serde_json::from_str(&write("out.json", None)).unwrap();
+    assert_eq!(
+        v,
+        serde_json::from_str::<serde_json::Value>(&write("out.txt", Some("json"))).unwrap()
+    );
+    assert_eq!(v["format"], "ductus-ink");
+    assert_eq!(v["text"], "i l");
+    assert_eq!(v["axes"], "x right, y down");
+    let variants = v["variants"].as_array().unwrap();
+    assert_eq!(variants.len(), 1);
+    assert_eq!(variants[0]["label"], "mean");
+    let strokes = variants[0]["strokes"].as_array().unwrap();
+    let words: Vec<&str> = strokes
+        .iter()
+        .map(|s| s["word"].as_str().unwrap())
+        .collect();
+    assert_eq!(words, ["i", "i", "l"]);
+    let motion = &motions(&set, 'i', 1.0)[1];
+    let dot = &strokes[1];
+    assert_eq!(dot["dt"], set.dynamics.dt);
+    let samples = dot["samples"].as_array().unwrap();
+    assert_eq!(samples.len(), motion.len());
+    let s = &samples[1];
+    let f = |k: &str| s[k].as_f64().unwrap();
+    let start = dot["start"].as_f64().unwrap();
+    assert!((f("t") - start - set.dynamics.dt).abs() < 1e-6, "{s}");
     let expected = [
-        5.0 * set.dynamics.dt,
-        motion.positions[5][0],
-        motion.positions[5][1],
-        motion.velocities[5][0],
-        motion.velocities[5][1],
+        ("x", motion.positions[1][0] * SCALE),
+        ("y", -motion.positions[1][1] * SCALE),
+        ("vx", motion.velocities[1][0] * SCALE),
+        ("vy", -motion.velocities[1][1] * SCALE),
+        ("ax", motion.accelerations[1][0] * SCALE),
+        ("ay", -motion.accelerations[1][1] * SCALE),
     ];
-    for (got, want) in p.iter().zip(expected) {
-        assert!(
-            (got.as_f64().unwrap() - want).abs() <= 5e-5,
-            "{p:?} vs {expected:?}"
-        );
+    for (k, want) in expected {
+        assert!((f(k) - want).abs() <= 6e-4, "{k}: {s} vs {want}");
     }
+
+    // InkML: a trace group per glyph under the variant's, its truth the character.
+    let inkml = write("out.inkml", None);
+    let doc = roxmltree::Document::parse(&inkml).unwrap();
+    let groups: Vec<roxmltree::Node> = doc
+        .descendants()
+        .filter(|n| n.has_tag_name("traceGroup"))
+        .collect();
+    assert_eq!(groups.len(), 3, "{inkml}");
+    let truth = |g: &roxmltree::Node| {
+        g.children()
+            .find(|c| c.has_tag_name("annotation") && c.attribute("type") == Some("truth"))
+            .and_then(|c| c.text())
+            .map(str::to_owned)
+    };
+    assert_eq!(truth(&groups[1]).as_deref(), Some("i"));
+    assert_eq!(truth(&groups[2]).as_deref(), Some("l"));
+    let traces = |g: &roxmltree::Node| g.children().filter(|c| c.has_tag_name("trace")).count();
+    assert_eq!((traces(&groups[1]), traces(&groups[2])), (2, 1));
 }
 
 #[test]
@@ -242,7 +300,12 @@ fn a_planned_font_gives_a_row_per_step() {
         .map(|m| m.len())
         .sum();
     let text = String::from_utf8(out.stdout).unwrap();
-    assert_eq!(text.lines().count(), 1 + steps);
+    // A header, the samples, and a pen-up row after each stroke.
+    let strokes: usize = "hellohello"
+        .chars()
+        .map(|c| set.glyphs[&c].strokes.len())
+        .sum();
+    assert_eq!(text.lines().count(), 1 + steps + strokes);
 }
 
 #[test]

@@ -2,7 +2,7 @@
 
 use clap::ValueEnum;
 use clap::builder::PossibleValue;
-use ductus::{Format, PngPen};
+use ductus::{Format, Join, PngPen};
 
 /// `--format`: a [`Format`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -79,5 +79,26 @@ impl ValueEnum for PngPenArg {
             PngPen::Brush => PossibleValue::new("brush").help("The brush of --format brush"),
             PngPen::Nib => PossibleValue::new("nib").help("The broad nib of --format nib"),
         })
+    }
+}
+
+/// `--join`: a [`Join`].
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub(crate) enum JoinArg {
+    /// Join a letter to the next when the pen's exit and entry are close (cursive sets).
+    Auto,
+    /// Join every letter of a word.
+    Always,
+    /// Lift the pen after every stroke.
+    Never,
+}
+
+impl From<JoinArg> for Join {
+    fn from(arg: JoinArg) -> Join {
+        match arg {
+            JoinArg::Auto => Join::Auto,
+            JoinArg::Always => Join::Always,
+            JoinArg::Never => Join::Never,
+        }
     }
 }

@@ -2,30 +2,20 @@
 //! as ellipses, the mean movement, gray samples of its distribution, and the speed and command
 //! profiles under the trace.
 
-use std::io::Write as _;
 use std::path::PathBuf;
 use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
-use clap::{Args, ValueEnum};
-use ductus::plan::{FigureOptions, Join, Layout, LayoutOptions, Size};
+use clap::Args;
+use ductus::plan::FigureOptions;
 use ductus::render::figure_svg;
 
-use crate::files::{Staged, write_stdout};
+use crate::args::JoinArg;
+use crate::files::write_output;
 
 /// Most characters in `--text`: a figure is a word or a short phrase; a long text makes a
 /// figure wider than any page and its profiles unreadable.
 pub(crate) const MAX_FIGURE_CHARS: usize = 200;
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum JoinArg {
-    /// Join a letter to the next when the pen's exit and entry are close (cursive sets).
-    Auto,
-    /// Join every letter of a word.
-    Always,
-    /// Lift the pen after every stroke.
-    Never,
-}
 
 /// `ductus figure`'s arguments.
 #[derive(Debug, Args)]
@@ -87,25 +77,9 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
     used.sort_unstable();
     used.dedup();
     let (shown, set) = crate::glyphs(&args.glyphs, &used)?;
-    let missing = set.missing(&used.iter().collect::<String>());
-    if !missing.is_empty() {
-        return Err(ductus::plan::Error::MissingGlyphs { chars: missing })
-            .context(format!("{shown}: --text"));
-    }
-    let layout = Layout::new(
-        &set,
-        LayoutOptions {
-            size: Size::XHeight(args.size),
-            ..LayoutOptions::default()
-        },
-    )
-    .context("--size")?;
+    let layout = crate::text_layout(&shown, &set, &args.text, args.size)?;
     let options = FigureOptions {
-        join: match args.join {
-            JoinArg::Auto => Join::Auto,
-            JoinArg::Always => Join::Always,
-            JoinArg::Never => Join::Never,
-        },
+        join: args.join.into(),
         letter_spacing: layout.letter_spacing(),
         samples: args.samples,
         variability: args.variability,
@@ -116,17 +90,7 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
     let figure =
         ductus::figure::text_figure(&layout, &args.text, &options).context(shown.clone())?;
     let svg = figure_svg(&figure, &render_options).context("drawing the figure")?;
-    if args.output.as_os_str() == "-" {
-        write_stdout(svg.as_bytes())?;
-    } else {
-        let shown_out = args.output.display().to_string();
-        let write = || -> Result<()> {
-            let (staged, mut file) = Staged::create(&args.output)?;
-            file.write_all(svg.as_bytes())?;
-            staged.commit(file)
-        };
-        write().with_context(|| format!("{shown_out}: cannot write the figure"))?;
-    }
+    write_output(Some(&args.output), svg.as_bytes())?;
     eprintln!(
         "drew {} stroke{} of {} word{} with {} sample{} each in {:.2} s",
         figure.strokes.len(),

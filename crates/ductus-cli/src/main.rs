@@ -93,6 +93,28 @@ fn glyphs(spec: &str, chars: &[char]) -> anyhow::Result<(String, ductus::GlyphSe
     Ok((loaded.shown, loaded.set))
 }
 
+/// The layout at x-height `size` mm for writing `text` with `set` (shown as `shown`), which
+/// must have a glyph for every character but whitespace.
+fn text_layout<'a>(
+    shown: &str,
+    set: &'a ductus::GlyphSet,
+    text: &str,
+    size: f64,
+) -> anyhow::Result<ductus::Layout<'a>> {
+    use anyhow::Context;
+    let wanted: String = text.chars().filter(|c| !c.is_whitespace()).collect();
+    let missing = set.missing(&wanted);
+    if !missing.is_empty() {
+        return Err(ductus::plan::Error::MissingGlyphs { chars: missing })
+            .context(format!("{shown}: --text"));
+    }
+    let options = ductus::LayoutOptions {
+        size: ductus::Size::XHeight(size),
+        ..ductus::LayoutOptions::default()
+    };
+    ductus::Layout::new(set, options).context("--size")
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {

@@ -11,7 +11,8 @@ use ductus::plan::fit::DEFAULT_FIDELITY;
 use ductus::plan::{SetFit, fit_source_with_progress};
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::files::{read_limited, write_atomic_all, write_stdout};
+use crate::files::write_stdout;
+use ductus::files::{read_limited, write_atomic_all};
 
 /// Largest licence file `--licence-file` reads: licence texts are a few kilobytes.
 const MAX_LICENCE_BYTES: usize = 1 << 20;
@@ -117,8 +118,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     };
     let licence = match &args.licence_file {
         Some(path) => {
-            let bytes = read_limited(path, MAX_LICENCE_BYTES, "a licence file")
-                .with_context(|| path.display().to_string())?;
+            let bytes = read_limited(path, MAX_LICENCE_BYTES, "a licence file")?;
             let text = String::from_utf8(bytes)
                 .with_context(|| format!("{}: not UTF-8 text", path.display()))?;
             if text.trim().is_empty() {

@@ -1,21 +1,28 @@
-//! `ductus trajectory`: the mean pen movement of each glyph of a text, as CSV or JSON rows.
+//! `ductus trajectory`: the plans' own mean movement, glyph by glyph, as timed ink.
 
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use ductus::GlyphSet;
 use ductus::glyphs::MAX_PLAN_BYTES;
-use ductus::trajectory::{MAX_TEXT_CHARS, mean_motions, to_csv, to_json};
+use ductus::plan::layout::DEFAULT_X_HEIGHT;
+use ductus::render::ink::PenLift;
+use ductus::render::timed::{InkOptions, Pressure};
+use ductus::trajectory::{MAX_TEXT_CHARS, mean_motions};
+use ductus::{Format, GlyphSet};
 
-use crate::files::{read_to_limit, write_output};
+use crate::files::write_output;
+use ductus::files::read_to_limit;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum Format {
-    /// One row per time step with a header line.
+enum InkFormat {
+    /// CSV: a row per sample (variant, stroke, pen, t, x, y, vx, vy, ax, ay) and a pen-up row
+    /// after each stroke.
     Csv,
-    /// One document with the glyphs, their strokes and their points.
+    /// JSON ("ductus-ink"): every sample, each stroke with its glyph as its word.
     Json,
+    /// InkML (W3C): a trace group per glyph, its character as the truth.
+    Inkml,
 }
 
 #[derive(Debug, Args)]
@@ -33,19 +40,25 @@ pub(crate) struct TrajectoryArgs {
         conflicts_with = "plan"
     )]
     glyphs: String,
-    /// The text to write: one glyph per character. Spaces and characters without strokes give
-    /// no rows but keep their index.
+    /// The text: one glyph per character, each its own word of the output. Whitespace and
+    /// glyphs without strokes write nothing but advance the pen.
     #[arg(long, value_name = "TEXT")]
     text: String,
-    /// Output format: `csv` (columns glyph, char, stroke, kind, step, t, x, y, vx, vy) or `json`.
-    #[arg(long, value_enum, default_value_t = Format::Csv)]
-    format: Format,
+    /// Output format (default: the one -o's extension names, .inkml, .json or .csv; else csv).
+    #[arg(long, value_enum)]
+    format: Option<InkFormat>,
     /// Write to this file (default, or `-`: standard output), atomically.
     #[arg(short, long, value_name = "FILE")]
     output: Option<PathBuf>,
     /// Writing speed: every target's duration is divided by S (default 1: the plan's timing).
     #[arg(long, value_name = "S", default_value_t = 1.0)]
     speed: f64,
+    /// x-height of the glyphs, mm.
+    #[arg(long, value_name = "MM", default_value_t = DEFAULT_X_HEIGHT)]
+    size: f64,
+    /// Derive pen pressure from speed (InkML's F channel, the p of JSON and CSV).
+    #[arg(long)]
+    pressure: bool,
 }
 
 pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
@@ -62,6 +75,17 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
             text.len()
         );
     }
+    let format = match args.format {
+        Some(InkFormat::Csv) => Format::Csv,
+        Some(InkFormat::Json) => Format::Json,
+        Some(InkFormat::Inkml) => Format::Inkml,
+        None => args
+            .output
+            .as_deref()
+            .and_then(Format::of_path)
+            .filter(|f| f.is_timed_ink())
+            .unwrap_or(Format::Csv),
+    };
     let (shown, set) = match &args.plan {
         Some(path) => load_plan(path)?,
         None => {
@@ -69,18 +93,19 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
             (loaded.shown, loaded.set)
         }
     };
-    let wanted: String = text.iter().filter(|c| !c.is_whitespace()).collect();
-    let missing = set.missing(&wanted);
-    if !missing.is_empty() {
-        return Err(ductus::plan::Error::MissingGlyphs { chars: missing })
-            .context(format!("{shown}: --text"));
-    }
-    let glyphs = mean_motions(&set, &text, args.speed).context(shown)?;
-    let out = match args.format {
-        Format::Csv => to_csv(&glyphs),
-        Format::Json => to_json(&set, &glyphs),
+    let layout = crate::text_layout(&shown, &set, &args.text, args.size)?;
+    let options = InkOptions {
+        lift: PenLift {
+            pause: PenLift::default().pause / args.speed,
+            speed: PenLift::default().speed * args.speed,
+        },
+        pressure: args.pressure.then(Pressure::default),
+        ..InkOptions::default()
     };
-    write_output(args.output.as_deref(), out.as_bytes())
+    let glyphs = mean_motions(&set, &text, args.speed).context(shown.clone())?;
+    let out = ductus::trajectory::write(Vec::new(), format, &options, &layout, &args.text, &glyphs)
+        .context(shown)?;
+    write_output(args.output.as_deref(), &out)
 }
 
 /// Reads and validates a glyph set from a file, or from standard input for `-`; returns the name

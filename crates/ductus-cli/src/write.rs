@@ -7,7 +7,6 @@
 //! parallel across variants and words and sharing every word's backward passes; those of a long
 //! one one after the other, each streamed to its file.
 
-use std::cell::Cell;
 use std::collections::BTreeSet;
 use std::io::{self, IsTerminal};
 use std::path::{Path, PathBuf};
@@ -25,13 +24,14 @@ use ductus::render::ink::PenLift;
 use ductus::render::svg::{Page, SvgOptions};
 use ductus::render::timed::Pressure;
 use ductus::{
-    Align, Format, Job, JobOptions, Join, Layout, LayoutOptions, OutputOptions, Size, Variation,
-    WriteOptions, Writer,
+    Align, Format, Job, JobOptions, Layout, LayoutOptions, OutputFiles, OutputOptions, Size,
+    Variation, WriteOptions, Writer,
 };
 use indicatif::{ProgressBar, ProgressStyle};
 
-use crate::args::{FormatArg, PngPenArg};
-use crate::files::{Staged, StagedFile, read_limited, read_to_limit, write_stdout};
+use crate::args::{FormatArg, JoinArg, PngPenArg};
+use crate::files::write_stdout;
+use ductus::files::{StagedFile, read_limited, read_to_limit};
 use ductus::label;
 
 /// Fewest word-variants for which a progress bar is shown (on a terminal only).
@@ -45,16 +45,6 @@ enum MissingPolicy {
     Fail,
     /// Take it from the --fallback set (required), and skip what that lacks too.
     Fallback,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum JoinArg {
-    /// Join a letter to the next when the pen's exit and entry are close (cursive sets).
-    Auto,
-    /// Join every letter of a word.
-    Always,
-    /// Lift the pen after every stroke.
-    Never,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
@@ -344,29 +334,6 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     if used.iter().all(|c| missing.contains(c)) {
         bail!("{shown_text}: nothing to write: {shown} has none of the text's characters");
     }
-    if !(args.margin.is_finite() && (0.0..=1000.0).contains(&args.margin)) {
-        bail!(
-            "--margin must be between 0 and 1000 mm, found {}",
-            args.margin
-        );
-    }
-    if let Some(page) = args.page {
-        let room = page.width.min(page.height) - 2.0 * args.margin;
-        if room <= 0.0 {
-            bail!(
-                "--page {} × {} mm has no room inside the {} mm margins",
-                page.width,
-                page.height,
-                args.margin
-            );
-        }
-        if args
-            .width
-            .is_some_and(|w| w > page.width - 2.0 * args.margin)
-        {
-            bail!("--width is wider than the page inside its margins");
-        }
-    }
     let layout = Layout::new(
         &set,
         LayoutOptions {
@@ -375,9 +342,11 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
                 None => Size::XHeight(args.size),
             },
             line_height: args.line_height,
-            width: args
-                .width
-                .or(args.page.map(|p| p.width - 2.0 * args.margin)),
+            // The page's width inside the margins, when there is room (Job::new says when not).
+            width: args.width.or(args
+                .page
+                .map(|p| p.width - 2.0 * args.margin)
+                .filter(|w| *w > 0.0)),
             align: match args.align {
                 AlignArg::Left => Align::Left,
                 AlignArg::Center => Align::Center,
@@ -388,30 +357,19 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             word_spacing: args.word_spacing,
         },
     )?;
-    if !(args.tempo.is_finite()
-        && (ductus::plan::writer::MIN_TEMPO..=ductus::plan::writer::MAX_TEMPO)
-            .contains(&args.tempo))
-    {
-        bail!(
-            "--tempo: must be between {} and {}, found {}",
-            ductus::plan::writer::MIN_TEMPO,
-            ductus::plan::writer::MAX_TEMPO,
-            args.tempo
-        );
-    }
     let writer = Writer::new(
         layout,
         WriteOptions {
-            join: match args.join {
-                JoinArg::Auto => Join::Auto,
-                JoinArg::Always => Join::Always,
-                JoinArg::Never => Join::Never,
-            },
+            join: args.join.into(),
             variation,
             seed: args.seed,
             tempo: args.tempo,
         },
-    )?;
+    )
+    .map_err(|e| match e {
+        ductus::plan::Error::Option { name, reason } => anyhow::anyhow!("--{name}: {reason}"),
+        e => e.into(),
+    })?;
     let format = args
         .format
         .map(|f| f.0)
@@ -507,6 +465,9 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
                 "--page {w} × {h} mm is {e} (lower --size, --margin, or take a larger page)"
             )
         }
+        e @ (ductus::Error::Margin { .. }
+        | ductus::Error::NoRoom { .. }
+        | ductus::Error::WiderThanThePage) => anyhow::anyhow!("--{e}"),
         e => e.into(),
     })?;
     let pages = job.pages();
@@ -604,7 +565,7 @@ fn read_text(args: &WriteArgs) -> Result<(String, String)> {
         }
         (None, Some(path)) if path.as_os_str() != "-" => {
             let shown = path.display().to_string();
-            let bytes = read_limited(path, MAX_TEXT_BYTES, "a text").context(shown.clone())?;
+            let bytes = read_limited(path, MAX_TEXT_BYTES, "a text")?;
             (shown, bytes)
         }
         (None, input) => {
@@ -629,12 +590,11 @@ fn write_layers(job: &Job<'_>, path: Option<&Path>) -> Result<String> {
     match path {
         Some(path) => {
             let shown = path.display().to_string();
-            let (staged, file) = Staged::create(path)?;
             let file = job
-                .write_document(file)
+                .write_document(StagedFile::create(path)?)
                 .map_err(with_hint)
                 .context(shown.clone())?;
-            staged.commit(file)?;
+            file.commit()?;
             Ok(shown)
         }
         None => {
@@ -657,69 +617,23 @@ fn with_hint(e: ductus::Error) -> anyhow::Error {
 
 /// One variant, one file per page named after `path` (`name-page-1.svg`, …).
 fn write_pages(job: &Job<'_>, path: &Path) -> Result<String> {
-    let stem = path
-        .file_stem()
-        .map_or_else(|| "page".into(), |s| s.to_string_lossy().into_owned());
-    let ext = path.extension().map_or_else(
-        || job.output().format.extension().into(),
-        |s| s.to_string_lossy().into_owned(),
-    );
-    let dir = path.parent().unwrap_or(Path::new(""));
-    let digits = job.pages().to_string().len();
-    let name = |_: u64, page: u64| dir.join(format!("{stem}-page-{:0digits$}.{ext}", page + 1));
-    write_files(job, &name)?;
-    Ok(format!(
-        "{} … {}",
-        name(0, 0).display(),
-        name(0, job.pages() - 1).display()
-    ))
+    let names = OutputFiles::pages(path, job);
+    job.write_files(&names)?;
+    let (first, last) = (names.name(0, 0), names.name(0, job.pages() - 1));
+    Ok(format!("{} … {}", first.display(), last.display()))
 }
 
 /// Each variant (and page) to its own file in `dir`.
 fn write_folder(job: &Job<'_>, dir: &Path) -> Result<String> {
     std::fs::create_dir_all(dir)
         .with_context(|| format!("{}: cannot create the folder", dir.display()))?;
-    let (variants, pages) = (job.variants(), job.pages());
-    let digits = variants.to_string().len();
-    let page_digits = pages.to_string().len();
-    let ext = job.output().format.extension();
-    let name = |v: u64, page: u64| {
-        dir.join(if pages > 1 {
-            format!(
-                "variant-{:0digits$}-page-{:0page_digits$}.{ext}",
-                v + 1,
-                page + 1
-            )
-        } else {
-            format!("variant-{:0digits$}.{ext}", v + 1)
-        })
-    };
-    let count = variants * pages;
-    write_files(job, &name)?;
+    let names = OutputFiles::folder(dir, job);
+    job.write_files(&names)?;
+    let count = job.variants() * job.pages();
     Ok(if count == 1 {
-        name(0, 0).display().to_string()
+        names.name(0, 0).display().to_string()
     } else {
         format!("{} ({count} files)", dir.display())
-    })
-}
-
-/// Writes every variant, one file per variant and page named by `name(variant, page)`, each
-/// moved into place as soon as it is complete.
-fn write_files(job: &Job<'_>, name: &dyn Fn(u64, u64) -> PathBuf) -> Result<()> {
-    // The file being written, and whether the error already names it (the file system's
-    // errors do; the library's do not).
-    let at: Cell<Option<(u64, u64)>> = Cell::new(None);
-    let named = Cell::new(false);
-    let result: Result<()> = job.write_each(
-        |v, page| {
-            at.set(Some((v, page)));
-            StagedFile::create(&name(v, page)).inspect_err(|_| named.set(true))
-        },
-        |_, _, file: StagedFile| file.commit().inspect_err(|_| named.set(true)),
-    );
-    result.map_err(|e| match at.get() {
-        Some((v, page)) if !named.get() => e.context(name(v, page).display().to_string()),
-        _ => e,
     })
 }
 

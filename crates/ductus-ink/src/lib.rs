@@ -5,7 +5,8 @@
 //! Gaussian targets it was written for ([`PageTarget`]). The writer (`ductus-plan`) makes
 //! them and every renderer (`ductus-render`) takes them: one type, so that nothing converts
 //! between the two. The crate holds the ink's geometry too: the pen's path between samples
-//! ([`InkStroke::curve`]).
+//! ([`InkStroke::curve`]) and the map onto the page ([`map_point`], [`map_vector`],
+//! [`map_covariance`]: one [`Affine`] for points, derivatives and covariances).
 //!
 //! ```
 //! use ductus_ink::InkStroke;
@@ -20,6 +21,8 @@
 //! assert_eq!(stroke.speed(1), 100.0);
 //! assert_eq!(stroke.curve_points(0.005).len(), 2); // a straight line needs no more points
 //! ```
+
+pub use kurbo::Affine;
 
 /// Most pieces [`InkStroke::curve`] cuts one step into: enough for a hundredth of a millimetre at
 /// the speeds of handwriting; a bound on the output of accelerations out of scale.
@@ -138,9 +141,87 @@ impl InkStroke {
     }
 }
 
+/// `page` applied to a point.
+pub fn map_point(page: &Affine, p: [f64; 2]) -> [f64; 2] {
+    let q = *page * kurbo::Point::new(p[0], p[1]);
+    [q.x, q.y]
+}
+
+/// The linear part of `page` applied to a vector (a velocity, an acceleration, a difference of
+/// points): the translation does not move it.
+pub fn map_vector(page: &Affine, v: [f64; 2]) -> [f64; 2] {
+    let [a, b, c, d, _, _] = page.as_coeffs();
+    [a * v[0] + c * v[1], b * v[0] + d * v[1]]
+}
+
+/// A covariance through `page`: `A Σ Aᵀ` with `A` its linear part (the translation moves the
+/// mean, not the spread). Symmetric when `sigma` is.
+pub fn map_covariance(page: &Affine, sigma: [[f64; 2]; 2]) -> [[f64; 2]; 2] {
+    let [a, b, c, d, _, _] = page.as_coeffs();
+    // A Σ, row by row (A = [[a, c], [b, d]]).
+    let m = [
+        [
+            a * sigma[0][0] + c * sigma[1][0],
+            a * sigma[0][1] + c * sigma[1][1],
+        ],
+        [
+            b * sigma[0][0] + d * sigma[1][0],
+            b * sigma[0][1] + d * sigma[1][1],
+        ],
+    ];
+    let xy = m[0][0] * b + m[0][1] * d;
+    [
+        [m[0][0] * a + m[0][1] * c, xy],
+        [xy, m[1][0] * b + m[1][1] * d],
+    ]
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Points take the whole map, vectors its linear part, covariances `A Σ Aᵀ`: a sample of
+    /// Gaussian points mapped point by point has the mapped covariance.
+    #[test]
+    fn points_vectors_and_covariances_share_the_map() {
+        // Scale 2, y flipped, a slant, translated.
+        let page = Affine::new([2.0, 0.0, 0.5, -2.0, 10.0, 20.0]);
+        assert_eq!(map_point(&page, [1.0, 1.0]), [12.5, 18.0]);
+        assert_eq!(map_vector(&page, [1.0, 1.0]), [2.5, -2.0]);
+        // A difference of points is a vector.
+        let (p, q) = ([3.0, -1.0], [0.5, 4.0]);
+        let (mp, mq) = (map_point(&page, p), map_point(&page, q));
+        assert_eq!(
+            map_vector(&page, [q[0] - p[0], q[1] - p[1]]),
+            [mq[0] - mp[0], mq[1] - mp[1]]
+        );
+        // Σ of x = L z (z standard normal) is L Lᵀ; A x = (A L) z has (A L)(A L)ᵀ = A Σ Aᵀ,
+        // checked on the columns of L.
+        let l = [[1.0, 0.0], [0.6, 0.8]];
+        let sigma = [
+            [
+                l[0][0] * l[0][0] + l[0][1] * l[0][1],
+                l[0][0] * l[1][0] + l[0][1] * l[1][1],
+            ],
+            [
+                l[1][0] * l[0][0] + l[1][1] * l[0][1],
+                l[1][0] * l[1][0] + l[1][1] * l[1][1],
+            ],
+        ];
+        let c0 = map_vector(&page, [l[0][0], l[1][0]]);
+        let c1 = map_vector(&page, [l[0][1], l[1][1]]);
+        let expected = [
+            [c0[0] * c0[0] + c1[0] * c1[0], c0[0] * c0[1] + c1[0] * c1[1]],
+            [c0[1] * c0[0] + c1[1] * c1[0], c0[1] * c0[1] + c1[1] * c1[1]],
+        ];
+        let mapped = map_covariance(&page, sigma);
+        for i in 0..2 {
+            for j in 0..2 {
+                assert!((mapped[i][j] - expected[i][j]).abs() < 1e-12, "{mapped:?}");
+            }
+        }
+        assert_eq!(mapped[0][1], mapped[1][0]);
+    }
 
     /// A circle sampled coarsely, with its exact velocities and accelerations: the curve keeps
     /// every sample, its times run on, and every point it adds is on the circle within the

@@ -201,6 +201,12 @@ impl<'a> Layout<'a> {
         self.scale
     }
 
+    /// The advance of a space, font units: the set's space (or [`FALLBACK_SPACE`] em) times
+    /// the word spacing.
+    pub fn space(&self) -> f64 {
+        self.space
+    }
+
     /// Extra letter spacing, font units.
     pub fn letter_spacing(&self) -> f64 {
         self.letter_spacing

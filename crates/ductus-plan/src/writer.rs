@@ -14,6 +14,7 @@
 use std::collections::HashMap;
 use std::ops::Range;
 
+use ductus_ink::{Affine, map_covariance, map_point, map_vector};
 use ductus_mpc::{DuctusRng, Riccati, Trajectory, seeded_rng};
 use rand_distr::{Distribution, StandardNormal};
 use rayon::prelude::*;
@@ -273,6 +274,18 @@ impl<'a> Writer<'a> {
             .to_radians()
             .tan();
         let scale = layout.scale() * size;
+        // The page transform, one affine map from font units to mm on the page: scaled,
+        // slanted, y down, on the word's drifting baseline. Points take all of it, derivatives
+        // its linear part, covariances A Σ Aᵀ; the solver's movement is in ems (`page`).
+        let in_font = Affine::new([
+            scale,
+            drift * scale,
+            scale * slant,
+            drift * scale * slant - scale,
+            origin,
+            baseline + drift * (origin - slot.line_start),
+        ]);
+        let page = in_font * Affine::scale(em);
         let mut out = Vec::with_capacity(prepared.strokes.len());
         for (i, prepared) in prepared.strokes.iter().enumerate() {
             let plan = &prepared.stroke.plan;
@@ -326,22 +339,12 @@ impl<'a> Writer<'a> {
                 .map_err(solver)?;
             let points = trajectory
                 .positions()
-                .map(|p| {
-                    let (x, y) = (p[0] * em, p[1] * em);
-                    let px = origin + scale * (x + slant * y);
-                    let py = baseline - scale * y + drift * (px - slot.line_start);
-                    [px, py]
-                })
+                .map(|p| map_point(&page, p2(p)))
                 .collect();
-            // The page transform is affine: derivatives go through its linear part.
-            let linear = |d: &[f64]| {
-                let (x, y) = (d[0] * em, d[1] * em);
-                let px = scale * (x + slant * y);
-                [px, -scale * y + drift * px]
-            };
             // The tempo runs the clock faster: the same path, derivatives scaled.
             let tempo = self.options.tempo;
-            let (mut velocities, mut accelerations) = derivatives(&trajectory, linear);
+            let (mut velocities, mut accelerations) =
+                derivatives(&trajectory, |d| map_vector(&page, p2(d)));
             if tempo != 1.0 {
                 for v in &mut velocities {
                     *v = [v[0] * tempo, v[1] * tempo];
@@ -350,30 +353,14 @@ impl<'a> Writer<'a> {
                     *a = [a[0] * tempo * tempo, a[1] * tempo * tempo];
                 }
             }
+            // The targets in font units (hence `in_font`), their spread as A Σ Aᵀ.
             let targets = plan
                 .targets
                 .iter()
                 .zip(&means)
-                .map(|(target, mean)| {
-                    let [px, py] = linear(&[mean[0] / em, mean[1] / em]);
-                    // Σ' = A Σ Aᵀ, with A's columns the images of the unit vectors.
-                    let (a, b) = (linear(&[1.0 / em, 0.0]), linear(&[0.0, 1.0 / em]));
-                    let [[sxx, sxy], [_, syy]] = target.covariance_matrix();
-                    let m = [
-                        [a[0] * sxx + b[0] * sxy, a[0] * sxy + b[0] * syy],
-                        [a[1] * sxx + b[1] * sxy, a[1] * sxy + b[1] * syy],
-                    ];
-                    let xy = m[0][0] * a[1] + m[0][1] * b[1];
-                    PageTarget {
-                        mean: [
-                            origin + px,
-                            baseline + py + drift * (origin - slot.line_start),
-                        ],
-                        covariance: [
-                            [m[0][0] * a[0] + m[0][1] * b[0], xy],
-                            [xy, m[1][0] * a[1] + m[1][1] * b[1]],
-                        ],
-                    }
+                .map(|(target, mean)| PageTarget {
+                    mean: map_point(&in_font, *mean),
+                    covariance: map_covariance(&in_font, target.covariance_matrix()),
                 })
                 .collect();
             out.push(InkStroke {
@@ -545,6 +532,11 @@ fn principal_axes(target: &Target) -> [f64; 4] {
 /// The velocities and accelerations of `trajectory`, each mapped by `linear`: the state's own
 /// blocks where it has them (an integrator chain of order 2 for velocities, 3 for
 /// accelerations), differences of the level below otherwise.
+/// The first two coordinates of a state block, as a point of the plane.
+fn p2(d: &[f64]) -> [f64; 2] {
+    [d[0], d[1]]
+}
+
 fn derivatives(
     trajectory: &Trajectory,
     linear: impl Fn(&[f64]) -> [f64; 2],

@@ -36,15 +36,38 @@ pub enum Error {
     /// Writing to the output failed; what was written so far is incomplete.
     #[error("cannot write: {0}")]
     Write(#[from] std::io::Error),
-    /// A file that could not be read.
+    /// A file that could not be read or written.
     #[error("{}: {action}: {error}", .path.display())]
-    Read {
+    File {
         /// The file.
         path: PathBuf,
-        /// What failed: "cannot open", "cannot read".
+        /// What failed: "cannot open", "cannot read", "cannot write", "cannot move the
+        /// finished file".
         action: &'static str,
         /// Why.
         error: std::io::Error,
+    },
+    /// A stream (standard input) that could not be read.
+    #[error("{action}: {error}")]
+    Stream {
+        /// What failed: "cannot read".
+        action: &'static str,
+        /// Why.
+        error: std::io::Error,
+    },
+    /// A stream longer than the limit of what it should hold.
+    #[error("{what} exceeds the limit of {limit} bytes")]
+    StreamTooLarge {
+        /// What it should hold ("a text", "a glyph set").
+        what: &'static str,
+        /// The limit, bytes.
+        limit: usize,
+    },
+    /// One path given for two outputs of a run.
+    #[error("{}: given as two different outputs", .path.display())]
+    SameOutput {
+        /// The path.
+        path: PathBuf,
     },
     /// A file over the size limit of what it should hold.
     #[error("{}: {what} of {bytes} bytes exceeds the limit of {limit} bytes", .path.display())]
@@ -63,6 +86,32 @@ pub enum Error {
     NotOpenType {
         /// The source's format.
         format: String,
+    },
+    /// A page margin out of range.
+    #[error(
+        "margin must be between 0 and {} mm, found {margin}",
+        crate::job::MAX_MARGIN
+    )]
+    Margin {
+        /// The margin asked for, mm.
+        margin: f64,
+    },
+    /// A page with no room for writing inside its margins.
+    #[error("page {} × {} mm has no room inside the {margin} mm margins", .page.width, .page.height)]
+    NoRoom {
+        /// The page.
+        page: ductus_render::svg::Page,
+        /// Its margin, mm.
+        margin: f64,
+    },
+    /// A layout wider than the page it is written on.
+    #[error("width is wider than the page inside its margins")]
+    WiderThanThePage,
+    /// A format asked of a writer of timed ink that is not one (`ductus trajectory`).
+    #[error("{format} is not a timed-ink format (inkml, json, csv)")]
+    NotTimedInk {
+        /// The format's name.
+        format: &'static str,
     },
     /// A glyph-set name that is not one of the embedded sets.
     #[error(

@@ -1,12 +1,12 @@
 //! Glyph sets by name, plan file or font: the embedded sets, reading plans and sources with
 //! their size limits, and fitting a source on the fly.
 
-use std::io::Read;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use ductus_font::{GlyphSource, MAX_SOURCE_BYTES, SourceFormat, ttf};
 use ductus_plan::{FitOptions, GlyphSet, fit_source};
 
+use crate::files::read_limited;
 use crate::{Error, Result};
 
 /// Largest glyph-set (plan) file read, bytes: the embedded sets are under 1 MB, a whole CJK font
@@ -158,43 +158,6 @@ pub fn read_source(path: &Path, face: u32, variations: &[(String, f32)]) -> Resu
         })
     };
     read().map_err(|e| e.at(shown))
-}
-
-/// Reads a whole file, refusing files larger than `limit` bytes before reading them (and files
-/// that grow past it while being read). `what` names the content for the error.
-pub fn read_limited(path: &Path, limit: usize, what: &'static str) -> Result<Vec<u8>> {
-    let error = |action| {
-        move |error| Error::Read {
-            path: path.to_owned(),
-            action,
-            error,
-        }
-    };
-    let file = std::fs::File::open(path).map_err(error("cannot open"))?;
-    let len = file
-        .metadata()
-        .map_err(error("cannot read its metadata"))?
-        .len();
-    if len > limit as u64 {
-        return Err(too_large(path.to_owned(), what, len, limit));
-    }
-    let mut data = Vec::new();
-    file.take(limit as u64 + 1)
-        .read_to_end(&mut data)
-        .map_err(error("cannot read"))?;
-    if data.len() > limit {
-        return Err(too_large(path.to_owned(), what, data.len() as u64, limit));
-    }
-    Ok(data)
-}
-
-fn too_large(path: PathBuf, what: &'static str, bytes: u64, limit: usize) -> Error {
-    Error::TooLarge {
-        path,
-        what,
-        bytes,
-        limit,
-    }
 }
 
 #[cfg(test)]

@@ -2,7 +2,9 @@
 //! streamed ([`ductus_plan::stream`]) into one [`Document`] of every variant, or one per
 //! variant and page.
 
+use std::cell::Cell;
 use std::io::Write;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::AtomicBool;
 
 use ductus_plan::layout::paragraphs;
@@ -10,7 +12,11 @@ use ductus_plan::{Event, Extent, Pages, Stream, Writer};
 use ductus_render::svg::Page;
 
 use crate::document::{Document, GuideOptions, Metadata, OutputOptions};
+use crate::files::StagedFile;
 use crate::{Error, Result};
+
+/// Widest page margin, mm: a metre.
+pub const MAX_MARGIN: f64 = 1000.0;
 
 /// Where and how a text is written.
 #[derive(Clone, Debug, PartialEq)]
@@ -60,12 +66,29 @@ pub struct Job<'a> {
 impl<'a> Job<'a> {
     /// `text` written by `writer` as `options` say: the page sized to the text, or the text
     /// fitted to the page ([`ductus_plan::Error::PageTooSmall`], `TooManyPages`), and every
-    /// option checked before anything is written.
+    /// option checked before anything is written: the margin ([`MAX_MARGIN`]), room inside it
+    /// and a layout no wider than that room ([`Error::NoRoom`], [`Error::WiderThanThePage`]),
+    /// the output's options.
     pub fn new(writer: &'a Writer<'a>, text: &'a str, options: JobOptions) -> Result<Self> {
-        options.output.validate()?;
-        let layout = writer.layout();
-        let extent = Extent::of(layout, text);
         let margin = options.margin;
+        if !(margin.is_finite() && (0.0..=MAX_MARGIN).contains(&margin)) {
+            return Err(Error::Margin { margin });
+        }
+        let layout = writer.layout();
+        if let Some(page) = options.page {
+            if page.width.min(page.height) - 2.0 * margin <= 0.0 {
+                return Err(Error::NoRoom { page, margin });
+            }
+            if layout
+                .options()
+                .width
+                .is_some_and(|w| w > page.width - 2.0 * margin)
+            {
+                return Err(Error::WiderThanThePage);
+            }
+        }
+        options.output.validate()?;
+        let extent = Extent::of(layout, text);
         let (page, pages) = match options.page {
             Some(page) => {
                 let room = (page.width - 2.0 * margin, page.height - 2.0 * margin);
@@ -194,6 +217,102 @@ impl<'a> Job<'a> {
             Event::End(_) => finish(&mut current),
         })
     }
+}
+
+impl Job<'_> {
+    /// Every variant and page to its own file, named by `names`, each moved into place as
+    /// soon as it is complete (a [`StagedFile`]: an error or an interruption leaves no file
+    /// under an output's name). An error of the library names the file it was writing.
+    pub fn write_files(&self, names: &OutputFiles) -> Result<()> {
+        let at = Cell::new(None);
+        let result = self.write_each(
+            |v, page| {
+                at.set(Some((v, page)));
+                StagedFile::create(&names.name(v, page))
+            },
+            |_, _, file: StagedFile| file.commit(),
+        );
+        result.map_err(|e| match (e, at.get()) {
+            (e @ (Error::File { .. } | Error::Plan(ductus_plan::Error::Cancelled)), _)
+            | (e, None) => e,
+            (e, Some((v, page))) => e.at(names.name(v, page).display().to_string()),
+        })
+    }
+}
+
+/// The names of the files of a job written one per variant and page ([`Job::write_files`]),
+/// as `ductus write` names them.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct OutputFiles {
+    kind: Naming,
+    ext: String,
+    variant_digits: usize,
+    page_digits: usize,
+}
+
+#[derive(Clone, Debug, PartialEq, Eq)]
+enum Naming {
+    /// `DIR/variant-1.svg`, `DIR/variant-1-page-1.svg`.
+    Folder { dir: PathBuf, pages: bool },
+    /// `DIR/STEM-page-1.EXT` beside a path `DIR/STEM.EXT`.
+    Pages { dir: PathBuf, stem: String },
+}
+
+impl OutputFiles {
+    /// Each variant (and page) of `job` in `dir`: `variant-1.svg` … `variant-9.svg`, numbers
+    /// padded to the width of the count (`variant-01.svg` … for 10 to 99 variants), and
+    /// `variant-1-page-1.svg` … for a text of several pages; the extension is the format's.
+    pub fn folder(dir: &Path, job: &Job<'_>) -> Self {
+        Self {
+            kind: Naming::Folder {
+                dir: dir.to_owned(),
+                pages: job.pages() > 1,
+            },
+            ext: job.output().format.extension().to_owned(),
+            variant_digits: digits(job.variants()),
+            page_digits: digits(job.pages()),
+        }
+    }
+
+    /// The pages of one variant of `job`, named after `path`: `name.svg` gives `name-page-1.svg`
+    /// … beside it (pages padded to the width of their count), the extension `path`'s (or the
+    /// format's, when it has none).
+    pub fn pages(path: &Path, job: &Job<'_>) -> Self {
+        let stem = path
+            .file_stem()
+            .map_or_else(|| "page".into(), |s| s.to_string_lossy().into_owned());
+        let ext = path.extension().map_or_else(
+            || job.output().format.extension().into(),
+            |s| s.to_string_lossy().into_owned(),
+        );
+        Self {
+            kind: Naming::Pages {
+                dir: path.parent().unwrap_or(Path::new("")).to_owned(),
+                stem,
+            },
+            ext,
+            variant_digits: digits(job.variants()),
+            page_digits: digits(job.pages()),
+        }
+    }
+
+    /// The file of `variant` and `page` (both counted from 0).
+    pub fn name(&self, variant: u64, page: u64) -> PathBuf {
+        let (ext, vd, pd) = (&self.ext, self.variant_digits, self.page_digits);
+        let (v, p) = (variant + 1, page + 1);
+        match &self.kind {
+            Naming::Folder { dir, pages: true } => {
+                dir.join(format!("variant-{v:0vd$}-page-{p:0pd$}.{ext}"))
+            }
+            Naming::Folder { dir, pages: false } => dir.join(format!("variant-{v:0vd$}.{ext}")),
+            Naming::Pages { dir, stem } => dir.join(format!("{stem}-page-{p:0pd$}.{ext}")),
+        }
+    }
+}
+
+/// Decimal digits of `n`.
+fn digits(n: u64) -> usize {
+    n.to_string().len()
 }
 
 fn layer_event<W: Write>(document: &mut Document<W>, event: Event<'_>) -> Result<()> {

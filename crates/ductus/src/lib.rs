@@ -36,6 +36,7 @@ pub struct ReadmeExamples;
 mod document;
 mod error;
 pub mod figure;
+pub mod files;
 pub mod glyphs;
 mod job;
 pub mod preview;
@@ -43,7 +44,7 @@ pub mod trajectory;
 
 pub use document::{Document, Format, GUIDE_SDS, GuideOptions, Metadata, OutputOptions, PngPen};
 pub use error::{Error, Result};
-pub use job::{Job, JobOptions, description, page_for, title_of};
+pub use job::{Job, JobOptions, MAX_MARGIN, OutputFiles, description, page_for, title_of};
 
 pub use ductus_font as font;
 pub use ductus_mpc as mpc;

@@ -1,27 +1,26 @@
-//! The mean pen movement of each glyph of a text, in the set's font units (y up), as CSV rows or
-//! one JSON document (`ductus trajectory`). Letters are not joined: each stroke is solved on its
-//! own, from t = 0 at its start.
+//! The plans' own movement (`ductus trajectory`): the mean pen movement of every glyph of a
+//! text, each stroke solved on its own from the plan's timing (letters not joined, no
+//! variability), laid glyph by glyph along one line and written as timed ink — InkML, the
+//! "ductus-ink" JSON or CSV, the formats of `ductus write`. Each glyph is a word of the
+//! document (its truth the character), its strokes in the glyph's order (dots right after
+//! their letter).
 
-use std::fmt::Write as _;
+use std::io::Write;
 
-use ductus_plan::{GlyphSet, Motion, StrokeKind, stroke_problem};
-use ductus_render::text::fixed;
+use ductus_ink::{Affine, InkStroke, map_point, map_vector};
+use ductus_plan::{GlyphSet, Layout, Motion, StrokeKind, stroke_problem};
+use ductus_render::inkml::InkmlWriter;
+use ductus_render::samples::{CsvInkWriter, JsonInkWriter};
+use ductus_render::timed::{InkOptions, TimedInkWriter};
 use rayon::prelude::*;
 
-use crate::{Error, Result, label};
+use crate::{Error, Format, Result, label};
 
 /// Most characters of one text: one run writes at most this many glyphs (a long novel chapter).
 pub const MAX_TEXT_CHARS: usize = 100_000;
 
-/// Decimals of `t`, seconds (µs).
-const TIME_DECIMALS: usize = 6;
-/// Decimals of positions and velocities, font units.
-const VALUE_DECIMALS: usize = 4;
-
-/// The `format` tag of the JSON output.
-pub const FORMAT: &str = "ductus-trajectory";
-/// Its version.
-pub const VERSION: u32 = 1;
+/// The label of the document's one variant: the mean movement.
+pub const VARIANT_LABEL: &str = "mean";
 
 /// The solved strokes of one character of the text.
 #[derive(Clone, Debug)]
@@ -72,155 +71,197 @@ pub fn mean_motions(set: &GlyphSet, text: &[char], speed: f64) -> Result<Vec<Gly
     Ok(glyphs)
 }
 
-fn kind_name(kind: StrokeKind) -> &'static str {
-    match kind {
-        StrokeKind::Main => "main",
-        StrokeKind::Delayed => "delayed",
-    }
-}
-
-/// The rows of `glyphs` as CSV: `glyph,char,stroke,kind,step,t,x,y,vx,vy`, a row per step.
-pub fn to_csv(glyphs: &[GlyphMotion]) -> String {
-    let mut out = String::from("glyph,char,stroke,kind,step,t,x,y,vx,vy\n");
-    for g in glyphs {
-        let c = csv_field(g.c);
-        for (s, (kind, motion)) in g.strokes.iter().enumerate() {
-            for (step, (p, v)) in motion.positions.iter().zip(&motion.velocities).enumerate() {
-                let _ = writeln!(
-                    out,
-                    "{},{c},{s},{},{step},{},{},{},{},{}",
-                    g.index,
-                    kind_name(*kind),
-                    fixed(step as f64 * motion.dt, TIME_DECIMALS),
-                    fixed(p[0], VALUE_DECIMALS),
-                    fixed(p[1], VALUE_DECIMALS),
-                    fixed(v[0], VALUE_DECIMALS),
-                    fixed(v[1], VALUE_DECIMALS),
-                );
-            }
-        }
-    }
-    out
-}
-
-/// A character as a CSV field, quoted when it is a comma, a quote or a control character.
-fn csv_field(c: char) -> String {
-    if c == '"' {
-        "\"\"\"\"".to_owned()
-    } else if c == ',' || c.is_control() {
-        format!("\"{c}\"")
-    } else {
-        c.to_string()
-    }
-}
-
-/// `glyphs` as one JSON document ("ductus-trajectory", `docs/formats.md`): the glyphs, their
-/// strokes and their points `[t, x, y, vx, vy]`.
-pub fn to_json(set: &GlyphSet, glyphs: &[GlyphMotion]) -> String {
-    let number = |v: f64| serde_json::Value::from(v).to_string();
-    let mut out = String::new();
-    let _ = writeln!(out, "{{");
-    let _ = writeln!(out, "  \"format\": \"{FORMAT}\",");
-    let _ = writeln!(out, "  \"version\": {VERSION},");
-    let _ = writeln!(out, "  \"units_per_em\": {},", number(set.units_per_em));
-    let _ = writeln!(out, "  \"dt\": {},", number(set.dynamics.dt));
-    out.push_str("  \"glyphs\": [");
-    for (gi, g) in glyphs.iter().enumerate() {
-        out.push_str(if gi == 0 { "\n" } else { ",\n" });
-        let c = serde_json::Value::from(g.c.to_string()).to_string();
-        let _ = write!(
-            out,
-            "    {{ \"index\": {}, \"char\": {c}, \"strokes\": [",
-            g.index
+/// The strokes of `glyphs` on the page, in mm with y down: glyph after glyph along one line
+/// at the layout's size, by their advances, kerning and letter spacing (a whitespace
+/// character advances by the layout's space), the first glyph's origin at x = 0 and the
+/// baseline at y = 0. One map of the plane ([`Affine`]) per glyph takes the points, and its
+/// linear part the velocities and accelerations.
+pub fn on_page(layout: &Layout<'_>, glyphs: &[GlyphMotion]) -> Vec<Vec<InkStroke>> {
+    let set = layout.set();
+    let scale = layout.scale();
+    let mut x = 0.0;
+    let mut placed = Vec::with_capacity(glyphs.len());
+    for (i, g) in glyphs.iter().enumerate() {
+        let page = Affine::new([scale, 0.0, 0.0, -scale, x * scale, 0.0]);
+        placed.push(
+            g.strokes
+                .iter()
+                .map(|(kind, motion)| ink(&page, *kind, motion))
+                .collect(),
         );
-        for (si, (kind, motion)) in g.strokes.iter().enumerate() {
-            out.push_str(if si == 0 { "\n" } else { ",\n" });
-            let _ = write!(
-                out,
-                "      {{ \"kind\": \"{}\", \"points\": [",
-                kind_name(*kind)
-            );
-            for (step, (p, v)) in motion.positions.iter().zip(&motion.velocities).enumerate() {
-                out.push_str(if step == 0 { "\n" } else { ",\n" });
-                let _ = write!(
-                    out,
-                    "        [{}, {}, {}, {}, {}]",
-                    fixed(step as f64 * motion.dt, TIME_DECIMALS),
-                    fixed(p[0], VALUE_DECIMALS),
-                    fixed(p[1], VALUE_DECIMALS),
-                    fixed(v[0], VALUE_DECIMALS),
-                    fixed(v[1], VALUE_DECIMALS),
-                );
+        x += match set.glyphs.get(&g.c) {
+            Some(glyph) => {
+                let next = glyphs.get(i + 1).map(|n| n.c);
+                let kerning = next.and_then(|n| glyph.kerning.get(&n)).copied();
+                glyph.advance + kerning.unwrap_or(0.0) + layout.letter_spacing()
             }
-            out.push_str(if motion.is_empty() {
-                "] }"
-            } else {
-                "\n      ] }"
-            });
-        }
-        out.push_str(if g.strokes.is_empty() {
-            "] }"
-        } else {
-            "\n    ] }"
-        });
+            None => layout.space(),
+        };
     }
-    out.push_str(if glyphs.is_empty() { "]\n" } else { "\n  ]\n" });
-    out.push_str("}\n");
-    out
+    placed
+}
+
+/// A stroke's movement in font units mapped onto the page by `page`.
+fn ink(page: &Affine, kind: StrokeKind, motion: &Motion) -> InkStroke {
+    let points = |v: &[[f64; 2]]| v.iter().map(|p| map_point(page, *p)).collect();
+    let vectors = |v: &[[f64; 2]]| v.iter().map(|d| map_vector(page, *d)).collect();
+    InkStroke {
+        delayed: kind == StrokeKind::Delayed,
+        ..InkStroke::new(
+            points(&motion.positions),
+            vectors(&motion.velocities),
+            vectors(&motion.accelerations),
+            motion.dt,
+        )
+    }
+}
+
+/// Writes `glyphs` ([`on_page`] at `layout`'s size) to `out` in `format` — one of the timed
+/// ink formats ([`Format::is_timed_ink`]) — as one variant labelled [`VARIANT_LABEL`], each glyph
+/// with strokes a word whose truth is its character, and `text` as the document's text.
+pub fn write<W: Write>(
+    out: W,
+    format: Format,
+    options: &InkOptions,
+    layout: &Layout<'_>,
+    text: &str,
+    glyphs: &[GlyphMotion],
+) -> Result<W> {
+    let placed = on_page(layout, glyphs);
+    match format {
+        Format::Inkml => write_ink(InkmlWriter::new(out, options, Some(text))?, glyphs, &placed),
+        Format::Json => write_ink(
+            JsonInkWriter::new(out, options, Some(text))?,
+            glyphs,
+            &placed,
+        ),
+        Format::Csv => write_ink(
+            CsvInkWriter::new(out, options, Some(text))?,
+            glyphs,
+            &placed,
+        ),
+        other => Err(Error::NotTimedInk {
+            format: other.name(),
+        }),
+    }
+}
+
+fn write_ink<I: TimedInkWriter>(
+    mut ink: I,
+    glyphs: &[GlyphMotion],
+    placed: &[Vec<InkStroke>],
+) -> Result<I::Output> {
+    ink.begin_variant(VARIANT_LABEL)?;
+    for (g, strokes) in glyphs.iter().zip(placed) {
+        if strokes.is_empty() {
+            continue;
+        }
+        ink.begin_word(&g.c.to_string())?;
+        strokes.iter().try_for_each(|s| ink.stroke(s))?;
+        ink.end_word()?;
+    }
+    ink.end_variant()?;
+    Ok(ink.finish()?)
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
-    use ductus_render::text::fixed;
+    use ductus_plan::{LayoutOptions, Size};
 
-    #[test]
-    fn fields_and_numbers() {
-        assert_eq!(csv_field(','), "\",\"");
-        assert_eq!(csv_field('"'), "\"\"\"\"");
-        assert_eq!(csv_field('a'), "a");
-        assert_eq!(fixed(-0.00001, 4), "0.0000");
-        assert_eq!(fixed(2.5, 6), "2.500000");
+    fn set() -> GlyphSet {
+        GlyphSet::from_json(
+            r#"{"format":"ductus-glyph-set","version":1,"name":"n","source":"s","licence":"l",
+            "units_per_em":1000,"metrics":{"ascender":800,"descender":-200,"x_height":500},
+            "dynamics":{"order":4,"dt":0.01,"max_displacement":50,"segment_time":0.15},
+            "glyphs":{"a":{"advance":600,"kerning":{"b":-100},"strokes":[]},
+                      "b":{"advance":400,"strokes":[]}}}"#,
+        )
+        .unwrap()
     }
 
+    fn glyph(index: usize, c: char, strokes: Vec<(StrokeKind, Motion)>) -> GlyphMotion {
+        GlyphMotion { index, c, strokes }
+    }
+
+    /// Glyphs go along the line by advance, kerning and spacing, scaled to the x-height with y
+    /// down; velocities and accelerations take the linear part only.
     #[test]
-    fn json_of_glyphs_without_strokes_is_valid() {
-        let glyphs = [
-            GlyphMotion {
-                index: 0,
-                c: ' ',
-                strokes: vec![],
+    fn glyphs_are_placed_along_one_line() {
+        let set = set();
+        let layout = Layout::new(
+            &set,
+            LayoutOptions {
+                size: Size::XHeight(5.0),
+                ..LayoutOptions::default()
             },
-            GlyphMotion {
-                index: 1,
-                c: '"',
-                strokes: vec![(
-                    StrokeKind::Delayed,
-                    Motion {
-                        dt: 0.01,
-                        positions: vec![[1.0, 2.0], [-0.0, 3.0]],
-                        velocities: vec![[0.0, 0.0], [1.0, -1.0]],
-                        accelerations: vec![],
-                    },
-                )],
-            },
-        ];
-        let set = GlyphSet::from_json(
-            r#"{"format":"ductus-glyph-set","version":1,"name":"n","source":"s","licence":"l",
-            "units_per_em":1000,"metrics":{"ascender":800,"descender":-200},
-            "dynamics":{"order":4,"dt":0.01,"max_displacement":50,"segment_time":0.15},
-            "glyphs":{}}"#,
         )
         .unwrap();
-        let v: serde_json::Value = serde_json::from_str(&to_json(&set, &glyphs)).unwrap();
-        assert_eq!(v["glyphs"][0]["strokes"].as_array().unwrap().len(), 0);
-        assert_eq!(v["glyphs"][1]["char"], "\"");
-        assert_eq!(v["glyphs"][1]["strokes"][0]["kind"], "delayed");
+        assert_eq!(layout.scale(), 0.01);
+        let motion = Motion {
+            dt: 0.01,
+            positions: vec![[0.0, 0.0], [100.0, 500.0]],
+            velocities: vec![[10.0, 20.0], [0.0, -30.0]],
+            accelerations: vec![[1.0, 2.0], [3.0, 4.0]],
+        };
+        let strokes = |kind| vec![(kind, motion.clone())];
+        let glyphs = [
+            glyph(0, 'a', strokes(StrokeKind::Main)),
+            glyph(1, 'b', strokes(StrokeKind::Delayed)),
+            glyph(2, ' ', vec![]),
+            glyph(3, 'a', strokes(StrokeKind::Main)),
+        ];
+        let placed = on_page(&layout, &glyphs);
         assert_eq!(
-            v["glyphs"][1]["strokes"][0]["points"][1],
-            serde_json::json!([0.01, 0.0, 3.0, 1.0, -1.0])
+            placed.iter().map(Vec::len).collect::<Vec<_>>(),
+            [1, 1, 0, 1]
         );
-        let v: serde_json::Value = serde_json::from_str(&to_json(&set, &[])).unwrap();
-        assert!(v["glyphs"].as_array().unwrap().is_empty());
+        let close = |a: [f64; 2], b: [f64; 2]| (a[0] - b[0]).abs() + (a[1] - b[1]).abs() < 1e-12;
+        // a at 0; b after a's advance less the kerning; the second a after b and a space
+        // (0.3 em, the set having no space glyph).
+        for (strokes, x0) in [(&placed[0], 0.0), (&placed[1], 5.0), (&placed[3], 12.0)] {
+            let s = &strokes[0];
+            assert!(close(s.points[0], [x0, 0.0]), "{:?} vs {x0}", s.points);
+            assert!(close(s.points[1], [x0 + 1.0, -5.0]), "{:?}", s.points);
+            assert!(close(s.velocities[0], [0.1, -0.2]), "{:?}", s.velocities);
+            assert!(
+                close(s.accelerations[1], [0.03, -0.04]),
+                "{:?}",
+                s.accelerations
+            );
+            assert_eq!(s.dt, 0.01);
+        }
+        assert!(!placed[0][0].delayed && placed[1][0].delayed);
+    }
+
+    /// Each glyph with strokes is a word of the timed ink, its truth the character; a format
+    /// that is not timed ink is refused.
+    #[test]
+    fn glyphs_are_the_words_of_the_timed_ink() {
+        let set = set();
+        let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
+        let motion = Motion {
+            dt: 0.01,
+            positions: vec![[0.0, 0.0], [100.0, 0.0]],
+            velocities: vec![[0.0, 0.0], [0.0, 0.0]],
+            accelerations: vec![[0.0, 0.0], [0.0, 0.0]],
+        };
+        let glyphs = [
+            glyph(0, '"', vec![(StrokeKind::Main, motion.clone())]),
+            glyph(1, ' ', vec![]),
+            glyph(2, 'a', vec![(StrokeKind::Delayed, motion)]),
+        ];
+        let options = InkOptions::default();
+        let json = write(Vec::new(), Format::Json, &options, &layout, "\" a", &glyphs).unwrap();
+        let v: serde_json::Value = serde_json::from_slice(&json).unwrap();
+        assert_eq!(v["format"], "ductus-ink");
+        assert_eq!(v["text"], "\" a");
+        let strokes = v["variants"][0]["strokes"].as_array().unwrap();
+        assert_eq!(v["variants"][0]["label"], VARIANT_LABEL);
+        assert_eq!(strokes.len(), 2);
+        assert_eq!(strokes[0]["word"], "\"");
+        assert_eq!(strokes[1]["word"], "a");
+        let err = write(Vec::new(), Format::Brush, &options, &layout, "a", &glyphs).unwrap_err();
+        assert!(err.to_string().contains("brush"), "{err}");
     }
 }

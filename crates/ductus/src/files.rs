@@ -1,0 +1,313 @@
+//! Files in and out: size-limited reads and atomic writes, named by the caller.
+//!
+//! Every output is first written in full to a hidden temporary file beside it, flushed to disk,
+//! then renamed over the destination: an error (or a kill) never leaves a truncated file under
+//! the destination's name, and several outputs of one run ([`write_atomic_all`]) are renamed
+//! only once all of them are written. Nothing here picks a path: every one is the caller's.
+
+use std::fs::{self, File, OpenOptions};
+use std::io::{self, Read, Write};
+use std::path::{Path, PathBuf};
+
+use crate::{Error, Result};
+
+/// Reads a whole file, refusing files larger than `limit` bytes before reading them (and files
+/// that grow past it while being read). `what` names the content in the error ("a glyph set").
+pub fn read_limited(path: &Path, limit: usize, what: &'static str) -> Result<Vec<u8>> {
+    let file = File::open(path).map_err(file_error(path, "cannot open"))?;
+    let len = file
+        .metadata()
+        .map_err(file_error(path, "cannot read its metadata"))?
+        .len();
+    if len > limit as u64 {
+        return Err(too_large(path, what, len, limit));
+    }
+    let data = read_to_limit(file, limit, what).map_err(|e| match e {
+        Error::Stream { action, error } => Error::File {
+            path: path.to_owned(),
+            action,
+            error,
+        },
+        Error::StreamTooLarge { .. } => too_large(path, what, limit as u64 + 1, limit),
+        e => e,
+    })?;
+    Ok(data)
+}
+
+/// Reads `reader` (standard input, a pipe) to the end, refusing more than `limit` bytes.
+pub fn read_to_limit(reader: impl Read, limit: usize, what: &'static str) -> Result<Vec<u8>> {
+    let mut data = Vec::new();
+    reader
+        .take(limit as u64 + 1)
+        .read_to_end(&mut data)
+        .map_err(|error| Error::Stream {
+            action: "cannot read",
+            error,
+        })?;
+    if data.len() > limit {
+        return Err(Error::StreamTooLarge { what, limit });
+    }
+    Ok(data)
+}
+
+/// Writes `bytes` to `path` atomically: on error nothing is left behind and `path` is unchanged.
+pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
+    write_atomic_all(&[(path, bytes)])
+}
+
+/// Writes several files atomically: all are staged as temporary files first, and renamed into
+/// place only when every one is written. On error every temporary file is removed. A path given
+/// twice is refused before anything is written.
+pub fn write_atomic_all(files: &[(&Path, &[u8])]) -> Result<()> {
+    for (i, (a, _)) in files.iter().enumerate() {
+        if files[..i].iter().any(|(b, _)| b == a) {
+            return Err(Error::SameOutput {
+                path: a.to_path_buf(),
+            });
+        }
+    }
+    let mut staged: Vec<(PathBuf, &Path)> = Vec::with_capacity(files.len());
+    let mut result = Ok(());
+    for (path, bytes) in files {
+        match stage(path, bytes) {
+            Ok(temp) => staged.push((temp, path)),
+            Err(error) => {
+                result = Err(file_error(path, "cannot write")(error));
+                break;
+            }
+        }
+    }
+    if result.is_ok() {
+        for (i, (temp, path)) in staged.iter().enumerate() {
+            if let Err(error) = fs::rename(temp, path) {
+                result = Err(file_error(path, "cannot move the finished file")(error));
+                // The ones already renamed are complete files; remove the rest.
+                staged.drain(..i);
+                break;
+            }
+        }
+        if result.is_ok() {
+            staged.clear();
+        }
+    }
+    for (temp, _) in &staged {
+        let _ = fs::remove_file(temp);
+    }
+    result
+}
+
+/// An output written as a stream: a temporary file beside its destination that becomes the
+/// destination on [`StagedFile::commit`] and is removed if dropped before (an error, an
+/// interruption), so that only complete files ever carry the destination's name.
+#[derive(Debug)]
+pub struct StagedFile {
+    temp: PathBuf,
+    path: PathBuf,
+    file: Option<io::BufWriter<File>>,
+}
+
+impl StagedFile {
+    /// Creates the temporary file for `path`, empty.
+    pub fn create(path: &Path) -> Result<Self> {
+        let (temp, file) = create_temp(path).map_err(file_error(path, "cannot write"))?;
+        Ok(Self {
+            temp,
+            path: path.to_owned(),
+            file: Some(io::BufWriter::new(file)),
+        })
+    }
+
+    /// The destination.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Flushes the file to disk and moves it into place.
+    pub fn commit(mut self) -> Result<()> {
+        let cannot_write = file_error(&self.path, "cannot write");
+        if let Some(writer) = self.file.take() {
+            let file = writer
+                .into_inner()
+                .map_err(|e| cannot_write(e.into_error()))?;
+            file.sync_all().map_err(cannot_write)?;
+        }
+        fs::rename(&self.temp, &self.path)
+            .map_err(file_error(&self.path, "cannot move the finished file"))?;
+        // Moved: nothing to remove on drop.
+        self.temp = PathBuf::new();
+        Ok(())
+    }
+}
+
+impl Write for StagedFile {
+    fn write(&mut self, buf: &[u8]) -> io::Result<usize> {
+        match &mut self.file {
+            Some(file) => file.write(buf),
+            None => Err(io::ErrorKind::BrokenPipe.into()),
+        }
+    }
+
+    fn flush(&mut self) -> io::Result<()> {
+        match &mut self.file {
+            Some(file) => file.flush(),
+            None => Ok(()),
+        }
+    }
+}
+
+impl Drop for StagedFile {
+    fn drop(&mut self) {
+        if !self.temp.as_os_str().is_empty() {
+            self.file = None;
+            let _ = fs::remove_file(&self.temp);
+        }
+    }
+}
+
+/// Writes `bytes` to a new temporary file beside `path` and returns its name.
+fn stage(path: &Path, bytes: &[u8]) -> io::Result<PathBuf> {
+    let (temp, mut file) = create_temp(path)?;
+    let written = file.write_all(bytes).and_then(|()| file.sync_all());
+    drop(file);
+    if let Err(e) = written {
+        let _ = fs::remove_file(&temp);
+        return Err(e);
+    }
+    Ok(temp)
+}
+
+/// A new, empty temporary file in the directory of `path` (hidden, named after it).
+fn create_temp(path: &Path) -> io::Result<(PathBuf, File)> {
+    let name = path
+        .file_name()
+        .ok_or_else(|| io::Error::new(io::ErrorKind::InvalidInput, "not a file name"))?;
+    let dir = match path.parent() {
+        Some(p) if !p.as_os_str().is_empty() => p,
+        _ => Path::new("."),
+    };
+    let mut attempt = 0u32;
+    loop {
+        let mut temp_name = std::ffi::OsString::from(".");
+        temp_name.push(name);
+        temp_name.push(format!(".{}.{attempt}.tmp", std::process::id()));
+        let temp = dir.join(temp_name);
+        match OpenOptions::new().write(true).create_new(true).open(&temp) {
+            Ok(f) => return Ok((temp, f)),
+            Err(e) if e.kind() == io::ErrorKind::AlreadyExists && attempt < 100 => attempt += 1,
+            Err(e) => return Err(e),
+        }
+    }
+}
+
+fn file_error<'a>(path: &'a Path, action: &'static str) -> impl Fn(io::Error) -> Error + 'a {
+    move |error| Error::File {
+        path: path.to_owned(),
+        action,
+        error,
+    }
+}
+
+fn too_large(path: &Path, what: &'static str, bytes: u64, limit: usize) -> Error {
+    Error::TooLarge {
+        path: path.to_owned(),
+        what,
+        bytes,
+        limit,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A fresh, empty directory under the system temporary directory.
+    fn scratch(name: &str) -> PathBuf {
+        let dir = std::env::temp_dir().join(format!("ductus-files-{name}-{}", std::process::id()));
+        let _ = fs::remove_dir_all(&dir);
+        fs::create_dir_all(&dir).unwrap();
+        dir
+    }
+
+    fn entries(dir: &Path) -> Vec<String> {
+        let mut names: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        names.sort();
+        names
+    }
+
+    #[test]
+    fn write_atomic_replaces_the_file_and_leaves_no_temporary() {
+        let dir = scratch("replace");
+        let path = dir.join("out.json");
+        write_atomic(&path, b"first").unwrap();
+        write_atomic(&path, b"second, longer").unwrap();
+        assert_eq!(fs::read(&path).unwrap(), b"second, longer");
+        assert_eq!(entries(&dir), ["out.json"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn write_atomic_into_a_missing_directory_fails_and_writes_nothing() {
+        let dir = scratch("missing");
+        let path = dir.join("no-such-dir").join("out.json");
+        let err = write_atomic(&path, b"data").unwrap_err().to_string();
+        assert!(err.contains("out.json: cannot write: "), "{err}");
+        assert!(!path.exists());
+        assert!(entries(&dir).is_empty());
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_failing_second_output_leaves_neither() {
+        let dir = scratch("pair");
+        let good = dir.join("plan.json");
+        let bad = dir.join("nope").join("sheet.svg");
+        assert!(write_atomic_all(&[(&good, b"plan"), (&bad, b"svg")]).is_err());
+        assert!(entries(&dir).is_empty(), "{:?}", entries(&dir));
+        let err = write_atomic_all(&[(&good, b"a"), (&good, b"b")]).unwrap_err();
+        assert!(
+            err.to_string()
+                .ends_with("plan.json: given as two different outputs")
+        );
+        assert!(entries(&dir).is_empty());
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A streamed file carries its name only once committed; dropped, it leaves nothing.
+    #[test]
+    fn a_staged_file_appears_on_commit_only() {
+        let dir = scratch("staged");
+        let path = dir.join("page.svg");
+        let mut file = StagedFile::create(&path).unwrap();
+        file.write_all(b"<svg/>").unwrap();
+        assert!(!path.exists());
+        assert_eq!(file.path(), path);
+        file.commit().unwrap();
+        assert_eq!(fs::read(&path).unwrap(), b"<svg/>");
+        let mut dropped = StagedFile::create(&dir.join("half.svg")).unwrap();
+        dropped.write_all(b"<svg").unwrap();
+        drop(dropped);
+        assert_eq!(entries(&dir), ["page.svg"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn reads_are_limited() {
+        let dir = scratch("limit");
+        let path = dir.join("big");
+        fs::write(&path, [0u8; 100]).unwrap();
+        assert_eq!(read_limited(&path, 100, "a file").unwrap().len(), 100);
+        let err = read_limited(&path, 99, "a file").unwrap_err().to_string();
+        assert!(
+            err.ends_with("big: a file of 100 bytes exceeds the limit of 99 bytes"),
+            "{err}"
+        );
+        let err = read_to_limit(&[0u8; 10][..], 9, "input").unwrap_err();
+        assert_eq!(err.to_string(), "input exceeds the limit of 9 bytes");
+        let err = read_limited(&dir.join("absent"), 9, "a file").unwrap_err();
+        assert!(err.to_string().contains("absent: cannot open: "), "{err}");
+        fs::remove_dir_all(&dir).unwrap();
+    }
+}
