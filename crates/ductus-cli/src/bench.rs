@@ -4,10 +4,9 @@ use std::hint::black_box;
 use std::io::Write;
 use std::time::{Duration, Instant};
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::Args;
-use ductus::mpc::reference::reference_problem;
-use ductus::mpc::{Batch, EigenSampler, ExactSampler, Riccati, TrajectoryDistribution, seeded_rng};
+use ductus::mpc::reference::{self, reference_problem};
 
 /// Step counts of `--sweep`.
 const SWEEP_STEPS: [usize; 7] = [50, 100, 200, 400, 800, 1600, 3200];
@@ -16,8 +15,6 @@ const SWEEP_ORDERS: [usize; 5] = [2, 3, 4, 5, 6];
 /// The batch cases are O(N³): above this many steps the sweep leaves them out (one solve at
 /// N = 3200 takes seconds and half a gigabyte).
 const SWEEP_BATCH_MAX_STEPS: usize = 1600;
-/// Eigenpairs of the eigen sampler (the paper uses 5–9).
-const EIGENPAIRS: usize = 9;
 /// Time spent measuring each case.
 const BUDGET: Duration = Duration::from_millis(300);
 
@@ -92,70 +89,28 @@ pub(crate) fn run(args: &BenchArgs) -> Result<()> {
     Ok(())
 }
 
+/// Times every case of [`reference::cases`] for `order` and `steps`.
 fn measure(order: usize, steps: usize, with_batch: bool) -> Result<Vec<Measurement>> {
-    let problem = reference_problem(order, steps)
+    let (cases, left_out) = reference::cases(order, steps, with_batch)
         .with_context(|| format!("reference problem of order {order}, {steps} steps"))?;
-    let end_of = |positions: &[f64]| {
-        [
-            positions[positions.len() - 2],
-            positions[positions.len() - 1],
-        ]
-    };
-    let mut results = Vec::new();
-    let record = |case, (median_us, runs), end| Measurement {
-        case,
-        order,
-        steps,
-        median_us,
-        runs,
-        end,
-    };
-
-    let riccati = Riccati::new(&problem)?;
-    let mean = riccati.rollout();
-    let end = [mean.position(steps - 1)[0], mean.position(steps - 1)[1]];
-    results.push(record(
-        "iterative",
-        time(|| black_box(Riccati::new(&problem).map(|r| r.rollout()))),
-        end,
-    ));
-
-    let sampler = ExactSampler::from_riccati(riccati, 1.0)?;
-    let mut sample = sampler.mean().clone();
-    let mut rng = seeded_rng(0, &[order as u64, steps as u64]);
-    let timing = time(|| sampler.sample_into(&mut rng, black_box(&mut sample)));
-    let last = sample.position(steps - 1);
-    results.push(record("exact-sample", timing, [last[0], last[1]]));
-
-    if with_batch {
-        let batch_end = |b: &Batch| {
-            let p = b.solution().trajectory.position(steps - 1);
-            [p[0], p[1]]
-        };
-        let batch = Batch::new(&problem)?;
-        let end = batch_end(&batch);
-        let timing = time(|| {
-            black_box(Batch::new(&problem).and_then(|b| TrajectoryDistribution::new(b, 1.0)))
-        });
-        results.push(record("batch", timing, end));
-        let distribution = TrajectoryDistribution::new(batch, 1.0)?;
-        // A nearly white position covariance has no well-separated top eigenpairs; Lanczos says so
-        // and the case is left out with a note, the other cases stand.
-        match EigenSampler::new(&distribution, EIGENPAIRS.min(2 * steps)) {
-            Ok(eigen) => {
-                let mut positions = eigen.mean().to_vec();
-                let timing = time(|| eigen.sample_into(&mut rng, black_box(&mut positions)));
-                results.push(record("eigen-sample", timing, end_of(&positions)));
-            }
-            Err(e) => {
-                eprintln!("note: eigen-sample left out for order {order}, {steps} steps: {e}")
-            }
-        }
+    if let Some(e) = left_out {
+        // A nearly white position covariance has no well-separated top eigenpairs.
+        eprintln!("note: eigen-sample left out for order {order}, {steps} steps: {e}");
     }
-    if results.iter().any(|m| !m.end.iter().all(|v| v.is_finite())) {
-        bail!("a solver returned a non-finite end point for order {order}, {steps} steps");
-    }
-    Ok(results)
+    Ok(cases
+        .into_iter()
+        .map(|mut case| {
+            let (median_us, runs) = time(|| case.run());
+            Measurement {
+                case: case.name,
+                order,
+                steps,
+                median_us,
+                runs,
+                end: case.end,
+            }
+        })
+        .collect())
 }
 
 /// Median wall time of `f` in microseconds and the number of runs, measured for about

@@ -128,8 +128,46 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {e:#}");
+            eprintln!("error: {}", message(&e));
             ExitCode::FAILURE
         }
+    }
+}
+
+/// The error with its contexts and causes, outermost first, joined by `: `, each once: the
+/// library's errors print their reason, which is also their `source`, and a cause already in
+/// the message is not repeated.
+fn message(e: &anyhow::Error) -> String {
+    let mut out = String::new();
+    for cause in e.chain() {
+        let text = cause.to_string();
+        if !out.contains(&text) {
+            if !out.is_empty() {
+                out.push_str(": ");
+            }
+            out.push_str(&text);
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::message;
+    use anyhow::Context;
+
+    /// A cause the error's message already holds is printed once; contexts come first.
+    #[test]
+    fn causes_are_printed_once() {
+        let io = std::io::Error::other("No space left on device");
+        let e: Result<(), _> = Err(ductus::render::Error::from(io));
+        let e = e.context("out.svg").unwrap_err();
+        assert_eq!(format!("{e:#}").matches("No space left").count(), 2);
+        assert_eq!(
+            message(&e),
+            "out.svg: writing the SVG: No space left on device"
+        );
+        let e = anyhow::anyhow!("inner").context("middle").context("outer");
+        assert_eq!(message(&e), "outer: middle: inner");
     }
 }

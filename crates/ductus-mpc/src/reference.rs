@@ -7,9 +7,16 @@
 //! at t = N − 1 add 1e6·I on every derivative (reference 0); R_t = 1e-6·I; the initial state is the
 //! origin at rest.
 
-use crate::error::Result;
+use std::hint::black_box;
+
+use crate::batch::Batch;
+use crate::distribution::TrajectoryDistribution;
+use crate::error::{Error, Result};
+use crate::iterative::Riccati;
 use crate::matrix::Matrix;
 use crate::problem::{Problem, check_steps};
+use crate::rng::seeded_rng;
+use crate::sampling::{EigenSampler, ExactSampler};
 use crate::system::{Discretization, LinearSystem};
 
 /// Time step of the reference problem.
@@ -52,4 +59,111 @@ pub fn reference_problem(order: usize, steps: usize) -> Result<Problem> {
     builder
         .track(steps - 1, vec![0.0; nx], Matrix::diagonal(&derivatives))
         .build()
+}
+
+/// Eigenpairs of the `eigen-sample` case (the paper uses 5–9).
+pub const EIGENPAIRS: usize = 9;
+
+/// One solver or sampler case on the reference problem, ready to run again and again (to be
+/// timed: the clock is the caller's).
+pub struct Case {
+    /// `iterative`, `exact-sample`, `batch` or `eigen-sample`.
+    pub name: &'static str,
+    /// The position at the last step of its result (the mean, or the first sample of a seeded
+    /// generator), to compare across versions and implementations.
+    pub end: [f64; 2],
+    work: Box<dyn FnMut()>,
+}
+
+impl Case {
+    /// Does the case's work once (its result goes through [`black_box`]).
+    pub fn run(&mut self) {
+        (self.work)()
+    }
+}
+
+impl std::fmt::Debug for Case {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Case")
+            .field("name", &self.name)
+            .field("end", &self.end)
+            .finish_non_exhaustive()
+    }
+}
+
+/// The cases of `ductus bench` on the reference problem of `order` over `steps` states, in
+/// order:
+/// - `iterative`: the Riccati backward pass and the rollout of the mean;
+/// - `exact-sample`: one O(N) sample after the shared backward pass;
+/// - with `batch`: `batch`, the least-squares solution with its distribution (O(N³)), and
+///   `eigen-sample`, one sample from the top [`EIGENPAIRS`] eigenpairs of its position
+///   covariance. A covariance without well-separated top eigenpairs (nearly white) has none
+///   to give: the case is left out and the second value says why.
+///
+/// A problem the solvers refuse, or a result that does not end at finite numbers, is an error.
+pub fn cases(order: usize, steps: usize, batch: bool) -> Result<(Vec<Case>, Option<Error>)> {
+    let problem = reference_problem(order, steps)?;
+    let last = |p: &[f64]| [p[0], p[1]];
+    let riccati = Riccati::new(&problem)?;
+    let mut cases = vec![Case {
+        name: "iterative",
+        end: last(riccati.rollout().position(steps - 1)),
+        work: Box::new({
+            let problem = problem.clone();
+            move || {
+                let _ = black_box(Riccati::new(black_box(&problem)).map(|r| r.rollout()));
+            }
+        }),
+    }];
+    let sampler = ExactSampler::from_riccati(riccati, 1.0)?;
+    let mut sample = sampler.mean().clone();
+    let mut rng = seeded_rng(0, &[order as u64, steps as u64]);
+    sampler.sample_into(&mut rng, &mut sample);
+    cases.push(Case {
+        name: "exact-sample",
+        end: last(sample.position(steps - 1)),
+        work: Box::new(move || sampler.sample_into(&mut rng, black_box(&mut sample))),
+    });
+    let mut left_out = None;
+    if batch {
+        let solved = Batch::new(&problem)?;
+        let end = last(solved.solution().trajectory.position(steps - 1));
+        let distribution = TrajectoryDistribution::new(solved, 1.0)?;
+        cases.push(Case {
+            name: "batch",
+            end,
+            work: Box::new({
+                let problem = problem.clone();
+                move || {
+                    let solved = Batch::new(black_box(&problem));
+                    let _ = black_box(solved.and_then(|b| TrajectoryDistribution::new(b, 1.0)));
+                }
+            }),
+        });
+        match EigenSampler::new(&distribution, EIGENPAIRS.min(2 * steps)) {
+            Ok(eigen) => {
+                let mut positions = eigen.mean().to_vec();
+                let mut rng = seeded_rng(1, &[order as u64, steps as u64]);
+                eigen.sample_into(&mut rng, &mut positions);
+                cases.push(Case {
+                    name: "eigen-sample",
+                    end: [
+                        positions[positions.len() - 2],
+                        positions[positions.len() - 1],
+                    ],
+                    work: Box::new(move || eigen.sample_into(&mut rng, black_box(&mut positions))),
+                });
+            }
+            Err(e) => left_out = Some(e),
+        }
+    }
+    if let Some(case) = cases.iter().find(|c| !c.end.iter().all(|v| v.is_finite())) {
+        return Err(Error::NotFinite {
+            what: format!(
+                "the end point of {} on the reference problem of order {order}, {steps} steps",
+                case.name
+            ),
+        });
+    }
+    Ok((cases, left_out))
 }

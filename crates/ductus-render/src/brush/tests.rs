@@ -4,52 +4,30 @@
 //! contour, real handwriting), which would be repeated in smaller files.
 
 use std::f64::consts::PI;
+use std::slice;
 
 use super::*;
 use crate::svg::{Page, SvgOptions, SvgWriter};
 
-/// A timed stroke owning its samples.
-struct Owned {
-    points: Vec<[f64; 2]>,
-    velocities: Vec<[f64; 2]>,
-    accelerations: Vec<[f64; 2]>,
-    dt: f64,
-}
-
-impl Owned {
-    fn stroke(&self) -> InkStroke {
-        InkStroke::new(
-            self.points.to_vec(),
-            self.velocities.to_vec(),
-            self.accelerations.to_vec(),
-            self.dt,
-        )
-    }
-
-    /// Samples every `dt` of a path given as a function of time, velocities by differences.
-    fn from_path(duration: f64, dt: f64, path: impl Fn(f64) -> [f64; 2]) -> Self {
-        let n = (duration / dt).round() as usize;
-        let points: Vec<[f64; 2]> = (0..=n).map(|i| path(i as f64 * dt)).collect();
-        let velocities = (0..=n)
-            .map(|i| {
-                let t = i as f64 * dt;
-                let (a, b) = (path(t - 1e-6), path(t + 1e-6));
-                [(b[0] - a[0]) / 2e-6, (b[1] - a[1]) / 2e-6]
-            })
-            .collect();
-        Owned {
-            accelerations: vec![[0.0; 2]; points.len()],
-            points,
-            velocities,
-            dt,
-        }
-    }
+/// A stroke sampled every `dt` along a path given as a function of time, for `duration` s:
+/// velocities by central differences, accelerations zero.
+fn sampled(duration: f64, dt: f64, path: impl Fn(f64) -> [f64; 2]) -> InkStroke {
+    let n = (duration / dt).round() as usize;
+    let points: Vec<[f64; 2]> = (0..=n).map(|i| path(i as f64 * dt)).collect();
+    let velocities = (0..=n)
+        .map(|i| {
+            let t = i as f64 * dt;
+            let (a, b) = (path(t - 1e-6), path(t + 1e-6));
+            [(b[0] - a[0]) / 2e-6, (b[1] - a[1]) / 2e-6]
+        })
+        .collect();
+    InkStroke::new(points, velocities, vec![[0.0; 2]; n + 1], dt)
 }
 
 /// A straight stroke from `from` in direction `direction` (unit) at constant `speed` for
 /// `length` mm.
-fn straight(from: [f64; 2], direction: [f64; 2], speed: f64, length: f64) -> Owned {
-    Owned::from_path(length / speed, 0.01, move |t| {
+fn straight(from: [f64; 2], direction: [f64; 2], speed: f64, length: f64) -> InkStroke {
+    sampled(length / speed, 0.01, move |t| {
         [
             from[0] + direction[0] * speed * t,
             from[1] + direction[1] * speed * t,
@@ -84,10 +62,12 @@ fn extent_across(contours: &[Contour], point: [f64; 2], across: [f64; 2]) -> f64
     max - min
 }
 
+/// The signed area of all the contours together, mm²: holes count negative.
 fn total_area(contours: &[Contour]) -> f64 {
     contours.iter().map(|c| signed_area(c)).sum()
 }
 
+/// The default speed brush without tapers, so that the width is the formula end to end.
 fn no_taper() -> SpeedBrush {
     SpeedBrush {
         taper: 0.0,
@@ -103,6 +83,7 @@ fn inked_area(contours: &[Contour], page: Page, dpi: f64) -> f64 {
     dark_area(&bytes, dpi)
 }
 
+/// The SVG rendered at `dpi`: the area of its dark pixels, mm².
 fn dark_area(svg: &[u8], dpi: f64) -> f64 {
     let image = crate::svg_to_gray(svg, dpi).unwrap();
     let mut dark = 0u64;
@@ -120,7 +101,7 @@ fn width_at_constant_speed_is_the_formula() {
     let brush = no_taper();
     for speed in [3.0, 12.0, 24.0, 48.0, 1000.0] {
         let s = straight([5.0, 5.0], [1.0, 0.0], speed, 10.0);
-        let contours = outline(&[s.stroke()], &Brush::Speed(brush)).unwrap();
+        let contours = outline(&[s], &Brush::Speed(brush)).unwrap();
         assert_eq!(contours.len(), 1, "speed {speed}");
         let expected = brush.width(speed);
         for x in [7.0, 10.0, 13.0] {
@@ -144,7 +125,7 @@ fn tapers_make_the_ends_thin() {
         ..SpeedBrush::default()
     };
     let s = straight([5.0, 5.0], [1.0, 0.0], 3.0, 10.0);
-    let contours = outline(&[s.stroke()], &Brush::Speed(brush)).unwrap();
+    let contours = outline(slice::from_ref(&s), &Brush::Speed(brush)).unwrap();
     let width = |x: f64| extent_across(&contours, [x, 5.0], [0.0, 1.0]);
     let smooth = |x: f64| x * x * (3.0 - 2.0 * x);
     for along in [0.5, 1.0, 1.5] {
@@ -199,7 +180,7 @@ fn nib_width_follows_the_direction() {
     ];
     for (direction, expected) in cases {
         let s = straight([10.0, 10.0], direction, 20.0, 8.0);
-        let contours = outline(&[s.stroke()], &brush).unwrap();
+        let contours = outline(&[s], &brush).unwrap();
         assert!(
             (nib.mark_width(direction) - expected).abs() < 1e-12,
             "{direction:?}"
@@ -215,12 +196,12 @@ fn nib_width_follows_the_direction() {
 
 #[test]
 fn dots_are_discs() {
-    let dot = Owned {
-        points: vec![[3.0, 4.0]],
-        velocities: vec![[0.0; 2]],
-        accelerations: vec![[0.0; 2]],
-        dt: 0.01,
-    };
+    let dot = [InkStroke::new(
+        vec![[3.0, 4.0]],
+        vec![[0.0; 2]],
+        vec![[0.0; 2]],
+        0.01,
+    )];
     for (brush, radius) in [
         (Brush::Speed(SpeedBrush::default()), 0.35),
         (Brush::Nib(Nib::default()), 0.4),
@@ -232,21 +213,27 @@ fn dots_are_discs() {
             1.5,
         ),
     ] {
-        let contours = outline(&[dot.stroke()], &brush).unwrap();
-        assert_eq!(contours.len(), 1);
+        let contours = outline(&dot, &brush).unwrap();
+        assert_eq!(contours.len(), 1, "{brush:?}");
         // Vertices a little outside the circle, sides a little inside, within the tolerance.
         for p in &contours[0] {
             let r = (p[0] - 3.0).hypot(p[1] - 4.0);
-            assert!(r > radius && r < radius + DEFAULT_TOLERANCE, "{r}");
+            assert!(
+                r > radius && r < radius + DEFAULT_TOLERANCE,
+                "{brush:?}: vertex at {r}, radius {radius}"
+            );
         }
         let area = signed_area(&contours[0]);
         let disc = PI * radius * radius;
         // The area of the disc, to the grid.
-        assert!((area - disc).abs() < 1e-3 * disc, "{area} against {disc}");
+        assert!(
+            (area - disc).abs() < 1e-3 * disc,
+            "{brush:?}: {area} against {disc}"
+        );
     }
     // A stroke that stays within the tolerance is a dot too.
     let resting = straight([3.0, 4.0], [1.0, 0.0], 0.1, 0.01);
-    let contours = outline(&[resting.stroke()], &Brush::default()).unwrap();
+    let contours = outline(&[resting], &Brush::default()).unwrap();
     assert_eq!(contours.len(), 1);
     let area = signed_area(&contours[0]);
     assert!((area - PI * 0.1225).abs() < 1e-3 * PI * 0.1225, "{area}");
@@ -256,14 +243,16 @@ fn dots_are_discs() {
 fn overlaps_are_unioned() {
     // An X of two strokes and a third that retraces part of the first.
     let brush = Brush::Speed(no_taper());
-    let a = straight([2.0, 2.0], [0.6, 0.8], 12.0, 10.0);
-    let b = straight([8.0, 2.0], [-0.6, 0.8], 12.0, 10.0);
-    let c = straight([3.2, 3.6], [0.6, 0.8], 12.0, 4.0);
-    let parts: f64 = [&a, &b, &c]
+    let strokes = [
+        straight([2.0, 2.0], [0.6, 0.8], 12.0, 10.0),
+        straight([8.0, 2.0], [-0.6, 0.8], 12.0, 10.0),
+        straight([3.2, 3.6], [0.6, 0.8], 12.0, 4.0),
+    ];
+    let parts: f64 = strokes
         .iter()
-        .map(|s| total_area(&outline(&[s.stroke()], &brush).unwrap()))
+        .map(|s| total_area(&outline(slice::from_ref(s), &brush).unwrap()))
         .sum();
-    let contours = outline(&[a.stroke(), b.stroke(), c.stroke()], &brush).unwrap();
+    let contours = outline(&strokes, &brush).unwrap();
     assert_eq!(contours.len(), 1, "one shape, no holes");
     let union = total_area(&contours);
     assert!(union < parts - 0.5, "union {union} against parts {parts}");
@@ -282,12 +271,12 @@ fn overlaps_are_unioned() {
 #[test]
 fn loops_leave_holes_and_cusps_no_spikes() {
     // One and a half turns of a 2 mm circle: the overlap is unioned, the inside is a hole.
-    let circle = Owned::from_path(1.5, 0.01, |t| {
+    let circle = sampled(1.5, 0.01, |t| {
         let a = t * 2.0 * PI;
         [10.0 + 2.0 * a.cos(), 10.0 + 2.0 * a.sin()]
     });
     let brush = Brush::Speed(no_taper());
-    let contours = outline(&[circle.stroke()], &brush).unwrap();
+    let contours = outline(&[circle], &brush).unwrap();
     let areas: Vec<f64> = contours.iter().map(|c| signed_area(c)).collect();
     assert_eq!(areas.len(), 2, "{areas:?}");
     assert!(areas[0] > 0.0 && areas[1] < 0.0, "{areas:?}");
@@ -299,21 +288,22 @@ fn loops_leave_holes_and_cusps_no_spikes() {
     );
 
     // A cusp: right, stop, back left and down; and a zig-zag of sharp turns.
-    let cusp = Owned::from_path(2.0, 0.01, |t| {
+    let cusp = sampled(2.0, 0.01, |t| {
         let x = 5.0 * (PI * t / 2.0).sin().powi(2) * (2.0 - t).max(0.0);
         [5.0 + x, 5.0 + 0.5 * t * t]
     });
-    let zigzag = Owned::from_path(1.0, 0.01, |t| {
+    let zigzag = sampled(1.0, 0.01, |t| {
         let phase = (t * 8.0).fract();
         [5.0 + 10.0 * t, 5.0 + 2.0 * (phase - 0.5).abs()]
     });
-    for owned in [&cusp, &zigzag] {
+    for (name, stroke) in [("cusp", &cusp), ("zig-zag", &zigzag)] {
         for brush in [
             Brush::Speed(SpeedBrush::default()),
             Brush::Nib(Nib::default()),
         ] {
-            let contours = outline(&[owned.stroke()], &brush).unwrap();
-            assert_within_reach(&contours, &[&owned.points], reach(&brush));
+            let contours = outline(slice::from_ref(stroke), &brush).unwrap();
+            let case = format!("{name}, {brush:?}");
+            assert_within_reach(&case, &contours, &[&stroke.points], reach(&brush));
         }
     }
 }
@@ -335,8 +325,9 @@ fn reach(brush: &Brush) -> f64 {
     }
 }
 
-/// Every outline point lies within `reach` of one of the polylines (no spikes).
-fn assert_within_reach(contours: &[Contour], lines: &[&[[f64; 2]]], reach: f64) {
+/// Every outline point lies within `reach` of one of the polylines (no spikes); a failure
+/// names the `case`.
+fn assert_within_reach(case: &str, contours: &[Contour], lines: &[&[[f64; 2]]], reach: f64) {
     for p in contours.iter().flatten() {
         let d = lines
             .iter()
@@ -356,17 +347,33 @@ fn assert_within_reach(contours: &[Contour], lines: &[&[[f64; 2]]], reach: f64) 
             .fold(f64::INFINITY, f64::min);
         assert!(
             d <= reach,
-            "point {p:?} is {d} mm from the centerline, reach {reach}"
+            "{case}: point {p:?} is {d} mm from the centerline, reach {reach}"
         );
     }
 }
 
+/// The default speed brush with one `change`.
+fn speed_with(change: fn(&mut SpeedBrush)) -> Brush {
+    let mut brush = SpeedBrush::default();
+    change(&mut brush);
+    Brush::Speed(brush)
+}
+
+/// The default nib with one `change`.
+fn nib_with(change: fn(&mut Nib)) -> Brush {
+    let mut nib = Nib::default();
+    change(&mut nib);
+    Brush::Nib(nib)
+}
+
 #[test]
 fn bad_input_is_an_error() {
-    let good = straight([0.0, 0.0], [1.0, 0.0], 10.0, 1.0);
-    let mut nan = straight([0.0, 0.0], [1.0, 0.0], 10.0, 1.0);
-    nan.points[3][0] = f64::NAN;
-    let e = outline(&[good.stroke(), nan.stroke()], &Brush::default()).unwrap_err();
+    let mut strokes = [
+        straight([0.0, 0.0], [1.0, 0.0], 10.0, 1.0),
+        straight([0.0, 0.0], [1.0, 0.0], 10.0, 1.0),
+    ];
+    strokes[1].points[3][0] = f64::NAN;
+    let e = outline(&strokes, &Brush::default()).unwrap_err();
     assert!(
         matches!(
             e,
@@ -378,97 +385,82 @@ fn bad_input_is_an_error() {
         ),
         "{e}"
     );
-    let empty = Owned {
-        points: vec![],
-        velocities: vec![],
-        accelerations: vec![],
-        dt: 0.01,
-    };
-    let e = outline(&[empty.stroke()], &Brush::default()).unwrap_err();
+    let empty = InkStroke::new(vec![], vec![], vec![], 0.01);
+    let e = outline(&[empty], &Brush::default()).unwrap_err();
     assert!(matches!(e, Error::EmptyStroke { stroke: 0 }), "{e}");
     assert!(outline(&[], &Brush::default()).unwrap().is_empty());
 
-    let s = [good.stroke()];
-    let speed = SpeedBrush::default();
-    for (brush, name) in [
-        (SpeedBrush { thin: 1.0, ..speed }, "brush thin width"),
+    // (case, brush, tolerance, the option the error names)
+    let bad_options = [
         (
-            SpeedBrush {
-                full: f64::NAN,
-                ..speed
-            },
+            "thin above full",
+            speed_with(|b| b.thin = 1.0),
+            DEFAULT_TOLERANCE,
+            "brush thin width",
+        ),
+        (
+            "NaN full width",
+            speed_with(|b| b.full = f64::NAN),
+            DEFAULT_TOLERANCE,
             "brush full width",
         ),
         (
-            SpeedBrush {
-                full: 60.0,
-                ..speed
-            },
+            "huge full width",
+            speed_with(|b| b.full = 60.0),
+            DEFAULT_TOLERANCE,
             "brush full width",
         ),
         (
-            SpeedBrush {
-                exponent: 0.0,
-                ..speed
-            },
+            "zero exponent",
+            speed_with(|b| b.exponent = 0.0),
+            DEFAULT_TOLERANCE,
             "brush exponent",
         ),
         (
-            SpeedBrush {
-                speed: -1.0,
-                ..speed
-            },
+            "negative speed",
+            speed_with(|b| b.speed = -1.0),
+            DEFAULT_TOLERANCE,
             "brush speed",
         ),
         (
-            SpeedBrush {
-                taper: f64::INFINITY,
-                ..speed
-            },
+            "infinite taper",
+            speed_with(|b| b.taper = f64::INFINITY),
+            DEFAULT_TOLERANCE,
             "brush taper",
         ),
-    ] {
-        let e = outline(&s, &Brush::Speed(brush)).unwrap_err();
-        assert!(
-            matches!(e, Error::Option { name: n, .. } if n == name),
-            "{e}"
-        );
-    }
-    let nib = Nib::default();
-    for (brush, name) in [
         (
-            Nib {
-                angle: f64::NAN,
-                ..nib
-            },
+            "NaN nib angle",
+            nib_with(|n| n.angle = f64::NAN),
+            DEFAULT_TOLERANCE,
             "nib angle",
         ),
         (
-            Nib {
-                hairline: 2.0,
-                ..nib
-            },
+            "hairline above width",
+            nib_with(|n| n.hairline = 2.0),
+            DEFAULT_TOLERANCE,
             "nib hairline",
         ),
-        (Nib { width: 0.0, ..nib }, "nib width"),
-    ] {
-        let e = outline(&s, &Brush::Nib(brush)).unwrap_err();
+        (
+            "zero nib width",
+            nib_with(|n| n.width = 0.0),
+            DEFAULT_TOLERANCE,
+            "nib width",
+        ),
+        ("zero tolerance", Brush::default(), 0.0, "brush tolerance"),
+        (
+            "NaN tolerance",
+            Brush::default(),
+            f64::NAN,
+            "brush tolerance",
+        ),
+        ("coarse tolerance", Brush::default(), 2.0, "brush tolerance"),
+    ];
+    let good = &strokes[..1];
+    for (case, brush, tolerance, option) in bad_options {
+        let e = outline_with_tolerance(good, &brush, tolerance).expect_err(case);
         assert!(
-            matches!(e, Error::Option { name: n, .. } if n == name),
-            "{e}"
-        );
-    }
-    for tolerance in [0.0, f64::NAN, 2.0] {
-        let e = outline_with_tolerance(&s, &Brush::default(), tolerance).unwrap_err();
-        assert!(
-            matches!(
-                e,
-                Error::Option {
-                    name: "brush tolerance",
-                    ..
-                }
-            ),
-            "{e}"
+            matches!(e, Error::Option { name, .. } if name == option),
+            "{case}: {e}, expected option {option:?}"
         );
     }
 }
@@ -518,6 +510,7 @@ fn fill_writes_one_path_and_refuses_bad_points() {
     assert!((inked - 12.0).abs() < 0.4, "{inked}");
 }
 
+/// Calls `f` on every path of a usvg group and its descendants.
 fn visit(group: &usvg::Group, f: &mut impl FnMut(&usvg::Path)) {
     for node in group.children() {
         match node {
@@ -529,7 +522,7 @@ fn visit(group: &usvg::Group, f: &mut impl FnMut(&usvg::Path)) {
 }
 
 /// A line of real handwriting from the embedded cursive set, one group of strokes per word.
-pub(super) fn handwriting() -> Vec<Vec<ductus_plan::InkStroke>> {
+pub(super) fn handwriting() -> Vec<Vec<InkStroke>> {
     use ductus_plan::{GlyphSet, Layout, LayoutOptions, WriteOptions, Writer, place};
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
@@ -540,19 +533,6 @@ pub(super) fn handwriting() -> Vec<Vec<ductus_plan::InkStroke>> {
     let writer = Writer::new(layout.clone(), WriteOptions::default()).unwrap();
     let words: Vec<_> = place(&layout, "quick brown fox, jiggly", 5.0, 5.0, 200.0, None).collect();
     writer.write_block(&words, 0..1).unwrap().remove(0)
-}
-
-fn strokes(word: &[ductus_plan::InkStroke]) -> Vec<InkStroke> {
-    word.iter()
-        .map(|s| {
-            InkStroke::new(
-                s.points.to_vec(),
-                s.velocities.to_vec(),
-                s.accelerations.to_vec(),
-                s.dt,
-            )
-        })
-        .collect()
 }
 
 #[test]
@@ -576,17 +556,24 @@ fn real_handwriting_gives_clean_outlines() {
     ] {
         let mut svg = SvgWriter::new(Vec::new(), page, &SvgOptions::default(), None, None).unwrap();
         let mut area = 0.0;
-        for word in &words {
-            let group = strokes(word);
-            let contours = outline(&group, &brush).unwrap();
-            assert!(!contours.is_empty());
-            assert!(contours.iter().flatten().flatten().all(|x| x.is_finite()));
+        for (i, word) in words.iter().enumerate() {
+            let case = format!("{brush:?}, word {i}");
+            let contours = outline(word, &brush).unwrap();
+            assert!(!contours.is_empty(), "{case}");
+            assert!(
+                contours.iter().flatten().flatten().all(|x| x.is_finite()),
+                "{case}"
+            );
             // Every shape starts with a positive outer boundary.
-            assert!(signed_area(&contours[0]) > 0.0);
+            assert!(signed_area(&contours[0]) > 0.0, "{case}");
             let lines: Vec<&[[f64; 2]]> = word.iter().map(|s| s.points.as_slice()).collect();
-            assert_within_reach(&contours, &lines, reach(&brush));
+            assert_within_reach(&case, &contours, &lines, reach(&brush));
             area += total_area(&contours);
-            assert_eq!(outline(&group, &brush).unwrap(), contours, "deterministic");
+            assert_eq!(
+                outline(word, &brush).unwrap(),
+                contours,
+                "{case}: deterministic"
+            );
             svg.fill(&contours).unwrap();
         }
         let bytes = svg.finish().unwrap();
@@ -661,7 +648,7 @@ fn tight_turns_keep_their_area_and_reach() {
     let h = brush.full / 2.0;
     let speed = 3.0;
     let r = 0.05;
-    let hairpin = Owned::from_path((6.0 + PI * r) / speed, 0.01, |t| {
+    let hairpin = sampled((6.0 + PI * r) / speed, 0.01, |t| {
         let s = t * speed;
         if s < 3.0 {
             [2.0 + s, 3.0]
@@ -674,7 +661,7 @@ fn tight_turns_keep_their_area_and_reach() {
     });
     // A prolate trochoid with one loop: x = 2 + c·t − r·sin(ωt), y = 3 + r·cos(ωt).
     let (loop_r, omega) = (0.15, 2.0 * PI);
-    let looped = Owned::from_path(1.6, 0.01, |t| {
+    let looped = sampled(1.6, 0.01, |t| {
         let t = t - 0.3;
         [
             3.0 + 0.5 * t - loop_r * (omega * t).sin(),
@@ -685,13 +672,13 @@ fn tight_turns_keep_their_area_and_reach() {
         width: 8.0,
         height: 6.0,
     };
-    for (name, owned) in [("hairpin", &hairpin), ("loop", &looped)] {
-        let contours = outline(&[owned.stroke()], &Brush::Speed(brush)).unwrap();
+    for (name, stroke) in [("hairpin", &hairpin), ("loop", &looped)] {
+        let contours = outline(slice::from_ref(stroke), &Brush::Speed(brush)).unwrap();
         assert!(
             contours.iter().all(|c| signed_area(c) > 0.0),
             "{name}: the turn is solid ink, no holes"
         );
-        assert_within_reach(&contours, &[&owned.points], h + DEFAULT_TOLERANCE);
+        assert_within_reach(name, &contours, &[&stroke.points], h + DEFAULT_TOLERANCE);
         let area = total_area(&contours);
         let inked = inked_area(&contours, page, 2400.0);
         assert!(
@@ -700,7 +687,7 @@ fn tight_turns_keep_their_area_and_reach() {
         );
         // Against the swept disc of the unsimplified line: the outline is within the
         // tolerance of it, and on average (the area difference over the perimeter) within half.
-        let model = swept_area(&owned.points, h, 0.004);
+        let model = swept_area(&stroke.points, h, 0.004);
         let perimeter: f64 = contours
             .iter()
             .map(|c| {
@@ -719,8 +706,9 @@ fn tight_turns_keep_their_area_and_reach() {
         );
         // The nib through the same turns: clean, and within its reach.
         let nib = Brush::Nib(Nib::default());
-        let contours = outline(&[owned.stroke()], &nib).unwrap();
-        assert_within_reach(&contours, &[&owned.points], reach(&nib));
+        let contours = outline(slice::from_ref(stroke), &nib).unwrap();
+        let case = format!("{name}, nib");
+        assert_within_reach(&case, &contours, &[&stroke.points], reach(&nib));
         let (area, inked) = (total_area(&contours), inked_area(&contours, page, 2400.0));
         assert!(
             (inked - area).abs() < 0.01 * area,
@@ -748,12 +736,7 @@ fn smoothing_removes_the_flicker_of_the_speed_from_the_width() {
     }
     let velocities: Vec<[f64; 2]> = (0..n).map(|i| [speed(i), 0.0]).collect();
     let accelerations = vec![[0.0; 2]; n];
-    let stroke = InkStroke::new(
-        points.to_vec(),
-        velocities.to_vec(),
-        accelerations.to_vec(),
-        dt,
-    );
+    let stroke = InkStroke::new(points, velocities, accelerations, dt);
     // The outline's width across x = `at` mm: the span of its contour's crossings there.
     let width_at = |brush: &SpeedBrush, at: f64| -> f64 {
         let contours = outline(std::slice::from_ref(&stroke), &Brush::Speed(*brush)).unwrap();
@@ -810,7 +793,7 @@ fn smoothing_removes_the_flicker_of_the_speed_from_the_width() {
         smooth.width(20.0)
     );
     // The slowing at the end still widens the mark (to the width at 5 mm/s).
-    let end = points[n - 20][0];
+    let end = stroke.points[n - 20][0];
     assert!((width_at(&smooth, end) - smooth.width(5.0)).abs() < 0.03);
     assert!(
         SpeedBrush {

@@ -13,6 +13,7 @@ const PX_PER_MM: f64 = 96.0 / 25.4;
 /// A layer to write: its label and strokes; `None` writes the strokes at the root.
 type Layer<'a> = (Option<&'a str>, Vec<Vec<[f64; 2]>>);
 
+/// The document of `layers` on `page` with `options`, titled "test".
 fn write_svg(page: Page, options: &SvgOptions, layers: &[Layer<'_>]) -> String {
     let mut svg =
         SvgWriter::new(Vec::new(), page, options, Some("test"), Some("a test page")).unwrap();
@@ -104,21 +105,34 @@ fn usvg_reads_pages_in_millimetres_and_points_where_they_were_written() {
         );
         let tree = usvg::Tree::from_str(&text, &usvg::Options::default()).unwrap();
         let size = tree.size();
-        assert!((f64::from(size.width()) - page.width * PX_PER_MM).abs() < 1e-3 * page.width);
-        assert!((f64::from(size.height()) - page.height * PX_PER_MM).abs() < 1e-3 * page.height);
+        assert!(
+            (f64::from(size.width()) - page.width * PX_PER_MM).abs() < 1e-3 * page.width,
+            "{page:?}: width {} px",
+            size.width()
+        );
+        assert!(
+            (f64::from(size.height()) - page.height * PX_PER_MM).abs() < 1e-3 * page.height,
+            "{page:?}: height {} px",
+            size.height()
+        );
         let paths = usvg_paths(tree.root());
         assert_eq!(paths.len(), 4, "{page:?}");
         let first = paths[0];
-        assert!(first.fill().is_none());
+        assert!(first.fill().is_none(), "{page:?}");
         let stroke = first.stroke().expect("stroked");
         // In user units, which are millimetres: the viewBox maps them to pixels.
-        assert!((f64::from(stroke.width().get()) - 0.35).abs() < 1e-6);
+        assert!(
+            (f64::from(stroke.width().get()) - 0.35).abs() < 1e-6,
+            "{page:?}: pen {}",
+            stroke.width().get()
+        );
         let (sx, sy) = first.abs_transform().get_scale();
         assert!(
-            (f64::from(sx) - PX_PER_MM).abs() < 1e-4 && (f64::from(sy) - PX_PER_MM).abs() < 1e-4
+            (f64::from(sx) - PX_PER_MM).abs() < 1e-4 && (f64::from(sy) - PX_PER_MM).abs() < 1e-4,
+            "{page:?}: scale {sx} × {sy}"
         );
-        assert_eq!(stroke.linecap(), usvg::LineCap::Round);
-        assert_eq!(stroke.linejoin(), usvg::LineJoin::Round);
+        assert_eq!(stroke.linecap(), usvg::LineCap::Round, "{page:?}");
+        assert_eq!(stroke.linejoin(), usvg::LineJoin::Round, "{page:?}");
         let mut start = first.data().points()[0];
         first.abs_transform().map_point(&mut start);
         for (got, want) in [start.x, start.y].into_iter().zip(point) {
@@ -183,12 +197,20 @@ fn layers_are_inkscape_layers_in_order_with_escaped_labels() {
         .collect();
     assert_eq!(groups.len(), labels.len() + 1);
     for (i, g) in groups.iter().enumerate() {
-        assert_eq!(g.attribute((INKSCAPE, "groupmode")), Some("layer"));
-        assert_eq!(g.attribute("id"), Some(format!("layer{}", i + 1).as_str()));
+        assert_eq!(
+            g.attribute((INKSCAPE, "groupmode")),
+            Some("layer"),
+            "group {i}"
+        );
+        assert_eq!(
+            g.attribute("id"),
+            Some(format!("layer{}", i + 1).as_str()),
+            "group {i}"
+        );
         let label = labels.get(i).copied().unwrap_or("left open");
-        assert_eq!(g.attribute((INKSCAPE, "label")), Some(label));
+        assert_eq!(g.attribute((INKSCAPE, "label")), Some(label), "group {i}");
         let paths = g.children().filter(|n| n.is_element()).count();
-        assert_eq!(paths, if i < labels.len() { i + 1 } else { 1 });
+        assert_eq!(paths, if i < labels.len() { i + 1 } else { 1 }, "group {i}");
     }
     // The root stroke comes first, as it was written.
     let first = root
@@ -197,11 +219,16 @@ fn layers_are_inkscape_layers_in_order_with_escaped_labels() {
         .unwrap();
     assert_eq!(first.attribute("d"), Some("M 1.00,2.00 L 3.00,4.00"));
     // The style is given once, on the root.
-    assert_eq!(root.attribute("fill"), Some("none"));
-    assert_eq!(root.attribute("stroke"), Some("black"));
-    assert_eq!(root.attribute("stroke-width"), Some("0.35"));
-    assert_eq!(root.attribute("stroke-linecap"), Some("round"));
-    assert_eq!(root.attribute("stroke-linejoin"), Some("round"));
+    let style = [
+        ("fill", "none"),
+        ("stroke", "black"),
+        ("stroke-width", "0.35"),
+        ("stroke-linecap", "round"),
+        ("stroke-linejoin", "round"),
+    ];
+    for (name, value) in style {
+        assert_eq!(root.attribute(name), Some(value), "{name}");
+    }
     assert_eq!(text.matches("stroke-width").count(), 1);
     // One path per line.
     let path_lines = text.lines().filter(|l| l.starts_with("<path ")).count();
@@ -254,21 +281,24 @@ fn numbers_have_exactly_the_precision_and_no_negative_zero() {
             &[(None, dots.clone()), (Some("walk"), vec![walk.clone()])],
         );
         let data = path_data(&text);
-        assert_eq!(data.len(), tricky.len() + 1);
+        assert_eq!(data.len(), tricky.len() + 1, "precision {precision}");
         for d in &data {
             for number in numbers(d) {
                 let digits = number.strip_prefix('-').unwrap_or(number);
                 let (int, frac) = digits.split_once('.').unwrap_or((digits, ""));
                 assert!(
                     !int.is_empty() && int.chars().all(|c| c.is_ascii_digit()),
-                    "{number}"
+                    "{number} at precision {precision}"
                 );
                 assert_eq!(frac.len(), precision, "{number} at precision {precision}");
-                assert!(frac.chars().all(|c| c.is_ascii_digit()), "{number}");
+                assert!(
+                    frac.chars().all(|c| c.is_ascii_digit()),
+                    "{number} at precision {precision}"
+                );
                 let value: f64 = number.parse().unwrap();
                 assert!(
                     !(number.starts_with('-') && value == 0.0),
-                    "negative zero {number}"
+                    "negative zero {number} at precision {precision}"
                 );
             }
         }
@@ -276,12 +306,12 @@ fn numbers_have_exactly_the_precision_and_no_negative_zero() {
         let unit = 10f64.powi(-(precision as i32));
         for (d, &x) in data.iter().zip(&tricky) {
             let got = numbers(d);
-            assert_eq!(got.len(), 4, "{d}"); // M x,y l 0,0
+            assert_eq!(got.len(), 4, "{d} at precision {precision}"); // M x,y l 0,0
             for (text, want) in [(got[0], x), (got[1], -x)] {
                 let value: f64 = text.parse().unwrap();
                 assert!(
                     (value - want).abs() <= 0.5 * unit + 1e-9,
-                    "{text} for {want}"
+                    "{text} for {want} at precision {precision}"
                 );
                 let scaled = want * 10f64.powi(precision as i32);
                 let tie = ((scaled - scaled.trunc()).abs() - 0.5).abs() < 1e-6;
@@ -291,9 +321,15 @@ fn numbers_have_exactly_the_precision_and_no_negative_zero() {
                 } else {
                     std
                 };
-                assert!(tie || text == std, "{text} vs {std}");
+                assert!(
+                    tie || text == std,
+                    "{text} vs {std} at precision {precision}"
+                );
             }
-            assert!(got[2..].iter().all(|n| n.parse::<f64>() == Ok(0.0)));
+            assert!(
+                got[2..].iter().all(|n| n.parse::<f64>() == Ok(0.0)),
+                "{d} at precision {precision}"
+            );
         }
     }
 }
@@ -389,7 +425,11 @@ fn bad_input_is_an_error_that_says_what_and_why() {
         svg.stroke(&[[1.0, 1.0]]).unwrap();
         let before = svg.out.len();
         let result = svg.stroke(points);
-        assert_eq!(svg.out.len(), before, "a refused stroke writes nothing");
+        assert_eq!(
+            svg.out.len(),
+            before,
+            "a refused stroke writes nothing: {points:?}"
+        );
         result
     };
     let page = |width, height| Page { width, height };
@@ -537,6 +577,7 @@ fn bad_input_is_an_error_that_says_what_and_why() {
     }
 }
 
+/// The default options with the pen colour `colour`.
 fn with_colour(colour: &str) -> SvgOptions {
     SvgOptions {
         stroke: colour.to_owned(),
@@ -690,6 +731,7 @@ fn rdp_count(points: &[[f64; 2]], tolerance: f64) -> usize {
     }
 }
 
+/// A coordinate for the property tests, mm: anywhere on a small page, or a small integer.
 fn coordinate() -> impl Strategy<Value = f64> {
     prop_oneof![
         -100.0..100.0f64,
@@ -720,6 +762,49 @@ proptest! {
     }
 }
 
+/// A polyline in a table of cases.
+type Points = &'static [[f64; 2]];
+
+/// Duplicates and collinear points, for the tolerances that keep every point.
+const UNSIMPLIFIED: Points = &[[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [2.0, 0.0], [2.0, 1.0]];
+
+/// Small cases of [`simplify`]: (case, points, tolerance, the points kept).
+const SIMPLIFY_CASES: &[(&str, Points, f64, Points)] = &[
+    // Tolerance 0 (or below, or NaN) keeps every point, duplicates and collinear ones too.
+    ("tolerance 0", UNSIMPLIFIED, 0.0, UNSIMPLIFIED),
+    ("negative tolerance", UNSIMPLIFIED, -1.0, UNSIMPLIFIED),
+    ("NaN tolerance", UNSIMPLIFIED, f64::NAN, UNSIMPLIFIED),
+    // Short inputs come back as they are.
+    ("no points", &[], 1.0, &[]),
+    ("one point", &[[1.0, 2.0]], 1.0, &[[1.0, 2.0]]),
+    (
+        "a point twice",
+        &[[1.0, 2.0], [1.0, 2.0]],
+        1.0,
+        &[[1.0, 2.0], [1.0, 2.0]],
+    ),
+    // A pen that turns back keeps its turning point (a line distance would drop it).
+    (
+        "turning back",
+        &[[0.0, 0.0], [10.0, 0.0], [5.0, 0.0]],
+        0.1,
+        &[[0.0, 0.0], [10.0, 0.0], [5.0, 0.0]],
+    ),
+    // A point at exactly the tolerance is kept; just within it, dropped.
+    (
+        "at the tolerance",
+        &[[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]],
+        0.5,
+        &[[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]],
+    ),
+    (
+        "within the tolerance",
+        &[[0.0, 0.0], [1.0, 0.49], [2.0, 0.0]],
+        0.5,
+        &[[0.0, 0.0], [2.0, 0.0]],
+    ),
+];
+
 #[test]
 fn simplify_cases() {
     // A straight line of 1000 collinear points, in any direction and with uneven spacing,
@@ -731,32 +816,15 @@ fn simplify_cases() {
                 [5.0 + dx * t, -2.0 + dy * t]
             })
             .collect();
-        assert_eq!(simplify(&line, 1e-6), vec![line[0], line[999]]);
+        assert_eq!(
+            simplify(&line, 1e-6),
+            vec![line[0], line[999]],
+            "direction ({dx}, {dy})"
+        );
     }
-    // Tolerance 0 (or below, or NaN) keeps every point, duplicates and collinear ones too.
-    let points = [[0.0, 0.0], [1.0, 0.0], [1.0, 0.0], [2.0, 0.0], [2.0, 1.0]];
-    for tolerance in [0.0, -1.0, f64::NAN] {
-        assert_eq!(simplify(&points, tolerance), points);
+    for &(case, points, tolerance, expected) in SIMPLIFY_CASES {
+        assert_eq!(simplify(points, tolerance), expected, "{case}");
     }
-    // Short inputs come back as they are.
-    assert!(simplify(&[], 1.0).is_empty());
-    assert_eq!(simplify(&[[1.0, 2.0]], 1.0), [[1.0, 2.0]]);
-    assert_eq!(
-        simplify(&[[1.0, 2.0], [1.0, 2.0]], 1.0),
-        [[1.0, 2.0], [1.0, 2.0]]
-    );
-    // A pen that turns back keeps its turning point (a line distance would drop it).
-    let back = [[0.0, 0.0], [10.0, 0.0], [5.0, 0.0]];
-    assert_eq!(simplify(&back, 0.1), back);
-    // A point at exactly the tolerance is kept; just within it, dropped.
-    assert_eq!(
-        simplify(&[[0.0, 0.0], [1.0, 0.5], [2.0, 0.0]], 0.5).len(),
-        3
-    );
-    assert_eq!(
-        simplify(&[[0.0, 0.0], [1.0, 0.49], [2.0, 0.0]], 0.5).len(),
-        2
-    );
 }
 
 #[test]
@@ -829,16 +897,21 @@ fn guide_layers_are_marked_for_plotters_and_ellipses_follow_their_covariance() {
     svg.ellipse([50.0, 60.0], cov, 2.0).unwrap();
     svg.ellipse([70.0, 60.0], [[1.0, 0.0], [0.0, 1.0]], 1.0)
         .unwrap();
-    let bad = [[1.0, 2.0], [2.0, 1.0]];
-    assert!(svg.ellipse([0.0, 0.0], bad, 1.0).is_err());
-    assert!(
-        svg.ellipse([0.0, 0.0], [[1.0, 0.0], [0.0, 1.0]], 0.0)
-            .is_err()
-    );
-    assert!(
-        svg.ellipse([f64::NAN, 0.0], [[1.0, 0.0], [0.0, 1.0]], 1.0)
-            .is_err()
-    );
+    let unit = [[1.0, 0.0], [0.0, 1.0]];
+    // (case, centre, covariance, scale)
+    let refused = [
+        (
+            "not positive definite",
+            [0.0, 0.0],
+            [[1.0, 2.0], [2.0, 1.0]],
+            1.0,
+        ),
+        ("zero scale", [0.0, 0.0], unit, 0.0),
+        ("NaN centre", [f64::NAN, 0.0], unit, 1.0),
+    ];
+    for (case, centre, covariance, scale) in refused {
+        assert!(svg.ellipse(centre, covariance, scale).is_err(), "{case}");
+    }
     svg.end_layer().unwrap();
     let text = String::from_utf8(svg.finish().unwrap()).unwrap();
     assert!(
