@@ -62,10 +62,7 @@ const CHROMIUM_ATTEMPTS: u32 = 3;
 const CHROMIUM_TIMEOUT: Duration = Duration::from_secs(120);
 
 fn scripts() -> GlyphSet {
-    let path = concat!(
-        env!("CARGO_MANIFEST_DIR"),
-        "/../glyphs/hershey-scripts.json"
-    );
+    let path = crate::repo().join("glyphs/hershey-scripts.json");
     GlyphSet::from_json(&std::fs::read_to_string(path).unwrap()).unwrap()
 }
 

@@ -7,18 +7,10 @@
 //! followed by what the command prints on standard output, which must be that exactly (CRLF
 //! line ends read as LF).
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::Command;
 
-use crate::{ductus, scratch};
-
-/// The repository root.
-fn repo() -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .parent()
-        .expect("the repository root")
-        .to_path_buf()
-}
+use crate::{ductus, repo, scratch};
 
 /// One example: a command, and the output shown for it (console blocks only).
 #[derive(Debug)]

@@ -8,9 +8,7 @@ use ductus_plan::GlyphSet;
 use super::{ductus, scratch, stderr};
 
 fn repo(relative: &str) -> PathBuf {
-    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-        .join("..")
-        .join(relative)
+    super::repo().join(relative)
 }
 
 /// The commands of glyphs/README.md, run from the repository root into a scratch folder.

@@ -15,30 +15,16 @@ mod write;
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
-use std::sync::OnceLock;
 
-/// The `ductus` binary, built once per test run with the cargo and profile running the tests
-/// (cargo builds a test's own package's binaries, not another member's).
+/// The `ductus` binary of this build: these tests are ductus-cli's, so cargo builds the binary
+/// with them, with the same features and profile.
 pub(crate) fn ductus() -> Command {
-    static BINARY: OnceLock<PathBuf> = OnceLock::new();
-    let bin = BINARY.get_or_init(|| {
-        let exe = std::env::current_exe().expect("test executable path");
-        let dir = exe
-            .parent()
-            .and_then(|deps| deps.parent())
-            .expect("target/<profile>/deps")
-            .to_path_buf();
-        let cargo = std::env::var_os("CARGO").unwrap_or_else(|| "cargo".into());
-        let mut build = Command::new(cargo);
-        build.args(["build", "--quiet", "-p", "ductus-cli", "--bin", "ductus"]);
-        if dir.file_name().is_some_and(|p| p == "release") {
-            build.arg("--release");
-        }
-        let status = build.status().expect("run cargo build");
-        assert!(status.success(), "building the ductus binary failed");
-        dir.join(format!("ductus{}", std::env::consts::EXE_SUFFIX))
-    });
-    Command::new(bin)
+    Command::new(env!("CARGO_BIN_EXE_ductus"))
+}
+
+/// The repository's root (these tests belong to `crates/ductus-cli`).
+pub(crate) fn repo() -> PathBuf {
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("../..")
 }
 
 /// What a run printed on standard error, for messages and checks.
@@ -56,9 +42,7 @@ pub(crate) fn scratch(name: &str) -> PathBuf {
 
 /// A vendored test font, e.g. `font("hershey/scripts.jhf")`.
 pub(crate) fn font(name: &str) -> PathBuf {
-    Path::new(env!("CARGO_MANIFEST_DIR"))
-        .join("fonts")
-        .join(name)
+    repo().join("tests/fonts").join(name)
 }
 
 /// The names in a directory, sorted.

@@ -289,7 +289,7 @@ fn bad_input_is_refused_before_anything_is_written() {
     assert!(big.len() >= 10_000_000);
     fails(&["-i", "big.txt", "-o", "x.svg"], &dir, "exceeds the limit");
     // Every broken glyph-set document is refused with its file name.
-    let broken = Path::new(env!("CARGO_MANIFEST_DIR")).join("plans/broken");
+    let broken = crate::repo().join("tests/plans/broken");
     for entry in std::fs::read_dir(&broken).unwrap() {
         let path = entry.unwrap().path();
         if path.extension().is_some_and(|e| e == "json") {

@@ -9,7 +9,9 @@
 //!
 //! Timed strokes ([`ink::InkStroke`], the one ink type of `ductus-ink`: positions, velocities, accelerations every `dt`) go to
 //! InkML ([`InkmlWriter`]), JSON ([`JsonInkWriter`]) or CSV ([`CsvInkWriter`]), each variant
-//! on its own time line with pen lifts between strokes ([`timed`], [`TimedInkWriter`]).
+//! on its own time line with pen lifts between strokes ([`timed`], [`TimedInkWriter`]). The
+//! sheet of a set's plans ([`sheet::plan_sheet`]) and the paper's figures ([`figure_svg`]) are
+//! drawn from plain data too: paths, Gaussians and points.
 //!
 //! ```
 //! use ductus_render::{Page, SvgOptions, SvgWriter};
@@ -41,6 +43,7 @@ pub mod ink;
 pub mod inkml;
 pub mod png;
 pub mod samples;
+pub mod sheet;
 pub mod svg;
 pub mod text;
 pub mod timed;
