@@ -29,8 +29,9 @@ pub enum Error {
         /// The missing characters, each once, in order of appearance.
         chars: Vec<char>,
     },
-    /// A fit option out of range.
-    #[error("fit option `{name}`: {reason}")]
+    /// An option out of range: of the fit (fidelity), the layout (letter spacing), the
+    /// variability (neatness) or the writer (tempo, join distance).
+    #[error("option `{name}`: {reason}")]
     Option {
         /// The option.
         name: &'static str,
