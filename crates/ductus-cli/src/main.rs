@@ -45,10 +45,11 @@ enum Command {
     /// is byte-identical whatever the number of threads (RAYON_NUM_THREADS). A one-line summary
     /// (glyphs, strokes, targets, worst deviation, time) goes to standard error.
     Plan(plan::PlanArgs),
-    /// Regenerate the mean pen movement of every glyph of a text from a glyph set.
+    /// Write the plans' own mean movement of every glyph of a text as timed ink.
     ///
-    /// Each stroke of each character is solved on its own (letters are not joined yet), from
-    /// t = 0 at the stroke's start, in the set's font units with y up.
+    /// Each stroke of each character is solved on its own (letters are not joined, nothing
+    /// varies); the glyphs go along one line at --size x-height, in mm with y down, each a
+    /// word of the document: CSV, the "ductus-ink" JSON or InkML, as `ductus write` writes.
     Trajectory(trajectory::TrajectoryArgs),
     /// Write a text as connected handwriting: plotter, brush or nib SVG, animated SVG, timed ink
     /// (InkML, JSON, CSV) or PNG, many seeded variants.
@@ -112,7 +113,18 @@ fn text_layout<'a>(
         size: ductus::Size::XHeight(size),
         ..ductus::LayoutOptions::default()
     };
-    ductus::Layout::new(set, options).context("--size")
+    ductus::Layout::new(set, options).map_err(flagged)
+}
+
+/// A library error, its option named as the flag that sets it ("--letter-spacing: …") when it
+/// is about one (the layout's and the writer's options are named after their flags).
+fn flagged(e: ductus::plan::Error) -> anyhow::Error {
+    match e {
+        ductus::plan::Error::Option { name, reason } => {
+            anyhow::anyhow!("--{}: {reason}", name.replace(' ', "-"))
+        }
+        e => e.into(),
+    }
 }
 
 fn main() -> ExitCode {

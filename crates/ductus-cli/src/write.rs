@@ -356,7 +356,8 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             letter_spacing: args.letter_spacing,
             word_spacing: args.word_spacing,
         },
-    )?;
+    )
+    .map_err(crate::flagged)?;
     let writer = Writer::new(
         layout,
         WriteOptions {
@@ -366,10 +367,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
             tempo: args.tempo,
         },
     )
-    .map_err(|e| match e {
-        ductus::plan::Error::Option { name, reason } => anyhow::anyhow!("--{name}: {reason}"),
-        e => e.into(),
-    })?;
+    .map_err(crate::flagged)?;
     let format = args
         .format
         .map(|f| f.0)
