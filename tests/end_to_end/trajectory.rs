@@ -299,6 +299,24 @@ fn a_planned_font_gives_a_row_per_step() {
         .flat_map(|c| motions(&set, c, 1.0))
         .map(|m| m.len())
         .sum();
+    // The font fitted on the fly for the text's characters moves the same (without a space:
+    // the plan of "hello" has none, the font fitted on the fly its own).
+    let run = |glyphs: &[&std::ffi::OsStr]| {
+        let out = ductus()
+            .arg("trajectory")
+            .args(glyphs)
+            .args(["--text", "hellohello"])
+            .output()
+            .unwrap();
+        assert!(out.status.success(), "{}", stderr(&out));
+        out.stdout
+    };
+    let fitted = run(&["-g".as_ref(), font("hershey/scripts.jhf").as_os_str()]);
+    assert!(fitted.len() > 10_000, "{} bytes", fitted.len());
+    assert!(
+        fitted == run(&[plan.as_os_str()]),
+        "-g FONT and the plan of the font differ"
+    );
     let text = String::from_utf8(out.stdout).unwrap();
     // A header, the samples, and a pen-up row after each stroke.
     let strokes: usize = "hellohello"

@@ -30,12 +30,14 @@ pub(crate) struct TrajectoryArgs {
     /// The glyph set (a `ductus plan` output), or `-` to read it from standard input. Without
     /// it, the embedded set named by --glyphs.
     plan: Option<PathBuf>,
-    /// The embedded glyph set to use when no PLAN is given: `scripts` (connected cursive from
-    /// Hershey scripts.jhf, printable ASCII) or `readability` (print, EMS Readability, ASCII and
-    /// Latin-1).
+    /// The glyphs when no PLAN is given, as `ductus write -g` takes them: an embedded set
+    /// (`scripts`: connected cursive from Hershey scripts.jhf, printable ASCII; `readability`:
+    /// print, EMS Readability, ASCII and Latin-1), a glyph-set file, or a font or drawing fitted
+    /// on the fly (the characters of the text only).
     #[arg(
+        short,
         long,
-        value_name = "NAME",
+        value_name = "NAME|FILE",
         default_value = "scripts",
         conflicts_with = "plan"
     )]
@@ -89,8 +91,14 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
     let (shown, set) = match &args.plan {
         Some(path) => load_plan(path)?,
         None => {
-            let loaded = ductus::glyphs::embedded(&args.glyphs)?;
-            (loaded.shown, loaded.set)
+            let mut used: Vec<char> = text
+                .iter()
+                .copied()
+                .filter(|c| !c.is_whitespace())
+                .collect();
+            used.sort_unstable();
+            used.dedup();
+            crate::glyphs(&args.glyphs, &used)?
         }
     };
     let layout = crate::text_layout(&shown, &set, &args.text, args.size)?;
