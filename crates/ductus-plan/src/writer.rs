@@ -550,8 +550,11 @@ fn derivatives(
                 .collect()
         })
     };
-    let positions: Vec<[f64; 2]> = trajectory.positions().map(&linear).collect();
-    let velocities = block(1).unwrap_or_else(|| differences(&positions, trajectory.dt()));
+    // Differences of the positions only for a first-order system, which has no velocity block.
+    let velocities = block(1).unwrap_or_else(|| {
+        let positions: Vec<[f64; 2]> = trajectory.positions().map(&linear).collect();
+        differences(&positions, trajectory.dt())
+    });
     let accelerations = block(2).unwrap_or_else(|| differences(&velocities, trajectory.dt()));
     (velocities, accelerations)
 }

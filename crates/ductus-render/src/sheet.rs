@@ -130,13 +130,12 @@ pub fn plan_sheet(name: &str, metrics: &SheetMetrics, glyphs: &[SheetGlyph<'_>])
         num(height)
     );
     for (i, (g, (x0, x1))) in glyphs.iter().zip(&boxes).enumerate() {
-        let c = &g.c;
         let cell_x = (i % columns) as f64 * CELL;
         let cell_y = (i / columns) as f64 * CELL;
         let left = cell_x + MARGIN + 0.5 * (inner_w - (x1 - x0) * scale);
         let base = cell_y + LABEL_BAND + MARGIN + top * scale;
         let at = |x: f64, y: f64| (left + (x - x0) * scale, base - y * scale);
-        let _ = writeln!(svg, r#"<g id="glyph-{:04X}">"#, u32::from(*c));
+        let _ = writeln!(svg, r#"<g id="glyph-{:04X}">"#, u32::from(g.c));
         let _ = writeln!(
             svg,
             r##"<rect x="{}" y="{}" width="{}" height="{}" fill="none" stroke="#dddddd" stroke-width="0.1"/>"##,
@@ -150,7 +149,7 @@ pub fn plan_sheet(name: &str, metrics: &SheetMetrics, glyphs: &[SheetGlyph<'_>])
             r##"<text x="{}" y="{}" font-family="sans-serif" font-size="2.8" fill="#666666">{}</text>"##,
             num(cell_x + MARGIN),
             num(cell_y + LABEL_BAND - 0.5),
-            escape(&cell_label(*c))
+            escape(&cell_label(g.c))
         );
         // Baseline.
         let (bx0, by) = at(*x0, 0.0);
