@@ -34,15 +34,6 @@ pub(crate) struct BenchArgs {
     sweep: bool,
 }
 
-struct Measurement {
-    case: &'static str,
-    order: usize,
-    steps: usize,
-    median_us: f64,
-    runs: usize,
-    end: [f64; 2],
-}
-
 pub(crate) fn run(args: &BenchArgs) -> Result<()> {
     let grid: Vec<(usize, usize)> = if args.sweep {
         SWEEP_ORDERS
@@ -52,10 +43,10 @@ pub(crate) fn run(args: &BenchArgs) -> Result<()> {
     } else {
         vec![(args.order, args.steps)]
     };
+    let problem = |order, steps| format!("reference problem of order {order}, {steps} steps");
     // Validate every case before printing anything: a bad argument leaves no partial table.
     for &(order, steps) in &grid {
-        reference_problem(order, steps)
-            .with_context(|| format!("reference problem of order {order}, {steps} steps"))?;
+        reference_problem(order, steps).with_context(|| problem(order, steps))?;
     }
     let stdout = std::io::stdout();
     let mut out = stdout.lock();
@@ -68,49 +59,33 @@ pub(crate) fn run(args: &BenchArgs) -> Result<()> {
     }
     for (order, steps) in grid {
         let with_batch = !args.sweep || steps <= SWEEP_BATCH_MAX_STEPS;
-        for m in measure(order, steps, with_batch)? {
+        let (cases, left_out) =
+            reference::cases(order, steps, with_batch).with_context(|| problem(order, steps))?;
+        if let Some(e) = left_out {
+            // A nearly white position covariance has no well-separated top eigenpairs.
+            eprintln!("note: eigen-sample left out for order {order}, {steps} steps: {e}");
+        }
+        for mut case in cases {
+            let (median_us, runs) = time(|| case.run());
+            let [x, y] = case.end;
             if args.json {
                 let line = serde_json::json!({
-                    "case": m.case, "order": m.order, "steps": m.steps,
+                    "case": case.name, "order": order, "steps": steps,
                     // To the nanosecond: the shortest decimal of the rounded value, not of
                     // the binary fraction (3.413, not 3.4130000000000003).
-                    "median_us": (m.median_us * 1e3).round() / 1e3, "runs": m.runs, "end": m.end,
+                    "median_us": (median_us * 1e3).round() / 1e3, "runs": runs, "end": case.end,
                 });
                 writeln!(out, "{line}")?;
             } else {
                 writeln!(
                     out,
-                    "{:<14} {:>5} {:>6} {:>11.1} µs {:>7}  ({:.6}, {:.6})",
-                    m.case, m.order, m.steps, m.median_us, m.runs, m.end[0], m.end[1]
+                    "{:<14} {order:>5} {steps:>6} {median_us:>11.1} µs {runs:>7}  ({x:.6}, {y:.6})",
+                    case.name
                 )?;
             }
         }
     }
     Ok(())
-}
-
-/// Times every case of [`reference::cases`] for `order` and `steps`.
-fn measure(order: usize, steps: usize, with_batch: bool) -> Result<Vec<Measurement>> {
-    let (cases, left_out) = reference::cases(order, steps, with_batch)
-        .with_context(|| format!("reference problem of order {order}, {steps} steps"))?;
-    if let Some(e) = left_out {
-        // A nearly white position covariance has no well-separated top eigenpairs.
-        eprintln!("note: eigen-sample left out for order {order}, {steps} steps: {e}");
-    }
-    Ok(cases
-        .into_iter()
-        .map(|mut case| {
-            let (median_us, runs) = time(|| case.run());
-            Measurement {
-                case: case.name,
-                order,
-                steps,
-                median_us,
-                runs,
-                end: case.end,
-            }
-        })
-        .collect())
 }
 
 /// Median wall time of `f` in microseconds and the number of runs, measured for about

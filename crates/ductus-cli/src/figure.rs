@@ -73,10 +73,7 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
         ..ductus::render::FigureOptions::default()
     };
     render_options.validate().context("--sigmas")?;
-    let mut used: Vec<char> = args.text.chars().filter(|c| !c.is_whitespace()).collect();
-    used.sort_unstable();
-    used.dedup();
-    let (shown, set) = crate::glyphs(&args.glyphs, &used)?;
+    let (shown, set) = crate::glyphs(&args.glyphs, &args.text)?;
     let layout = crate::text_layout(&shown, &set, &args.text, args.size)?;
     let options = FigureOptions {
         join: args.join.into(),

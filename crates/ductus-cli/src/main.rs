@@ -87,10 +87,10 @@ enum Command {
     Figure(figure::FigureArgs),
 }
 
-/// A glyph set by `--glyphs` (an embedded name, a plan file or a font fitted for `chars`), with
-/// the name to show for it.
-fn glyphs(spec: &str, chars: &[char]) -> anyhow::Result<(String, ductus::GlyphSet)> {
-    let loaded = ductus::glyphs::load(spec, Some(chars))?;
+/// A glyph set by `--glyphs` (an embedded name, a plan file or a font fitted for the characters
+/// of `text`), with the name to show for it.
+fn glyphs(spec: &str, text: &str) -> anyhow::Result<(String, ductus::GlyphSet)> {
+    let loaded = ductus::glyphs::load(spec, Some(&ductus::text::chars_of(text)))?;
     Ok((loaded.shown, loaded.set))
 }
 
@@ -103,8 +103,7 @@ fn text_layout<'a>(
     size: f64,
 ) -> anyhow::Result<ductus::Layout<'a>> {
     use anyhow::Context;
-    let wanted: String = text.chars().filter(|c| !c.is_whitespace()).collect();
-    let missing = set.missing(&wanted);
+    let missing = set.missing(&text.replace(char::is_whitespace, ""));
     if !missing.is_empty() {
         return Err(ductus::plan::Error::MissingGlyphs { chars: missing })
             .context(format!("{shown}: --text"));

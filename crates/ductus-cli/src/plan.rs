@@ -3,19 +3,18 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
 use ductus::FitOptions;
+use ductus::files::{refuse_source, write_atomic_all};
 use ductus::font::GlyphSource;
+use ductus::glyphs::read_source;
 use ductus::plan::fit::DEFAULT_FIDELITY;
 use ductus::plan::{SetFit, fit_source_with_progress};
+use ductus::planning::{fit_summary, label_set, read_licence};
 use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::files::write_stdout;
-use ductus::files::{read_limited, write_atomic_all};
-
-/// Largest licence file `--licence-file` reads: licence texts are a few kilobytes.
-const MAX_LICENCE_BYTES: usize = 1 << 20;
 
 #[derive(Debug, Args)]
 pub(crate) struct PlanArgs {
@@ -92,21 +91,15 @@ fn parse_variation(s: &str) -> Result<(String, f32), String> {
 pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     let start = Instant::now();
     let shown = args.source.display().to_string();
-    let source = ductus::glyphs::read_source(&args.source, args.face, &args.variations).map_err(
-        |e| match e {
-            ductus::Error::At { error, at } => match *error {
-                ductus::Error::NotOpenType { format } => anyhow::anyhow!(
-                    "{at}: --face and --variation apply to OpenType fonts only, and this is {format}"
-                ),
-                error => ductus::Error::At {
-                    at,
-                    error: Box::new(error),
-                }
-                .into(),
-            },
-            e => e.into(),
+    let source = read_source(&args.source, args.face, &args.variations).map_err(|e| match e {
+        ductus::Error::At { error, at } => match *error {
+            ductus::Error::NotOpenType { format } => anyhow!(
+                "{at}: --face and --variation apply to OpenType fonts only, and this is {format}"
+            ),
+            error => error.at(at).into(),
         },
-    )?;
+        e => e.into(),
+    })?;
     let chars: Option<Vec<char>> = args.chars.as_ref().map(|t| t.chars().collect());
     if chars.as_ref().is_some_and(Vec::is_empty) {
         bail!("--chars is empty: give the characters to plan, or leave it out for all");
@@ -116,42 +109,19 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
         budget: (args.budget > 0).then_some(args.budget),
         ..FitOptions::default()
     };
-    let licence = match &args.licence_file {
-        Some(path) => {
-            let bytes = read_limited(path, MAX_LICENCE_BYTES, "a licence file")?;
-            let text = String::from_utf8(bytes)
-                .with_context(|| format!("{}: not UTF-8 text", path.display()))?;
-            if text.trim().is_empty() {
-                bail!("{}: the licence file is empty", path.display());
-            }
-            Some(text.trim().to_owned())
-        }
-        None => None,
-    };
+    let licence = args.licence_file.as_deref().map(read_licence).transpose()?;
     let mut fit = fit_with_progress(&source, chars.as_deref(), &options).context(shown.clone())?;
-
-    let set = &mut fit.set;
-    set.source = args
-        .source
-        .file_name()
-        .map_or_else(|| shown.clone(), |n| n.to_string_lossy().into_owned());
-    if let Some(name) = &args.name {
-        set.name = name.clone();
+    let (name, licence) = (args.name.as_deref(), licence.as_deref());
+    if !label_set(&mut fit.set, &args.source, &source, name, licence) {
+        eprintln!(
+            "warning: {shown}: no licence found; the set says \"unknown\" (give one with \
+             --licence-file)"
+        );
     }
-    set.licence = licence
-        .or_else(|| source.licence.clone())
-        .map(|l| l.trim().to_owned())
-        .filter(|l| !l.is_empty())
-        .unwrap_or_else(|| {
-            eprintln!(
-                "warning: {shown}: no licence found; the set says \"unknown\" (give one with \
-                 --licence-file)"
-            );
-            "unknown".to_owned()
-        });
-    set.validate()
+    fit.set
+        .validate()
         .with_context(|| format!("{shown}: the fitted set is not valid"))?;
-    let json = set.to_json();
+    let json = fit.set.to_json();
 
     let sheet = args
         .preview
@@ -165,28 +135,15 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     if let (Some(path), Some(svg)) = (&args.preview, &sheet) {
         files.push((path, svg.as_bytes()));
     }
-    for (path, _) in &files {
-        if same_file(path, &args.source) {
-            bail!(
-                "{}: is the source; refusing to overwrite it",
-                path.display()
-            );
-        }
-    }
+    let paths: Vec<&Path> = files.iter().map(|(path, _)| *path).collect();
+    refuse_source(&paths, &args.source)?;
     write_atomic_all(&files)?;
     if output.is_none() {
         write_stdout(json.as_bytes())?;
     }
-    eprintln!("{}", summary(&fit, start));
+    let elapsed = start.elapsed().as_secs_f64();
+    eprintln!("{}, {elapsed:.2} s", fit_summary(&fit));
     Ok(())
-}
-
-/// Whether `a` names the existing file `b` (so that an output never replaces its source).
-fn same_file(a: &Path, b: &Path) -> bool {
-    match (std::fs::canonicalize(a), std::fs::canonicalize(b)) {
-        (Ok(a), Ok(b)) => a == b,
-        _ => false,
-    }
 }
 
 /// Fewest glyphs for which `ductus plan` shows a progress bar (a few hundred fit in a second).
@@ -219,23 +176,4 @@ fn fit_with_progress(
     let fit = fit_source_with_progress(source, chars, options, &progress);
     bar.finish_and_clear();
     Ok(fit?)
-}
-
-/// One line: glyphs, targets, the worst deviation and where, elapsed time.
-fn summary(fit: &SetFit, start: Instant) -> String {
-    let em = fit.set.units_per_em;
-    let (strokes, targets) = (fit.stroke_count(), fit.target_count());
-    let worst = match fit.worst() {
-        Some((c, d)) => format!(
-            "worst deviation {:.2} % em ({})",
-            100.0 * d / em,
-            ductus::label(c)
-        ),
-        None => "no strokes to fit".to_owned(),
-    };
-    format!(
-        "planned {} glyphs, {strokes} strokes, {targets} targets, {worst}, {:.2} s",
-        fit.glyphs.len(),
-        start.elapsed().as_secs_f64()
-    )
 }

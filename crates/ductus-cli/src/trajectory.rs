@@ -4,15 +4,14 @@ use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
 use clap::{Args, ValueEnum};
-use ductus::glyphs::MAX_PLAN_BYTES;
+use ductus::glyphs::read_plan_from;
 use ductus::plan::layout::DEFAULT_X_HEIGHT;
 use ductus::render::ink::PenLift;
 use ductus::render::timed::{InkOptions, Pressure};
-use ductus::trajectory::{MAX_TEXT_CHARS, mean_motions};
+use ductus::trajectory::{MAX_TEXT_CHARS, format_of, mean_motions};
 use ductus::{Format, GlyphSet};
 
 use crate::files::write_output;
-use ductus::files::read_to_limit;
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
 enum InkFormat {
@@ -81,32 +80,15 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
         Some(InkFormat::Csv) => Format::Csv,
         Some(InkFormat::Json) => Format::Json,
         Some(InkFormat::Inkml) => Format::Inkml,
-        None => args
-            .output
-            .as_deref()
-            .and_then(Format::of_path)
-            .filter(|f| f.is_timed_ink())
-            .unwrap_or(Format::Csv),
+        None => format_of(args.output.as_deref()),
     };
     let (shown, set) = match &args.plan {
         Some(path) => load_plan(path)?,
-        None => {
-            let mut used: Vec<char> = text
-                .iter()
-                .copied()
-                .filter(|c| !c.is_whitespace())
-                .collect();
-            used.sort_unstable();
-            used.dedup();
-            crate::glyphs(&args.glyphs, &used)?
-        }
+        None => crate::glyphs(&args.glyphs, &args.text)?,
     };
     let layout = crate::text_layout(&shown, &set, &args.text, args.size)?;
     let options = InkOptions {
-        lift: PenLift {
-            pause: PenLift::default().pause / args.speed,
-            speed: PenLift::default().speed * args.speed,
-        },
+        lift: PenLift::at_tempo(args.speed),
         pressure: args.pressure.then(Pressure::default),
         ..InkOptions::default()
     };
@@ -123,8 +105,6 @@ pub(crate) fn load_plan(path: &Path) -> Result<(String, GlyphSet)> {
         let loaded = ductus::glyphs::read_plan(path)?;
         return Ok((loaded.shown, loaded.set));
     }
-    let bytes = read_to_limit(std::io::stdin().lock(), MAX_PLAN_BYTES, "a glyph set")
-        .context("standard input")?;
-    let set = ductus::glyphs::plan_from_bytes(&bytes).context("standard input")?;
+    let set = read_plan_from(std::io::stdin().lock()).context("standard input")?;
     Ok(("standard input".to_owned(), set))
 }

@@ -99,6 +99,18 @@ impl PenLift {
         Ok(())
     }
 
+    /// The default lift at writing tempo `tempo` (the writer's, `ductus write --tempo`): the
+    /// pause divided by it and the travel in the air as many times faster, so that the pen's
+    /// time in the air scales as its time on paper. Check the result with
+    /// [`PenLift::validate`] (a tempo of 0 gives an infinite pause).
+    pub fn at_tempo(tempo: f64) -> PenLift {
+        let lift = PenLift::default();
+        PenLift {
+            pause: lift.pause / tempo,
+            speed: lift.speed * tempo,
+        }
+    }
+
     /// Time in the air from `from` to `to`, seconds.
     pub fn time(&self, from: [f64; 2], to: [f64; 2]) -> f64 {
         self.pause + (to[0] - from[0]).hypot(to[1] - from[1]) / self.speed
@@ -227,5 +239,17 @@ mod tests {
         // The defaults: 0.1 s to lift and put down, 200 mm/s in the air.
         assert!((second - (0.1 + 0.1 + 10.0 / 200.0)).abs() < 1e-12);
         assert!((clock.now() - (second + 0.1)).abs() < 1e-12);
+    }
+
+    /// At twice the tempo the lift pauses half as long and travels twice as fast: the same
+    /// lift takes half the time.
+    #[test]
+    fn lifts_follow_the_tempo() {
+        assert_eq!(PenLift::at_tempo(1.0), PenLift::default());
+        let fast = PenLift::at_tempo(2.0);
+        assert_eq!((fast.pause, fast.speed), (0.05, 400.0));
+        let (a, b) = ([0.0, 0.0], [30.0, 40.0]);
+        assert!((fast.time(a, b) - PenLift::default().time(a, b) / 2.0).abs() < 1e-12);
+        assert!(PenLift::at_tempo(0.0).validate().is_err());
     }
 }

@@ -71,6 +71,14 @@ impl Format {
         })
     }
 
+    /// The format of an output: `asked` when given, else the one the extension of `path`
+    /// names ([`Format::of_path`]), else [`Format::Plotter`].
+    pub fn of_output(asked: Option<Format>, path: Option<&Path>) -> Format {
+        asked
+            .or_else(|| path.and_then(Format::of_path))
+            .unwrap_or(Format::Plotter)
+    }
+
     /// Whether the format can carry the guide layer.
     pub fn has_guides(self) -> bool {
         matches!(self, Format::Plotter | Format::Brush | Format::Nib)
@@ -524,4 +532,24 @@ pub struct Metadata<'a> {
     pub description: &'a str,
     /// The text written (its truth, in timed ink).
     pub text: &'a str,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The format asked wins; else the extension names it; else plotter SVG.
+    #[test]
+    fn an_output_has_the_format_asked_or_its_extension_names() {
+        let path = |p| Some(Path::new(p));
+        assert_eq!(Format::of_output(None, path("a.PNG")), Format::Png);
+        assert_eq!(Format::of_output(None, path("a.svg")), Format::Plotter);
+        assert_eq!(Format::of_output(None, path("a.txt")), Format::Plotter);
+        assert_eq!(Format::of_output(None, None), Format::Plotter);
+        let brush = Some(Format::Brush);
+        assert_eq!(Format::of_output(brush, path("a.csv")), Format::Brush);
+        for format in Format::ALL {
+            assert_eq!(Format::from_name(format.name()), Some(format));
+        }
+    }
 }

@@ -81,6 +81,19 @@ pub enum Error {
         /// The limit, bytes.
         limit: usize,
     },
+    /// A licence file that is not UTF-8 text ([`crate::planning::read_licence`]).
+    #[error("not UTF-8 text: {0}")]
+    LicenceNotUtf8(std::string::FromUtf8Error),
+    /// A licence file with nothing but whitespace.
+    #[error("the licence file is empty")]
+    EmptyLicence,
+    /// An output of a run that is the run's source file, refused before anything is written
+    /// ([`crate::files::refuse_source`]).
+    #[error("{}: is the source; refusing to overwrite it", .path.display())]
+    IsTheSource {
+        /// The output.
+        path: PathBuf,
+    },
     /// A face index or variations given for a source that is not an OpenType font.
     #[error("a face and variations apply to OpenType fonts only, and this is {format}")]
     NotOpenType {
@@ -107,6 +120,17 @@ pub enum Error {
     /// A layout wider than the page it is written on.
     #[error("width is wider than the page inside its margins")]
     WiderThanThePage,
+    /// A text of several pages in several variants, asked into one file
+    /// ([`crate::Job::write_to_file`]): they need a file per variant and page.
+    #[error(
+        "the text fills {pages} pages: its {variants} variants need a file per variant and page"
+    )]
+    PagesOfVariants {
+        /// The pages of the text.
+        pages: u64,
+        /// The variants.
+        variants: u64,
+    },
     /// A format asked of a writer of timed ink that is not one (`ductus trajectory`).
     #[error("{format} is not a timed-ink format (inkml, json, csv)")]
     NotTimedInk {
@@ -128,6 +152,26 @@ pub enum Error {
         /// The source.
         path: PathBuf,
     },
+    /// A control character in a text, other than a line break or a tab ([`crate::text::check`]).
+    #[error(
+        "line {}, column {}: control character U+{:04X} (only newlines and tabs are allowed)",
+        .0.line,
+        .0.column,
+        u32::from(.0.char)
+    )]
+    ControlCharacter(ductus_plan::layout::ControlCharacter),
+    /// Characters of a text that its glyph set lacks, refused ([`crate::text::Missing::Fail`]).
+    #[error("{set}: {}", no_glyph_for(.chars))]
+    MissingGlyphs {
+        /// The set, as shown in messages.
+        set: String,
+        /// The characters it lacks, each once.
+        chars: Vec<char>,
+    },
+    /// Characters to take from a fallback set ([`crate::text::Missing::Fallback`]) when none
+    /// was given.
+    #[error("characters are missing and there is no fallback set to take them from")]
+    NoFallback,
     /// A picture beyond the renderer's pixel limit ([`ductus_render::MAX_PIXELS`]).
     #[error(
         "a picture of {width:.0} × {height:.0} mm at {dpi} dpi is {columns} × {rows} pixels, \
@@ -159,6 +203,12 @@ pub enum Error {
 
 /// Result with the facade's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+/// "no glyph for 'a' (U+0061), …", as [`ductus_plan::Error::MissingGlyphs`] says it.
+fn no_glyph_for(chars: &[char]) -> String {
+    let chars = chars.to_vec();
+    ductus_plan::Error::MissingGlyphs { chars }.to_string()
+}
 
 impl Error {
     /// This error, said to have happened at `at` (a file name, "standard input").

@@ -96,6 +96,23 @@ pub fn write_atomic_all(files: &[(&Path, &[u8])]) -> Result<()> {
     result
 }
 
+/// Refuses every output of `outputs` that names the existing file `source`, whatever the path
+/// that names it ([`Error::IsTheSource`]): a run never replaces what it reads.
+pub fn refuse_source(outputs: &[&Path], source: &Path) -> Result<()> {
+    let Ok(source) = fs::canonicalize(source) else {
+        return Ok(());
+    };
+    match outputs
+        .iter()
+        .find(|p| fs::canonicalize(p).is_ok_and(|p| p == source))
+    {
+        Some(path) => Err(Error::IsTheSource {
+            path: path.to_path_buf(),
+        }),
+        None => Ok(()),
+    }
+}
+
 /// An output written as a stream: a temporary file beside its destination that becomes the
 /// destination on [`StagedFile::commit`] and is removed if dropped before (an error, an
 /// interruption), so that only complete files ever carry the destination's name.
@@ -219,23 +236,7 @@ fn too_large(path: &Path, what: &'static str, bytes: u64, limit: usize) -> Error
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    /// A fresh, empty directory under the system temporary directory.
-    fn scratch(name: &str) -> PathBuf {
-        let dir = std::env::temp_dir().join(format!("ductus-files-{name}-{}", std::process::id()));
-        let _ = fs::remove_dir_all(&dir);
-        fs::create_dir_all(&dir).unwrap();
-        dir
-    }
-
-    fn entries(dir: &Path) -> Vec<String> {
-        let mut names: Vec<String> = fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        names.sort();
-        names
-    }
+    use crate::test_util::{entries, scratch};
 
     #[test]
     fn write_atomic_replaces_the_file_and_leaves_no_temporary() {
@@ -290,6 +291,27 @@ mod tests {
         dropped.write_all(b"<svg").unwrap();
         drop(dropped);
         assert_eq!(entries(&dir), ["page.svg"]);
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// An output naming the source, by any path, is refused; others and absent files pass.
+    #[test]
+    fn the_source_is_never_an_output() {
+        let dir = scratch("source");
+        let source = dir.join("font.jhf");
+        fs::write(&source, b"font").unwrap();
+        let other = dir.join("plan.json");
+        let again = dir.join(".").join("font.jhf");
+        assert!(refuse_source(&[&other], &source).is_ok());
+        let err = refuse_source(&[&other, &again], &source).unwrap_err();
+        assert_eq!(
+            err.to_string(),
+            format!(
+                "{}: is the source; refusing to overwrite it",
+                again.display()
+            )
+        );
+        assert!(refuse_source(&[&source], &dir.join("absent")).is_ok());
         fs::remove_dir_all(&dir).unwrap();
     }
 

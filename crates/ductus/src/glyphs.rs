@@ -1,12 +1,13 @@
 //! Glyph sets by name, plan file or font: the embedded sets, reading plans and sources with
 //! their size limits, and fitting a source on the fly.
 
+use std::io::Read;
 use std::path::Path;
 
 use ductus_font::{GlyphSource, MAX_SOURCE_BYTES, SourceFormat, ttf};
 use ductus_plan::{FitOptions, GlyphSet, fit_source};
 
-use crate::files::read_limited;
+use crate::files::{read_limited, read_to_limit};
 use crate::{Error, Result};
 
 /// Largest glyph-set (plan) file read, bytes: the embedded sets are under 1 MB, a whole CJK font
@@ -124,6 +125,12 @@ pub fn read_plan(path: &Path) -> Result<Loaded> {
     Ok(Loaded { shown, set })
 }
 
+/// Reads and validates a glyph set from `reader` (standard input) to its end, refusing more
+/// than [`MAX_PLAN_BYTES`].
+pub fn read_plan_from(reader: impl Read) -> Result<GlyphSet> {
+    plan_from_bytes(&read_to_limit(reader, MAX_PLAN_BYTES, "a glyph set")?)
+}
+
 /// A glyph set from the bytes of its JSON file.
 pub fn plan_from_bytes(bytes: &[u8]) -> Result<GlyphSet> {
     let text = std::str::from_utf8(bytes).map_err(|e| Error::NotUtf8 {
@@ -190,6 +197,20 @@ mod tests {
             unknown,
             "no embedded glyph set `gothic` (there are: scripts, readability)"
         );
+    }
+
+    /// A set read from a stream is the embedded one it copies; a stream that is not a set says
+    /// why.
+    #[test]
+    fn sets_are_read_from_streams() {
+        let set = read_plan_from(EMBEDDED[1].json.as_bytes()).unwrap();
+        assert_eq!(
+            set.to_json(),
+            embedded("readability").unwrap().set.to_json()
+        );
+        let e = read_plan_from(&b"\xff"[..]).unwrap_err().to_string();
+        assert_eq!(e, "not UTF-8 text (invalid byte at offset 0)");
+        assert!(read_plan_from(&b"{}"[..]).is_err());
     }
 
     #[test]

@@ -154,6 +154,28 @@ impl<'a> Job<'a> {
         &self.output
     }
 
+    /// What the job writes, for messages: "2 variants of 5 words on 1 line (80 × 30 mm)",
+    /// with " and 3 pages" after the lines of a text of several pages (the page's size in
+    /// whole millimetres).
+    pub fn summary(&self) -> String {
+        let plural = |n: u64, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
+        let extent = self.extent();
+        let pages = self.pages();
+        format!(
+            "{} of {} on {}{} ({:.0} × {:.0} mm)",
+            plural(self.variants, "variant"),
+            plural(extent.words, "word"),
+            plural(extent.lines, "line"),
+            if pages > 1 {
+                format!(" and {pages} pages")
+            } else {
+                String::new()
+            },
+            self.page.width,
+            self.page.height
+        )
+    }
+
     /// A document for `variants` variants, writing to `out`.
     pub fn document<W: Write>(&self, out: W, variants: u64) -> Result<Document<W>> {
         Document::new(
@@ -365,4 +387,42 @@ pub fn description(set: &str, seed: u64, neatness: Option<f64>) -> String {
         out.push_str(&format!(", neatness {neatness}"));
     }
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::test_util::{scripts, wrapping_writer};
+
+    /// The summary counts variants, words, lines and pages, and gives the page in whole mm.
+    #[test]
+    fn a_job_says_what_it_writes() {
+        let set = scripts();
+        let writer = wrapping_writer(&set);
+        let job = Job::new(&writer, "ink", JobOptions::default()).unwrap();
+        let page = job.page();
+        assert_eq!(
+            job.summary(),
+            format!(
+                "1 variant of 1 word on 1 line ({:.0} × {:.0} mm)",
+                page.width, page.height
+            )
+        );
+        assert!(page.width > 20.0 && page.height > 20.0, "{page:?}");
+        let options = JobOptions {
+            variants: 3,
+            page: Some(Page {
+                width: 120.0,
+                height: 50.0,
+            }),
+            margin: 5.0,
+            ..JobOptions::default()
+        };
+        let text = "the quick brown fox\njumps over the lazy dog";
+        let job = Job::new(&writer, text, options).unwrap();
+        assert_eq!(
+            job.summary(),
+            "3 variants of 9 words on 4 lines and 2 pages (120 × 50 mm)"
+        );
+    }
 }

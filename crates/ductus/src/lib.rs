@@ -33,15 +33,21 @@
 #[doc = include_str!("../../../README.md")]
 pub struct ReadmeExamples;
 
+mod destination;
 mod document;
 mod error;
 pub mod figure;
 pub mod files;
 pub mod glyphs;
 mod job;
+pub mod planning;
 pub mod preview;
+#[cfg(test)]
+mod test_util;
+pub mod text;
 pub mod trajectory;
 
+pub use destination::Written;
 pub use document::{Document, Format, GUIDE_SDS, GuideOptions, Metadata, OutputOptions, PngPen};
 pub use error::{Error, Result};
 pub use job::{Job, JobOptions, MAX_MARGIN, OutputFiles, description, page_for, title_of};
@@ -63,5 +69,23 @@ pub fn label(c: char) -> String {
         format!("U+{:04X}", u32::from(c))
     } else {
         format!("'{c}'")
+    }
+}
+
+/// Characters for messages, each as [`label`] shows it, joined by `, `.
+pub fn labels(chars: &[char]) -> String {
+    let shown: Vec<String> = chars.iter().map(|c| label(*c)).collect();
+    shown.join(", ")
+}
+
+#[cfg(test)]
+mod tests {
+    /// Printable characters quoted, the others by code point; lists joined by commas.
+    #[test]
+    fn characters_are_labelled_for_messages() {
+        assert_eq!(super::label('é'), "'é'");
+        assert_eq!(super::label('\u{a0}'), "U+00A0");
+        assert_eq!(super::labels(&['a', '\t', '☃']), "'a', U+0009, '☃'");
+        assert_eq!(super::labels(&[]), "");
     }
 }

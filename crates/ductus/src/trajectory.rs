@@ -6,6 +6,7 @@
 //! their letter).
 
 use std::io::Write;
+use std::path::Path;
 
 use ductus_ink::{Affine, InkStroke, map_point, map_vector};
 use ductus_plan::{GlyphSet, Layout, Motion, StrokeKind, stroke_problem};
@@ -21,6 +22,14 @@ pub const MAX_TEXT_CHARS: usize = 100_000;
 
 /// The label of the document's one variant: the mean movement.
 pub const VARIANT_LABEL: &str = "mean";
+
+/// The format of a trajectory written to `path`: the timed-ink format its extension names
+/// (`.inkml`, `.json`, `.csv`), else CSV.
+pub fn format_of(path: Option<&Path>) -> Format {
+    path.and_then(Format::of_path)
+        .filter(|f| f.is_timed_ink())
+        .unwrap_or(Format::Csv)
+}
 
 /// The solved strokes of one character of the text.
 #[derive(Clone, Debug)]
@@ -232,6 +241,18 @@ mod tests {
             assert_eq!(s.dt, 0.01);
         }
         assert!(!placed[0][0].delayed && placed[1][0].delayed);
+    }
+
+    /// The extension names the format when it names one of timed ink.
+    #[test]
+    fn the_format_follows_the_extension() {
+        let of = |p: &str| format_of(Some(Path::new(p)));
+        assert_eq!(of("a.inkml"), Format::Inkml);
+        assert_eq!(of("a.JSON"), Format::Json);
+        assert_eq!(of("a.csv"), Format::Csv);
+        assert_eq!(of("a.svg"), Format::Csv);
+        assert_eq!(of("a"), Format::Csv);
+        assert_eq!(format_of(None), Format::Csv);
     }
 
     /// Each glyph with strokes is a word of the timed ink, its truth the character; a format
