@@ -1,5 +1,7 @@
 //! Command-line values of the library's enums, with their help.
 
+use std::sync::LazyLock;
+
 use clap::ValueEnum;
 use clap::builder::PossibleValue;
 use ductus::{Format, Join, PngPen};
@@ -10,17 +12,8 @@ pub(crate) struct FormatArg(pub(crate) Format);
 
 impl ValueEnum for FormatArg {
     fn value_variants<'a>() -> &'a [Self] {
-        const ALL: [FormatArg; 8] = [
-            FormatArg(Format::ALL[0]),
-            FormatArg(Format::ALL[1]),
-            FormatArg(Format::ALL[2]),
-            FormatArg(Format::ALL[3]),
-            FormatArg(Format::ALL[4]),
-            FormatArg(Format::ALL[5]),
-            FormatArg(Format::ALL[6]),
-            FormatArg(Format::ALL[7]),
-        ];
-        &ALL
+        static ALL: LazyLock<[FormatArg; 8]> = LazyLock::new(|| Format::ALL.map(FormatArg));
+        &*ALL
     }
 
     fn to_possible_value(&self) -> Option<PossibleValue> {

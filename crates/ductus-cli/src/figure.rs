@@ -7,15 +7,12 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use ductus::figure::MAX_TEXT_CHARS as MAX_FIGURE_CHARS;
 use ductus::plan::FigureOptions;
 use ductus::render::figure_svg;
 
 use crate::args::JoinArg;
 use crate::files::write_output;
-
-/// Most characters in `--text`: a figure is a word or a short phrase; a long text makes a
-/// figure wider than any page and its profiles unreadable.
-pub(crate) const MAX_FIGURE_CHARS: usize = 200;
 
 /// `ductus figure`'s arguments.
 #[derive(Debug, Args)]

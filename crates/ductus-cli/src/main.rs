@@ -12,6 +12,7 @@ mod write;
 use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
+use indicatif::{ProgressBar, ProgressStyle};
 
 /// ductus: natural, connected handwriting from font outlines, by model predictive control.
 ///
@@ -102,17 +103,30 @@ fn text_layout<'a>(
     text: &str,
     size: f64,
 ) -> anyhow::Result<ductus::Layout<'a>> {
-    use anyhow::Context;
     let missing = set.missing(&text.replace(char::is_whitespace, ""));
     if !missing.is_empty() {
-        return Err(ductus::plan::Error::MissingGlyphs { chars: missing })
-            .context(format!("{shown}: --text"));
+        let e = ductus::plan::Error::MissingGlyphs { chars: missing };
+        anyhow::bail!("{shown}: --text: {e}");
     }
+    let size = ductus::Size::XHeight(size);
     let options = ductus::LayoutOptions {
-        size: ductus::Size::XHeight(size),
+        size,
         ..ductus::LayoutOptions::default()
     };
     ductus::Layout::new(set, options).map_err(flagged)
+}
+
+/// A progress bar of `total` steps drawn with `template`, shown for runs of `min` steps or more
+/// (and only on a terminal: indicatif hides it when standard error is not one).
+fn progress_bar(total: u64, min: u64, template: &str) -> ProgressBar {
+    let bar = if total >= min {
+        ProgressBar::new(total)
+    } else {
+        ProgressBar::hidden()
+    };
+    let style = ProgressStyle::with_template(template);
+    bar.set_style(style.unwrap_or_else(|_| ProgressStyle::default_bar()));
+    bar
 }
 
 /// A library error, its option named as the flag that sets it ("--letter-spacing: …") when it

@@ -8,11 +8,10 @@ use clap::Args;
 use ductus::FitOptions;
 use ductus::files::{refuse_source, write_atomic_all};
 use ductus::font::GlyphSource;
-use ductus::glyphs::read_source;
+use ductus::glyphs::{parse_axis, read_source};
 use ductus::plan::fit::DEFAULT_FIDELITY;
 use ductus::plan::{SetFit, fit_source_with_progress};
 use ductus::planning::{fit_summary, label_set, read_licence};
-use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::files::write_stdout;
 
@@ -56,7 +55,7 @@ pub(crate) struct PlanArgs {
     face: u32,
     /// A variation-axis value of a variable font, e.g. `--variation wght=700`; repeatable.
     /// OpenType sources only (default: the font's default instance).
-    #[arg(long = "variation", value_name = "TAG=VALUE", value_parser = parse_variation)]
+    #[arg(long = "variation", value_name = "TAG=VALUE", value_parser = parse_axis)]
     variations: Vec<(String, f32)>,
 }
 
@@ -67,25 +66,6 @@ fn parse_fidelity(s: &str) -> Result<f64, String> {
     } else {
         Err(format!("must be within 0..=1, found {s}"))
     }
-}
-
-fn parse_variation(s: &str) -> Result<(String, f32), String> {
-    let (tag, value) = s
-        .split_once('=')
-        .ok_or_else(|| format!("expected TAG=VALUE (e.g. wght=700), found `{s}`"))?;
-    if tag.len() != 4 || !tag.bytes().all(|b| b.is_ascii_graphic() || b == b' ') {
-        return Err(format!(
-            "the axis tag `{tag}` is not four ASCII characters (e.g. wght, wdth, slnt)"
-        ));
-    }
-    let v: f32 = value
-        .trim()
-        .parse()
-        .map_err(|e| format!("the value `{value}` of axis `{tag}`: {e}"))?;
-    if !v.is_finite() {
-        return Err(format!("the value of axis `{tag}` must be finite"));
-    }
-    Ok((tag.to_owned(), v))
 }
 
 pub(crate) fn run(args: &PlanArgs) -> Result<()> {
@@ -147,7 +127,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
 }
 
 /// Fewest glyphs for which `ductus plan` shows a progress bar (a few hundred fit in a second).
-const PROGRESS_MIN_GLYPHS: usize = 300;
+const PROGRESS_MIN_GLYPHS: u64 = 300;
 
 /// [`ductus::plan::fit_source`] with a progress bar on a terminal, for runs long enough to want
 /// one (indicatif hides it when standard error is not a terminal).
@@ -156,18 +136,9 @@ fn fit_with_progress(
     chars: Option<&[char]>,
     options: &FitOptions,
 ) -> Result<SetFit> {
-    // On a terminal only (indicatif hides the bar when standard error is not one), and only
-    // for runs long enough to want one.
-    let count = chars.map_or(source.glyphs.len(), <[char]>::len);
-    let bar = if count >= PROGRESS_MIN_GLYPHS {
-        ProgressBar::new(count as u64)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("fitting {bar:40} {pos}/{len} glyphs, {eta} left")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
+    let count = chars.map_or(source.glyphs.len(), <[char]>::len) as u64;
+    let template = "fitting {bar:40} {pos}/{len} glyphs, {eta} left";
+    let bar = crate::progress_bar(count, PROGRESS_MIN_GLYPHS, template);
     // (`total` is the count without repeated characters.)
     let progress = |_: usize, total: usize| {
         bar.set_length(total as u64);

@@ -8,7 +8,7 @@ use ductus::glyphs::read_plan_from;
 use ductus::plan::layout::DEFAULT_X_HEIGHT;
 use ductus::render::ink::PenLift;
 use ductus::render::timed::{InkOptions, Pressure};
-use ductus::trajectory::{MAX_TEXT_CHARS, format_of, mean_motions};
+use ductus::trajectory::{MAX_TEXT_CHARS, format_of, write_text};
 use ductus::{Format, GlyphSet};
 
 use crate::files::write_output;
@@ -92,10 +92,15 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
         pressure: args.pressure.then(Pressure::default),
         ..InkOptions::default()
     };
-    let glyphs = mean_motions(&set, &text, args.speed).context(shown.clone())?;
-    let out = ductus::trajectory::write(Vec::new(), format, &options, &layout, &args.text, &glyphs)
-        .context(shown)?;
-    write_output(args.output.as_deref(), &out)
+    let out = write_text(
+        Vec::new(),
+        format,
+        &options,
+        &layout,
+        &args.text,
+        args.speed,
+    );
+    write_output(args.output.as_deref(), &out.context(shown)?)
 }
 
 /// Reads and validates a glyph set from a file, or from standard input for `-`; returns the name

@@ -14,7 +14,7 @@ use std::sync::Arc;
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result, anyhow, bail};
 use clap::{Args, ValueEnum};
 use ductus::plan::stream::{MAX_TEXT_BYTES, MAX_VARIANTS};
 use ductus::render::animate::AnimationOptions;
@@ -27,7 +27,6 @@ use ductus::{
     Align, Format, Job, JobOptions, Layout, LayoutOptions, OutputOptions, Size, Variation,
     WriteOptions, Writer,
 };
-use indicatif::{ProgressBar, ProgressStyle};
 
 use crate::args::{FormatArg, JoinArg, PngPenArg};
 use crate::files::write_stdout;
@@ -282,10 +281,10 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         ductus::text::glyphs_for(&args.glyphs, fallback, missing, &used).map_err(|e| match e {
             ductus::Error::MissingGlyphs { set, chars } => {
                 let e = ductus::plan::Error::MissingGlyphs { chars };
-                anyhow::anyhow!("{set} (--missing fail): {e}")
+                anyhow!("{set} (--missing fail): {e}")
             }
             ductus::Error::NoFallback => {
-                anyhow::anyhow!("--missing fallback needs a --fallback set")
+                anyhow!("--missing fallback needs a --fallback set")
             }
             e => e.into(),
         })?;
@@ -298,37 +297,28 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         bail!("{shown_text}: nothing to write: {shown} has none of the text's characters");
     }
     let l = &args.layout;
-    let layout = Layout::new(
-        set,
-        LayoutOptions {
-            size: l.cap_height.map_or(Size::XHeight(l.size), Size::CapHeight),
-            line_height: l.line_height,
-            // The page's width inside the margins, when there is room (Job::new says when not).
-            width: l.width.or(l
-                .page
-                .map(|p| p.width - 2.0 * l.margin)
-                .filter(|w| *w > 0.0)),
-            align: match l.align {
-                AlignArg::Left => Align::Left,
-                AlignArg::Center => Align::Center,
-                AlignArg::Right => Align::Right,
-            },
-            slant: l.slant,
-            letter_spacing: l.letter_spacing,
-            word_spacing: l.word_spacing,
+    let options = LayoutOptions {
+        size: l.cap_height.map_or(Size::XHeight(l.size), Size::CapHeight),
+        line_height: l.line_height,
+        // The page's width inside the margins, when there is room (Job::new says when not).
+        width: l.width.or(ductus::wrap_width(l.page, l.margin)),
+        align: match l.align {
+            AlignArg::Left => Align::Left,
+            AlignArg::Center => Align::Center,
+            AlignArg::Right => Align::Right,
         },
-    )
-    .map_err(crate::flagged)?;
-    let writer = Writer::new(
-        layout,
-        WriteOptions {
-            join: l.join.into(),
-            variation,
-            seed: args.seed,
-            tempo: l.tempo,
-        },
-    )
-    .map_err(crate::flagged)?;
+        slant: l.slant,
+        letter_spacing: l.letter_spacing,
+        word_spacing: l.word_spacing,
+    };
+    let layout = Layout::new(set, options).map_err(crate::flagged)?;
+    let options = WriteOptions {
+        join: l.join.into(),
+        variation,
+        seed: args.seed,
+        tempo: l.tempo,
+    };
+    let writer = Writer::new(layout, options).map_err(crate::flagged)?;
     let o = &args.out;
     let format = Format::of_output(o.format.map(|f| f.0), args.output.as_deref());
     if o.guides && !format.has_guides() {
@@ -391,35 +381,30 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         .context("--precision or --stroke-width")?;
     // What is left to check is the resolution, whose message names its flag ("dpi …").
     output.validate().map_err(|e| match e {
-        e @ ductus::Error::Dpi { .. } => anyhow::anyhow!("--{e}"),
+        e @ ductus::Error::Dpi { .. } => anyhow!("--{e}"),
         e => e.into(),
     })?;
     let text = glyphs.keep(&text);
     if args.jobs == Some(0) {
         bail!("--jobs 0: give at least one thread");
     }
+    let description = ductus::description(&set.name, args.seed, Some(args.vary.neatness));
     let options = JobOptions {
         variants: args.variants,
         page: l.page,
         margin: l.margin,
         output,
         title: None,
-        description: Some(ductus::description(
-            &set.name,
-            args.seed,
-            Some(args.vary.neatness),
-        )),
+        description: Some(description),
     };
     let job = Job::new(&writer, &text, options).map_err(|e| match e {
         ductus::Error::Plan(e @ ductus::plan::Error::PageTooSmall { .. }) => {
             let (w, h) = l.page.map_or((0.0, 0.0), |p| (p.width, p.height));
-            anyhow::anyhow!(
-                "--page {w} × {h} mm is {e} (lower --size, --margin, or take a larger page)"
-            )
+            anyhow!("--page {w} × {h} mm is {e} (lower --size, --margin, or take a larger page)")
         }
         e @ (ductus::Error::Margin { .. }
         | ductus::Error::NoRoom { .. }
-        | ductus::Error::WiderThanThePage) => anyhow::anyhow!("--{e}"),
+        | ductus::Error::WiderThanThePage) => anyhow!("--{e}"),
         e => e.into(),
     })?;
     let pages = job.pages();
@@ -433,14 +418,19 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         .build()
         .context("cannot start the worker threads")?;
     let interrupted = interrupt_flag();
-    let bar = progress_bar(job.extent().words * args.variants);
+    let template = "writing {bar:40} {pos}/{len} words, {eta} left";
+    let bar = crate::progress_bar(
+        job.extent().words * args.variants,
+        PROGRESS_MIN_WORDS,
+        template,
+    );
     let progress = |words: u64| bar.inc(words);
     let job = job.cancel_on(&interrupted).progress(&progress);
     let written = pool.install(|| write(&job, args));
     bar.finish_and_clear();
     let files = written.map_err(|e| match e.downcast_ref::<ductus::Error>() {
         Some(ductus::Error::Plan(ductus::plan::Error::Cancelled)) => {
-            anyhow::anyhow!("interrupted: no file written")
+            anyhow!("interrupted: no file written")
         }
         _ => e,
     })?;
@@ -518,32 +508,19 @@ fn write(job: &Job<'_>, args: &WriteArgs) -> Result<String> {
 /// that helps.
 fn with_hint(e: ductus::Error, job: &Job<'_>) -> anyhow::Error {
     match e {
-        ductus::Error::PagesOfVariants { pages, variants } => anyhow::anyhow!(
+        ductus::Error::PagesOfVariants { pages, variants } => anyhow!(
             "the text fills {pages} pages: write its {variants} variants with --out-dir DIR \
              (one file per variant and page)"
         ),
         ductus::Error::At { at, error }
             if job.pages() == 1 && matches!(*error, ductus::Error::TooManyPixels { .. }) =>
         {
-            anyhow::anyhow!(
+            anyhow!(
                 "{at}: {error}: lower --dpi, or write the variants to separate files with --out-dir"
             )
         }
         e => e.into(),
     }
-}
-
-fn progress_bar(total: u64) -> ProgressBar {
-    let bar = if total >= PROGRESS_MIN_WORDS {
-        ProgressBar::new(total)
-    } else {
-        ProgressBar::hidden()
-    };
-    bar.set_style(
-        ProgressStyle::with_template("writing {bar:40} {pos}/{len} words, {eta} left")
-            .unwrap_or_else(|_| ProgressStyle::default_bar()),
-    );
-    bar
 }
 
 /// A flag raised by Ctrl-C (or a termination signal): the run stops at the next chunk and

@@ -94,6 +94,34 @@ pub enum Error {
         /// The output.
         path: PathBuf,
     },
+    /// A variation-axis setting that is not `TAG=VALUE` ([`crate::glyphs::parse_axis`]).
+    #[error("expected TAG=VALUE (e.g. wght=700), found `{found}`")]
+    AxisSyntax {
+        /// What was given.
+        found: String,
+    },
+    /// A variation-axis tag that is not four ASCII characters.
+    #[error("the axis tag `{tag}` is not four ASCII characters (e.g. wght, wdth, slnt)")]
+    AxisTag {
+        /// The tag given.
+        tag: String,
+    },
+    /// A variation-axis value that is not a number.
+    #[error("the value `{value}` of axis `{tag}`: {reason}")]
+    AxisValue {
+        /// The axis.
+        tag: String,
+        /// The value given.
+        value: String,
+        /// Why it is not a number.
+        reason: String,
+    },
+    /// A variation-axis value that is not finite.
+    #[error("the value of axis `{tag}` must be finite")]
+    AxisNotFinite {
+        /// The axis.
+        tag: String,
+    },
     /// A face index or variations given for a source that is not an OpenType font.
     #[error("a face and variations apply to OpenType fonts only, and this is {format}")]
     NotOpenType {
@@ -130,6 +158,15 @@ pub enum Error {
         pages: u64,
         /// The variants.
         variants: u64,
+    },
+    /// A text longer than the limit of what writes it ([`crate::figure::MAX_TEXT_CHARS`],
+    /// [`crate::trajectory::MAX_TEXT_CHARS`]).
+    #[error("a text of {chars} characters is beyond the limit of {limit}")]
+    TextTooLong {
+        /// Its characters.
+        chars: usize,
+        /// The limit.
+        limit: usize,
     },
     /// A format asked of a writer of timed ink that is not one (`ductus trajectory`).
     #[error("{format} is not a timed-ink format (inkml, json, csv)")]

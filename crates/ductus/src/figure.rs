@@ -7,12 +7,21 @@ use ductus_render::ink::{Clock, PenLift};
 use ductus_render::{Figure, FigureStroke, Gaussian, Trace};
 use rayon::prelude::*;
 
-use crate::Result;
+use crate::{Error, Result};
 
-/// The figure of `text` laid out by `layout` (words in parallel, in order): every stroke on the
+/// Most characters of a figure's text: a figure is a word or a short phrase; a long text makes
+/// a figure wider than any page and its profiles unreadable.
+pub const MAX_TEXT_CHARS: usize = 200;
+
+/// The figure of `text` laid out by `layout` (words in parallel, in order; at most [`MAX_TEXT_CHARS`]): every stroke on the
 /// page in millimetres, on one time line with the default pen lifts between strokes. Give
 /// `options.letter_spacing` the layout's ([`Layout::letter_spacing`]).
 pub fn text_figure(layout: &Layout<'_>, text: &str, options: &FigureOptions) -> Result<Figure> {
+    let chars = text.chars().count();
+    if chars > MAX_TEXT_CHARS {
+        let limit = MAX_TEXT_CHARS;
+        return Err(Error::TextTooLong { chars, limit });
+    }
     options.validate()?;
     let set = layout.set();
     let extent = Extent::of(layout, text);
@@ -100,4 +109,44 @@ fn superscript(n: usize) -> String {
         .bytes()
         .map(|b| DIGITS[usize::from(b - b'0')])
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use ductus_plan::{Join, LayoutOptions};
+
+    use super::*;
+
+    /// A word's figure has its strokes one after the other in time, its Gaussians on the page;
+    /// a text over the limit is refused before anything is computed.
+    #[test]
+    fn a_word_is_a_figure_and_a_long_text_is_refused() {
+        let set = crate::test_util::scripts();
+        let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
+        let options = FigureOptions {
+            join: Join::Auto,
+            letter_spacing: layout.letter_spacing(),
+            samples: 2,
+            variability: 1.0,
+            seed: 0,
+        };
+        let figure = text_figure(&layout, "n", &options).unwrap();
+        assert_eq!(figure.title, "n");
+        assert_eq!(figure.strokes.len(), 1);
+        assert_eq!(figure.strokes[0].samples.len(), 2);
+        assert!(!figure.strokes[0].gaussians.is_empty());
+        assert_eq!(figure.command_label, "command (snap) |u|");
+        let long = "n".repeat(MAX_TEXT_CHARS + 1);
+        let e = text_figure(&layout, &long, &options).unwrap_err();
+        assert!(
+            matches!(
+                e,
+                Error::TextTooLong {
+                    chars: 201,
+                    limit: 200
+                }
+            ),
+            "{e}"
+        );
+    }
 }

@@ -139,6 +139,29 @@ pub fn plan_from_bytes(bytes: &[u8]) -> Result<GlyphSet> {
     Ok(GlyphSet::from_json(text)?)
 }
 
+/// A variation-axis setting of a variable font written `TAG=VALUE` (`wght=700`, as font tools
+/// take them): a tag of four ASCII characters and a finite value, for [`read_source`]'s
+/// `variations`.
+pub fn parse_axis(s: &str) -> Result<(String, f32)> {
+    let (tag, value) = s.split_once('=').ok_or_else(|| Error::AxisSyntax {
+        found: s.to_owned(),
+    })?;
+    if tag.len() != 4 || !tag.bytes().all(|b| b.is_ascii_graphic() || b == b' ') {
+        let tag = tag.to_owned();
+        return Err(Error::AxisTag { tag });
+    }
+    let v: f32 = value.trim().parse().map_err(|e| Error::AxisValue {
+        tag: tag.to_owned(),
+        value: value.to_owned(),
+        reason: format!("{e}"),
+    })?;
+    if !v.is_finite() {
+        let tag = tag.to_owned();
+        return Err(Error::AxisNotFinite { tag });
+    }
+    Ok((tag.to_owned(), v))
+}
+
 /// Reads a glyph source (font, SVG font or drawing, Hershey file), checking its size before
 /// reading it. `face` and `variations` choose the face of a collection and the instance of a
 /// variable font (OpenType only).
@@ -211,6 +234,27 @@ mod tests {
         let e = read_plan_from(&b"\xff"[..]).unwrap_err().to_string();
         assert_eq!(e, "not UTF-8 text (invalid byte at offset 0)");
         assert!(read_plan_from(&b"{}"[..]).is_err());
+    }
+
+    /// An axis setting is a four-character tag and a finite number; each fault is named.
+    #[test]
+    fn axis_settings_are_tag_equals_value() {
+        assert_eq!(parse_axis("wght=700").unwrap(), ("wght".to_owned(), 700.0));
+        assert_eq!(parse_axis("opsz= 9.5 ").unwrap(), ("opsz".to_owned(), 9.5));
+        let e = |s| parse_axis(s).unwrap_err().to_string();
+        assert_eq!(
+            e("wght"),
+            "expected TAG=VALUE (e.g. wght=700), found `wght`"
+        );
+        assert_eq!(
+            e("toolong=3"),
+            "the axis tag `toolong` is not four ASCII characters (e.g. wght, wdth, slnt)"
+        );
+        assert_eq!(
+            e("wght=bold"),
+            "the value `bold` of axis `wght`: invalid float literal"
+        );
+        assert_eq!(e("wght=inf"), "the value of axis `wght` must be finite");
     }
 
     #[test]

@@ -350,6 +350,13 @@ fn variant_label(v: u64) -> String {
     format!("variant {}", v + 1)
 }
 
+/// The width lines wrap at on `page` inside `margin`, mm (give it the layout,
+/// [`LayoutOptions::width`](ductus_plan::LayoutOptions::width), for a text that flows onto
+/// pages): `None` without a page or when the margins leave no room, which [`Job::new`] refuses.
+pub fn wrap_width(page: Option<Page>, margin: f64) -> Option<f64> {
+    page.map(|p| p.width - 2.0 * margin).filter(|w| *w > 0.0)
+}
+
 /// The page of a text measured by `extent`: the text block, room for the slant and the
 /// margins, in whole tenths of a millimetre (rounded up), a size that reads well in any tool.
 pub fn page_for(writer: &Writer<'_>, extent: &Extent, margin: f64) -> Page {
@@ -393,6 +400,18 @@ pub fn description(set: &str, seed: u64, neatness: Option<f64>) -> String {
 mod tests {
     use super::*;
     use crate::test_util::{scripts, wrapping_writer};
+
+    /// Lines wrap at the page's width inside its margins, when there is room.
+    #[test]
+    fn lines_wrap_inside_the_margins() {
+        let a5 = Page {
+            width: 148.0,
+            height: 210.0,
+        };
+        assert_eq!(wrap_width(Some(a5), 10.0), Some(128.0));
+        assert_eq!(wrap_width(Some(a5), 74.0), None);
+        assert_eq!(wrap_width(None, 10.0), None);
+    }
 
     /// The summary counts variants, words, lines and pages, and gives the page in whole mm.
     #[test]

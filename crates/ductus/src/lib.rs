@@ -50,7 +50,9 @@ pub mod trajectory;
 pub use destination::Written;
 pub use document::{Document, Format, GUIDE_SDS, GuideOptions, Metadata, OutputOptions, PngPen};
 pub use error::{Error, Result};
-pub use job::{Job, JobOptions, MAX_MARGIN, OutputFiles, description, page_for, title_of};
+pub use job::{
+    Job, JobOptions, MAX_MARGIN, OutputFiles, description, page_for, title_of, wrap_width,
+};
 
 pub use ductus_font as font;
 pub use ductus_mpc as mpc;

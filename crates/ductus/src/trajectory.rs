@@ -155,6 +155,29 @@ pub fn write<W: Write>(
     }
 }
 
+/// Writes the plans' own mean movement of `text` to `out` in `format`, as `ductus trajectory`
+/// does: [`mean_motions`] of the layout's set at `speed` (every target's duration divided by
+/// it), [`write`] at the layout's size. Refuses texts of more than [`MAX_TEXT_CHARS`]
+/// characters ([`Error::TextTooLong`]).
+pub fn write_text<W: Write>(
+    out: W,
+    format: Format,
+    options: &InkOptions,
+    layout: &Layout<'_>,
+    text: &str,
+    speed: f64,
+) -> Result<W> {
+    let chars: Vec<char> = text.chars().collect();
+    if chars.len() > MAX_TEXT_CHARS {
+        return Err(Error::TextTooLong {
+            chars: chars.len(),
+            limit: MAX_TEXT_CHARS,
+        });
+    }
+    let glyphs = mean_motions(layout.set(), &chars, speed)?;
+    write(out, format, options, layout, text, &glyphs)
+}
+
 fn write_ink<I: TimedInkWriter>(
     mut ink: I,
     glyphs: &[GlyphMotion],
@@ -241,6 +264,30 @@ mod tests {
             assert_eq!(s.dt, 0.01);
         }
         assert!(!placed[0][0].delayed && placed[1][0].delayed);
+    }
+
+    /// A text's trajectory is its glyphs' mean motions written as timed ink; a text over the
+    /// limit is refused.
+    #[test]
+    fn texts_are_written_whole_or_refused() {
+        let set = crate::test_util::scripts();
+        let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
+        let options = InkOptions::default();
+        let csv = write_text(Vec::new(), Format::Csv, &options, &layout, "l l", 2.0).unwrap();
+        let chars: Vec<char> = "l l".chars().collect();
+        let glyphs = mean_motions(&set, &chars, 2.0).unwrap();
+        assert_eq!(glyphs[0].strokes.len(), 1);
+        let expected = write(Vec::new(), Format::Csv, &options, &layout, "l l", &glyphs).unwrap();
+        assert_eq!(csv, expected);
+        let long = "l".repeat(MAX_TEXT_CHARS + 1);
+        let e = write_text(Vec::new(), Format::Csv, &options, &layout, &long, 1.0).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "a text of {} characters is beyond the limit of {MAX_TEXT_CHARS}",
+                MAX_TEXT_CHARS + 1
+            )
+        );
     }
 
     /// The extension names the format when it names one of timed ink.
