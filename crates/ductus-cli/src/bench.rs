@@ -48,8 +48,7 @@ pub(crate) fn run(args: &BenchArgs) -> Result<()> {
     for &(order, steps) in &grid {
         reference_problem(order, steps).with_context(|| problem(order, steps))?;
     }
-    let stdout = std::io::stdout();
-    let mut out = stdout.lock();
+    let mut out = std::io::stdout().lock();
     if !args.json {
         writeln!(
             out,

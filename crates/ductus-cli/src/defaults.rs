@@ -4,7 +4,7 @@ use std::path::PathBuf;
 
 use anyhow::Result;
 use clap::Args;
-use ductus::glyphs::{EMBEDDED, embedded};
+use ductus::glyphs::{EMBEDDED, embedded, embedded_json};
 
 use crate::files::write_output;
 
@@ -33,10 +33,5 @@ pub(crate) fn run(args: &GlyphsArgs) -> Result<()> {
         return Ok(());
     };
     // Validated before it is written out.
-    embedded(name)?;
-    let json = EMBEDDED
-        .iter()
-        .find(|s| s.name == name)
-        .map_or("", |s| s.json);
-    write_output(args.output.as_deref(), json.as_bytes())
+    write_output(args.output.as_deref(), embedded_json(name)?.as_bytes())
 }

@@ -7,12 +7,14 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
-use ductus::figure::MAX_TEXT_CHARS as MAX_FIGURE_CHARS;
+use ductus::figure::{MAX_TEXT_CHARS as MAX_FIGURE_CHARS, text_figure};
+use ductus::glyphs::load_for_text;
 use ductus::plan::FigureOptions;
 use ductus::render::figure_svg;
 
 use crate::args::JoinArg;
 use crate::files::write_output;
+use crate::plural;
 
 /// `ductus figure`'s arguments.
 #[derive(Debug, Args)]
@@ -70,8 +72,8 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
         ..ductus::render::FigureOptions::default()
     };
     render_options.validate().context("--sigmas")?;
-    let (shown, set) = crate::glyphs(&args.glyphs, &args.text)?;
-    let layout = crate::text_layout(&shown, &set, &args.text, args.size)?;
+    let loaded = load_for_text(&args.glyphs, &args.text)?;
+    let layout = crate::text_layout(&loaded, &args.text, args.size)?;
     let options = FigureOptions {
         join: args.join.into(),
         letter_spacing: layout.letter_spacing(),
@@ -81,23 +83,15 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
     };
     options.validate().context("ductus figure")?;
     let words = ductus::plan::Extent::of(&layout, &args.text).words as usize;
-    let figure =
-        ductus::figure::text_figure(&layout, &args.text, &options).context(shown.clone())?;
+    let figure = text_figure(&layout, &args.text, &options).context(loaded.shown)?;
     let svg = figure_svg(&figure, &render_options).context("drawing the figure")?;
     write_output(Some(&args.output), svg.as_bytes())?;
     eprintln!(
-        "drew {} stroke{} of {} word{} with {} sample{} each in {:.2} s",
-        figure.strokes.len(),
-        plural(figure.strokes.len()),
-        words,
-        plural(words),
-        args.samples,
-        plural(args.samples),
+        "drew {} of {} with {} each in {:.2} s",
+        plural(figure.strokes.len(), "stroke"),
+        plural(words, "word"),
+        plural(args.samples, "sample"),
         started.elapsed().as_secs_f64()
     );
     Ok(())
-}
-
-fn plural(n: usize) -> &'static str {
-    if n == 1 { "" } else { "s" }
 }

@@ -11,7 +11,10 @@ mod write;
 
 use std::process::ExitCode;
 
+use anyhow::anyhow;
 use clap::{Parser, Subcommand};
+use ductus::glyphs::Loaded;
+use ductus::{Layout, LayoutOptions, Size};
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// ductus: natural, connected handwriting from font outlines, by model predictive control.
@@ -88,32 +91,24 @@ enum Command {
     Figure(figure::FigureArgs),
 }
 
-/// A glyph set by `--glyphs` (an embedded name, a plan file or a font fitted for the characters
-/// of `text`), with the name to show for it.
-fn glyphs(spec: &str, text: &str) -> anyhow::Result<(String, ductus::GlyphSet)> {
-    let loaded = ductus::glyphs::load(spec, Some(&ductus::text::chars_of(text)))?;
-    Ok((loaded.shown, loaded.set))
+/// `n` things: "1 word", "2 words".
+fn plural(n: usize, thing: &str) -> String {
+    format!("{n} {thing}{}", if n == 1 { "" } else { "s" })
 }
 
-/// The layout at x-height `size` mm for writing `text` with `set` (shown as `shown`), which
-/// must have a glyph for every character but whitespace.
-fn text_layout<'a>(
-    shown: &str,
-    set: &'a ductus::GlyphSet,
-    text: &str,
-    size: f64,
-) -> anyhow::Result<ductus::Layout<'a>> {
-    let missing = set.missing(&text.replace(char::is_whitespace, ""));
+/// The layout at x-height `size` mm for writing `text` with `glyphs`, which must have a glyph for
+/// every character but whitespace.
+fn text_layout<'a>(glyphs: &'a Loaded, text: &str, size: f64) -> anyhow::Result<Layout<'a>> {
+    let missing = glyphs.set.missing(&text.replace(char::is_whitespace, ""));
     if !missing.is_empty() {
         let e = ductus::plan::Error::MissingGlyphs { chars: missing };
-        anyhow::bail!("{shown}: --text: {e}");
+        anyhow::bail!("{}: --text: {e}", glyphs.shown);
     }
-    let size = ductus::Size::XHeight(size);
-    let options = ductus::LayoutOptions {
-        size,
-        ..ductus::LayoutOptions::default()
+    let options = LayoutOptions {
+        size: Size::XHeight(size),
+        ..LayoutOptions::default()
     };
-    ductus::Layout::new(set, options).map_err(flagged)
+    Layout::new(&glyphs.set, options).map_err(flagged)
 }
 
 /// A progress bar of `total` steps drawn with `template`, shown for runs of `min` steps or more
@@ -134,7 +129,7 @@ fn progress_bar(total: u64, min: u64, template: &str) -> ProgressBar {
 fn flagged(e: ductus::plan::Error) -> anyhow::Error {
     match e {
         ductus::plan::Error::Option { name, reason } => {
-            anyhow::anyhow!("--{}: {reason}", name.replace(' ', "-"))
+            anyhow!("--{}: {reason}", name.replace(' ', "-"))
         }
         e => e.into(),
     }
@@ -178,7 +173,7 @@ fn message(e: &anyhow::Error) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::message;
+    use super::{anyhow, message};
     use anyhow::Context;
 
     /// A cause the error's message already holds is printed once; contexts come first.
@@ -192,7 +187,7 @@ mod tests {
             message(&e),
             "out.svg: writing the SVG: No space left on device"
         );
-        let e = anyhow::anyhow!("inner").context("middle").context("outer");
+        let e = anyhow!("inner").context("middle").context("outer");
         assert_eq!(message(&e), "outer: middle: inner");
     }
 }

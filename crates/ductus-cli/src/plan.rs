@@ -12,6 +12,7 @@ use ductus::glyphs::{parse_axis, read_source};
 use ductus::plan::fit::DEFAULT_FIDELITY;
 use ductus::plan::{SetFit, fit_source_with_progress};
 use ductus::planning::{fit_summary, label_set, read_licence};
+use ductus::preview::contact_sheet;
 
 use crate::files::write_stdout;
 
@@ -103,10 +104,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
         .with_context(|| format!("{shown}: the fitted set is not valid"))?;
     let json = fit.set.to_json();
 
-    let sheet = args
-        .preview
-        .as_ref()
-        .map(|_| ductus::preview::contact_sheet(&source, &fit));
+    let sheet = args.preview.as_ref().map(|_| contact_sheet(&source, &fit));
     let output = args.output.as_deref().filter(|p| p.as_os_str() != "-");
     let mut files: Vec<(&Path, &[u8])> = Vec::new();
     if let Some(path) = output {
@@ -115,8 +113,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     if let (Some(path), Some(svg)) = (&args.preview, &sheet) {
         files.push((path, svg.as_bytes()));
     }
-    let paths: Vec<&Path> = files.iter().map(|(path, _)| *path).collect();
-    refuse_source(&paths, &args.source)?;
+    refuse_source(files.iter().map(|(path, _)| *path), &args.source)?;
     write_atomic_all(&files)?;
     if output.is_none() {
         write_stdout(json.as_bytes())?;

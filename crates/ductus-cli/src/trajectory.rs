@@ -3,26 +3,15 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use clap::{Args, ValueEnum};
-use ductus::glyphs::read_plan_from;
+use clap::Args;
+use ductus::Format;
+use ductus::glyphs::{Loaded, load_for_text, read_plan_from};
 use ductus::plan::layout::DEFAULT_X_HEIGHT;
-use ductus::render::ink::PenLift;
-use ductus::render::timed::{InkOptions, Pressure};
-use ductus::trajectory::{MAX_TEXT_CHARS, format_of, write_text};
-use ductus::{Format, GlyphSet};
+use ductus::render::timed::Pressure;
+use ductus::trajectory::{MAX_TEXT_CHARS, TrajectoryOptions, format_of, write_text};
 
+use crate::args::InkFormat;
 use crate::files::write_output;
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum InkFormat {
-    /// CSV: a row per sample (variant, stroke, pen, t, x, y, vx, vy, ax, ay) and a pen-up row
-    /// after each stroke.
-    Csv,
-    /// JSON ("ductus-ink"): every sample, each stroke with its glyph as its word.
-    Json,
-    /// InkML (W3C): a trace group per glyph, its character as the truth.
-    Inkml,
-}
 
 #[derive(Debug, Args)]
 pub(crate) struct TrajectoryArgs {
@@ -66,50 +55,34 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
     if !(args.speed.is_finite() && args.speed > 0.0) {
         bail!("--speed must be positive and finite, found {}", args.speed);
     }
-    let text: Vec<char> = args.text.chars().collect();
-    if text.iter().all(|c| c.is_whitespace()) {
+    if args.text.trim().is_empty() {
         bail!("--text is empty: give the characters to write");
     }
-    if text.len() > MAX_TEXT_CHARS {
-        bail!(
-            "--text has {} characters, more than the limit of {MAX_TEXT_CHARS}",
-            text.len()
-        );
+    let count = args.text.chars().count();
+    if count > MAX_TEXT_CHARS {
+        bail!("--text has {count} characters, more than the limit of {MAX_TEXT_CHARS}");
     }
-    let format = match args.format {
-        Some(InkFormat::Csv) => Format::Csv,
-        Some(InkFormat::Json) => Format::Json,
-        Some(InkFormat::Inkml) => Format::Inkml,
-        None => format_of(args.output.as_deref()),
-    };
-    let (shown, set) = match &args.plan {
+    let loaded = match &args.plan {
         Some(path) => load_plan(path)?,
-        None => crate::glyphs(&args.glyphs, &args.text)?,
+        None => load_for_text(&args.glyphs, &args.text)?,
     };
-    let layout = crate::text_layout(&shown, &set, &args.text, args.size)?;
-    let options = InkOptions {
-        lift: PenLift::at_tempo(args.speed),
+    let layout = crate::text_layout(&loaded, &args.text, args.size)?;
+    let options = TrajectoryOptions {
+        format: format_of(args.format.map(Format::from), args.output.as_deref()),
+        speed: args.speed,
         pressure: args.pressure.then(Pressure::default),
-        ..InkOptions::default()
     };
-    let out = write_text(
-        Vec::new(),
-        format,
-        &options,
-        &layout,
-        &args.text,
-        args.speed,
-    );
-    write_output(args.output.as_deref(), &out.context(shown)?)
+    let out = write_text(Vec::new(), &layout, &args.text, &options).context(loaded.shown)?;
+    write_output(args.output.as_deref(), &out)
 }
 
-/// Reads and validates a glyph set from a file, or from standard input for `-`; returns the name
-/// to show in messages with the set.
-pub(crate) fn load_plan(path: &Path) -> Result<(String, GlyphSet)> {
+/// Reads and validates a glyph set from a file, or from standard input for `-`, with the name
+/// to show in messages.
+pub(crate) fn load_plan(path: &Path) -> Result<Loaded> {
     if path.as_os_str() != "-" {
-        let loaded = ductus::glyphs::read_plan(path)?;
-        return Ok((loaded.shown, loaded.set));
+        return Ok(ductus::glyphs::read_plan(path)?);
     }
     let set = read_plan_from(std::io::stdin().lock()).context("standard input")?;
-    Ok(("standard input".to_owned(), set))
+    let shown = "standard input".to_owned();
+    Ok(Loaded { shown, set })
 }

@@ -3,10 +3,10 @@
 //!
 //! Two passes over the text ([`ductus::Job`]): the first lays it out to size the page (only
 //! line widths are kept), the second writes it chunk by chunk (a chunk is at most
-//! [`ductus::plan::stream::CHUNK_WORDS`] words), so a
-//! book streams through in bounded memory. Variants of a short text are written together, in
-//! parallel across variants and words and sharing every word's backward passes; those of a long
-//! one one after the other, each streamed to its file.
+//! [`ductus::plan::stream::CHUNK_WORDS`] words), so a book streams through in bounded memory.
+//! Variants of a short text are written together, in parallel across variants and words and
+//! sharing every word's backward passes; those of a long one one after the other, each
+//! streamed to its file.
 
 use std::io::{self, IsTerminal};
 use std::path::{Path, PathBuf};
@@ -15,41 +15,22 @@ use std::sync::atomic::{AtomicBool, Ordering};
 use std::time::Instant;
 
 use anyhow::{Context, Result, anyhow, bail};
-use clap::{Args, ValueEnum};
+use clap::Args;
 use ductus::plan::stream::{MAX_TEXT_BYTES, MAX_VARIANTS};
-use ductus::render::animate::AnimationOptions;
 use ductus::render::brush::{Nib, SpeedBrush};
-use ductus::render::ink::PenLift;
-use ductus::render::svg::{Page, SvgOptions};
+use ductus::render::svg::Page;
 use ductus::render::timed::Pressure;
 use ductus::text::Missing;
 use ductus::{
-    Align, Format, Job, JobOptions, Layout, LayoutOptions, OutputOptions, Size, Variation,
-    WriteOptions, Writer,
+    Format, Job, JobOptions, Layout, LayoutOptions, OutputOptions, Size, Variation, WriteOptions,
+    Writer,
 };
 
-use crate::args::{FormatArg, JoinArg, PngPenArg};
+use crate::args::{AlignArg, FormatArg, JoinArg, MissingArg, PngPenArg};
 use crate::files::write_stdout;
 
 /// Fewest word-variants for which a progress bar is shown (on a terminal only).
 const PROGRESS_MIN_WORDS: u64 = 5_000;
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum MissingPolicy {
-    /// Leave the character out, with a warning naming it.
-    Skip,
-    /// Stop with an error naming every missing character.
-    Fail,
-    /// Take it from the --fallback set (required), and skip what that lacks too.
-    Fallback,
-}
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum AlignArg {
-    Left,
-    Center,
-    Right,
-}
 
 #[derive(Debug, Args)]
 pub(crate) struct WriteArgs {
@@ -71,7 +52,7 @@ pub(crate) struct WriteArgs {
     /// What to do with characters the glyphs lack (default: `fallback` when --fallback is
     /// given, else `skip`).
     #[arg(long, value_enum, value_name = "POLICY")]
-    missing: Option<MissingPolicy>,
+    missing: Option<MissingArg>,
     /// Write to this file (`-`: standard output), in the format its extension names (.svg:
     /// plotter, .png, .inkml, .json, .csv) unless --format says. K variants go into it as K
     /// Inkscape layers (SVG), trace groups (timed ink) or contact-sheet cells (PNG).
@@ -254,11 +235,9 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     if args.variants == 0 {
         bail!("--variants 0: nothing to write (give at least 1)");
     }
-    if args.variants > MAX_VARIANTS {
-        bail!(
-            "--variants {} is more than the limit of {MAX_VARIANTS}",
-            args.variants
-        );
+    let k = args.variants;
+    if k > MAX_VARIANTS {
+        bail!("--variants {k} is more than the limit of {MAX_VARIANTS}");
     }
     if args.output.is_none() && args.out_dir.is_none() {
         bail!("say where to write: -o FILE.svg (or -o - for standard output), or --out-dir DIR");
@@ -270,22 +249,15 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     if used.is_empty() {
         bail!("{shown_text} is empty: give something to write");
     }
-    let missing = match args.missing {
-        Some(MissingPolicy::Skip) => Missing::Skip,
-        Some(MissingPolicy::Fail) => Missing::Fail,
-        Some(MissingPolicy::Fallback) => Missing::Fallback,
-        None => Missing::default_for(args.fallback.as_deref()),
-    };
     let fallback = args.fallback.as_deref();
+    let missing = args.missing.map(Missing::from);
     let glyphs =
         ductus::text::glyphs_for(&args.glyphs, fallback, missing, &used).map_err(|e| match e {
             ductus::Error::MissingGlyphs { set, chars } => {
                 let e = ductus::plan::Error::MissingGlyphs { chars };
                 anyhow!("{set} (--missing fail): {e}")
             }
-            ductus::Error::NoFallback => {
-                anyhow!("--missing fallback needs a --fallback set")
-            }
+            ductus::Error::NoFallback => anyhow!("--missing fallback needs a --fallback set"),
             e => e.into(),
         })?;
     let (shown, set) = (&glyphs.shown, &glyphs.set);
@@ -302,11 +274,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         line_height: l.line_height,
         // The page's width inside the margins, when there is room (Job::new says when not).
         width: l.width.or(ductus::wrap_width(l.page, l.margin)),
-        align: match l.align {
-            AlignArg::Left => Align::Left,
-            AlignArg::Center => Align::Center,
-            AlignArg::Right => Align::Right,
-        },
+        align: l.align.into(),
         slant: l.slant,
         letter_spacing: l.letter_spacing,
         word_spacing: l.word_spacing,
@@ -321,51 +289,37 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     let writer = Writer::new(layout, options).map_err(crate::flagged)?;
     let o = &args.out;
     let format = Format::of_output(o.format.map(|f| f.0), args.output.as_deref());
+    let name = format.name();
     if o.guides && !format.has_guides() {
         bail!(
             "--guides draws a layer of an SVG drawing (plotter, brush or nib): it does not apply \
-             to --format {}",
-            format.name()
+             to --format {name}"
         );
     }
     if o.pressure && !format.is_timed_ink() {
         bail!(
             "--pressure is a channel of timed ink: it applies to --format inkml, json and csv, \
-             not {}",
-            format.name()
+             not {name}"
         );
     }
-    let lift = PenLift::at_tempo(l.tempo);
-    let output = OutputOptions {
-        format,
-        svg: SvgOptions {
-            precision: o.precision,
-            stroke_width: o.stroke_width,
-            ..SvgOptions::default()
-        },
-        dpi: o.dpi,
-        pen: o.pen.0,
-        brush: SpeedBrush {
-            full: o.brush_width,
-            thin: SpeedBrush::default().thin.min(o.brush_width),
-            ..SpeedBrush::default()
-        },
-        nib: Nib {
-            width: o.nib_width,
-            angle: o.nib_angle,
-            hairline: Nib::default().hairline.min(o.nib_width),
-        },
-        animation: AnimationOptions {
-            speed: o.speed,
-            lift: PenLift {
-                pause: o.lift_pause.unwrap_or(lift.pause),
-                speed: o.lift_speed.unwrap_or(lift.speed),
-            },
-            ..AnimationOptions::default()
-        },
-        pressure: o.pressure.then(Pressure::default),
-        guides: o.guides,
-    };
+    let mut output = OutputOptions::at_tempo(format, l.tempo);
+    output.svg.precision = o.precision;
+    output.svg.stroke_width = o.stroke_width;
+    output.dpi = o.dpi;
+    output.pen = o.pen.into();
+    // The brush thins to its default thin width, or to its full width when that is smaller;
+    // the nib's hairline likewise.
+    output.brush.full = o.brush_width;
+    output.brush.thin = output.brush.thin.min(o.brush_width);
+    output.nib.width = o.nib_width;
+    output.nib.angle = o.nib_angle;
+    output.nib.hairline = output.nib.hairline.min(o.nib_width);
+    output.animation.speed = o.speed;
+    let lift = &mut output.animation.lift;
+    lift.pause = o.lift_pause.unwrap_or(lift.pause);
+    lift.speed = o.lift_speed.unwrap_or(lift.speed);
+    output.pressure = o.pressure.then(Pressure::default);
+    output.guides = o.guides;
     if let Some(brush) = output.brush() {
         brush
             .validate()
@@ -419,11 +373,8 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         .context("cannot start the worker threads")?;
     let interrupted = interrupt_flag();
     let template = "writing {bar:40} {pos}/{len} words, {eta} left";
-    let bar = crate::progress_bar(
-        job.extent().words * args.variants,
-        PROGRESS_MIN_WORDS,
-        template,
-    );
+    let words = job.extent().words * args.variants;
+    let bar = crate::progress_bar(words, PROGRESS_MIN_WORDS, template);
     let progress = |words: u64| bar.inc(words);
     let job = job.cancel_on(&interrupted).progress(&progress);
     let written = pool.install(|| write(&job, args));
@@ -454,9 +405,7 @@ impl VaryArgs {
             (&mut v.smoothness, self.vary_smoothness),
         ];
         for (knob, given) in knobs {
-            if let Some(value) = given {
-                *knob = value;
-            }
+            *knob = given.unwrap_or(*knob);
         }
         v.validate().context("--vary-*")?;
         Ok(v)

@@ -23,26 +23,29 @@ pub const GUIDE_SDS: f64 = 1.0;
 /// The output formats (`ductus write --format`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
-    /// Plotter SVG: single-line paths in writing order, one layer per variant.
+    /// Plotter SVG, by [`SvgWriter`]: one single-line path per stroke in writing order, a layer
+    /// per variant.
     Plotter,
-    /// Brush SVG: filled outlines, wide where the pen is slow and thin where it is fast,
-    /// tapered at both ends ([`OutputOptions::brush`]).
+    /// Brush SVG, by [`SvgWriter::fill`]: each word's [`ductus_render::brush::outline`] with the
+    /// speed brush of [`OutputOptions::brush`], wide where the pen is slow and thin where it is
+    /// fast, tapered at both ends.
     Brush,
-    /// Broad-nib SVG: filled outlines of an italic nib held at an angle ([`OutputOptions::nib`]).
+    /// Broad-nib SVG, by [`SvgWriter::fill`]: the outlines of the italic nib of
+    /// [`OutputOptions::nib`].
     Nib,
-    /// Animated SVG: each stroke drawn at the speed of the pen, pausing at lifts (SMIL; plays
-    /// in browsers, shows the finished writing elsewhere).
+    /// Animated SVG, by [`AnimatedSvgWriter`]: every stroke drawn at the pen's speed, with the
+    /// pauses of its lifts (SMIL: browsers play it, other viewers show the finished writing).
     Animated,
-    /// InkML (W3C): channels X, Y (mm) and T (ms), and F with [`OutputOptions::pressure`]; a trace group per
-    /// variant.
+    /// InkML (W3C), by [`InkmlWriter`]: channels X, Y (mm), T (ms), and F with
+    /// [`OutputOptions::pressure`]; a trace group per variant and per word.
     Inkml,
-    /// JSON ("ductus-ink"): every sample's time, position, velocity and acceleration.
+    /// The "ductus-ink" JSON, by [`JsonInkWriter`]: every sample's time, position, velocity and
+    /// acceleration.
     Json,
-    /// CSV: a row per sample (variant, stroke, pen, t, x, y, vx, vy, ax, ay) and a pen-up row
-    /// after each stroke.
+    /// CSV, by [`CsvInkWriter`]: a row per sample and a pen-up row after each stroke.
     Csv,
-    /// PNG pictures through resvg ([`OutputOptions::dpi`]); the variants of one file side by side in a
-    /// contact sheet.
+    /// PNG, drawn by resvg from the plotter (or brush, [`OutputOptions::pen`]) SVG at
+    /// [`OutputOptions::dpi`]; the variants of one file side by side in a contact sheet.
     Png,
 }
 
@@ -176,6 +179,19 @@ impl Default for OutputOptions {
 }
 
 impl OutputOptions {
+    /// The options of `format` at the renderers' defaults, with the pen lifts of writing at
+    /// `tempo` ([`ink::PenLift::at_tempo`]: the writer's tempo,
+    /// [`WriteOptions::tempo`](ductus_plan::WriteOptions::tempo)), so that the pen's time in
+    /// the air keeps pace with its time on paper, as `ductus write --tempo` does.
+    pub fn at_tempo(format: Format, tempo: f64) -> Self {
+        let mut options = OutputOptions {
+            format,
+            ..OutputOptions::default()
+        };
+        options.animation.lift = ink::PenLift::at_tempo(tempo);
+        options
+    }
+
     /// The brush the format draws with: `None` for single lines.
     pub fn brush(&self) -> Option<Brush> {
         let pen = match self.format {
@@ -551,5 +567,30 @@ mod tests {
         for format in Format::ALL {
             assert_eq!(Format::from_name(format.name()), Some(format));
         }
+    }
+
+    /// At twice the tempo the pen lifts take half the time; nothing else changes.
+    #[test]
+    fn the_pen_lifts_follow_the_tempo() {
+        let fast = OutputOptions::at_tempo(Format::Json, 2.0);
+        assert_eq!(
+            (fast.animation.lift.pause, fast.animation.lift.speed),
+            (0.05, 400.0)
+        );
+        let normal = OutputOptions::at_tempo(Format::Json, 1.0);
+        assert_eq!(normal.animation, AnimationOptions::default());
+        assert_eq!(
+            OutputOptions {
+                animation: normal.animation,
+                ..fast.clone()
+            },
+            normal
+        );
+        assert_eq!(fast.format, Format::Json);
+        assert!(
+            OutputOptions::at_tempo(Format::Animated, 0.0)
+                .validate()
+                .is_err()
+        );
     }
 }

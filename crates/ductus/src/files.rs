@@ -98,12 +98,12 @@ pub fn write_atomic_all(files: &[(&Path, &[u8])]) -> Result<()> {
 
 /// Refuses every output of `outputs` that names the existing file `source`, whatever the path
 /// that names it ([`Error::IsTheSource`]): a run never replaces what it reads.
-pub fn refuse_source(outputs: &[&Path], source: &Path) -> Result<()> {
+pub fn refuse_source<'a>(outputs: impl IntoIterator<Item = &'a Path>, source: &Path) -> Result<()> {
     let Ok(source) = fs::canonicalize(source) else {
         return Ok(());
     };
     match outputs
-        .iter()
+        .into_iter()
         .find(|p| fs::canonicalize(p).is_ok_and(|p| p == source))
     {
         Some(path) => Err(Error::IsTheSource {
@@ -302,8 +302,8 @@ mod tests {
         fs::write(&source, b"font").unwrap();
         let other = dir.join("plan.json");
         let again = dir.join(".").join("font.jhf");
-        assert!(refuse_source(&[&other], &source).is_ok());
-        let err = refuse_source(&[&other, &again], &source).unwrap_err();
+        assert!(refuse_source([other.as_path()], &source).is_ok());
+        let err = refuse_source([other.as_path(), &again], &source).unwrap_err();
         assert_eq!(
             err.to_string(),
             format!(
@@ -311,7 +311,7 @@ mod tests {
                 again.display()
             )
         );
-        assert!(refuse_source(&[&source], &dir.join("absent")).is_ok());
+        assert!(refuse_source([source.as_path()], &dir.join("absent")).is_ok());
         fs::remove_dir_all(&dir).unwrap();
     }
 

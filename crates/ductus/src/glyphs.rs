@@ -75,6 +75,16 @@ pub fn embedded(name: &str) -> Result<Loaded> {
     Ok(Loaded { shown, set: parsed })
 }
 
+/// The JSON of the embedded set called `name`, as its file in `glyphs/` holds it, once it has
+/// parsed and validated ([`embedded`]): a starting point to edit (`ductus glyphs NAME`).
+pub fn embedded_json(name: &str) -> Result<&'static str> {
+    embedded(name)?;
+    Ok(EMBEDDED
+        .iter()
+        .find(|s| s.name == name)
+        .map_or("", |s| s.json))
+}
+
 /// A glyph set by `spec`: an embedded set's name, a glyph-set file (`.json`, from `ductus
 /// plan`), or a font or drawing fitted on the fly at the default options — only the characters
 /// of `chars` (and the space) when given, in parallel on the current rayon pool.
@@ -115,6 +125,12 @@ pub fn load(spec: &str, chars: Option<&[char]>) -> Result<Loaded> {
         shown,
         set: fit.set,
     })
+}
+
+/// A glyph set by `spec` for writing `text`: [`load`] for the characters of the text
+/// ([`crate::text::chars_of`]), so that a font is fitted for those only.
+pub fn load_for_text(spec: &str, text: &str) -> Result<Loaded> {
+    load(spec, Some(&crate::text::chars_of(text)))
 }
 
 /// Reads and validates a glyph-set file.
@@ -215,6 +231,8 @@ mod tests {
                 set.name
             );
         }
+        assert_eq!(embedded_json("readability").unwrap(), EMBEDDED[1].json);
+        assert!(embedded_json("gothic").is_err());
         let unknown = embedded("gothic").unwrap_err().to_string();
         assert_eq!(
             unknown,

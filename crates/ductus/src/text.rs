@@ -93,14 +93,16 @@ impl TextGlyphs {
 }
 
 /// The glyphs of `spec` ([`crate::glyphs::load`]) for the characters `chars` (see
-/// [`chars_of`]), the ones it lacks handled as `missing` says: left out, refused, or taken
-/// from the set of `fallback` (loaded, or fitted, for those characters only).
+/// [`chars_of`]), the ones it lacks handled as `missing` says (`None`:
+/// [`Missing::default_for`] the fallback): left out, refused, or taken from the set of
+/// `fallback` (loaded, or fitted, for those characters only).
 pub fn glyphs_for(
     spec: &str,
     fallback: Option<&str>,
-    missing: Missing,
+    missing: Option<Missing>,
     chars: &[char],
 ) -> Result<TextGlyphs> {
+    let missing = missing.unwrap_or(Missing::default_for(fallback));
     let loaded = load(spec, Some(chars))?;
     let (shown, mut set) = (loaded.shown, loaded.set);
     let wanted: String = chars.iter().collect();
@@ -158,25 +160,33 @@ mod tests {
         assert_eq!(Missing::default_for(None), Missing::Skip);
         assert_eq!(Missing::default_for(Some("x")), Missing::Fallback);
 
-        let skip = glyphs_for("scripts", None, Missing::Skip, &chars).unwrap();
+        let font = crate::test_util::font("hershey/futural.jhf");
+        let fitted = crate::glyphs::load_for_text(font.to_str().unwrap(), "ab\nba").unwrap();
+        assert_eq!(fitted.set.glyphs.keys().collect::<String>(), " ab");
+
+        let skip = glyphs_for("scripts", None, Some(Missing::Skip), &chars).unwrap();
         assert_eq!(skip.shown, "embedded glyphs/hershey-scripts.json");
         assert_eq!(skip.left_out, ['ï', '☃']);
         assert!(!skip.set.glyphs.contains_key(&'ï'));
         assert_eq!(skip.keep("naïve ☃!"), "nave !");
 
-        let e = glyphs_for("scripts", None, Missing::Fail, &chars).unwrap_err();
+        let e = glyphs_for("scripts", None, Some(Missing::Fail), &chars).unwrap_err();
         assert_eq!(
             e.to_string(),
             "embedded glyphs/hershey-scripts.json: no glyph for 'ï' (U+00EF), '☃' (U+2603)"
         );
-        let e = glyphs_for("scripts", None, Missing::Fallback, &chars).unwrap_err();
+        let e = glyphs_for("scripts", None, Some(Missing::Fallback), &chars).unwrap_err();
         assert!(matches!(e, Error::NoFallback), "{e}");
         // Nothing missing: no fallback needed, whatever the policy.
-        let all = glyphs_for("scripts", None, Missing::Fallback, &chars_of("nave")).unwrap();
+        let all = glyphs_for("scripts", None, Some(Missing::Fallback), &chars_of("nave")).unwrap();
         assert!(all.left_out.is_empty());
 
-        let borrowed =
-            glyphs_for("scripts", Some("readability"), Missing::Fallback, &chars).unwrap();
+        // Without a policy, a fallback set is taken when there is one, else nothing.
+        assert_eq!(
+            glyphs_for("scripts", None, None, &chars).unwrap().left_out,
+            ['ï', '☃']
+        );
+        let borrowed = glyphs_for("scripts", Some("readability"), None, &chars).unwrap();
         assert_eq!(borrowed.left_out, ['☃']);
         assert!(borrowed.set.glyphs.contains_key(&'ï'));
         assert_eq!(borrowed.set.glyphs.len(), skip.set.glyphs.len() + 1);

@@ -10,9 +10,10 @@ use std::path::Path;
 
 use ductus_ink::{Affine, InkStroke, map_point, map_vector};
 use ductus_plan::{GlyphSet, Layout, Motion, StrokeKind, stroke_problem};
+use ductus_render::ink::PenLift;
 use ductus_render::inkml::InkmlWriter;
 use ductus_render::samples::{CsvInkWriter, JsonInkWriter};
-use ductus_render::timed::{InkOptions, TimedInkWriter};
+use ductus_render::timed::{InkOptions, Pressure, TimedInkWriter};
 use rayon::prelude::*;
 
 use crate::{Error, Format, Result, label};
@@ -23,12 +24,11 @@ pub const MAX_TEXT_CHARS: usize = 100_000;
 /// The label of the document's one variant: the mean movement.
 pub const VARIANT_LABEL: &str = "mean";
 
-/// The format of a trajectory written to `path`: the timed-ink format its extension names
-/// (`.inkml`, `.json`, `.csv`), else CSV.
-pub fn format_of(path: Option<&Path>) -> Format {
-    path.and_then(Format::of_path)
-        .filter(|f| f.is_timed_ink())
-        .unwrap_or(Format::Csv)
+/// The format of a trajectory written to `path`: `asked` when given, else the timed-ink format
+/// the extension of `path` names (`.inkml`, `.json`, `.csv`), else CSV.
+pub fn format_of(asked: Option<Format>, path: Option<&Path>) -> Format {
+    let named = || path.and_then(Format::of_path).filter(|f| f.is_timed_ink());
+    asked.or_else(named).unwrap_or(Format::Csv)
 }
 
 /// The solved strokes of one character of the text.
@@ -155,17 +155,27 @@ pub fn write<W: Write>(
     }
 }
 
-/// Writes the plans' own mean movement of `text` to `out` in `format`, as `ductus trajectory`
-/// does: [`mean_motions`] of the layout's set at `speed` (every target's duration divided by
-/// it), [`write`] at the layout's size. Refuses texts of more than [`MAX_TEXT_CHARS`]
-/// characters ([`Error::TextTooLong`]).
+/// How `ductus trajectory` writes a text's mean movement ([`write_text`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrajectoryOptions {
+    /// One of the timed-ink formats ([`Format::is_timed_ink`]).
+    pub format: Format,
+    /// Writing speed: every target's duration is divided by it, and the pen lifts keep pace
+    /// ([`PenLift::at_tempo`]).
+    pub speed: f64,
+    /// Pressure derived from speed (`None`: no pressure channel).
+    pub pressure: Option<Pressure>,
+}
+
+/// Writes the plans' own mean movement of `text` to `out`, as `ductus trajectory` does:
+/// [`mean_motions`] of the layout's set at `options.speed`, [`write()`] at the layout's size with
+/// the pen lifts at that speed. Refuses texts of more than [`MAX_TEXT_CHARS`] characters
+/// ([`Error::TextTooLong`]).
 pub fn write_text<W: Write>(
     out: W,
-    format: Format,
-    options: &InkOptions,
     layout: &Layout<'_>,
     text: &str,
-    speed: f64,
+    options: &TrajectoryOptions,
 ) -> Result<W> {
     let chars: Vec<char> = text.chars().collect();
     if chars.len() > MAX_TEXT_CHARS {
@@ -174,8 +184,13 @@ pub fn write_text<W: Write>(
             limit: MAX_TEXT_CHARS,
         });
     }
-    let glyphs = mean_motions(layout.set(), &chars, speed)?;
-    write(out, format, options, layout, text, &glyphs)
+    let glyphs = mean_motions(layout.set(), &chars, options.speed)?;
+    let ink = InkOptions {
+        lift: PenLift::at_tempo(options.speed),
+        pressure: options.pressure,
+        ..InkOptions::default()
+    };
+    write(out, options.format, &ink, layout, text, &glyphs)
 }
 
 fn write_ink<I: TimedInkWriter>(
@@ -272,15 +287,24 @@ mod tests {
     fn texts_are_written_whole_or_refused() {
         let set = crate::test_util::scripts();
         let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
-        let options = InkOptions::default();
-        let csv = write_text(Vec::new(), Format::Csv, &options, &layout, "l l", 2.0).unwrap();
+        let options = TrajectoryOptions {
+            format: Format::Csv,
+            speed: 2.0,
+            pressure: Some(Pressure::default()),
+        };
+        let csv = write_text(Vec::new(), &layout, "l l", &options).unwrap();
         let chars: Vec<char> = "l l".chars().collect();
         let glyphs = mean_motions(&set, &chars, 2.0).unwrap();
         assert_eq!(glyphs[0].strokes.len(), 1);
-        let expected = write(Vec::new(), Format::Csv, &options, &layout, "l l", &glyphs).unwrap();
+        let ink = InkOptions {
+            lift: PenLift::at_tempo(2.0),
+            pressure: Some(Pressure::default()),
+            ..InkOptions::default()
+        };
+        let expected = write(Vec::new(), Format::Csv, &ink, &layout, "l l", &glyphs).unwrap();
         assert_eq!(csv, expected);
         let long = "l".repeat(MAX_TEXT_CHARS + 1);
-        let e = write_text(Vec::new(), Format::Csv, &options, &layout, &long, 1.0).unwrap_err();
+        let e = write_text(Vec::new(), &layout, &long, &options).unwrap_err();
         assert_eq!(
             e.to_string(),
             format!(
@@ -293,13 +317,15 @@ mod tests {
     /// The extension names the format when it names one of timed ink.
     #[test]
     fn the_format_follows_the_extension() {
-        let of = |p: &str| format_of(Some(Path::new(p)));
+        let of = |p: &str| format_of(None, Some(Path::new(p)));
         assert_eq!(of("a.inkml"), Format::Inkml);
         assert_eq!(of("a.JSON"), Format::Json);
         assert_eq!(of("a.csv"), Format::Csv);
         assert_eq!(of("a.svg"), Format::Csv);
         assert_eq!(of("a"), Format::Csv);
-        assert_eq!(format_of(None), Format::Csv);
+        assert_eq!(format_of(None, None), Format::Csv);
+        let asked = Some(Format::Inkml);
+        assert_eq!(format_of(asked, Some(Path::new("a.json"))), Format::Inkml);
     }
 
     /// Each glyph with strokes is a word of the timed ink, its truth the character; a format
