@@ -113,7 +113,7 @@ fn superscript(n: usize) -> String {
 
 #[cfg(test)]
 mod tests {
-    use ductus_plan::{Join, LayoutOptions};
+    use ductus_plan::Join;
 
     use super::*;
 
@@ -122,7 +122,7 @@ mod tests {
     #[test]
     fn a_word_is_a_figure_and_a_long_text_is_refused() {
         let set = crate::test_util::scripts();
-        let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
+        let layout = crate::test_util::default_layout(&set);
         let options = FigureOptions {
             join: Join::Auto,
             letter_spacing: layout.letter_spacing(),

@@ -47,3 +47,8 @@ pub(crate) fn wrapping_writer(set: &GlyphSet) -> Writer<'_> {
     );
     Writer::new(layout.unwrap(), WriteOptions::default()).unwrap()
 }
+
+/// The layout of `set` at the defaults.
+pub(crate) fn default_layout(set: &GlyphSet) -> Layout<'_> {
+    Layout::new(set, LayoutOptions::default()).unwrap()
+}

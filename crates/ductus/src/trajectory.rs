@@ -286,16 +286,16 @@ mod tests {
     #[test]
     fn texts_are_written_whole_or_refused() {
         let set = crate::test_util::scripts();
-        let layout = Layout::new(&set, LayoutOptions::default()).unwrap();
+        let chars: Vec<char> = "l l".chars().collect();
+        let glyphs = mean_motions(&set, &chars, 2.0).unwrap();
+        assert_eq!(glyphs[0].strokes.len(), 1);
+        let layout = crate::test_util::default_layout(&set);
         let options = TrajectoryOptions {
             format: Format::Csv,
             speed: 2.0,
             pressure: Some(Pressure::default()),
         };
         let csv = write_text(Vec::new(), &layout, "l l", &options).unwrap();
-        let chars: Vec<char> = "l l".chars().collect();
-        let glyphs = mean_motions(&set, &chars, 2.0).unwrap();
-        assert_eq!(glyphs[0].strokes.len(), 1);
         let ink = InkOptions {
             lift: PenLift::at_tempo(2.0),
             pressure: Some(Pressure::default()),
