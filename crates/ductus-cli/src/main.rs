@@ -11,7 +11,11 @@ mod write;
 
 use std::process::ExitCode;
 
+use anyhow::anyhow;
 use clap::{Parser, Subcommand};
+use ductus::glyphs::Loaded;
+use ductus::{Layout, LayoutOptions, Size};
+use indicatif::{ProgressBar, ProgressStyle};
 
 /// ductus: natural, connected handwriting from font outlines, by model predictive control.
 ///
@@ -87,33 +91,37 @@ enum Command {
     Figure(figure::FigureArgs),
 }
 
-/// A glyph set by `--glyphs` (an embedded name, a plan file or a font fitted for `chars`), with
-/// the name to show for it.
-fn glyphs(spec: &str, chars: &[char]) -> anyhow::Result<(String, ductus::GlyphSet)> {
-    let loaded = ductus::glyphs::load(spec, Some(chars))?;
-    Ok((loaded.shown, loaded.set))
+/// `n` things: "1 word", "2 words".
+fn plural(n: usize, thing: &str) -> String {
+    format!("{n} {thing}{}", if n == 1 { "" } else { "s" })
 }
 
-/// The layout at x-height `size` mm for writing `text` with `set` (shown as `shown`), which
-/// must have a glyph for every character but whitespace.
-fn text_layout<'a>(
-    shown: &str,
-    set: &'a ductus::GlyphSet,
-    text: &str,
-    size: f64,
-) -> anyhow::Result<ductus::Layout<'a>> {
-    use anyhow::Context;
-    let wanted: String = text.chars().filter(|c| !c.is_whitespace()).collect();
-    let missing = set.missing(&wanted);
+/// The layout at x-height `size` mm for writing `text` with `glyphs`, which must have a glyph for
+/// every character but whitespace.
+fn text_layout<'a>(glyphs: &'a Loaded, text: &str, size: f64) -> anyhow::Result<Layout<'a>> {
+    let missing = glyphs.set.missing(&text.replace(char::is_whitespace, ""));
     if !missing.is_empty() {
-        return Err(ductus::plan::Error::MissingGlyphs { chars: missing })
-            .context(format!("{shown}: --text"));
+        let e = ductus::plan::Error::MissingGlyphs { chars: missing };
+        anyhow::bail!("{}: --text: {e}", glyphs.shown);
     }
-    let options = ductus::LayoutOptions {
-        size: ductus::Size::XHeight(size),
-        ..ductus::LayoutOptions::default()
+    let options = LayoutOptions {
+        size: Size::XHeight(size),
+        ..LayoutOptions::default()
     };
-    ductus::Layout::new(set, options).map_err(flagged)
+    Layout::new(&glyphs.set, options).map_err(flagged)
+}
+
+/// A progress bar of `total` steps drawn with `template`, shown for runs of `min` steps or more
+/// (and only on a terminal: indicatif hides it when standard error is not one).
+fn progress_bar(total: u64, min: u64, template: &str) -> ProgressBar {
+    let bar = if total >= min {
+        ProgressBar::new(total)
+    } else {
+        ProgressBar::hidden()
+    };
+    let style = ProgressStyle::with_template(template);
+    bar.set_style(style.unwrap_or_else(|_| ProgressStyle::default_bar()));
+    bar
 }
 
 /// A library error, its option named as the flag that sets it ("--letter-spacing: …") when it
@@ -121,7 +129,7 @@ fn text_layout<'a>(
 fn flagged(e: ductus::plan::Error) -> anyhow::Error {
     match e {
         ductus::plan::Error::Option { name, reason } => {
-            anyhow::anyhow!("--{}: {reason}", name.replace(' ', "-"))
+            anyhow!("--{}: {reason}", name.replace(' ', "-"))
         }
         e => e.into(),
     }
@@ -165,7 +173,7 @@ fn message(e: &anyhow::Error) -> String {
 
 #[cfg(test)]
 mod tests {
-    use super::message;
+    use super::{anyhow, message};
     use anyhow::Context;
 
     /// A cause the error's message already holds is printed once; contexts come first.
@@ -179,7 +187,7 @@ mod tests {
             message(&e),
             "out.svg: writing the SVG: No space left on device"
         );
-        let e = anyhow::anyhow!("inner").context("middle").context("outer");
+        let e = anyhow!("inner").context("middle").context("outer");
         assert_eq!(message(&e), "outer: middle: inner");
     }
 }

@@ -3,27 +3,15 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
-use clap::{Args, ValueEnum};
-use ductus::glyphs::MAX_PLAN_BYTES;
+use clap::Args;
+use ductus::Format;
+use ductus::glyphs::{Loaded, load_for_text, read_plan_from};
 use ductus::plan::layout::DEFAULT_X_HEIGHT;
-use ductus::render::ink::PenLift;
-use ductus::render::timed::{InkOptions, Pressure};
-use ductus::trajectory::{MAX_TEXT_CHARS, mean_motions};
-use ductus::{Format, GlyphSet};
+use ductus::render::timed::Pressure;
+use ductus::trajectory::{MAX_TEXT_CHARS, TrajectoryOptions, format_of, write_text};
 
+use crate::args::InkFormat;
 use crate::files::write_output;
-use ductus::files::read_to_limit;
-
-#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-enum InkFormat {
-    /// CSV: a row per sample (variant, stroke, pen, t, x, y, vx, vy, ax, ay) and a pen-up row
-    /// after each stroke.
-    Csv,
-    /// JSON ("ductus-ink"): every sample, each stroke with its glyph as its word.
-    Json,
-    /// InkML (W3C): a trace group per glyph, its character as the truth.
-    Inkml,
-}
 
 #[derive(Debug, Args)]
 pub(crate) struct TrajectoryArgs {
@@ -67,64 +55,34 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
     if !(args.speed.is_finite() && args.speed > 0.0) {
         bail!("--speed must be positive and finite, found {}", args.speed);
     }
-    let text: Vec<char> = args.text.chars().collect();
-    if text.iter().all(|c| c.is_whitespace()) {
+    if args.text.trim().is_empty() {
         bail!("--text is empty: give the characters to write");
     }
-    if text.len() > MAX_TEXT_CHARS {
-        bail!(
-            "--text has {} characters, more than the limit of {MAX_TEXT_CHARS}",
-            text.len()
-        );
+    let count = args.text.chars().count();
+    if count > MAX_TEXT_CHARS {
+        bail!("--text has {count} characters, more than the limit of {MAX_TEXT_CHARS}");
     }
-    let format = match args.format {
-        Some(InkFormat::Csv) => Format::Csv,
-        Some(InkFormat::Json) => Format::Json,
-        Some(InkFormat::Inkml) => Format::Inkml,
-        None => args
-            .output
-            .as_deref()
-            .and_then(Format::of_path)
-            .filter(|f| f.is_timed_ink())
-            .unwrap_or(Format::Csv),
-    };
-    let (shown, set) = match &args.plan {
+    let loaded = match &args.plan {
         Some(path) => load_plan(path)?,
-        None => {
-            let mut used: Vec<char> = text
-                .iter()
-                .copied()
-                .filter(|c| !c.is_whitespace())
-                .collect();
-            used.sort_unstable();
-            used.dedup();
-            crate::glyphs(&args.glyphs, &used)?
-        }
+        None => load_for_text(&args.glyphs, &args.text)?,
     };
-    let layout = crate::text_layout(&shown, &set, &args.text, args.size)?;
-    let options = InkOptions {
-        lift: PenLift {
-            pause: PenLift::default().pause / args.speed,
-            speed: PenLift::default().speed * args.speed,
-        },
+    let layout = crate::text_layout(&loaded, &args.text, args.size)?;
+    let options = TrajectoryOptions {
+        format: format_of(args.format.map(Format::from), args.output.as_deref()),
+        speed: args.speed,
         pressure: args.pressure.then(Pressure::default),
-        ..InkOptions::default()
     };
-    let glyphs = mean_motions(&set, &text, args.speed).context(shown.clone())?;
-    let out = ductus::trajectory::write(Vec::new(), format, &options, &layout, &args.text, &glyphs)
-        .context(shown)?;
+    let out = write_text(Vec::new(), &layout, &args.text, &options).context(loaded.shown)?;
     write_output(args.output.as_deref(), &out)
 }
 
-/// Reads and validates a glyph set from a file, or from standard input for `-`; returns the name
-/// to show in messages with the set.
-pub(crate) fn load_plan(path: &Path) -> Result<(String, GlyphSet)> {
+/// Reads and validates a glyph set from a file, or from standard input for `-`, with the name
+/// to show in messages.
+pub(crate) fn load_plan(path: &Path) -> Result<Loaded> {
     if path.as_os_str() != "-" {
-        let loaded = ductus::glyphs::read_plan(path)?;
-        return Ok((loaded.shown, loaded.set));
+        return Ok(ductus::glyphs::read_plan(path)?);
     }
-    let bytes = read_to_limit(std::io::stdin().lock(), MAX_PLAN_BYTES, "a glyph set")
-        .context("standard input")?;
-    let set = ductus::glyphs::plan_from_bytes(&bytes).context("standard input")?;
-    Ok(("standard input".to_owned(), set))
+    let set = read_plan_from(std::io::stdin().lock()).context("standard input")?;
+    let shown = "standard input".to_owned();
+    Ok(Loaded { shown, set })
 }

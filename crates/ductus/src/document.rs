@@ -23,26 +23,29 @@ pub const GUIDE_SDS: f64 = 1.0;
 /// The output formats (`ductus write --format`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum Format {
-    /// Plotter SVG: single-line paths in writing order, one layer per variant.
+    /// Plotter SVG, by [`SvgWriter`]: one single-line path per stroke in writing order, a layer
+    /// per variant.
     Plotter,
-    /// Brush SVG: filled outlines, wide where the pen is slow and thin where it is fast,
-    /// tapered at both ends ([`OutputOptions::brush`]).
+    /// Brush SVG, by [`SvgWriter::fill`]: each word's [`ductus_render::brush::outline`] with the
+    /// speed brush of [`OutputOptions::brush`], wide where the pen is slow and thin where it is
+    /// fast, tapered at both ends.
     Brush,
-    /// Broad-nib SVG: filled outlines of an italic nib held at an angle ([`OutputOptions::nib`]).
+    /// Broad-nib SVG, by [`SvgWriter::fill`]: the outlines of the italic nib of
+    /// [`OutputOptions::nib`].
     Nib,
-    /// Animated SVG: each stroke drawn at the speed of the pen, pausing at lifts (SMIL; plays
-    /// in browsers, shows the finished writing elsewhere).
+    /// Animated SVG, by [`AnimatedSvgWriter`]: every stroke drawn at the pen's speed, with the
+    /// pauses of its lifts (SMIL: browsers play it, other viewers show the finished writing).
     Animated,
-    /// InkML (W3C): channels X, Y (mm) and T (ms), and F with [`OutputOptions::pressure`]; a trace group per
-    /// variant.
+    /// InkML (W3C), by [`InkmlWriter`]: channels X, Y (mm), T (ms), and F with
+    /// [`OutputOptions::pressure`]; a trace group per variant and per word.
     Inkml,
-    /// JSON ("ductus-ink"): every sample's time, position, velocity and acceleration.
+    /// The "ductus-ink" JSON, by [`JsonInkWriter`]: every sample's time, position, velocity and
+    /// acceleration.
     Json,
-    /// CSV: a row per sample (variant, stroke, pen, t, x, y, vx, vy, ax, ay) and a pen-up row
-    /// after each stroke.
+    /// CSV, by [`CsvInkWriter`]: a row per sample and a pen-up row after each stroke.
     Csv,
-    /// PNG pictures through resvg ([`OutputOptions::dpi`]); the variants of one file side by side in a
-    /// contact sheet.
+    /// PNG, drawn by resvg from the plotter (or brush, [`OutputOptions::pen`]) SVG at
+    /// [`OutputOptions::dpi`]; the variants of one file side by side in a contact sheet.
     Png,
 }
 
@@ -69,6 +72,14 @@ impl Format {
             "csv" => Format::Csv,
             _ => return None,
         })
+    }
+
+    /// The format of an output: `asked` when given, else the one the extension of `path`
+    /// names ([`Format::of_path`]), else [`Format::Plotter`].
+    pub fn of_output(asked: Option<Format>, path: Option<&Path>) -> Format {
+        asked
+            .or_else(|| path.and_then(Format::of_path))
+            .unwrap_or(Format::Plotter)
     }
 
     /// Whether the format can carry the guide layer.
@@ -168,6 +179,19 @@ impl Default for OutputOptions {
 }
 
 impl OutputOptions {
+    /// The options of `format` at the renderers' defaults, with the pen lifts of writing at
+    /// `tempo` ([`ink::PenLift::at_tempo`]: the writer's tempo,
+    /// [`WriteOptions::tempo`](ductus_plan::WriteOptions::tempo)), so that the pen's time in
+    /// the air keeps pace with its time on paper, as `ductus write --tempo` does.
+    pub fn at_tempo(format: Format, tempo: f64) -> Self {
+        let mut options = OutputOptions {
+            format,
+            ..OutputOptions::default()
+        };
+        options.animation.lift = ink::PenLift::at_tempo(tempo);
+        options
+    }
+
     /// The brush the format draws with: `None` for single lines.
     pub fn brush(&self) -> Option<Brush> {
         let pen = match self.format {
@@ -524,4 +548,49 @@ pub struct Metadata<'a> {
     pub description: &'a str,
     /// The text written (its truth, in timed ink).
     pub text: &'a str,
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The format asked wins; else the extension names it; else plotter SVG.
+    #[test]
+    fn an_output_has_the_format_asked_or_its_extension_names() {
+        let path = |p| Some(Path::new(p));
+        assert_eq!(Format::of_output(None, path("a.PNG")), Format::Png);
+        assert_eq!(Format::of_output(None, path("a.svg")), Format::Plotter);
+        assert_eq!(Format::of_output(None, path("a.txt")), Format::Plotter);
+        assert_eq!(Format::of_output(None, None), Format::Plotter);
+        let brush = Some(Format::Brush);
+        assert_eq!(Format::of_output(brush, path("a.csv")), Format::Brush);
+        for format in Format::ALL {
+            assert_eq!(Format::from_name(format.name()), Some(format));
+        }
+    }
+
+    /// At twice the tempo the pen lifts take half the time; nothing else changes.
+    #[test]
+    fn the_pen_lifts_follow_the_tempo() {
+        let fast = OutputOptions::at_tempo(Format::Json, 2.0);
+        assert_eq!(
+            (fast.animation.lift.pause, fast.animation.lift.speed),
+            (0.05, 400.0)
+        );
+        let normal = OutputOptions::at_tempo(Format::Json, 1.0);
+        assert_eq!(normal.animation, AnimationOptions::default());
+        assert_eq!(
+            OutputOptions {
+                animation: normal.animation,
+                ..fast.clone()
+            },
+            normal
+        );
+        assert_eq!(fast.format, Format::Json);
+        assert!(
+            OutputOptions::at_tempo(Format::Animated, 0.0)
+                .validate()
+                .is_err()
+        );
+    }
 }

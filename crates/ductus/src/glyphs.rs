@@ -1,12 +1,13 @@
 //! Glyph sets by name, plan file or font: the embedded sets, reading plans and sources with
 //! their size limits, and fitting a source on the fly.
 
+use std::io::Read;
 use std::path::Path;
 
 use ductus_font::{GlyphSource, MAX_SOURCE_BYTES, SourceFormat, ttf};
 use ductus_plan::{FitOptions, GlyphSet, fit_source};
 
-use crate::files::read_limited;
+use crate::files::{read_limited, read_to_limit};
 use crate::{Error, Result};
 
 /// Largest glyph-set (plan) file read, bytes: the embedded sets are under 1 MB, a whole CJK font
@@ -74,6 +75,16 @@ pub fn embedded(name: &str) -> Result<Loaded> {
     Ok(Loaded { shown, set: parsed })
 }
 
+/// The JSON of the embedded set called `name`, as its file in `glyphs/` holds it, once it has
+/// parsed and validated ([`embedded`]): a starting point to edit (`ductus glyphs NAME`).
+pub fn embedded_json(name: &str) -> Result<&'static str> {
+    embedded(name)?;
+    Ok(EMBEDDED
+        .iter()
+        .find(|s| s.name == name)
+        .map_or("", |s| s.json))
+}
+
 /// A glyph set by `spec`: an embedded set's name, a glyph-set file (`.json`, from `ductus
 /// plan`), or a font or drawing fitted on the fly at the default options — only the characters
 /// of `chars` (and the space) when given, in parallel on the current rayon pool.
@@ -116,6 +127,12 @@ pub fn load(spec: &str, chars: Option<&[char]>) -> Result<Loaded> {
     })
 }
 
+/// A glyph set by `spec` for writing `text`: [`load`] for the characters of the text
+/// ([`crate::text::chars_of`]), so that a font is fitted for those only.
+pub fn load_for_text(spec: &str, text: &str) -> Result<Loaded> {
+    load(spec, Some(&crate::text::chars_of(text)))
+}
+
 /// Reads and validates a glyph-set file.
 pub fn read_plan(path: &Path) -> Result<Loaded> {
     let shown = path.display().to_string();
@@ -124,12 +141,41 @@ pub fn read_plan(path: &Path) -> Result<Loaded> {
     Ok(Loaded { shown, set })
 }
 
+/// Reads and validates a glyph set from `reader` (standard input) to its end, refusing more
+/// than [`MAX_PLAN_BYTES`].
+pub fn read_plan_from(reader: impl Read) -> Result<GlyphSet> {
+    plan_from_bytes(&read_to_limit(reader, MAX_PLAN_BYTES, "a glyph set")?)
+}
+
 /// A glyph set from the bytes of its JSON file.
 pub fn plan_from_bytes(bytes: &[u8]) -> Result<GlyphSet> {
     let text = std::str::from_utf8(bytes).map_err(|e| Error::NotUtf8 {
         offset: e.valid_up_to(),
     })?;
     Ok(GlyphSet::from_json(text)?)
+}
+
+/// A variation-axis setting of a variable font written `TAG=VALUE` (`wght=700`, as font tools
+/// take them): a tag of four ASCII characters and a finite value, for [`read_source`]'s
+/// `variations`.
+pub fn parse_axis(s: &str) -> Result<(String, f32)> {
+    let (tag, value) = s.split_once('=').ok_or_else(|| Error::AxisSyntax {
+        found: s.to_owned(),
+    })?;
+    if tag.len() != 4 || !tag.bytes().all(|b| b.is_ascii_graphic() || b == b' ') {
+        let tag = tag.to_owned();
+        return Err(Error::AxisTag { tag });
+    }
+    let v: f32 = value.trim().parse().map_err(|e| Error::AxisValue {
+        tag: tag.to_owned(),
+        value: value.to_owned(),
+        reason: format!("{e}"),
+    })?;
+    if !v.is_finite() {
+        let tag = tag.to_owned();
+        return Err(Error::AxisNotFinite { tag });
+    }
+    Ok((tag.to_owned(), v))
 }
 
 /// Reads a glyph source (font, SVG font or drawing, Hershey file), checking its size before
@@ -185,11 +231,48 @@ mod tests {
                 set.name
             );
         }
+        assert_eq!(embedded_json("readability").unwrap(), EMBEDDED[1].json);
+        assert!(embedded_json("gothic").is_err());
         let unknown = embedded("gothic").unwrap_err().to_string();
         assert_eq!(
             unknown,
             "no embedded glyph set `gothic` (there are: scripts, readability)"
         );
+    }
+
+    /// A set read from a stream is the embedded one it copies; a stream that is not a set says
+    /// why.
+    #[test]
+    fn sets_are_read_from_streams() {
+        let set = read_plan_from(EMBEDDED[1].json.as_bytes()).unwrap();
+        assert_eq!(
+            set.to_json(),
+            embedded("readability").unwrap().set.to_json()
+        );
+        let e = read_plan_from(&b"\xff"[..]).unwrap_err().to_string();
+        assert_eq!(e, "not UTF-8 text (invalid byte at offset 0)");
+        assert!(read_plan_from(&b"{}"[..]).is_err());
+    }
+
+    /// An axis setting is a four-character tag and a finite number; each fault is named.
+    #[test]
+    fn axis_settings_are_tag_equals_value() {
+        assert_eq!(parse_axis("wght=700").unwrap(), ("wght".to_owned(), 700.0));
+        assert_eq!(parse_axis("opsz= 9.5 ").unwrap(), ("opsz".to_owned(), 9.5));
+        let e = |s| parse_axis(s).unwrap_err().to_string();
+        assert_eq!(
+            e("wght"),
+            "expected TAG=VALUE (e.g. wght=700), found `wght`"
+        );
+        assert_eq!(
+            e("toolong=3"),
+            "the axis tag `toolong` is not four ASCII characters (e.g. wght, wdth, slnt)"
+        );
+        assert_eq!(
+            e("wght=bold"),
+            "the value `bold` of axis `wght`: invalid float literal"
+        );
+        assert_eq!(e("wght=inf"), "the value of axis `wght` must be finite");
     }
 
     #[test]

@@ -6,12 +6,14 @@
 //! their letter).
 
 use std::io::Write;
+use std::path::Path;
 
 use ductus_ink::{Affine, InkStroke, map_point, map_vector};
 use ductus_plan::{GlyphSet, Layout, Motion, StrokeKind, stroke_problem};
+use ductus_render::ink::PenLift;
 use ductus_render::inkml::InkmlWriter;
 use ductus_render::samples::{CsvInkWriter, JsonInkWriter};
-use ductus_render::timed::{InkOptions, TimedInkWriter};
+use ductus_render::timed::{InkOptions, Pressure, TimedInkWriter};
 use rayon::prelude::*;
 
 use crate::{Error, Format, Result, label};
@@ -21,6 +23,13 @@ pub const MAX_TEXT_CHARS: usize = 100_000;
 
 /// The label of the document's one variant: the mean movement.
 pub const VARIANT_LABEL: &str = "mean";
+
+/// The format of a trajectory written to `path`: `asked` when given, else the timed-ink format
+/// the extension of `path` names (`.inkml`, `.json`, `.csv`), else CSV.
+pub fn format_of(asked: Option<Format>, path: Option<&Path>) -> Format {
+    let named = || path.and_then(Format::of_path).filter(|f| f.is_timed_ink());
+    asked.or_else(named).unwrap_or(Format::Csv)
+}
 
 /// The solved strokes of one character of the text.
 #[derive(Clone, Debug)]
@@ -146,6 +155,44 @@ pub fn write<W: Write>(
     }
 }
 
+/// How `ductus trajectory` writes a text's mean movement ([`write_text`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrajectoryOptions {
+    /// One of the timed-ink formats ([`Format::is_timed_ink`]).
+    pub format: Format,
+    /// Writing speed: every target's duration is divided by it, and the pen lifts keep pace
+    /// ([`PenLift::at_tempo`]).
+    pub speed: f64,
+    /// Pressure derived from speed (`None`: no pressure channel).
+    pub pressure: Option<Pressure>,
+}
+
+/// Writes the plans' own mean movement of `text` to `out`, as `ductus trajectory` does:
+/// [`mean_motions`] of the layout's set at `options.speed`, [`write()`] at the layout's size with
+/// the pen lifts at that speed. Refuses texts of more than [`MAX_TEXT_CHARS`] characters
+/// ([`Error::TextTooLong`]).
+pub fn write_text<W: Write>(
+    out: W,
+    layout: &Layout<'_>,
+    text: &str,
+    options: &TrajectoryOptions,
+) -> Result<W> {
+    let chars: Vec<char> = text.chars().collect();
+    if chars.len() > MAX_TEXT_CHARS {
+        return Err(Error::TextTooLong {
+            chars: chars.len(),
+            limit: MAX_TEXT_CHARS,
+        });
+    }
+    let glyphs = mean_motions(layout.set(), &chars, options.speed)?;
+    let ink = InkOptions {
+        lift: PenLift::at_tempo(options.speed),
+        pressure: options.pressure,
+        ..InkOptions::default()
+    };
+    write(out, options.format, &ink, layout, text, &glyphs)
+}
+
 fn write_ink<I: TimedInkWriter>(
     mut ink: I,
     glyphs: &[GlyphMotion],
@@ -232,6 +279,53 @@ mod tests {
             assert_eq!(s.dt, 0.01);
         }
         assert!(!placed[0][0].delayed && placed[1][0].delayed);
+    }
+
+    /// A text's trajectory is its glyphs' mean motions written as timed ink; a text over the
+    /// limit is refused.
+    #[test]
+    fn texts_are_written_whole_or_refused() {
+        let set = crate::test_util::scripts();
+        let chars: Vec<char> = "l l".chars().collect();
+        let glyphs = mean_motions(&set, &chars, 2.0).unwrap();
+        assert_eq!(glyphs[0].strokes.len(), 1);
+        let layout = crate::test_util::default_layout(&set);
+        let options = TrajectoryOptions {
+            format: Format::Csv,
+            speed: 2.0,
+            pressure: Some(Pressure::default()),
+        };
+        let csv = write_text(Vec::new(), &layout, "l l", &options).unwrap();
+        let ink = InkOptions {
+            lift: PenLift::at_tempo(2.0),
+            pressure: Some(Pressure::default()),
+            ..InkOptions::default()
+        };
+        let expected = write(Vec::new(), Format::Csv, &ink, &layout, "l l", &glyphs).unwrap();
+        assert_eq!(csv, expected);
+        let long = "l".repeat(MAX_TEXT_CHARS + 1);
+        let e = write_text(Vec::new(), &layout, &long, &options).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!(
+                "a text of {} characters is beyond the limit of {MAX_TEXT_CHARS}",
+                MAX_TEXT_CHARS + 1
+            )
+        );
+    }
+
+    /// The extension names the format when it names one of timed ink.
+    #[test]
+    fn the_format_follows_the_extension() {
+        let of = |p: &str| format_of(None, Some(Path::new(p)));
+        assert_eq!(of("a.inkml"), Format::Inkml);
+        assert_eq!(of("a.JSON"), Format::Json);
+        assert_eq!(of("a.csv"), Format::Csv);
+        assert_eq!(of("a.svg"), Format::Csv);
+        assert_eq!(of("a"), Format::Csv);
+        assert_eq!(format_of(None, None), Format::Csv);
+        let asked = Some(Format::Inkml);
+        assert_eq!(format_of(asked, Some(Path::new("a.json"))), Format::Inkml);
     }
 
     /// Each glyph with strokes is a word of the timed ink, its truth the character; a format
