@@ -7,8 +7,6 @@
 //! units of the tolerance — time-free, so that the pen may keep its own pace. Isochrony: each
 //! duration's log ratio to the model's. Minimum time: the total time over the model's.
 
-use std::rc::Rc;
-
 use kurbo::Point;
 
 use super::FitOptions;
@@ -88,55 +86,10 @@ impl Timing {
     }
 }
 
-/// The optimiser's Jacobian where it stopped: the derivatives of the residuals in the
-/// parameters (log durations, then the two log factors), row-major, kept up to date by
-/// Broyden's updates. Carried to the optimisation of a plan with one target fewer
-/// ([`Jacobian::merged`]), it saves the forward differences — one solve per parameter, about
-/// two fifths of the fit's solves.
-#[derive(Clone, Debug)]
-pub(crate) struct Jacobian {
-    rows: usize,
-    params: usize,
-    values: Vec<f64>,
-}
-
-impl Jacobian {
-    /// An estimate of the Jacobian of the plan whose segments `i - 1` and `i` are one (the
-    /// target between them, salient point `i`, removed): the merged segment's column is the sum of the two (scaling
-    /// its duration scales both halves), and the second segment's isochrony row goes.
-    pub(crate) fn merged(&self, i: usize) -> Option<Self> {
-        let segments = self.params.checked_sub(2)?;
-        if i == 0 || i >= segments || self.rows < self.params + 1 {
-            return None;
-        }
-        // The rows after the shape's: one isochrony row per segment, one per factor, the time.
-        let removed_row = self.rows - self.params - 1 + i;
-        let params = self.params - 1;
-        let mut values = Vec::with_capacity((self.rows - 1) * params);
-        for (r, row) in self.values.chunks_exact(self.params).enumerate() {
-            if r == removed_row {
-                continue;
-            }
-            for (j, v) in row.iter().enumerate() {
-                match j {
-                    _ if j == i => {}
-                    _ if j == i - 1 => values.push(v + row[i]),
-                    _ => values.push(*v),
-                }
-            }
-        }
-        Some(Self {
-            rows: self.rows - 1,
-            params,
-            values,
-        })
-    }
-}
-
 impl Path {
     /// The residuals of the optimiser at `params`, the parameters of `timing`, or `None` when
     /// the plan cannot be solved. The movement is the path's remembered one when the path has
-    /// solved this plan before.
+    /// solved this plan before (the optimiser's last step, measured as a candidate).
     fn residuals(
         &self,
         points: &[f64],
@@ -191,15 +144,13 @@ impl Path {
     }
 
     /// The plan of `points` with its timing optimised from `start` (up to `iterations`
-    /// Levenberg–Marquardt iterations): the Jacobian by forward differences once (or `guess`,
-    /// when its shape fits), then Broyden's rank-one updates from every step tried — one solve
-    /// per step instead of one per parameter. The candidate carries the Jacobian where it
-    /// stopped.
+    /// Levenberg–Marquardt iterations): the Jacobian by forward differences once, then
+    /// Broyden's rank-one updates from every step tried — one solve per step instead of one per
+    /// parameter.
     pub(crate) fn optimise(
         &self,
         points: &[f64],
         start: &Timing,
-        guess: Option<&Jacobian>,
         iterations: usize,
         options: &FitOptions,
     ) -> Option<Candidate> {
@@ -211,18 +162,30 @@ impl Path {
         let segments = prior.len();
         let mut logs = start.params();
         let p = logs.len();
-        let mut r = self.residuals(points, start, &logs, &prior, options)?;
+        // The timing of `logs`, as solved (the round trip through the logarithms may change
+        // the last bit of a duration: the plan's are those of its parameters).
+        let mut at = Timing::from_params(&logs);
+        let mut r = self.residuals(points, &at, &logs, &prior, options)?;
         if iterations == 0 {
-            return self.candidate(points, start, options);
+            return self.candidate(points, &at, options);
         }
-        // The timing of `logs`, as solved.
-        let mut at = start.clone();
         let mut cost = dot(&r, &r);
         let rows = r.len();
-        let mut jac = match guess {
-            Some(g) if g.rows == rows && g.params == p => g.values.clone(),
-            _ => self.differences(points, &logs, &r, &prior, options)?,
-        };
+        let mut jac = vec![0.0; rows * p];
+        for j in 0..p {
+            let mut moved = logs.clone();
+            moved[j] += DIFFERENCE_STEP;
+            let rj = self.residuals(
+                points,
+                &Timing::from_params(&moved),
+                &moved,
+                &prior,
+                options,
+            )?;
+            for (i, (a, b)) in rj.iter().zip(&r).enumerate() {
+                jac[i * p + j] = (a - b) / DIFFERENCE_STEP;
+            }
+        }
         let floor = super::optimise::MIN_SEGMENT_TIME.ln();
         let mut lambda = 1e-2;
         for _ in 0..iterations * STEPS_PER_ITERATION {
@@ -296,37 +259,7 @@ impl Path {
                 lambda *= 4.0;
             }
         }
-        let mut c = self.candidate(points, &at, options)?;
-        c.jacobian = Some(Rc::new(Jacobian {
-            rows,
-            params: p,
-            values: jac,
-        }));
-        Some(c)
-    }
-
-    /// The Jacobian of the residuals `r` at `logs` by forward differences: one solve per
-    /// parameter.
-    fn differences(
-        &self,
-        points: &[f64],
-        logs: &[f64],
-        r: &[f64],
-        prior: &[f64],
-        options: &FitOptions,
-    ) -> Option<Vec<f64>> {
-        let p = logs.len();
-        let mut jac = vec![0.0; r.len() * p];
-        for j in 0..p {
-            let mut moved = logs.to_vec();
-            moved[j] += DIFFERENCE_STEP;
-            let rj =
-                self.residuals(points, &Timing::from_params(&moved), &moved, prior, options)?;
-            for (i, (a, b)) in rj.iter().zip(r).enumerate() {
-                jac[i * p + j] = (a - b) / DIFFERENCE_STEP;
-            }
-        }
-        Some(jac)
+        self.candidate(points, &at, options)
     }
 }
 
@@ -339,34 +272,7 @@ mod tests {
     use super::super::polyline::Polyline;
     use super::*;
 
-    /// A Jacobian whose entries are their own index: 3 segments and the 2 factors, 2 shape rows.
-    fn numbered() -> Jacobian {
-        Jacobian {
-            rows: 2 + 3 + 2 + 1,
-            params: 5,
-            values: (0..40).map(f64::from).collect(),
-        }
-    }
-
-    #[test]
-    fn a_merged_jacobian_sums_the_two_columns_and_drops_one_isochrony_row() {
-        let m = numbered().merged(1).unwrap();
-        assert_eq!((m.rows, m.params), (7, 4));
-        let rows: Vec<&[f64]> = m.values.chunks_exact(4).collect();
-        // Row r of the original is r·5 … r·5 + 4; columns 0 and 1 become one.
-        assert_eq!(rows[0], &[0.0 + 1.0, 2.0, 3.0, 4.0]);
-        // The shape rows, then the isochrony rows of segments 0 and 2 (row 3, segment 1's, goes).
-        assert_eq!(rows[2], &[10.0 + 11.0, 12.0, 13.0, 14.0]);
-        assert_eq!(rows[3], &[20.0 + 21.0, 22.0, 23.0, 24.0]);
-        assert_eq!(rows[6], &[35.0 + 36.0, 37.0, 38.0, 39.0]);
-        let last = numbered().merged(2).unwrap();
-        assert_eq!(&last.values[..4], &[0.0, 1.0 + 2.0, 3.0, 4.0]);
-        // There is no segment before the first, nor a third one to merge with the last.
-        assert!(numbered().merged(0).is_none());
-        assert!(numbered().merged(3).is_none());
-    }
-
-    /// An S of one em, as the fit prepares a stroke.
+    /// An S of one em, prepared for fitting as a stroke is.
     fn s_curve() -> Path {
         let mut curve = kurbo::BezPath::new();
         curve.move_to((0.0, 0.0));
@@ -375,76 +281,30 @@ mod tests {
         Path::new(&Polyline::from_path(&curve, 1.0), 0.0)
     }
 
-    /// The guess takes the place of the forward differences: given their Jacobian, the optimiser
-    /// ends where it ends without one, bit for bit.
+    /// The optimised candidate comes from the path's remembered solves: it is, bit for bit,
+    /// what a path that never solved anything makes of the same plan and timing.
     #[test]
-    fn a_guess_replaces_the_forward_differences() {
-        let (path, options) = (s_curve(), FitOptions::default());
+    fn the_optimised_candidate_is_its_timings_own() {
+        let options = FitOptions::default();
+        let path = s_curve();
         let points = path.salient(options.relevance);
         assert!(points.len() >= 4, "{points:?}");
         let start = Timing::model(&path, &points, &options);
-        let alone = path.optimise(&points, &start, None, 4, &options).unwrap();
-        let prior: Vec<f64> = path
-            .model_durations(&points, &options)
-            .iter()
-            .map(|d| d.max(MIN_SEGMENT_TIME).ln())
-            .collect();
-        let logs = start.params();
-        let r = path
-            .residuals(&points, &start, &logs, &prior, &options)
+        let optimised = path.optimise(&points, &start, 4, &options).unwrap();
+        let fresh = s_curve()
+            .candidate(&points, &optimised.timing, &options)
             .unwrap();
-        let guess = Jacobian {
-            rows: r.len(),
-            params: logs.len(),
-            values: path
-                .differences(&points, &logs, &r, &prior, &options)
-                .unwrap(),
+        assert_eq!(optimised.deviation.to_bits(), fresh.deviation.to_bits());
+        assert_eq!(optimised.worst_at.to_bits(), fresh.worst_at.to_bits());
+        let means = |c: &Candidate| -> Vec<u64> {
+            c.targets
+                .iter()
+                .flat_map(|t| t.mean)
+                .map(f64::to_bits)
+                .collect()
         };
-        let guessed = path
-            .optimise(&points, &start, Some(&guess), 4, &options)
-            .unwrap();
-        assert_eq!(guessed.deviation.to_bits(), alone.deviation.to_bits());
-        assert!(same_bits(
-            &guessed.timing.durations,
-            &alone.timing.durations
-        ));
-        // A guess of the wrong shape is not used.
-        let wrong = guess.merged(1).unwrap();
-        let ignored = path
-            .optimise(&points, &start, Some(&wrong), 4, &options)
-            .unwrap();
-        assert_eq!(ignored.deviation.to_bits(), alone.deviation.to_bits());
-    }
-
-    /// With a target removed, the optimisation from the merged Jacobian comes as close to the
-    /// path as the one from fresh forward differences (within a tenth), in fewer solves.
-    #[test]
-    fn a_merged_jacobian_optimises_the_smaller_plan_as_well() {
-        let (path, options) = (s_curve(), FitOptions::default());
-        let points = path.salient(options.relevance);
-        let start = Timing::model(&path, &points, &options);
-        let full = path.optimise(&points, &start, None, 4, &options).unwrap();
-        let i = 1;
-        let mut fewer = points.clone();
-        fewer.remove(i);
-        let mut timing = full.timing.clone();
-        let merged = timing.durations[i - 1] + timing.durations[i];
-        timing.durations.remove(i);
-        timing.durations[i - 1] = 0.85 * merged;
-        let carried = full.jacobian.as_ref().unwrap().merged(i).unwrap();
-        let fresh = path.optimise(&fewer, &timing, None, 4, &options).unwrap();
-        let reused = path
-            .optimise(&fewer, &timing, Some(&carried), 4, &options)
-            .unwrap();
-        assert!(
-            reused.deviation <= 1.1 * fresh.deviation,
-            "{} em from the merged Jacobian, {} em from differences",
-            reused.deviation,
-            fresh.deviation
-        );
-    }
-
-    fn same_bits(a: &[f64], b: &[f64]) -> bool {
-        a.len() == b.len() && a.iter().zip(b).all(|(x, y)| x.to_bits() == y.to_bits())
+        assert_eq!(means(&optimised), means(&fresh));
+        // And the optimisation did something: the timing moved from the model's.
+        assert_ne!(optimised.timing.durations, start.durations);
     }
 }

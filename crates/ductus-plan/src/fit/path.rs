@@ -8,7 +8,7 @@ use std::rc::Rc;
 use kurbo::{Point, Vec2};
 
 use super::means::{Scenario, Stations};
-use super::optimise::{Jacobian, Timing};
+use super::optimise::Timing;
 use super::polyline::{Polyline, curvature, smooth_points, tangent};
 use super::salient::salient_points;
 use super::timing::{Clock, model_durations, slowness};
@@ -163,9 +163,6 @@ pub(crate) struct Candidate {
     pub(crate) deviation: f64,
     /// Where along the path (arclength, em) the movement misses the source most.
     pub(crate) worst_at: f64,
-    /// The optimiser's Jacobian at this timing, when the timing was optimised (or derived from
-    /// an optimised plan's): where the next optimisation of a plan like it starts.
-    pub(crate) jacobian: Option<Rc<Jacobian>>,
 }
 
 impl Path {
@@ -436,7 +433,6 @@ impl Path {
             targets: movement.targets.clone(),
             deviation,
             worst_at,
-            jacobian: None,
         };
         if let Some(measured) = measured {
             return Some(candidate(measured));

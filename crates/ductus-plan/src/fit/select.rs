@@ -1,8 +1,6 @@
 //! Choosing the smallest plan within the tolerance: targets added where the movement misses
 //! most, then the ones it can do without removed, and a glyph's budget of targets kept.
 
-use std::rc::Rc;
-
 use kurbo::Point;
 
 use super::FitOptions;
@@ -101,22 +99,18 @@ impl Selection {
         }
     }
 
-    /// The best plan with its timing optimised ([`OPTIMISE_ITERATIONS`]), from the Jacobian
-    /// it carries if any, measured.
+    /// The best plan with its timing optimised ([`OPTIMISE_ITERATIONS`]), measured.
     fn retimed(&self, options: &FitOptions) -> Option<Candidate> {
         self.path.optimise(
             &self.points,
             &self.best.timing,
-            self.best.jacobian.as_deref(),
             OPTIMISE_ITERATIONS,
             options,
         )
     }
 
     /// Optimises the timing of the best plan, keeping it if it does not move further from the
-    /// path than the tolerance allows. Where it does, the best plan keeps the optimiser's
-    /// Jacobian: the derivatives of a timing close to its own, for the next optimisation to
-    /// start from.
+    /// path than the tolerance allows.
     fn optimise(&mut self, options: &FitOptions) -> bool {
         let limit = options.tolerance().max(self.best.deviation);
         match self.retimed(options) {
@@ -124,16 +118,11 @@ impl Selection {
                 self.best = c;
                 true
             }
-            Some(c) => {
-                self.best.jacobian = c.jacobian;
-                false
-            }
-            None => false,
+            _ => false,
         }
     }
 
-    /// The plan without the target of point `i`: its two segments become one (and the
-    /// Jacobian of the timing, if the plan has one, is merged to match).
+    /// The plan without the target of point `i`: its two segments become one.
     fn without(&self, i: usize, options: &FitOptions) -> Option<(Vec<f64>, Candidate)> {
         if i == 0 || i + 1 >= self.points.len() {
             return None;
@@ -144,21 +133,14 @@ impl Selection {
         let merged = timing.durations[i - 1] + timing.durations[i];
         timing.durations.remove(i);
         timing.durations[i - 1] = merged * MERGED_SEGMENT;
-        let mut c = self.path.candidate(&fewer, &timing, options)?;
-        c.jacobian = self
-            .best
-            .jacobian
-            .as_ref()
-            .and_then(|j| j.merged(i))
-            .map(Rc::new);
+        let c = self.path.candidate(&fewer, &timing, options)?;
         Some((fewer, c))
     }
 
     /// Removes the targets the plan can do without (the least relevant first: the smallest
     /// turn between the longest segments), each when the fit stays within the tolerance (or
     /// within its deviation, if that is larger) — with its timing optimised where it comes
-    /// close, from the Jacobian of the plan before, merged — and optimises the timing again if
-    /// any was removed.
+    /// close — and optimises the timing again if any was removed.
     fn prune(&mut self, options: &FitOptions) {
         let limit = options.tolerance().max(self.best.deviation);
         let mut order: Vec<(f64, f64)> = self
@@ -180,13 +162,7 @@ impl Selection {
                     return None;
                 }
                 self.path
-                    .optimise(
-                        &fewer,
-                        &c.timing,
-                        c.jacobian.as_deref(),
-                        OPTIMISE_ITERATIONS,
-                        options,
-                    )
+                    .optimise(&fewer, &c.timing, OPTIMISE_ITERATIONS, options)
                     .filter(|o| o.deviation <= limit)
                     .map(|o| (fewer, o))
             });
@@ -197,10 +173,6 @@ impl Selection {
             }
         }
         if removed {
-            // From fresh differences: a merged Jacobian is good enough to decide a removal,
-            // and the plan's final timing is taken from its own derivatives (with the merged
-            // ones the cursive's β over ten seeds was 0.245, with these 0.253).
-            self.best.jacobian = None;
             self.optimise(options);
         }
     }

@@ -14,11 +14,8 @@ pub(crate) const REFERENCE_LENGTH: f64 = 0.25;
 pub(crate) const ISOCHRONY_EXPONENT: f64 = 0.3;
 
 /// Curvature added to the path's before taking its power (em⁻¹): a straight line is not
-/// infinitely fast. A radius of 4 em: the power law slows the pen in the bends of a letter
-/// (radii of a tenth to half an em) and hardly on its near-straight strokes. (At 1 em⁻¹ the
-/// pangram's β, averaged over ten seeds, was 0.249 for the cursive and 0.228 for print; at 0.25
-/// it is 0.254 and 0.233, the fidelity the same: `docs/fidelity.md`.)
-const STRAIGHT_CURVATURE: f64 = 0.25;
+/// infinitely fast.
+const STRAIGHT_CURVATURE: f64 = 1.0;
 
 /// Exponent of the speed–curvature relation used for timing inside a segment (speed ∝ κ^−⅓,
 /// the human value).
