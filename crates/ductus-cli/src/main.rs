@@ -154,9 +154,8 @@ fn main() -> ExitCode {
     }
 }
 
-/// The error with its contexts and causes, outermost first, joined by `: `, each once: the
-/// library's errors print their reason, which is also their `source`, and a cause already in
-/// the message is not repeated.
+/// The error with its contexts and causes, outermost first, joined by `: `, each once: a
+/// cause whose text the message already holds (a context that quotes it) is not repeated.
 fn message(e: &anyhow::Error) -> String {
     let mut out = String::new();
     for cause in e.chain() {
@@ -176,17 +175,21 @@ mod tests {
     use super::{anyhow, message};
     use anyhow::Context;
 
-    /// A cause the error's message already holds is printed once; contexts come first.
+    /// A cause the error's message already holds is printed once; contexts come first. The
+    /// library's errors that print their reason do not give it as their `source` too.
     #[test]
     fn causes_are_printed_once() {
         let io = std::io::Error::other("No space left on device");
         let e: Result<(), _> = Err(ductus::render::Error::from(io));
         let e = e.context("out.svg").unwrap_err();
-        assert_eq!(format!("{e:#}").matches("No space left").count(), 2);
+        assert_eq!(format!("{e:#}").matches("No space left").count(), 1);
         assert_eq!(
             message(&e),
             "out.svg: writing the SVG: No space left on device"
         );
+        let quoted = anyhow::Error::new(std::io::Error::other("disk full"))
+            .context("cannot write out.svg: disk full");
+        assert_eq!(message(&quoted), "cannot write out.svg: disk full");
         let e = anyhow!("inner").context("middle").context("outer");
         assert_eq!(message(&e), "outer: middle: inner");
     }

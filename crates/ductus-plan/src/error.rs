@@ -54,22 +54,22 @@ pub enum Error {
     },
     /// The centerlines of a filled glyph could not be recovered (a non-finite or absurd outline,
     /// the per-glyph time limit).
-    #[error("glyph {}: its centerlines: {source}", list_chars(&[*.glyph]))]
+    #[error("glyph {}: its centerlines: {error}", list_chars(&[*.glyph]))]
     Centerline {
         /// The character.
         glyph: char,
-        /// What went wrong.
-        source: ductus_font::CenterlineError,
+        /// What went wrong (in the message, so not also the error's `source`).
+        error: ductus_font::CenterlineError,
     },
     /// The solver refused a stroke's problem.
-    #[error("glyph {glyph:?}, stroke {stroke}: {source}")]
+    #[error("glyph {glyph:?}, stroke {stroke}: {error}")]
     Solver {
         /// The character.
         glyph: char,
         /// The stroke index within the glyph.
         stroke: usize,
-        /// What the solver said.
-        source: ductus_mpc::Error,
+        /// What the solver said (in the message, so not also the error's `source`).
+        error: ductus_mpc::Error,
     },
     /// A page too small for the text ([`crate::stream::Pages::fit`]).
     #[error("{}", page_too_small(*.side, *.needed, *.available))]

@@ -180,7 +180,7 @@ pub fn word_figure(
     let em = set.units_per_em;
     let mut strokes = Vec::with_capacity(plan.strokes.len());
     for (s, stroke) in plan.strokes.iter().enumerate() {
-        let solver = |source| Error::Solver {
+        let solver = |error| Error::Solver {
             glyph: stroke
                 .letters
                 .first()
@@ -188,7 +188,7 @@ pub fn word_figure(
                 .copied()
                 .unwrap_or('\0'),
             stroke: s,
-            source,
+            error,
         };
         let problem = stroke_problem(&stroke.plan, &set.dynamics, em, 1.0).map_err(solver)?;
         let sampler = ExactSampler::new(&problem.problem, options.variability).map_err(solver)?;

@@ -215,10 +215,10 @@ impl<'a> Writer<'a> {
         let set = self.layout.set();
         let plan = word_plan(set, word, self.options.join, self.layout.letter_spacing())?;
         let dynamics = self.dynamics(level);
-        let solver = |stroke: usize, source: ductus_mpc::Error| Error::Solver {
+        let solver = |stroke: usize, error: ductus_mpc::Error| Error::Solver {
             glyph: word.first().copied().unwrap_or('\0'),
             stroke,
-            source,
+            error,
         };
         let mut strokes = Vec::with_capacity(plan.strokes.len());
         for (i, stroke) in plan.strokes.into_iter().enumerate() {
@@ -324,10 +324,10 @@ impl<'a> Writer<'a> {
                 plan.entry.point[1],
             ];
             let (linear, start) = prepared.problem.moved_references(plan, entry, &means, 1.0);
-            let solver = |source| Error::Solver {
+            let solver = |error| Error::Solver {
                 glyph: slot.chars.first().copied().unwrap_or('\0'),
                 stroke: i,
-                source,
+                error,
             };
             let feedforward = prepared
                 .riccati

@@ -1,5 +1,9 @@
 //! Brush and broad-nib outlines: timed strokes to filled, non-overlapping contours.
 //!
+//! Over 800 lines: the geometry below (why every piece of an outline stays positive, so that
+//! the union is exact) is about the one polygon builder both pen models share (`Pieces`), and
+//! splitting the builder from its argument or from its two callers would scatter one proof.
+//!
 //! Two pen models ([`Brush`]):
 //!
 //! - [`SpeedBrush`], the brush of the paper's section 5: paint deposited inversely to the pen's

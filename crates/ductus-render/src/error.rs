@@ -6,9 +6,10 @@
 #[derive(Debug, thiserror::Error)]
 #[non_exhaustive]
 pub enum Error {
-    /// The underlying writer failed; what was written so far is incomplete.
+    /// The underlying writer failed; what was written so far is incomplete. (The I/O error is
+    /// in the message, so it is not also the error's `source`.)
     #[error("writing the SVG: {0}")]
-    Io(#[from] std::io::Error),
+    Io(std::io::Error),
     /// A page size that is not a positive finite size up to [`crate::svg::MAX_PAGE_SIZE`].
     #[error("page {width} × {height} mm: {reason}")]
     Page {
@@ -106,3 +107,9 @@ pub enum Error {
 
 /// `Result` with this crate's [`Error`].
 pub type Result<T, E = Error> = std::result::Result<T, E>;
+
+impl From<std::io::Error> for Error {
+    fn from(e: std::io::Error) -> Self {
+        Error::Io(e)
+    }
+}

@@ -33,9 +33,10 @@ pub enum Error {
         /// The first invalid byte.
         offset: usize,
     },
-    /// Writing to the output failed; what was written so far is incomplete.
+    /// Writing to the output failed; what was written so far is incomplete. (The I/O error is
+    /// in the message, so it is not also the error's `source`.)
     #[error("cannot write: {0}")]
-    Write(#[from] std::io::Error),
+    Write(std::io::Error),
     /// A file that could not be read or written.
     #[error("{}: {action}: {error}", .path.display())]
     File {
@@ -245,6 +246,12 @@ pub type Result<T, E = Error> = std::result::Result<T, E>;
 fn no_glyph_for(chars: &[char]) -> String {
     let chars = chars.to_vec();
     ductus_plan::Error::MissingGlyphs { chars }.to_string()
+}
+
+impl From<std::io::Error> for Error {
+    fn from(e: std::io::Error) -> Self {
+        Error::Write(e)
+    }
 }
 
 impl Error {

@@ -216,7 +216,7 @@ pub fn fit_stroke(
     fits.pop().ok_or(Error::Solver {
         glyph: '\0',
         stroke: 0,
-        source: ductus_mpc::Error::NoTargets { what: "stroke" },
+        error: ductus_mpc::Error::NoTargets { what: "stroke" },
     })
 }
 
@@ -243,7 +243,7 @@ fn fit_strokes(
     let failed = |stroke: usize| Error::Solver {
         glyph: '\0',
         stroke,
-        source: ductus_mpc::Error::NoTargets { what: "stroke" },
+        error: ductus_mpc::Error::NoTargets { what: "stroke" },
     };
     let mut lines = Vec::with_capacity(strokes.len());
     let mut fittings = Vec::with_capacity(strokes.len());
@@ -258,10 +258,10 @@ fn fit_strokes(
             });
         }
         let fitting = if line.points.len() < 2 || extent(&line.points) < DOT_SIZE {
-            Fitting::Dot(fit_dot(&line, options).map_err(|source| Error::Solver {
+            Fitting::Dot(fit_dot(&line, options).map_err(|error| Error::Solver {
                 glyph: '\0',
                 stroke: i,
-                source,
+                error,
             })?)
         } else {
             Fitting::Line(Box::new(
@@ -302,10 +302,10 @@ fn fit_strokes(
     let dynamics = em_dynamics(options);
     let mut out = Vec::with_capacity(strokes.len());
     for (i, ((stroke, line), fitting)) in strokes.iter().zip(&lines).zip(fittings).enumerate() {
-        let solver = |source| Error::Solver {
+        let solver = |error| Error::Solver {
             glyph: '\0',
             stroke: i,
-            source,
+            error,
         };
         let fit = match fitting {
             Fitting::Dot(d) => d,
@@ -530,10 +530,10 @@ pub fn fit_glyph(
     options.validate()?;
     let strokes = joined_strokes(strokes, units_per_em);
     let fits = fit_strokes(&strokes, units_per_em, options).map_err(|e| match e {
-        Error::Solver { source, stroke, .. } => Error::Solver {
+        Error::Solver { error, stroke, .. } => Error::Solver {
             glyph: c,
             stroke,
-            source,
+            error,
         },
         Error::StrokeTooLong {
             length,

@@ -91,7 +91,7 @@ pub fn fit_char(
         .glyph(c)
         .ok_or(Error::MissingGlyphs { chars: vec![c] })?;
     let strokes = ductus_font::glyph_strokes(source, glyph, &options.centerline)
-        .map_err(|source| Error::Centerline { glyph: c, source })?;
+        .map_err(|error| Error::Centerline { glyph: c, error })?;
     let mut fit = fit_glyph(
         c,
         &strokes,

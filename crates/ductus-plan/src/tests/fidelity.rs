@@ -235,7 +235,7 @@ fn the_centerline_work_limit_names_the_glyph() {
             e,
             crate::Error::Centerline {
                 glyph: 'g',
-                source: ductus_font::CenterlineError::WorkLimit { .. }
+                error: ductus_font::CenterlineError::WorkLimit { .. }
             }
         ),
         "{e}"
