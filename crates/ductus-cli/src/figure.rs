@@ -7,6 +7,7 @@ use std::time::Instant;
 
 use anyhow::{Context, Result, bail};
 use clap::Args;
+use ductus::counted;
 use ductus::figure::{MAX_TEXT_CHARS as MAX_FIGURE_CHARS, text_figure};
 use ductus::glyphs::load_for_text;
 use ductus::plan::FigureOptions;
@@ -14,7 +15,6 @@ use ductus::render::figure_svg;
 
 use crate::args::JoinArg;
 use crate::files::write_output;
-use crate::plural;
 
 /// `ductus figure`'s arguments.
 #[derive(Debug, Args)]
@@ -82,15 +82,15 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
         seed: args.seed,
     };
     options.validate().context("ductus figure")?;
-    let words = ductus::plan::Extent::of(&layout, &args.text).words as usize;
+    let words = ductus::plan::Extent::of(&layout, &args.text).words;
     let figure = text_figure(&layout, &args.text, &options).context(loaded.shown)?;
     let svg = figure_svg(&figure, &render_options).context("drawing the figure")?;
     write_output(Some(&args.output), svg.as_bytes())?;
     eprintln!(
         "drew {} of {} with {} each in {:.2} s",
-        plural(figure.strokes.len(), "stroke"),
-        plural(words, "word"),
-        plural(args.samples, "sample"),
+        counted(figure.strokes.len() as u64, "stroke"),
+        counted(words, "word"),
+        counted(args.samples as u64, "sample"),
         started.elapsed().as_secs_f64()
     );
     Ok(())

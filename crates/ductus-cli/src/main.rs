@@ -91,11 +91,6 @@ enum Command {
     Figure(figure::FigureArgs),
 }
 
-/// `n` things: "1 word", "2 words".
-fn plural(n: usize, thing: &str) -> String {
-    format!("{n} {thing}{}", if n == 1 { "" } else { "s" })
-}
-
 /// The layout at x-height `size` mm for writing `text` with `glyphs`, which must have a glyph for
 /// every character but whitespace.
 fn text_layout<'a>(glyphs: &'a Loaded, text: &str, size: f64) -> anyhow::Result<Layout<'a>> {

@@ -158,14 +158,13 @@ impl<'a> Job<'a> {
     /// with " and 3 pages" after the lines of a text of several pages (the page's size in
     /// whole millimetres).
     pub fn summary(&self) -> String {
-        let plural = |n: u64, what: &str| format!("{n} {what}{}", if n == 1 { "" } else { "s" });
         let extent = self.extent();
         let pages = self.pages();
         format!(
             "{} of {} on {}{} ({:.0} × {:.0} mm)",
-            plural(self.variants, "variant"),
-            plural(extent.words, "word"),
-            plural(extent.lines, "line"),
+            crate::counted(self.variants, "variant"),
+            crate::counted(extent.words, "word"),
+            crate::counted(extent.lines, "line"),
             if pages > 1 {
                 format!(" and {pages} pages")
             } else {

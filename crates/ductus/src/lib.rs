@@ -80,6 +80,11 @@ pub fn labels(chars: &[char]) -> String {
     shown.join(", ")
 }
 
+/// `n` things, for messages: "1 word", "2 words".
+pub fn counted(n: u64, thing: &str) -> String {
+    format!("{n} {thing}{}", if n == 1 { "" } else { "s" })
+}
+
 #[cfg(test)]
 mod tests {
     /// Printable characters quoted, the others by code point; lists joined by commas.
@@ -88,6 +93,8 @@ mod tests {
         assert_eq!(super::label('é'), "'é'");
         assert_eq!(super::label('\u{a0}'), "U+00A0");
         assert_eq!(super::labels(&['a', '\t', '☃']), "'a', U+0009, '☃'");
+        assert_eq!(super::counted(1, "word"), "1 word");
+        assert_eq!(super::counted(0, "line"), "0 lines");
         assert_eq!(super::labels(&[]), "");
     }
 }
