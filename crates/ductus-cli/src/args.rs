@@ -5,6 +5,7 @@ use std::sync::LazyLock;
 use clap::ValueEnum;
 use clap::builder::PossibleValue;
 use ductus::text::Missing;
+use ductus::typeface::FontPen;
 use ductus::{Align, Format, Join, PngPen};
 
 /// Declares a command-line value enum (clap's `ValueEnum`: each variant's doc comment is its
@@ -116,5 +117,17 @@ value_enum! {
         Json,
         /// InkML (W3C): a trace group per glyph, its character as the truth.
         Inkml,
+    }
+}
+
+value_enum! {
+    /// `ductus font --pen`: a [`FontPen`].
+    FontPenArg => FontPen {
+        /// Speed brush: wide where the pen is slow, thin where it is fast, tapered ends.
+        Brush,
+        /// Broad italic nib held at 35°.
+        Nib,
+        /// Round pen of constant width: a monoline font.
+        Line,
     }
 }

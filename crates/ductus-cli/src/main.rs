@@ -5,6 +5,7 @@ mod bench;
 mod defaults;
 mod figure;
 mod files;
+mod font;
 mod plan;
 mod trajectory;
 mod write;
@@ -89,6 +90,15 @@ enum Command {
     ///   ductus figure my-plan.json --text hello -k 20 --seed 3 -o hello.svg
     #[command(verbatim_doc_comment)]
     Figure(figure::FigureArgs),
+    /// Make a handwriting font (TTF or WOFF2) of a glyph set: K forms of every character,
+    /// written by the writer and outlined by the pen, that the OpenType `calt` feature cycles
+    /// through as the text runs (spaces included), so repeated letters and words differ.
+    ///
+    /// Examples:
+    ///   ductus font -o scripts.ttf
+    ///   ductus font -g readability -k 8 --pen nib --name "My Hand" -o hand.woff2
+    #[command(verbatim_doc_comment)]
+    Font(font::FontArgs),
 }
 
 /// The layout at x-height `size` mm for writing `text` with `glyphs`, which must have a glyph for
@@ -139,6 +149,7 @@ fn main() -> ExitCode {
         Command::Glyphs(args) => defaults::run(&args),
         Command::Write(args) => write::run(&args),
         Command::Figure(args) => figure::run(&args),
+        Command::Font(args) => font::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

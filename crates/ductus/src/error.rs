@@ -18,6 +18,35 @@ pub enum Error {
     /// Drawing and encoding the outputs (writing to the output included).
     #[error(transparent)]
     Render(#[from] ductus_render::Error),
+    /// Encoding a font ([`crate::typeface`]).
+    #[error(transparent)]
+    OpenType(#[from] ductus_opentype::Error),
+    /// A font option out of range ([`crate::typeface::FontOptions`]).
+    #[error("font {name} {reason}")]
+    FontOption {
+        /// The option.
+        name: &'static str,
+        /// Why.
+        reason: String,
+    },
+    /// Characters asked of a font that its glyph set lacks.
+    #[error("the glyph set has no glyph for {chars}")]
+    FontMissing {
+        /// The characters, labelled.
+        chars: String,
+    },
+    /// A font name that holds a Reserved Font Name of the source's licence (SIL OFL 1.1,
+    /// condition 3: a modified font may not use it).
+    #[error(
+        "the name \"{name}\" holds \"{reserved}\", a Reserved Font Name of the source's \
+         licence: a font derived from it must be named otherwise"
+    )]
+    ReservedFontName {
+        /// The name asked for.
+        name: String,
+        /// The reserved name it holds.
+        reserved: String,
+    },
     /// An error of the file, set or stream named `at` (a path, "standard input", "embedded
     /// glyphs/hershey-scripts.json").
     #[error("{at}: {error}")]

@@ -46,6 +46,7 @@ pub mod preview;
 mod test_util;
 pub mod text;
 pub mod trajectory;
+pub mod typeface;
 
 pub use destination::Written;
 pub use document::{Document, Format, GUIDE_SDS, GuideOptions, Metadata, OutputOptions, PngPen};
@@ -56,6 +57,7 @@ pub use job::{
 
 pub use ductus_font as font;
 pub use ductus_mpc as mpc;
+pub use ductus_opentype as opentype;
 pub use ductus_plan as plan;
 pub use ductus_render as render;
 

@@ -1,0 +1,87 @@
+//! `ductus font`: a handwriting font (TTF or WOFF2) whose letters cycle through their forms.
+
+use std::path::PathBuf;
+use std::time::Instant;
+
+use anyhow::{Context, Result, bail};
+use clap::Args;
+use ductus::typeface::{FontFormat, FontOptions, MAX_ALTERNATES, write_font};
+use ductus::{Variation, counted};
+
+use crate::args::FontPenArg;
+use crate::files::write_output;
+
+/// `ductus font`'s arguments.
+#[derive(Debug, Args)]
+pub(crate) struct FontArgs {
+    /// The glyph set: an embedded set (scripts, readability), a plan file or a font (fitted).
+    #[arg(short, long, value_name = "SET|FILE", default_value = "scripts")]
+    glyphs: String,
+    /// The font file, written atomically: .ttf (installable) or .woff2 (for the web).
+    #[arg(short, long, value_name = "FILE.ttf|FILE.woff2")]
+    output: PathBuf,
+    /// Forms of each character, cycled by the `calt` feature as the text runs.
+    #[arg(short = 'k', long, value_name = "K", default_value_t = 5)]
+    alternates: usize,
+    /// Seed of the forms: the same seed gives the same font, byte for byte.
+    #[arg(long, default_value_t = 0)]
+    seed: u64,
+    /// The pen that draws the outlines.
+    #[arg(long, value_enum, default_value_t = FontPenArg::Brush)]
+    pen: FontPenArg,
+    /// Factor on the pen's widths (0.1 to 5).
+    #[arg(long, value_name = "FACTOR", default_value_t = 1.0)]
+    weight: f64,
+    /// Family name (default "Ductus " and the set's name).
+    #[arg(long, value_name = "FAMILY")]
+    name: Option<String>,
+    /// Only these characters (the space is always in).
+    #[arg(long, value_name = "CHARS")]
+    chars: Option<String>,
+    /// How alike the forms are: 1 makes them identical, 0 messy but legible.
+    #[arg(long, value_name = "0..1", default_value_t = ductus::plan::DEFAULT_NEATNESS)]
+    neatness: f64,
+}
+
+pub(crate) fn run(args: &FontArgs) -> Result<()> {
+    let started = Instant::now();
+    let Some(format) = FontFormat::of_path(&args.output) else {
+        bail!(
+            "{}: a font file ends in .ttf or .woff2",
+            args.output.display()
+        );
+    };
+    if !(1..=MAX_ALTERNATES).contains(&args.alternates) {
+        bail!(
+            "--alternates must be 1 to {MAX_ALTERNATES}, found {}",
+            args.alternates
+        );
+    }
+    let chars: Option<Vec<char>> = args.chars.as_ref().map(|s| s.chars().collect());
+    let loaded = ductus::glyphs::load(&args.glyphs, chars.as_deref())?;
+    ductus::files::refuse_source([args.output.as_path()], std::path::Path::new(&args.glyphs))?;
+    let options = FontOptions {
+        family: args.name.clone(),
+        alternates: args.alternates,
+        seed: args.seed,
+        pen: args.pen.into(),
+        weight: args.weight,
+        chars,
+        variation: Variation::from_neatness(args.neatness).context("--neatness")?,
+        // The reproducible-builds convention; without it, a fixed time (1970).
+        timestamp: std::env::var("SOURCE_DATE_EPOCH")
+            .ok()
+            .and_then(|s| s.parse().ok())
+            .unwrap_or(0),
+    };
+    let font = write_font(&loaded.set, &options, format).context(loaded.shown)?;
+    write_output(Some(&args.output), &font)?;
+    eprintln!(
+        "wrote {} ({} bytes, {} of each character) in {:.2} s",
+        args.output.display(),
+        font.len(),
+        counted(args.alternates as u64, "form"),
+        started.elapsed().as_secs_f64()
+    );
+    Ok(())
+}

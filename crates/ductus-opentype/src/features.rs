@@ -1,0 +1,156 @@
+//! The `GSUB` table: alternates that cycle as the text runs, and on request.
+//!
+//! A font of `K` alternates per character holds, for each, a *cycle* of glyphs
+//! `[default, alt 1, …, alt K−1]`; position `i` in its cycle is a glyph's *index*.
+//!
+//! - `calt` (on by default in every shaper) is one chained contextual lookup of `K − 1`
+//!   subtables: subtable `i` matches a default glyph preceded by any glyph of index `i` and
+//!   replaces it by its alternate `i + 1` (a single substitution per index). Each glyph thus
+//!   takes the index after its predecessor's, whatever the letters: "aaaaaa" runs through all
+//!   `K` forms before it repeats, and so does every letter of a text. The shaper sees the
+//!   substitutions already made to its left (the backtrack reads the output), so the index
+//!   keeps counting along the line. Spaces are in the cycle too: browsers shape a text word by
+//!   word (and cache the words) unless the space glyph takes part in a lookup, and only then
+//!   can two copies of a word take different forms. A word of `n` letters and its space move
+//!   the index by `n + 1`: the same word comes back in the same forms after `K / gcd(n + 1, K)`
+//!   occurrences — never two in a row unless `n + 1` is a multiple of `K`.
+//! - `salt` and `aalt` offer every alternate of a default glyph (one alternate substitution):
+//!   a user picks a form by hand.
+//! - No `rand`: HarfBuzz (and with it Chrome, Firefox, Android and LibreOffice) applies `rand`
+//!   by default with a random choice, so a `rand` lookup would replace the default forms the
+//!   cycle leaves (one glyph in `K`) by random ones — two neighbours could then share a form,
+//!   and turning `calt` off would no longer give the plain forms. The cycle already varies
+//!   every glyph.
+//!
+//! The script list names `DFLT` and `latn`, each with every feature in its default language
+//! system.
+
+use write_fonts::tables::gsub::{
+    AlternateSet, AlternateSubst, Gsub, SingleSubst, SubstitutionChainContext, SubstitutionLookup,
+    SubstitutionLookupList,
+};
+use write_fonts::tables::layout::{
+    ChainedSequenceContext, CoverageTable, Feature, FeatureList, FeatureRecord, LangSys, Lookup,
+    LookupFlag, Script, ScriptList, ScriptRecord, SequenceLookupRecord,
+};
+use write_fonts::types::{GlyphId16, Tag};
+
+use crate::{Error, MAX_ALTERNATES, Result};
+
+/// Checks that `alternates` is a valid set of cycles over `glyphs` glyphs: equal lengths of 1
+/// to [`MAX_ALTERNATES`], existing glyphs (not `.notdef`), each glyph in one cycle at most.
+pub(crate) fn check(alternates: &[Vec<u16>], glyphs: usize) -> Result<()> {
+    let error = |reason: String| Err(Error::Spec(reason));
+    let Some(first) = alternates.first() else {
+        return Ok(());
+    };
+    let k = first.len();
+    if !(1..=MAX_ALTERNATES).contains(&k) {
+        return error(format!(
+            "a cycle of alternates holds 1 to {MAX_ALTERNATES} glyphs, found {k}"
+        ));
+    }
+    let mut used = vec![false; glyphs];
+    for cycle in alternates {
+        if cycle.len() != k {
+            return error(format!(
+                "every cycle of alternates must have the same length: {k} and {}",
+                cycle.len()
+            ));
+        }
+        for &glyph in cycle {
+            let i = usize::from(glyph);
+            if i == 0 || i >= glyphs {
+                return error(format!(
+                    "glyph {glyph} in a cycle of alternates is .notdef or beyond the {glyphs} glyphs"
+                ));
+            }
+            if std::mem::replace(&mut used[i], true) {
+                return error(format!("glyph {glyph} is in two cycles of alternates"));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The `GSUB` table of the cycles (already [`check`]ed), or `None` when there is nothing to
+/// substitute (no cycle, or cycles of one glyph).
+pub(crate) fn gsub(alternates: &[Vec<u16>]) -> Option<Gsub> {
+    let k = alternates.first().map_or(0, Vec::len);
+    if k < 2 {
+        return None;
+    }
+    let gid = GlyphId16::new;
+    // The cycles sorted by default glyph: coverage tables list glyphs in order, and the
+    // substitutes of a single substitution follow its coverage.
+    let mut cycles: Vec<&Vec<u16>> = alternates.iter().collect();
+    cycles.sort_by_key(|c| c[0]);
+    let defaults: Vec<GlyphId16> = cycles.iter().map(|c| gid(c[0])).collect();
+    let coverage = || CoverageTable::from(defaults.clone());
+    // Lookups 1..k: default → alternate j.
+    let singles = (1..k).map(|j| {
+        let substitutes = cycles.iter().map(|c| gid(c[j])).collect();
+        SubstitutionLookup::Single(Lookup::new(
+            LookupFlag::empty(),
+            vec![SingleSubst::format_2(coverage(), substitutes)],
+        ))
+    });
+    // Lookup 0: after a glyph of index i, a default glyph takes index i + 1.
+    let chain = (0..k - 1)
+        .map(|i| {
+            let index_i: Vec<GlyphId16> = cycles.iter().map(|c| gid(c[i])).collect();
+            let record = SequenceLookupRecord::new(0, (i + 1) as u16);
+            SubstitutionChainContext::from(ChainedSequenceContext::format_3(
+                vec![CoverageTable::from(index_i)],
+                vec![coverage()],
+                vec![],
+                vec![record],
+            ))
+        })
+        .collect();
+    let chain = SubstitutionLookup::ChainContextual(Lookup::new(LookupFlag::empty(), chain));
+    // Lookup k: every alternate of a default glyph, for salt and aalt.
+    let sets = cycles
+        .iter()
+        .map(|c| AlternateSet::new(c[1..].iter().map(|&g| gid(g)).collect()))
+        .collect();
+    let choice = SubstitutionLookup::Alternate(Lookup::new(
+        LookupFlag::empty(),
+        vec![AlternateSubst::format_1(coverage(), sets)],
+    ));
+    let mut lookups = vec![chain];
+    lookups.extend(singles);
+    lookups.push(choice);
+    let choice = k as u16;
+    // Features in tag order, as the feature list requires.
+    let features = [(*b"aalt", choice), (*b"calt", 0), (*b"salt", choice)];
+    let feature_list = FeatureList::new(
+        features
+            .iter()
+            .map(|(tag, lookup)| {
+                FeatureRecord::new(Tag::new(tag), Feature::new(None, vec![*lookup]))
+            })
+            .collect(),
+    );
+    let all: Vec<u16> = (0..features.len() as u16).collect();
+    let script = || Script::new(Some(LangSys::new(all.clone())), vec![]);
+    let scripts = ScriptList::new(vec![
+        ScriptRecord::new(Tag::new(b"DFLT"), script()),
+        ScriptRecord::new(Tag::new(b"latn"), script()),
+    ]);
+    Some(Gsub::new(
+        scripts,
+        feature_list,
+        SubstitutionLookupList::new(lookups),
+    ))
+}
+
+/// The longest context of the lookups, for `OS/2.usMaxContext`: 2 (one glyph of backtrack
+/// and the one substituted) when there are cycles, else 0.
+pub(crate) fn max_context(alternates: &[Vec<u16>]) -> u16 {
+    if alternates.first().map_or(0, Vec::len) >= 2 {
+        2
+    } else {
+        0
+    }
+}

@@ -1,0 +1,435 @@
+//! Handwriting typefaces: every glyph of a set written `K` times by the writer, outlined by a pen,
+//! and cycled by OpenType `calt` so that a text never shows the same form twice in a row.
+//!
+//! [`font_spec`] writes alternate `j` of every character as variant `j` of the writer (its own
+//! slant, size and smoothness, like one sitting of a hand) with the character's own random
+//! stream, so each form is a natural variant of the letter, not a jitter of one drawing. The
+//! pen's outline ([`ductus_render::brush::outline`], unioned, no overlaps) becomes the glyph, in
+//! font units (1000 to the em); advances are the plans'. [`write_font`] encodes it as TTF or
+//! WOFF2 through [`ductus_opentype`].
+//!
+//! Names and licence: the family is `--name` or "Ductus " + the set's name; a font derived from
+//! an OFL source carries the OFL and may not use the source's Reserved Font Names (a name that
+//! does is refused; a default name that would is replaced by [`FALLBACK_FAMILY`]); every source's
+//! notice (the Hershey acknowledgement, the OFL copyright lines) goes into the licence record.
+
+use std::collections::BTreeMap;
+
+use ductus_opentype::{FontSpec, Glyph, Metrics, Names};
+use ductus_plan::{GlyphSet, Layout, LayoutOptions, Variation, WordSlot, WriteOptions, Writer};
+use ductus_render::brush::{self, Brush, Nib, SpeedBrush};
+use kurbo::BezPath;
+
+use crate::{Error, Result};
+
+/// Alternates per character by default: five forms, as hand-made handwriting fonts offer.
+pub const DEFAULT_ALTERNATES: usize = 5;
+
+/// Most alternates per character ([`ductus_opentype::MAX_ALTERNATES`]).
+pub const MAX_ALTERNATES: usize = ductus_opentype::MAX_ALTERNATES;
+
+/// Units per em of the fonts written.
+pub const UNITS_PER_EM: u16 = 1000;
+
+/// Lightest and heaviest weight factor: a tenth and five times the pen's default widths.
+pub const WEIGHT_RANGE: (f64, f64) = (0.1, 5.0);
+
+/// Width of the [`FontPen::Line`] pen at weight 1, mm at the writer's 4 mm x-height: 0.35 mm,
+/// a fine-liner.
+pub const LINE_WIDTH: f64 = 0.35;
+
+/// The family name used when the default one ("Ductus " + the set's name) would hold a
+/// Reserved Font Name of the source's OFL.
+pub const FALLBACK_FAMILY: &str = "Ductus Hand";
+
+/// The licence URL of fonts derived from an OFL source.
+pub const OFL_URL: &str = "https://openfontlicense.org";
+
+/// What draws the glyphs.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum FontPen {
+    /// The speed brush of the brush SVG: wide where the pen is slow, thin where it is fast.
+    #[default]
+    Brush,
+    /// The broad nib of the nib SVG.
+    Nib,
+    /// A round pen of constant width ([`LINE_WIDTH`]): a monoline font.
+    Line,
+}
+
+/// How a font is made.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FontOptions {
+    /// Family name; `None`: "Ductus " + the set's name.
+    pub family: Option<String>,
+    /// Forms per character, 1 to [`MAX_ALTERNATES`].
+    pub alternates: usize,
+    /// The writer's seed.
+    pub seed: u64,
+    /// The pen.
+    pub pen: FontPen,
+    /// Factor on the pen's widths, within [`WEIGHT_RANGE`].
+    pub weight: f64,
+    /// The characters; `None`: every character of the set.
+    pub chars: Option<Vec<char>>,
+    /// The writer's variability.
+    pub variation: Variation,
+    /// The `head` table's time, seconds since 1970 (fixed for reproducible bytes).
+    pub timestamp: i64,
+}
+
+impl Default for FontOptions {
+    fn default() -> Self {
+        FontOptions {
+            family: None,
+            alternates: DEFAULT_ALTERNATES,
+            seed: 0,
+            pen: FontPen::default(),
+            weight: 1.0,
+            chars: None,
+            variation: Variation::default(),
+            timestamp: 0,
+        }
+    }
+}
+
+/// The font's file format.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum FontFormat {
+    /// TrueType-flavoured OpenType (`.ttf`).
+    Ttf,
+    /// WOFF2, for the web (`.woff2`).
+    Woff2,
+}
+
+impl FontFormat {
+    /// The format of a file name's extension (`ttf`, `otf`, `woff2`), if it names one.
+    pub fn of_path(path: &std::path::Path) -> Option<FontFormat> {
+        let extension = path.extension()?.to_str()?.to_ascii_lowercase();
+        match extension.as_str() {
+            "ttf" | "otf" => Some(FontFormat::Ttf),
+            "woff2" => Some(FontFormat::Woff2),
+            _ => None,
+        }
+    }
+}
+
+/// The font of `set` as `format`: [`font_spec`], then [`ductus_opentype::ttf`] (and
+/// [`ductus_opentype::woff2`]).
+pub fn write_font(set: &GlyphSet, options: &FontOptions, format: FontFormat) -> Result<Vec<u8>> {
+    let spec = font_spec(set, options)?;
+    let ttf = ductus_opentype::ttf(&spec)?;
+    Ok(match format {
+        FontFormat::Ttf => ttf,
+        FontFormat::Woff2 => ductus_opentype::woff2(&ttf)?,
+    })
+}
+
+/// The font of `set`, as plain data: `.notdef`, the space (and U+00A0), and every character in
+/// `options.alternates` forms, cycled.
+pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
+    let option = |name: &'static str, reason: String| Err(Error::FontOption { name, reason });
+    let k = options.alternates;
+    if !(1..=MAX_ALTERNATES).contains(&k) {
+        return option(
+            "alternates",
+            format!("must be 1 to {MAX_ALTERNATES}, found {k}"),
+        );
+    }
+    let (light, heavy) = WEIGHT_RANGE;
+    if !(options.weight.is_finite() && (light..=heavy).contains(&options.weight)) {
+        return option(
+            "weight",
+            format!(
+                "must be between {light} and {heavy}, found {}",
+                options.weight
+            ),
+        );
+    }
+    let chars = characters(set, options.chars.as_deref())?;
+    let names = names(set, options.family.as_deref())?;
+
+    let layout = Layout::new(set, LayoutOptions::default())?;
+    let writer = Writer::new(
+        layout,
+        WriteOptions {
+            seed: options.seed,
+            variation: options.variation,
+            ..WriteOptions::default()
+        },
+    )?;
+    let layout = writer.layout();
+    // Font units per mm on the page, and per unit of the set.
+    let per_mm = f64::from(UNITS_PER_EM) / layout.em();
+    let per_unit = f64::from(UNITS_PER_EM) / set.units_per_em;
+    let brush = pen(options.pen, options.weight);
+    // Half a font unit, within the brush's range.
+    let tolerance = (0.5 / per_mm).clamp(brush::MIN_TOLERANCE, brush::MAX_TOLERANCE);
+
+    let inked: Vec<char> = chars.iter().copied().filter(|c| *c != ' ').collect();
+    let slots: Vec<WordSlot> = inked
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| WordSlot {
+            chars: vec![c],
+            x: 0.0,
+            baseline: 0.0,
+            line_start: 0.0,
+            line: 0,
+            page: 0,
+            index: i as u64,
+        })
+        .collect();
+    // written[j][i]: alternate j of character i.
+    let written = writer.write_block(&slots, 0..k as u64)?;
+
+    let metrics = set_metrics(set, per_unit);
+    let mut spec = FontSpec::new(names);
+    spec.metrics = metrics;
+    spec.glyphs = vec![ductus_opentype::notdef(&metrics)];
+    spec.timestamp = options.timestamp;
+    let mut cycles: BTreeMap<char, Vec<u16>> = BTreeMap::new();
+    for (i, &c) in inked.iter().enumerate() {
+        let advance = set.glyphs[&c].advance * per_unit;
+        for (j, variant) in written.iter().enumerate() {
+            let contours = brush::outline_with_tolerance(&variant[i], &brush, tolerance)?;
+            let outline = font_outline(&contours, per_mm);
+            let id = spec.glyphs.len() as u16;
+            spec.glyphs
+                .push(Glyph::new(&glyph_name(c, j), outline, advance));
+            cycles.entry(c).or_default().push(id);
+        }
+    }
+    // The space (the set's, or the layout's fallback width) takes part in the cycle.
+    let space = layout.space() * per_unit;
+    for j in 0..k {
+        let id = spec.glyphs.len() as u16;
+        spec.glyphs
+            .push(Glyph::new(&glyph_name(' ', j), BezPath::new(), space));
+        cycles.entry(' ').or_default().push(id);
+    }
+    for (&c, cycle) in &cycles {
+        spec.characters.push((c, cycle[0]));
+    }
+    if !cycles.contains_key(&'\u{a0}') {
+        spec.characters.push(('\u{a0}', cycles[&' '][0]));
+    }
+    spec.alternates = cycles.into_values().collect();
+    Ok(spec)
+}
+
+/// The characters of the font: those asked for (each in the set) or all of the set's, the
+/// space always; control characters never.
+fn characters(set: &GlyphSet, asked: Option<&[char]>) -> Result<Vec<char>> {
+    let mut chars: Vec<char> = match asked {
+        Some(asked) => {
+            let missing: Vec<char> = asked
+                .iter()
+                .copied()
+                .filter(|c| *c != ' ' && !set.glyphs.contains_key(c))
+                .collect();
+            if !missing.is_empty() {
+                return Err(Error::FontMissing {
+                    chars: crate::labels(&missing),
+                });
+            }
+            asked.to_vec()
+        }
+        None => set.glyphs.keys().copied().collect(),
+    };
+    chars.retain(|c| !c.is_control());
+    chars.push(' ');
+    chars.sort_unstable();
+    chars.dedup();
+    if chars.len() == 1 {
+        return Err(Error::FontMissing {
+            chars: "every character (the set has no glyph to write)".into(),
+        });
+    }
+    Ok(chars)
+}
+
+/// The pen of `pen` at `weight` times its default widths.
+fn pen(pen: FontPen, weight: f64) -> Brush {
+    match pen {
+        FontPen::Brush => {
+            let b = SpeedBrush::default();
+            Brush::Speed(SpeedBrush {
+                full: b.full * weight,
+                thin: b.thin * weight,
+                ..b
+            })
+        }
+        FontPen::Nib => {
+            let n = Nib::default();
+            Brush::Nib(Nib {
+                width: n.width * weight,
+                hairline: n.hairline * weight,
+                ..n
+            })
+        }
+        FontPen::Line => Brush::Speed(SpeedBrush {
+            full: LINE_WIDTH * weight,
+            thin: LINE_WIDTH * weight,
+            taper: 0.0,
+            ..SpeedBrush::default()
+        }),
+    }
+}
+
+/// Contours in mm on the page (y down, baseline at 0) as an outline in font units (y up).
+/// Flipping y keeps the brush's orientation on paper: outer boundaries clockwise.
+fn font_outline(contours: &[brush::Contour], per_mm: f64) -> BezPath {
+    let mut path = BezPath::new();
+    for contour in contours {
+        let mut points = contour.iter().map(|&[x, y]| (x * per_mm, -y * per_mm));
+        if let Some(first) = points.next() {
+            path.move_to(first);
+            for p in points {
+                path.line_to(p);
+            }
+            path.close_path();
+        }
+    }
+    path
+}
+
+/// The set's vertical metrics in the font's units.
+fn set_metrics(set: &GlyphSet, per_unit: f64) -> Metrics {
+    let m = &set.metrics;
+    let em = f64::from(UNITS_PER_EM);
+    Metrics {
+        units_per_em: UNITS_PER_EM,
+        ascender: m.ascender * per_unit,
+        descender: m.descender * per_unit,
+        x_height: m.x_height.map_or(0.5 * em, |h| h * per_unit),
+        cap_height: m.cap_height.map_or(0.7 * em, |h| h * per_unit),
+    }
+}
+
+/// The glyph name of form `j` of `c`: letters by themselves, digits and the space by their
+/// Adobe Glyph List names, others `uniXXXX` (`uXXXXX` beyond the BMP); alternates `.altN`.
+pub fn glyph_name(c: char, j: usize) -> String {
+    const DIGITS: [&str; 10] = [
+        "zero", "one", "two", "three", "four", "five", "six", "seven", "eight", "nine",
+    ];
+    let base = match c {
+        'a'..='z' | 'A'..='Z' => c.to_string(),
+        '0'..='9' => DIGITS[(c as u8 - b'0') as usize].to_owned(),
+        ' ' => "space".to_owned(),
+        c if u32::from(c) <= 0xFFFF => format!("uni{:04X}", u32::from(c)),
+        c => format!("u{:05X}", u32::from(c)),
+    };
+    if j == 0 {
+        base
+    } else {
+        format!("{base}.alt{j}")
+    }
+}
+
+/// The names and licence of the font of `set`, named `family` (or by default).
+fn names(set: &GlyphSet, family: Option<&str>) -> Result<Names> {
+    let reserved = reserved_font_names(&set.licence);
+    let holds_reserved = |name: &str| {
+        let lower = name.to_lowercase();
+        reserved
+            .iter()
+            .find(|r| lower.contains(&r.to_lowercase()))
+            .cloned()
+    };
+    let family = match family {
+        Some(name) => {
+            if let Some(r) = holds_reserved(name) {
+                return Err(Error::ReservedFontName {
+                    name: name.to_owned(),
+                    reserved: r,
+                });
+            }
+            name.trim().to_owned()
+        }
+        None => {
+            let default = format!("Ductus {}", set.name);
+            if holds_reserved(&default).is_some() {
+                FALLBACK_FAMILY.to_owned()
+            } else {
+                default
+            }
+        }
+    };
+    let mut names = Names::new(&family, "1.000");
+    let ofl = is_ofl(&set.licence);
+    let notice = set.licence.trim();
+    let derived = format!(
+        "Handwriting generated by ductus from {} ({}).",
+        set.name, set.source
+    );
+    names.description = Some(derived);
+    names.copyright = copyright_lines(notice);
+    names.licence = Some(if ofl {
+        format!(
+            "This Font Software is licensed under the SIL Open Font License, Version 1.1. \
+             This license is available with a FAQ at: {OFL_URL}\n\nThe source's notice:\n{notice}"
+        )
+    } else if notice.is_empty() {
+        "The licence of the source glyph set applies (it records none).".to_owned()
+    } else {
+        format!("The licence of the source applies. The source's notice:\n{notice}")
+    });
+    if ofl {
+        names.licence_url = Some(OFL_URL.to_owned());
+    }
+    Ok(names)
+}
+
+/// Whether a licence text is the SIL Open Font License.
+fn is_ofl(licence: &str) -> bool {
+    let lower = licence.to_lowercase();
+    lower.contains("open font license") || lower.contains("ofl")
+}
+
+/// The Reserved Font Names a licence text declares ("with Reserved Font Name X", "Reserved
+/// Font Names X and Y"), without the OFL's own template text.
+pub fn reserved_font_names(licence: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    for line in licence.lines() {
+        let lower = line.to_lowercase();
+        let Some(at) = lower.find("reserved font name") else {
+            continue;
+        };
+        let rest = &line[at + "reserved font name".len()..];
+        let rest = rest.trim_start_matches(['s', 'S']).trim_start();
+        // The OFL's definition ("Reserved Font Name" refers to ...) and its template.
+        let unquoted = rest.trim_start_matches(['"', '”']).trim_start();
+        if rest.starts_with('<') || unquoted.starts_with("refers") {
+            continue;
+        }
+        for name in rest
+            .trim_end_matches(['.', ',', ';'])
+            .split([',', ';'])
+            .flat_map(|s| s.split(" and "))
+        {
+            let name = name.trim().trim_matches(['"', '“', '”', '\'', '.']);
+            if !name.is_empty() {
+                out.push(name.to_owned());
+            }
+        }
+    }
+    out
+}
+
+/// The copyright lines of a notice (those holding "Copyright" or "©"), joined; `None` when
+/// there are none.
+fn copyright_lines(notice: &str) -> Option<String> {
+    let lines: Vec<&str> = notice
+        .lines()
+        .map(str::trim)
+        .filter(|l| {
+            let lower = l.to_lowercase();
+            lower.contains("copyright") || l.contains('©')
+        })
+        .collect();
+    (!lines.is_empty()).then(|| lines.join("\n"))
+}
+
+#[cfg(test)]
+mod tests;

@@ -1,0 +1,218 @@
+//! Fonts of the embedded sets, read back by read-fonts and shaped by harfrust.
+
+use std::collections::BTreeSet;
+
+use read_fonts::{FontRef, TableProvider};
+
+use super::*;
+use crate::glyphs;
+
+fn scripts() -> GlyphSet {
+    glyphs::embedded("scripts").unwrap().set
+}
+
+fn options(chars: &str, k: usize) -> FontOptions {
+    FontOptions {
+        alternates: k,
+        chars: Some(chars.chars().collect()),
+        ..FontOptions::default()
+    }
+}
+
+/// Glyph names harfrust gives `text` (`features` such as "-calt").
+fn shaped(font: &[u8], text: &str, features: &[&str]) -> Vec<String> {
+    let read = FontRef::new(font).unwrap();
+    let post = read.post().unwrap();
+    let ids = ductus_opentype::shape(font, text, features).unwrap();
+    ids.into_iter()
+        .map(|id| {
+            let id = read_fonts::types::GlyphId16::new(id);
+            post.glyph_name(id).unwrap().to_owned()
+        })
+        .collect()
+}
+
+/// The embedded cursive as a font of five forms: six a's show five forms in cycle order,
+/// "hello hello" two different sequences, and without `calt` the plain forms.
+#[test]
+fn the_cursive_font_cycles_its_forms() {
+    let font = write_font(&scripts(), &options("ehloa", 5), FontFormat::Ttf).unwrap();
+    let a = shaped(&font, "aaaaaa", &[]);
+    assert_eq!(a, ["a", "a.alt1", "a.alt2", "a.alt3", "a.alt4", "a"]);
+    let hello = shaped(&font, "hello hello", &[]);
+    assert_ne!(hello[..5], hello[6..], "{hello:?}");
+    assert_eq!(hello[5], "space");
+    assert_eq!(hello[6], "h.alt1", "the index runs on through the space");
+    assert_eq!(
+        shaped(&font, "hello", &["-calt"]),
+        ["h", "e", "l", "l", "o"]
+    );
+}
+
+/// Each form is its own writing of the letter: outlines differ from one alternate to the next
+/// by more than rounding, all stay within the letter's box, and advances are the plan's.
+#[test]
+fn alternates_are_different_writings_of_the_letter() {
+    let set = scripts();
+    let spec = font_spec(&set, &options("o", 4)).unwrap();
+    let names: Vec<&str> = spec.glyphs.iter().map(|g| g.name.as_str()).collect();
+    assert_eq!(
+        names,
+        [
+            ".notdef",
+            "o",
+            "o.alt1",
+            "o.alt2",
+            "o.alt3",
+            "space",
+            "space.alt1",
+            "space.alt2",
+            "space.alt3"
+        ]
+    );
+    let per_unit = f64::from(UNITS_PER_EM) / set.units_per_em;
+    let x_height = set.metrics.x_height.unwrap() * per_unit;
+    let boxes: Vec<kurbo::Rect> = spec.glyphs[1..5]
+        .iter()
+        .map(|g| kurbo::Shape::bounding_box(&g.outline))
+        .collect();
+    for (j, b) in boxes.iter().enumerate() {
+        // An o: about an x-height tall, sitting on the baseline (within the hand's jitter).
+        assert!(
+            (b.height() - x_height).abs() < 0.25 * x_height,
+            "o.alt{j}: {b:?} against x-height {x_height}"
+        );
+        assert!(b.y0.abs() < 0.2 * x_height, "o.alt{j}: {b:?}");
+        assert_eq!(
+            spec.glyphs[1 + j].advance,
+            set.glyphs[&'o'].advance * per_unit
+        );
+    }
+    for j in 1..4 {
+        let moved = (boxes[j].x0 - boxes[0].x0).abs()
+            + (boxes[j].x1 - boxes[0].x1).abs()
+            + (boxes[j].y1 - boxes[0].y1).abs();
+        assert!(moved > 3.0, "o.alt{j} is a copy of o: {boxes:?}");
+    }
+    // The space cycle has empty outlines and the space's advance.
+    assert!(spec.glyphs[5].outline.elements().is_empty());
+    assert_eq!(spec.alternates.len(), 2);
+}
+
+/// The same options give the same bytes, whatever the number of threads.
+#[test]
+fn fonts_are_reproducible_at_any_thread_count() {
+    let set = scripts();
+    let opts = options("abc", 3);
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap()
+        .install(|| write_font(&set, &opts, FontFormat::Woff2).unwrap());
+    let many = rayon::ThreadPoolBuilder::new()
+        .num_threads(3)
+        .build()
+        .unwrap()
+        .install(|| write_font(&set, &opts, FontFormat::Woff2).unwrap());
+    assert_eq!(one, many);
+    let other_seed = FontOptions { seed: 1, ..opts };
+    assert_ne!(
+        one,
+        write_font(&set, &other_seed, FontFormat::Woff2).unwrap()
+    );
+}
+
+/// Names and licences: the default family, the source's notice in the licence, the OFL with its
+/// URL, and a Reserved Font Name refused (or avoided in the default name).
+#[test]
+fn names_follow_the_source_licence() {
+    let scripts = scripts();
+    let cursive = names(&scripts, None).unwrap();
+    assert_eq!(cursive.family, "Ductus Hershey Script Simplex");
+    let licence = cursive.licence.unwrap();
+    assert!(licence.contains("Dr. A. V. Hershey"), "{licence}");
+    assert_eq!(cursive.licence_url, None);
+
+    let print = glyphs::embedded("readability").unwrap().set;
+    let mine = names(&print, Some("My Hand")).unwrap();
+    assert_eq!(mine.family, "My Hand");
+    assert_eq!(mine.licence_url.as_deref(), Some(OFL_URL));
+    assert!(
+        mine.licence
+            .unwrap()
+            .starts_with("This Font Software is licensed under the SIL")
+    );
+
+    let mut reserved = print.clone();
+    reserved.name = "Quill".into();
+    reserved.licence = "Copyright 2020 A. Writer, with Reserved Font Name \"Quill\".\n\
+                        This Font Software is licensed under the SIL Open Font License"
+        .into();
+    assert_eq!(reserved_font_names(&reserved.licence), ["Quill"]);
+    let error = names(&reserved, Some("quill hand"))
+        .unwrap_err()
+        .to_string();
+    assert!(error.contains("Reserved Font Name"), "{error}");
+    assert_eq!(names(&reserved, None).unwrap().family, FALLBACK_FAMILY);
+    // The OFL's own template is not a name.
+    let template =
+        std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../glyphs/OFL.txt"))
+            .unwrap();
+    assert!(reserved_font_names(&template).is_empty());
+}
+
+/// Glyph names: letters by themselves, AGL names for digits and the space, uniXXXX otherwise.
+#[test]
+fn glyph_names() {
+    assert_eq!(glyph_name('a', 0), "a");
+    assert_eq!(glyph_name('Q', 3), "Q.alt3");
+    assert_eq!(glyph_name('7', 0), "seven");
+    assert_eq!(glyph_name(' ', 1), "space.alt1");
+    assert_eq!(glyph_name('é', 0), "uni00E9");
+    assert_eq!(glyph_name('𝒜', 2), "u1D49C.alt2");
+}
+
+/// Bad options are refused before any glyph is written, naming the option.
+#[test]
+fn bad_options_are_refused() {
+    let set = scripts();
+    let cases = [
+        (
+            FontOptions {
+                alternates: 0,
+                ..FontOptions::default()
+            },
+            "alternates must be 1 to 64",
+        ),
+        (
+            FontOptions {
+                alternates: 65,
+                ..FontOptions::default()
+            },
+            "alternates must be 1 to 64",
+        ),
+        (
+            FontOptions {
+                weight: f64::NAN,
+                ..FontOptions::default()
+            },
+            "weight must be between",
+        ),
+        (
+            FontOptions {
+                weight: 9.0,
+                ..FontOptions::default()
+            },
+            "weight must be between",
+        ),
+        (options("aé☃", 2), "no glyph for 'é', '☃'"),
+    ];
+    for (opts, expected) in cases {
+        let error = write_font(&set, &opts, FontFormat::Ttf)
+            .unwrap_err()
+            .to_string();
+        assert!(error.contains(expected), "{expected:?} not in {error:?}");
+    }
+    let distinct: BTreeSet<char> = characters(&set, None).unwrap().into_iter().collect();
+    assert!(distinct.contains(&' ') && distinct.contains(&'a'));
+}
