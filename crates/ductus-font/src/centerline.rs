@@ -96,6 +96,8 @@ use std::time::{Duration, Instant};
 
 use kurbo::BezPath;
 
+pub(crate) use stroke::segment_distance;
+
 /// Pixels per em of the raster by default: a stroke of a text font (0.08–0.15 em) is 20–40
 /// pixels wide, so a pixel is 0.4 % of the em and each glyph takes well under 2 ms.
 pub const DEFAULT_RESOLUTION: f64 = 256.0;

@@ -5,7 +5,8 @@ use std::path::{Path, PathBuf};
 
 use crate::{SourceFormat, jhf, svg_drawing, svg_font, ttf};
 
-fn files(dir: &str) -> Vec<PathBuf> {
+/// The font files of `tests/fonts/{dir}`, sorted, each with its bytes and extension.
+fn files(dir: &str) -> Vec<(PathBuf, Vec<u8>, String)> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"))
         .join("../../tests/fonts")
         .join(dir);
@@ -19,7 +20,24 @@ fn files(dir: &str) -> Vec<PathBuf> {
         })
         .collect();
     out.sort();
-    out
+    out.into_iter()
+        .map(|path| {
+            let data = std::fs::read(&path).unwrap();
+            let ext = path
+                .extension()
+                .and_then(|e| e.to_str())
+                .unwrap()
+                .to_owned();
+            (path, data, ext)
+        })
+        .collect()
+}
+
+/// The files of every directory of good files.
+fn good_files() -> impl Iterator<Item = (PathBuf, Vec<u8>, String)> {
+    ["hershey", "svg-fonts", "outline", "drawings"]
+        .into_iter()
+        .flat_map(files)
 }
 
 /// Runs every reader on `data`; returns whether the reader for `ext` succeeded.
@@ -54,35 +72,25 @@ fn broken_files_fail_in_every_reader_without_panicking() {
         "the corpus lost files: {}",
         broken.len()
     );
-    for path in broken {
-        let data = std::fs::read(&path).unwrap();
-        let ext = path.extension().and_then(|e| e.to_str()).unwrap();
-        assert!(!every_reader(&data, ext), "{} was read", path.display());
+    for (path, data, ext) in broken {
+        assert!(!every_reader(&data, &ext), "{} was read", path.display());
     }
 }
 
 #[test]
 fn good_files_pass_their_reader_and_fail_the_others_without_panicking() {
-    for dir in ["hershey", "svg-fonts", "outline", "drawings"] {
-        for path in files(dir) {
-            let data = std::fs::read(&path).unwrap();
-            let ext = path.extension().and_then(|e| e.to_str()).unwrap();
-            assert!(every_reader(&data, ext), "{} was not read", path.display());
-        }
+    for (path, data, ext) in good_files() {
+        assert!(every_reader(&data, &ext), "{} was not read", path.display());
     }
 }
 
 /// Truncations of every good file at many lengths: the right reader errs or reads, never panics.
 #[test]
 fn truncated_good_files_never_panic() {
-    for dir in ["hershey", "svg-fonts", "outline", "drawings"] {
-        for path in files(dir) {
-            let data = std::fs::read(&path).unwrap();
-            let ext = path.extension().and_then(|e| e.to_str()).unwrap();
-            let step = (data.len() / 23).max(1);
-            for len in (0..data.len()).step_by(step) {
-                every_reader(&data[..len], ext);
-            }
+    for (_, data, ext) in good_files() {
+        let step = (data.len() / 23).max(1);
+        for len in (0..data.len()).step_by(step) {
+            every_reader(&data[..len], &ext);
         }
     }
 }

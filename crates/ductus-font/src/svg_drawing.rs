@@ -65,7 +65,7 @@ use std::collections::{BTreeMap, HashMap};
 use kurbo::{Affine, BezPath, Point, Rect, Shape};
 use roxmltree::{Document, Node as XmlNode};
 
-use crate::svg_font::{is_finite, is_svg, parse_xml, split_subpaths};
+use crate::svg_font::{is_finite, is_svg, number_attribute, parse_xml, split_subpaths};
 use crate::{Error, GlyphSource, MAX_GLYPHS, Metrics, Result, SourceFormat, SourceGlyph};
 
 /// The side bearing (each side of a glyph) when the drawing does not give one, in ems.
@@ -230,18 +230,7 @@ impl RawGlyph {
 
 /// A finite number attribute, if present.
 fn number(node: XmlNode<'_, '_>, attribute: &str) -> Result<Option<f64>> {
-    let Some(value) = node.attribute(attribute) else {
-        return Ok(None);
-    };
-    match value.trim().parse::<f64>() {
-        Ok(v) if v.is_finite() => Ok(Some(v)),
-        _ => Err(Error::Svg {
-            reason: format!(
-                "<{}> attribute {attribute}=\"{value}\" is not a finite number",
-                node.tag_name().name()
-            ),
-        }),
-    }
+    number_attribute(node, attribute, |reason| Error::Svg { reason })
 }
 
 /// The glyph character a label or id names, by the rules of the module documentation.

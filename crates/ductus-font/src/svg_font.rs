@@ -137,17 +137,25 @@ fn all_text(node: Node<'_, '_>) -> String {
 
 /// A finite number attribute, if present.
 fn number(node: Node<'_, '_>, attribute: &str) -> Result<Option<f64>> {
+    number_attribute(node, attribute, |reason| Error::SvgFont { reason })
+}
+
+/// The value of `node`'s `attribute` as a finite number, `None` without the attribute; any other
+/// value is the error `error` makes of the reason (the SVG font's or the drawing's).
+pub(crate) fn number_attribute(
+    node: Node<'_, '_>,
+    attribute: &str,
+    error: fn(String) -> Error,
+) -> Result<Option<f64>> {
     let Some(value) = node.attribute(attribute) else {
         return Ok(None);
     };
     match value.trim().parse::<f64>() {
         Ok(v) if v.is_finite() => Ok(Some(v)),
-        _ => Err(Error::SvgFont {
-            reason: format!(
-                "<{}> attribute {attribute}=\"{value}\" is not a finite number",
-                node.tag_name().name()
-            ),
-        }),
+        _ => Err(error(format!(
+            "<{}> attribute {attribute}=\"{value}\" is not a finite number",
+            node.tag_name().name()
+        ))),
     }
 }
 

@@ -22,39 +22,32 @@ pub(super) fn squared_distances(mask: &[u8], w: usize, h: usize) -> Distances {
     // Column pass: g = rows to the nearest outside pixel of the column, near = its row.
     // Scanned a row at a time (cache friendly), each column with its own running count.
     let far = (w + h) as u32;
-    let mut g = vec![0u32; w * h];
+    let mut g = vec![u32::MAX; w * h];
     let mut near = vec![0u32; w * h];
     let mut run = vec![far; w];
     let mut row_of = vec![0u32; w];
-    for j in 0..h {
-        let row = j * w..(j + 1) * w;
-        for (i, (p, &m)) in row.clone().zip(&mask[row]).enumerate() {
-            if m == 0 {
-                run[i] = 0;
-                row_of[i] = j as u32;
-            } else {
-                run[i] = run[i].saturating_add(1);
-            }
-            g[p] = run[i];
-            near[p] = row_of[i];
-        }
-    }
-    run.fill(far);
-    for j in (0..h).rev() {
-        let row = j * w..(j + 1) * w;
-        for (i, (p, &m)) in row.clone().zip(&mask[row]).enumerate() {
-            if m == 0 {
-                run[i] = 0;
-                row_of[i] = j as u32;
-            } else {
-                run[i] = run[i].saturating_add(1);
-            }
-            if run[i] < g[p] {
-                g[p] = run[i];
-                near[p] = row_of[i];
+    // Down the columns, then up: each pixel keeps the nearer of the two (the first pass always
+    // sets it, every count being below `u32::MAX`).
+    let mut scan = |rows: &mut dyn Iterator<Item = usize>| {
+        run.fill(far);
+        for j in rows {
+            let row = j * w..(j + 1) * w;
+            for (i, (p, &m)) in row.clone().zip(&mask[row]).enumerate() {
+                if m == 0 {
+                    run[i] = 0;
+                    row_of[i] = j as u32;
+                } else {
+                    run[i] = run[i].saturating_add(1);
+                }
+                if run[i] < g[p] {
+                    g[p] = run[i];
+                    near[p] = row_of[i];
+                }
             }
         }
-    }
+    };
+    scan(&mut (0..h));
+    scan(&mut (0..h).rev());
     // Row pass: lower envelope of parabolas.
     let mut out = vec![0u32; w * h];
     let mut feature: Vec<u32> = (0..(w * h) as u32).collect();

@@ -738,7 +738,7 @@ fn simplify(points: &[Point], widths: &[f64], closed: bool) -> Vec<usize> {
 }
 
 /// Distance from `p` to the segment `a`–`b`, and the parameter of the nearest point.
-fn segment_distance(p: Point, a: Point, b: Point) -> (f64, f64) {
+pub(crate) fn segment_distance(p: Point, a: Point, b: Point) -> (f64, f64) {
     let ab = b - a;
     let len2 = ab.hypot2();
     let t = if len2 > 0.0 {

@@ -98,49 +98,44 @@ const fn components(set: u8, eight: bool, touching: bool) -> u32 {
     count
 }
 
-const fn simple_table() -> [bool; 256] {
+/// The property of a neighbourhood that a lookup table records.
+#[derive(Clone, Copy)]
+enum Rule {
+    /// The centre pixel is simple.
+    Simple,
+    /// The centre pixel ends a line.
+    End,
+    /// The centre pixel is inside a line.
+    Chain,
+}
+
+/// Whether `rule` holds, for each of the 256 configurations of the eight neighbours.
+const fn table(rule: Rule) -> [bool; 256] {
     let mut table = [false; 256];
     let mut c = 0;
     while c < 256 {
         let set = c as u8;
-        table[c] = components(set, true, false) == 1 && components(!set, false, true) == 1;
-        c += 1;
-    }
-    table
-}
-
-const fn end_table() -> [bool; 256] {
-    let mut table = [false; 256];
-    let mut c = 0;
-    while c < 256 {
-        let n = (c as u8).count_ones();
-        // One neighbour, or two that touch side by side (the tip of a staircase line).
-        table[c] = n == 1 || (n == 2 && components(c as u8, false, false) == 1);
-        c += 1;
-    }
-    table
-}
-
-const fn chain_table() -> [bool; 256] {
-    let mut table = [false; 256];
-    let mut c = 0;
-    while c < 256 {
-        let n = (c as u8).count_ones();
-        table[c] = n == 2 && components(c as u8, true, false) == 2;
+        let n = set.count_ones();
+        table[c] = match rule {
+            Rule::Simple => components(set, true, false) == 1 && components(!set, false, true) == 1,
+            // One neighbour, or two that touch side by side (the tip of a staircase line).
+            Rule::End => n == 1 || (n == 2 && components(set, false, false) == 1),
+            Rule::Chain => n == 2 && components(set, true, false) == 2,
+        };
         c += 1;
     }
     table
 }
 
 /// Configurations in which the centre pixel is simple.
-const SIMPLE: [bool; 256] = simple_table();
+const SIMPLE: [bool; 256] = table(Rule::Simple);
 
 /// Configurations in which the centre pixel ends a line.
-const END: [bool; 256] = end_table();
+const END: [bool; 256] = table(Rule::End);
 
 /// Configurations of a pixel inside a skeleton line: exactly two neighbours, not touching each
 /// other (so the line goes through it one way only).
-pub(super) const CHAIN: [bool; 256] = chain_table();
+pub(super) const CHAIN: [bool; 256] = table(Rule::Chain);
 
 /// Whether pixel `p` is on the θ-medial axis (see the module documentation).
 pub(super) fn medial(p: usize, distances: &Distances, w: usize, offsets: &[isize; 8]) -> bool {

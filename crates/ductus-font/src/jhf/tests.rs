@@ -7,27 +7,17 @@ use kurbo::{PathEl, Point};
 use proptest::prelude::*;
 
 use super::read;
-use crate::Error;
-use crate::test_support::{broken, points};
+use crate::test_support::{broken, font_text, mutated, points};
+use crate::{Error, GlyphSource};
 
-macro_rules! font_file {
-    ($name:literal) => {
-        include_str!(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../tests/fonts/hershey/",
-            $name
-        ))
-    };
-}
-
-const FUTURAL: &str = font_file!("futural.jhf");
-const SCRIPTS: &str = font_file!("scripts.jhf");
+const FUTURAL: &str = font_text!("hershey/futural.jhf");
+const SCRIPTS: &str = font_text!("hershey/scripts.jhf");
 const FILES: [(&str, &str); 6] = [
-    ("cursive.jhf", font_file!("cursive.jhf")),
-    ("cyrillic.jhf", font_file!("cyrillic.jhf")),
+    ("cursive.jhf", font_text!("hershey/cursive.jhf")),
+    ("cyrillic.jhf", font_text!("hershey/cyrillic.jhf")),
     ("futural.jhf", FUTURAL),
-    ("greek.jhf", font_file!("greek.jhf")),
-    ("rowmans.jhf", font_file!("rowmans.jhf")),
+    ("greek.jhf", font_text!("hershey/greek.jhf")),
+    ("rowmans.jhf", font_text!("hershey/rowmans.jhf")),
     ("scripts.jhf", SCRIPTS),
 ];
 
@@ -45,22 +35,36 @@ fn every_file_maps_the_95_printable_ascii_characters() {
     }
 }
 
+/// Reads `text` and checks its ascender and descender, x-height, cap height, and the advance and
+/// path count of some glyphs.
+fn read_checked(
+    text: &str,
+    (ascender, descender): (f64, f64),
+    x_height: f64,
+    cap_height: f64,
+    glyphs: [(char, f64, usize); 4],
+) -> GlyphSource {
+    let font = read(text).unwrap();
+    let m = &font.metrics;
+    assert_eq!((m.ascender, m.descender), (ascender, descender));
+    assert_eq!(m.x_height, Some(x_height));
+    assert_eq!(m.cap_height, Some(cap_height));
+    for (c, advance, paths) in glyphs {
+        let g = font.glyph(c).unwrap();
+        assert_eq!((g.advance, g.paths.len()), (advance, paths), "{c}");
+    }
+    font
+}
+
 #[test]
 fn futural_metrics_and_glyphs() {
-    let font = read(FUTURAL).unwrap();
-    let m = &font.metrics;
-    assert_eq!((m.ascender, m.descender), (22.0, -7.0));
-    assert_eq!(m.x_height, Some(14.0));
-    assert_eq!(m.cap_height, Some(21.0));
-    for (c, advance, paths) in [
+    let glyphs = [
         ('a', 19.0, 2),
         ('i', 8.0, 2),
         ('H', 22.0, 3),
         ('A', 18.0, 3),
-    ] {
-        let g = font.glyph(c).unwrap();
-        assert_eq!((g.advance, g.paths.len()), (advance, paths), "{c}");
-    }
+    ];
+    let font = read_checked(FUTURAL, (22.0, -7.0), 14.0, 21.0, glyphs);
     // The left stem of H: from the cap height down to the baseline at x = 4.
     assert_eq!(
         points(&font, 'H', 0),
@@ -76,20 +80,13 @@ fn futural_metrics_and_glyphs() {
 
 #[test]
 fn scripts_metrics_and_glyphs() {
-    let font = read(SCRIPTS).unwrap();
-    let m = &font.metrics;
-    assert_eq!((m.ascender, m.descender), (21.0, -12.0));
-    assert_eq!(m.x_height, Some(9.0));
-    assert_eq!(m.cap_height, Some(21.0));
-    for (c, advance, paths) in [
+    let glyphs = [
         ('a', 16.0, 1),
         ('i', 7.0, 2),
         ('H', 24.0, 2),
         ('o', 14.0, 1),
-    ] {
-        let g = font.glyph(c).unwrap();
-        assert_eq!((g.advance, g.paths.len()), (advance, paths), "{c}");
-    }
+    ];
+    let font = read_checked(SCRIPTS, (21.0, -12.0), 9.0, 21.0, glyphs);
     let h = points(&font, 'H', 0);
     assert_eq!(h.len(), 17);
     assert_eq!(h.first(), Some(&Point::new(7.0, 14.0)));
@@ -149,10 +146,6 @@ proptest! {
         byte in any::<u8>(),
         cut in 0..FUTURAL.len(),
     ) {
-        let mut bytes = FUTURAL.as_bytes().to_vec();
-        bytes[at] = byte;
-        bytes.truncate(cut.max(at + 1));
-        let text = String::from_utf8_lossy(&bytes);
-        let _ = read(&text);
+        let _ = read(&mutated(FUTURAL, at, byte, cut));
     }
 }

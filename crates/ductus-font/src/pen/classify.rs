@@ -5,6 +5,7 @@ use kurbo::{ParamCurve, PathSeg, Point, Rect};
 use super::piece::Piece;
 use super::{MAX_RULE_PIECES, Scale};
 use crate::StrokeKind;
+use crate::centerline::segment_distance;
 
 /// Mark rule: a mark is at most this many x-heights in its larger dimension. An i dot is about
 /// 0.2, an acute accent 0.4, a tilde 0.6 x-heights.
@@ -256,16 +257,7 @@ impl Polyline {
     fn nearest(&self, p: Point) -> (f64, f64) {
         let mut best = (f64::INFINITY, 0.0);
         for k in 1..self.points.len() {
-            let (a, b) = (self.points[k - 1], self.points[k]);
-            let d = b - a;
-            let len2 = d.hypot2();
-            let u = if len2 > 0.0 {
-                ((p - a).dot(d) / len2).clamp(0.0, 1.0)
-            } else {
-                0.0
-            };
-            let q = a + d * u;
-            let distance = q.distance(p);
+            let (distance, u) = segment_distance(p, self.points[k - 1], self.points[k]);
             if distance < best.0 {
                 best = (distance, lerp(self.lengths[k - 1], self.lengths[k], u));
             }

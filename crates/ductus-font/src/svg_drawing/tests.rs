@@ -9,20 +9,10 @@ use proptest::prelude::*;
 
 use super::{glyph_char, read};
 use crate::Error;
-use crate::test_support::{broken, points};
+use crate::test_support::{broken, font_text, mutated, points};
 
-macro_rules! drawing {
-    ($name:literal) => {
-        include_str!(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../tests/fonts/drawings/",
-            $name
-        ))
-    };
-}
-
-const LAYERS: &str = drawing!("inkscape-layers.svg");
-const IDS: &str = drawing!("id-named.svg");
+const LAYERS: &str = font_text!("drawings/inkscape-layers.svg");
+const IDS: &str = font_text!("drawings/id-named.svg");
 
 /// usvg computes in f32: compare to a tolerance well above its rounding.
 const TOLERANCE: f64 = 1e-4;
@@ -228,10 +218,6 @@ proptest! {
         byte in 32u8..127,
         cut in 0..LAYERS.len(),
     ) {
-        let mut bytes = LAYERS.as_bytes().to_vec();
-        bytes[at] = byte;
-        bytes.truncate(cut.max(at + 1));
-        let text = String::from_utf8_lossy(&bytes);
-        let _ = read(&text);
+        let _ = read(&mutated(LAYERS, at, byte, cut));
     }
 }

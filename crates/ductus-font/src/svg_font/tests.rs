@@ -9,23 +9,13 @@ use kurbo::{PathEl, Point, Shape};
 use proptest::prelude::*;
 
 use super::read;
-use crate::test_support::broken;
+use crate::test_support::{broken, font_text, mutated};
 use crate::{Error, GlyphSource};
 
-macro_rules! font_file {
-    ($name:literal) => {
-        include_str!(concat!(
-            env!("CARGO_MANIFEST_DIR"),
-            "/../../tests/fonts/svg-fonts/",
-            $name
-        ))
-    };
-}
-
-const ALLURE: &str = font_file!("EMSAllure.svg");
-const READABILITY: &str = font_file!("EMSReadability.svg");
-const SANS: &str = font_file!("HersheySans1.svg");
-const SCRIPT: &str = font_file!("HersheyScript1.svg");
+const ALLURE: &str = font_text!("svg-fonts/EMSAllure.svg");
+const READABILITY: &str = font_text!("svg-fonts/EMSReadability.svg");
+const SANS: &str = font_text!("svg-fonts/HersheySans1.svg");
+const SCRIPT: &str = font_text!("svg-fonts/HersheyScript1.svg");
 
 fn first_point(font: &GlyphSource, c: char) -> Option<Point> {
     font.glyph(c)?
@@ -193,10 +183,6 @@ proptest! {
         byte in 32u8..127,
         cut in 0..SANS.len(),
     ) {
-        let mut bytes = SANS.as_bytes().to_vec();
-        bytes[at] = byte;
-        bytes.truncate(cut.max(at + 1));
-        let text = String::from_utf8_lossy(&bytes);
-        let _ = read(&text);
+        let _ = read(&mutated(SANS, at, byte, cut));
     }
 }

@@ -258,6 +258,7 @@ pub(crate) fn single_pass(contour: &BezPath, units_per_em: f64) -> Option<BezPat
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::test_support::end_points;
 
     fn path(points: &[(f64, f64)]) -> BezPath {
         let mut p = BezPath::new();
@@ -274,11 +275,7 @@ mod tests {
         // Out a-b-c and back c-b-a, starting mid-way at b.
         let contour = path(&[(0.0, 500.0), (0.0, 0.0), (300.0, 0.0), (0.0, 0.0)]);
         let pass = single_pass(&contour, 1000.0).expect("retraced");
-        let pts: Vec<Point> = pass
-            .elements()
-            .iter()
-            .filter_map(PathEl::end_point)
-            .collect();
+        let pts = end_points(&pass);
         assert_eq!(pts.len(), 3);
         let ends = [pts[0], pts[2]];
         assert!(ends.contains(&Point::new(0.0, 500.0)));
@@ -317,11 +314,7 @@ mod tests {
         contour.curve_to(round(first.p2), round(first.p1), first.p0);
         contour.close_path();
         let pass = single_pass(&contour, 1000.0).expect("retraced within tolerance");
-        let ends: Vec<Point> = pass
-            .elements()
-            .iter()
-            .filter_map(PathEl::end_point)
-            .collect();
+        let ends = end_points(&pass);
         let (a, b) = (ends[0], ends[ends.len() - 1]);
         let near = |p: Point, q: (f64, f64)| p.distance(Point::from(q)) < 2.0;
         assert!(

@@ -8,6 +8,7 @@ use kurbo::{PathEl, PathSeg, Point, Shape};
 use proptest::prelude::*;
 
 use super::*;
+use crate::test_support::end_points;
 
 const FONTS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/../../tests/fonts");
 
@@ -43,11 +44,7 @@ fn is_closed(path: &BezPath) -> bool {
 }
 
 fn ends(path: &BezPath) -> (Point, Point) {
-    let points: Vec<Point> = path
-        .elements()
-        .iter()
-        .filter_map(PathEl::end_point)
-        .collect();
+    let points = end_points(path);
     (points[0], points[points.len() - 1])
 }
 
