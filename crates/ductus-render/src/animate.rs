@@ -30,9 +30,7 @@ use std::fmt;
 use std::io::Write;
 
 use crate::ink::{Clock, InkStroke, PenLift};
-use crate::svg::{
-    MAX_NUMBER_LEN, Page, SvgOptions, header, layer_start, push_points, put_fixed, simplify,
-};
+use crate::svg::{Page, PathSink, SvgOptions, header, push_fixed};
 use crate::{Error, Result};
 
 #[cfg(test)]
@@ -152,26 +150,12 @@ impl AnimationOptions {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub struct AnimatedSvgWriter<W: Write> {
-    out: W,
-    precision: usize,
-    /// 10^precision.
-    scale: f64,
-    simplify: f64,
+    sink: PathSink<W>,
     options: AnimationOptions,
     /// The time line of the open layer (or of the root), real time.
     clock: Clock,
     /// The end of the last stroke of any layer, seconds of playback.
     end: f64,
-    /// Layers begun so far (the id of the last one).
-    layers: usize,
-    in_layer: bool,
-    /// Strokes asked for so far, failed ones included (the index of the next one).
-    strokes: usize,
-    /// The element being written.
-    line: Vec<u8>,
-    scratch: simplify::Scratch,
-    /// The kept points of the stroke being written, in units of the last decimal.
-    fixed: Vec<[i64; 2]>,
     /// Cumulative arc length of the stroke being written at each sample, mm.
     arc: Vec<f64>,
     /// The smooth path of the stroke being written ([`InkStroke::curve`]).
@@ -180,15 +164,11 @@ pub struct AnimatedSvgWriter<W: Write> {
 
 impl<W: Write> fmt::Debug for AnimatedSvgWriter<W> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("AnimatedSvgWriter")
-            .field("precision", &self.precision)
-            .field("simplify", &self.simplify)
-            .field("options", &self.options)
-            .field("end", &self.end)
-            .field("layers", &self.layers)
-            .field("in_layer", &self.in_layer)
-            .field("strokes", &self.strokes)
-            .finish_non_exhaustive()
+        self.sink.debug(f, "AnimatedSvgWriter", |debug| {
+            debug
+                .field("options", &self.options)
+                .field("end", &self.end);
+        })
     }
 }
 
@@ -207,46 +187,28 @@ impl<W: Write> AnimatedSvgWriter<W> {
         page.validate()?;
         svg.validate()?;
         options.validate()?;
-        let mut writer = AnimatedSvgWriter {
-            out,
-            precision: svg.precision,
-            scale: 10f64.powi(svg.precision as i32),
-            simplify: svg.simplify,
+        // The plotter's root, attribute for attribute: the static drawing is the plotter's.
+        let mut sink = PathSink::new(out, svg);
+        header(&mut sink.line, page, svg, title, description)?;
+        // Inherited by every path, whose `pathLength="1"` makes the dash as long as the path.
+        sink.line
+            .extend_from_slice(b"<set attributeName=\"stroke-dasharray\" to=\"1 2\"/>\n");
+        sink.flush_line()?;
+        Ok(AnimatedSvgWriter {
+            sink,
             options: *options,
             clock: Clock::new(options.lift),
             end: 0.0,
-            layers: 0,
-            in_layer: false,
-            strokes: 0,
-            line: Vec::with_capacity(4096),
-            scratch: simplify::Scratch::default(),
-            fixed: Vec::new(),
             arc: Vec::new(),
             curve: Vec::new(),
-        };
-        // The plotter's root, attribute for attribute: the static drawing is the plotter's.
-        header(&mut writer.line, page, svg, title, description)?;
-        let line = &mut writer.line;
-        // Inherited by every path, whose `pathLength="1"` makes the dash as long as the path.
-        line.extend_from_slice(b"<set attributeName=\"stroke-dasharray\" to=\"1 2\"/>\n");
-        writer.flush_line()?;
-        Ok(writer)
+        })
     }
 
     /// Opens an Inkscape layer as [`SvgWriter::begin_layer`](crate::SvgWriter::begin_layer)
     /// does, and restarts the clock: the layer's first stroke starts at 0. A layer still open
     /// is an [`Error::Layer`].
     pub fn begin_layer(&mut self, label: &str) -> Result<()> {
-        if self.in_layer {
-            return Err(Error::Layer(
-                "begin_layer while a layer is open: layers are written one after another, \
-                 call end_layer first",
-            ));
-        }
-        layer_start(&mut self.line, self.layers + 1, label)?;
-        self.flush_line()?;
-        self.layers += 1;
-        self.in_layer = true;
+        self.sink.begin_layer(label)?;
         self.clock = Clock::new(self.options.lift);
         Ok(())
     }
@@ -257,8 +219,7 @@ impl<W: Write> AnimatedSvgWriter<W> {
     /// by the speed. A stroke that [`validate`](crate::ink::validate) refuses is an error, nothing is written
     /// and the clock does not move.
     pub fn stroke(&mut self, stroke: &InkStroke) -> Result<()> {
-        let index = self.strokes;
-        self.strokes += 1;
+        let index = self.sink.next_stroke();
         crate::ink::validate(stroke, index)?;
         // The pen's smooth path between the samples, and how far along it each sample is.
         let curve = stroke.curve(crate::ink::CURVE_TOLERANCE);
@@ -275,46 +236,21 @@ impl<W: Write> AnimatedSvgWriter<W> {
                 self.arc.push(total);
             }
         }
-        let points = &self.curve;
-        simplify::kept_indices(points, self.simplify, &mut self.scratch);
-        self.fixed.clear();
-        for &i in &self.scratch.kept {
-            let [x, y] = points[i];
-            // Exact: |x| · scale ≤ 10¹¹ < 2⁵³ (MAX_COORDINATE, MAX_PRECISION).
-            let q = [
-                (x * self.scale).round_ties_even() as i64,
-                (y * self.scale).round_ties_even() as i64,
-            ];
-            if self.fixed.last() != Some(&q) {
-                self.fixed.push(q);
-            }
-        }
+        let dot = self.sink.path(&self.curve, index)?;
         let start = self.clock.start_stroke(stroke) / self.options.speed;
         let duration = stroke.duration() / self.options.speed;
         self.end = self.end.max(start + duration);
         let start_ms = milliseconds(start);
 
-        let (precision, line) = (self.precision, &mut self.line);
-        line.clear();
-        line.extend_from_slice(b"<path d=\"M ");
-        // Never empty: the first point is always kept.
-        let Some((first, rest)) = self.fixed.split_first() else {
-            return Err(Error::EmptyStroke { stroke: index });
-        };
-        push_points(line, std::slice::from_ref(first), precision);
-        let dot = rest.is_empty();
-        if dot {
-            line.extend_from_slice(b" l ");
-            push_points(line, &[[0, 0]], precision);
-            line.extend_from_slice(b"\" stroke-dasharray=\"none\"");
+        let line = &mut self.sink.line;
+        line.extend_from_slice(if dot {
+            b"\" stroke-dasharray=\"none\""
         } else {
-            line.extend_from_slice(b" L ");
-            push_points(line, rest, precision);
-            line.extend_from_slice(b"\" pathLength=\"1\"");
-        }
+            b"\" pathLength=\"1\""
+        });
         if dot && start_ms == 0 {
             line.extend_from_slice(b"/>\n");
-            return self.flush_line();
+            return self.sink.flush_line();
         }
         line.push(b'>');
         if start_ms > 0 {
@@ -336,17 +272,12 @@ impl<W: Write> AnimatedSvgWriter<W> {
             line.extend_from_slice(b"/>");
         }
         line.extend_from_slice(b"</path>\n");
-        self.flush_line()
+        self.sink.flush_line()
     }
 
     /// Closes the open layer (`</g>`); no layer open is an [`Error::Layer`].
     pub fn end_layer(&mut self) -> Result<()> {
-        if !self.in_layer {
-            return Err(Error::Layer("end_layer without an open layer"));
-        }
-        self.in_layer = false;
-        self.out.write_all(b"</g>\n")?;
-        Ok(())
+        self.sink.end_layer(0)
     }
 
     /// When the last stroke written so far ends, seconds of playback (after the speed): the
@@ -356,18 +287,8 @@ impl<W: Write> AnimatedSvgWriter<W> {
     }
 
     /// Closes the open layer if any and the document, flushes, and gives the writer back.
-    pub fn finish(mut self) -> Result<W> {
-        if self.in_layer {
-            self.end_layer()?;
-        }
-        self.out.write_all(b"</svg>\n")?;
-        self.out.flush()?;
-        Ok(self.out)
-    }
-
-    fn flush_line(&mut self) -> Result<()> {
-        self.out.write_all(&self.line)?;
-        Ok(())
+    pub fn finish(self) -> Result<W> {
+        self.sink.finish(0)
     }
 }
 
@@ -375,14 +296,6 @@ impl<W: Write> AnimatedSvgWriter<W> {
 /// bounded).
 fn milliseconds(seconds: f64) -> i64 {
     (seconds * 1e3).round_ties_even() as i64
-}
-
-/// Appends `value / 10^precision` with `precision` decimals.
-fn push_fixed(line: &mut Vec<u8>, value: i64, precision: usize) {
-    let start = line.len();
-    line.resize(start + MAX_NUMBER_LEN, 0);
-    let end = put_fixed(line, start, value, precision);
-    line.truncate(end);
 }
 
 /// Appends ` keyTimes="…" values="…"`: at samples `stride` apart (the last always), the time

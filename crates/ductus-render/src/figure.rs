@@ -25,7 +25,7 @@
 use std::fmt::Write as _;
 
 use crate::svg::{MAX_COORDINATE, MAX_NUMBER_LEN, MAX_PAGE_SIZE, MAX_PRECISION};
-use crate::svg::{check_points, escape, push_points, put_fixed, simplify};
+use crate::svg::{check_points, escape, push_polyline, push_rounded, put_fixed, simplify};
 use crate::{Error, Result};
 
 /// Most standard deviations an ellipse may be drawn at: 5, where a Gaussian's density is 4·10⁻⁶
@@ -770,27 +770,11 @@ impl Out {
     fn path(&self, svg: &mut String, points: &[[f64; 2]]) {
         let kept = simplify(points, self.simplify);
         let mut fixed: Vec<[i64; 2]> = Vec::with_capacity(kept.len());
-        for [x, y] in kept {
-            let q = [
-                (x * self.scale).round_ties_even() as i64,
-                (y * self.scale).round_ties_even() as i64,
-            ];
-            if fixed.last() != Some(&q) {
-                fixed.push(q);
-            }
-        }
-        let Some((first, rest)) = fixed.split_first() else {
-            return;
-        };
+        push_rounded(&mut fixed, kept, self.scale);
         let mut line = Vec::with_capacity(16 + fixed.len() * 16);
-        line.extend_from_slice(b"<path d=\"M ");
-        push_points(&mut line, std::slice::from_ref(first), self.precision);
-        if rest.is_empty() {
-            line.extend_from_slice(b" l ");
-            push_points(&mut line, &[[0, 0]], self.precision);
-        } else {
-            line.extend_from_slice(b" L ");
-            push_points(&mut line, rest, self.precision);
+        line.extend_from_slice(b"<path d=\"");
+        if push_polyline(&mut line, &fixed, self.precision).is_none() {
+            return;
         }
         line.extend_from_slice(b"\"/>\n");
         svg.push_str(std::str::from_utf8(&line).unwrap_or(""));

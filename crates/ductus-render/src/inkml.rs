@@ -24,8 +24,8 @@ use std::io::Write;
 
 use crate::Result;
 use crate::ink::InkStroke;
-use crate::svg::escape;
-use crate::timed::{InkOptions, InkSink, PRESSURE_DECIMALS, push_fixed};
+use crate::svg::{escape, push_fixed};
+use crate::timed::{InkOptions, InkSink, PRESSURE_DECIMALS};
 
 #[cfg(test)]
 mod tests;

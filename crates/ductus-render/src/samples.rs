@@ -20,9 +20,8 @@ use std::io::Write;
 
 use crate::Result;
 use crate::ink::InkStroke;
-use crate::timed::{
-    DT_DECIMALS, InkOptions, InkSink, PRESSURE_DECIMALS, TIME_DECIMALS, nanos, push_fixed,
-};
+use crate::svg::push_fixed;
+use crate::timed::{DT_DECIMALS, InkOptions, InkSink, PRESSURE_DECIMALS, TIME_DECIMALS, nanos};
 
 #[cfg(test)]
 mod tests;

@@ -259,36 +259,16 @@ impl Page {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 pub struct SvgWriter<W: Write> {
-    out: W,
-    precision: usize,
-    /// 10^precision.
-    scale: f64,
-    simplify: f64,
-    /// Layers begun so far (the id of the last one).
-    layers: usize,
-    in_layer: bool,
+    sink: PathSink<W>,
     /// Style groups opened inside the open layer ([`SvgWriter::begin_guide_layer`]).
     guide_groups: usize,
-    /// Strokes asked for so far, failed ones included (the index of the next one).
-    strokes: usize,
-    /// The line being written.
-    line: Vec<u8>,
-    scratch: simplify::Scratch,
-    /// The kept points of the stroke being written, in units of the last decimal.
-    fixed: Vec<[i64; 2]>,
     /// The pen's colour, the fill of [`fill`](Self::fill)ed paths.
     ink: String,
 }
 
 impl<W: Write> fmt::Debug for SvgWriter<W> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("SvgWriter")
-            .field("precision", &self.precision)
-            .field("simplify", &self.simplify)
-            .field("layers", &self.layers)
-            .field("in_layer", &self.in_layer)
-            .field("strokes", &self.strokes)
-            .finish_non_exhaustive()
+        self.sink.debug(f, "SvgWriter", |_| {})
     }
 }
 
@@ -304,40 +284,21 @@ impl<W: Write> SvgWriter<W> {
     ) -> Result<Self> {
         page.validate()?;
         options.validate()?;
-        let mut writer = SvgWriter {
-            out,
-            precision: options.precision,
-            scale: 10f64.powi(options.precision as i32),
-            simplify: options.simplify,
-            layers: 0,
-            in_layer: false,
+        let mut sink = PathSink::new(out, options);
+        header(&mut sink.line, page, options, title, description)?;
+        sink.flush_line()?;
+        Ok(SvgWriter {
+            sink,
             guide_groups: 0,
-            strokes: 0,
-            line: Vec::with_capacity(4096),
-            scratch: simplify::Scratch::default(),
-            fixed: Vec::new(),
             ink: options.stroke.clone(),
-        };
-        header(&mut writer.line, page, options, title, description)?;
-        writer.flush_line()?;
-        Ok(writer)
+        })
     }
 
     /// Opens an Inkscape layer: `<g inkscape:groupmode="layer" id="layerN"
     /// inkscape:label="label">`, N counting from 1 in order. Layers do not nest: a layer still
     /// open is an [`Error::Layer`].
     pub fn begin_layer(&mut self, label: &str) -> Result<()> {
-        if self.in_layer {
-            return Err(Error::Layer(
-                "begin_layer while a layer is open: layers are written one after another, \
-                 call end_layer first",
-            ));
-        }
-        layer_start(&mut self.line, self.layers + 1, label)?;
-        self.flush_line()?;
-        self.layers += 1;
-        self.in_layer = true;
-        Ok(())
+        self.sink.begin_layer(label)
     }
 
     /// Opens a documentation layer: a layer as [`begin_layer`](Self::begin_layer) opens, with
@@ -352,11 +313,11 @@ impl<W: Write> SvgWriter<W> {
         };
         self.begin_layer(&label)?;
         // The style in a group of its own inside the layer, closed with it.
-        self.line.clear();
-        self.line.extend_from_slice(
+        self.sink.line.clear();
+        self.sink.line.extend_from_slice(
             b"<g fill=\"none\" stroke=\"#4f86c6\" stroke-width=\"0.05\" opacity=\"0.7\">\n",
         );
-        self.flush_line()?;
+        self.sink.flush_line()?;
         self.guide_groups += 1;
         Ok(())
     }
@@ -396,41 +357,35 @@ impl<W: Write> SvgWriter<W> {
         let mid = 0.5 * (xx + yy);
         let (major, minor) = ((mid + root).max(0.0).sqrt(), (mid - root).max(0.0).sqrt());
         let angle = 0.5 * xy.atan2(half);
-        let q = |v: f64| {
-            (v.clamp(-MAX_COORDINATE, MAX_COORDINATE) * self.scale).round_ties_even() as i64
-        };
+        let scale = self.sink.scale;
+        let q =
+            |v: f64| (v.clamp(-MAX_COORDINATE, MAX_COORDINATE) * scale).round_ties_even() as i64;
         let (cx, cy) = (q(mean[0]), q(mean[1]));
         let (rx, ry) = (q(k * major), q(k * minor));
         // Tenths of a degree: finer than any plotter or screen shows.
         let degrees = (angle.to_degrees() * 10.0).round_ties_even() as i64;
-        let precision = self.precision;
-        let line = &mut self.line;
+        let precision = self.sink.precision;
+        let line = &mut self.sink.line;
         line.clear();
-        let number = |line: &mut Vec<u8>, v: i64, p: usize| {
-            let start = line.len();
-            line.resize(start + MAX_NUMBER_LEN, 0);
-            let end = put_fixed(line, start, v, p);
-            line.truncate(end);
-        };
         line.extend_from_slice(b"<ellipse cx=\"");
-        number(line, cx, precision);
+        push_fixed(line, cx, precision);
         line.extend_from_slice(b"\" cy=\"");
-        number(line, cy, precision);
+        push_fixed(line, cy, precision);
         line.extend_from_slice(b"\" rx=\"");
-        number(line, rx, precision);
+        push_fixed(line, rx, precision);
         line.extend_from_slice(b"\" ry=\"");
-        number(line, ry, precision);
+        push_fixed(line, ry, precision);
         if degrees != 0 {
             line.extend_from_slice(b"\" transform=\"rotate(");
-            number(line, degrees, 1);
+            push_fixed(line, degrees, 1);
             line.push(b' ');
-            number(line, cx, precision);
+            push_fixed(line, cx, precision);
             line.push(b' ');
-            number(line, cy, precision);
+            push_fixed(line, cy, precision);
             line.push(b')');
         }
         line.extend_from_slice(b"\"/>\n");
-        self.flush_line()
+        self.sink.flush_line()
     }
 
     /// Writes a timed stroke as the pen's smooth path: its [`InkStroke::curve`] at
@@ -438,7 +393,7 @@ impl<W: Write> SvgWriter<W> {
     /// [`AnimatedSvgWriter`](crate::AnimatedSvgWriter) draws too. A stroke that
     /// [`validate`](crate::ink::validate) refuses is an error and nothing is written.
     pub fn timed_stroke(&mut self, stroke: &InkStroke) -> Result<()> {
-        crate::ink::validate(stroke, self.strokes)?;
+        crate::ink::validate(stroke, self.sink.strokes)?;
         self.stroke(&stroke.curve_points(CURVE_TOLERANCE))
     }
 
@@ -450,39 +405,11 @@ impl<W: Write> SvgWriter<W> {
     /// renders as a round dot and makes plotters put the pen down. No points, or a point
     /// that is not finite or beyond [`MAX_COORDINATE`], is an error, and nothing is written.
     pub fn stroke(&mut self, points: &[[f64; 2]]) -> Result<()> {
-        let stroke = self.strokes;
-        self.strokes += 1;
+        let stroke = self.sink.next_stroke();
         check_points(stroke, points)?;
-        simplify::kept_indices(points, self.simplify, &mut self.scratch);
-        self.fixed.clear();
-        for &i in &self.scratch.kept {
-            let [x, y] = points[i];
-            // Exact: |x| · scale ≤ 10¹¹ < 2⁵³ (MAX_COORDINATE, MAX_PRECISION).
-            let q = [
-                (x * self.scale).round_ties_even() as i64,
-                (y * self.scale).round_ties_even() as i64,
-            ];
-            if self.fixed.last() != Some(&q) {
-                self.fixed.push(q);
-            }
-        }
-        let (precision, line) = (self.precision, &mut self.line);
-        line.clear();
-        line.extend_from_slice(b"<path d=\"M ");
-        // Never empty: the first point is always kept.
-        let Some((first, rest)) = self.fixed.split_first() else {
-            return Err(Error::EmptyStroke { stroke });
-        };
-        push_points(line, std::slice::from_ref(first), precision);
-        if rest.is_empty() {
-            line.extend_from_slice(b" l ");
-            push_points(line, &[[0, 0]], precision);
-        } else {
-            line.extend_from_slice(b" L ");
-            push_points(line, rest, precision);
-        }
-        line.extend_from_slice(b"\"/>\n");
-        self.flush_line()
+        self.sink.path(points, stroke)?;
+        self.sink.line.extend_from_slice(b"\"/>\n");
+        self.sink.flush_line()
     }
 
     /// Writes closed contours (mm, y down; such as [`crate::brush::outline`]'s) as one filled
@@ -509,57 +436,38 @@ impl<W: Write> SvgWriter<W> {
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     pub fn fill<C: AsRef<[[f64; 2]]>>(&mut self, contours: &[C]) -> Result<()> {
-        let path = self.strokes;
-        self.strokes += 1;
+        let path = self.sink.next_stroke();
         for (contour, points) in contours.iter().enumerate() {
             for (point, &[x, y]) in points.as_ref().iter().enumerate() {
-                let reason = if !(x.is_finite() && y.is_finite()) {
-                    "is not finite"
-                } else if x.abs().max(y.abs()) > MAX_COORDINATE {
-                    "is beyond 100 m from the origin (MAX_COORDINATE); is it in millimetres?"
-                } else {
-                    continue;
-                };
-                return Err(Error::Contour {
-                    path,
-                    contour,
-                    point,
-                    reason,
-                });
+                if let Some(reason) = unwritable(x, y) {
+                    return Err(Error::Contour {
+                        path,
+                        contour,
+                        point,
+                        reason,
+                    });
+                }
             }
         }
-        let (precision, scale) = (self.precision, self.scale);
-        let line = &mut self.line;
+        let sink = &mut self.sink;
+        let (precision, scale) = (sink.precision, sink.scale);
+        let line = &mut sink.line;
         line.clear();
         line.extend_from_slice(b"<path d=\"");
         for points in contours {
-            self.fixed.clear();
-            for &[x, y] in points.as_ref() {
-                // Exact: |x| · scale ≤ 10¹¹ < 2⁵³ (MAX_COORDINATE, MAX_PRECISION).
-                let q = [
-                    (x * scale).round_ties_even() as i64,
-                    (y * scale).round_ties_even() as i64,
-                ];
-                if self.fixed.last() != Some(&q) {
-                    self.fixed.push(q);
-                }
+            let fixed = &mut sink.fixed;
+            fixed.clear();
+            push_rounded(fixed, points.as_ref().iter().copied(), scale);
+            if fixed.len() > 1 && fixed.first() == fixed.last() {
+                fixed.pop();
             }
-            if self.fixed.len() > 1 && self.fixed.first() == self.fixed.last() {
-                self.fixed.pop();
-            }
-            let Some((first, rest)) = self.fixed.split_first() else {
-                continue;
-            };
-            if rest.len() < 2 {
+            if fixed.len() < 3 {
                 continue;
             }
             if line.len() > 9 {
                 line.push(b' ');
             }
-            line.extend_from_slice(b"M ");
-            push_points(line, std::slice::from_ref(first), precision);
-            line.extend_from_slice(b" L ");
-            push_points(line, rest, precision);
+            push_polyline(line, fixed, precision);
             line.extend_from_slice(b" Z");
         }
         if line.len() == 9 {
@@ -569,36 +477,153 @@ impl<W: Write> SvgWriter<W> {
         line.extend_from_slice(b"\" fill=\"");
         line.extend_from_slice(self.ink.as_bytes());
         line.extend_from_slice(b"\" stroke=\"none\" fill-rule=\"nonzero\"/>\n");
-        self.flush_line()
+        sink.flush_line()
     }
 
     /// Closes the open layer (`</g>`); no layer open is an [`Error::Layer`].
     pub fn end_layer(&mut self) -> Result<()> {
+        self.sink.end_layer(std::mem::take(&mut self.guide_groups))
+    }
+
+    /// Closes the open layer if any and the document, flushes, and gives the writer back.
+    pub fn finish(self) -> Result<W> {
+        self.sink.finish(self.guide_groups)
+    }
+}
+
+/// What the plotter and the animated writers share: the output, the number format, the layers,
+/// the count of strokes, and the element being built with its points.
+pub(crate) struct PathSink<W: Write> {
+    out: W,
+    precision: usize,
+    /// 10^precision.
+    scale: f64,
+    simplify: f64,
+    /// Layers begun so far (the id of the last one).
+    layers: usize,
+    in_layer: bool,
+    /// Strokes asked for so far, failed ones included (the index of the next one).
+    strokes: usize,
+    /// The element being written.
+    pub(crate) line: Vec<u8>,
+    scratch: simplify::Scratch,
+    /// The kept points of the stroke being written, in units of the last decimal.
+    fixed: Vec<[i64; 2]>,
+}
+
+impl<W: Write> PathSink<W> {
+    /// A sink for a document with these (checked) options; nothing is written yet.
+    pub(crate) fn new(out: W, options: &SvgOptions) -> Self {
+        PathSink {
+            out,
+            precision: options.precision,
+            scale: 10f64.powi(options.precision as i32),
+            simplify: options.simplify,
+            layers: 0,
+            in_layer: false,
+            strokes: 0,
+            line: Vec::with_capacity(4096),
+            scratch: simplify::Scratch::default(),
+            fixed: Vec::new(),
+        }
+    }
+
+    /// Opens the next Inkscape layer ([`SvgWriter::begin_layer`]).
+    pub(crate) fn begin_layer(&mut self, label: &str) -> Result<()> {
+        if self.in_layer {
+            return Err(Error::Layer(
+                "begin_layer while a layer is open: layers are written one after another, \
+                 call end_layer first",
+            ));
+        }
+        layer_start(&mut self.line, self.layers + 1, label)?;
+        self.flush_line()?;
+        self.layers += 1;
+        self.in_layer = true;
+        Ok(())
+    }
+
+    /// The index of the stroke asked for now, counted whether it is written or not.
+    pub(crate) fn next_stroke(&mut self) -> usize {
+        self.strokes += 1;
+        self.strokes - 1
+    }
+
+    /// Puts the start of the `<path>` of stroke number `stroke` in the line (cleared first):
+    /// its checked points simplified ([`SvgOptions::simplify`]) and rounded, as
+    /// `<path d="M …` ([`push_polyline`]). Returns whether it is a dot.
+    pub(crate) fn path(&mut self, points: &[[f64; 2]], stroke: usize) -> Result<bool> {
+        simplify::kept_indices(points, self.simplify, &mut self.scratch);
+        self.fixed.clear();
+        let kept = self.scratch.kept.iter().map(|&i| points[i]);
+        push_rounded(&mut self.fixed, kept, self.scale);
+        self.line.clear();
+        self.line.extend_from_slice(b"<path d=\"");
+        // Never empty: the first point is always kept.
+        push_polyline(&mut self.line, &self.fixed, self.precision)
+            .ok_or(Error::EmptyStroke { stroke })
+    }
+
+    /// Closes the open layer and `groups` groups inside it (`</g>` each); no layer open is an
+    /// [`Error::Layer`].
+    pub(crate) fn end_layer(&mut self, groups: usize) -> Result<()> {
         if !self.in_layer {
             return Err(Error::Layer("end_layer without an open layer"));
         }
         self.in_layer = false;
-        for _ in 0..self.guide_groups {
+        for _ in 0..=groups {
             self.out.write_all(b"</g>\n")?;
         }
-        self.guide_groups = 0;
-        self.out.write_all(b"</g>\n")?;
         Ok(())
     }
 
-    /// Closes the open layer if any and the document, flushes, and gives the writer back.
-    pub fn finish(mut self) -> Result<W> {
+    /// Closes the open layer if any (with its `groups`) and the document, flushes, and gives
+    /// the writer back.
+    pub(crate) fn finish(mut self, groups: usize) -> Result<W> {
         if self.in_layer {
-            self.end_layer()?;
+            self.end_layer(groups)?;
         }
         self.out.write_all(b"</svg>\n")?;
         self.out.flush()?;
         Ok(self.out)
     }
 
-    fn flush_line(&mut self) -> Result<()> {
+    /// Writes the line built.
+    pub(crate) fn flush_line(&mut self) -> Result<()> {
         self.out.write_all(&self.line)?;
         Ok(())
+    }
+
+    /// Formats a writer's `Debug` as `name`: `precision` and `simplify`, the writer's own fields
+    /// (`own` adds them), then `layers`, `in_layer` and `strokes`.
+    pub(crate) fn debug(
+        &self,
+        f: &mut fmt::Formatter<'_>,
+        name: &str,
+        own: impl FnOnce(&mut fmt::DebugStruct<'_, '_>),
+    ) -> fmt::Result {
+        let mut debug = f.debug_struct(name);
+        debug
+            .field("precision", &self.precision)
+            .field("simplify", &self.simplify);
+        own(&mut debug);
+        debug
+            .field("layers", &self.layers)
+            .field("in_layer", &self.in_layer)
+            .field("strokes", &self.strokes)
+            .finish_non_exhaustive()
+    }
+}
+
+/// Why the point `(x, y)` cannot be written (not finite, or beyond [`MAX_COORDINATE`]), or
+/// `None` when it can.
+fn unwritable(x: f64, y: f64) -> Option<&'static str> {
+    if !(x.is_finite() && y.is_finite()) {
+        Some("is not finite")
+    } else if x.abs().max(y.abs()) > MAX_COORDINATE {
+        Some("is beyond 100 m from the origin (MAX_COORDINATE); is it in millimetres?")
+    } else {
+        None
     }
 }
 
@@ -610,20 +635,15 @@ pub(crate) fn check_points(stroke: usize, points: &[[f64; 2]]) -> Result<()> {
         return Err(Error::EmptyStroke { stroke });
     }
     for (point, &[x, y]) in points.iter().enumerate() {
-        let reason = if !(x.is_finite() && y.is_finite()) {
-            "is not finite"
-        } else if x.abs().max(y.abs()) > MAX_COORDINATE {
-            "is beyond 100 m from the origin (MAX_COORDINATE); is it in millimetres?"
-        } else {
-            continue;
-        };
-        return Err(Error::Point {
-            stroke,
-            point,
-            x,
-            y,
-            reason,
-        });
+        if let Some(reason) = unwritable(x, y) {
+            return Err(Error::Point {
+                stroke,
+                point,
+                x,
+                y,
+                reason,
+            });
+        }
     }
     Ok(())
 }
@@ -682,6 +702,55 @@ pub(crate) fn layer_start(line: &mut Vec<u8>, index: usize, label: &str) -> Resu
 
 /// Longest number [`put_fixed`] writes: a sign, the 19 digits of an `i64` and a point.
 pub(crate) const MAX_NUMBER_LEN: usize = 21;
+
+/// Appends `points` (mm, checked) rounded to units of the last decimal (`scale` is
+/// `10^precision`) to `fixed`, leaving out each that rounds to the one before.
+pub(crate) fn push_rounded(
+    fixed: &mut Vec<[i64; 2]>,
+    points: impl IntoIterator<Item = [f64; 2]>,
+    scale: f64,
+) {
+    for [x, y] in points {
+        // Exact: |x| · scale ≤ 10¹¹ < 2⁵³ (MAX_COORDINATE, MAX_PRECISION).
+        let q = [
+            (x * scale).round_ties_even() as i64,
+            (y * scale).round_ties_even() as i64,
+        ];
+        if fixed.last() != Some(&q) {
+            fixed.push(q);
+        }
+    }
+}
+
+/// Appends the path data of a polyline in units of the last decimal: `M x,y L x,y …`, or
+/// `M x,y l 0,0` for a single point (a zero-length segment, which renders as a round dot and
+/// makes plotters put the pen down). Returns whether it was a single point; `None`, and nothing
+/// appended, for no points.
+pub(crate) fn push_polyline(
+    line: &mut Vec<u8>,
+    fixed: &[[i64; 2]],
+    precision: usize,
+) -> Option<bool> {
+    let (first, rest) = fixed.split_first()?;
+    line.extend_from_slice(b"M ");
+    push_points(line, std::slice::from_ref(first), precision);
+    if rest.is_empty() {
+        line.extend_from_slice(b" l ");
+        push_points(line, &[[0, 0]], precision);
+    } else {
+        line.extend_from_slice(b" L ");
+        push_points(line, rest, precision);
+    }
+    Some(rest.is_empty())
+}
+
+/// Appends `value / 10^precision` with exactly `precision` decimals ([`put_fixed`]).
+pub(crate) fn push_fixed(line: &mut Vec<u8>, value: i64, precision: usize) {
+    let start = line.len();
+    line.resize(start + MAX_NUMBER_LEN, 0);
+    let end = put_fixed(line, start, value, precision);
+    line.truncate(end);
+}
 
 /// Appends `x,y x,y …`, points in units of the last decimal.
 pub(crate) fn push_points(line: &mut Vec<u8>, points: &[[i64; 2]], precision: usize) {

@@ -13,7 +13,7 @@
 //! to the nanosecond ([`DT_DECIMALS`]), pressure with [`PRESSURE_DECIMALS`].
 
 use crate::ink::{Clock, InkStroke, PenLift};
-use crate::svg::{MAX_NUMBER_LEN, MAX_PRECISION, put_fixed};
+use crate::svg::MAX_PRECISION;
 use crate::{Error, Result};
 
 #[cfg(test)]
@@ -476,12 +476,4 @@ pub(crate) fn micros(seconds: f64) -> i64 {
 /// A time step in seconds as whole nanoseconds.
 pub(crate) fn nanos(seconds: f64) -> i64 {
     (seconds * 1e9).round_ties_even() as i64
-}
-
-/// Appends `value / 10^decimals` with exactly `decimals` decimals.
-pub(crate) fn push_fixed(line: &mut Vec<u8>, value: i64, decimals: usize) {
-    let start = line.len();
-    line.resize(start + MAX_NUMBER_LEN, 0);
-    let end = put_fixed(line, start, value, decimals);
-    line.truncate(end);
 }

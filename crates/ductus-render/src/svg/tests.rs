@@ -423,10 +423,10 @@ fn bad_input_is_an_error_that_says_what_and_why() {
     let stroke = |points: &[[f64; 2]]| {
         let mut svg = SvgWriter::new(Vec::new(), Page::A4, &ok, None, None).unwrap();
         svg.stroke(&[[1.0, 1.0]]).unwrap();
-        let before = svg.out.len();
+        let before = svg.sink.out.len();
         let result = svg.stroke(points);
         assert_eq!(
-            svg.out.len(),
+            svg.sink.out.len(),
             before,
             "a refused stroke writes nothing: {points:?}"
         );
