@@ -9,26 +9,17 @@
 //! fitter.
 #![allow(missing_docs, reason = "criterion emits undocumented functions")]
 
-use std::hint::black_box;
-use std::ops::Range;
-
 use criterion::{Criterion, criterion_group, criterion_main};
 use ductus_mpc::{
-    DEFAULT_END_PRECISION, Discretization, LinearSystem, Matrix, Problem, Riccati,
-    displacement_weight,
+    DEFAULT_END_PRECISION, Discretization, LinearSystem, Matrix, Piece, Problem, Riccati,
+    displacement_weight, schedule,
 };
+use std::hint::black_box;
 
 const ORDER: usize = 4;
 const DT: f64 = 0.005;
 const TARGETS: usize = 8;
 const COLUMNS: usize = 2 * TARGETS;
-
-/// One stepwise term: a target over a range of steps with a weight.
-struct Piece {
-    target: usize,
-    steps: Range<usize>,
-    weight: f64,
-}
 
 /// The inputs of one fitter problem (everything but the problem itself).
 struct Case {
@@ -42,57 +33,6 @@ struct Case {
     start: Vec<f64>,
 }
 
-/// The fractional schedule of targets with `durations` (seconds) at `DT`: step `k` stands for
-/// `[(k − ½) dt, (k + ½) dt)` and each target weighs on it by the share of that time it covers.
-fn schedule(durations: &[f64]) -> (usize, Vec<Piece>) {
-    let mut ends = Vec::new();
-    let mut time = 0.0;
-    for d in durations {
-        time += d / DT;
-        ends.push(time);
-    }
-    let steps = (time.round() as usize + 1).max(2);
-    let mut pieces: Vec<Piece> = Vec::new();
-    let mut push = |target: usize, step: usize, weight: f64| {
-        if weight <= 0.0 {
-            return;
-        }
-        if let Some(last) = pieces.last_mut()
-            && last.target == target
-            && last.weight == weight
-            && last.steps.end == step
-        {
-            last.steps.end += 1;
-            return;
-        }
-        pieces.push(Piece {
-            target,
-            steps: step..step + 1,
-            weight,
-        });
-    };
-    let mut target = 0;
-    for k in 0..steps {
-        let (lo, hi) = (k as f64 - 0.5, k as f64 + 0.5);
-        let mut from = lo;
-        while from < hi {
-            let end = if target + 1 >= durations.len() {
-                f64::INFINITY
-            } else {
-                ends[target]
-            };
-            let to = end.min(hi);
-            push(target, k, to - from);
-            if end >= hi {
-                break;
-            }
-            from = to;
-            target += 1;
-        }
-    }
-    (steps, pieces)
-}
-
 fn case() -> Case {
     let system =
         LinearSystem::integrator_chain(ORDER, 2, DT, Discretization::ZeroOrderHold).unwrap();
@@ -101,7 +41,7 @@ fn case() -> Case {
     let shares = [0.9, 1.3, 0.7, 1.1, 1.0, 1.4, 0.6, 1.0];
     let total: f64 = shares.iter().sum();
     let durations: Vec<f64> = shares.iter().map(|s| s / total * 79.0 * DT).collect();
-    let (steps, pieces) = schedule(&durations);
+    let (steps, pieces) = schedule(&durations, DT);
     assert_eq!(steps, 80);
     let means: Vec<[f64; 2]> = (0..TARGETS)
         .map(|i| {

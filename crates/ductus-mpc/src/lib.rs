@@ -52,6 +52,7 @@ pub mod reference;
 mod refine;
 mod rng;
 mod sampling;
+mod schedule;
 mod system;
 mod target;
 mod trajectory;
@@ -72,6 +73,7 @@ pub use crate::minimal_intervention::{
 pub use crate::problem::{MAX_STEPS, Problem, ProblemBuilder, StageCost, TrackingTerm};
 pub use crate::rng::{DuctusRng, seeded_rng};
 pub use crate::sampling::{EigenSampler, ExactSampler, MAX_LANCZOS_ITERATIONS};
+pub use crate::schedule::{Piece, schedule};
 pub use crate::system::{Discretization, LinearSystem, MAX_DIMENSION, MAX_ORDER};
 pub use crate::target::{GaussianTarget, Sensor, covariance_ellipse, ellipse_covariance};
 pub use crate::trajectory::{Solution, Trajectory};

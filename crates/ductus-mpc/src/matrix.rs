@@ -546,26 +546,20 @@ mod tests {
 
     #[test]
     fn definiteness_checks() {
-        let indefinite = Matrix::from_rows(&[[1.0, 2.0], [2.0, 1.0]]).unwrap();
-        assert!(indefinite.check_spd(2, || "m".into()).is_err());
-        assert!(
-            indefinite
-                .check_psd(2, || "m".into(), &mut Vec::new())
-                .is_err()
-        );
-        let singular = Matrix::from_rows(&[[1.0, 1.0], [1.0, 1.0]]).unwrap();
-        assert!(singular.check_spd(2, || "m".into()).is_err());
-        assert!(
-            singular
-                .check_psd(2, || "m".into(), &mut Vec::new())
-                .is_ok()
-        );
-        let asymmetric = Matrix::from_rows(&[[1.0, 0.5], [0.0, 1.0]]).unwrap();
-        assert!(
-            asymmetric
-                .check_psd(2, || "m".into(), &mut Vec::new())
-                .is_err()
-        );
+        // (case, rows, positive definite, positive semi-definite); the asymmetric matrix is
+        // only checked as semi-definite.
+        for (case, rows, spd, psd) in [
+            ("indefinite", [[1.0, 2.0], [2.0, 1.0]], Some(false), false),
+            ("singular", [[1.0, 1.0], [1.0, 1.0]], Some(false), true),
+            ("asymmetric", [[1.0, 0.5], [0.0, 1.0]], None, false),
+        ] {
+            let m = Matrix::from_rows(&rows).unwrap();
+            if let Some(spd) = spd {
+                assert_eq!(m.check_spd(2, || "m".into()).is_ok(), spd, "{case}");
+            }
+            let semi = m.check_psd(2, || "m".into(), &mut Vec::new());
+            assert_eq!(semi.is_ok(), psd, "{case}");
+        }
         assert!(Matrix::from_rows(&[vec![1.0, 2.0], vec![1.0]]).is_err());
     }
 }
