@@ -1,18 +1,12 @@
 //! Fitting speed: a–z of single-line and filled fonts to motor plans, one thread.
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
-use ductus_font::{GlyphSource, SourceFormat};
+use ductus_font::SourceFormat;
 use ductus_plan::{FitOptions, fit_source};
 
-fn font(relative: &str) -> GlyphSource {
-    let path = format!(
-        "{}/../../tests/fonts/{relative}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let ext = relative.rsplit('.').next();
-    ductus_font::read(&data, SourceFormat::detect(ext, &data).unwrap()).unwrap()
-}
+#[path = "../examples/common/mod.rs"]
+mod common;
+use common::font;
 
 fn a_to_z(c: &mut Criterion) {
     let chars: Vec<char> = ('a'..='z').collect();

@@ -18,7 +18,7 @@
 use std::time::Instant;
 
 use ductus_font::SourceFormat;
-use ductus_plan::measure::{Kinematics, hausdorff, mean_distance};
+use ductus_plan::measure::{Kinematics, flatten, hausdorff, mean_distance};
 use ductus_plan::{
     FitOptions, Layout, LayoutOptions, WordSlot, WriteOptions, Writer, fit_glyph, fit_source, place,
 };
@@ -123,17 +123,8 @@ fn main() {
         let count: usize = fit.plan.strokes.iter().map(|s| s.targets.len()).sum();
         let (mut h, mut md, mut glyph_peaks) = (0.0f64, 0.0f64, 0usize);
         for s in &fit.strokes {
-            let mut line = Vec::new();
-            kurbo::flatten(s.path.iter(), 1e-4 * em, |el| match el {
-                kurbo::PathEl::MoveTo(p) | kurbo::PathEl::LineTo(p) => line.push(p),
-                _ => {}
-            });
-            let motion: Vec<Point> = s
-                .motion
-                .positions
-                .iter()
-                .map(|p| Point::new(p[0], p[1]))
-                .collect();
+            let line = flatten(&s.path, 1e-4 * em);
+            let motion = s.motion.points();
             h = h.max(hausdorff(&motion, &line) / em);
             md = md.max(mean_distance(&motion, &line) / em);
             glyph_peaks += law.add_planned(
@@ -217,7 +208,7 @@ fn main() {
                 .unwrap()
                 .mean()
                 .unwrap();
-            let pts: Vec<Point> = m.positions.iter().map(|p| Point::new(p[0], p[1])).collect();
+            let pts = m.points();
             ink.extend(&pts);
             inks.push(pts);
         }
@@ -226,17 +217,11 @@ fn main() {
         for (i, c) in chars.iter().enumerate() {
             let glyph = source.glyph(*c).unwrap();
             for stroke in ductus_font::pen_strokes(glyph, &source.metrics) {
-                let mut line = Vec::new();
-                kurbo::flatten(stroke.path.iter(), 1e-3 * em, |el| match el {
-                    kurbo::PathEl::MoveTo(p) | kurbo::PathEl::LineTo(p) => {
-                        line.push(Point::new(p.x + x, p.y))
-                    }
-                    _ => {}
-                });
-                for p in &line {
+                for p in flatten(&stroke.path, 1e-3 * em) {
+                    let p = Point::new(p.x + x, p.y);
                     let d = inks
                         .iter()
-                        .map(|s| ductus_plan::measure::distance_to_polyline(*p, s))
+                        .map(|s| ductus_plan::measure::distance_to_polyline(p, s))
                         .fold(f64::INFINITY, f64::min);
                     worst = worst.max(d);
                 }

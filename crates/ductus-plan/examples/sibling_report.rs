@@ -6,20 +6,11 @@
 //! `cargo run --release -p ductus-plan --example sibling_report` prints a Markdown summary and,
 //! with `ROWS=1`, one row per glyph (the tables of `docs/centerlines.md`).
 
-use ductus_font::{GlyphSource, SourceFormat};
+mod common;
+
 use ductus_plan::measure::{fit_similarity, point_hausdorff};
 use ductus_plan::{FitOptions, fit_char};
 use kurbo::{ParamCurve, ParamCurveArclen, Point};
-
-fn read(relative: &str) -> GlyphSource {
-    let path = format!(
-        "{}/../../tests/fonts/{relative}",
-        env!("CARGO_MANIFEST_DIR")
-    );
-    let data = std::fs::read(&path).unwrap_or_else(|e| panic!("{path}: {e}"));
-    let ext = relative.rsplit('.').next();
-    ductus_font::read(&data, SourceFormat::detect(ext, &data).unwrap()).unwrap()
-}
 
 /// Points every `step` font units along every path of a glyph.
 fn sample_paths(paths: &[kurbo::BezPath], step: f64) -> Vec<Point> {
@@ -34,8 +25,8 @@ fn sample_paths(paths: &[kurbo::BezPath], step: f64) -> Vec<Point> {
 }
 
 fn main() {
-    let allura = read("outline/Allura-Regular.ttf");
-    let ems = read("svg-fonts/EMSAllure.svg");
+    let allura = common::font("outline/Allura-Regular.ttf");
+    let ems = common::font("svg-fonts/EMSAllure.svg");
     let chars: Vec<char> = ('a'..='z')
         .chain('A'..='Z')
         .filter(|c| allura.glyph(*c).is_some() && ems.glyph(*c).is_some())

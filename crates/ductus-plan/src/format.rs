@@ -105,12 +105,7 @@ impl GlyphSet {
         }
         validate_metrics(&self.metrics)?;
         validate_dynamics(&self.dynamics)?;
-        if self.glyphs.len() > MAX_GLYPHS {
-            return invalid(
-                "glyphs",
-                format!("{} glyphs exceed {MAX_GLYPHS}", self.glyphs.len()),
-            );
-        }
+        at_most("glyphs", self.glyphs.len(), MAX_GLYPHS, "glyphs")?;
         for (c, glyph) in &self.glyphs {
             validate_glyph(&format!("glyphs.{}", json_key(*c)), glyph, &self.dynamics)?;
         }
@@ -259,6 +254,14 @@ fn positive(path: &str, v: f64) -> Result<()> {
     }
 }
 
+/// At most `max` of the `things` at `path`, of which there are `count`.
+fn at_most(path: &str, count: usize, max: usize, things: &str) -> Result<()> {
+    if count > max {
+        return invalid(path, format!("{count} {things} exceed {max}"));
+    }
+    Ok(())
+}
+
 fn finite_pair(path: &str, v: [f64; 2]) -> Result<()> {
     finite(&format!("{path}[0]"), v[0])?;
     finite(&format!("{path}[1]"), v[1])
@@ -305,15 +308,13 @@ fn validate_glyph(path: &str, glyph: &GlyphPlan, dynamics: &Dynamics) -> Result<
     for (c, k) in &glyph.kerning {
         finite(&format!("{path}.kerning.{}", json_key(*c)), *k)?;
     }
-    if glyph.strokes.len() > MAX_STROKES_PER_GLYPH {
-        return invalid(
-            format!("{path}.strokes"),
-            format!(
-                "{} strokes exceed {MAX_STROKES_PER_GLYPH}",
-                glyph.strokes.len()
-            ),
-        );
-    }
+    let strokes = glyph.strokes.len();
+    at_most(
+        &format!("{path}.strokes"),
+        strokes,
+        MAX_STROKES_PER_GLYPH,
+        "strokes",
+    )?;
     for (i, stroke) in glyph.strokes.iter().enumerate() {
         validate_stroke(&format!("{path}.strokes[{i}]"), stroke, dynamics)?;
     }
@@ -334,15 +335,13 @@ fn validate_stroke(path: &str, stroke: &StrokePlan, dynamics: &Dynamics) -> Resu
             "a stroke needs at least one target".into(),
         );
     }
-    if stroke.targets.len() > MAX_TARGETS_PER_STROKE {
-        return invalid(
-            format!("{path}.targets"),
-            format!(
-                "{} targets exceed {MAX_TARGETS_PER_STROKE}",
-                stroke.targets.len()
-            ),
-        );
-    }
+    let targets = stroke.targets.len();
+    at_most(
+        &format!("{path}.targets"),
+        targets,
+        MAX_TARGETS_PER_STROKE,
+        "targets",
+    )?;
     let mut total = 0.0;
     for (i, target) in stroke.targets.iter().enumerate() {
         let path = format!("{path}.targets[{i}]");

@@ -4,7 +4,18 @@
 //! Over 800 lines, half of it tests: the distances and the kinematics share the polyline index,
 //! and the tests check each against brute force on the same fixtures.
 
-use kurbo::{Line, ParamCurveNearest, Point};
+use kurbo::{BezPath, Line, ParamCurveNearest, PathEl, Point};
+
+/// The polyline of `path` flattened to within `tolerance`: the points of its `MoveTo`s and
+/// `LineTo`s, in order (a `ClosePath` adds none).
+pub fn flatten(path: &BezPath, tolerance: f64) -> Vec<Point> {
+    let mut line = Vec::new();
+    kurbo::flatten(path.iter(), tolerance, |el| match el {
+        PathEl::MoveTo(p) | PathEl::LineTo(p) => line.push(p),
+        _ => {}
+    });
+    line
+}
 
 /// The symmetric Hausdorff distance between two polylines (every vertex of each to the segments
 /// of the other). Empty polylines are infinitely far from anything; a single point is a polyline

@@ -434,12 +434,7 @@ fn fit_dot(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> {
     let start = line.points.first().copied().unwrap_or(centre);
     let plan = em_plan(start, vec![target.clone()]);
     let motion = stroke_problem(&plan, &em_dynamics(options), 1.0, 1.0)?.mean()?;
-    let path: Vec<Point> = motion
-        .positions
-        .iter()
-        .map(|p| Point::new(p[0], p[1]))
-        .collect();
-    let deviation = hausdorff(&path, &line.points);
+    let deviation = hausdorff(&motion.points(), &line.points);
     Ok(EmFit {
         targets: vec![target],
         deviation,

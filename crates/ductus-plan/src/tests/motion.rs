@@ -17,7 +17,7 @@
 use ductus_font::GlyphSource;
 use kurbo::Point;
 
-use crate::measure::{Kinematics, mean_distance, speed_peaks, speeds};
+use crate::measure::{Kinematics, flatten, mean_distance, speed_peaks, speeds};
 use crate::{
     FitOptions, Join, Layout, LayoutOptions, Variation, WriteOptions, Writer, fit_source, place,
     stroke_problem, word_plan,
@@ -68,18 +68,8 @@ fn sparsity(source: &GlyphSource) -> Sparsity {
         out.hausdorff.push(100.0 * glyph.deviation() / em);
         let mut worst: f64 = 0.0;
         for stroke in &glyph.strokes {
-            let mut line = Vec::new();
-            kurbo::flatten(stroke.path.iter(), 1e-4 * em, |el| match el {
-                kurbo::PathEl::MoveTo(p) | kurbo::PathEl::LineTo(p) => line.push(p),
-                _ => {}
-            });
-            let motion: Vec<Point> = stroke
-                .motion
-                .positions
-                .iter()
-                .map(|p| Point::new(p[0], p[1]))
-                .collect();
-            worst = worst.max(mean_distance(&motion, &line));
+            let line = flatten(&stroke.path, 1e-4 * em);
+            worst = worst.max(mean_distance(&stroke.motion.points(), &line));
         }
         out.mean.push(100.0 * worst / em);
     }
@@ -287,12 +277,8 @@ fn grid_corners_are_not_written() {
     let corners: usize = strokes
         .iter()
         .map(|s| {
-            let mut line = Vec::new();
-            kurbo::flatten(s.path.iter(), 1e-3, |el| match el {
-                kurbo::PathEl::MoveTo(p) | kurbo::PathEl::LineTo(p) => line.push(p),
-                _ => {}
-            });
-            line.windows(3)
+            flatten(&s.path, 1e-3)
+                .windows(3)
                 .filter(|w| {
                     let (u, v) = (w[1] - w[0], w[2] - w[1]);
                     u.cross(v).atan2(u.dot(v)).abs() > 5f64.to_radians()
@@ -428,12 +414,7 @@ fn random_smooth_strokes_take_few_targets() {
         };
         let fit = crate::fit_stroke(&stroke, 1.0, &options).unwrap();
         let mut turning = 0.0;
-        let mut line = Vec::new();
-        kurbo::flatten(path.iter(), 1e-4, |el| match el {
-            kurbo::PathEl::MoveTo(p) | kurbo::PathEl::LineTo(p) => line.push(p),
-            _ => {}
-        });
-        for w in line.windows(3) {
+        for w in flatten(&path, 1e-4).windows(3) {
             let (u, v) = (w[1] - w[0], w[2] - w[1]);
             turning += u.cross(v).atan2(u.dot(v)).abs();
         }

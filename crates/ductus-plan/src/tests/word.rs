@@ -14,6 +14,15 @@ pub(super) fn chars(s: &str) -> Vec<char> {
     s.chars().collect()
 }
 
+/// The letters of each body (not delayed) stroke of a word.
+fn main_letters(word: &crate::WordPlan) -> Vec<&Vec<usize>> {
+    word.strokes
+        .iter()
+        .filter(|s| s.plan.kind == crate::StrokeKind::Main)
+        .map(|s| &s.letters)
+        .collect()
+}
+
 /// "minimum" in the default cursive set is exactly three pen-down strokes: the body, then the two
 /// i dots left to right.
 #[test]
@@ -63,11 +72,7 @@ fn the_body_is_one_movement_through_every_letter() {
     let peak = speeds.iter().copied().fold(0.0, f64::max);
     let n = speeds.len();
     assert!(speeds[0] < 1e-9 * peak && speeds[n - 1] < 0.02 * peak);
-    let path: Vec<kurbo::Point> = motion
-        .positions
-        .iter()
-        .map(|p| kurbo::Point::new(p[0], p[1]))
-        .collect();
+    let path = motion.points();
     let mut x = 0.0;
     for c in "minimum".chars() {
         let glyph = &set.glyphs[&c];
@@ -120,12 +125,7 @@ fn missing_letters_are_listed_and_kerning_applies() {
 fn punctuation_is_not_joined_to_letters() {
     let set = scripts();
     let word = word_plan(&set, &chars("minimum."), Join::Auto, 0.0).unwrap();
-    let main: Vec<&Vec<usize>> = word
-        .strokes
-        .iter()
-        .filter(|s| s.plan.kind == crate::StrokeKind::Main)
-        .map(|s| &s.letters)
-        .collect();
+    let main = main_letters(&word);
     assert_eq!(main, [&(0..7).collect::<Vec<_>>(), &vec![7]]);
     // Close enough that two letters would have been joined.
     let (exit, entry) = (
@@ -152,12 +152,7 @@ fn scripts_join_wider_gaps_than_print() {
         crate::word::SCRIPT_JOIN_DISTANCE
     );
     let dog = word_plan(&set, &chars("dog"), Join::Auto, 0.0).unwrap();
-    let main: Vec<&Vec<usize>> = dog
-        .strokes
-        .iter()
-        .filter(|s| s.plan.kind == crate::StrokeKind::Main)
-        .map(|s| &s.letters)
-        .collect();
+    let main = main_letters(&dog);
     assert!(
         main.iter().any(|l| l.contains(&1) && l.contains(&2)),
         "{main:?}"

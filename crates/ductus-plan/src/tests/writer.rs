@@ -35,6 +35,18 @@ fn writer(set: &GlyphSet, variation: Variation, seed: u64) -> Writer<'_> {
 }
 
 /// Largest distance between corresponding points of two writings of the same words.
+/// The default layout of `set` with the slant `slant`, degrees.
+fn slanted(set: &GlyphSet, slant: f64) -> Layout<'_> {
+    Layout::new(
+        set,
+        LayoutOptions {
+            slant,
+            ..LayoutOptions::default()
+        },
+    )
+    .unwrap()
+}
+
 fn gap(a: &[Vec<InkStroke>], b: &[Vec<InkStroke>]) -> f64 {
     let mut worst: f64 = 0.0;
     for (wa, wb) in a.iter().zip(b) {
@@ -293,14 +305,7 @@ fn velocities_and_accelerations_are_the_derivatives_of_the_points_on_the_page() 
     // Slant and line drift make the page transform a shear with a rotation-like part.
     let mut variation = Variation::from_neatness(0.2).unwrap();
     variation.drift = 3.0;
-    let layout = Layout::new(
-        &set,
-        LayoutOptions {
-            slant: 12.0,
-            ..LayoutOptions::default()
-        },
-    )
-    .unwrap();
+    let layout = slanted(&set, 12.0);
     let w = Writer::new(
         layout,
         WriteOptions {
@@ -393,14 +398,7 @@ fn page_targets_follow_the_page_transform() {
     // With a strong line drift and a slant the targets stay where the pen passes them.
     let mut variation = Variation::from_neatness(1.0).unwrap();
     variation.drift = 4.0;
-    let layout = Layout::new(
-        &set,
-        LayoutOptions {
-            slant: 15.0,
-            ..LayoutOptions::default()
-        },
-    )
-    .unwrap();
+    let layout = slanted(&set, 15.0);
     let options = WriteOptions {
         join: Join::Auto,
         variation,
