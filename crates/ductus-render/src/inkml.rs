@@ -19,7 +19,6 @@
 //!
 //! Numbers have fixed decimals ([`crate::timed`]): the same strokes give the same bytes.
 
-use std::fmt;
 use std::io::Write;
 
 use crate::Result;
@@ -62,14 +61,6 @@ const MS_DECIMALS: usize = 3;
 /// ```
 pub struct InkmlWriter<W: Write> {
     sink: InkSink<W>,
-}
-
-impl<W: Write> fmt::Debug for InkmlWriter<W> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("InkmlWriter")
-            .field("timeline", &self.sink.timeline)
-            .finish_non_exhaustive()
-    }
 }
 
 impl<W: Write> InkmlWriter<W> {
@@ -130,11 +121,8 @@ impl<W: Write> InkmlWriter<W> {
     /// as `x y t` (mm, mm, ms) and its pressure `f` when asked for. Errors as
     /// [`TimedInkWriter::stroke`].
     pub fn stroke(&mut self, stroke: &InkStroke) -> Result<()> {
-        let placed = self.sink.timeline.place(stroke)?;
-        let timeline = &self.sink.timeline;
+        let (placed, timeline, line) = self.sink.start_stroke(stroke)?;
         let precision = timeline.options.precision;
-        let line = &mut self.sink.line;
-        line.clear();
         let first = timeline.sample(stroke, placed.start, 0);
         let last = timeline.sample(stroke, placed.start, stroke.points.len() - 1);
         let _ = write!(

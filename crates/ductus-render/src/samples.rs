@@ -15,7 +15,6 @@
 //!   sample is a `down` row; after each stroke an `up` row at its last sample's time and
 //!   position, with the derivatives empty, marks the lift.
 
-use std::fmt;
 use std::io::Write;
 
 use crate::Result;
@@ -61,14 +60,6 @@ pub struct JsonInkWriter<W: Write> {
     sink: InkSink<W>,
     /// Strokes written in the open variant.
     strokes: usize,
-}
-
-impl<W: Write> fmt::Debug for JsonInkWriter<W> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("JsonInkWriter")
-            .field("timeline", &self.sink.timeline)
-            .finish_non_exhaustive()
-    }
 }
 
 impl<W: Write> JsonInkWriter<W> {
@@ -132,11 +123,8 @@ impl<W: Write> JsonInkWriter<W> {
     /// Writes one stroke: `{"start", "end", "dt", "samples": [{t, x, y, vx, vy, ax, ay[, p]},
     /// …]}`, times in seconds. Errors as [`TimedInkWriter::stroke`].
     pub fn stroke(&mut self, stroke: &InkStroke) -> Result<()> {
-        let placed = self.sink.timeline.place(stroke)?;
-        let timeline = &self.sink.timeline;
+        let (placed, timeline, line) = self.sink.start_stroke(stroke)?;
         let precision = timeline.options.precision;
-        let line = &mut self.sink.line;
-        line.clear();
         if self.strokes > 0 {
             line.push(b',');
         }
@@ -259,14 +247,6 @@ pub struct CsvInkWriter<W: Write> {
     label: Vec<u8>,
 }
 
-impl<W: Write> fmt::Debug for CsvInkWriter<W> {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("CsvInkWriter")
-            .field("timeline", &self.sink.timeline)
-            .finish_non_exhaustive()
-    }
-}
-
 impl<W: Write> CsvInkWriter<W> {
     /// Checks the options, then writes the header row. CSV has no place for a document's
     /// text: `text` is taken for a signature like the other writers' and not written.
@@ -300,11 +280,8 @@ impl<W: Write> CsvInkWriter<W> {
     /// Writes one stroke: a `down` row per sample, then the `up` row of the lift. Errors as
     /// [`TimedInkWriter::stroke`].
     pub fn stroke(&mut self, stroke: &InkStroke) -> Result<()> {
-        let placed = self.sink.timeline.place(stroke)?;
-        let timeline = &self.sink.timeline;
+        let (placed, timeline, line) = self.sink.start_stroke(stroke)?;
         let precision = timeline.options.precision;
-        let line = &mut self.sink.line;
-        line.clear();
         let mut prefix = self.label.clone();
         let _ = write!(prefix, ",{},", placed.number);
         for i in 0..stroke.points.len() {

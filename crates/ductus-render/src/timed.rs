@@ -184,9 +184,18 @@ pub trait TimedInkWriter: Sized {
     fn finish(self) -> Result<Self::Output>;
 }
 
-/// Implements [`TimedInkWriter`] for a writer through its inherent methods of the same names.
+/// Implements [`TimedInkWriter`] for a writer through its inherent methods of the same names,
+/// and its `Debug`, which shows the time line of its [`InkSink`] (the field `sink`).
 macro_rules! timed_ink_writer {
     ($writer:ident) => {
+        impl<W: std::io::Write> std::fmt::Debug for $writer<W> {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.debug_struct(stringify!($writer))
+                    .field("timeline", &self.sink.timeline)
+                    .finish_non_exhaustive()
+            }
+        }
+
         impl<W: std::io::Write> $crate::timed::TimedInkWriter for $writer<W> {
             type Output = W;
 
@@ -425,6 +434,17 @@ impl<W: std::io::Write> InkSink<W> {
     pub(crate) fn flush_line(&mut self) -> Result<()> {
         self.out.write_all(&self.line)?;
         Ok(())
+    }
+
+    /// Places `stroke` on the time line ([`Timeline::place`]) and clears the line for it: the
+    /// stroke's place, the time line and the line to build.
+    pub(crate) fn start_stroke(
+        &mut self,
+        stroke: &InkStroke,
+    ) -> Result<(Placed, &Timeline, &mut Vec<u8>)> {
+        let placed = self.timeline.place(stroke)?;
+        self.line.clear();
+        Ok((placed, &self.timeline, &mut self.line))
     }
 
     /// Closes the open word, then writes `tail`; none open is an [`Error::Layer`].

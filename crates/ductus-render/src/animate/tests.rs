@@ -301,48 +301,24 @@ fn the_speed_factor_divides_every_time() {
 #[test]
 fn bad_options_and_strokes_are_errors() {
     let svg = SvgOptions::default();
+    let with = |change: fn(&mut AnimationOptions)| {
+        let mut options = AnimationOptions::default();
+        change(&mut options);
+        options
+    };
+    let pause = PenLift {
+        pause: -1.0,
+        speed: 100.0,
+    };
     for (options, name) in [
+        (with(|o| o.speed = 0.0), "speed"),
+        (with(|o| o.speed = f64::NAN), "speed"),
+        (with(|o| o.speed = MAX_SPEED * 1.5), "speed"),
+        (with(|o| o.frame_rate = 0.5), "frame_rate"),
+        (with(|o| o.frame_rate = f64::INFINITY), "frame_rate"),
         (
             AnimationOptions {
-                speed: 0.0,
-                ..AnimationOptions::default()
-            },
-            "speed",
-        ),
-        (
-            AnimationOptions {
-                speed: f64::NAN,
-                ..AnimationOptions::default()
-            },
-            "speed",
-        ),
-        (
-            AnimationOptions {
-                speed: MAX_SPEED * 1.5,
-                ..AnimationOptions::default()
-            },
-            "speed",
-        ),
-        (
-            AnimationOptions {
-                frame_rate: 0.5,
-                ..AnimationOptions::default()
-            },
-            "frame_rate",
-        ),
-        (
-            AnimationOptions {
-                frame_rate: f64::INFINITY,
-                ..AnimationOptions::default()
-            },
-            "frame_rate",
-        ),
-        (
-            AnimationOptions {
-                lift: PenLift {
-                    pause: -1.0,
-                    speed: 100.0,
-                },
+                lift: pause,
                 ..AnimationOptions::default()
             },
             "pen lift pause",

@@ -390,71 +390,63 @@ fn bad_input_is_an_error() {
     assert!(matches!(e, Error::EmptyStroke { stroke: 0 }), "{e}");
     assert!(outline(&[], &Brush::default()).unwrap().is_empty());
 
-    // (case, brush, tolerance, the option the error names)
-    let bad_options = [
+    // (case, brush, the option the error names), at the default tolerance
+    let bad_brushes = [
         (
             "thin above full",
             speed_with(|b| b.thin = 1.0),
-            DEFAULT_TOLERANCE,
             "brush thin width",
         ),
         (
             "NaN full width",
             speed_with(|b| b.full = f64::NAN),
-            DEFAULT_TOLERANCE,
             "brush full width",
         ),
         (
             "huge full width",
             speed_with(|b| b.full = 60.0),
-            DEFAULT_TOLERANCE,
             "brush full width",
         ),
         (
             "zero exponent",
             speed_with(|b| b.exponent = 0.0),
-            DEFAULT_TOLERANCE,
             "brush exponent",
         ),
         (
             "negative speed",
             speed_with(|b| b.speed = -1.0),
-            DEFAULT_TOLERANCE,
             "brush speed",
         ),
         (
             "infinite taper",
             speed_with(|b| b.taper = f64::INFINITY),
-            DEFAULT_TOLERANCE,
             "brush taper",
         ),
         (
             "NaN nib angle",
             nib_with(|n| n.angle = f64::NAN),
-            DEFAULT_TOLERANCE,
             "nib angle",
         ),
         (
             "hairline above width",
             nib_with(|n| n.hairline = 2.0),
-            DEFAULT_TOLERANCE,
             "nib hairline",
         ),
-        (
-            "zero nib width",
-            nib_with(|n| n.width = 0.0),
-            DEFAULT_TOLERANCE,
-            "nib width",
-        ),
-        ("zero tolerance", Brush::default(), 0.0, "brush tolerance"),
-        (
-            "NaN tolerance",
-            Brush::default(),
-            f64::NAN,
-            "brush tolerance",
-        ),
-        ("coarse tolerance", Brush::default(), 2.0, "brush tolerance"),
+        ("zero nib width", nib_with(|n| n.width = 0.0), "nib width"),
     ];
+    // (case, tolerance), with the default brush: the option is the brush tolerance
+    let bad_tolerances = [
+        ("zero tolerance", 0.0),
+        ("NaN tolerance", f64::NAN),
+        ("coarse tolerance", 2.0),
+    ];
+    let bad_options = bad_brushes
+        .into_iter()
+        .map(|(case, brush, option)| (case, brush, DEFAULT_TOLERANCE, option))
+        .chain(
+            bad_tolerances
+                .map(|(case, tolerance)| (case, Brush::default(), tolerance, "brush tolerance")),
+        );
     let good = &strokes[..1];
     for (case, brush, tolerance, option) in bad_options {
         let e = outline_with_tolerance(good, &brush, tolerance).expect_err(case);

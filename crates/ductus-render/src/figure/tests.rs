@@ -66,6 +66,18 @@ fn path_points(d: &str) -> Vec<[f64; 2]> {
         .collect()
 }
 
+/// The points of the path of the mean movement in a plot.
+fn mean_points(plot: roxmltree::Node<'_, '_>) -> Vec<[f64; 2]> {
+    let mean = plot
+        .descendants()
+        .find(|n| n.attribute("class") == Some("mean"))
+        .unwrap()
+        .children()
+        .find(|n| n.has_tag_name("path"))
+        .unwrap();
+    path_points(mean.attribute("d").unwrap())
+}
+
 fn attr(node: roxmltree::Node<'_, '_>, name: &str) -> f64 {
     node.attribute(name)
         .unwrap_or_else(|| panic!("no {name}"))
@@ -207,14 +219,7 @@ fn the_profile_axes_map_known_values_to_their_ticks() {
     for v in ["0", "10", "20", "30", "40"] {
         text("value", v);
     }
-    let mean = speed
-        .descendants()
-        .find(|n| n.attribute("class") == Some("mean"))
-        .unwrap()
-        .children()
-        .find(|n| n.has_tag_name("path"))
-        .unwrap();
-    let points = path_points(mean.attribute("d").unwrap());
+    let points = mean_points(speed);
     // A triangle: simplification keeps its three corners.
     assert_eq!(points.len(), 3, "{points:?}");
     let peak = points[1];
@@ -229,14 +234,7 @@ fn the_profile_axes_map_known_values_to_their_ticks() {
     assert!((points[0][1] - zero).abs() < 0.006 && (zero - y40 - 30.0).abs() < 0.006);
     // The command plot: 5 is the top value of ticks every 1 to 5.
     let command = group(&doc, "command");
-    let mean = command
-        .descendants()
-        .find(|n| n.attribute("class") == Some("mean"))
-        .unwrap()
-        .children()
-        .find(|n| n.has_tag_name("path"))
-        .unwrap();
-    let flat = path_points(mean.attribute("d").unwrap());
+    let flat = mean_points(command);
     assert_eq!(flat.len(), 2);
     assert!((flat[0][1] - (y40 + 48.0)).abs() < 0.006, "{flat:?}");
     // The band: the middle target from 0.5 to 1.5 s, a quarter of the width each side.

@@ -14,6 +14,15 @@ const LIFT: PenLift = PenLift {
     speed: 120.0,
 };
 
+/// The options of these tests: [`LIFT`], without and with pressure.
+fn lift_options() -> [InkOptions; 2] {
+    [None, Some(Pressure::default())].map(|pressure| InkOptions {
+        lift: LIFT,
+        pressure,
+        ..InkOptions::default()
+    })
+}
+
 /// Half a unit of the last decimal, and the float error of the parse.
 fn within(printed: f64, exact: f64, decimals: i32) -> bool {
     (printed - exact).abs() <= 0.5 * 10f64.powi(-decimals) + 1e-9 * exact.abs().max(1.0)
@@ -69,12 +78,8 @@ fn check_variant(strokes: &[(f64, Vec<Vec<f64>>)], ink: &[InkStroke], pressure: 
 #[test]
 fn json_parses_and_round_trips_real_handwriting() {
     let ink = handwriting("minimum handwriting", 2);
-    for pressure in [None, Some(Pressure::default())] {
-        let options = InkOptions {
-            lift: LIFT,
-            pressure,
-            ..InkOptions::default()
-        };
+    for options in lift_options() {
+        let pressure = options.pressure;
         let bytes = write_all(
             JsonInkWriter::new(Vec::new(), &options, Some("minimum \"handwriting\"\n")).unwrap(),
             &ink,
@@ -167,12 +172,8 @@ fn parse_csv(text: &str) -> Vec<Vec<String>> {
 #[test]
 fn csv_is_rfc_4180_and_round_trips_real_handwriting() {
     let ink = handwriting("minimum handwriting", 2);
-    for pressure in [None, Some(Pressure::default())] {
-        let options = InkOptions {
-            lift: LIFT,
-            pressure,
-            ..InkOptions::default()
-        };
+    for options in lift_options() {
+        let pressure = options.pressure;
         let mut w = CsvInkWriter::new(Vec::new(), &options, Some("ignored")).unwrap();
         let labels = ["hand \"A\", neat", "hand B"];
         for (label, strokes) in labels.iter().zip(&ink) {
