@@ -5,7 +5,7 @@
 use std::path::Path;
 use std::process::Output;
 
-use crate::{ductus, entries, scratch, stderr};
+use crate::{ductus, entries, export_set, scratch, stderr};
 
 fn run(args: &[&str], dir: &Path) -> Output {
     ductus()
@@ -108,12 +108,7 @@ fn the_letter_n_of_the_embedded_set_is_a_figure_with_profiles() {
 #[test]
 fn a_plan_file_written_by_ductus_glyphs_draws_the_same_figure() {
     let dir = scratch("figure-plan");
-    let glyphs = ductus()
-        .args(["glyphs", "scripts", "-o", "scripts.json"])
-        .current_dir(&dir)
-        .output()
-        .unwrap();
-    assert!(glyphs.status.success(), "{}", stderr(&glyphs));
+    export_set(&dir, "scripts", "scripts.json");
     ok(
         &["scripts.json", "--text", "ink", "-k", "3", "-o", "file.svg"],
         &dir,

@@ -5,7 +5,7 @@ use std::path::PathBuf;
 
 use ductus_plan::GlyphSet;
 
-use super::{ductus, scratch, stderr};
+use super::{ductus, export_set, scratch, stderr};
 
 fn repo(relative: &str) -> PathBuf {
     super::repo().join(relative)
@@ -81,15 +81,9 @@ fn the_binary_embeds_the_committed_sets() {
             listing.contains(name) && listing.contains(file),
             "{listing}"
         );
-        let path = dir.join(file);
-        let out = ductus()
-            .args(["glyphs", name, "-o"])
-            .arg(&path)
-            .output()
-            .unwrap();
-        assert!(out.status.success(), "{}", stderr(&out));
+        export_set(&dir, name, file);
         assert_eq!(
-            std::fs::read(&path).unwrap(),
+            std::fs::read(dir.join(file)).unwrap(),
             std::fs::read(repo("glyphs").join(file)).unwrap()
         );
     }

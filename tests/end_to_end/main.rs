@@ -45,6 +45,16 @@ pub(crate) fn font(name: &str) -> PathBuf {
     repo().join("tests/fonts").join(name)
 }
 
+/// Runs `ductus glyphs SET -o FILE` in `dir` and checks that it succeeds.
+pub(crate) fn export_set(dir: &Path, set: &str, file: &str) {
+    let out = ductus()
+        .args(["glyphs", set, "-o", file])
+        .current_dir(dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+}
+
 /// The names in a directory, sorted.
 pub(crate) fn entries(dir: &Path) -> Vec<String> {
     let mut names: Vec<String> = std::fs::read_dir(dir)

@@ -100,6 +100,18 @@ fn motions(set: &GlyphSet, c: char, speed: f64) -> Vec<Motion> {
 /// mm per font unit at the default 4 mm x-height of the test set (x-height 500 units).
 const SCALE: f64 = 4.0 / 500.0;
 
+/// Runs `ductus trajectory SET --text TEXT -o OUTPUT`: its exit code and standard error.
+fn trajectory_to(set: &Path, text: &str, output: &Path) -> (Option<i32>, String) {
+    let out = ductus()
+        .arg("trajectory")
+        .arg(set)
+        .args(["--text", text, "-o"])
+        .arg(output)
+        .output()
+        .unwrap();
+    (out.status.code(), stderr(&out))
+}
+
 /// `x` (mm, as printed with 3 decimals) is `want` within the printing.
 fn near(x: &str, want: f64) -> bool {
     (x.parse::<f64>().unwrap() - want).abs() <= 6e-4
@@ -379,15 +391,8 @@ fn bad_plans_fail_with_the_json_path_and_write_nothing() {
         let file = dir.join(format!("bad-{n}.json"));
         std::fs::write(&file, text).unwrap();
         let output = dir.join("out.csv");
-        let out = ductus()
-            .arg("trajectory")
-            .arg(&file)
-            .args(["--text", "il", "-o"])
-            .arg(&output)
-            .output()
-            .unwrap();
-        let err = stderr(&out);
-        assert_eq!(out.status.code(), Some(1), "case {n}: {err}");
+        let (code, err) = trajectory_to(&file, "il", &output);
+        assert_eq!(code, Some(1), "case {n}: {err}");
         assert!(
             err.starts_with(&format!("error: {}: {path}", file.display())),
             "case {n}: {err}"
@@ -399,15 +404,8 @@ fn bad_plans_fail_with_the_json_path_and_write_nothing() {
     // Characters the set lacks are listed; whitespace needs no glyph.
     let (_, path) = write_set(&dir);
     let output = dir.join("out.csv");
-    let out = ductus()
-        .arg("trajectory")
-        .arg(&path)
-        .args(["--text", "lé x\ti", "-o"])
-        .arg(&output)
-        .output()
-        .unwrap();
-    let err = stderr(&out);
-    assert_eq!(out.status.code(), Some(1), "{err}");
+    let (code, err) = trajectory_to(&path, "lé x\ti", &output);
+    assert_eq!(code, Some(1), "{err}");
     assert!(
         err.contains("no glyph for 'é' (U+00E9), 'x' (U+0078)\n"),
         "{err}"

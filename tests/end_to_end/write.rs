@@ -6,7 +6,7 @@ use std::io::Write as _;
 use std::path::Path;
 use std::process::{Output, Stdio};
 
-use crate::{ductus, entries, font, scratch, stderr};
+use crate::{ductus, entries, export_set, font, scratch, stderr};
 
 pub(crate) fn run(args: &[&str], dir: &Path) -> Output {
     ductus()
@@ -217,12 +217,7 @@ fn missing_characters_are_skipped_borrowed_or_refused() {
 #[test]
 fn glyphs_come_from_a_name_a_plan_file_or_a_font() {
     let dir = scratch("write-glyphs");
-    let status = ductus()
-        .args(["glyphs", "readability", "-o", "set.json"])
-        .current_dir(&dir)
-        .status()
-        .unwrap();
-    assert!(status.success());
+    export_set(&dir, "readability", "set.json");
     ok(&["Hello", "-g", "readability", "-o", "named.svg"], &dir);
     ok(&["Hello", "-g", "set.json", "-o", "file.svg"], &dir);
     assert_eq!(
