@@ -7,6 +7,7 @@
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use std::process::Output;
 
 use ductus_font::{GlyphSource, Metrics, PenStroke, SourceFormat, StrokeKind};
 use ductus_plan::{FitOptions, GlyphSet, Motion, fit_glyph, fit_source, stroke_problem};
@@ -100,15 +101,20 @@ fn motions(set: &GlyphSet, c: char, speed: f64) -> Vec<Motion> {
 /// mm per font unit at the default 4 mm x-height of the test set (x-height 500 units).
 const SCALE: f64 = 4.0 / 500.0;
 
+/// Runs `ductus trajectory SOURCE ARGS…`.
+fn trajectory(source: &Path, args: &[&str]) -> Output {
+    ductus()
+        .arg("trajectory")
+        .arg(source)
+        .args(args)
+        .output()
+        .unwrap()
+}
+
 /// Runs `ductus trajectory SET --text TEXT -o OUTPUT`: its exit code and standard error.
 fn trajectory_to(set: &Path, text: &str, output: &Path) -> (Option<i32>, String) {
-    let out = ductus()
-        .arg("trajectory")
-        .arg(set)
-        .args(["--text", text, "-o"])
-        .arg(output)
-        .output()
-        .unwrap();
+    let output = output.to_str().unwrap();
+    let out = trajectory(set, &["--text", text, "-o", output]);
     (out.status.code(), stderr(&out))
 }
 
@@ -122,12 +128,7 @@ fn csv_has_a_row_per_sample_and_a_lift_per_stroke() {
     let dir = scratch("trajectory-csv");
     let (set, path) = write_set(&dir);
     let run = |speed: &str| {
-        let out = ductus()
-            .arg("trajectory")
-            .arg(&path)
-            .args(["--text", "l i-l", "--speed", speed])
-            .output()
-            .unwrap();
+        let out = trajectory(&path, &["--text", "l i-l", "--speed", speed]);
         assert!(out.status.success(), "{}", stderr(&out));
         String::from_utf8(out.stdout).unwrap()
     };
@@ -298,12 +299,7 @@ fn a_planned_font_gives_a_row_per_step() {
         .output()
         .unwrap();
     assert!(out.status.success(), "{}", stderr(&out));
-    let out = ductus()
-        .arg("trajectory")
-        .arg(&plan)
-        .args(["--text", "hello hello"])
-        .output()
-        .unwrap();
+    let out = trajectory(&plan, &["--text", "hello hello"]);
     assert!(out.status.success(), "{}", stderr(&out));
     let set = GlyphSet::from_json(&std::fs::read_to_string(&plan).unwrap()).unwrap();
     let steps: usize = "hellohello"
@@ -373,12 +369,7 @@ fn bad_plans_fail_with_the_json_path_and_write_nothing() {
         .unwrap()
         .set_len((256 << 20) + 1)
         .unwrap();
-    let out = ductus()
-        .arg("trajectory")
-        .arg(&huge)
-        .args(["--text", "l"])
-        .output()
-        .unwrap();
+    let out = trajectory(&huge, &["--text", "l"]);
     assert_eq!(out.status.code(), Some(1));
     let err = stderr(&out);
     assert!(
@@ -411,12 +402,7 @@ fn bad_plans_fail_with_the_json_path_and_write_nothing() {
         "{err}"
     );
     assert!(!output.exists());
-    let out = ductus()
-        .arg("trajectory")
-        .arg(&path)
-        .args(["--text", "l", "--speed", "0"])
-        .output()
-        .unwrap();
+    let out = trajectory(&path, &["--text", "l", "--speed", "0"]);
     assert_eq!(out.status.code(), Some(1));
     assert_eq!(
         entries(&dir)

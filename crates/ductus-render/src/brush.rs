@@ -217,40 +217,10 @@ impl SpeedBrush {
     pub fn validate(&self) -> Result<()> {
         check_width("brush full width", self.full, MAX_STROKE_WIDTH)?;
         check_width("brush thin width", self.thin, self.full)?;
-        if !(self.speed.is_finite() && self.speed > 0.0 && self.speed <= MAX_SPEED) {
-            return option(
-                "brush speed",
-                format!(
-                    "{} mm/s; it must be positive and at most {MAX_SPEED} mm/s",
-                    self.speed
-                ),
-            );
-        }
-        if !(self.exponent.is_finite() && self.exponent > 0.0 && self.exponent <= MAX_EXPONENT) {
-            return option(
-                "brush exponent",
-                format!(
-                    "{}; it must be positive and at most {MAX_EXPONENT}",
-                    self.exponent
-                ),
-            );
-        }
-        if !(self.taper.is_finite() && (0.0..=MAX_TAPER).contains(&self.taper)) {
-            return option(
-                "brush taper",
-                format!("{} mm; it must be between 0 and {MAX_TAPER} mm", self.taper),
-            );
-        }
-        if !(self.smoothing.is_finite() && (0.0..=MAX_SMOOTHING).contains(&self.smoothing)) {
-            return option(
-                "brush smoothing",
-                format!(
-                    "{} s; it must be between 0 and {MAX_SMOOTHING} s",
-                    self.smoothing
-                ),
-            );
-        }
-        Ok(())
+        check_positive("brush speed", self.speed, MAX_SPEED, " mm/s")?;
+        check_positive("brush exponent", self.exponent, MAX_EXPONENT, "")?;
+        check_between("brush taper", self.taper, 0.0, MAX_TAPER, " mm")?;
+        check_between("brush smoothing", self.smoothing, 0.0, MAX_SMOOTHING, " s")
     }
 }
 
@@ -389,12 +359,13 @@ pub fn outline_with_tolerance(
     tolerance: f64,
 ) -> Result<Vec<Contour>> {
     brush.validate()?;
-    if !(tolerance.is_finite() && (MIN_TOLERANCE..=MAX_TOLERANCE).contains(&tolerance)) {
-        return option(
-            "brush tolerance",
-            format!("{tolerance} mm; it must be between {MIN_TOLERANCE} and {MAX_TOLERANCE} mm"),
-        );
-    }
+    check_between(
+        "brush tolerance",
+        tolerance,
+        MIN_TOLERANCE,
+        MAX_TOLERANCE,
+        " mm",
+    )?;
     for (index, stroke) in strokes.iter().enumerate() {
         crate::ink::validate(stroke, index)?;
     }
@@ -438,12 +409,29 @@ fn option<T>(name: &'static str, reason: String) -> Result<T> {
 }
 
 fn check_width(name: &'static str, width: f64, max: f64) -> Result<()> {
-    if width.is_finite() && (MIN_WIDTH..=max).contains(&width) {
+    check_between(name, width, MIN_WIDTH, max, " mm")
+}
+
+/// Option `name` is finite and from `min` to `max` (`unit` follows the numbers in the error).
+fn check_between(name: &'static str, value: f64, min: f64, max: f64, unit: &str) -> Result<()> {
+    if value.is_finite() && (min..=max).contains(&value) {
         return Ok(());
     }
     option(
         name,
-        format!("{width} mm; it must be between {MIN_WIDTH} and {max} mm"),
+        format!("{value}{unit}; it must be between {min} and {max}{unit}"),
+    )
+}
+
+/// Option `name` is finite, positive and at most `max` (`unit` follows the numbers in the
+/// error).
+fn check_positive(name: &'static str, value: f64, max: f64, unit: &str) -> Result<()> {
+    if value.is_finite() && value > 0.0 && value <= max {
+        return Ok(());
+    }
+    option(
+        name,
+        format!("{value}{unit}; it must be positive and at most {max}{unit}"),
     )
 }
 

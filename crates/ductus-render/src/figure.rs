@@ -186,29 +186,16 @@ impl FigureOptions {
                 format!("{} mm; must be finite and 0 or more", self.simplify),
             );
         }
-        if !(self.margin.is_finite() && (0.0..=MAX_MARGIN).contains(&self.margin)) {
-            return option(
-                "margin",
-                format!("{} mm; must be between 0 and {MAX_MARGIN}", self.margin),
-            );
-        }
-        let (lo, hi) = PROFILE_HEIGHTS;
-        if !(self.profile_height.is_finite() && (lo..=hi).contains(&self.profile_height)) {
-            return option(
-                "profile_height",
-                format!("{} mm; must be between {lo} and {hi}", self.profile_height),
-            );
-        }
-        if !(self.min_width.is_finite() && (0.0..=MAX_PAGE_SIZE).contains(&self.min_width)) {
-            return option(
-                "min_width",
-                format!(
-                    "{} mm; must be between 0 and {MAX_PAGE_SIZE}",
-                    self.min_width
-                ),
-            );
-        }
-        Ok(())
+        let between = |name, value: f64, (lo, hi): (f64, f64)| {
+            if value.is_finite() && (lo..=hi).contains(&value) {
+                Ok(())
+            } else {
+                option(name, format!("{value} mm; must be between {lo} and {hi}"))
+            }
+        };
+        between("margin", self.margin, (0.0, MAX_MARGIN))?;
+        between("profile_height", self.profile_height, PROFILE_HEIGHTS)?;
+        between("min_width", self.min_width, (0.0, MAX_PAGE_SIZE))
     }
 }
 
