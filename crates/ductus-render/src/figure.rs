@@ -362,9 +362,7 @@ pub fn figure_svg(figure: &Figure, options: &FigureOptions) -> Result<String> {
     svg.push_str("mm\" height=\"");
     out.num(&mut svg, height);
     svg.push_str("mm\" viewBox=\"0 0 ");
-    out.num(&mut svg, width);
-    svg.push(' ');
-    out.num(&mut svg, height);
+    out.nums(&mut svg, &[width, height]);
     svg.push_str("\" fill=\"none\" stroke-linecap=\"round\" stroke-linejoin=\"round\">\n<title>");
     text(&mut svg, &figure.title, "title")?;
     svg.push_str("</title>\n<desc>");
@@ -398,40 +396,30 @@ pub fn figure_svg(figure: &Figure, options: &FigureOptions) -> Result<String> {
     svg.push_str("<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n");
 
     // Top panel.
-    svg.push_str("<g id=\"title\" font-family=\"sans-serif\" fill=\"black\" font-size=\"");
-    out.num(&mut svg, TITLE_SIZE);
-    svg.push_str("\"><text x=\"");
-    out.num(&mut svg, m);
-    svg.push_str("\" y=\"");
-    out.num(&mut svg, m + 0.5 * TITLE_SIZE);
-    svg.push_str("\">");
+    svg.push_str("<g id=\"title\" font-family=\"sans-serif\" fill=\"black\"");
+    out.attrs(&mut svg, &[("font-size", TITLE_SIZE)]);
+    svg.push_str("><text");
+    out.attrs(&mut svg, &[("x", m), ("y", m + 0.5 * TITLE_SIZE)]);
+    svg.push('>');
     text(&mut svg, &figure.title, "title")?;
     svg.push_str("</text></g>\n");
-    svg.push_str("<g id=\"gaussians\" stroke-width=\"");
-    out.num(&mut svg, ELLIPSE_WIDTH);
-    svg.push_str("\" fill-opacity=\"");
-    out.num(&mut svg, ELLIPSE_FILL_OPACITY);
-    svg.push_str("\">\n");
+    svg.push_str("<g id=\"gaussians\"");
+    let gaussians = [
+        ("stroke-width", ELLIPSE_WIDTH),
+        ("fill-opacity", ELLIPSE_FILL_OPACITY),
+    ];
+    out.attrs(&mut svg, &gaussians);
+    svg.push_str(">\n");
     let mut index = 0;
     for stroke in &figure.strokes {
         for g in &stroke.gaussians {
             let (rx, ry, angle) = ellipse_axes(g.covariance, k).unwrap_or((0.0, 0.0, 0.0));
             let colour = target_colour(index);
             let (cx, cy) = (g.mean[0] + dx, g.mean[1] + dy);
-            let _ = write!(svg, "<ellipse id=\"target-{index}\" cx=\"");
-            out.num(&mut svg, cx);
-            svg.push_str("\" cy=\"");
-            out.num(&mut svg, cy);
-            svg.push_str("\" rx=\"");
-            out.num(&mut svg, rx);
-            svg.push_str("\" ry=\"");
-            out.num(&mut svg, ry);
-            svg.push_str("\" transform=\"rotate(");
-            out.num(&mut svg, angle);
-            svg.push(' ');
-            out.num(&mut svg, cx);
-            svg.push(' ');
-            out.num(&mut svg, cy);
+            let _ = write!(svg, "<ellipse id=\"target-{index}\"");
+            out.attrs(&mut svg, &[("cx", cx), ("cy", cy), ("rx", rx), ("ry", ry)]);
+            svg.push_str(" transform=\"rotate(");
+            out.nums(&mut svg, &[angle, cx, cy]);
             let _ = writeln!(svg, ")\" fill=\"{colour}\" stroke=\"{colour}\"/>");
             index += 1;
         }
@@ -439,23 +427,16 @@ pub fn figure_svg(figure: &Figure, options: &FigureOptions) -> Result<String> {
     svg.push_str("</g>\n");
     let shift =
         |p: &[[f64; 2]]| -> Vec<[f64; 2]> { p.iter().map(|&[x, y]| [x + dx, y + dy]).collect() };
-    svg.push_str("<g id=\"samples\" stroke=\"");
-    svg.push_str(SAMPLE_COLOUR);
-    svg.push_str("\" stroke-width=\"");
-    out.num(&mut svg, SAMPLE_WIDTH);
-    svg.push_str("\">\n");
-    for stroke in &figure.strokes {
-        for trace in &stroke.samples {
-            out.path(&mut svg, &shift(&trace.points));
-        }
-    }
-    svg.push_str("</g>\n<g id=\"mean\" stroke=\"black\" stroke-width=\"");
-    out.num(&mut svg, MEAN_WIDTH);
-    svg.push_str("\">\n");
-    for stroke in &figure.strokes {
-        out.path(&mut svg, &shift(&stroke.mean.points));
-    }
-    svg.push_str("</g>\n");
+    let strokes = &figure.strokes;
+    out.samples_and_means(
+        &mut svg,
+        "id",
+        strokes
+            .iter()
+            .flat_map(|s| &s.samples)
+            .map(|t| shift(&t.points)),
+        strokes.iter().map(|s| shift(&s.mean.points)),
+    );
 
     if options.profiles {
         let end = figure
@@ -517,25 +498,29 @@ pub fn figure_svg(figure: &Figure, options: &FigureOptions) -> Result<String> {
                     time.map(stroke.start + g.start),
                     time.map(stroke.start + g.end),
                 );
-                svg.push_str("<rect x=\"");
-                out.num(&mut svg, a);
-                svg.push_str("\" y=\"");
-                out.num(&mut svg, top);
-                svg.push_str("\" width=\"");
-                out.num(&mut svg, (b - a).max(0.0));
-                svg.push_str("\" height=\"");
-                out.num(&mut svg, BAND_HEIGHT);
-                let _ = writeln!(svg, "\" fill=\"{}\"/>", target_colour(index));
+                svg.push_str("<rect");
+                let width = (b - a).max(0.0);
+                out.attrs(
+                    &mut svg,
+                    &[
+                        ("x", a),
+                        ("y", top),
+                        ("width", width),
+                        ("height", BAND_HEIGHT),
+                    ],
+                );
+                let _ = writeln!(svg, " fill=\"{}\"/>", target_colour(index));
                 index += 1;
             }
         }
-        svg.push_str("<text x=\"");
-        out.num(&mut svg, PLOT_LEFT - 1.5);
-        svg.push_str("\" y=\"");
-        out.num(&mut svg, top + 0.8 * BAND_HEIGHT);
-        svg.push_str("\" font-family=\"sans-serif\" font-size=\"");
-        out.num(&mut svg, LABEL_SIZE);
-        svg.push_str("\" fill=\"black\" text-anchor=\"end\">targets</text>\n</g>\n");
+        svg.push_str("<text");
+        out.attrs(
+            &mut svg,
+            &[("x", PLOT_LEFT - 1.5), ("y", top + 0.8 * BAND_HEIGHT)],
+        );
+        svg.push_str(" font-family=\"sans-serif\"");
+        out.attrs(&mut svg, &[("font-size", LABEL_SIZE)]);
+        svg.push_str(" fill=\"black\" text-anchor=\"end\">targets</text>\n</g>\n");
     }
     svg.push_str("</svg>\n");
     Ok(svg)
@@ -660,18 +645,18 @@ impl Plot<'_> {
                 decimals,
             );
         }
-        svg.push_str("<text class=\"axis-title\" x=\"");
-        out.num(svg, 0.5 * (left + right));
-        svg.push_str("\" y=\"");
-        out.num(svg, bottom + TICK_LENGTH + 2.3 * LABEL_SIZE + 0.5);
-        svg.push_str("\" text-anchor=\"middle\">time (s)</text>\n");
-        svg.push_str("<text class=\"title\" x=\"");
-        out.num(svg, left);
-        svg.push_str("\" y=\"");
-        out.num(svg, self.top - 2.0);
-        svg.push_str("\" font-size=\"");
-        out.num(svg, TITLE_SIZE);
-        svg.push_str("\">");
+        svg.push_str("<text class=\"axis-title\"");
+        let y = bottom + TICK_LENGTH + 2.3 * LABEL_SIZE + 0.5;
+        out.attrs(svg, &[("x", 0.5 * (left + right)), ("y", y)]);
+        svg.push_str(" text-anchor=\"middle\">time (s)</text>\n");
+        svg.push_str("<text class=\"title\"");
+        let title = [
+            ("x", left),
+            ("y", self.top - 2.0),
+            ("font-size", TITLE_SIZE),
+        ];
+        out.attrs(svg, &title);
+        svg.push('>');
         text(svg, self.title, "command label")?;
         svg.push_str("</text>\n</g>\n");
         let curve = |trace: &Trace, stroke: &FigureStroke| -> Vec<[f64; 2]> {
@@ -687,27 +672,22 @@ impl Plot<'_> {
                 })
                 .collect()
         };
-        svg.push_str("<g class=\"samples\" stroke=\"");
-        svg.push_str(SAMPLE_COLOUR);
-        svg.push_str("\" stroke-width=\"");
-        out.num(svg, SAMPLE_WIDTH);
-        svg.push_str("\">\n");
-        for stroke in &figure.strokes {
-            for trace in self.samples(stroke) {
-                if !self.pick.of(trace).is_empty() {
-                    out.path(svg, &curve(trace, stroke));
-                }
-            }
-        }
-        svg.push_str("</g>\n<g class=\"mean\" stroke=\"black\" stroke-width=\"");
-        out.num(svg, MEAN_WIDTH);
-        svg.push_str("\">\n");
-        for stroke in &figure.strokes {
-            if !self.pick.of(&stroke.mean).is_empty() {
-                out.path(svg, &curve(&stroke.mean, stroke));
-            }
-        }
-        svg.push_str("</g>\n</g>\n");
+        let drawn = |trace: &&Trace| !self.pick.of(trace).is_empty();
+        let curve = &curve;
+        let strokes = &figure.strokes;
+        out.samples_and_means(
+            svg,
+            "class",
+            strokes.iter().flat_map(|stroke| {
+                let samples = self.samples(stroke).iter().filter(drawn);
+                samples.map(move |trace| curve(trace, stroke))
+            }),
+            strokes
+                .iter()
+                .filter(|stroke| drawn(&&stroke.mean))
+                .map(|stroke| curve(&stroke.mean, stroke)),
+        );
+        svg.push_str("</g>\n");
         Ok(())
     }
 }
@@ -727,11 +707,9 @@ fn label(
     value: f64,
     decimals: usize,
 ) {
-    let _ = write!(svg, "<text class=\"{class}\" x=\"");
-    out.num(svg, x);
-    svg.push_str("\" y=\"");
-    out.num(svg, y);
-    let _ = writeln!(svg, "\" text-anchor=\"{anchor}\">{value:.decimals$}</text>");
+    let _ = write!(svg, "<text class=\"{class}\"");
+    out.attrs(svg, &[("x", x), ("y", y)]);
+    let _ = writeln!(svg, " text-anchor=\"{anchor}\">{value:.decimals$}</text>");
 }
 
 /// Number and path printing at a fixed precision.
@@ -750,6 +728,49 @@ impl Out {
         let q = (v * self.scale).round_ties_even() as i64;
         let end = put_fixed(&mut buf, 0, q, self.precision);
         svg.push_str(std::str::from_utf8(&buf[..end]).unwrap_or("0"));
+    }
+
+    /// `values` rounded as [`num`](Self::num) rounds them, separated by spaces.
+    fn nums(&self, svg: &mut String, values: &[f64]) {
+        for (k, &value) in values.iter().enumerate() {
+            if k > 0 {
+                svg.push(' ');
+            }
+            self.num(svg, value);
+        }
+    }
+
+    /// ` name="value"` for each pair, the values rounded as [`num`](Self::num) rounds them.
+    fn attrs(&self, svg: &mut String, pairs: &[(&str, f64)]) {
+        for &(name, value) in pairs {
+            let _ = write!(svg, " {name}=\"");
+            self.num(svg, value);
+            svg.push('"');
+        }
+    }
+
+    /// The group of the samples (grey) then that of the means (black), named `samples` and `mean`
+    /// by `attribute` (`id` or `class`), each polyline a path.
+    fn samples_and_means(
+        &self,
+        svg: &mut String,
+        attribute: &str,
+        samples: impl IntoIterator<Item = Vec<[f64; 2]>>,
+        means: impl IntoIterator<Item = Vec<[f64; 2]>>,
+    ) {
+        let _ = write!(svg, "<g {attribute}=\"samples\" stroke=\"{SAMPLE_COLOUR}\"");
+        self.attrs(svg, &[("stroke-width", SAMPLE_WIDTH)]);
+        svg.push_str(">\n");
+        for points in samples {
+            self.path(svg, &points);
+        }
+        let _ = write!(svg, "</g>\n<g {attribute}=\"mean\" stroke=\"black\"");
+        self.attrs(svg, &[("stroke-width", MEAN_WIDTH)]);
+        svg.push_str(">\n");
+        for points in means {
+            self.path(svg, &points);
+        }
+        svg.push_str("</g>\n");
     }
 
     /// One polyline as a `<path>` (simplified, rounded, repeated points dropped; one point left
