@@ -184,11 +184,9 @@ impl<W: Write> AnimatedSvgWriter<W> {
         title: Option<&str>,
         description: Option<&str>,
     ) -> Result<Self> {
-        page.validate()?;
-        svg.validate()?;
+        let mut sink = PathSink::new(out, page, svg)?;
         options.validate()?;
         // The plotter's root, attribute for attribute: the static drawing is the plotter's.
-        let mut sink = PathSink::new(out, svg);
         header(&mut sink.line, page, svg, title, description)?;
         // Inherited by every path, whose `pathLength="1"` makes the dash as long as the path.
         sink.line

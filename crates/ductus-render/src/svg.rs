@@ -282,9 +282,7 @@ impl<W: Write> SvgWriter<W> {
         title: Option<&str>,
         description: Option<&str>,
     ) -> Result<Self> {
-        page.validate()?;
-        options.validate()?;
-        let mut sink = PathSink::new(out, options);
+        let mut sink = PathSink::new(out, page, options)?;
         header(&mut sink.line, page, options, title, description)?;
         sink.flush_line()?;
         Ok(SvgWriter {
@@ -512,9 +510,11 @@ pub(crate) struct PathSink<W: Write> {
 }
 
 impl<W: Write> PathSink<W> {
-    /// A sink for a document with these (checked) options; nothing is written yet.
-    pub(crate) fn new(out: W, options: &SvgOptions) -> Self {
-        PathSink {
+    /// Checks the page and options; nothing is written yet.
+    pub(crate) fn new(out: W, page: Page, options: &SvgOptions) -> Result<Self> {
+        page.validate()?;
+        options.validate()?;
+        Ok(PathSink {
             out,
             precision: options.precision,
             scale: 10f64.powi(options.precision as i32),
@@ -525,7 +525,7 @@ impl<W: Write> PathSink<W> {
             line: Vec::with_capacity(4096),
             scratch: simplify::Scratch::default(),
             fixed: Vec::new(),
-        }
+        })
     }
 
     /// Opens the next Inkscape layer ([`SvgWriter::begin_layer`]).
