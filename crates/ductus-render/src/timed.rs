@@ -13,7 +13,7 @@
 //! to the nanosecond ([`DT_DECIMALS`]), pressure with [`PRESSURE_DECIMALS`].
 
 use crate::ink::{Clock, InkStroke, PenLift};
-use crate::svg::{MAX_NUMBER_LEN, MAX_PRECISION, put_fixed};
+use crate::svg::MAX_PRECISION;
 use crate::{Error, Result};
 
 #[cfg(test)]
@@ -184,9 +184,18 @@ pub trait TimedInkWriter: Sized {
     fn finish(self) -> Result<Self::Output>;
 }
 
-/// Implements [`TimedInkWriter`] for a writer through its inherent methods of the same names.
+/// Implements [`TimedInkWriter`] for a writer through its inherent methods of the same names,
+/// and its `Debug`, which shows the time line of its [`InkSink`] (the field `sink`).
 macro_rules! timed_ink_writer {
     ($writer:ident) => {
+        impl<W: std::io::Write> std::fmt::Debug for $writer<W> {
+            fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+                f.debug_struct(stringify!($writer))
+                    .field("timeline", &self.sink.timeline)
+                    .finish_non_exhaustive()
+            }
+        }
+
         impl<W: std::io::Write> $crate::timed::TimedInkWriter for $writer<W> {
             type Output = W;
 
@@ -427,6 +436,17 @@ impl<W: std::io::Write> InkSink<W> {
         Ok(())
     }
 
+    /// Places `stroke` on the time line ([`Timeline::place`]) and clears the line for it: the
+    /// stroke's place, the time line and the line to build.
+    pub(crate) fn start_stroke(
+        &mut self,
+        stroke: &InkStroke,
+    ) -> Result<(Placed, &Timeline, &mut Vec<u8>)> {
+        let placed = self.timeline.place(stroke)?;
+        self.line.clear();
+        Ok((placed, &self.timeline, &mut self.line))
+    }
+
     /// Closes the open word, then writes `tail`; none open is an [`Error::Layer`].
     pub(crate) fn end_word(&mut self, tail: &[u8]) -> Result<()> {
         self.timeline.end_word()?;
@@ -476,12 +496,4 @@ pub(crate) fn micros(seconds: f64) -> i64 {
 /// A time step in seconds as whole nanoseconds.
 pub(crate) fn nanos(seconds: f64) -> i64 {
     (seconds * 1e9).round_ties_even() as i64
-}
-
-/// Appends `value / 10^decimals` with exactly `decimals` decimals.
-pub(crate) fn push_fixed(line: &mut Vec<u8>, value: i64, decimals: usize) {
-    let start = line.len();
-    line.resize(start + MAX_NUMBER_LEN, 0);
-    let end = put_fixed(line, start, value, decimals);
-    line.truncate(end);
 }
