@@ -219,3 +219,39 @@ fn trajectories_and_folders_are_the_librarys_too() {
     }
     assert_eq!(crate::entries(&dir.join("lib")).len(), 3);
 }
+
+/// `ductus font` is `ductus::typeface::write_font`: the same bytes for the same options.
+#[test]
+fn fonts_are_the_librarys_too() {
+    use ductus::typeface::{FontFormat, FontOptions, FontPen, write_font};
+    let dir = scratch("library-font");
+    let out = ductus()
+        .args([
+            "font",
+            "-g",
+            "readability",
+            "-k",
+            "3",
+            "--pen",
+            "nib",
+            "--seed",
+            "4",
+        ])
+        .args(["--chars", "abc", "--name", "Lib Hand", "-o", "lib.woff2"])
+        .env_remove("SOURCE_DATE_EPOCH")
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    let set = ductus::glyphs::embedded("readability").unwrap().set;
+    let options = FontOptions {
+        family: Some("Lib Hand".into()),
+        alternates: 3,
+        seed: 4,
+        pen: FontPen::Nib,
+        chars: Some("abc".chars().collect()),
+        ..FontOptions::default()
+    };
+    let library = write_font(&set, &options, FontFormat::Woff2).unwrap();
+    assert_eq!(std::fs::read(dir.join("lib.woff2")).unwrap(), library);
+}

@@ -4,6 +4,7 @@ mod animation;
 mod bench;
 mod docs;
 mod figure;
+mod font;
 mod glyphs;
 mod library;
 mod motion;

@@ -1,0 +1,287 @@
+//! `ductus font`: fonts checked by the tools fonts are judged with — fontTools (every table,
+//! a TTX round trip), OTS (the sanitiser browsers run), fontbakery's universal profile — and
+//! by Chromium using the WOFF2 through `@font-face`; bad requests refused with nothing written.
+//!
+//! Needs Python with fontTools, opentype-sanitizer and fontbakery, and Debian's chromium
+//! (`.ci/run` installs them all).
+
+use std::path::Path;
+use std::process::{Command, Output};
+
+use crate::{ductus, entries, font, scratch, stderr};
+
+/// Runs `ductus font ARGS` in `dir`.
+fn run(args: &[&str], dir: &Path) -> Output {
+    ductus()
+        .arg("font")
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run ductus font")
+}
+
+fn ok(args: &[&str], dir: &Path) {
+    let out = run(args, dir);
+    assert!(out.status.success(), "{args:?}: {}", stderr(&out));
+}
+
+/// Runs a Python script with `args` in `dir`; its standard output. A missing module is a
+/// failure that says how to install it.
+fn python(script: &str, args: &[&str], dir: &Path) -> String {
+    let out = Command::new("python3")
+        .arg("-c")
+        .arg(script)
+        .args(args)
+        .current_dir(dir)
+        .output()
+        .expect("run python3");
+    assert!(
+        out.status.success(),
+        "python3 failed (are fonttools, opentype-sanitizer and fontbakery installed? \
+         .ci/run installs them): {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    String::from_utf8_lossy(&out.stdout).into_owned()
+}
+
+/// fontTools reads every table of both embedded sets' fonts and compiles them again from
+/// TTX; OTS passes them (the TTF and the WOFF2); the glyph count is 1 + K × characters.
+#[test]
+fn fonts_pass_fonttools_and_ots() {
+    let dir = scratch("font-tools");
+    ok(&["-o", "scripts.ttf"], &dir);
+    ok(&["-g", "readability", "-k", "3", "-o", "print.woff2"], &dir);
+    let script = r#"
+import io, json, sys
+import ots
+from fontTools.ttLib import TTFont
+out = {}
+for path in sys.argv[1:]:
+    font = TTFont(path)
+    tables = sorted(font.keys())
+    for tag in tables:
+        font[tag]  # decompile every table
+    xml = io.StringIO()
+    font.saveXML(xml)
+    again = TTFont()
+    again.importXML(io.StringIO(xml.getvalue()))
+    buffer = io.BytesIO()
+    again.save(buffer)
+    sanitized = ots.sanitize(path, path + ".ots", capture_output=True)
+    cmap = font.getBestCmap()
+    out[path] = {
+        "tables": tables,
+        "glyphs": len(font.getGlyphOrder()),
+        "chars": len(cmap),
+        "ots": sanitized.returncode,
+        "ots_says": (sanitized.stdout + sanitized.stderr).decode(),
+        "roundtrip": len(buffer.getvalue()),
+        "family": font["name"].getDebugName(1),
+        "calt": "calt" in [r.FeatureTag for r in font["GSUB"].table.FeatureList.FeatureRecord],
+    }
+print(json.dumps(out))
+"#;
+    let report = python(script, &["scripts.ttf", "print.woff2"], &dir);
+    let report: serde_json::Value = serde_json::from_str(&report).unwrap();
+    // The cursive set has no U+00A0 (the font maps it to the space); the print set has one.
+    for (file, k, family, shared) in [
+        ("scripts.ttf", 5, "Ductus Hershey Script Simplex", 1),
+        ("print.woff2", 3, "Ductus EMS Readability", 0),
+    ] {
+        let r = &report[file];
+        assert_eq!(r["ots"], 0, "{file}: OTS says {}", r["ots_says"]);
+        assert!(r["roundtrip"].as_u64().unwrap() > 1000, "{file}: {r}");
+        assert_eq!(r["family"], family);
+        assert_eq!(r["calt"], true);
+        // .notdef, then K forms of every character (the space included).
+        let glyphs = r["glyphs"].as_u64().unwrap();
+        let chars = r["chars"].as_u64().unwrap();
+        assert_eq!((glyphs - 1) % k, 0, "{file}: {glyphs} glyphs");
+        assert_eq!(
+            (glyphs - 1) / k,
+            chars - shared,
+            "{file}: {glyphs} glyphs, {chars} characters"
+        );
+        let tables: Vec<&str> = r["tables"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|t| t.as_str().unwrap())
+            .collect();
+        for tag in [
+            "GSUB", "OS/2", "cmap", "gasp", "glyf", "head", "hhea", "hmtx", "loca",
+        ] {
+            assert!(tables.contains(&tag), "{file}: no {tag} in {tables:?}");
+        }
+    }
+}
+
+/// fontbakery's universal profile finds nothing at FAIL level (or worse) but what is
+/// documented in docs/fonts.md: the print set has Ð and no ð (the source lacks it), which
+/// `case_mapping` reports. The one check that needs the network is left out.
+#[test]
+fn fonts_pass_fontbakery_universal() {
+    let dir = scratch("font-fontbakery");
+    ok(&["-o", "scripts.ttf"], &dir);
+    ok(&["-g", "readability", "-o", "print.ttf"], &dir);
+    // One run per font: together, fontbakery would judge them as one family.
+    let runs: Vec<_> = ["scripts", "print"]
+        .iter()
+        .map(|name| {
+            Command::new("fontbakery")
+                .args(["check-universal", "-x", "fontdata_namecheck", "--json"])
+                .arg(format!("{name}.json"))
+                .arg(format!("{name}.ttf"))
+                .current_dir(&dir)
+                .stdout(std::process::Stdio::null())
+                .stderr(std::process::Stdio::piped())
+                .spawn()
+                .expect("run fontbakery (pip install fontbakery; .ci/run does)")
+        })
+        .collect();
+    let mut bad = Vec::new();
+    for (name, run) in ["scripts", "print"].iter().zip(runs) {
+        let out = run.wait_with_output().unwrap();
+        let report = std::fs::read_to_string(dir.join(format!("{name}.json")))
+            .unwrap_or_else(|_| panic!("fontbakery wrote no report: {}", stderr(&out)));
+        let report: serde_json::Value = serde_json::from_str(&report).unwrap();
+        for section in report["sections"].as_array().unwrap() {
+            for check in section["checks"].as_array().unwrap() {
+                let status = check["result"].as_str().unwrap_or("");
+                if matches!(status, "FAIL" | "FATAL" | "ERROR") {
+                    let id = check["key"][1].as_str().unwrap_or("?").to_owned();
+                    bad.push((status.to_owned(), id, format!("{name}.ttf")));
+                }
+            }
+        }
+    }
+    let documented = |(status, id, file): &(String, String, String)| {
+        status == "FAIL" && id.contains("case_mapping") && file.ends_with("print.ttf")
+    };
+    let undocumented: Vec<_> = bad.iter().filter(|b| !documented(b)).collect();
+    assert!(undocumented.is_empty(), "fontbakery: {undocumented:?}");
+}
+
+/// Chromium loads the WOFF2 through `@font-face` (the FontFace's status is "loaded") and draws
+/// the text with it: ink where the text is, and not the fallback font's shapes.
+#[test]
+fn chromium_writes_with_the_woff2() {
+    let Some(chromium) = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
+        .iter()
+        .map(Path::new)
+        .find(|p| p.exists())
+    else {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI is set but chromium is missing: install Debian's chromium (.ci/run does)"
+        );
+        eprintln!("chromium is missing: the @font-face test is skipped");
+        return;
+    };
+    let dir = scratch("font-chromium");
+    ok(
+        &["-o", "hand.woff2", "--chars", "abcdefghijklmnopqrstuvwxyz"],
+        &dir,
+    );
+    let page = |family: &str| {
+        format!(
+            "<!doctype html><html><head><style>\
+             @font-face {{ font-family: Hand; src: url(hand.woff2) format('woff2'); }}\
+             body {{ margin: 0; background: #fff; }}\
+             p {{ font: 64px {family}; margin: 40px; color: #000; }}\
+             </style></head><body><p id=t>hello minimum</p>\
+             <script>document.fonts.load('64px Hand').then(f => \
+             document.title = 'fonts: ' + f.map(x => x.status).join());</script></body></html>"
+        )
+    };
+    std::fs::write(dir.join("hand.html"), page("Hand, monospace")).unwrap();
+    std::fs::write(dir.join("fallback.html"), page("monospace")).unwrap();
+    let browse = |html: &str, what: &str| {
+        let profile = dir.join(format!("{html}.profile"));
+        let out = Command::new(chromium)
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--no-first-run",
+                "--disable-background-networking",
+                "--hide-scrollbars",
+                "--window-size=900,200",
+                "--virtual-time-budget=5000",
+            ])
+            .arg(format!("--user-data-dir={}", profile.display()))
+            .arg(what)
+            .arg(format!("file://{}", dir.join(html).display()))
+            .output()
+            .expect("run chromium");
+        assert!(out.status.success(), "chromium: {}", stderr(&out));
+        String::from_utf8_lossy(&out.stdout).into_owned()
+    };
+    let dom = browse("hand.html", "--dump-dom");
+    assert!(dom.contains("<title>fonts: loaded</title>"), "{dom}");
+    for html in ["hand.html", "fallback.html"] {
+        let png = dir.join(html.replace(".html", ".png"));
+        browse(html, &format!("--screenshot={}", png.display()));
+    }
+    let dark = |file: &str| -> Vec<bool> {
+        let png = std::fs::read(dir.join(file)).unwrap();
+        let pixmap = resvg::tiny_skia::Pixmap::decode_png(&png).unwrap();
+        pixmap.pixels().iter().map(|p| p.green() < 128).collect()
+    };
+    let (hand, fallback) = (dark("hand.png"), dark("fallback.png"));
+    let ink = hand.iter().filter(|d| **d).count();
+    assert!(ink > 2000, "{ink} dark pixels: no text drawn");
+    let differ = hand.iter().zip(&fallback).filter(|(a, b)| a != b).count();
+    assert!(
+        differ > ink / 2,
+        "{differ} of {ink} pixels differ from the fallback font's: the WOFF2 is not used"
+    );
+}
+
+/// A bad request fails with a message naming the problem and writes nothing.
+#[test]
+fn bad_font_requests_are_refused() {
+    let dir = scratch("font-bad");
+    let dancing = font("outline/DancingScript-Regular.otf");
+    let dancing = dancing.to_str().unwrap();
+    let cases: [(&[&str], &str); 8] = [
+        (&["-o", "x.svg"], "a font file ends in .ttf or .woff2"),
+        (&["-o", "x.ttf", "-k", "0"], "--alternates must be 1 to 64"),
+        (
+            &["-o", "x.ttf", "-k", "1000"],
+            "--alternates must be 1 to 64",
+        ),
+        (
+            &["-o", "x.ttf", "--weight", "0"],
+            "weight must be between 0.1 and 5",
+        ),
+        (&["-o", "x.ttf", "--chars", "aé"], "'é'"),
+        (&["-o", "x.ttf", "--neatness", "2"], "--neatness"),
+        (&["-o", "missing/x.ttf"], "missing/x.ttf"),
+        (
+            &[
+                "-g",
+                dancing,
+                "--chars",
+                "a",
+                "--name",
+                "Dancing Script Hand",
+                "-o",
+                "x.ttf",
+            ],
+            "a Reserved Font Name of the source's licence",
+        ),
+    ];
+    for (args, expected) in cases {
+        let before = entries(&dir);
+        let out = run(args, &dir);
+        let err = stderr(&out);
+        assert!(!out.status.success(), "{args:?} succeeded");
+        assert!(
+            err.contains(expected),
+            "{args:?}: expected {expected:?} in {err}"
+        );
+        assert!(!err.contains("panicked"), "{args:?}: {err}");
+        assert_eq!(entries(&dir), before, "{args:?} left files behind");
+    }
+}
