@@ -52,3 +52,27 @@ $ductus write "hello world" --format animated -o $out/gallery-animated.svg
 $ductus write "handwriting" -k 6 --dpi 100 -o $out/gallery-sheet.png
 $ductus figure readability --text N -k 10 -o $out/figure-n.svg
 $ductus figure --text hello -k 8 --seed 2 -o $out/figure-hello.svg
+
+# Fonts (docs/fonts.md): the embedded sets as WOFF2, used by a web page in headless Chromium
+# (the page is made here, in the temporary folder), next to `ductus write` of the same text.
+font_text="hello hello, banana cabana"
+$ductus font -o "$tmp/scripts.woff2"
+$ductus font -g readability -o "$tmp/print.woff2"
+$ductus font --pen nib -k 8 -o "$tmp/nib.woff2"
+cat > "$tmp/fonts.html" <<HTML
+<!doctype html><html><head><style>
+@font-face { font-family: Scripts; src: url(scripts.woff2) format("woff2"); }
+@font-face { font-family: Print; src: url(print.woff2) format("woff2"); }
+@font-face { font-family: Nib; src: url(nib.woff2) format("woff2"); }
+body { margin: 16px 24px; background: #fff; color: #111; }
+p { margin: 0 0 6px; line-height: 1.25; }
+small { font: 13px sans-serif; color: #777; display: block; margin-top: 10px; }
+</style></head><body>
+<small>Ductus Hershey Script Simplex (brush, 5 forms)</small><p style="font: 60px Scripts">$font_text</p>
+<small>Ductus EMS Readability (brush, 5 forms)</small><p style="font: 52px Print">$font_text</p>
+<small>Ductus Hershey Script Simplex (nib, 8 forms)</small><p style="font: 60px Nib">aaaaaaaa mmmm</p>
+</body></html>
+HTML
+chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --window-size=900,310 \
+    --virtual-time-budget=3000 --screenshot="$out/font-web.png" "file://$tmp/fonts.html" 2>/dev/null
+$ductus write "$font_text" --format brush -o $out/font-write.svg

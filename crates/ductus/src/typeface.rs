@@ -12,6 +12,22 @@
 //! an OFL source carries the OFL and may not use the source's Reserved Font Names (a name that
 //! does is refused; a default name that would is replaced by [`FALLBACK_FAMILY`]); every source's
 //! notice (the Hershey acknowledgement, the OFL copyright lines) goes into the licence record.
+//!
+//! ```
+//! use ductus::typeface::{FontFormat, FontOptions, write_font};
+//!
+//! # fn main() -> Result<(), ductus::Error> {
+//! let set = ductus::glyphs::embedded("scripts")?.set;
+//! let options = FontOptions { chars: Some("hello".chars().collect()), ..FontOptions::default() };
+//! let font = write_font(&set, &options, FontFormat::Woff2)?;
+//! assert_eq!(&font[..4], b"wOF2");
+//! // Five forms of each letter, cycled: "llll" shows four different l's.
+//! let ttf = write_font(&set, &options, FontFormat::Ttf)?;
+//! let glyphs = ductus::opentype::shape(&ttf, "llll", &[])?;
+//! assert_eq!(glyphs.iter().collect::<std::collections::BTreeSet<_>>().len(), 4);
+//! # Ok(())
+//! # }
+//! ```
 
 use std::collections::BTreeMap;
 
