@@ -245,7 +245,7 @@ fn bad_font_requests_are_refused() {
     let dancing = font("outline/DancingScript-Regular.otf");
     let dancing = dancing.to_str().unwrap();
     let cases: [(&[&str], &str); 8] = [
-        (&["-o", "x.svg"], "a font file ends in .ttf or .woff2"),
+        (&["-o", "x.pdf"], "a font file ends in .ttf, .woff2 or .svg"),
         (&["-o", "x.ttf", "-k", "0"], "--alternates must be 1 to 64"),
         (
             &["-o", "x.ttf", "-k", "1000"],
@@ -284,4 +284,22 @@ fn bad_font_requests_are_refused() {
         assert!(!err.contains("panicked"), "{args:?}: {err}");
         assert_eq!(entries(&dir), before, "{args:?} left files behind");
     }
+}
+
+/// The single-line SVG font is a glyph source like the EMS fonts: ductus writes with it again
+/// (fitted on the fly), every letter of the text found.
+#[test]
+fn the_svg_font_is_a_source_to_write_with() {
+    let dir = scratch("font-svg");
+    ok(&["-k", "2", "--chars", "helo", "-o", "single.svg"], &dir);
+    let svg = std::fs::read_to_string(dir.join("single.svg")).unwrap();
+    assert!(svg.contains("<font-face font-family=\"Ductus Hershey Script Simplex\""));
+    let out = ductus()
+        .args(["write", "hello", "-g", "single.svg", "-o", "hello.svg"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    assert!(out.status.success(), "{}", stderr(&out));
+    let written = std::fs::read_to_string(dir.join("hello.svg")).unwrap();
+    assert!(written.matches("<path").count() >= 1, "{written}");
 }

@@ -1,4 +1,5 @@
-//! `ductus font`: a handwriting font (TTF or WOFF2) whose letters cycle through their forms.
+//! `ductus font`: a handwriting font (TTF, WOFF2 or a single-line SVG font) whose letters cycle
+//! through their forms.
 
 use std::path::PathBuf;
 use std::time::Instant;
@@ -17,8 +18,9 @@ pub(crate) struct FontArgs {
     /// The glyph set: an embedded set (scripts, readability), a plan file or a font (fitted).
     #[arg(short, long, value_name = "SET|FILE", default_value = "scripts")]
     glyphs: String,
-    /// The font file, written atomically: .ttf (installable) or .woff2 (for the web).
-    #[arg(short, long, value_name = "FILE.ttf|FILE.woff2")]
+    /// The font file, written atomically: .ttf (installable), .woff2 (for the web) or .svg (a
+    /// single-line SVG font for plotters: the pen's centerlines, as Inkscape's Hershey Text reads).
+    #[arg(short, long, value_name = "FILE.ttf|FILE.woff2|FILE.svg")]
     output: PathBuf,
     /// Forms of each character, cycled by the `calt` feature as the text runs.
     #[arg(short = 'k', long, value_name = "K", default_value_t = 5)]
@@ -47,7 +49,7 @@ pub(crate) fn run(args: &FontArgs) -> Result<()> {
     let started = Instant::now();
     let Some(format) = FontFormat::of_path(&args.output) else {
         bail!(
-            "{}: a font file ends in .ttf or .woff2",
+            "{}: a font file ends in .ttf, .woff2 or .svg",
             args.output.display()
         );
     };

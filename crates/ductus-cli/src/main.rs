@@ -92,11 +92,13 @@ enum Command {
     Figure(figure::FigureArgs),
     /// Make a handwriting font (TTF or WOFF2) of a glyph set: K forms of every character,
     /// written by the writer and outlined by the pen, that the OpenType `calt` feature cycles
-    /// through as the text runs (spaces included), so repeated letters and words differ.
+    /// through as the text runs (spaces included), so repeated letters and words differ. Or a
+    /// single-line SVG font of the pen's centerlines, for plotters (`-o hand.svg`).
     ///
     /// Examples:
     ///   ductus font -o scripts.ttf
     ///   ductus font -g readability -k 8 --pen nib --name "My Hand" -o hand.woff2
+    ///   ductus font -k 1 -o scripts-single-line.svg
     #[command(verbatim_doc_comment)]
     Font(font::FontArgs),
 }

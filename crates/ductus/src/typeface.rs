@@ -32,7 +32,9 @@
 use std::collections::BTreeMap;
 
 use ductus_opentype::{FontSpec, Glyph, Metrics, Names};
-use ductus_plan::{GlyphSet, Layout, LayoutOptions, Variation, WordSlot, WriteOptions, Writer};
+use ductus_plan::{
+    GlyphSet, InkStroke, Layout, LayoutOptions, Variation, WordSlot, WriteOptions, Writer,
+};
 use ductus_render::brush::{self, Brush, Nib, SpeedBrush};
 use kurbo::BezPath;
 
@@ -116,6 +118,8 @@ pub enum FontFormat {
     Ttf,
     /// WOFF2, for the web (`.woff2`).
     Woff2,
+    /// A single-line SVG 1.1 font (`.svg`), for plotters: [`svg_font`].
+    Svg,
 }
 
 impl FontFormat {
@@ -125,25 +129,41 @@ impl FontFormat {
         match extension.as_str() {
             "ttf" | "otf" => Some(FontFormat::Ttf),
             "woff2" => Some(FontFormat::Woff2),
+            "svg" => Some(FontFormat::Svg),
             _ => None,
         }
     }
 }
 
 /// The font of `set` as `format`: [`font_spec`], then [`ductus_opentype::ttf`] (and
-/// [`ductus_opentype::woff2`]).
+/// [`ductus_opentype::woff2`]); or [`svg_font`].
 pub fn write_font(set: &GlyphSet, options: &FontOptions, format: FontFormat) -> Result<Vec<u8>> {
-    let spec = font_spec(set, options)?;
-    let ttf = ductus_opentype::ttf(&spec)?;
+    let ttf = || -> Result<Vec<u8>> { Ok(ductus_opentype::ttf(&font_spec(set, options)?)?) };
     Ok(match format {
-        FontFormat::Ttf => ttf,
-        FontFormat::Woff2 => ductus_opentype::woff2(&ttf)?,
+        FontFormat::Ttf => ttf()?,
+        FontFormat::Woff2 => ductus_opentype::woff2(&ttf()?)?,
+        FontFormat::Svg => svg_font(set, options)?.into_bytes(),
     })
 }
 
-/// The font of `set`, as plain data: `.notdef`, the space (and U+00A0), and every character in
-/// `options.alternates` forms, cycled.
-pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
+/// The forms of a font: every character written `K` times, in mm on the page.
+struct Forms {
+    /// The characters written (the space aside).
+    chars: Vec<char>,
+    /// `written[j][i]`: form `j` of character `i`.
+    written: Vec<Vec<Vec<InkStroke>>>,
+    /// Font units per mm on the page.
+    per_mm: f64,
+    /// Font units per unit of the set.
+    per_unit: f64,
+    /// The space's advance, font units.
+    space: f64,
+    /// The names and licence.
+    names: Names,
+}
+
+/// Checks `options` and writes the forms of `set`.
+fn write_forms(set: &GlyphSet, options: &FontOptions) -> Result<Forms> {
     let option = |name: &'static str, reason: String| Err(Error::FontOption { name, reason });
     let k = options.alternates;
     if !(1..=MAX_ALTERNATES).contains(&k) {
@@ -164,6 +184,20 @@ pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
     }
     let chars = characters(set, options.chars.as_deref())?;
     let names = names(set, options.family.as_deref())?;
+    let inked: Vec<char> = chars.iter().copied().filter(|c| *c != ' ').collect();
+    // .notdef, then K forms of each character and of the space, within the 16-bit glyph ids.
+    let glyphs = 1 + (inked.len() + 1) * k;
+    if glyphs > ductus_opentype::MAX_GLYPHS {
+        return option(
+            "alternates",
+            format!(
+                "of {} characters would make {glyphs} glyphs; a font holds at most {}: \
+                 fewer --chars or alternates",
+                inked.len() + 1,
+                ductus_opentype::MAX_GLYPHS
+            ),
+        );
+    }
 
     let layout = Layout::new(set, LayoutOptions::default())?;
     let writer = Writer::new(
@@ -175,14 +209,6 @@ pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
         },
     )?;
     let layout = writer.layout();
-    // Font units per mm on the page, and per unit of the set.
-    let per_mm = f64::from(UNITS_PER_EM) / layout.em();
-    let per_unit = f64::from(UNITS_PER_EM) / set.units_per_em;
-    let brush = pen(options.pen, options.weight);
-    // Half a font unit, within the brush's range.
-    let tolerance = (0.5 / per_mm).clamp(brush::MIN_TOLERANCE, brush::MAX_TOLERANCE);
-
-    let inked: Vec<char> = chars.iter().copied().filter(|c| *c != ' ').collect();
     let slots: Vec<WordSlot> = inked
         .iter()
         .enumerate()
@@ -196,32 +222,48 @@ pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
             index: i as u64,
         })
         .collect();
-    // written[j][i]: alternate j of character i.
     let written = writer.write_block(&slots, 0..k as u64)?;
+    let per_unit = f64::from(UNITS_PER_EM) / set.units_per_em;
+    Ok(Forms {
+        chars: inked,
+        written,
+        per_mm: f64::from(UNITS_PER_EM) / layout.em(),
+        per_unit,
+        // The set's space, or the layout's fallback width.
+        space: layout.space() * per_unit,
+        names,
+    })
+}
 
-    let metrics = set_metrics(set, per_unit);
-    let mut spec = FontSpec::new(names);
+/// The font of `set`, as plain data: `.notdef`, the space (and U+00A0), and every character in
+/// `options.alternates` forms, cycled.
+pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
+    let forms = write_forms(set, options)?;
+    let brush = pen(options.pen, options.weight);
+    // Half a font unit, within the brush's range.
+    let tolerance = (0.5 / forms.per_mm).clamp(brush::MIN_TOLERANCE, brush::MAX_TOLERANCE);
+    let metrics = set_metrics(set, forms.per_unit);
+    let mut spec = FontSpec::new(forms.names);
     spec.metrics = metrics;
     spec.glyphs = vec![ductus_opentype::notdef(&metrics)];
     spec.timestamp = options.timestamp;
     let mut cycles: BTreeMap<char, Vec<u16>> = BTreeMap::new();
-    for (i, &c) in inked.iter().enumerate() {
-        let advance = set.glyphs[&c].advance * per_unit;
-        for (j, variant) in written.iter().enumerate() {
+    for (i, &c) in forms.chars.iter().enumerate() {
+        let advance = set.glyphs[&c].advance * forms.per_unit;
+        for (j, variant) in forms.written.iter().enumerate() {
             let contours = brush::outline_with_tolerance(&variant[i], &brush, tolerance)?;
-            let outline = font_outline(&contours, per_mm);
+            let outline = font_outline(&contours, forms.per_mm);
             let id = spec.glyphs.len() as u16;
             spec.glyphs
                 .push(Glyph::new(&glyph_name(c, j), outline, advance));
             cycles.entry(c).or_default().push(id);
         }
     }
-    // The space (the set's, or the layout's fallback width) takes part in the cycle.
-    let space = layout.space() * per_unit;
-    for j in 0..k {
+    // The space takes part in the cycle.
+    for j in 0..forms.written.len() {
         let id = spec.glyphs.len() as u16;
         spec.glyphs
-            .push(Glyph::new(&glyph_name(' ', j), BezPath::new(), space));
+            .push(Glyph::new(&glyph_name(' ', j), BezPath::new(), forms.space));
         cycles.entry(' ').or_default().push(id);
     }
     for (&c, cycle) in &cycles {
@@ -232,6 +274,84 @@ pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
     }
     spec.alternates = cycles.into_values().collect();
     Ok(spec)
+}
+
+/// The path tolerance of the SVG font's centerlines, font units: half a unit.
+pub const SVG_TOLERANCE: f64 = 0.5;
+
+/// The single-line font of `set`: an SVG 1.1 font (`<font>`, `<font-face>`, `<glyph>`), the
+/// format of Inkscape's Hershey Text extension and the EMS fonts, for plotters and engravers.
+///
+/// Each glyph's `d` is the pen's centerline (open subpaths, one per pen-down stroke, in font
+/// units with y up, within [`SVG_TOLERANCE`]); the pen and weight do not apply. Form 0 of
+/// each character carries its `unicode`; the other forms are glyphs named `a.alt1` … without
+/// one, which readers that select glyphs by character skip (ours does). The licence goes into
+/// `<metadata>`.
+pub fn svg_font(set: &GlyphSet, options: &FontOptions) -> Result<String> {
+    use ductus_render::text::{escape_xml, fixed};
+    let forms = write_forms(set, options)?;
+    let m = set_metrics(set, forms.per_unit);
+    let names = &forms.names;
+    let number = |v: f64| fixed(v, 1);
+    let mut out = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    out.push_str("<svg xmlns=\"http://www.w3.org/2000/svg\" version=\"1.1\">\n<metadata>\n");
+    for text in [&names.copyright, &names.description, &names.licence]
+        .into_iter()
+        .flatten()
+    {
+        out.push_str(&escape_xml(text));
+        out.push('\n');
+    }
+    out.push_str("</metadata>\n<defs>\n");
+    out.push_str(&format!(
+        "<font id=\"{}\" horiz-adv-x=\"{}\">\n<font-face font-family=\"{}\" \
+         units-per-em=\"{UNITS_PER_EM}\" ascent=\"{}\" descent=\"{}\" x-height=\"{}\" \
+         cap-height=\"{}\"/>\n<missing-glyph horiz-adv-x=\"{}\"/>\n",
+        escape_xml(&names.postscript_name()),
+        number(forms.space),
+        escape_xml(&names.family),
+        number(m.ascender),
+        number(m.descender),
+        number(m.x_height),
+        number(m.cap_height),
+        number(forms.space),
+    ));
+    out.push_str(&format!(
+        "<glyph unicode=\" \" glyph-name=\"space\" horiz-adv-x=\"{}\"/>\n",
+        number(forms.space)
+    ));
+    for (i, &c) in forms.chars.iter().enumerate() {
+        let advance = number(set.glyphs[&c].advance * forms.per_unit);
+        for (j, variant) in forms.written.iter().enumerate() {
+            let mut d = String::new();
+            for stroke in &variant[i] {
+                let points: Vec<[f64; 2]> = stroke
+                    .points
+                    .iter()
+                    .map(|&[x, y]| [x * forms.per_mm, -y * forms.per_mm])
+                    .collect();
+                let kept = ductus_render::svg::simplify(&points, SVG_TOLERANCE);
+                for (n, [x, y]) in kept.iter().enumerate() {
+                    if !d.is_empty() {
+                        d.push(' ');
+                    }
+                    d.push_str(if n == 0 { "M " } else { "L " });
+                    d.push_str(&format!("{} {}", number(*x), number(*y)));
+                }
+            }
+            let unicode = if j == 0 {
+                format!("unicode=\"{}\" ", escape_xml(&c.to_string()))
+            } else {
+                String::new()
+            };
+            out.push_str(&format!(
+                "<glyph {unicode}glyph-name=\"{}\" horiz-adv-x=\"{advance}\" d=\"{d}\"/>\n",
+                glyph_name(c, j)
+            ));
+        }
+    }
+    out.push_str("</font>\n</defs>\n</svg>\n");
+    Ok(out)
 }
 
 /// The characters of the font: those asked for (each in the set) or all of the set's, the
@@ -258,8 +378,9 @@ fn characters(set: &GlyphSet, asked: Option<&[char]>) -> Result<Vec<char>> {
     chars.sort_unstable();
     chars.dedup();
     if chars.len() == 1 {
-        return Err(Error::FontMissing {
-            chars: "every character (the set has no glyph to write)".into(),
+        return Err(Error::FontOption {
+            name: "characters",
+            reason: "hold nothing to write but the space".into(),
         });
     }
     Ok(chars)

@@ -206,6 +206,10 @@ fn bad_options_are_refused() {
             "weight must be between",
         ),
         (options("aé☃", 2), "no glyph for 'é', '☃'"),
+        (
+            options(" ", 2),
+            "font characters hold nothing to write but the space",
+        ),
     ];
     for (opts, expected) in cases {
         let error = write_font(&set, &opts, FontFormat::Ttf)
@@ -215,4 +219,77 @@ fn bad_options_are_refused() {
     }
     let distinct: BTreeSet<char> = characters(&set, None).unwrap().into_iter().collect();
     assert!(distinct.contains(&' ') && distinct.contains(&'a'));
+    // More glyphs than 16-bit ids can name, refused before any is written.
+    let mut big = set.clone();
+    let template = big.glyphs[&'a'].clone();
+    for i in 0..2000u32 {
+        big.glyphs
+            .insert(char::from_u32(0x4E00 + i).unwrap(), template.clone());
+    }
+    let too_many = FontOptions {
+        alternates: 40,
+        ..FontOptions::default()
+    };
+    let error = font_spec(&big, &too_many).unwrap_err().to_string();
+    assert!(error.contains("a font holds at most 65535"), "{error}");
+}
+
+/// The SVG font reads back through our own SVG-font reader into the same glyphs: every
+/// character once (the alternates, without `unicode`, are skipped), its advance, one open path
+/// per pen-down stroke whose points are the centerline's within the tolerance and the printed
+/// precision; the metrics and the licence come back too.
+#[test]
+fn the_svg_font_reads_back_into_the_same_glyphs() {
+    let set = scripts();
+    let opts = options("ix", 3);
+    let svg = String::from_utf8(write_font(&set, &opts, FontFormat::Svg).unwrap()).unwrap();
+    let read = ductus_font::svg_font::read(&svg).unwrap();
+    assert_eq!(read.glyphs.keys().collect::<String>(), " ix");
+    assert_eq!(svg.matches("<glyph ").count(), 1 + 2 * 3);
+    assert!(svg.contains("glyph-name=\"x.alt2\""));
+    let forms = write_forms(&set, &opts).unwrap();
+    for (i, c) in forms.chars.iter().enumerate() {
+        let glyph = read.glyph(*c).unwrap();
+        assert_eq!(
+            glyph.advance,
+            (set.glyphs[c].advance * forms.per_unit * 10.0).round() / 10.0
+        );
+        let strokes = &forms.written[0][i];
+        assert_eq!(glyph.paths.len(), strokes.len(), "{c}: one path per stroke");
+        for (path, stroke) in glyph.paths.iter().zip(strokes) {
+            let centerline: Vec<kurbo::Point> = stroke
+                .points
+                .iter()
+                .map(|&[x, y]| kurbo::Point::new(x * forms.per_mm, -y * forms.per_mm))
+                .collect();
+            let ends = |p: &kurbo::BezPath| {
+                let s = kurbo::ParamCurve::start(&p.segments().next().unwrap());
+                let e = kurbo::ParamCurve::end(&p.segments().last().unwrap());
+                (s, e)
+            };
+            let (start, end) = ends(path);
+            assert!(
+                start.distance(centerline[0]) < 0.1,
+                "{c}: starts at {start:?}"
+            );
+            assert!(
+                end.distance(*centerline.last().unwrap()) < 0.1,
+                "{c}: ends at {end:?}"
+            );
+            // Every sample of the pen is within the tolerance of the read path.
+            for p in &centerline {
+                let near = path
+                    .segments()
+                    .map(|s| kurbo::ParamCurveNearest::nearest(&s, *p, 1e-6).distance_sq)
+                    .fold(f64::INFINITY, f64::min)
+                    .sqrt();
+                assert!(
+                    near <= SVG_TOLERANCE + 0.1,
+                    "{c}: a pen sample {near} units off"
+                );
+            }
+        }
+    }
+    assert_eq!(read.metrics.units_per_em, f64::from(UNITS_PER_EM));
+    assert!(read.licence.unwrap().contains("Hershey"));
 }
