@@ -303,3 +303,47 @@ fn the_svg_font_is_a_source_to_write_with() {
     let written = std::fs::read_to_string(dir.join("hello.svg")).unwrap();
     assert!(written.matches("<path").count() >= 1, "{written}");
 }
+
+/// A kerned source font's kerning is the font's: fontTools finds DejaVu Sans's A–V pair
+/// (negative: closer) for every form of A and V, and none for o–o.
+#[test]
+fn kerning_comes_from_the_source_font() {
+    let dir = scratch("font-kerning");
+    let dejavu = font("outline/DejaVuSans.ttf");
+    ok(
+        &[
+            "-g",
+            dejavu.to_str().unwrap(),
+            "--chars",
+            "AVo",
+            "-k",
+            "2",
+            "-o",
+            "dv.ttf",
+        ],
+        &dir,
+    );
+    let script = r#"
+import sys
+from fontTools.ttLib import TTFont
+font = TTFont(sys.argv[1])
+def kern(a, b):
+    total = 0
+    for lookup in font["GPOS"].table.LookupList.Lookup:
+        for sub in lookup.SubTable:
+            if a not in sub.Coverage.glyphs:
+                continue
+            c1 = sub.ClassDef1.classDefs.get(a, 0)
+            c2 = sub.ClassDef2.classDefs.get(b, 0)
+            value = sub.Class1Record[c1].Class2Record[c2].Value1
+            total += getattr(value, "XAdvance", 0) or 0
+    return total
+print(kern("A", "V"), kern("A.alt1", "V.alt1"), kern("A", "V.alt1"), kern("o", "o"))
+"#;
+    let out = python(script, &["dv.ttf"], &dir);
+    let values: Vec<i64> = out.split_whitespace().map(|v| v.parse().unwrap()).collect();
+    assert!(values[0] < 0, "A–V: {out}");
+    assert_eq!(values[0], values[1], "{out}");
+    assert_eq!(values[0], values[2], "{out}");
+    assert_eq!(values[3], 0, "{out}");
+}

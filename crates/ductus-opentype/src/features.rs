@@ -35,7 +35,12 @@ use write_fonts::tables::layout::{
 };
 use write_fonts::types::{GlyphId16, Tag};
 
-use crate::{Error, MAX_ALTERNATES, Result};
+use write_fonts::tables::gpos::builders::{PairPosBuilder, ValueRecordBuilder};
+use write_fonts::tables::gpos::{Gpos, PositionLookup, PositionLookupList};
+use write_fonts::tables::layout::builders::Builder;
+use write_fonts::tables::variations::ivs_builder::VariationStoreBuilder;
+
+use crate::{Error, Kern, MAX_ALTERNATES, Result};
 
 /// Checks that `alternates` is a valid set of cycles over `glyphs` glyphs: equal lengths of 1
 /// to [`MAX_ALTERNATES`], existing glyphs (not `.notdef`), each glyph in one cycle at most.
@@ -153,4 +158,66 @@ pub(crate) fn max_context(alternates: &[Vec<u16>]) -> u16 {
     } else {
         0
     }
+}
+
+/// Checks the kerning pairs: existing glyphs, each glyph in one left and one right class.
+pub(crate) fn check_kerning(kerning: &[Kern], glyphs: usize) -> Result<()> {
+    let mut left: Vec<Option<&[u16]>> = vec![None; glyphs];
+    let mut right: Vec<Option<&[u16]>> = vec![None; glyphs];
+    for kern in kerning {
+        for (class, side, what) in [
+            (&kern.left, &mut left, "left"),
+            (&kern.right, &mut right, "right"),
+        ] {
+            if class.is_empty() {
+                return Err(Error::Spec(format!("a kerning pair has no {what} glyph")));
+            }
+            for &glyph in class {
+                let slot = side.get_mut(usize::from(glyph)).ok_or_else(|| {
+                    Error::Spec(format!(
+                        "kerned glyph {glyph} is beyond the {glyphs} glyphs"
+                    ))
+                })?;
+                match slot {
+                    Some(other) if *other != class.as_slice() => {
+                        return Err(Error::Spec(format!(
+                            "glyph {glyph} is in two {what} kerning classes"
+                        )));
+                    }
+                    _ => *slot = Some(class),
+                }
+            }
+        }
+    }
+    Ok(())
+}
+
+/// The `GPOS` table of the kerning (already checked): one pair-adjustment lookup under `kern`,
+/// by classes; `None` without kerning.
+pub(crate) fn gpos(kerning: &[Kern]) -> Option<Gpos> {
+    if kerning.is_empty() {
+        return None;
+    }
+    let mut pairs = PairPosBuilder::default();
+    for kern in kerning {
+        let class = |glyphs: &[u16]| glyphs.iter().map(|&g| GlyphId16::new(g)).collect();
+        pairs.insert_classes(
+            class(&kern.left),
+            ValueRecordBuilder::new().with_x_advance(kern.adjust),
+            class(&kern.right),
+            ValueRecordBuilder::new(),
+        );
+    }
+    let subtables = pairs.build(&mut VariationStoreBuilder::new(0));
+    let lookup = PositionLookup::Pair(Lookup::new(LookupFlag::empty(), subtables));
+    let feature = FeatureRecord::new(Tag::new(b"kern"), Feature::new(None, vec![0]));
+    let script = || Script::new(Some(LangSys::new(vec![0])), vec![]);
+    Some(Gpos::new(
+        ScriptList::new(vec![
+            ScriptRecord::new(Tag::new(b"DFLT"), script()),
+            ScriptRecord::new(Tag::new(b"latn"), script()),
+        ]),
+        FeatureList::new(vec![feature]),
+        PositionLookupList::new(vec![lookup]),
+    ))
 }

@@ -203,6 +203,30 @@ pub struct FontSpec {
     /// (the one `characters` maps to) first. Every cycle has the same length, 1 to
     /// [`MAX_ALTERNATES`]; a glyph is in at most one cycle. See [`features`].
     pub alternates: Vec<Vec<u16>>,
+    /// Pair kerning (GPOS `kern`): the advance of a glyph of `left` changes by `adjust` units
+    /// before a glyph of `right`. Glyphs are kerned as classes (all the forms of a character);
+    /// a glyph belongs to one left class and one right class at most.
+    pub kerning: Vec<Kern>,
+}
+
+/// One kerning pair of glyph classes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Kern {
+    /// The glyphs on the left.
+    pub left: Vec<u16>,
+    /// The glyphs on the right.
+    pub right: Vec<u16>,
+    /// The change of the left glyph's advance, font units (negative: closer).
+    pub adjust: i16,
+}
+
+/// A glyph of a shaped text: its id and its advance, font units.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Shaped {
+    /// The glyph.
+    pub glyph: u16,
+    /// Its advance, kerning included.
+    pub advance: i32,
 }
 
 impl FontSpec {
@@ -216,6 +240,7 @@ impl FontSpec {
             timestamp: 0,
             characters: Vec::new(),
             alternates: Vec::new(),
+            kerning: Vec::new(),
         }
     }
 }
@@ -274,10 +299,10 @@ pub fn woff2(ttf: &[u8]) -> Result<Vec<u8>> {
         .map_err(|e| Error::Woff2(e.to_string()))
 }
 
-/// The glyph ids a shaper gives `text` in `font` (a TrueType font as [`ttf`] writes it), with
+/// The glyphs a shaper gives `text` in `font` (a TrueType font as [`ttf`] writes it), with
 /// the default features of HarfBuzz and `features` on top (`"-calt"`, `"salt"`, in HarfBuzz's
-/// syntax): what a browser shows, to check a font's substitutions.
-pub fn shape(font: &[u8], text: &str, features: &[&str]) -> Result<Vec<u16>> {
+/// syntax): what a browser shows, to check a font's substitutions and kerning.
+pub fn shape(font: &[u8], text: &str, features: &[&str]) -> Result<Vec<Shaped>> {
     let shaper_font = harfrust::Font::new(font.to_vec(), 0)
         .ok_or_else(|| Error::Spec("not an OpenType font".into()))?;
     let shaper = harfrust::ShaperFont::new(&shaper_font);
@@ -301,7 +326,11 @@ pub fn shape(font: &[u8], text: &str, features: &[&str]) -> Result<Vec<u16>> {
     Ok(buffer
         .glyph_infos()
         .iter()
-        .map(|g| g.glyph_id as u16)
+        .zip(buffer.glyph_positions())
+        .map(|(g, p)| Shaped {
+            glyph: g.glyph_id as u16,
+            advance: p.x_advance,
+        })
         .collect())
 }
 
@@ -408,7 +437,8 @@ fn check(spec: &FontSpec) -> Result<()> {
             return spec_error(format!("U+{:04X} is mapped twice", u32::from(c)));
         }
     }
-    features::check(&spec.alternates, count)
+    features::check(&spec.alternates, count)?;
+    features::check_kerning(&spec.kerning, count)
 }
 
 #[cfg(test)]

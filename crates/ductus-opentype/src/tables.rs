@@ -295,6 +295,9 @@ pub(crate) fn build(spec: &FontSpec) -> Result<Vec<u8>> {
         | GaspRangeBehavior::GASP_SYMMETRIC_SMOOTHING;
     let gasp = Gasp::new(1, 1, vec![GaspRange::new(0xFFFF, behaviour)]);
     font.add_table(&gasp).map_err(add)?;
+    if let Some(gpos) = features::gpos(&spec.kerning) {
+        font.add_table(&gpos).map_err(add)?;
+    }
     if let Some(gsub) = features::gsub(&spec.alternates) {
         font.add_table(&gsub).map_err(add)?;
     }

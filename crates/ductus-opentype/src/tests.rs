@@ -38,7 +38,7 @@ fn shape(font: &[u8], text: &str, features: &[&str]) -> Vec<u32> {
     super::shape(font, text, features)
         .unwrap()
         .into_iter()
-        .map(u32::from)
+        .map(|g| u32::from(g.glyph))
         .collect()
 }
 
@@ -250,4 +250,33 @@ fn notdef_is_a_hollow_box() {
     };
     assert_eq!(simple.end_pts_of_contours().len(), 2);
     assert_eq!((simple.x_min(), simple.y_max()), (50, 700));
+}
+
+/// Kerning by classes: every form of the left character moves closer to every form of the
+/// right one, by the pair's adjustment; other pairs keep their advances.
+#[test]
+fn kerning_applies_to_every_form() {
+    let mut spec = cycling_font("AV", 3);
+    let (a, v) = (spec.alternates[0].clone(), spec.alternates[1].clone());
+    spec.kerning.push(Kern {
+        left: a.clone(),
+        right: v.clone(),
+        adjust: -80,
+    });
+    let font = ttf(&spec).unwrap();
+    let shaped = super::shape(&font, "AVAVAA", &[]).unwrap();
+    let advances: Vec<i32> = shaped.iter().map(|g| g.advance).collect();
+    assert_eq!(advances, [170, 250, 170, 250, 250, 250]);
+    // The forms were cycled too: A, V.alt1, A.alt2, V, A.alt1, A.alt2.
+    let glyphs: Vec<u16> = shaped.iter().map(|g| g.glyph).collect();
+    assert_eq!(glyphs, [a[0], v[1], a[2], v[0], a[1], a[2]]);
+    let off = super::shape(&font, "AV", &["-kern"]).unwrap();
+    assert_eq!(off[0].advance, 250);
+    spec.kerning.push(Kern {
+        left: a[..1].to_vec(),
+        right: v.clone(),
+        adjust: 5,
+    });
+    let error = ttf(&spec).unwrap_err().to_string();
+    assert!(error.contains("two left kerning classes"), "{error}");
 }

@@ -5,7 +5,8 @@
 //! slant, size and smoothness, like one sitting of a hand) with the character's own random
 //! stream, so each form is a natural variant of the letter, not a jitter of one drawing. The
 //! pen's outline ([`ductus_render::brush::outline`], unioned, no overlaps) becomes the glyph, in
-//! font units (1000 to the em); advances are the plans'. [`write_font`] encodes it as TTF or
+//! font units (1000 to the em); advances are the plans', kerning the source's (GPOS `kern`, between
+//! every form of the two characters). [`write_font`] encodes it as TTF or
 //! WOFF2 through [`ductus_opentype`].
 //!
 //! Names and licence: the family is `--name` or "Ductus " + the set's name; a font derived from
@@ -24,14 +25,15 @@
 //! // Five forms of each letter, cycled: "llll" shows four different l's.
 //! let ttf = write_font(&set, &options, FontFormat::Ttf)?;
 //! let glyphs = ductus::opentype::shape(&ttf, "llll", &[])?;
-//! assert_eq!(glyphs.iter().collect::<std::collections::BTreeSet<_>>().len(), 4);
+//! let forms: std::collections::BTreeSet<u16> = glyphs.iter().map(|g| g.glyph).collect();
+//! assert_eq!(forms.len(), 4);
 //! # Ok(())
 //! # }
 //! ```
 
 use std::collections::BTreeMap;
 
-use ductus_opentype::{FontSpec, Glyph, Metrics, Names};
+use ductus_opentype::{FontSpec, Glyph, Kern, Metrics, Names};
 use ductus_plan::{
     GlyphSet, InkStroke, Layout, LayoutOptions, Variation, WordSlot, WriteOptions, Writer,
 };
@@ -271,6 +273,26 @@ pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
     }
     if !cycles.contains_key(&'\u{a0}') {
         spec.characters.push(('\u{a0}', cycles[&' '][0]));
+    }
+    // The source's kerning (font units of the set, added to the left glyph's advance, as the
+    // layout applies it), between every form of the two characters.
+    for (&c, left) in &cycles {
+        let Some(glyph) = set.glyphs.get(&c) else {
+            continue;
+        };
+        for (next, value) in &glyph.kerning {
+            let adjust = (value * forms.per_unit).round();
+            if let Some(right) = cycles.get(next)
+                && adjust != 0.0
+                && adjust.abs() <= f64::from(i16::MAX)
+            {
+                spec.kerning.push(Kern {
+                    left: left.clone(),
+                    right: right.clone(),
+                    adjust: adjust as i16,
+                });
+            }
+        }
     }
     spec.alternates = cycles.into_values().collect();
     Ok(spec)

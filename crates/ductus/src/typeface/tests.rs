@@ -25,8 +25,8 @@ fn shaped(font: &[u8], text: &str, features: &[&str]) -> Vec<String> {
     let post = read.post().unwrap();
     let ids = ductus_opentype::shape(font, text, features).unwrap();
     ids.into_iter()
-        .map(|id| {
-            let id = read_fonts::types::GlyphId16::new(id);
+        .map(|g| {
+            let id = read_fonts::types::GlyphId16::new(g.glyph);
             post.glyph_name(id).unwrap().to_owned()
         })
         .collect()
@@ -292,4 +292,20 @@ fn the_svg_font_reads_back_into_the_same_glyphs() {
     }
     assert_eq!(read.metrics.units_per_em, f64::from(UNITS_PER_EM));
     assert!(read.licence.unwrap().contains("Hershey"));
+}
+
+/// The set's kerning becomes GPOS kerning between every form of the two letters: a shaper
+/// moves "o" closer to "v" by the kerning in font units, whatever forms the cycle picks.
+#[test]
+fn the_sets_kerning_is_the_fonts() {
+    let mut set = scripts();
+    set.glyphs.get_mut(&'o').unwrap().kerning.insert('v', -3.0);
+    let font = write_font(&set, &options("ov", 3), FontFormat::Ttf).unwrap();
+    let per_unit = f64::from(UNITS_PER_EM) / set.units_per_em;
+    let plain = (set.glyphs[&'o'].advance * per_unit).round() as i32;
+    let kerned = plain + (-3.0 * per_unit).round() as i32;
+    let shaped = ductus_opentype::shape(&font, "ovovoo", &[]).unwrap();
+    let advances: Vec<i32> = shaped.iter().map(|g| g.advance).collect();
+    let v = (set.glyphs[&'v'].advance * per_unit).round() as i32;
+    assert_eq!(advances, [kerned, v, kerned, v, plain, plain]);
 }
