@@ -307,8 +307,8 @@ pub const SVG_TOLERANCE: f64 = 0.5;
 /// Each glyph's `d` is the pen's centerline (open subpaths, one per pen-down stroke, in font
 /// units with y up, within [`SVG_TOLERANCE`]); the pen and weight do not apply. Form 0 of
 /// each character carries its `unicode`; the other forms are glyphs named `a.alt1` … without
-/// one, which readers that select glyphs by character skip (ours does). The licence goes into
-/// `<metadata>`.
+/// one, which readers that select glyphs by character skip (ours does). The source's kerning is
+/// `<hkern>` between the characters; the licence goes into `<metadata>`.
 pub fn svg_font(set: &GlyphSet, options: &FontOptions) -> Result<String> {
     use ductus_render::text::{escape_xml, fixed};
     let forms = write_forms(set, options)?;
@@ -370,6 +370,20 @@ pub fn svg_font(set: &GlyphSet, options: &FontOptions) -> Result<String> {
                 "<glyph {unicode}glyph-name=\"{}\" horiz-adv-x=\"{advance}\" d=\"{d}\"/>\n",
                 glyph_name(c, j)
             ));
+        }
+    }
+    // The source's kerning: SVG kerning narrows a pair by `k`.
+    for &c in &forms.chars {
+        for (next, value) in &set.glyphs[&c].kerning {
+            let k = -(value * forms.per_unit);
+            if forms.chars.contains(next) && fixed(k, 1) != "0.0" {
+                out.push_str(&format!(
+                    "<hkern u1=\"{}\" u2=\"{}\" k=\"{}\"/>\n",
+                    escape_xml(&c.to_string()),
+                    escape_xml(&next.to_string()),
+                    number(k)
+                ));
+            }
         }
     }
     out.push_str("</font>\n</defs>\n</svg>\n");

@@ -176,41 +176,28 @@ fn glyph_names() {
 #[test]
 fn bad_options_are_refused() {
     let set = scripts();
-    let cases = [
-        (
-            FontOptions {
-                alternates: 0,
-                ..FontOptions::default()
-            },
-            "alternates must be 1 to 64",
-        ),
-        (
-            FontOptions {
-                alternates: 65,
-                ..FontOptions::default()
-            },
-            "alternates must be 1 to 64",
-        ),
-        (
-            FontOptions {
-                weight: f64::NAN,
-                ..FontOptions::default()
-            },
-            "weight must be between",
-        ),
-        (
-            FontOptions {
-                weight: 9.0,
-                ..FontOptions::default()
-            },
-            "weight must be between",
-        ),
-        (options("aé☃", 2), "no glyph for 'é', '☃'"),
-        (
-            options(" ", 2),
-            "font characters hold nothing to write but the space",
-        ),
+    let ranges = [
+        (0, 1.0, "alternates must be 1 to 64"),
+        (65, 1.0, "alternates must be 1 to 64"),
+        (5, f64::NAN, "weight must be between"),
+        (5, 9.0, "weight must be between"),
     ];
+    let mut cases: Vec<(FontOptions, &str)> = ranges
+        .into_iter()
+        .map(|(alternates, weight, expected)| {
+            let opts = FontOptions {
+                alternates,
+                weight,
+                ..FontOptions::default()
+            };
+            (opts, expected)
+        })
+        .collect();
+    cases.push((options("aé☃", 2), "no glyph for 'é', '☃'"));
+    cases.push((
+        options(" ", 2),
+        "font characters hold nothing to write but the space",
+    ));
     for (opts, expected) in cases {
         let error = write_font(&set, &opts, FontFormat::Ttf)
             .unwrap_err()
@@ -305,6 +292,15 @@ fn the_sets_kerning_is_the_fonts() {
     let plain = (set.glyphs[&'o'].advance * per_unit).round() as i32;
     let kerned = plain + (-3.0 * per_unit).round() as i32;
     let shaped = ductus_opentype::shape(&font, "ovovoo", &[]).unwrap();
+    // The SVG font carries it as <hkern>, which our reader reads back in the set's sign.
+    let svg = write_font(&set, &options("ov", 1), FontFormat::Svg).unwrap();
+    let read = ductus_font::svg_font::read(std::str::from_utf8(&svg).unwrap()).unwrap();
+    let kern = read.kerning[&('o', 'v')];
+    assert!(
+        (kern - -3.0 * per_unit).abs() <= 0.05,
+        "{kern}: one decimal of the kerning"
+    );
+    assert_eq!(read.kerning.len(), 1);
     let advances: Vec<i32> = shaped.iter().map(|g| g.advance).collect();
     let v = (set.glyphs[&'v'].advance * per_unit).round() as i32;
     assert_eq!(advances, [kerned, v, kerned, v, plain, plain]);
