@@ -6,7 +6,7 @@
 //! Needs Debian's `chromium` (`.ci/run` installs it). Without it the test says so and passes,
 //! unless `CI` is set: then a missing Chromium is a failure.
 
-use std::path::{Path, PathBuf};
+use std::path::Path;
 use std::process::{Command, Stdio};
 use std::time::{Duration, Instant};
 
@@ -193,14 +193,6 @@ fn screenshot_mask(png: &Path) -> Mask {
     }
 }
 
-/// Chromium, or `None` when it is not installed.
-fn chromium() -> Option<PathBuf> {
-    ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
-        .iter()
-        .map(PathBuf::from)
-        .find(|p| p.exists())
-}
-
 /// Plays `svg` in headless Chromium for `budget_ms` of virtual time and screenshots it at
 /// `width × height` CSS px into `png`; the real time it took.
 fn screenshot(
@@ -281,12 +273,7 @@ fn animated_handwriting_without_smil_is_the_plotter_drawing() {
 
 #[test]
 fn chromium_plays_the_animation_to_the_static_drawing() {
-    let Some(chromium) = chromium() else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI is set but chromium is missing: install Debian's chromium (.ci/run does)"
-        );
-        eprintln!("skipped: chromium is not installed (Debian: apt-get install chromium)");
+    let Some(chromium) = crate::chromium("the animation test") else {
         return;
     };
     let dir = scratch("animation-chromium");

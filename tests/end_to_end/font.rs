@@ -166,16 +166,7 @@ fn fonts_pass_fontbakery_universal() {
 /// the text with it: ink where the text is, and not the fallback font's shapes.
 #[test]
 fn chromium_writes_with_the_woff2() {
-    let Some(chromium) = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
-        .iter()
-        .map(Path::new)
-        .find(|p| p.exists())
-    else {
-        assert!(
-            std::env::var_os("CI").is_none(),
-            "CI is set but chromium is missing: install Debian's chromium (.ci/run does)"
-        );
-        eprintln!("chromium is missing: the @font-face test is skipped");
+    let Some(chromium) = crate::chromium("the @font-face test") else {
         return;
     };
     let dir = scratch("font-chromium");
@@ -198,7 +189,7 @@ fn chromium_writes_with_the_woff2() {
     std::fs::write(dir.join("fallback.html"), page("monospace")).unwrap();
     let browse = |html: &str, what: &str| {
         let profile = dir.join(format!("{html}.profile"));
-        let out = Command::new(chromium)
+        let out = Command::new(&chromium)
             .args([
                 "--headless",
                 "--no-sandbox",

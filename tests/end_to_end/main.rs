@@ -41,6 +41,23 @@ pub(crate) fn scratch(name: &str) -> PathBuf {
     dir
 }
 
+/// Debian's Chromium, or `None` when it is not installed: then `test` is skipped, with a line
+/// saying so, unless `CI` is set, where a missing Chromium is a failure (`.ci/run` installs it).
+pub(crate) fn chromium(test: &str) -> Option<PathBuf> {
+    let found = ["/usr/bin/chromium", "/usr/bin/chromium-browser"]
+        .iter()
+        .map(PathBuf::from)
+        .find(|p| p.exists());
+    if found.is_none() {
+        assert!(
+            std::env::var_os("CI").is_none(),
+            "CI is set but chromium is missing: install Debian's chromium (.ci/run does)"
+        );
+        eprintln!("skipped {test}: chromium is not installed (Debian: apt-get install chromium)");
+    }
+    found
+}
+
 /// A vendored test font, e.g. `font("hershey/scripts.jhf")`.
 pub(crate) fn font(name: &str) -> PathBuf {
     repo().join("tests/fonts").join(name)

@@ -59,9 +59,11 @@ pub(crate) fn run(args: &FontArgs) -> Result<()> {
             args.alternates
         );
     }
+    // Checked before the set is loaded (a font is fitted on the fly).
+    let variation = Variation::from_neatness(args.neatness).context("--neatness")?;
+    ductus::files::refuse_source([args.output.as_path()], std::path::Path::new(&args.glyphs))?;
     let chars: Option<Vec<char>> = args.chars.as_ref().map(|s| s.chars().collect());
     let loaded = ductus::glyphs::load(&args.glyphs, chars.as_deref())?;
-    ductus::files::refuse_source([args.output.as_path()], std::path::Path::new(&args.glyphs))?;
     let options = FontOptions {
         family: args.name.clone(),
         alternates: args.alternates,
@@ -69,7 +71,7 @@ pub(crate) fn run(args: &FontArgs) -> Result<()> {
         pen: args.pen.into(),
         weight: args.weight,
         chars,
-        variation: Variation::from_neatness(args.neatness).context("--neatness")?,
+        variation,
         // The reproducible-builds convention; without it, a fixed time (1970).
         timestamp: std::env::var("SOURCE_DATE_EPOCH")
             .ok()

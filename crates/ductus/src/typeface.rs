@@ -7,7 +7,8 @@
 //! pen's outline ([`ductus_render::brush::outline`], unioned, no overlaps) becomes the glyph, in
 //! font units (1000 to the em); advances are the plans', kerning the source's (GPOS `kern`, between
 //! every form of the two characters). [`write_font`] encodes it as TTF or
-//! WOFF2 through [`ductus_opentype`].
+//! WOFF2 through [`ductus_opentype`], or writes the pen's centerlines as an SVG font
+//! ([`svg_font`]).
 //!
 //! Names and licence: the family is `--name` or "Ductus " + the set's name; a font derived from
 //! an OFL source carries the OFL and may not use the source's Reserved Font Names (a name that
@@ -125,7 +126,7 @@ pub enum FontFormat {
 }
 
 impl FontFormat {
-    /// The format of a file name's extension (`ttf`, `otf`, `woff2`), if it names one.
+    /// The format of a file name's extension (`ttf` or `otf`, `woff2`, `svg`), if it names one.
     pub fn of_path(path: &std::path::Path) -> Option<FontFormat> {
         let extension = path.extension()?.to_str()?.to_ascii_lowercase();
         match extension.as_str() {
@@ -569,7 +570,10 @@ fn names(set: &GlyphSet, family: Option<&str>) -> Result<Names> {
 /// Whether a licence text is the SIL Open Font License.
 fn is_ofl(licence: &str) -> bool {
     let lower = licence.to_lowercase();
-    lower.contains("open font license") || lower.contains("ofl")
+    lower.contains("open font license")
+        || lower
+            .split(|c: char| !c.is_alphanumeric())
+            .any(|word| word == "ofl")
 }
 
 /// The Reserved Font Names a licence text declares ("with Reserved Font Name X", "Reserved
@@ -577,7 +581,8 @@ fn is_ofl(licence: &str) -> bool {
 pub fn reserved_font_names(licence: &str) -> Vec<String> {
     let mut out = Vec::new();
     for line in licence.lines() {
-        let lower = line.to_lowercase();
+        // ASCII case folding keeps byte offsets, so `at` indexes `line` too.
+        let lower = line.to_ascii_lowercase();
         let Some(at) = lower.find("reserved font name") else {
             continue;
         };

@@ -159,6 +159,13 @@ fn names_follow_the_source_licence() {
         std::fs::read_to_string(concat!(env!("CARGO_MANIFEST_DIR"), "/../../glyphs/OFL.txt"))
             .unwrap();
     assert!(reserved_font_names(&template).is_empty());
+    // Case folding that changes a character's length before the phrase does not shift it.
+    assert_eq!(
+        reserved_font_names("İİ Copyright, with Reserved Font Name Quill."),
+        ["Quill"]
+    );
+    // "OFL" as a word, not inside another.
+    assert!(is_ofl("Licensed under the OFL 1.1") && !is_ofl("profligate use is permitted"));
 }
 
 /// Glyph names: letters by themselves, AGL names for digits and the space, uniXXXX otherwise.
