@@ -43,6 +43,9 @@ pub(crate) struct FontArgs {
     /// How alike the forms are: 1 makes them identical, 0 messy but legible.
     #[arg(long, value_name = "0..1", default_value_t = ductus::plan::DEFAULT_NEATNESS)]
     neatness: f64,
+    /// Only the forms written alone: no joined forms for a script's letters (TTF, WOFF2).
+    #[arg(long)]
+    unjoined: bool,
 }
 
 pub(crate) fn run(args: &FontArgs) -> Result<()> {
@@ -77,6 +80,7 @@ pub(crate) fn run(args: &FontArgs) -> Result<()> {
             .ok()
             .and_then(|s| s.parse().ok())
             .unwrap_or(0),
+        join: !args.unjoined,
     };
     let font = write_font(&loaded.set, &options, format).context(loaded.shown)?;
     write_output(Some(&args.output), &font)?;

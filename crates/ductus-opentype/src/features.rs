@@ -40,7 +40,7 @@ use write_fonts::tables::gpos::{Gpos, PositionLookup, PositionLookupList};
 use write_fonts::tables::layout::builders::Builder;
 use write_fonts::tables::variations::ivs_builder::VariationStoreBuilder;
 
-use crate::{Error, Kern, MAX_ALTERNATES, Result};
+use crate::{Contextual, Error, Kern, MAX_ALTERNATES, Result};
 
 /// Checks that `alternates` is a valid set of cycles over `glyphs` glyphs: equal lengths of 1
 /// to [`MAX_ALTERNATES`], existing glyphs (not `.notdef`), each glyph in one cycle at most.
@@ -78,62 +78,140 @@ pub(crate) fn check(alternates: &[Vec<u16>], glyphs: usize) -> Result<()> {
     Ok(())
 }
 
-/// The `GSUB` table of the cycles (already [`check`]ed), or `None` when there is nothing to
-/// substitute (no cycle, or cycles of one glyph).
-pub(crate) fn gsub(alternates: &[Vec<u16>]) -> Option<Gsub> {
+/// Checks the contextual rules: existing glyphs (the substituted ones not `.notdef`), each
+/// substituted once per rule, and at least one substitution per rule.
+pub(crate) fn check_contextual(rules: &[Contextual], glyphs: usize) -> Result<()> {
+    let error = |reason: String| Err(Error::Spec(reason));
+    for (i, rule) in rules.iter().enumerate() {
+        if rule.substitutions.is_empty() {
+            return error(format!("contextual rule {i} substitutes nothing"));
+        }
+        let context = rule.after.iter().chain(&rule.before).flatten();
+        let substituted = rule.substitutions.iter().flat_map(|(a, b)| [a, b]);
+        if let Some(g) = context.chain(substituted).find(|&&g| usize::from(g) >= glyphs) {
+            return error(format!(
+                "glyph {g} of contextual rule {i} is beyond the {glyphs} glyphs"
+            ));
+        }
+        let mut keys: Vec<u16> = rule.substitutions.iter().map(|s| s.0).collect();
+        keys.sort_unstable();
+        if keys.first() == Some(&0) {
+            return error(format!("contextual rule {i} substitutes .notdef"));
+        }
+        if keys.windows(2).any(|w| w[0] == w[1]) {
+            return error(format!("contextual rule {i} substitutes a glyph twice"));
+        }
+        if [&rule.after, &rule.before].iter().any(|c| c.as_ref().is_some_and(Vec::is_empty)) {
+            return error(format!("contextual rule {i} has an empty context"));
+        }
+    }
+    Ok(())
+}
+
+fn coverage(glyphs: impl IntoIterator<Item = u16>) -> CoverageTable {
+    let mut glyphs: Vec<u16> = glyphs.into_iter().collect();
+    glyphs.sort_unstable();
+    glyphs.dedup();
+    CoverageTable::from(glyphs.into_iter().map(GlyphId16::new).collect::<Vec<_>>())
+}
+
+/// A single substitution of `pairs` (in any order).
+fn single(mut pairs: Vec<(u16, u16)>) -> SubstitutionLookup {
+    pairs.sort_unstable();
+    let substitutes = pairs.iter().map(|p| GlyphId16::new(p.1)).collect();
+    SubstitutionLookup::Single(Lookup::new(
+        LookupFlag::empty(),
+        vec![SingleSubst::format_2(coverage(pairs.iter().map(|p| p.0)), substitutes)],
+    ))
+}
+
+/// The `GSUB` table of the cycles and the contextual rules (already checked), or `None` when
+/// there is nothing to substitute.
+///
+/// Lookups: the contextual rules' chain (when there are rules), the cycle's chain (when the
+/// cycles have two glyphs or more), the rules' single substitutions, the cycle's, and the
+/// alternate substitution of `salt`/`aalt`. `calt` runs the two chains in that order.
+pub(crate) fn gsub(alternates: &[Vec<u16>], rules: &[Contextual]) -> Option<Gsub> {
     let k = alternates.first().map_or(0, Vec::len);
-    if k < 2 {
+    let cycles = k >= 2;
+    if !cycles && rules.is_empty() {
         return None;
     }
     let gid = GlyphId16::new;
     // The cycles sorted by default glyph: coverage tables list glyphs in order, and the
     // substitutes of a single substitution follow its coverage.
-    let mut cycles: Vec<&Vec<u16>> = alternates.iter().collect();
-    cycles.sort_by_key(|c| c[0]);
-    let defaults: Vec<GlyphId16> = cycles.iter().map(|c| gid(c[0])).collect();
-    let coverage = || CoverageTable::from(defaults.clone());
-    // Lookups 1..k: default → alternate j.
-    let singles = (1..k).map(|j| {
-        let substitutes = cycles.iter().map(|c| gid(c[j])).collect();
-        SubstitutionLookup::Single(Lookup::new(
+    let mut sorted: Vec<&Vec<u16>> = alternates.iter().collect();
+    sorted.sort_by_key(|c| c[0]);
+    let defaults = || coverage(sorted.iter().map(|c| c[0]));
+    let chains = usize::from(!rules.is_empty()) + usize::from(cycles);
+    let rule_singles = chains;
+    let cycle_singles = rule_singles + rules.len();
+    let mut lookups = Vec::new();
+    // After a glyph of `after` and before one of `before`, the rule's substitution.
+    if !rules.is_empty() {
+        let subtables = rules
+            .iter()
+            .enumerate()
+            .map(|(i, rule)| {
+                let record = SequenceLookupRecord::new(0, (rule_singles + i) as u16);
+                SubstitutionChainContext::from(ChainedSequenceContext::format_3(
+                    rule.after.iter().map(|g| coverage(g.iter().copied())).collect(),
+                    vec![coverage(rule.substitutions.iter().map(|s| s.0))],
+                    rule.before.iter().map(|g| coverage(g.iter().copied())).collect(),
+                    vec![record],
+                ))
+            })
+            .collect();
+        lookups.push(SubstitutionLookup::ChainContextual(Lookup::new(
             LookupFlag::empty(),
-            vec![SingleSubst::format_2(coverage(), substitutes)],
-        ))
-    });
-    // Lookup 0: after a glyph of index i, a default glyph takes index i + 1.
-    let chain = (0..k - 1)
-        .map(|i| {
-            let index_i: Vec<GlyphId16> = cycles.iter().map(|c| gid(c[i])).collect();
-            let record = SequenceLookupRecord::new(0, (i + 1) as u16);
-            SubstitutionChainContext::from(ChainedSequenceContext::format_3(
-                vec![CoverageTable::from(index_i)],
-                vec![coverage()],
-                vec![],
-                vec![record],
-            ))
-        })
-        .collect();
-    let chain = SubstitutionLookup::ChainContextual(Lookup::new(LookupFlag::empty(), chain));
-    // Lookup k: every alternate of a default glyph, for salt and aalt.
-    let sets = cycles
-        .iter()
-        .map(|c| AlternateSet::new(c[1..].iter().map(|&g| gid(g)).collect()))
-        .collect();
-    let choice = SubstitutionLookup::Alternate(Lookup::new(
-        LookupFlag::empty(),
-        vec![AlternateSubst::format_1(coverage(), sets)],
-    ));
-    let mut lookups = vec![chain];
-    lookups.extend(singles);
-    lookups.push(choice);
-    let choice = k as u16;
+            subtables,
+        )));
+    }
+    // After a glyph of index i, a default glyph takes index i + 1.
+    if cycles {
+        let chain = (0..k - 1)
+            .map(|i| {
+                let record = SequenceLookupRecord::new(0, (cycle_singles + i) as u16);
+                SubstitutionChainContext::from(ChainedSequenceContext::format_3(
+                    vec![coverage(sorted.iter().map(|c| c[i]))],
+                    vec![defaults()],
+                    vec![],
+                    vec![record],
+                ))
+            })
+            .collect();
+        lookups.push(SubstitutionLookup::ChainContextual(Lookup::new(
+            LookupFlag::empty(),
+            chain,
+        )));
+    }
+    lookups.extend(rules.iter().map(|r| single(r.substitutions.clone())));
+    if cycles {
+        // Default → alternate j, j = 1..k.
+        lookups.extend((1..k).map(|j| single(sorted.iter().map(|c| (c[0], c[j])).collect())));
+    }
+    let mut features = vec![(*b"calt", (0..chains as u16).collect::<Vec<u16>>())];
+    if cycles {
+        // Every alternate of a default glyph, for salt and aalt.
+        let sets = sorted
+            .iter()
+            .map(|c| AlternateSet::new(c[1..].iter().map(|&g| gid(g)).collect()))
+            .collect();
+        let choice = lookups.len() as u16;
+        lookups.push(SubstitutionLookup::Alternate(Lookup::new(
+            LookupFlag::empty(),
+            vec![AlternateSubst::format_1(defaults(), sets)],
+        )));
+        features.push((*b"aalt", vec![choice]));
+        features.push((*b"salt", vec![choice]));
+    }
     // Features in tag order, as the feature list requires.
-    let features = [(*b"aalt", choice), (*b"calt", 0), (*b"salt", choice)];
+    features.sort();
     let feature_list = FeatureList::new(
         features
             .iter()
-            .map(|(tag, lookup)| {
-                FeatureRecord::new(Tag::new(tag), Feature::new(None, vec![*lookup]))
+            .map(|(tag, lookups)| {
+                FeatureRecord::new(Tag::new(tag), Feature::new(None, lookups.clone()))
             })
             .collect(),
     );
@@ -150,14 +228,15 @@ pub(crate) fn gsub(alternates: &[Vec<u16>]) -> Option<Gsub> {
     ))
 }
 
-/// The longest context of the lookups, for `OS/2.usMaxContext`: 2 (one glyph of backtrack
-/// and the one substituted) when there are cycles, else 0.
-pub(crate) fn max_context(alternates: &[Vec<u16>]) -> u16 {
-    if alternates.first().map_or(0, Vec::len) >= 2 {
-        2
-    } else {
-        0
-    }
+/// The longest context of the lookups, for `OS/2.usMaxContext`: the substituted glyph and
+/// its context (one glyph before, one after).
+pub(crate) fn max_context(spec: &crate::FontSpec) -> u16 {
+    let cycles = spec.alternates.first().map_or(0, Vec::len) >= 2;
+    let rules = spec
+        .contextual
+        .iter()
+        .map(|r| 1 + u16::from(r.after.is_some()) + u16::from(r.before.is_some()));
+    rules.chain(cycles.then_some(2)).max().unwrap_or(0)
 }
 
 /// Checks the kerning pairs: existing glyphs, each glyph in one left and one right class.

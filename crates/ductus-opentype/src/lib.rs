@@ -203,10 +203,26 @@ pub struct FontSpec {
     /// (the one `characters` maps to) first. Every cycle has the same length, 1 to
     /// [`MAX_ALTERNATES`]; a glyph is in at most one cycle. See [`features`].
     pub alternates: Vec<Vec<u16>>,
+    /// Contextual forms, substituted by `calt` before the cycle of alternates turns: at each
+    /// glyph the first rule that matches applies. See [`features`].
+    pub contextual: Vec<Contextual>,
     /// Pair kerning (GPOS `kern`): the advance of a glyph of `left` changes by `adjust` units
     /// before a glyph of `right`. Glyphs are kerned as classes (all the forms of a character);
     /// a glyph belongs to one left class and one right class at most.
     pub kerning: Vec<Kern>,
+}
+
+/// A contextual substitution: a glyph of `substitutions` that follows a glyph of `after`
+/// and precedes a glyph of `before` becomes its substitute.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Contextual {
+    /// The glyphs one of which must come just before; `None`: whatever comes before, if
+    /// anything.
+    pub after: Option<Vec<u16>>,
+    /// The glyphs one of which must come just after; `None`: whatever comes after.
+    pub before: Option<Vec<u16>>,
+    /// Each glyph substituted, with its substitute; a glyph at most once.
+    pub substitutions: Vec<(u16, u16)>,
 }
 
 /// One kerning pair of glyph classes.
@@ -240,6 +256,7 @@ impl FontSpec {
             timestamp: 0,
             characters: Vec::new(),
             alternates: Vec::new(),
+            contextual: Vec::new(),
             kerning: Vec::new(),
         }
     }
@@ -438,6 +455,7 @@ fn check(spec: &FontSpec) -> Result<()> {
         }
     }
     features::check(&spec.alternates, count)?;
+    features::check_contextual(&spec.contextual, count)?;
     features::check_kerning(&spec.kerning, count)
 }
 

@@ -249,7 +249,7 @@ pub(crate) fn build(spec: &FontSpec) -> Result<Vec<u8>> {
         s_cap_height: Some(clamp16(m.cap_height)),
         us_default_char: Some(0),
         us_break_char: Some(32),
-        us_max_context: Some(features::max_context(&spec.alternates)),
+        us_max_context: Some(features::max_context(spec)),
         ..Os2::default()
     };
     let post = Post {
@@ -298,7 +298,7 @@ pub(crate) fn build(spec: &FontSpec) -> Result<Vec<u8>> {
     if let Some(gpos) = features::gpos(&spec.kerning) {
         font.add_table(&gpos).map_err(add)?;
     }
-    if let Some(gsub) = features::gsub(&spec.alternates) {
+    if let Some(gsub) = features::gsub(&spec.alternates, &spec.contextual) {
         font.add_table(&gsub).map_err(add)?;
     }
     Ok(font.build())

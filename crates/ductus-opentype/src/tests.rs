@@ -280,3 +280,59 @@ fn kerning_applies_to_every_form() {
     let error = ttf(&spec).unwrap_err().to_string();
     assert!(error.contains("two left kerning classes"), "{error}");
 }
+
+/// Joined forms by context, then the cycle: in "ab ab" each a and b is a cycle of 3 forms,
+/// and each letter has a word-initial, medial and final form (cycles of their own). The
+/// rules pick the form from the neighbours, the cycle then its alternate; with `calt` off,
+/// the plain forms.
+#[test]
+fn contextual_forms_follow_the_neighbours_then_cycle() {
+    let mut spec = cycling_font("ab", 3);
+    // Glyph ids of the plain cycles: a 1..=3, b 4..=6, space 7..=9.
+    let plain = |c: usize| spec.alternates[c][0];
+    let (a, b) = (plain(0), plain(1));
+    let mut forms = Vec::new();
+    for (c, name) in [(0usize, "a"), (1, "b")] {
+        let mut ids = Vec::new();
+        for form in ["init", "medi", "fina"] {
+            let mut cycle = Vec::new();
+            for j in 0..3 {
+                let id = spec.glyphs.len() as u16;
+                let outline = Rect::new(0.0, 0.0, 200.0 + j as f64, 400.0).to_path(0.1);
+                spec.glyphs
+                    .push(Glyph::new(&format!("{name}.{form}.alt{j}"), outline, 250.0));
+                cycle.push(id);
+            }
+            ids.push(cycle[0]);
+            spec.alternates.push(cycle);
+        }
+        forms.push((spec.alternates[c][0], ids));
+    }
+    let letters: Vec<u16> = spec.alternates[..2]
+        .iter()
+        .chain(&spec.alternates[3..])
+        .flatten()
+        .copied()
+        .collect();
+    let rule = |after: bool, before: bool, form: usize| Contextual {
+        after: after.then(|| letters.clone()),
+        before: before.then(|| vec![a, b]),
+        substitutions: forms.iter().map(|(plain, ids)| (*plain, ids[form])).collect(),
+    };
+    spec.contextual = vec![rule(true, true, 1), rule(true, false, 2), rule(false, true, 0)];
+    let font = ttf(&spec).unwrap();
+    let name = |g: u32| spec.glyphs[g as usize].name.clone();
+    let names: Vec<String> = shape(&font, "abab ab b", &[]).into_iter().map(name).collect();
+    assert_eq!(
+        names,
+        [
+            "a.init.alt0", "b.medi.alt1", "a.medi.alt2", "b.fina.alt0", "space.alt1",
+            "a.init.alt2", "b.fina.alt0", "space.alt1", "b.alt2"
+        ],
+    );
+    let plain: Vec<String> = shape(&font, "abab", &["-calt"]).into_iter().map(name).collect();
+    assert_eq!(plain, ["a", "b", "a", "b"]);
+    // A rule naming a glyph beyond the font is refused.
+    spec.contextual[0].before = Some(vec![999]);
+    assert!(matches!(ttf(&spec), Err(Error::Spec(reason)) if reason.contains("999")));
+}

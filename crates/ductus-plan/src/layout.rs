@@ -309,7 +309,7 @@ impl<'a> Layout<'a> {
 }
 
 /// The set's x-height in font units, or [`FALLBACK_X_HEIGHT`] em where it records none.
-fn x_height_units(set: &GlyphSet) -> f64 {
+pub(crate) fn x_height_units(set: &GlyphSet) -> f64 {
     set.metrics
         .x_height
         .filter(|h| *h > 0.0)

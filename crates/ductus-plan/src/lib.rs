@@ -39,6 +39,7 @@ mod error;
 mod figure_data;
 pub mod fit;
 pub mod format;
+pub mod forms;
 pub mod hand;
 pub mod layout;
 pub mod measure;
@@ -63,7 +64,11 @@ pub use model::{
     Anchor, Dynamics, Ellipse, FORMAT, GlyphPlan, GlyphSet, Metrics, StrokeKind, StrokePlan,
     Target, VERSION, VelocityTarget,
 };
-pub use solve::{Motion, SETTLE_TIME, StrokeProblem, stroke_problem};
+pub use forms::{FontJoins, Form};
+pub use solve::{
+    JUNCTION_PRECISION, Junction, Motion, SETTLE_TIME, StrokeEnds, StrokeProblem, stroke_problem,
+    stroke_problem_with_ends,
+};
 pub use stream::{Event, PageSide, Pages, Stream};
 pub use word::{Join, WordPlan, WordStroke, auto_join_distance, word_plan};
 pub use writer::{

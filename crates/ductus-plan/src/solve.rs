@@ -21,6 +21,43 @@ use crate::model::{Dynamics, StrokePlan, Target};
 /// letters of a joined word flow through their joins.
 pub const SETTLE_TIME: f64 = 0.05;
 
+/// Precision (em units) of the state a movement ends in at a [`Junction`]: on the position,
+/// the velocity and every higher derivative. A standard deviation of 10⁻⁵ em: a hundredth of a
+/// font unit at 1000 units to the em, below any rounding of the outline.
+pub const JUNCTION_PRECISION: f64 = 1e10;
+
+/// A state the pen passes through where two glyphs of a joined font meet: the position and
+/// the velocity, every higher derivative zero (so the movements on either side continue each
+/// other smoothly).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Junction {
+    /// Position, font units.
+    pub point: [f64; 2],
+    /// Velocity, font units per second.
+    pub velocity: [f64; 2],
+}
+
+impl Junction {
+    /// The junction moved by `dx` along x.
+    pub fn shifted(self, dx: f64) -> Self {
+        Self {
+            point: [self.point[0] + dx, self.point[1]],
+            ..self
+        }
+    }
+}
+
+/// How the movement of a stroke begins and ends. The default starts from rest at the entry
+/// point and comes to rest on the last target.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct StrokeEnds {
+    /// The pen's velocity at the entry point, font units per second.
+    pub start_velocity: [f64; 2],
+    /// The state of the last step: `None` at rest (after [`SETTLE_TIME`]); a junction is
+    /// reached within [`JUNCTION_PRECISION`], without settling.
+    pub end: Option<Junction>,
+}
+
 /// The problem of one stroke and when its targets act.
 #[derive(Clone, Debug)]
 pub struct StrokeProblem {
@@ -33,6 +70,10 @@ pub struct StrokeProblem {
     pub scale: f64,
     /// Which target acts at which steps, with what weight ([`schedule`]).
     pub(crate) pieces: Vec<Piece>,
+    /// The initial velocity, em units per second of the problem.
+    start_velocity: [f64; 2],
+    /// The linear term `Q ξ̂` of the last step's junction, when the movement ends in one.
+    end_linear: Option<Vec<f64>>,
 }
 
 /// A solved movement in font units, one entry per time step.
@@ -94,6 +135,24 @@ pub fn stroke_problem(
     units_per_em: f64,
     speed: f64,
 ) -> ductus_mpc::Result<StrokeProblem> {
+    stroke_problem_with_ends(stroke, dynamics, units_per_em, speed, &StrokeEnds::default())
+}
+
+/// [`stroke_problem`] with the movement starting and ending as `ends` says.
+pub fn stroke_problem_with_ends(
+    stroke: &StrokePlan,
+    dynamics: &Dynamics,
+    units_per_em: f64,
+    speed: f64,
+    ends: &StrokeEnds,
+) -> ductus_mpc::Result<StrokeProblem> {
+    let finite = |v: [f64; 2]| v.iter().all(|x| x.is_finite());
+    if !(finite(ends.start_velocity) && ends.end.is_none_or(|j| finite(j.point) && finite(j.velocity))) {
+        return Err(ductus_mpc::Error::InvalidParameter {
+            name: "stroke ends",
+            reason: format!("must be finite, found {ends:?}"),
+        });
+    }
     if !(speed.is_finite() && speed > 0.0) {
         return Err(ductus_mpc::Error::InvalidParameter {
             name: "speed",
@@ -108,7 +167,9 @@ pub fn stroke_problem(
     let scale = units_per_em;
     let mut durations: Vec<f64> = stroke.targets.iter().map(|t| t.duration / speed).collect();
     // The pen comes to rest on the last target.
-    if let Some(last) = durations.last_mut() {
+    if let Some(last) = durations.last_mut()
+        && ends.end.is_none()
+    {
         *last += SETTLE_TIME / speed;
     }
     let (steps, pieces) = schedule(&durations, dynamics.dt);
@@ -127,22 +188,62 @@ pub fn stroke_problem(
         };
         builder = builder.track_steps(piece.steps.clone(), reference.clone(), precision);
     }
-    let end: Vec<f64> = (0..nx)
-        .map(|k| if k < 2 { 0.0 } else { DEFAULT_END_PRECISION })
-        .collect();
-    builder = builder.track(steps - 1, vec![0.0; nx], Matrix::diagonal(&end));
+    let mut end_linear = None;
+    builder = match ends.end {
+        None => {
+            let end: Vec<f64> = (0..nx)
+                .map(|k| if k < 2 { 0.0 } else { DEFAULT_END_PRECISION })
+                .collect();
+            builder.track(steps - 1, vec![0.0; nx], Matrix::diagonal(&end))
+        }
+        Some(junction) => {
+            let mut state = vec![0.0; nx];
+            state[0] = junction.point[0] / scale;
+            state[1] = junction.point[1] / scale;
+            if nx >= 4 {
+                state[2] = junction.velocity[0] * speed / scale;
+                state[3] = junction.velocity[1] * speed / scale;
+            }
+            end_linear = Some(state.iter().map(|v| v * JUNCTION_PRECISION).collect());
+            builder.track(
+                steps - 1,
+                state,
+                Matrix::scaled_identity(nx, JUNCTION_PRECISION),
+            )
+        }
+    };
     let r = dynamics.control_weight(units_per_em)?;
     builder = builder.control_weight(Matrix::scaled_identity(2, r));
-    let mut start = vec![0.0; nx];
-    start[0] = stroke.entry.point[0] / scale;
-    start[1] = stroke.entry.point[1] / scale;
+    let start_velocity = if nx >= 4 {
+        [
+            ends.start_velocity[0] * speed / scale,
+            ends.start_velocity[1] * speed / scale,
+        ]
+    } else {
+        [0.0; 2]
+    };
+    let start = initial_state(nx, stroke.entry.point, start_velocity, scale);
     let problem = builder.initial_state(start).build()?;
     Ok(StrokeProblem {
         problem,
         boundaries: boundaries(&durations, dynamics.dt, steps),
         scale,
         pieces,
+        start_velocity,
+        end_linear,
     })
+}
+
+/// The state at `point` (font units) moving at `velocity` (em units per second).
+fn initial_state(nx: usize, point: [f64; 2], velocity: [f64; 2], scale: f64) -> Vec<f64> {
+    let mut state = vec![0.0; nx];
+    state[0] = point[0] / scale;
+    state[1] = point[1] / scale;
+    if nx >= 4 {
+        state[2] = velocity[0];
+        state[3] = velocity[1];
+    }
+    state
 }
 
 /// The reference state and precision of one target (position block, and velocity block when the
@@ -172,7 +273,7 @@ impl StrokeProblem {
     /// targets of `stroke` moved to `means` and the pen starting at `start` (font units, one mean
     /// per target): the precisions, timing and control weights stay, so the problem's backward
     /// pass serves it through [`ductus_mpc::Riccati::feedforward`]. `stroke` and `speed` must be
-    /// the ones the problem was built from.
+    /// the ones the problem was built from; the start keeps the problem's initial velocity.
     pub fn moved_references(
         &self,
         stroke: &StrokePlan,
@@ -208,10 +309,15 @@ impl StrokeProblem {
                 }
             }
         }
-        let mut initial = vec![0.0; nx];
-        initial[0] = start[0] / self.scale;
-        initial[1] = start[1] / self.scale;
-        (linear, initial)
+        if let Some(end) = &self.end_linear {
+            for (l, v) in linear[(steps - 1) * nx..].iter_mut().zip(end) {
+                *l += v;
+            }
+        }
+        (
+            linear,
+            initial_state(nx, start, self.start_velocity, self.scale),
+        )
     }
 
     /// Solves for the mean movement (the iterative solver), in font units.

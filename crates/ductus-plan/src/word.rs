@@ -195,7 +195,7 @@ pub fn auto_join_distance(set: &GlyphSet) -> f64 {
     }
 }
 
-fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
+pub(crate) fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
     (a[0] - b[0]).hypot(a[1] - b[1])
 }
 
@@ -221,8 +221,7 @@ fn append(current: &mut WordStroke, next: WordStroke, set: &GlyphSet) {
         last.duration += crate::SETTLE_TIME;
     }
     if gap > MERGE_GAP {
-        let mut time =
-            (set.dynamics.segment_time * (gap / 0.25).sqrt()).max(MIN_JOIN_STEPS * set.dynamics.dt);
+        let mut time = join_time(set, gap);
         // Where the next stroke sets off back the way the pen came (a cusp at its entry), the pen
         // stops there first, as a lone stroke starts from rest.
         let t = next.plan.entry.tangent;
@@ -251,7 +250,13 @@ fn append(current: &mut WordStroke, next: WordStroke, set: &GlyphSet) {
     }
 }
 
-fn translated(stroke: &StrokePlan, dx: f64) -> StrokePlan {
+/// The time of a join across `gap` em, seconds: local isochrony from the set's sub-movement
+/// time, `T_s · (gap / 0.25 em)^½`, at least three steps.
+pub(crate) fn join_time(set: &GlyphSet, gap: f64) -> f64 {
+    (set.dynamics.segment_time * (gap / 0.25).sqrt()).max(MIN_JOIN_STEPS * set.dynamics.dt)
+}
+
+pub(crate) fn translated(stroke: &StrokePlan, dx: f64) -> StrokePlan {
     let shift = |a: Anchor| Anchor {
         point: [a.point[0] + dx, a.point[1]],
         tangent: a.tangent,

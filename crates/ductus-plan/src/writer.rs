@@ -22,7 +22,7 @@ use rayon::prelude::*;
 use crate::hand::Variation;
 use crate::layout::{Layout, paragraphs};
 use crate::model::{Dynamics, StrokeKind, Target};
-use crate::solve::{StrokeProblem, stroke_problem};
+use crate::solve::{StrokeEnds, StrokeProblem, stroke_problem_with_ends};
 use crate::word::{Join, WordStroke, word_plan};
 use crate::{Error, Result};
 
@@ -214,16 +214,34 @@ impl<'a> Writer<'a> {
     pub fn prepare(&self, word: &[char], level: i32) -> Result<PreparedWord> {
         let set = self.layout.set();
         let plan = word_plan(set, word, self.options.join, self.layout.letter_spacing())?;
+        let strokes = plan
+            .strokes
+            .into_iter()
+            .map(|s| (s, StrokeEnds::default()))
+            .collect();
+        self.prepare_strokes(word.first().copied().unwrap_or('\0'), strokes, level)
+    }
+
+    /// Problems and backward passes of `strokes` (each with how it starts and ends) at
+    /// smoothness level `level`; solver errors name `glyph`.
+    pub(crate) fn prepare_strokes(
+        &self,
+        glyph: char,
+        strokes: Vec<(WordStroke, StrokeEnds)>,
+        level: i32,
+    ) -> Result<PreparedWord> {
+        let set = self.layout.set();
         let dynamics = self.dynamics(level);
         let solver = |stroke: usize, error: ductus_mpc::Error| Error::Solver {
-            glyph: word.first().copied().unwrap_or('\0'),
+            glyph,
             stroke,
             error,
         };
-        let mut strokes = Vec::with_capacity(plan.strokes.len());
-        for (i, stroke) in plan.strokes.into_iter().enumerate() {
-            let problem = stroke_problem(&stroke.plan, &dynamics, set.units_per_em, 1.0)
-                .map_err(|e| solver(i, e))?;
+        let mut prepared = Vec::with_capacity(strokes.len());
+        for (i, (stroke, ends)) in strokes.into_iter().enumerate() {
+            let problem =
+                stroke_problem_with_ends(&stroke.plan, &dynamics, set.units_per_em, 1.0, &ends)
+                    .map_err(|e| solver(i, e))?;
             let riccati = Riccati::new(&problem.problem).map_err(|e| solver(i, e))?;
             let steps = problem.problem.steps() as f64;
             let sigma = (riccati.optimal_cost() / (2.0 * steps)).max(0.0);
@@ -234,7 +252,7 @@ impl<'a> Writer<'a> {
                 .iter()
                 .map(|t| (-t.duration / PERTURBATION_TIME).exp())
                 .collect();
-            strokes.push(PreparedStroke {
+            prepared.push(PreparedStroke {
                 stroke,
                 problem,
                 riccati,
@@ -243,7 +261,7 @@ impl<'a> Writer<'a> {
                 correlation,
             });
         }
-        Ok(PreparedWord { strokes })
+        Ok(PreparedWord { strokes: prepared })
     }
 
     /// Variant `variant` (with hand `hand`) of the word in `slot`, prepared at `hand.level`.
@@ -384,22 +402,42 @@ impl<'a> Writer<'a> {
         words: &[WordSlot],
         variants: Range<u64>,
     ) -> Result<Vec<Vec<Vec<InkStroke>>>> {
+        self.write_keyed(
+            words,
+            variants,
+            |word| word.chars.as_slice(),
+            |chars, level| self.prepare(chars, level),
+        )
+    }
+
+    /// [`Writer::write_block`] with each word prepared by `prepare` once per distinct
+    /// (`key`, smoothness level) in use.
+    pub(crate) fn write_keyed<'w, K>(
+        &self,
+        words: &'w [WordSlot],
+        variants: Range<u64>,
+        key: impl Fn(&'w WordSlot) -> K + Sync,
+        prepare: impl Fn(K, i32) -> Result<PreparedWord> + Sync,
+    ) -> Result<Vec<Vec<Vec<InkStroke>>>>
+    where
+        K: Copy + Eq + std::hash::Hash + Send + Sync,
+    {
         let hands: Vec<Hand> = variants.clone().map(|v| self.hand(v)).collect();
-        // Each distinct (word, level), in order of first use, and where it is in `keys`.
-        let mut keys: Vec<(&[char], i32)> = Vec::new();
-        let mut index: HashMap<(&[char], i32), usize> = HashMap::new();
+        // Each distinct (key, level), in order of first use, and where it is in `keys`.
+        let mut keys: Vec<(K, i32)> = Vec::new();
+        let mut index: HashMap<(K, i32), usize> = HashMap::new();
         for hand in &hands {
             for word in words {
-                let key = (word.chars.as_slice(), hand.level);
-                index.entry(key).or_insert_with(|| {
-                    keys.push(key);
+                let k = (key(word), hand.level);
+                index.entry(k).or_insert_with(|| {
+                    keys.push(k);
                     keys.len() - 1
                 });
             }
         }
         let prepared: Vec<PreparedWord> = keys
             .par_iter()
-            .map(|(chars, level)| self.prepare(chars, *level))
+            .map(|&(k, level)| prepare(k, level))
             .collect::<Result<_>>()?;
         let jobs: Vec<(usize, usize)> = (0..hands.len())
             .flat_map(|v| (0..words.len()).map(move |w| (v, w)))
@@ -409,7 +447,7 @@ impl<'a> Writer<'a> {
             .map(|&(v, w)| {
                 let hand = &hands[v];
                 let word = &words[w];
-                let prepared = &prepared[index[&(word.chars.as_slice(), hand.level)]];
+                let prepared = &prepared[index[&(key(word), hand.level)]];
                 self.write_word(prepared, word, variants.start + v as u64, hand)
             })
             .collect::<Result<_>>()?;

@@ -358,6 +358,36 @@ pub fn outline_with_tolerance(
     brush: &Brush,
     tolerance: f64,
 ) -> Result<Vec<Contour>> {
+    Ok(pieces(strokes, brush, tolerance)?.union(&[]))
+}
+
+/// [`outline_with_tolerance`] with the areas of `cuts` (closed polygons, mm, either
+/// orientation) taken away: a stroke drawn past where its outline should end (to leave the
+/// brush's taper and cap beyond) is cut there. A cut with a non-finite coordinate is an error.
+pub fn outline_cut(
+    strokes: &[InkStroke],
+    brush: &Brush,
+    tolerance: f64,
+    cuts: &[Contour],
+) -> Result<Vec<Contour>> {
+    if cuts.iter().flatten().flatten().any(|v| !v.is_finite()) {
+        return option("brush cut", "has a coordinate that is not finite".into());
+    }
+    let cuts: Vec<Vec<IntPoint<i32>>> = cuts
+        .iter()
+        .map(|cut| {
+            let mut points: Vec<IntPoint<i32>> = cut.iter().map(|&p| grid(p)).collect();
+            if signed_area(cut) < 0.0 {
+                points.reverse();
+            }
+            points
+        })
+        .collect();
+    Ok(pieces(strokes, brush, tolerance)?.union(&cuts))
+}
+
+/// The positively oriented polygons of `strokes` under `brush`, checked.
+fn pieces(strokes: &[InkStroke], brush: &Brush, tolerance: f64) -> Result<Pieces> {
     brush.validate()?;
     check_between(
         "brush tolerance",
@@ -379,7 +409,7 @@ pub fn outline_with_tolerance(
             Brush::Nib(n) => pieces.nib_stroke(stroke, n),
         }
     }
-    Ok(pieces.union())
+    Ok(pieces)
 }
 
 /// The signed area of a closed contour, mm² (the shoelace formula in page
@@ -763,24 +793,33 @@ impl Pieces {
         self.polygons.push(polygon);
     }
 
-    /// The union: points of positive winding number, outer boundaries positive, holes negative.
-    fn union(self) -> Vec<Contour> {
+    /// The union, less the (positively oriented) `cuts`: points of positive winding number,
+    /// outer boundaries positive, holes negative.
+    fn union(self, cuts: &[Vec<IntPoint<i32>>]) -> Vec<Contour> {
         if self.polygons.is_empty() {
             return Vec::new();
         }
+        let points = self.overlay_points + cuts.iter().map(Vec::len).sum::<usize>();
         // i_overlay's list solver beats its tree below about 10 000 edges (its documentation;
         // measured here too), and a word of handwriting has a few thousand.
-        let solver = if self.overlay_points <= MAX_LIST_EDGES {
+        let solver = if points <= MAX_LIST_EDGES {
             Solver::with_strategy_and_precision(Strategy::List, Precision::ABSOLUTE)
         } else {
             Solver::AUTO
         };
-        let mut overlay =
-            Overlay::<i32>::new_custom(self.overlay_points, IntOverlayOptions::default(), solver);
+        let mut overlay = Overlay::<i32>::new_custom(points, IntOverlayOptions::default(), solver);
         for polygon in &self.polygons {
             overlay.add_contour(polygon, ShapeType::Subject);
         }
-        let shapes = overlay.overlay(OverlayRule::Subject, FillRule::Positive);
+        for cut in cuts {
+            overlay.add_contour(cut, ShapeType::Clip);
+        }
+        let rule = if cuts.is_empty() {
+            OverlayRule::Subject
+        } else {
+            OverlayRule::Difference
+        };
+        let shapes = overlay.overlay(rule, FillRule::Positive);
         shapes
             .into_iter()
             .flatten()

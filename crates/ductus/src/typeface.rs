@@ -34,10 +34,11 @@
 
 use std::collections::BTreeMap;
 
-use ductus_opentype::{FontSpec, Glyph, Kern, Metrics, Names};
+use ductus_opentype::{Contextual, FontSpec, Glyph, Kern, Metrics, Names};
 use ductus_plan::{
-    GlyphSet, InkStroke, Layout, LayoutOptions, Variation, WordSlot, WriteOptions, Writer,
+    FontJoins, Form, GlyphSet, InkStroke, Layout, LayoutOptions, Variation, WriteOptions, Writer,
 };
+use rayon::prelude::*;
 use ductus_render::brush::{self, Brush, Nib, SpeedBrush};
 use kurbo::BezPath;
 
@@ -97,6 +98,8 @@ pub struct FontOptions {
     pub variation: Variation,
     /// The `head` table's time, seconds since 1970 (fixed for reproducible bytes).
     pub timestamp: i64,
+    /// Whether a script's letters get joined forms (TTF and WOFF2; see [`FontJoins`]).
+    pub join: bool,
 }
 
 impl Default for FontOptions {
@@ -110,6 +113,7 @@ impl Default for FontOptions {
             chars: None,
             variation: Variation::default(),
             timestamp: 0,
+            join: true,
         }
     }
 }
@@ -149,12 +153,15 @@ pub fn write_font(set: &GlyphSet, options: &FontOptions, format: FontFormat) -> 
     })
 }
 
-/// The forms of a font: every character written `K` times, in mm on the page.
+/// The forms of a font: every form of every character written `K` times, in mm on the page.
 struct Forms {
-    /// The characters written (the space aside).
-    chars: Vec<char>,
-    /// `written[j][i]`: form `j` of character `i`.
+    /// The forms written: each character's plain form (written alone) first, then its joined
+    /// forms when the font joins (the space aside).
+    forms: Vec<Form>,
+    /// `written[j][f]`: alternate `j` of form `f`.
     written: Vec<Vec<Vec<InkStroke>>>,
+    /// How the letters join (empty when they do not).
+    joins: FontJoins,
     /// Font units per mm on the page.
     per_mm: f64,
     /// Font units per unit of the set.
@@ -165,8 +172,20 @@ struct Forms {
     names: Names,
 }
 
-/// Checks `options` and writes the forms of `set`.
-fn write_forms(set: &GlyphSet, options: &FontOptions) -> Result<Forms> {
+impl Forms {
+    /// The plain forms, with their index in `forms`.
+    fn plain(&self) -> impl Iterator<Item = (usize, char)> + '_ {
+        self.forms
+            .iter()
+            .enumerate()
+            .filter(|(_, f)| f.is_plain())
+            .map(|(i, f)| (i, f.letter))
+    }
+}
+
+/// Checks `options` and writes the forms of `set`, joined ones too when `joined` and the set
+/// is a script.
+fn write_forms(set: &GlyphSet, options: &FontOptions, joined: bool) -> Result<Forms> {
     let option = |name: &'static str, reason: String| Err(Error::FontOption { name, reason });
     let k = options.alternates;
     if !(1..=MAX_ALTERNATES).contains(&k) {
@@ -187,49 +206,55 @@ fn write_forms(set: &GlyphSet, options: &FontOptions) -> Result<Forms> {
     }
     let chars = characters(set, options.chars.as_deref())?;
     let names = names(set, options.family.as_deref())?;
-    let inked: Vec<char> = chars.iter().copied().filter(|c| *c != ' ').collect();
-    // .notdef, then K forms of each character and of the space, within the 16-bit glyph ids.
-    let glyphs = 1 + (inked.len() + 1) * k;
+    let joins = if joined && options.join {
+        FontJoins::of(set)?
+    } else {
+        FontJoins::default()
+    };
+    let forms: Vec<Form> = chars
+        .iter()
+        .filter(|c| **c != ' ')
+        .flat_map(|&c| joins.forms(c))
+        .collect();
+    // .notdef, then K forms of each form and of the space, within the 16-bit glyph ids.
+    let glyphs = 1 + (forms.len() + 1) * k;
     if glyphs > ductus_opentype::MAX_GLYPHS {
         return option(
             "alternates",
             format!(
-                "of {} characters would make {glyphs} glyphs; a font holds at most {}: \
+                "of {} forms would make {glyphs} glyphs; a font holds at most {}: \
                  fewer --chars or alternates",
-                inked.len() + 1,
+                forms.len() + 1,
                 ductus_opentype::MAX_GLYPHS
             ),
         );
     }
 
     let layout = Layout::new(set, LayoutOptions::default())?;
+    // The shape varies; the placement (baseline, slant, size, spacing) is the font's.
+    let variation = Variation {
+        baseline: 0.0,
+        drift: 0.0,
+        slant: 0.0,
+        spacing: 0.0,
+        size: 0.0,
+        ..options.variation
+    };
     let writer = Writer::new(
         layout,
         WriteOptions {
             seed: options.seed,
-            variation: options.variation,
+            variation,
             ..WriteOptions::default()
         },
     )?;
     let layout = writer.layout();
-    let slots: Vec<WordSlot> = inked
-        .iter()
-        .enumerate()
-        .map(|(i, &c)| WordSlot {
-            chars: vec![c],
-            x: 0.0,
-            baseline: 0.0,
-            line_start: 0.0,
-            line: 0,
-            page: 0,
-            index: i as u64,
-        })
-        .collect();
-    let written = writer.write_block(&slots, 0..k as u64)?;
+    let written = writer.write_forms(&joins, &forms, 0..k as u64)?;
     let per_unit = f64::from(UNITS_PER_EM) / set.units_per_em;
     Ok(Forms {
-        chars: inked,
+        forms,
         written,
+        joins,
         per_mm: f64::from(UNITS_PER_EM) / layout.em(),
         per_unit,
         // The set's space, or the layout's fallback width.
@@ -238,52 +263,149 @@ fn write_forms(set: &GlyphSet, options: &FontOptions) -> Result<Forms> {
     })
 }
 
+/// Font units by which the outlines of two joined glyphs overlap: each runs this far past
+/// the junction, so that no rasteriser leaves a hairline between them.
+pub const JOIN_OVERLAP: f64 = 4.0;
+
+/// The outline of `strokes` (form `form`, advance `advance` mm) with `brush`: at a junction
+/// the stroke runs on, straight at the junction's velocity, past the brush's taper and
+/// smoothing, and is cut [`JOIN_OVERLAP`] past the junction, square to the movement. Both
+/// glyphs of a join are then as wide there as the pen at that speed, and overlap.
+fn form_outline(
+    strokes: &[InkStroke],
+    form: Form,
+    brush: &Brush,
+    tolerance: f64,
+    per_mm: f64,
+) -> Result<Vec<brush::Contour>> {
+    if form.is_plain() {
+        return Ok(brush::outline_with_tolerance(strokes, brush, tolerance)?);
+    }
+    let (reach, width) = match brush {
+        Brush::Speed(b) => (b.taper + b.smoothing, b.full),
+        Brush::Nib(n) => (0.0, n.width),
+    };
+    let overlap = JOIN_OVERLAP / per_mm;
+    let mut strokes = strokes.to_vec();
+    let main: Vec<usize> = (0..strokes.len()).filter(|&i| !strokes[i].delayed).collect();
+    let mut cuts = Vec::new();
+    let mut run_on = |stroke: &mut InkStroke, at_start: bool| {
+        let i = if at_start { 0 } else { stroke.points.len() - 1 };
+        let (p, v) = (stroke.points[i], stroke.velocities[i]);
+        let speed = v[0].hypot(v[1]);
+        if speed <= 0.0 {
+            return;
+        }
+        let sign = if at_start { -1.0 } else { 1.0 };
+        let u = [sign * v[0] / speed, sign * v[1] / speed];
+        // Past the taper and half the smoothing window, then the cut's margin.
+        let length = reach.max(0.5 * reach * speed) + 2.0 * width + overlap;
+        let step = speed * stroke.dt;
+        let n = (length / step).ceil().min(10_000.0) as usize;
+        let extra: Vec<[f64; 2]> = (1..=n)
+            .map(|k| [p[0] + u[0] * step * k as f64, p[1] + u[1] * step * k as f64])
+            .collect();
+        let normal = [-u[1], u[0]];
+        let corner = |s: f64, w: f64| {
+            [
+                p[0] + u[0] * s + normal[0] * w,
+                p[1] + u[1] * s + normal[1] * w,
+            ]
+        };
+        let far = step * n as f64 + width;
+        cuts.push(vec![
+            corner(overlap, -width),
+            corner(far, -width),
+            corner(far, width),
+            corner(overlap, width),
+        ]);
+        let still = [0.0; 2];
+        if at_start {
+            let mut points: Vec<[f64; 2]> = extra.into_iter().rev().collect();
+            let added = points.len();
+            points.append(&mut stroke.points);
+            stroke.points = points;
+            stroke.velocities.splice(0..0, std::iter::repeat_n(v, added));
+            stroke.accelerations.splice(0..0, std::iter::repeat_n(still, added));
+        } else {
+            let added = extra.len();
+            stroke.points.extend(extra);
+            stroke.velocities.extend(std::iter::repeat_n(v, added));
+            stroke.accelerations.extend(std::iter::repeat_n(still, added));
+        }
+    };
+    if let (Some(&first), Some(_)) = (main.first(), form.entry) {
+        run_on(&mut strokes[first], true);
+    }
+    if let (Some(&last), Some(_)) = (main.last(), form.exit) {
+        run_on(&mut strokes[last], false);
+    }
+    Ok(brush::outline_cut(&strokes, brush, tolerance, &cuts)?)
+}
+
 /// The font of `set`, as plain data: `.notdef`, the space (and U+00A0), and every character in
-/// `options.alternates` forms, cycled.
+/// `options.alternates` forms, cycled; for a script, the joined forms of its letters, chosen by
+/// their neighbours.
 pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
-    let forms = write_forms(set, options)?;
+    let forms = write_forms(set, options, true)?;
     let brush = pen(options.pen, options.weight);
     // Half a font unit, within the brush's range.
     let tolerance = (0.5 / forms.per_mm).clamp(brush::MIN_TOLERANCE, brush::MAX_TOLERANCE);
     let metrics = set_metrics(set, forms.per_unit);
-    let mut spec = FontSpec::new(forms.names);
+    let mut spec = FontSpec::new(forms.names.clone());
     spec.metrics = metrics;
     spec.glyphs = vec![ductus_opentype::notdef(&metrics)];
     spec.timestamp = options.timestamp;
-    let mut cycles: BTreeMap<char, Vec<u16>> = BTreeMap::new();
-    for (i, &c) in forms.chars.iter().enumerate() {
-        let advance = set.glyphs[&c].advance * forms.per_unit;
-        for (j, variant) in forms.written.iter().enumerate() {
-            let contours = brush::outline_with_tolerance(&variant[i], &brush, tolerance)?;
-            let outline = font_outline(&contours, forms.per_mm);
+    // The glyphs of each form, and of each character (all its forms).
+    let mut cycles: BTreeMap<Form, Vec<u16>> = BTreeMap::new();
+    let mut of_char: BTreeMap<char, Vec<u16>> = BTreeMap::new();
+    let outlines = forms
+        .written
+        .iter()
+        .map(|variant| {
+            variant
+                .par_iter()
+                .zip(&forms.forms)
+                .map(|(strokes, &form)| {
+                    form_outline(strokes, form, &brush, tolerance, forms.per_mm)
+                })
+                .collect::<Result<Vec<_>>>()
+        })
+        .collect::<Result<Vec<_>>>()?;
+    for (f, &form) in forms.forms.iter().enumerate() {
+        let advance = set.glyphs[&form.letter].advance * forms.per_unit;
+        for (j, variant) in outlines.iter().enumerate() {
+            let outline = font_outline(&variant[f], forms.per_mm);
             let id = spec.glyphs.len() as u16;
             spec.glyphs
-                .push(Glyph::new(&glyph_name(c, j), outline, advance));
-            cycles.entry(c).or_default().push(id);
+                .push(Glyph::new(&form_name(form, j), outline, advance));
+            cycles.entry(form).or_default().push(id);
+            of_char.entry(form.letter).or_default().push(id);
         }
     }
     // The space takes part in the cycle.
+    let space = Form::plain(' ');
     for j in 0..forms.written.len() {
         let id = spec.glyphs.len() as u16;
         spec.glyphs
             .push(Glyph::new(&glyph_name(' ', j), BezPath::new(), forms.space));
-        cycles.entry(' ').or_default().push(id);
+        cycles.entry(space).or_default().push(id);
     }
-    for (&c, cycle) in &cycles {
-        spec.characters.push((c, cycle[0]));
+    for (form, cycle) in &cycles {
+        if form.is_plain() {
+            spec.characters.push((form.letter, cycle[0]));
+        }
     }
-    if !cycles.contains_key(&'\u{a0}') {
-        spec.characters.push(('\u{a0}', cycles[&' '][0]));
+    if !set.glyphs.contains_key(&'\u{a0}') {
+        spec.characters.push(('\u{a0}', cycles[&space][0]));
     }
+    spec.contextual = joined_rules(&forms.joins, &cycles, &of_char);
     // The source's kerning (font units of the set, added to the left glyph's advance, as the
     // layout applies it), between every form of the two characters.
-    for (&c, left) in &cycles {
-        let Some(glyph) = set.glyphs.get(&c) else {
-            continue;
-        };
-        for (next, value) in &glyph.kerning {
+    for (&c, left) in &of_char {
+        for (next, value) in &set.glyphs[&c].kerning {
             let adjust = (value * forms.per_unit).round();
-            if let Some(right) = cycles.get(next)
+            if let Some(right) = of_char.get(next)
                 && adjust != 0.0
                 && adjust.abs() <= f64::from(i16::MAX)
             {
@@ -299,6 +421,95 @@ pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
     Ok(spec)
 }
 
+/// The `calt` rules that pick each letter's joined form from its neighbours, in the order
+/// they are tried: medial (after a letter leaving at a band the letter can be entered from,
+/// before a letter that can be entered from its own band, by the group of that letter), final
+/// (after such a letter), initial (before such a letter). The plain form stays elsewhere:
+/// after a space, before punctuation, or where the set lifts the pen.
+fn joined_rules(
+    joins: &FontJoins,
+    cycles: &BTreeMap<Form, Vec<u16>>,
+    of_char: &BTreeMap<char, Vec<u16>>,
+) -> Vec<Contextual> {
+    let glyphs = |letters: &[char]| -> Vec<u16> {
+        letters.iter().flat_map(|c| of_char[c].iter().copied()).collect()
+    };
+    let in_font = |c: &char| of_char.contains_key(c);
+    // The letters leaving at band `b`; entered from band `b`, of group `g` when given.
+    let leaving = |b: usize| -> Vec<char> {
+        joins
+            .exits
+            .iter()
+            .filter(|(c, k)| **k == b && in_font(c))
+            .map(|(c, _)| *c)
+            .collect()
+    };
+    let entered = |b: usize, g: Option<usize>| -> Vec<char> {
+        joins
+            .entries
+            .iter()
+            .filter(|(c, e)| e.bands.contains(&b) && g.is_none_or(|g| e.group == g) && in_font(c))
+            .map(|(c, _)| *c)
+            .collect()
+    };
+    // The rule giving each of `letters` its form (`entry`, `exit`) between `after` and
+    // `before`.
+    let rule = |after: Option<&[char]>,
+                before: Option<&[char]>,
+                letters: &[char],
+                entry: Option<usize>,
+                exit: Option<usize>| {
+        let substitutions = letters
+            .iter()
+            .filter_map(|&c| {
+                let form = Form {
+                    letter: c,
+                    entry,
+                    exit,
+                };
+                Some((cycles.get(&Form::plain(c))?[0], cycles.get(&form)?[0]))
+            })
+            .collect();
+        Contextual {
+            after: after.map(glyphs),
+            before: before.map(glyphs),
+            substitutions,
+        }
+    };
+    let bands = 0..joins.junctions.len();
+    let groups = 0..joins.groups();
+    let exit_band = |c: &char| joins.exits.get(c).copied();
+    let mut rules = Vec::new();
+    for e in bands.clone() {
+        let after = leaving(e);
+        for x in bands.clone() {
+            let letters: Vec<char> = entered(e, None)
+                .into_iter()
+                .filter(|c| exit_band(c) == Some(x))
+                .collect();
+            for g in groups.clone() {
+                let before = entered(x, Some(g));
+                rules.push(rule(Some(&after), Some(&before), &letters, Some(e), Some(g)));
+            }
+        }
+    }
+    for e in bands.clone() {
+        rules.push(rule(Some(&leaving(e)), None, &entered(e, None), Some(e), None));
+    }
+    for x in bands {
+        for g in groups.clone() {
+            let before = entered(x, Some(g));
+            rules.push(rule(None, Some(&before), &leaving(x), None, Some(g)));
+        }
+    }
+    rules.retain(|r| {
+        !r.substitutions.is_empty()
+            && r.after.as_ref().is_none_or(|g| !g.is_empty())
+            && r.before.as_ref().is_none_or(|g| !g.is_empty())
+    });
+    rules
+}
+
 /// The path tolerance of the SVG font's centerlines, font units: half a unit.
 pub const SVG_TOLERANCE: f64 = 0.5;
 
@@ -312,7 +523,7 @@ pub const SVG_TOLERANCE: f64 = 0.5;
 /// `<hkern>` between the characters; the licence goes into `<metadata>`.
 pub fn svg_font(set: &GlyphSet, options: &FontOptions) -> Result<String> {
     use ductus_render::text::{escape_xml, fixed};
-    let forms = write_forms(set, options)?;
+    let forms = write_forms(set, options, false)?;
     let m = set_metrics(set, forms.per_unit);
     let names = &forms.names;
     let number = |v: f64| fixed(v, 1);
@@ -343,7 +554,7 @@ pub fn svg_font(set: &GlyphSet, options: &FontOptions) -> Result<String> {
         "<glyph unicode=\" \" glyph-name=\"space\" horiz-adv-x=\"{}\"/>\n",
         number(forms.space)
     ));
-    for (i, &c) in forms.chars.iter().enumerate() {
+    for (i, c) in forms.plain() {
         let advance = number(set.glyphs[&c].advance * forms.per_unit);
         for (j, variant) in forms.written.iter().enumerate() {
             let mut d = String::new();
@@ -374,10 +585,11 @@ pub fn svg_font(set: &GlyphSet, options: &FontOptions) -> Result<String> {
         }
     }
     // The source's kerning: SVG kerning narrows a pair by `k`.
-    for &c in &forms.chars {
+    let chars: Vec<char> = forms.plain().map(|(_, c)| c).collect();
+    for &c in &chars {
         for (next, value) in &set.glyphs[&c].kerning {
             let k = -(value * forms.per_unit);
-            if forms.chars.contains(next) && fixed(k, 1) != "0.0" {
+            if chars.contains(next) && fixed(k, 1) != "0.0" {
                 out.push_str(&format!(
                     "<hkern u1=\"{}\" u2=\"{}\" k=\"{}\"/>\n",
                     escape_xml(&c.to_string()),
@@ -498,6 +710,24 @@ pub fn glyph_name(c: char, j: usize) -> String {
         base
     } else {
         format!("{base}.alt{j}")
+    }
+}
+
+/// The glyph name of alternate `j` of `form`: [`glyph_name`] with the form's suffix before
+/// the alternate's — `.init.G` (word-initial, leaving into a letter of group G), `.fina.B`
+/// (final, entered from band B), `.medi.B.G` (medial), counted from 1: `a.medi.1.3.alt2`.
+pub fn form_name(form: Form, j: usize) -> String {
+    let base = glyph_name(form.letter, 0);
+    let suffix = match (form.entry, form.exit) {
+        (None, None) => return glyph_name(form.letter, j),
+        (None, Some(g)) => format!(".init.{}", g + 1),
+        (Some(b), None) => format!(".fina.{}", b + 1),
+        (Some(b), Some(g)) => format!(".medi.{}.{}", b + 1, g + 1),
+    };
+    if j == 0 {
+        format!("{base}{suffix}")
+    } else {
+        format!("{base}{suffix}.alt{j}")
     }
 }
 

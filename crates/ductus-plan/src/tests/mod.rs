@@ -4,6 +4,7 @@ mod corpus;
 mod fidelity;
 mod figure;
 mod format;
+mod forms;
 mod layout;
 mod motion;
 mod no_panic;

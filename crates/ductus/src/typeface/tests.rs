@@ -2,6 +2,8 @@
 
 use std::collections::BTreeSet;
 
+use kurbo::Shape;
+
 use read_fonts::{FontRef, TableProvider};
 
 use super::*;
@@ -32,21 +34,82 @@ fn shaped(font: &[u8], text: &str, features: &[&str]) -> Vec<String> {
         .collect()
 }
 
-/// The embedded cursive as a font of five forms: six a's show five forms in cycle order,
-/// "hello hello" two different sequences, and without `calt` the plain forms.
+/// The embedded cursive as a font of five forms: six a's show five alternates in cycle order,
+/// each in the form its neighbours ask for (initial, medial, final); "hello hello" two
+/// different sequences; without `calt` the plain forms; without joins, the plain forms cycle.
 #[test]
 fn the_cursive_font_cycles_its_forms() {
-    let font = write_font(&scripts(), &options("ehloa", 5), FontFormat::Ttf).unwrap();
-    let a = shaped(&font, "aaaaaa", &[]);
-    assert_eq!(a, ["a", "a.alt1", "a.alt2", "a.alt3", "a.alt4", "a"]);
+    let set = scripts();
+    let font = write_font(&set, &options("ehloa", 5), FontFormat::Ttf).unwrap();
+    let joins = FontJoins::of(&set).unwrap();
+    let a = joins.entries[&'a'].group + 1;
+    let medial = format!("a.medi.1.{a}");
+    let expected: Vec<String> = [
+        format!("a.init.{a}"),
+        format!("{medial}.alt1"),
+        format!("{medial}.alt2"),
+        format!("{medial}.alt3"),
+        format!("{medial}.alt4"),
+        "a.fina.1".to_owned(),
+    ]
+    .into();
+    assert_eq!(shaped(&font, "aaaaaa", &[]), expected);
     let hello = shaped(&font, "hello hello", &[]);
     assert_ne!(hello[..5], hello[6..], "{hello:?}");
     assert_eq!(hello[5], "space");
-    assert_eq!(hello[6], "h.alt1", "the index runs on through the space");
+    assert!(hello[6].starts_with("h.init.") && hello[6].ends_with(".alt1"), "{hello:?}");
     assert_eq!(
         shaped(&font, "hello", &["-calt"]),
         ["h", "e", "l", "l", "o"]
     );
+    let unjoined = FontOptions {
+        join: false,
+        ..options("ehloa", 5)
+    };
+    let font = write_font(&set, &unjoined, FontFormat::Ttf).unwrap();
+    let a = shaped(&font, "aaaaaa", &[]);
+    assert_eq!(a, ["a", "a.alt1", "a.alt2", "a.alt3", "a.alt4", "a"]);
+}
+
+/// A joined word's glyphs are the forms its neighbours ask for: each letter after a letter
+/// that leaves, entered from that letter's band; each letter before one that can be entered,
+/// leaving into that letter's group; a word's first letter from rest, its last to rest.
+#[test]
+fn joined_words_take_the_forms_their_neighbours_ask_for() {
+    let set = scripts();
+    let joins = FontJoins::of(&set).unwrap();
+    let text = "minimum cursive banana";
+    let font = write_font(&set, &options("abcimnuvrse", 2), FontFormat::Ttf).unwrap();
+    let glyphs = shaped(&font, text, &[]);
+    let chars: Vec<char> = text.chars().collect();
+    assert_eq!(glyphs.len(), chars.len());
+    for (i, (name, &c)) in glyphs.iter().zip(&chars).enumerate() {
+        if c == ' ' {
+            continue;
+        }
+        let before = i.checked_sub(1).map(|k| chars[k]).filter(|p| *p != ' ');
+        let after = chars.get(i + 1).copied().filter(|n| *n != ' ');
+        let entered = joins.entries.get(&c);
+        let entry = before
+            .and_then(|p| joins.exits.get(&p).copied())
+            .filter(|b| entered.is_some_and(|e| e.bands.contains(b)));
+        let exit = after
+            .filter(|_| joins.exits.contains_key(&c))
+            .and_then(|n| joins.entries.get(&n))
+            .filter(|e| e.bands.contains(&joins.exits[&c]))
+            .map(|e| e.group);
+        let form = Form {
+            letter: c,
+            entry,
+            exit,
+        };
+        let expected = form_name(form, 0);
+        let base = name.split(".alt").next().unwrap();
+        assert_eq!(base, expected, "{text:?} at {i}: {glyphs:?}");
+    }
+    // Every letter of these words joins on both sides but at the ends.
+    assert!(glyphs[1].contains(".medi.") && glyphs[0].contains(".init."), "{glyphs:?}");
+    assert!(glyphs[6].contains(".fina."), "{glyphs:?}");
 }
 
 /// Each form is its own writing of the letter: outlines differ from one alternate to the next
@@ -54,7 +117,11 @@ fn the_cursive_font_cycles_its_forms() {
 #[test]
 fn alternates_are_different_writings_of_the_letter() {
     let set = scripts();
-    let spec = font_spec(&set, &options("o", 4)).unwrap();
+    let unjoined = FontOptions {
+        join: false,
+        ..options("o", 4)
+    };
+    let spec = font_spec(&set, &unjoined).unwrap();
     let names: Vec<&str> = spec.glyphs.iter().map(|g| g.name.as_str()).collect();
     assert_eq!(
         names,
@@ -91,6 +158,7 @@ fn alternates_are_different_writings_of_the_letter() {
     for j in 1..4 {
         let moved = (boxes[j].x0 - boxes[0].x0).abs()
             + (boxes[j].x1 - boxes[0].x1).abs()
+            + (boxes[j].y0 - boxes[0].y0).abs()
             + (boxes[j].y1 - boxes[0].y1).abs();
         assert!(moved > 3.0, "o.alt{j} is a copy of o: {boxes:?}");
     }
@@ -241,12 +309,13 @@ fn the_svg_font_reads_back_into_the_same_glyphs() {
     assert_eq!(read.glyphs.keys().collect::<String>(), " ix");
     assert_eq!(svg.matches("<glyph ").count(), 1 + 2 * 3);
     assert!(svg.contains("glyph-name=\"x.alt2\""));
-    let forms = write_forms(&set, &opts).unwrap();
-    for (i, c) in forms.chars.iter().enumerate() {
-        let glyph = read.glyph(*c).unwrap();
+    let forms = write_forms(&set, &opts, false).unwrap();
+    assert!(forms.forms.iter().all(Form::is_plain));
+    for (i, c) in forms.plain() {
+        let glyph = read.glyph(c).unwrap();
         assert_eq!(
             glyph.advance,
-            (set.glyphs[c].advance * forms.per_unit * 10.0).round() / 10.0
+            (set.glyphs[&c].advance * forms.per_unit * 10.0).round() / 10.0
         );
         let strokes = &forms.written[0][i];
         assert_eq!(glyph.paths.len(), strokes.len(), "{c}: one path per stroke");
@@ -311,4 +380,59 @@ fn the_sets_kerning_is_the_fonts() {
     let advances: Vec<i32> = shaped.iter().map(|g| g.advance).collect();
     let v = (set.glyphs[&'v'].advance * per_unit).round() as i32;
     assert_eq!(advances, [kerned, v, kerned, v, plain, plain]);
+}
+
+/// Every join of the cursive font meets: for every letter leaving into a group and every
+/// letter of that group entered from its band, in every alternate, the pen's centerlines meet
+/// within a twentieth of a font unit (the outline is rounded to whole units) with no turn, and both outlines cover the junction and
+/// the pen's path for [`JOIN_OVERLAP`] on either side of it.
+#[test]
+fn joined_forms_meet_in_position_tangent_and_ink() {
+    let set = scripts();
+    let opts = options("abcdefghijklmnopqrstuvwxyz", 2);
+    let forms = write_forms(&set, &opts, true).unwrap();
+    let spec = font_spec(&set, &opts).unwrap();
+    let joins = &forms.joins;
+    let outline = |f: usize, j: usize| {
+        let name = form_name(forms.forms[f], j);
+        &spec.glyphs.iter().find(|g| g.name == name).unwrap().outline
+    };
+    let to_font = |p: [f64; 2]| kurbo::Point::new(p[0] * forms.per_mm, -p[1] * forms.per_mm);
+    let (mut gap, mut turn, mut pairs): (f64, f64, usize) = (0.0, 0.0, 0);
+    for j in 0..2 {
+        let strokes = &forms.written[j];
+        for (fa, a) in forms.forms.iter().enumerate() {
+            let Some(group) = a.exit else { continue };
+            let advance = set.glyphs[&a.letter].advance * forms.per_unit;
+            let last = strokes[fa].iter().rfind(|s| !s.delayed).unwrap();
+            let end = to_font(*last.points.last().unwrap());
+            let v = last.velocities.last().unwrap();
+            let out = kurbo::Vec2::new(v[0], -v[1]).normalize();
+            for (fb, b) in forms.forms.iter().enumerate() {
+                let Some(entered) = joins.entries.get(&b.letter) else {
+                    continue;
+                };
+                if b.entry != Some(joins.exits[&a.letter]) || entered.group != group {
+                    continue;
+                }
+                let first = strokes[fb].iter().find(|s| !s.delayed).unwrap();
+                let start = to_font(first.points[0]) + kurbo::Vec2::new(advance, 0.0);
+                let v = first.velocities[0];
+                let into = kurbo::Vec2::new(v[0], -v[1]).normalize();
+                gap = gap.max(start.distance(end));
+                turn = turn.max(out.cross(into).atan2(out.dot(into)).abs().to_degrees());
+                pairs += 1;
+                // The ink of both glyphs covers the junction and the path either side of it.
+                let next = kurbo::Affine::translate((advance, 0.0)) * outline(fb, j).clone();
+                for s in [-0.9, 0.0, 0.9] {
+                    let p = end + out * (s * JOIN_OVERLAP);
+                    assert_ne!(outline(fa, j).winding(p), 0, "{a:?} at {p:?}");
+                    assert_ne!(next.winding(p), 0, "{b:?} at {p:?}");
+                }
+            }
+        }
+    }
+    assert!(pairs > 2 * 26 * 20, "{pairs} joins");
+    assert!(gap < 0.05, "the centerlines are {gap} units apart");
+    assert!(turn < 0.01, "the pen turns {turn}° at a join");
 }
