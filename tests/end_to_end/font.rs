@@ -78,6 +78,8 @@ for path in sys.argv[1:]:
         "roundtrip": len(buffer.getvalue()),
         "family": font["name"].getDebugName(1),
         "calt": "calt" in [r.FeatureTag for r in font["GSUB"].table.FeatureList.FeatureRecord],
+        "joined": sum(1 for g in font.getGlyphOrder()
+                      if any(f in g for f in (".init.", ".medi.", ".fina.")) and ".alt" not in g),
     }
 print(json.dumps(out))
 "#;
@@ -93,14 +95,21 @@ print(json.dumps(out))
         assert!(r["roundtrip"].as_u64().unwrap() > 1000, "{file}: {r}");
         assert_eq!(r["family"], family);
         assert_eq!(r["calt"], true);
-        // .notdef, then K forms of every character (the space included).
+        // .notdef, then K alternates of every character (the space included) and, for the
+        // script, of every joined form of its letters (three to eight per letter).
         let glyphs = r["glyphs"].as_u64().unwrap();
         let chars = r["chars"].as_u64().unwrap();
+        let joined = r["joined"].as_u64().unwrap();
         assert_eq!((glyphs - 1) % k, 0, "{file}: {glyphs} glyphs");
         assert_eq!(
             (glyphs - 1) / k,
-            chars - shared,
-            "{file}: {glyphs} glyphs, {chars} characters"
+            chars - shared + joined,
+            "{file}: {glyphs} glyphs, {chars} characters, {joined} joined forms"
+        );
+        let letters = if file == "scripts.ttf" { 52 } else { 0 };
+        assert!(
+            (3 * letters..=8 * letters).contains(&joined),
+            "{file}: {joined} joined forms"
         );
         let tables: Vec<&str> = r["tables"]
             .as_array()
@@ -227,6 +236,124 @@ fn chromium_writes_with_the_woff2() {
         differ > ink / 2,
         "{differ} of {ink} pixels differ from the fallback font's: the WOFF2 is not used"
     );
+}
+
+/// The pen-down strokes `ductus write` makes of `word` (from its CSV: pen-down rows by stroke).
+fn written_strokes(word: &str, dir: &Path) -> usize {
+    ductus_ok(&["write", word, "--format", "csv", "-o", "word.csv"], dir);
+    let csv = std::fs::read_to_string(dir.join("word.csv")).unwrap();
+    let strokes: std::collections::BTreeSet<&str> = csv
+        .lines()
+        .skip(1)
+        .filter(|l| l.split(',').nth(2) == Some("down"))
+        .filter_map(|l| l.split(',').nth(1))
+        .collect();
+    strokes.len()
+}
+
+fn ductus_ok(args: &[&str], dir: &Path) {
+    let out = ductus().args(args).current_dir(dir).output().unwrap();
+    assert!(out.status.success(), "ductus {args:?}: {}", stderr(&out));
+}
+
+/// The pieces of ink of a screenshot: 8-connected components of dark pixels (green < 160),
+/// those of at least `least` pixels, in each band of `bands` rows: their sizes and boxes
+/// (x0, y0, x1, y1).
+fn ink_pieces(png: &Path, bands: usize, least: usize) -> Vec<Vec<(usize, [usize; 4])>> {
+    let pixmap = resvg::tiny_skia::Pixmap::decode_png(&std::fs::read(png).unwrap()).unwrap();
+    let (w, h) = (pixmap.width() as usize, pixmap.height() as usize);
+    let dark: Vec<bool> = pixmap.pixels().iter().map(|p| p.green() < 160).collect();
+    let mut seen = vec![false; w * h];
+    let mut pieces = vec![Vec::new(); bands];
+    for start in 0..w * h {
+        if !dark[start] || seen[start] {
+            continue;
+        }
+        seen[start] = true;
+        let (mut stack, mut size) = (vec![start], 0);
+        let mut bounds = [usize::MAX, usize::MAX, 0, 0];
+        while let Some(i) = stack.pop() {
+            size += 1;
+            let (x, y) = (i % w, i / w);
+            bounds = [bounds[0].min(x), bounds[1].min(y), bounds[2].max(x), bounds[3].max(y)];
+            let (x, y) = (x as isize, y as isize);
+            for (dx, dy) in [(-1, -1), (0, -1), (1, -1), (-1, 0), (1, 0), (-1, 1), (0, 1), (1, 1)] {
+                let (nx, ny) = (x + dx, y + dy);
+                if nx < 0 || ny < 0 || nx >= w as isize || ny >= h as isize {
+                    continue;
+                }
+                let n = ny as usize * w + nx as usize;
+                if dark[n] && !seen[n] {
+                    seen[n] = true;
+                    stack.push(n);
+                }
+            }
+        }
+        if size >= least {
+            pieces[(bounds[1] * bands / h).min(bands - 1)].push((size, bounds));
+        }
+    }
+    pieces
+}
+
+/// Joined cursive as a browser draws it: each word that `ductus write` writes in one pen-down
+/// stroke is one piece of ink in Chromium with the font (its glyphs overlap at every join, at
+/// a large and a text size), while with `--unjoined` "rococo" falls apart into its letters.
+#[test]
+fn chromium_joins_each_word_into_one_piece_of_ink() {
+    let Some(chromium) = crate::chromium("the joined-font test") else {
+        return;
+    };
+    let dir = scratch("font-joined");
+    let words = ["common", "banana", "summer", "rococo", "moon", "rose"];
+    for word in words {
+        assert_eq!(written_strokes(word, &dir), 1, "ductus write lifts the pen in {word}");
+    }
+    let chars = "abcemnorsu";
+    ok(&["-o", "joined.ttf", "--chars", chars], &dir);
+    ok(&["-o", "plain.ttf", "--chars", chars, "--unjoined"], &dir);
+    for (font, size) in [("joined", 96), ("joined", 37), ("plain", 96)] {
+        let lines: String = words.iter().map(|w| format!("<p>{w}</p>")).collect();
+        let html = format!(
+            "<!doctype html><html><head><style>\
+             @font-face {{ font-family: Hand; src: url({font}.ttf); }}\
+             body {{ margin: 0; background: #fff; }}\
+             p {{ font: {size}px Hand; height: {line}px; margin: 0 20px; color: #000; }}\
+             </style></head><body>{lines}</body></html>",
+            line = 2 * size
+        );
+        let page = format!("{font}-{size}.html");
+        std::fs::write(dir.join(&page), html).unwrap();
+        let png = dir.join(format!("{font}-{size}.png"));
+        let out = Command::new(&chromium)
+            .args([
+                "--headless",
+                "--no-sandbox",
+                "--disable-gpu",
+                "--no-first-run",
+                "--disable-background-networking",
+                "--hide-scrollbars",
+                "--virtual-time-budget=5000",
+            ])
+            .arg(format!("--window-size=900,{}", 2 * size * words.len()))
+            .arg(format!("--user-data-dir={}", dir.join(format!("{page}.profile")).display()))
+            .arg(format!("--screenshot={}", png.display()))
+            .arg(format!("file://{}", dir.join(&page).display()))
+            .output()
+            .expect("run chromium");
+        assert!(out.status.success(), "chromium: {}", stderr(&out));
+        let pieces = ink_pieces(&png, words.len(), 6);
+        if font == "joined" {
+            for (pieces, word) in pieces.iter().zip(words) {
+                assert_eq!(pieces.len(), 1, "{word} at {size}px: {pieces:?}");
+            }
+        } else {
+            // The plain forms touch where a letter starts at its neighbour's exit, and part
+            // where it starts elsewhere (the o of "rococo" at the top of its bowl).
+            let counts: Vec<usize> = pieces.iter().map(Vec::len).collect();
+            assert!(counts[3] >= 2, "unjoined {words:?}: {counts:?} pieces");
+        }
+    }
 }
 
 /// A bad request fails with a message naming the problem and writes nothing.

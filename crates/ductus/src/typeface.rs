@@ -285,6 +285,16 @@ fn form_outline(
         Brush::Speed(b) => (b.taper + b.smoothing, b.full),
         Brush::Nib(n) => (0.0, n.width),
     };
+    // Half the mark's width across the run-on (the pen at the junction's speed), and the
+    // outline's tolerance: the cut takes the run-on and nothing wider, which the neighbour's
+    // ink (the same movement, as wide) covers.
+    let half_mark = |u: [f64; 2], speed: f64| {
+        let mark = match brush {
+            Brush::Speed(b) => b.width(speed),
+            Brush::Nib(n) => n.mark_width(u).max(n.hairline),
+        };
+        0.5 * mark + 2.0 * tolerance
+    };
     let overlap = JOIN_OVERLAP / per_mm;
     let mut strokes = strokes.to_vec();
     let main: Vec<usize> = (0..strokes.len()).filter(|&i| !strokes[i].delayed).collect();
@@ -313,11 +323,12 @@ fn form_outline(
             ]
         };
         let far = step * n as f64 + width;
+        let half = half_mark(u, speed);
         cuts.push(vec![
-            corner(overlap, -width),
-            corner(far, -width),
-            corner(far, width),
-            corner(overlap, width),
+            corner(overlap, -half),
+            corner(far, -half),
+            corner(far, half),
+            corner(overlap, half),
         ]);
         let still = [0.0; 2];
         if at_start {

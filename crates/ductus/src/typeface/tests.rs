@@ -436,3 +436,4 @@ fn joined_forms_meet_in_position_tangent_and_ink() {
     assert!(gap < 0.05, "the centerlines are {gap} units apart");
     assert!(turn < 0.01, "the pen turns {turn}° at a join");
 }
+
