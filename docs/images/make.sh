@@ -76,3 +76,14 @@ HTML
 chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --window-size=900,310 \
     --virtual-time-budget=3000 --screenshot="$out/font-web.png" "file://$tmp/fonts.html" 2>/dev/null
 $ductus write "$font_text" --format brush -o $out/font-write.svg
+# Joined cursive (docs/fonts.md, "Joined cursive"): words in the TTF, each one piece of ink.
+$ductus font -o "$tmp/joined.ttf"
+cat > "$tmp/joined.html" <<HTML
+<!doctype html><html><head><style>
+@font-face { font-family: Joined; src: url(joined.ttf); }
+body { margin: 8px 24px; background: #fff; color: #111; }
+p { margin: 0; font: 72px Joined; line-height: 1.3; }
+</style></head><body><p>minimum summer banana</p><p>cursive writing, joined</p></body></html>
+HTML
+chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --window-size=900,220 \
+    --virtual-time-budget=3000 --screenshot="$out/font-joined.png" "file://$tmp/joined.html" 2>/dev/null

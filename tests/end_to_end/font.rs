@@ -275,9 +275,23 @@ fn ink_pieces(png: &Path, bands: usize, least: usize) -> Vec<Vec<(usize, [usize;
         while let Some(i) = stack.pop() {
             size += 1;
             let (x, y) = (i % w, i / w);
-            bounds = [bounds[0].min(x), bounds[1].min(y), bounds[2].max(x), bounds[3].max(y)];
+            bounds = [
+                bounds[0].min(x),
+                bounds[1].min(y),
+                bounds[2].max(x),
+                bounds[3].max(y),
+            ];
             let (x, y) = (x as isize, y as isize);
-            for (dx, dy) in [(-1, -1), (0, -1), (1, -1), (-1, 0), (1, 0), (-1, 1), (0, 1), (1, 1)] {
+            for (dx, dy) in [
+                (-1, -1),
+                (0, -1),
+                (1, -1),
+                (-1, 0),
+                (1, 0),
+                (-1, 1),
+                (0, 1),
+                (1, 1),
+            ] {
                 let (nx, ny) = (x + dx, y + dy);
                 if nx < 0 || ny < 0 || nx >= w as isize || ny >= h as isize {
                     continue;
@@ -307,7 +321,11 @@ fn chromium_joins_each_word_into_one_piece_of_ink() {
     let dir = scratch("font-joined");
     let words = ["common", "banana", "summer", "rococo", "moon", "rose"];
     for word in words {
-        assert_eq!(written_strokes(word, &dir), 1, "ductus write lifts the pen in {word}");
+        assert_eq!(
+            written_strokes(word, &dir),
+            1,
+            "ductus write lifts the pen in {word}"
+        );
     }
     let chars = "abcemnorsu";
     ok(&["-o", "joined.ttf", "--chars", chars], &dir);
@@ -336,7 +354,10 @@ fn chromium_joins_each_word_into_one_piece_of_ink() {
                 "--virtual-time-budget=5000",
             ])
             .arg(format!("--window-size=900,{}", 2 * size * words.len()))
-            .arg(format!("--user-data-dir={}", dir.join(format!("{page}.profile")).display()))
+            .arg(format!(
+                "--user-data-dir={}",
+                dir.join(format!("{page}.profile")).display()
+            ))
             .arg(format!("--screenshot={}", png.display()))
             .arg(format!("file://{}", dir.join(&page).display()))
             .output()

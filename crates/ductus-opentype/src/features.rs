@@ -88,7 +88,10 @@ pub(crate) fn check_contextual(rules: &[Contextual], glyphs: usize) -> Result<()
         }
         let context = rule.after.iter().chain(&rule.before).flatten();
         let substituted = rule.substitutions.iter().flat_map(|(a, b)| [a, b]);
-        if let Some(g) = context.chain(substituted).find(|&&g| usize::from(g) >= glyphs) {
+        if let Some(g) = context
+            .chain(substituted)
+            .find(|&&g| usize::from(g) >= glyphs)
+        {
             return error(format!(
                 "glyph {g} of contextual rule {i} is beyond the {glyphs} glyphs"
             ));
@@ -101,7 +104,10 @@ pub(crate) fn check_contextual(rules: &[Contextual], glyphs: usize) -> Result<()
         if keys.windows(2).any(|w| w[0] == w[1]) {
             return error(format!("contextual rule {i} substitutes a glyph twice"));
         }
-        if [&rule.after, &rule.before].iter().any(|c| c.as_ref().is_some_and(Vec::is_empty)) {
+        if [&rule.after, &rule.before]
+            .iter()
+            .any(|c| c.as_ref().is_some_and(Vec::is_empty))
+        {
             return error(format!("contextual rule {i} has an empty context"));
         }
     }
@@ -121,7 +127,10 @@ fn single(mut pairs: Vec<(u16, u16)>) -> SubstitutionLookup {
     let substitutes = pairs.iter().map(|p| GlyphId16::new(p.1)).collect();
     SubstitutionLookup::Single(Lookup::new(
         LookupFlag::empty(),
-        vec![SingleSubst::format_2(coverage(pairs.iter().map(|p| p.0)), substitutes)],
+        vec![SingleSubst::format_2(
+            coverage(pairs.iter().map(|p| p.0)),
+            substitutes,
+        )],
     ))
 }
 
@@ -155,9 +164,15 @@ pub(crate) fn gsub(alternates: &[Vec<u16>], rules: &[Contextual]) -> Option<Gsub
             .map(|(i, rule)| {
                 let record = SequenceLookupRecord::new(0, (rule_singles + i) as u16);
                 SubstitutionChainContext::from(ChainedSequenceContext::format_3(
-                    rule.after.iter().map(|g| coverage(g.iter().copied())).collect(),
+                    rule.after
+                        .iter()
+                        .map(|g| coverage(g.iter().copied()))
+                        .collect(),
                     vec![coverage(rule.substitutions.iter().map(|s| s.0))],
-                    rule.before.iter().map(|g| coverage(g.iter().copied())).collect(),
+                    rule.before
+                        .iter()
+                        .map(|g| coverage(g.iter().copied()))
+                        .collect(),
                     vec![record],
                 ))
             })

@@ -317,20 +317,40 @@ fn contextual_forms_follow_the_neighbours_then_cycle() {
     let rule = |after: bool, before: bool, form: usize| Contextual {
         after: after.then(|| letters.clone()),
         before: before.then(|| vec![a, b]),
-        substitutions: forms.iter().map(|(plain, ids)| (*plain, ids[form])).collect(),
+        substitutions: forms
+            .iter()
+            .map(|(plain, ids)| (*plain, ids[form]))
+            .collect(),
     };
-    spec.contextual = vec![rule(true, true, 1), rule(true, false, 2), rule(false, true, 0)];
+    spec.contextual = vec![
+        rule(true, true, 1),
+        rule(true, false, 2),
+        rule(false, true, 0),
+    ];
     let font = ttf(&spec).unwrap();
     let name = |g: u32| spec.glyphs[g as usize].name.clone();
-    let names: Vec<String> = shape(&font, "abab ab b", &[]).into_iter().map(name).collect();
+    let names: Vec<String> = shape(&font, "abab ab b", &[])
+        .into_iter()
+        .map(name)
+        .collect();
     assert_eq!(
         names,
         [
-            "a.init.alt0", "b.medi.alt1", "a.medi.alt2", "b.fina.alt0", "space.alt1",
-            "a.init.alt2", "b.fina.alt0", "space.alt1", "b.alt2"
+            "a.init.alt0",
+            "b.medi.alt1",
+            "a.medi.alt2",
+            "b.fina.alt0",
+            "space.alt1",
+            "a.init.alt2",
+            "b.fina.alt0",
+            "space.alt1",
+            "b.alt2"
         ],
     );
-    let plain: Vec<String> = shape(&font, "abab", &["-calt"]).into_iter().map(name).collect();
+    let plain: Vec<String> = shape(&font, "abab", &["-calt"])
+        .into_iter()
+        .map(name)
+        .collect();
     assert_eq!(plain, ["a", "b", "a", "b"]);
     // A rule naming a glyph beyond the font is refused.
     spec.contextual[0].before = Some(vec![999]);

@@ -18,8 +18,8 @@ use crate::layout::x_height_units;
 use crate::model::{Anchor, GlyphSet, StrokeKind, Target};
 use crate::solve::{Junction, StrokeEnds, stroke_problem};
 use crate::word::{
-    JOIN_DISTANCE, Join, MERGE_GAP, SCRIPT_JOIN_DISTANCE, WordStroke, auto_join_distance, distance, join_time,
-    word_plan,
+    JOIN_DISTANCE, Join, MERGE_GAP, SCRIPT_JOIN_DISTANCE, WordStroke, auto_join_distance, distance,
+    join_time, word_plan,
 };
 use crate::writer::{InkStroke, PreparedWord, WordSlot, Writer};
 use crate::{Error, Result};
@@ -103,7 +103,10 @@ impl FontJoins {
             let strokes = &set.glyphs.get(&c)?.strokes;
             let mut main = strokes.iter().filter(|s| s.kind == StrokeKind::Main);
             let first = main.next()?;
-            Some((first.entry.point, main.next_back().unwrap_or(first).exit.point))
+            Some((
+                first.entry.point,
+                main.next_back().unwrap_or(first).exit.point,
+            ))
         };
         let letters: Vec<(char, [f64; 2], [f64; 2])> = set
             .glyphs
@@ -149,27 +152,43 @@ impl FontJoins {
             }
             entered.push((n, from, velocities));
         }
+        // Each letter's features: per band, the logarithm of the speed and the direction
+        // (radians), so that a slow entry and a fast one differ as much as their ratio says.
         let features: Vec<Vec<f64>> = entered
             .iter()
-            .map(|(_, _, v)| v.iter().flatten().copied().collect())
+            .map(|(_, _, velocities)| {
+                velocities
+                    .iter()
+                    .flat_map(|v| [v[0].hypot(v[1]).max(1e-9).ln(), v[1].atan2(v[0])])
+                    .collect()
+            })
             .collect();
         // Grouped by the lower-case letters (the others join the nearest group).
-        let lower: Vec<Vec<f64>> = entered
-            .iter()
-            .zip(&features)
-            .filter(|((n, _, _), _)| n.is_lowercase())
-            .map(|(_, f)| f.clone())
+        let lower: Vec<usize> = (0..entered.len())
+            .filter(|&i| entered[i].0.is_lowercase())
             .collect();
-        let centres = k_means(if lower.is_empty() { &features } else { &lower }, MAX_ENTRY_GROUPS);
+        let basis: Vec<usize> = if lower.is_empty() {
+            (0..entered.len()).collect()
+        } else {
+            lower
+        };
+        let points: Vec<Vec<f64>> = basis.iter().map(|&i| features[i].clone()).collect();
+        let centres = k_means(&points, MAX_ENTRY_GROUPS);
         let groups: Vec<usize> = features.iter().map(|f| nearest(f, &centres)).collect();
         let mut joins = Self::default();
-        for (b, (y, _)) in bands.iter().enumerate() {
+        // A junction's velocity: the median of its group's letters' (those grouped).
+        for b in 0..bands.len() {
             joins.junctions.push(
-                centres
-                    .iter()
-                    .map(|c| Junction {
-                        point: [0.0, *y],
-                        velocity: [c[2 * b], c[2 * b + 1]],
+                (0..centres.len())
+                    .map(|g| {
+                        let members = basis.iter().filter(|&&i| groups[i] == g);
+                        let (vx, vy): (Vec<f64>, Vec<f64>) = members
+                            .map(|&i| (entered[i].2[b][0], entered[i].2[b][1]))
+                            .unzip();
+                        Junction {
+                            point: [0.0, bands[b].0],
+                            velocity: [median(vx), median(vy)],
+                        }
                     })
                     .collect(),
             );
@@ -395,7 +414,11 @@ impl Writer<'_> {
             let &last = main.last().ok_or_else(|| no_stroke(form.letter))?;
             let (stroke, ends) = &mut strokes[last];
             let plan = &mut stroke.plan;
-            let end = plan.targets.last().cloned().ok_or_else(|| no_stroke(form.letter))?;
+            let end = plan
+                .targets
+                .last()
+                .cloned()
+                .ok_or_else(|| no_stroke(form.letter))?;
             let gap = distance(end.mean, junction.point) / em;
             if gap > MERGE_GAP {
                 plan.targets.push(Target {
@@ -453,5 +476,9 @@ fn no_stroke(letter: char) -> Error {
 
 fn unit(v: [f64; 2]) -> [f64; 2] {
     let n = v[0].hypot(v[1]);
-    if n > 0.0 { [v[0] / n, v[1] / n] } else { [1.0, 0.0] }
+    if n > 0.0 {
+        [v[0] / n, v[1] / n]
+    } else {
+        [1.0, 0.0]
+    }
 }

@@ -58,13 +58,13 @@ pub use fit::{
     FitOptions, GlyphFit, SetFit, StrokeFit, fit_char, fit_glyph, fit_source,
     fit_source_with_progress, fit_stroke,
 };
+pub use forms::{FontJoins, Form};
 pub use hand::{DEFAULT_NEATNESS, Variation};
 pub use layout::{Align, Layout, LayoutOptions, Line, PlacedWord, Size};
 pub use model::{
     Anchor, Dynamics, Ellipse, FORMAT, GlyphPlan, GlyphSet, Metrics, StrokeKind, StrokePlan,
     Target, VERSION, VelocityTarget,
 };
-pub use forms::{FontJoins, Form};
 pub use solve::{
     JUNCTION_PRECISION, Junction, Motion, SETTLE_TIME, StrokeEnds, StrokeProblem, stroke_problem,
     stroke_problem_with_ends,

@@ -135,7 +135,13 @@ pub fn stroke_problem(
     units_per_em: f64,
     speed: f64,
 ) -> ductus_mpc::Result<StrokeProblem> {
-    stroke_problem_with_ends(stroke, dynamics, units_per_em, speed, &StrokeEnds::default())
+    stroke_problem_with_ends(
+        stroke,
+        dynamics,
+        units_per_em,
+        speed,
+        &StrokeEnds::default(),
+    )
 }
 
 /// [`stroke_problem`] with the movement starting and ending as `ends` says.
@@ -147,7 +153,11 @@ pub fn stroke_problem_with_ends(
     ends: &StrokeEnds,
 ) -> ductus_mpc::Result<StrokeProblem> {
     let finite = |v: [f64; 2]| v.iter().all(|x| x.is_finite());
-    if !(finite(ends.start_velocity) && ends.end.is_none_or(|j| finite(j.point) && finite(j.velocity))) {
+    if !(finite(ends.start_velocity)
+        && ends
+            .end
+            .is_none_or(|j| finite(j.point) && finite(j.velocity)))
+    {
         return Err(ductus_mpc::Error::InvalidParameter {
             name: "stroke ends",
             reason: format!("must be finite, found {ends:?}"),

@@ -38,9 +38,9 @@ use ductus_opentype::{Contextual, FontSpec, Glyph, Kern, Metrics, Names};
 use ductus_plan::{
     FontJoins, Form, GlyphSet, InkStroke, Layout, LayoutOptions, Variation, WriteOptions, Writer,
 };
-use rayon::prelude::*;
 use ductus_render::brush::{self, Brush, Nib, SpeedBrush};
 use kurbo::BezPath;
+use rayon::prelude::*;
 
 use crate::{Error, Result};
 
@@ -297,7 +297,9 @@ fn form_outline(
     };
     let overlap = JOIN_OVERLAP / per_mm;
     let mut strokes = strokes.to_vec();
-    let main: Vec<usize> = (0..strokes.len()).filter(|&i| !strokes[i].delayed).collect();
+    let main: Vec<usize> = (0..strokes.len())
+        .filter(|&i| !strokes[i].delayed)
+        .collect();
     let mut cuts = Vec::new();
     let mut run_on = |stroke: &mut InkStroke, at_start: bool| {
         let i = if at_start { 0 } else { stroke.points.len() - 1 };
@@ -336,13 +338,19 @@ fn form_outline(
             let added = points.len();
             points.append(&mut stroke.points);
             stroke.points = points;
-            stroke.velocities.splice(0..0, std::iter::repeat_n(v, added));
-            stroke.accelerations.splice(0..0, std::iter::repeat_n(still, added));
+            stroke
+                .velocities
+                .splice(0..0, std::iter::repeat_n(v, added));
+            stroke
+                .accelerations
+                .splice(0..0, std::iter::repeat_n(still, added));
         } else {
             let added = extra.len();
             stroke.points.extend(extra);
             stroke.velocities.extend(std::iter::repeat_n(v, added));
-            stroke.accelerations.extend(std::iter::repeat_n(still, added));
+            stroke
+                .accelerations
+                .extend(std::iter::repeat_n(still, added));
         }
     };
     if let (Some(&first), Some(_)) = (main.first(), form.entry) {
@@ -443,7 +451,10 @@ fn joined_rules(
     of_char: &BTreeMap<char, Vec<u16>>,
 ) -> Vec<Contextual> {
     let glyphs = |letters: &[char]| -> Vec<u16> {
-        letters.iter().flat_map(|c| of_char[c].iter().copied()).collect()
+        letters
+            .iter()
+            .flat_map(|c| of_char[c].iter().copied())
+            .collect()
     };
     let in_font = |c: &char| of_char.contains_key(c);
     // The letters leaving at band `b`; entered from band `b`, of group `g` when given.
@@ -500,12 +511,24 @@ fn joined_rules(
                 .collect();
             for g in groups.clone() {
                 let before = entered(x, Some(g));
-                rules.push(rule(Some(&after), Some(&before), &letters, Some(e), Some(g)));
+                rules.push(rule(
+                    Some(&after),
+                    Some(&before),
+                    &letters,
+                    Some(e),
+                    Some(g),
+                ));
             }
         }
     }
     for e in bands.clone() {
-        rules.push(rule(Some(&leaving(e)), None, &entered(e, None), Some(e), None));
+        rules.push(rule(
+            Some(&leaving(e)),
+            None,
+            &entered(e, None),
+            Some(e),
+            None,
+        ));
     }
     for x in bands {
         for g in groups.clone() {

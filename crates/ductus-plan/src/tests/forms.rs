@@ -85,4 +85,3 @@ fn forms_meet_in_position_and_tangent() {
     assert!(gap < 1e-3, "{gap}");
     assert!(turn < 1.0, "{turn}");
 }
-

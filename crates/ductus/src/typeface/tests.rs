@@ -57,7 +57,10 @@ fn the_cursive_font_cycles_its_forms() {
     let hello = shaped(&font, "hello hello", &[]);
     assert_ne!(hello[..5], hello[6..], "{hello:?}");
     assert_eq!(hello[5], "space");
-    assert!(hello[6].starts_with("h.init.") && hello[6].ends_with(".alt1"), "{hello:?}");
+    assert!(
+        hello[6].starts_with("h.init.") && hello[6].ends_with(".alt1"),
+        "{hello:?}"
+    );
     assert_eq!(
         shaped(&font, "hello", &["-calt"]),
         ["h", "e", "l", "l", "o"]
@@ -108,7 +111,10 @@ fn joined_words_take_the_forms_their_neighbours_ask_for() {
         assert_eq!(base, expected, "{text:?} at {i}: {glyphs:?}");
     }
     // Every letter of these words joins on both sides but at the ends.
-    assert!(glyphs[1].contains(".medi.") && glyphs[0].contains(".init."), "{glyphs:?}");
+    assert!(
+        glyphs[1].contains(".medi.") && glyphs[0].contains(".init."),
+        "{glyphs:?}"
+    );
     assert!(glyphs[6].contains(".fina."), "{glyphs:?}");
 }
 
@@ -432,8 +438,8 @@ fn joined_forms_meet_in_position_tangent_and_ink() {
             }
         }
     }
+    eprintln!("{pairs} joins: centerlines within {gap} units, turning {turn}°");
     assert!(pairs > 2 * 26 * 20, "{pairs} joins");
     assert!(gap < 0.05, "the centerlines are {gap} units apart");
     assert!(turn < 0.01, "the pen turns {turn}° at a join");
 }
-
