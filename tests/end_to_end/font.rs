@@ -51,8 +51,13 @@ fn fonts_pass_fonttools_and_ots() {
     let dir = scratch("font-tools");
     ok(&["-o", "scripts.ttf"], &dir);
     ok(&["-g", "readability", "-k", "3", "-o", "print.woff2"], &dir);
+    ok(
+        &["-k", "2", "--pen", "single-line", "-o", "single.ttf"],
+        &dir,
+    );
     let script = r#"
 import io, json, sys
+import xml.etree.ElementTree as ET
 import ots
 from fontTools.ttLib import TTFont
 out = {}
@@ -78,13 +83,34 @@ for path in sys.argv[1:]:
         "roundtrip": len(buffer.getvalue()),
         "family": font["name"].getDebugName(1),
         "calt": "calt" in [r.FeatureTag for r in font["GSUB"].table.FeatureList.FeatureRecord],
+        "svg": [(start, end, ET.fromstring(doc).find(".//{http://www.w3.org/2000/svg}g").get("id"),
+                 doc.count("<path"))
+                for doc, start, end in font["SVG "].docList] if "SVG " in font else [],
+        "ligatures": sum(1 for g in font.getGlyphOrder() if "_" in g and "." not in g),
         "joined": sum(1 for g in font.getGlyphOrder()
                       if any(f in g for f in (".init.", ".medi.", ".fina.")) and ".alt" not in g),
     }
 print(json.dumps(out))
 "#;
-    let report = python(script, &["scripts.ttf", "print.woff2"], &dir);
+    let report = python(script, &["scripts.ttf", "print.woff2", "single.ttf"], &dir);
     let report: serde_json::Value = serde_json::from_str(&report).unwrap();
+    // The single-line font: a document per glyph with ink (every glyph but .notdef and the
+    // spaces), each naming its glyph and drawing one path, and OTS keeps the table.
+    let single = &report["single.ttf"];
+    assert_eq!(
+        single["ots"], 0,
+        "single.ttf: OTS says {}",
+        single["ots_says"]
+    );
+    let docs = single["svg"].as_array().unwrap();
+    let glyphs = single["glyphs"].as_u64().unwrap() as usize;
+    assert_eq!(docs.len(), glyphs - 1 - 2, "single.ttf: {glyphs} glyphs");
+    for doc in docs {
+        let (start, end) = (doc[0].as_u64().unwrap(), doc[1].as_u64().unwrap());
+        assert_eq!(start, end);
+        assert_eq!(doc[2], format!("glyph{start}"));
+        assert_eq!(doc[3], 1, "{doc}");
+    }
     // The cursive set has no U+00A0 (the font maps it to the space); the print set has one.
     for (file, k, family, shared) in [
         ("scripts.ttf", 5, "Ductus Hershey Script Simplex", 1),
@@ -96,17 +122,23 @@ print(json.dumps(out))
         assert_eq!(r["family"], family);
         assert_eq!(r["calt"], true);
         // .notdef, then K alternates of every character (the space included) and, for the
-        // script, of every joined form of its letters (three to eight per letter).
+        // script, of its ligatures and every joined form of its letters and ligatures (three
+        // to eight per letter).
         let glyphs = r["glyphs"].as_u64().unwrap();
         let chars = r["chars"].as_u64().unwrap();
         let joined = r["joined"].as_u64().unwrap();
+        let ligatures = r["ligatures"].as_u64().unwrap();
         assert_eq!((glyphs - 1) % k, 0, "{file}: {glyphs} glyphs");
         assert_eq!(
             (glyphs - 1) / k,
-            chars - shared + joined,
-            "{file}: {glyphs} glyphs, {chars} characters, {joined} joined forms"
+            chars - shared + ligatures + joined,
+            "{file}: {glyphs} glyphs, {chars} characters, {ligatures} ligatures, {joined} joined forms"
         );
-        let letters = if file == "scripts.ttf" { 52 } else { 0 };
+        let letters = if file == "scripts.ttf" {
+            52 + ligatures
+        } else {
+            0
+        };
         assert!(
             (3 * letters..=8 * letters).contains(&joined),
             "{file}: {joined} joined forms"

@@ -129,5 +129,7 @@ value_enum! {
         Nib,
         /// Round pen of constant width: a monoline font.
         Line,
+        /// The pen's open paths in an OpenType-SVG table, with the line pen's outline as fallback.
+        SingleLine,
     }
 }

@@ -1,4 +1,10 @@
-//! The `GSUB` table: alternates that cycle as the text runs, and on request.
+//! The `GSUB` table: ligatures, contextual forms, alternates that cycle as the text runs, and
+//! alternates on request.
+//!
+//! Lookups run in this order (a shaper applies the lookups of the features it turns on in
+//! lookup order): `liga` replaces each sequence of [`Ligature`] components by its glyph; `calt`
+//! then picks contextual forms ([`Contextual`]: one chained lookup whose subtables are the rules
+//! in order, each with the glyph before and after as context), then turns the cycle below.
 //!
 //! A font of `K` alternates per character holds, for each, a *cycle* of glyphs
 //! `[default, alt 1, …, alt K−1]`; position `i` in its cycle is a glyph's *index*.
@@ -26,8 +32,8 @@
 //! system.
 
 use write_fonts::tables::gsub::{
-    AlternateSet, AlternateSubst, Gsub, SingleSubst, SubstitutionChainContext, SubstitutionLookup,
-    SubstitutionLookupList,
+    AlternateSet, AlternateSubst, Gsub, Ligature as TtLigature, LigatureSet, LigatureSubst,
+    SingleSubst, SubstitutionChainContext, SubstitutionLookup, SubstitutionLookupList,
 };
 use write_fonts::tables::layout::{
     ChainedSequenceContext, CoverageTable, Feature, FeatureList, FeatureRecord, LangSys, Lookup,
@@ -40,7 +46,7 @@ use write_fonts::tables::gpos::{Gpos, PositionLookup, PositionLookupList};
 use write_fonts::tables::layout::builders::Builder;
 use write_fonts::tables::variations::ivs_builder::VariationStoreBuilder;
 
-use crate::{Contextual, Error, Kern, MAX_ALTERNATES, Result};
+use crate::{Contextual, Error, Kern, Ligature, MAX_ALTERNATES, MAX_LIGATURE_COMPONENTS, Result};
 
 /// Checks that `alternates` is a valid set of cycles over `glyphs` glyphs: equal lengths of 1
 /// to [`MAX_ALTERNATES`], existing glyphs (not `.notdef`), each glyph in one cycle at most.
@@ -73,6 +79,29 @@ pub(crate) fn check(alternates: &[Vec<u16>], glyphs: usize) -> Result<()> {
             if std::mem::replace(&mut used[i], true) {
                 return error(format!("glyph {glyph} is in two cycles of alternates"));
             }
+        }
+    }
+    Ok(())
+}
+
+/// Checks the cycles' steps: each names the default glyph of a cycle, and steps by 1 to
+/// `K − 1`.
+pub(crate) fn check_steps(
+    steps: &std::collections::BTreeMap<u16, u16>,
+    alternates: &[Vec<u16>],
+) -> Result<()> {
+    let k = alternates.first().map_or(0, Vec::len);
+    for (&glyph, &step) in steps {
+        if !alternates.iter().any(|c| c[0] == glyph) {
+            return Err(Error::Spec(format!(
+                "glyph {glyph} has a step but is not the default of a cycle"
+            )));
+        }
+        if !(1..k.max(2) as u16).contains(&step) {
+            return Err(Error::Spec(format!(
+                "the cycle of glyph {glyph} steps by {step}; 1 to K − 1 = {} are allowed",
+                k.saturating_sub(1)
+            )));
         }
     }
     Ok(())
@@ -114,6 +143,67 @@ pub(crate) fn check_contextual(rules: &[Contextual], glyphs: usize) -> Result<()
     Ok(())
 }
 
+/// Checks the ligatures: 2 to [`MAX_LIGATURE_COMPONENTS`] existing components, an existing
+/// ligature glyph, no `.notdef`, each sequence once.
+pub(crate) fn check_ligatures(ligatures: &[Ligature], glyphs: usize) -> Result<()> {
+    let mut seen = std::collections::BTreeSet::new();
+    for (i, ligature) in ligatures.iter().enumerate() {
+        let error = |reason: String| Err(Error::Spec(format!("ligature {i}: {reason}")));
+        let n = ligature.components.len();
+        if !(2..=MAX_LIGATURE_COMPONENTS).contains(&n) {
+            return error(format!(
+                "has {n} components, 2 to {MAX_LIGATURE_COMPONENTS} are allowed"
+            ));
+        }
+        let all = ligature.components.iter().chain([&ligature.glyph]);
+        if let Some(g) = all.clone().find(|&&g| g == 0 || usize::from(g) >= glyphs) {
+            return error(format!(
+                "glyph {g} is .notdef or beyond the {glyphs} glyphs"
+            ));
+        }
+        if !seen.insert(&ligature.components) {
+            return error("its components are another ligature's".into());
+        }
+    }
+    Ok(())
+}
+
+/// The ligature substitution of `ligatures` (already checked): the sets by first component,
+/// longer sequences first within a set (a shaper takes the first that matches).
+fn ligature_lookup(ligatures: &[Ligature]) -> SubstitutionLookup {
+    let mut by_first: std::collections::BTreeMap<u16, Vec<&Ligature>> = Default::default();
+    for ligature in ligatures {
+        by_first
+            .entry(ligature.components[0])
+            .or_default()
+            .push(ligature);
+    }
+    let sets = by_first
+        .values_mut()
+        .map(|set| {
+            set.sort_by_key(|l| std::cmp::Reverse(l.components.len()));
+            LigatureSet::new(
+                set.iter()
+                    .map(|l| {
+                        let rest = l.components[1..]
+                            .iter()
+                            .map(|&g| GlyphId16::new(g))
+                            .collect();
+                        TtLigature::new(GlyphId16::new(l.glyph), rest)
+                    })
+                    .collect(),
+            )
+        })
+        .collect();
+    SubstitutionLookup::Ligature(Lookup::new(
+        LookupFlag::empty(),
+        vec![LigatureSubst::format_1(
+            coverage(by_first.keys().copied()),
+            sets,
+        )],
+    ))
+}
+
 fn coverage(glyphs: impl IntoIterator<Item = u16>) -> CoverageTable {
     let mut glyphs: Vec<u16> = glyphs.into_iter().collect();
     glyphs.sort_unstable();
@@ -140,10 +230,15 @@ fn single(mut pairs: Vec<(u16, u16)>) -> SubstitutionLookup {
 /// Lookups: the contextual rules' chain (when there are rules), the cycle's chain (when the
 /// cycles have two glyphs or more), the rules' single substitutions, the cycle's, and the
 /// alternate substitution of `salt`/`aalt`. `calt` runs the two chains in that order.
-pub(crate) fn gsub(alternates: &[Vec<u16>], rules: &[Contextual]) -> Option<Gsub> {
+pub(crate) fn gsub(
+    alternates: &[Vec<u16>],
+    steps: &std::collections::BTreeMap<u16, u16>,
+    rules: &[Contextual],
+    ligatures: &[Ligature],
+) -> Option<Gsub> {
     let k = alternates.first().map_or(0, Vec::len);
     let cycles = k >= 2;
-    if !cycles && rules.is_empty() {
+    if !cycles && rules.is_empty() && ligatures.is_empty() {
         return None;
     }
     let gid = GlyphId16::new;
@@ -152,10 +247,15 @@ pub(crate) fn gsub(alternates: &[Vec<u16>], rules: &[Contextual]) -> Option<Gsub
     let mut sorted: Vec<&Vec<u16>> = alternates.iter().collect();
     sorted.sort_by_key(|c| c[0]);
     let defaults = || coverage(sorted.iter().map(|c| c[0]));
+    // The ligatures' lookup comes first, so that `calt` sees the ligature glyphs.
+    let liga = usize::from(!ligatures.is_empty());
     let chains = usize::from(!rules.is_empty()) + usize::from(cycles);
-    let rule_singles = chains;
+    let rule_singles = liga + chains;
     let cycle_singles = rule_singles + rules.len();
     let mut lookups = Vec::new();
+    if !ligatures.is_empty() {
+        lookups.push(ligature_lookup(ligatures));
+    }
     // After a glyph of `after` and before one of `before`, the rule's substitution.
     if !rules.is_empty() {
         let subtables = rules
@@ -182,19 +282,32 @@ pub(crate) fn gsub(alternates: &[Vec<u16>], rules: &[Contextual]) -> Option<Gsub
             subtables,
         )));
     }
-    // After a glyph of index i, a default glyph takes index i + 1.
+    // After a glyph of index i, a default glyph takes index i + its cycle's step (1 unless
+    // `steps` says otherwise).
     if cycles {
-        let chain = (0..k - 1)
-            .map(|i| {
-                let record = SequenceLookupRecord::new(0, (cycle_singles + i) as u16);
-                SubstitutionChainContext::from(ChainedSequenceContext::format_3(
-                    vec![coverage(sorted.iter().map(|c| c[i]))],
-                    vec![defaults()],
-                    vec![],
-                    vec![record],
-                ))
-            })
-            .collect();
+        let step = |c: &Vec<u16>| steps.get(&c[0]).map_or(1, |&s| usize::from(s));
+        let mut distinct: Vec<usize> = sorted.iter().map(|c| step(c)).collect();
+        distinct.sort_unstable();
+        distinct.dedup();
+        let mut chain = Vec::new();
+        for &s in &distinct {
+            let stepping = || coverage(sorted.iter().filter(|c| step(c) == s).map(|c| c[0]));
+            for i in 0..k {
+                let j = (i + s) % k;
+                if j == 0 {
+                    continue;
+                }
+                let record = SequenceLookupRecord::new(0, (cycle_singles + j - 1) as u16);
+                chain.push(SubstitutionChainContext::from(
+                    ChainedSequenceContext::format_3(
+                        vec![coverage(sorted.iter().map(|c| c[i]))],
+                        vec![stepping()],
+                        vec![],
+                        vec![record],
+                    ),
+                ));
+            }
+        }
         lookups.push(SubstitutionLookup::ChainContextual(Lookup::new(
             LookupFlag::empty(),
             chain,
@@ -205,7 +318,13 @@ pub(crate) fn gsub(alternates: &[Vec<u16>], rules: &[Contextual]) -> Option<Gsub
         // Default → alternate j, j = 1..k.
         lookups.extend((1..k).map(|j| single(sorted.iter().map(|c| (c[0], c[j])).collect())));
     }
-    let mut features = vec![(*b"calt", (0..chains as u16).collect::<Vec<u16>>())];
+    let mut features = Vec::new();
+    if chains > 0 {
+        features.push((*b"calt", (liga..liga + chains).map(|l| l as u16).collect()));
+    }
+    if liga > 0 {
+        features.push((*b"liga", vec![0u16]));
+    }
     if cycles {
         // Every alternate of a default glyph, for salt and aalt.
         let sets = sorted
@@ -251,7 +370,12 @@ pub(crate) fn max_context(spec: &crate::FontSpec) -> u16 {
         .contextual
         .iter()
         .map(|r| 1 + u16::from(r.after.is_some()) + u16::from(r.before.is_some()));
-    rules.chain(cycles.then_some(2)).max().unwrap_or(0)
+    let ligatures = spec.ligatures.iter().map(|l| l.components.len() as u16);
+    rules
+        .chain(ligatures)
+        .chain(cycles.then_some(2))
+        .max()
+        .unwrap_or(0)
 }
 
 /// Checks the kerning pairs: existing glyphs, each glyph in one left and one right class.

@@ -32,6 +32,7 @@ use kurbo::BezPath;
 
 pub mod features;
 mod outline;
+pub mod svg;
 mod tables;
 
 /// Most glyphs in one font: glyph ids are 16-bit.
@@ -169,15 +170,19 @@ pub struct Glyph {
     pub outline: BezPath,
     /// Advance width, font units, 0 to 65 535.
     pub advance: f64,
+    /// Its drawing in the `SVG ` table, if any: SVG elements (a well-formed XML fragment) in
+    /// font units with y down, the origin at the glyph's origin on the baseline. See [`svg`].
+    pub svg: Option<String>,
 }
 
 impl Glyph {
-    /// A glyph named `name`.
+    /// A glyph named `name`, without an SVG drawing.
     pub fn new(name: &str, outline: BezPath, advance: f64) -> Self {
         Glyph {
             name: name.to_owned(),
             outline,
             advance,
+            svg: None,
         }
     }
 }
@@ -203,6 +208,12 @@ pub struct FontSpec {
     /// (the one `characters` maps to) first. Every cycle has the same length, 1 to
     /// [`MAX_ALTERNATES`]; a glyph is in at most one cycle. See [`features`].
     pub alternates: Vec<Vec<u16>>,
+    /// How far the index moves on at a cycle's glyphs, by the cycle's default glyph: 1 unless
+    /// given (1 to `K − 1`). A word space that steps by `K − 1` (back by one) makes copies of a
+    /// word in a row repeat their forms only when the word has 1, `K + 1`, … glyphs.
+    pub steps: std::collections::BTreeMap<u16, u16>,
+    /// Ligatures (`liga`, applied before `calt`): each sequence of glyphs becomes one.
+    pub ligatures: Vec<Ligature>,
     /// Contextual forms, substituted by `calt` before the cycle of alternates turns: at each
     /// glyph the first rule that matches applies. See [`features`].
     pub contextual: Vec<Contextual>,
@@ -211,6 +222,19 @@ pub struct FontSpec {
     /// a glyph belongs to one left class and one right class at most.
     pub kerning: Vec<Kern>,
 }
+
+/// A ligature: `components` in sequence (2 to [`MAX_LIGATURE_COMPONENTS`] glyphs) become
+/// `glyph`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct Ligature {
+    /// The glyphs replaced, in order.
+    pub components: Vec<u16>,
+    /// The ligature glyph.
+    pub glyph: u16,
+}
+
+/// Most glyphs one ligature replaces: 8.
+pub const MAX_LIGATURE_COMPONENTS: usize = 8;
 
 /// A contextual substitution: a glyph of `substitutions` that follows a glyph of `after`
 /// and precedes a glyph of `before` becomes its substitute.
@@ -256,6 +280,8 @@ impl FontSpec {
             timestamp: 0,
             characters: Vec::new(),
             alternates: Vec::new(),
+            steps: Default::default(),
+            ligatures: Vec::new(),
             contextual: Vec::new(),
             kerning: Vec::new(),
         }
@@ -454,8 +480,11 @@ fn check(spec: &FontSpec) -> Result<()> {
             return spec_error(format!("U+{:04X} is mapped twice", u32::from(c)));
         }
     }
+    svg::check(&spec.glyphs)?;
     features::check(&spec.alternates, count)?;
+    features::check_steps(&spec.steps, &spec.alternates)?;
     features::check_contextual(&spec.contextual, count)?;
+    features::check_ligatures(&spec.ligatures, count)?;
     features::check_kerning(&spec.kerning, count)
 }
 

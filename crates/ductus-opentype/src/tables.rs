@@ -298,8 +298,16 @@ pub(crate) fn build(spec: &FontSpec) -> Result<Vec<u8>> {
     if let Some(gpos) = features::gpos(&spec.kerning) {
         font.add_table(&gpos).map_err(add)?;
     }
-    if let Some(gsub) = features::gsub(&spec.alternates, &spec.contextual) {
+    if let Some(gsub) = features::gsub(
+        &spec.alternates,
+        &spec.steps,
+        &spec.contextual,
+        &spec.ligatures,
+    ) {
         font.add_table(&gsub).map_err(add)?;
+    }
+    if let Some(svg) = crate::svg::table(&spec.glyphs) {
+        font.add_raw(Tag::new(b"SVG "), svg);
     }
     Ok(font.build())
 }

@@ -356,3 +356,96 @@ fn contextual_forms_follow_the_neighbours_then_cycle() {
     spec.contextual[0].before = Some(vec![999]);
     assert!(matches!(ttf(&spec), Err(Error::Spec(reason)) if reason.contains("999")));
 }
+
+/// Glyphs with an SVG drawing get a document each in the `SVG ` table (read back by
+/// read-fonts), with the `glyphN` id OpenType-SVG asks for; glyphs without get none; a drawing
+/// that is not well-formed XML is refused.
+#[test]
+fn svg_drawings_go_into_the_svg_table() {
+    let mut spec = cycling_font("ab", 2);
+    let drawing = "<path d=\"M 50 0 L 150 -500\" fill=\"none\" stroke=\"currentColor\"/>";
+    spec.glyphs[1].svg = Some(drawing.to_owned());
+    spec.glyphs[3].svg = Some(String::new());
+    let font = ttf(&spec).unwrap();
+    let read = FontRef::new(&font).unwrap();
+    let svg = read.svg().unwrap();
+    let doc = |g: u32| {
+        svg.glyph_data(read_fonts::types::GlyphId::new(g))
+            .map(|d| String::from_utf8(d.to_vec()).unwrap())
+    };
+    let first = doc(1).unwrap();
+    assert!(
+        first.contains("<g id=\"glyph1\">") && first.contains(drawing),
+        "{first}"
+    );
+    assert!(
+        first.starts_with("<svg xmlns=\"http://www.w3.org/2000/svg\""),
+        "{first}"
+    );
+    assert!(doc(3).unwrap().contains("<g id=\"glyph3\"></g>"));
+    assert_eq!(doc(2), None);
+    // Without drawings there is no table.
+    let plain = ttf(&cycling_font("ab", 2)).unwrap();
+    assert!(FontRef::new(&plain).unwrap().svg().is_err());
+    spec.glyphs[1].svg = Some("<path d=\"M 0 0\"".to_owned());
+    let error = ttf(&spec).unwrap_err().to_string();
+    assert!(
+        error.contains("'a'") && error.contains("well-formed"),
+        "{error}"
+    );
+}
+
+/// `liga` makes the ligature wherever its components meet, before `calt`: the ligature then
+/// takes its place in the cycle (and may take a contextual form); with `liga` off, the letters.
+#[test]
+fn ligatures_come_before_the_cycle() {
+    let mut spec = cycling_font("ab", 2);
+    let id = spec.glyphs.len() as u16;
+    let outline = Rect::new(0.0, 0.0, 400.0, 500.0).to_path(0.1);
+    spec.glyphs.push(Glyph::new("a_b", outline.clone(), 500.0));
+    spec.glyphs.push(Glyph::new("a_b.alt1", outline, 500.0));
+    spec.alternates.push(vec![id, id + 1]);
+    let (a, b) = (spec.alternates[0][0], spec.alternates[1][0]);
+    spec.ligatures = vec![Ligature {
+        components: vec![a, b],
+        glyph: id,
+    }];
+    let font = ttf(&spec).unwrap();
+    let name = |g: u32| spec.glyphs[g as usize].name.clone();
+    let names: Vec<String> = shape(&font, "aab ab", &[]).into_iter().map(name).collect();
+    assert_eq!(names, ["a", "a_b.alt1", "space", "a_b.alt1"]);
+    let plain: Vec<String> = shape(&font, "ab", &["-liga"])
+        .into_iter()
+        .map(name)
+        .collect();
+    assert_eq!(plain, ["a", "b.alt1"]);
+    spec.ligatures[0].components = vec![a];
+    assert!(matches!(ttf(&spec), Err(Error::Spec(reason)) if reason.contains("components")));
+}
+
+/// A cycle can step by more than one: with the space stepping back by one (K − 1), a word
+/// starts at its predecessor's last index, so "abcd abcd" (which a step of one repeats when
+/// K = 5) takes different forms; a step of 0 or K is refused.
+#[test]
+fn cycles_step_as_told() {
+    let mut spec = cycling_font("abcd", 5);
+    let space = spec.alternates.last().unwrap().clone();
+    let font = ttf(&spec).unwrap();
+    let same = shape(&font, "abcd abcd", &[]);
+    assert_eq!(
+        same[..4],
+        same[5..],
+        "a step of one repeats four-letter words"
+    );
+    spec.steps.insert(space[0], 4);
+    let font = ttf(&spec).unwrap();
+    let glyphs = shape(&font, "abcd abcd", &[]);
+    assert_ne!(glyphs[..4], glyphs[5..], "{glyphs:?}");
+    // a b c d at 0..3, the space at 3 + 4 = 2, then a at 3.
+    assert_eq!(glyphs[4], u32::from(space[2]), "{glyphs:?}");
+    assert_eq!(glyphs[5], u32::from(spec.alternates[0][3]), "{glyphs:?}");
+    for bad in [0, 5] {
+        spec.steps.insert(space[0], bad);
+        assert!(matches!(ttf(&spec), Err(Error::Spec(r)) if r.contains("steps by")));
+    }
+}

@@ -56,11 +56,27 @@ pub struct Entry {
     pub bands: Vec<usize>,
 }
 
-/// One form of a letter.
+/// A pair of letters written as one movement, against its joined forms side by side
+/// ([`FontJoins::pair_movements`]).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct PairMovement {
+    /// The letters.
+    pub pair: (char, char),
+    /// Hausdorff distance between the two movements, em.
+    pub deviation: f64,
+    /// Self-crossings of the pair's movement ([`crate::measure::self_crossings`]).
+    pub joined_crossings: usize,
+    /// Self-crossings of the forms' movements, end to end.
+    pub form_crossings: usize,
+}
+
+/// One form of a letter, or of a ligature (a pair of letters written as one movement).
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct Form {
-    /// The letter.
+    /// The letter (the first of a ligature's).
     pub letter: char,
+    /// A ligature's second letter.
+    pub next: Option<char>,
     /// The band of the junction it starts from; `None`: from rest, as written alone.
     pub entry: Option<usize>,
     /// The group of the letter it leaves into; `None`: it ends at rest.
@@ -68,18 +84,29 @@ pub struct Form {
 }
 
 impl Form {
-    /// The form written alone, from rest to rest.
+    /// The form of `letter` written alone, from rest to rest.
     pub fn plain(letter: char) -> Self {
         Self {
             letter,
+            next: None,
             entry: None,
             exit: None,
         }
     }
 
-    /// Whether it is the form written alone.
+    /// Whether it is written from rest to rest (a letter or a ligature alone).
     pub fn is_plain(&self) -> bool {
         self.entry.is_none() && self.exit.is_none()
+    }
+
+    /// Its letters: one, or a ligature's two.
+    pub fn letters(&self) -> Vec<char> {
+        std::iter::once(self.letter).chain(self.next).collect()
+    }
+
+    /// Its last letter, which it leaves from.
+    pub fn last(&self) -> char {
+        self.next.unwrap_or(self.letter)
     }
 }
 
@@ -228,7 +255,7 @@ impl FontJoins {
             let group = self.entries.get(&form.letter)?.group;
             self.junctions.get(form.entry?)?.get(group).copied()
         } else {
-            let band = *self.exits.get(&form.letter)?;
+            let band = *self.exits.get(&form.last())?;
             self.junctions.get(band)?.get(form.exit?).copied()
         }
     }
@@ -237,7 +264,14 @@ impl FontJoins {
     /// initial), from each band it can be entered from to rest (final) and from each such band
     /// into each group (medial), those that apply.
     pub fn forms(&self, letter: char) -> Vec<Form> {
-        let exits: Vec<usize> = if self.exits.contains_key(&letter) {
+        self.forms_of(letter, None)
+    }
+
+    /// The forms of `letter`, or of the ligature of `letter` and `next`, as [`FontJoins::forms`]:
+    /// entered as its first letter is, leaving as its last does.
+    pub fn forms_of(&self, letter: char, next: Option<char>) -> Vec<Form> {
+        let last = next.unwrap_or(letter);
+        let exits: Vec<usize> = if self.exits.contains_key(&last) {
             (0..self.groups()).collect()
         } else {
             Vec::new()
@@ -245,16 +279,180 @@ impl FontJoins {
         let bands = self.entries.get(&letter).map_or(&[][..], |e| &e.bands);
         let form = |entry, exit| Form {
             letter,
+            next,
             entry,
             exit,
         };
-        let mut forms = vec![Form::plain(letter)];
+        let mut forms = vec![form(None, None)];
         forms.extend(exits.iter().map(|&g| form(None, Some(g))));
         forms.extend(bands.iter().map(|&b| form(Some(b), None)));
         for &b in bands {
             forms.extend(exits.iter().map(|&g| form(Some(b), Some(g))));
         }
         forms
+    }
+
+    /// The strokes of `form` with how each starts and ends: its letters' strokes as `set`
+    /// writes them in a word (`join`), then the delayed ones; the first main stroke starts from
+    /// the entry junction and the last ends in the exit junction.
+    ///
+    /// From the entry junction the pen heads for the first letter's entry point as it would
+    /// from the letter before in a word (a target there, for the time of the join, unless it is
+    /// within [`MERGE_GAP`]); after the last target it heads for the exit junction the same way.
+    pub fn form_strokes(
+        &self,
+        set: &GlyphSet,
+        join: Join,
+        form: Form,
+    ) -> Result<Vec<(WordStroke, StrokeEnds)>> {
+        let em = set.units_per_em;
+        let letters = form.letters();
+        let plan = word_plan(set, &letters, join, 0.0)?;
+        let advance = plan.advance;
+        let mut strokes: Vec<(WordStroke, StrokeEnds)> = plan
+            .strokes
+            .into_iter()
+            .map(|s| (s, StrokeEnds::default()))
+            .collect();
+        let main: Vec<usize> = (0..strokes.len())
+            .filter(|&i| strokes[i].0.plan.kind == StrokeKind::Main)
+            .collect();
+        let junction = |entry: bool| -> Result<Junction> {
+            self.junction(form, entry).ok_or_else(|| Error::Option {
+                name: "form",
+                reason: format!("{form:?} has no junction to join"),
+            })
+        };
+        if form.entry.is_some() {
+            let junction = junction(true)?;
+            let &first = main.first().ok_or_else(|| no_stroke(form.letter))?;
+            let (stroke, ends) = &mut strokes[first];
+            let plan = &mut stroke.plan;
+            let gap = distance(junction.point, plan.entry.point) / em;
+            if gap > MERGE_GAP {
+                let like = plan.targets[0].clone();
+                plan.targets.insert(
+                    0,
+                    Target {
+                        mean: plan.entry.point,
+                        duration: join_time(set, gap),
+                        velocity: None,
+                        ..like
+                    },
+                );
+                stroke.target_letters.insert(0, 0);
+            }
+            plan.entry = Anchor {
+                point: junction.point,
+                tangent: unit(junction.velocity),
+            };
+            ends.start_velocity = junction.velocity;
+        }
+        if form.exit.is_some() {
+            let junction = junction(false)?.shifted(advance);
+            let &last = main.last().ok_or_else(|| no_stroke(form.letter))?;
+            let (stroke, ends) = &mut strokes[last];
+            let plan = &mut stroke.plan;
+            let end = plan
+                .targets
+                .last()
+                .cloned()
+                .ok_or_else(|| no_stroke(form.letter))?;
+            let gap = distance(end.mean, junction.point) / em;
+            if gap > MERGE_GAP {
+                plan.targets.push(Target {
+                    mean: junction.point,
+                    duration: join_time(set, gap),
+                    velocity: None,
+                    ..end
+                });
+                stroke.target_letters.push(letters.len() - 1);
+            }
+            plan.exit = Anchor {
+                point: junction.point,
+                tangent: unit(junction.velocity),
+            };
+            ends.end = Some(junction);
+        }
+        Ok(strokes)
+    }
+
+    /// The movement of each pair of `candidates` as the set writes it (one pen-down stroke
+    /// from rest to rest) against the concatenation of the first letter's initial form and the
+    /// second's final form: how far apart they lie and how often each crosses itself. Pairs
+    /// that are not two letters of the set that join (the first leaving, the second entered
+    /// from its band, one stroke in a word) are left out.
+    pub fn pair_movements(
+        &self,
+        set: &GlyphSet,
+        candidates: &[(char, char)],
+    ) -> Result<Vec<PairMovement>> {
+        let em = set.units_per_em;
+        let main_motion =
+            |stroke: &(WordStroke, StrokeEnds), letter: char| -> Result<Vec<kurbo::Point>> {
+                let motion = crate::solve::stroke_problem_with_ends(
+                    &stroke.0.plan,
+                    &set.dynamics,
+                    em,
+                    1.0,
+                    &stroke.1,
+                )
+                .and_then(|p| p.mean())
+                .map_err(|error| Error::Solver {
+                    glyph: letter,
+                    stroke: 0,
+                    error,
+                })?;
+                Ok(motion.points())
+            };
+        let mut out = Vec::new();
+        for &(a, b) in candidates {
+            let (Some(&band), Some(entry)) = (self.exits.get(&a), self.entries.get(&b)) else {
+                continue;
+            };
+            if !entry.bands.contains(&band) {
+                continue;
+            }
+            let Some(body) = pair_stroke(set, a, b)? else {
+                continue;
+            };
+            let joined = main_motion(&(body, StrokeEnds::default()), a)?;
+            let first = Form {
+                exit: Some(entry.group),
+                ..Form::plain(a)
+            };
+            let second = Form {
+                entry: Some(band),
+                ..Form::plain(b)
+            };
+            let main = |strokes: Vec<(WordStroke, StrokeEnds)>, last: bool| {
+                let mut main = strokes
+                    .into_iter()
+                    .filter(|s| s.0.plan.kind == StrokeKind::Main);
+                if last { main.next_back() } else { main.next() }
+            };
+            let (Some(left), Some(right)) = (
+                main(self.form_strokes(set, Join::Auto, first)?, true),
+                main(self.form_strokes(set, Join::Auto, second)?, false),
+            ) else {
+                continue;
+            };
+            let shift =
+                set.glyphs[&a].advance + set.glyphs[&a].kerning.get(&b).copied().unwrap_or(0.0);
+            let mut concatenated = main_motion(&left, a)?;
+            concatenated.extend(
+                main_motion(&right, b)?
+                    .into_iter()
+                    .map(|p| kurbo::Point::new(p.x + shift, p.y)),
+            );
+            out.push(PairMovement {
+                pair: (a, b),
+                deviation: crate::measure::hausdorff(&joined, &concatenated) / em,
+                joined_crossings: crate::measure::self_crossings(&joined),
+                form_crossings: crate::measure::self_crossings(&concatenated),
+            });
+        }
+        Ok(out)
     }
 }
 
@@ -307,6 +505,15 @@ fn k_means(points: &[Vec<f64>], k: usize) -> Vec<Vec<f64>> {
     centres
 }
 
+/// The stroke of the word `a b` (as the set writes it) that draws both letters, if one does.
+fn pair_stroke(set: &GlyphSet, a: char, b: char) -> Result<Option<WordStroke>> {
+    let plan = word_plan(set, &[a, b], Join::Auto, 0.0)?;
+    Ok(plan
+        .strokes
+        .into_iter()
+        .find(|s| s.letters.contains(&0) && s.letters.contains(&1)))
+}
+
 /// The pen's velocity where the mean movement of the word `c next` passes closest to the
 /// junction at the end of `c` (height `y`), while it follows the last target of `c` or the
 /// first of `next`; font units per second. `None` when the two are not one stroke.
@@ -316,12 +523,7 @@ pub(crate) fn join_velocity(
     next: char,
     y: f64,
 ) -> Result<Option<[f64; 2]>> {
-    let plan = word_plan(set, &[c, next], Join::Auto, 0.0)?;
-    let Some(body) = plan
-        .strokes
-        .iter()
-        .find(|s| s.letters.contains(&0) && s.letters.contains(&1))
-    else {
+    let Some(body) = pair_stroke(set, c, next)? else {
         return Ok(None);
     };
     let problem = stroke_problem(&body.plan, &set.dynamics, set.units_per_em, 1.0);
@@ -359,82 +561,10 @@ fn median(mut values: Vec<f64>) -> f64 {
 }
 
 impl Writer<'_> {
-    /// Plans, problems and backward passes of `form` at smoothness level `level`: the letter's
-    /// strokes (its main strokes joined as in a word, then its delayed ones), the first main
-    /// stroke starting from the entry junction and the last ending in the exit junction.
-    ///
-    /// From the entry junction the pen heads for the letter's entry point as it would from the
-    /// letter before in a word (a target there, for the time of the join, unless it is within
-    /// [`MERGE_GAP`]); after the last target it heads for the exit junction the same way.
+    /// Plans, problems and backward passes of `form` at smoothness level `level`
+    /// ([`FontJoins::form_strokes`]).
     pub fn prepare_form(&self, joins: &FontJoins, form: Form, level: i32) -> Result<PreparedWord> {
-        let set = self.layout().set();
-        let em = set.units_per_em;
-        let plan = word_plan(set, &[form.letter], self.options().join, 0.0)?;
-        let mut strokes: Vec<(WordStroke, StrokeEnds)> = plan
-            .strokes
-            .into_iter()
-            .map(|s| (s, StrokeEnds::default()))
-            .collect();
-        let main: Vec<usize> = (0..strokes.len())
-            .filter(|&i| strokes[i].0.plan.kind == StrokeKind::Main)
-            .collect();
-        let junction = |entry: bool| -> Result<Junction> {
-            joins.junction(form, entry).ok_or_else(|| Error::Option {
-                name: "form",
-                reason: format!("{form:?} has no junction to join"),
-            })
-        };
-        if form.entry.is_some() {
-            let junction = junction(true)?;
-            let &first = main.first().ok_or_else(|| no_stroke(form.letter))?;
-            let (stroke, ends) = &mut strokes[first];
-            let plan = &mut stroke.plan;
-            let gap = distance(junction.point, plan.entry.point) / em;
-            if gap > MERGE_GAP {
-                let like = plan.targets[0].clone();
-                plan.targets.insert(
-                    0,
-                    Target {
-                        mean: plan.entry.point,
-                        duration: join_time(set, gap),
-                        velocity: None,
-                        ..like
-                    },
-                );
-                stroke.target_letters.insert(0, 0);
-            }
-            plan.entry = Anchor {
-                point: junction.point,
-                tangent: unit(junction.velocity),
-            };
-            ends.start_velocity = junction.velocity;
-        }
-        if form.exit.is_some() {
-            let junction = junction(false)?.shifted(set.glyphs[&form.letter].advance);
-            let &last = main.last().ok_or_else(|| no_stroke(form.letter))?;
-            let (stroke, ends) = &mut strokes[last];
-            let plan = &mut stroke.plan;
-            let end = plan
-                .targets
-                .last()
-                .cloned()
-                .ok_or_else(|| no_stroke(form.letter))?;
-            let gap = distance(end.mean, junction.point) / em;
-            if gap > MERGE_GAP {
-                plan.targets.push(Target {
-                    mean: junction.point,
-                    duration: join_time(set, gap),
-                    velocity: None,
-                    ..end
-                });
-                stroke.target_letters.push(0);
-            }
-            plan.exit = Anchor {
-                point: junction.point,
-                tangent: unit(junction.velocity),
-            };
-            ends.end = Some(junction);
-        }
+        let strokes = joins.form_strokes(self.layout().set(), self.options().join, form)?;
         self.prepare_strokes(form.letter, strokes, level)
     }
 
@@ -451,7 +581,7 @@ impl Writer<'_> {
             .iter()
             .enumerate()
             .map(|(i, form)| WordSlot {
-                chars: vec![form.letter],
+                chars: form.letters(),
                 x: 0.0,
                 baseline: 0.0,
                 line_start: 0.0,

@@ -58,7 +58,7 @@ pub use fit::{
     FitOptions, GlyphFit, SetFit, StrokeFit, fit_char, fit_glyph, fit_source,
     fit_source_with_progress, fit_stroke,
 };
-pub use forms::{FontJoins, Form};
+pub use forms::{FontJoins, Form, PairMovement};
 pub use hand::{DEFAULT_NEATNESS, Variation};
 pub use layout::{Align, Layout, LayoutOptions, Line, PlacedWord, Size};
 pub use model::{

@@ -364,6 +364,33 @@ impl PowerLawFit {
 /// as a sub-movement of its own in [`speed_peaks`].
 pub const PEAK_PROMINENCE: f64 = 0.2;
 
+/// The times a polyline crosses itself: pairs of non-adjacent segments that cross properly
+/// (touching ends do not count). A knot where a path should turn sharply is one.
+///
+/// ```
+/// use kurbo::Point;
+/// let loop_ = [(0.0, 0.0), (2.0, 0.0), (1.0, 1.0), (1.0, -1.0)].map(Point::from);
+/// assert_eq!(ductus_plan::measure::self_crossings(&loop_), 1);
+/// let arc = [(0.0, 0.0), (1.0, 1.0), (2.0, 0.0)].map(Point::from);
+/// assert_eq!(ductus_plan::measure::self_crossings(&arc), 0);
+/// ```
+pub fn self_crossings(points: &[Point]) -> usize {
+    let cross = |o: Point, a: Point, b: Point| (a - o).cross(b - o);
+    let mut count = 0;
+    for i in 0..points.len().saturating_sub(1) {
+        let (p, q) = (points[i], points[i + 1]);
+        for j in i + 2..points.len().saturating_sub(1) {
+            let (r, t) = (points[j], points[j + 1]);
+            let (d1, d2) = (cross(p, q, r), cross(p, q, t));
+            let (d3, d4) = (cross(r, t, p), cross(r, t, q));
+            if d1 * d2 < 0.0 && d3 * d4 < 0.0 {
+                count += 1;
+            }
+        }
+    }
+    count
+}
+
 /// The speed of a stroke sampled every `dt` from its positions by central differences (one-sided
 /// at the ends).
 pub fn speeds(positions: &[[f64; 2]], dt: f64) -> Vec<f64> {

@@ -77,6 +77,11 @@ pub enum FontPen {
     Nib,
     /// A round pen of constant width ([`LINE_WIDTH`]): a monoline font.
     Line,
+    /// A single-line font for plotters, cutters and engravers (the Relief SingleLine
+    /// convention): each glyph's centerline as open, stroked SVG paths in an OpenType-SVG
+    /// table, [`LINE_WIDTH`] wide, and the [`FontPen::Line`] outline in `glyf` for renderers
+    /// without SVG support.
+    SingleLine,
 }
 
 /// How a font is made.
@@ -162,6 +167,8 @@ struct Forms {
     written: Vec<Vec<Vec<InkStroke>>>,
     /// How the letters join (empty when they do not).
     joins: FontJoins,
+    /// The ligatures among the forms.
+    ligatures: Vec<(char, char)>,
     /// Font units per mm on the page.
     per_mm: f64,
     /// Font units per unit of the set.
@@ -211,11 +218,21 @@ fn write_forms(set: &GlyphSet, options: &FontOptions, joined: bool) -> Result<Fo
     } else {
         FontJoins::default()
     };
-    let forms: Vec<Form> = chars
+    let mut forms: Vec<Form> = chars
         .iter()
         .filter(|c| **c != ' ')
         .flat_map(|&c| joins.forms(c))
         .collect();
+    let ligatures = if joins.is_empty() {
+        Vec::new()
+    } else {
+        ligatures(set, &joins, &chars)?
+    };
+    forms.extend(
+        ligatures
+            .iter()
+            .flat_map(|&(a, b)| joins.forms_of(a, Some(b))),
+    );
     // .notdef, then K forms of each form and of the space, within the 16-bit glyph ids.
     let glyphs = 1 + (forms.len() + 1) * k;
     if glyphs > ductus_opentype::MAX_GLYPHS {
@@ -255,12 +272,51 @@ fn write_forms(set: &GlyphSet, options: &FontOptions, joined: bool) -> Result<Fo
         forms,
         written,
         joins,
+        ligatures,
         per_mm: f64::from(UNITS_PER_EM) / layout.em(),
         per_unit,
         // The set's space, or the layout's fallback width.
         space: layout.space() * per_unit,
         names,
     })
+}
+
+/// The letter pairs a joined font may make ligatures of: the 20 most frequent bigrams of
+/// English, most frequent first (P. Norvig, "English Letter Frequency Counts: Mayzner
+/// Revisited", 2013, from the Google Books corpus).
+pub const LIGATURE_PAIRS: [&str; 20] = [
+    "th", "he", "in", "er", "an", "re", "on", "at", "en", "nd", "ti", "es", "or", "te", "of", "ed",
+    "is", "it", "al", "ar",
+];
+
+/// How far (em, Hausdorff) a pair's joined movement must lie from the concatenation of its
+/// two joined forms to become a ligature: 0.04 em, about the width of the brush's mark at the
+/// writer's size (0.5 mm of a 14 mm em), beyond which the two paths no longer overlap.
+pub const LIGATURE_DEVIATION: f64 = 0.04;
+
+/// Most ligatures in a font: 8, each another `8 × K` glyphs at most.
+pub const MAX_LIGATURES: usize = 8;
+
+/// The ligatures of a joined font of `chars`: the pairs of [`LIGATURE_PAIRS`] (most frequent
+/// first, at most [`MAX_LIGATURES`]) whose movement as the set writes them deviates from their
+/// forms' by more than [`LIGATURE_DEVIATION`] without crossing itself more often
+/// ([`FontJoins::pair_movements`]: a join that knots, as into the embedded `e`, stays two forms).
+fn ligatures(set: &GlyphSet, joins: &FontJoins, chars: &[char]) -> Result<Vec<(char, char)>> {
+    let candidates: Vec<(char, char)> = LIGATURE_PAIRS
+        .iter()
+        .filter_map(|p| {
+            let mut c = p.chars();
+            Some((c.next()?, c.next()?))
+        })
+        .filter(|(a, b)| chars.contains(a) && chars.contains(b))
+        .collect();
+    Ok(joins
+        .pair_movements(set, &candidates)?
+        .into_iter()
+        .filter(|m| m.deviation > LIGATURE_DEVIATION && m.joined_crossings <= m.form_crossings)
+        .map(|m| m.pair)
+        .take(MAX_LIGATURES)
+        .collect())
 }
 
 /// Font units by which the outlines of two joined glyphs overlap: each runs this far past
@@ -375,9 +431,9 @@ pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
     spec.metrics = metrics;
     spec.glyphs = vec![ductus_opentype::notdef(&metrics)];
     spec.timestamp = options.timestamp;
-    // The glyphs of each form, and of each character (all its forms).
+    // The glyphs of each form, and of each letter or ligature (all its forms).
     let mut cycles: BTreeMap<Form, Vec<u16>> = BTreeMap::new();
-    let mut of_char: BTreeMap<char, Vec<u16>> = BTreeMap::new();
+    let mut of_unit: BTreeMap<Unit, Vec<u16>> = BTreeMap::new();
     let outlines = forms
         .written
         .iter()
@@ -392,14 +448,32 @@ pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
         })
         .collect::<Result<Vec<_>>>()?;
     for (f, &form) in forms.forms.iter().enumerate() {
-        let advance = set.glyphs[&form.letter].advance * forms.per_unit;
+        let glyph = &set.glyphs[&form.letter];
+        let advance = match form.next {
+            None => glyph.advance,
+            Some(b) => {
+                glyph.advance
+                    + glyph.kerning.get(&b).copied().unwrap_or(0.0)
+                    + set.glyphs[&b].advance
+            }
+        } * forms.per_unit;
         for (j, variant) in outlines.iter().enumerate() {
             let outline = font_outline(&variant[f], forms.per_mm);
             let id = spec.glyphs.len() as u16;
-            spec.glyphs
-                .push(Glyph::new(&form_name(form, j), outline, advance));
+            let mut glyph = Glyph::new(&form_name(form, j), outline, advance);
+            if options.pen == FontPen::SingleLine {
+                glyph.svg = Some(single_line(
+                    &forms.written[j][f],
+                    forms.per_mm,
+                    options.weight,
+                ));
+            }
+            spec.glyphs.push(glyph);
             cycles.entry(form).or_default().push(id);
-            of_char.entry(form.letter).or_default().push(id);
+            of_unit
+                .entry((form.letter, form.next))
+                .or_default()
+                .push(id);
         }
     }
     // The space takes part in the cycle.
@@ -410,21 +484,41 @@ pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
             .push(Glyph::new(&glyph_name(' ', j), BezPath::new(), forms.space));
         cycles.entry(space).or_default().push(id);
     }
+    // The space steps back by one: a word starts at its predecessor's last index, so that
+    // copies of a word in a row repeat their forms only for words of 1, K + 1, … glyphs.
+    let k = forms.written.len();
+    if k >= 3 {
+        spec.steps.insert(cycles[&space][0], (k - 1) as u16);
+    }
     for (form, cycle) in &cycles {
-        if form.is_plain() {
+        if form.is_plain() && form.next.is_none() {
             spec.characters.push((form.letter, cycle[0]));
         }
     }
     if !set.glyphs.contains_key(&'\u{a0}') {
         spec.characters.push(('\u{a0}', cycles[&space][0]));
     }
-    spec.contextual = joined_rules(&forms.joins, &cycles, &of_char);
+    spec.ligatures = forms
+        .ligatures
+        .iter()
+        .map(|&(a, b)| ductus_opentype::Ligature {
+            components: vec![cycles[&Form::plain(a)][0], cycles[&Form::plain(b)][0]],
+            glyph: cycles[&Form {
+                next: Some(b),
+                ..Form::plain(a)
+            }][0],
+        })
+        .collect();
+    spec.contextual = joined_rules(&forms.joins, &cycles, &of_unit);
     // The source's kerning (font units of the set, added to the left glyph's advance, as the
-    // layout applies it), between every form of the two characters.
-    for (&c, left) in &of_char {
+    // layout applies it), between every form of the two characters (ligatures aside).
+    for (&(c, next), left) in &of_unit {
+        if next.is_some() {
+            continue;
+        }
         for (next, value) in &set.glyphs[&c].kerning {
             let adjust = (value * forms.per_unit).round();
-            if let Some(right) = of_char.get(next)
+            if let Some(right) = of_unit.get(&(*next, None))
                 && adjust != 0.0
                 && adjust.abs() <= f64::from(i16::MAX)
             {
@@ -440,56 +534,68 @@ pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
     Ok(spec)
 }
 
-/// The `calt` rules that pick each letter's joined form from its neighbours, in the order
-/// they are tried: medial (after a letter leaving at a band the letter can be entered from,
-/// before a letter that can be entered from its own band, by the group of that letter), final
-/// (after such a letter), initial (before such a letter). The plain form stays elsewhere:
-/// after a space, before punctuation, or where the set lifts the pen.
+/// A letter, or a ligature's two letters.
+type Unit = (char, Option<char>);
+
+/// The `calt` rules that pick each letter's (and ligature's) joined form from its neighbours,
+/// in the order they are tried: medial (after a letter leaving at a band the letter can be
+/// entered from, before a letter that can be entered from its own band, by the group of that
+/// letter), final (after such a letter), initial (before such a letter). The plain form stays
+/// elsewhere: after a space, before punctuation, or where the set lifts the pen. A ligature is
+/// entered as its first letter and leaves as its second.
 fn joined_rules(
     joins: &FontJoins,
     cycles: &BTreeMap<Form, Vec<u16>>,
-    of_char: &BTreeMap<char, Vec<u16>>,
+    of_unit: &BTreeMap<Unit, Vec<u16>>,
 ) -> Vec<Contextual> {
-    let glyphs = |letters: &[char]| -> Vec<u16> {
-        letters
+    let glyphs = |units: &[Unit]| -> Vec<u16> {
+        units
             .iter()
-            .flat_map(|c| of_char[c].iter().copied())
+            .flat_map(|u| of_unit[u].iter().copied())
             .collect()
     };
-    let in_font = |c: &char| of_char.contains_key(c);
-    // The letters leaving at band `b`; entered from band `b`, of group `g` when given.
-    let leaving = |b: usize| -> Vec<char> {
-        joins
-            .exits
-            .iter()
-            .filter(|(c, k)| **k == b && in_font(c))
-            .map(|(c, _)| *c)
+    let last = |u: &Unit| u.1.unwrap_or(u.0);
+    let exit_band = |u: &Unit| joins.exits.get(&last(u)).copied();
+    // The units leaving at band `b`; entered from band `b`, of group `g` when given.
+    let leaving = |b: usize| -> Vec<Unit> {
+        of_unit
+            .keys()
+            .filter(|u| exit_band(u) == Some(b))
+            .copied()
             .collect()
     };
-    let entered = |b: usize, g: Option<usize>| -> Vec<char> {
-        joins
-            .entries
-            .iter()
-            .filter(|(c, e)| e.bands.contains(&b) && g.is_none_or(|g| e.group == g) && in_font(c))
-            .map(|(c, _)| *c)
+    let entered = |b: usize, g: Option<usize>| -> Vec<Unit> {
+        of_unit
+            .keys()
+            .filter(|u| {
+                joins
+                    .entries
+                    .get(&u.0)
+                    .is_some_and(|e| e.bands.contains(&b) && g.is_none_or(|g| e.group == g))
+            })
+            .copied()
             .collect()
     };
-    // The rule giving each of `letters` its form (`entry`, `exit`) between `after` and
+    // The rule giving each of `units` its form (`entry`, `exit`) between `after` and
     // `before`.
-    let rule = |after: Option<&[char]>,
-                before: Option<&[char]>,
-                letters: &[char],
+    let rule = |after: Option<&[Unit]>,
+                before: Option<&[Unit]>,
+                units: &[Unit],
                 entry: Option<usize>,
                 exit: Option<usize>| {
-        let substitutions = letters
+        let substitutions = units
             .iter()
-            .filter_map(|&c| {
+            .filter_map(|&(letter, next)| {
+                let plain = Form {
+                    next,
+                    ..Form::plain(letter)
+                };
                 let form = Form {
-                    letter: c,
                     entry,
                     exit,
+                    ..plain
                 };
-                Some((cycles.get(&Form::plain(c))?[0], cycles.get(&form)?[0]))
+                Some((cycles.get(&plain)?[0], cycles.get(&form)?[0]))
             })
             .collect();
         Contextual {
@@ -500,24 +606,17 @@ fn joined_rules(
     };
     let bands = 0..joins.junctions.len();
     let groups = 0..joins.groups();
-    let exit_band = |c: &char| joins.exits.get(c).copied();
     let mut rules = Vec::new();
     for e in bands.clone() {
         let after = leaving(e);
         for x in bands.clone() {
-            let letters: Vec<char> = entered(e, None)
+            let units: Vec<Unit> = entered(e, None)
                 .into_iter()
-                .filter(|c| exit_band(c) == Some(x))
+                .filter(|u| exit_band(u) == Some(x))
                 .collect();
             for g in groups.clone() {
                 let before = entered(x, Some(g));
-                rules.push(rule(
-                    Some(&after),
-                    Some(&before),
-                    &letters,
-                    Some(e),
-                    Some(g),
-                ));
+                rules.push(rule(Some(&after), Some(&before), &units, Some(e), Some(g)));
             }
         }
     }
@@ -591,22 +690,7 @@ pub fn svg_font(set: &GlyphSet, options: &FontOptions) -> Result<String> {
     for (i, c) in forms.plain() {
         let advance = number(set.glyphs[&c].advance * forms.per_unit);
         for (j, variant) in forms.written.iter().enumerate() {
-            let mut d = String::new();
-            for stroke in &variant[i] {
-                let points: Vec<[f64; 2]> = stroke
-                    .points
-                    .iter()
-                    .map(|&[x, y]| [x * forms.per_mm, -y * forms.per_mm])
-                    .collect();
-                let kept = ductus_render::svg::simplify(&points, SVG_TOLERANCE);
-                for (n, [x, y]) in kept.iter().enumerate() {
-                    if !d.is_empty() {
-                        d.push(' ');
-                    }
-                    d.push_str(if n == 0 { "M " } else { "L " });
-                    d.push_str(&format!("{} {}", number(*x), number(*y)));
-                }
-            }
+            let d = centerline(&variant[i], forms.per_mm, -1.0, 1);
             let unicode = if j == 0 {
                 format!("unicode=\"{}\" ", escape_xml(&c.to_string()))
             } else {
@@ -635,6 +719,74 @@ pub fn svg_font(set: &GlyphSet, options: &FontOptions) -> Result<String> {
     }
     out.push_str("</font>\n</defs>\n</svg>\n");
     Ok(out)
+}
+
+/// The pen's centerlines of `strokes` (mm on the page) as SVG path data in font units, one
+/// subpath per stroke within [`SVG_TOLERANCE`]; y is multiplied by `y` (−1: y up, as SVG fonts
+/// have it; 1: y down, as OpenType-SVG), numbers have `decimals` places.
+fn centerline(strokes: &[InkStroke], per_mm: f64, y: f64, decimals: usize) -> String {
+    let mut d = String::new();
+    for stroke in strokes {
+        let points: Vec<[f64; 2]> = stroke
+            .points
+            .iter()
+            .map(|&[px, py]| [px * per_mm, y * py * per_mm])
+            .collect();
+        let kept = ductus_render::svg::simplify(&points, SVG_TOLERANCE);
+        for (n, [px, py]) in kept.iter().enumerate() {
+            if !d.is_empty() {
+                d.push(' ');
+            }
+            d.push_str(if n == 0 { "M " } else { "L " });
+            let number = |v: f64| ductus_render::text::fixed(v, decimals);
+            d.push_str(&format!("{} {}", number(*px), number(*py)));
+        }
+    }
+    d
+}
+
+/// The OpenType-SVG drawing of a single-line glyph: its centerlines (within [`SVG_TOLERANCE`],
+/// then whole units), stroked in the text's colour with round ends and joins,
+/// [`LINE_WIDTH`] × `weight` wide; nothing for a glyph without ink.
+fn single_line(strokes: &[InkStroke], per_mm: f64, weight: f64) -> String {
+    // Whole units, y down; each subpath's first point absolute, then relative moves between
+    // the rounded points (small numbers: half the bytes of absolute ones, and no drift).
+    let mut d = String::new();
+    for stroke in strokes {
+        let points: Vec<[f64; 2]> = stroke
+            .points
+            .iter()
+            .map(|&[x, y]| [x * per_mm, y * per_mm])
+            .collect();
+        let kept = ductus_render::svg::simplify(&points, SVG_TOLERANCE);
+        let mut last = [0i64; 2];
+        for (n, p) in kept.iter().enumerate() {
+            let q = [p[0].round() as i64, p[1].round() as i64];
+            if n == 0 {
+                if !d.is_empty() {
+                    d.push(' ');
+                }
+                d.push_str(&format!("M{} {}", q[0], q[1]));
+            } else if q != last {
+                let step = [q[0] - last[0], q[1] - last[1]];
+                d.push_str(&format!(
+                    "{}{} {}",
+                    if n == 1 { "l" } else { " " },
+                    step[0],
+                    step[1]
+                ));
+            }
+            last = q;
+        }
+    }
+    if d.is_empty() {
+        return String::new();
+    }
+    format!(
+        "<path d=\"{d}\" fill=\"none\" stroke=\"currentColor\" stroke-width=\"{}\" \
+         stroke-linecap=\"round\" stroke-linejoin=\"round\"/>",
+        ductus_render::text::fixed(LINE_WIDTH * weight * per_mm, 1)
+    )
 }
 
 /// The characters of the font: those asked for (each in the set) or all of the set's, the
@@ -688,7 +840,7 @@ fn pen(pen: FontPen, weight: f64) -> Brush {
                 ..n
             })
         }
-        FontPen::Line => Brush::Speed(SpeedBrush {
+        FontPen::Line | FontPen::SingleLine => Brush::Speed(SpeedBrush {
             full: LINE_WIDTH * weight,
             thin: LINE_WIDTH * weight,
             taper: 0.0,
@@ -749,11 +901,16 @@ pub fn glyph_name(c: char, j: usize) -> String {
 
 /// The glyph name of alternate `j` of `form`: [`glyph_name`] with the form's suffix before
 /// the alternate's — `.init.G` (word-initial, leaving into a letter of group G), `.fina.B`
-/// (final, entered from band B), `.medi.B.G` (medial), counted from 1: `a.medi.1.3.alt2`.
+/// (final, entered from band B), `.medi.B.G` (medial), counted from 1: `a.medi.1.3.alt2`; a
+/// ligature's letters joined by `_`, as the Adobe Glyph List names them (`t_h.init.2`).
 pub fn form_name(form: Form, j: usize) -> String {
-    let base = glyph_name(form.letter, 0);
+    let base = match form.next {
+        None => glyph_name(form.letter, 0),
+        Some(b) => format!("{}_{}", glyph_name(form.letter, 0), glyph_name(b, 0)),
+    };
     let suffix = match (form.entry, form.exit) {
-        (None, None) => return glyph_name(form.letter, j),
+        (None, None) if form.next.is_none() => return glyph_name(form.letter, j),
+        (None, None) => String::new(),
         (None, Some(g)) => format!(".init.{}", g + 1),
         (Some(b), None) => format!(".fina.{}", b + 1),
         (Some(b), Some(g)) => format!(".medi.{}.{}", b + 1, g + 1),

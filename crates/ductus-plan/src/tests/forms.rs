@@ -85,3 +85,22 @@ fn forms_meet_in_position_and_tangent() {
     assert!(gap < 1e-3, "{gap}");
     assert!(turn < 1.0, "{turn}");
 }
+
+/// The pairs the embedded script writes as one movement differ from their joined forms side
+/// by side by a few hundredths of an em, and a join into the `e` (whose plan starts below the
+/// junction) knots in the pair's own movement more than in the forms'.
+#[test]
+fn pair_movements_differ_from_their_forms() {
+    let set = scripts();
+    let joins = FontJoins::of(&set).unwrap();
+    let pairs = [('t', 'h'), ('h', 'e'), ('i', 'n'), ('a', 'n'), ('n', 'd')];
+    let moves = joins.pair_movements(&set, &pairs).unwrap();
+    // "nd" is left out: the d is not entered (the pen lifts before it).
+    let found: Vec<(char, char)> = moves.iter().map(|m| m.pair).collect();
+    assert_eq!(found, [('t', 'h'), ('h', 'e'), ('i', 'n'), ('a', 'n')]);
+    for m in &moves {
+        assert!((0.01..0.2).contains(&m.deviation), "{m:?}");
+    }
+    let he = moves[1];
+    assert!(he.joined_crossings > he.form_crossings, "{he:?}");
+}

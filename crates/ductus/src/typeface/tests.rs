@@ -36,11 +36,12 @@ fn shaped(font: &[u8], text: &str, features: &[&str]) -> Vec<String> {
 
 /// The embedded cursive as a font of five forms: six a's show five alternates in cycle order,
 /// each in the form its neighbours ask for (initial, medial, final); "hello hello" two
-/// different sequences; without `calt` the plain forms; without joins, the plain forms cycle.
+/// different sequences; "the" a ligature and a final form; without `calt` the plain forms
+/// (and without `liga` the plain letters); without joins, the plain forms cycle.
 #[test]
 fn the_cursive_font_cycles_its_forms() {
     let set = scripts();
-    let font = write_font(&set, &options("ehloa", 5), FontFormat::Ttf).unwrap();
+    let font = write_font(&set, &options("ehloat", 5), FontFormat::Ttf).unwrap();
     let joins = FontJoins::of(&set).unwrap();
     let a = joins.entries[&'a'].group + 1;
     let medial = format!("a.medi.1.{a}");
@@ -55,16 +56,30 @@ fn the_cursive_font_cycles_its_forms() {
     .into();
     assert_eq!(shaped(&font, "aaaaaa", &[]), expected);
     let hello = shaped(&font, "hello hello", &[]);
+    assert_eq!(hello.len(), 11, "{hello:?}");
     assert_ne!(hello[..5], hello[6..], "{hello:?}");
-    assert_eq!(hello[5], "space");
-    assert!(
-        hello[6].starts_with("h.init.") && hello[6].ends_with(".alt1"),
-        "{hello:?}"
-    );
+    assert!(hello[0].starts_with("h.init."), "{hello:?}");
+    // Glyph i takes alternate i mod 5, but the space steps back by one: the second word
+    // starts where the first ended.
+    let alternates: Vec<usize> = hello
+        .iter()
+        .map(|name| name.split(".alt").nth(1).map_or(0, |j| j.parse().unwrap()))
+        .collect();
+    assert_eq!(alternates, [0, 1, 2, 3, 4, 3, 4, 0, 1, 2, 3], "{hello:?}");
+    assert!(hello[5].starts_with("space"), "{hello:?}");
     assert_eq!(
         shaped(&font, "hello", &["-calt"]),
         ["h", "e", "l", "l", "o"]
     );
+    // "th" is a ligature (its joined movement is not its forms'), "he" is not (the pair's
+    // own movement knots into the e): "the" is two glyphs; without `liga`, three.
+    let the = shaped(&font, "the", &[]);
+    assert_eq!(the.len(), 2, "{the:?}");
+    assert!(
+        the[0].starts_with("t_h.init.") && the[1].starts_with("e.fina."),
+        "{the:?}"
+    );
+    assert_eq!(shaped(&font, "the", &["-calt", "-liga"]), ["t", "h", "e"]);
     let unjoined = FontOptions {
         join: false,
         ..options("ehloa", 5)
@@ -82,40 +97,64 @@ fn joined_words_take_the_forms_their_neighbours_ask_for() {
     let set = scripts();
     let joins = FontJoins::of(&set).unwrap();
     let text = "minimum cursive banana";
-    let font = write_font(&set, &options("abcimnuvrse", 2), FontFormat::Ttf).unwrap();
+    let spec = font_spec(&set, &options("abcimnuvrse", 2)).unwrap();
+    let font = ductus_opentype::ttf(&spec).unwrap();
     let glyphs = shaped(&font, text, &[]);
     let chars: Vec<char> = text.chars().collect();
-    assert_eq!(glyphs.len(), chars.len());
-    for (i, (name, &c)) in glyphs.iter().zip(&chars).enumerate() {
+    // Each glyph stands for a letter or a ligature's two (its name says which).
+    let mut i = 0;
+    for name in &glyphs {
+        let c = chars[i];
+        let base = name.split(".alt").next().unwrap();
+        let ligature = base.split('.').next().unwrap().contains('_');
+        let len = if ligature { 2 } else { 1 };
         if c == ' ' {
+            assert!(name.starts_with("space"), "{name}");
+            i += 1;
             continue;
         }
+        let last = chars[i + len - 1];
         let before = i.checked_sub(1).map(|k| chars[k]).filter(|p| *p != ' ');
-        let after = chars.get(i + 1).copied().filter(|n| *n != ' ');
+        let after = chars.get(i + len).copied().filter(|n| *n != ' ');
         let entered = joins.entries.get(&c);
         let entry = before
             .and_then(|p| joins.exits.get(&p).copied())
             .filter(|b| entered.is_some_and(|e| e.bands.contains(b)));
         let exit = after
-            .filter(|_| joins.exits.contains_key(&c))
+            .filter(|_| joins.exits.contains_key(&last))
             .and_then(|n| joins.entries.get(&n))
-            .filter(|e| e.bands.contains(&joins.exits[&c]))
+            .filter(|e| e.bands.contains(&joins.exits[&last]))
             .map(|e| e.group);
         let form = Form {
-            letter: c,
+            next: ligature.then_some(last),
             entry,
             exit,
+            ..Form::plain(c)
         };
-        let expected = form_name(form, 0);
-        let base = name.split(".alt").next().unwrap();
-        assert_eq!(base, expected, "{text:?} at {i}: {glyphs:?}");
+        assert_eq!(base, form_name(form, 0), "{text:?} at {i}: {glyphs:?}");
+        i += len;
     }
+    assert_eq!(i, chars.len(), "{glyphs:?}");
     // Every letter of these words joins on both sides but at the ends.
     assert!(
         glyphs[1].contains(".medi.") && glyphs[0].contains(".init."),
         "{glyphs:?}"
     );
-    assert!(glyphs[6].contains(".fina."), "{glyphs:?}");
+    assert!(
+        glyphs.iter().filter(|g| g.contains(".fina.")).count() == 3,
+        "{glyphs:?}"
+    );
+    // The ligatures the font has are made wherever their letters meet.
+    for ligature in &spec.ligatures {
+        let name = |g: u16| spec.glyphs[usize::from(g)].name.clone();
+        let pair = format!(
+            "{}{}",
+            name(ligature.components[0]),
+            name(ligature.components[1])
+        );
+        let seen = glyphs.iter().any(|g| g.starts_with(&name(ligature.glyph)));
+        assert_eq!(text.contains(&pair), seen, "{pair}: {glyphs:?}");
+    }
 }
 
 /// Each form is its own writing of the letter: outlines differ from one alternate to the next
@@ -409,7 +448,13 @@ fn joined_forms_meet_in_position_tangent_and_ink() {
         let strokes = &forms.written[j];
         for (fa, a) in forms.forms.iter().enumerate() {
             let Some(group) = a.exit else { continue };
-            let advance = set.glyphs[&a.letter].advance * forms.per_unit;
+            // A ligature's advance is its two letters' (the embedded sets have no kerning).
+            let advance: f64 = a
+                .letters()
+                .iter()
+                .map(|c| set.glyphs[c].advance)
+                .sum::<f64>()
+                * forms.per_unit;
             let last = strokes[fa].iter().rfind(|s| !s.delayed).unwrap();
             let end = to_font(*last.points.last().unwrap());
             let v = last.velocities.last().unwrap();
@@ -418,7 +463,7 @@ fn joined_forms_meet_in_position_tangent_and_ink() {
                 let Some(entered) = joins.entries.get(&b.letter) else {
                     continue;
                 };
-                if b.entry != Some(joins.exits[&a.letter]) || entered.group != group {
+                if b.entry != Some(joins.exits[&a.last()]) || entered.group != group {
                     continue;
                 }
                 let first = strokes[fb].iter().find(|s| !s.delayed).unwrap();
@@ -442,4 +487,74 @@ fn joined_forms_meet_in_position_tangent_and_ink() {
     assert!(pairs > 2 * 26 * 20, "{pairs} joins");
     assert!(gap < 0.05, "the centerlines are {gap} units apart");
     assert!(turn < 0.01, "the pen turns {turn}° at a join");
+}
+
+/// A single-line font: each glyph's OpenType-SVG drawing is its centerline (y down, whole
+/// units, within the SVG tolerance and the rounding), stroked [`LINE_WIDTH`] wide, and the
+/// `glyf` fallback is the line pen's outline.
+#[test]
+fn single_line_fonts_draw_the_centerlines_in_svg() {
+    let set = scripts();
+    let opts = FontOptions {
+        pen: FontPen::SingleLine,
+        ..options("ox", 2)
+    };
+    let spec = font_spec(&set, &opts).unwrap();
+    let forms = write_forms(&set, &opts, true).unwrap();
+    let width = format!("stroke-width=\"{:.1}\"", LINE_WIDTH * forms.per_mm);
+    for (f, form) in forms.forms.iter().enumerate() {
+        for j in 0..2 {
+            let name = form_name(*form, j);
+            let glyph = spec.glyphs.iter().find(|g| g.name == name).unwrap();
+            let svg = glyph.svg.as_deref().unwrap();
+            assert!(
+                svg.contains(&width) && svg.contains("fill=\"none\""),
+                "{name}: {svg}"
+            );
+            assert!(
+                !glyph.outline.elements().is_empty(),
+                "{name}: no fallback outline"
+            );
+            let d = svg.split("d=\"").nth(1).unwrap().split('"').next().unwrap();
+            let strokes = &forms.written[j][f];
+            assert_eq!(
+                d.matches('M').count(),
+                strokes.len(),
+                "{name}: a subpath per stroke"
+            );
+            // The segments of each subpath: "Mx y" then relative "l dx dy dx dy …" (whole
+            // font units, y down).
+            let mut segments: Vec<kurbo::Line> = Vec::new();
+            for subpath in d.split('M').filter(|p| !p.trim().is_empty()) {
+                let numbers: Vec<f64> = subpath
+                    .replace('l', " ")
+                    .split(' ')
+                    .filter(|t| !t.is_empty())
+                    .map(|t| t.parse().unwrap())
+                    .collect();
+                let mut at = kurbo::Point::new(numbers[0], numbers[1]);
+                let mut points = vec![at];
+                for step in numbers[2..].chunks(2) {
+                    at += kurbo::Vec2::new(step[0], step[1]);
+                    points.push(at);
+                }
+                segments.extend(points.windows(2).map(|w| kurbo::Line::new(w[0], w[1])));
+            }
+            // Every sample of the pen lies near the drawn polyline.
+            for stroke in strokes {
+                for &[x, y] in &stroke.points {
+                    let p = kurbo::Point::new(x * forms.per_mm, y * forms.per_mm);
+                    let near = segments
+                        .iter()
+                        .map(|s| kurbo::ParamCurveNearest::nearest(s, p, 1e-6).distance_sq)
+                        .fold(f64::INFINITY, f64::min)
+                        .sqrt();
+                    assert!(near < SVG_TOLERANCE + 1.0, "{name}: {p:?} is {near} away");
+                }
+            }
+        }
+    }
+    // The other pens draw no SVG.
+    let brush = font_spec(&set, &options("o", 1)).unwrap();
+    assert!(brush.glyphs.iter().all(|g| g.svg.is_none()));
 }
