@@ -157,16 +157,22 @@ print(json.dumps(out))
     }
 }
 
-/// fontbakery's universal profile finds nothing at FAIL level (or worse) but what is
-/// documented in docs/fonts.md: the print set has Ð and no ð (the source lacks it), which
-/// `case_mapping` reports. The one check that needs the network is left out.
+/// fontbakery's universal profile finds nothing at FAIL level (or worse) in the joined cursive,
+/// the print and the single-line fonts but what is documented in docs/fonts.md: the print set
+/// has Ð and no ð (the source lacks it), which `case_mapping` reports. The one check that needs
+/// the network is left out.
 #[test]
 fn fonts_pass_fontbakery_universal() {
     let dir = scratch("font-fontbakery");
     ok(&["-o", "scripts.ttf"], &dir);
     ok(&["-g", "readability", "-o", "print.ttf"], &dir);
+    ok(
+        &["-k", "2", "--pen", "single-line", "-o", "single.ttf"],
+        &dir,
+    );
+    let fonts = ["scripts", "print", "single"];
     // One run per font: together, fontbakery would judge them as one family.
-    let runs: Vec<_> = ["scripts", "print"]
+    let runs: Vec<_> = fonts
         .iter()
         .map(|name| {
             Command::new("fontbakery")
@@ -181,7 +187,7 @@ fn fonts_pass_fontbakery_universal() {
         })
         .collect();
     let mut bad = Vec::new();
-    for (name, run) in ["scripts", "print"].iter().zip(runs) {
+    for (name, run) in fonts.iter().zip(runs) {
         let out = run.wait_with_output().unwrap();
         let report = std::fs::read_to_string(dir.join(format!("{name}.json")))
             .unwrap_or_else(|_| panic!("fontbakery wrote no report: {}", stderr(&out)));
