@@ -358,7 +358,11 @@ fn form_outline(
         .collect();
     let mut cuts = Vec::new();
     let mut run_on = |stroke: &mut InkStroke, at_start: bool| {
-        let i = if at_start { 0 } else { stroke.points.len() - 1 };
+        let n = stroke.points.len().min(stroke.velocities.len());
+        if n == 0 {
+            return;
+        }
+        let i = if at_start { 0 } else { n - 1 };
         let (p, v) = (stroke.points[i], stroke.velocities[i]);
         let speed = v[0].hypot(v[1]);
         if speed <= 0.0 {
