@@ -202,6 +202,26 @@ fn fonts_pass_fontbakery_universal() {
             }
         }
     }
+    // The ligatures have their carets (fontbakery warns of ligatures without).
+    let report = std::fs::read_to_string(dir.join("scripts.json")).unwrap();
+    let report: serde_json::Value = serde_json::from_str(&report).unwrap();
+    let carets: Vec<&str> = report["sections"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .flat_map(|s| s["checks"].as_array().unwrap())
+        .filter(|c| {
+            c["key"][1]
+                .as_str()
+                .is_some_and(|k| k.contains("ligature_carets"))
+        })
+        .filter_map(|c| c["result"].as_str())
+        .collect();
+    assert_eq!(
+        carets,
+        ["PASS"],
+        "fontbakery ligature_carets on scripts.ttf"
+    );
     let documented = |(status, id, file): &(String, String, String)| {
         status == "FAIL" && id.contains("case_mapping") && file.ends_with("print.ttf")
     };

@@ -214,6 +214,10 @@ pub struct FontSpec {
     pub steps: std::collections::BTreeMap<u16, u16>,
     /// Ligatures (`liga`, applied before `calt`): each sequence of glyphs becomes one.
     pub ligatures: Vec<Ligature>,
+    /// Caret positions inside ligature glyphs, font units from the glyph's origin, for the
+    /// cursor of a text editor: `GDEF` ligature carets, the glyphs classed as ligatures (every
+    /// other glyph as a base glyph). At most [`MAX_CARETS`] a glyph.
+    pub carets: std::collections::BTreeMap<u16, Vec<i16>>,
     /// Contextual forms, substituted by `calt` before the cycle of alternates turns: at each
     /// glyph the first rule that matches applies. See [`features`].
     pub contextual: Vec<Contextual>,
@@ -232,6 +236,10 @@ pub struct Ligature {
     /// The ligature glyph.
     pub glyph: u16,
 }
+
+/// Most caret positions in one ligature glyph: one between each two of
+/// [`MAX_LIGATURE_COMPONENTS`].
+pub const MAX_CARETS: usize = MAX_LIGATURE_COMPONENTS - 1;
 
 /// Most glyphs one ligature replaces: 8.
 pub const MAX_LIGATURE_COMPONENTS: usize = 8;
@@ -282,6 +290,7 @@ impl FontSpec {
             alternates: Vec::new(),
             steps: Default::default(),
             ligatures: Vec::new(),
+            carets: Default::default(),
             contextual: Vec::new(),
             kerning: Vec::new(),
         }
@@ -485,6 +494,19 @@ fn check(spec: &FontSpec) -> Result<()> {
     features::check_steps(&spec.steps, &spec.alternates)?;
     features::check_contextual(&spec.contextual, count)?;
     features::check_ligatures(&spec.ligatures, count)?;
+    for (&glyph, carets) in &spec.carets {
+        if glyph == 0 || usize::from(glyph) >= count {
+            return spec_error(format!(
+                "glyph {glyph} with ligature carets is .notdef or beyond the {count} glyphs"
+            ));
+        }
+        if !(1..=MAX_CARETS).contains(&carets.len()) {
+            return spec_error(format!(
+                "glyph {glyph} has {} ligature carets, 1 to {MAX_CARETS} are allowed",
+                carets.len()
+            ));
+        }
+    }
     features::check_kerning(&spec.kerning, count)
 }
 

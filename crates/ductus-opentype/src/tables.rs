@@ -3,16 +3,18 @@
 use write_fonts::FontBuilder;
 use write_fonts::tables::cmap::Cmap;
 use write_fonts::tables::gasp::{Gasp, GaspRange, GaspRangeBehavior};
+use write_fonts::tables::gdef::{CaretValue, Gdef, LigCaretList, LigGlyph};
 use write_fonts::tables::glyf::{Bbox, GlyfLocaBuilder, Glyph as TtGlyph};
 use write_fonts::tables::head::{Flags, Head, MacStyle};
 use write_fonts::tables::hhea::Hhea;
 use write_fonts::tables::hmtx::{Hmtx, LongMetric};
+use write_fonts::tables::layout::{ClassDef, CoverageTable};
 use write_fonts::tables::loca::LocaFormat;
 use write_fonts::tables::maxp::Maxp;
 use write_fonts::tables::name::{Name, NameRecord};
 use write_fonts::tables::os2::{Os2, SelectionFlags};
 use write_fonts::tables::post::Post;
-use write_fonts::types::{FWord, Fixed, GlyphId, LongDateTime, NameId, Tag, UfWord};
+use write_fonts::types::{FWord, Fixed, GlyphId, GlyphId16, LongDateTime, NameId, Tag, UfWord};
 
 use crate::{Error, FontSpec, Names, QUADRATIC_TOLERANCE, Result, features, outline};
 
@@ -306,10 +308,41 @@ pub(crate) fn build(spec: &FontSpec) -> Result<Vec<u8>> {
     ) {
         font.add_table(&gsub).map_err(add)?;
     }
+    if let Some(gdef) = gdef(spec) {
+        font.add_table(&gdef).map_err(add)?;
+    }
     if let Some(svg) = crate::svg::table(&spec.glyphs) {
         font.add_raw(Tag::new(b"SVG "), svg);
     }
     Ok(font.build())
+}
+
+/// The `GDEF` table of the ligature carets (already checked): every glyph but `.notdef` a base
+/// glyph (class 1) or, with carets, a ligature (class 2); `None` without carets.
+fn gdef(spec: &FontSpec) -> Option<Gdef> {
+    if spec.carets.is_empty() {
+        return None;
+    }
+    let classes: ClassDef = (1..spec.glyphs.len() as u16)
+        .map(|g| {
+            (
+                GlyphId16::new(g),
+                if spec.carets.contains_key(&g) { 2 } else { 1 },
+            )
+        })
+        .collect();
+    let coverage: CoverageTable = spec.carets.keys().map(|&g| GlyphId16::new(g)).collect();
+    let glyphs = spec
+        .carets
+        .values()
+        .map(|carets| LigGlyph::new(carets.iter().map(|&x| CaretValue::format_1(x)).collect()))
+        .collect();
+    Some(Gdef::new(
+        Some(classes),
+        None,
+        Some(LigCaretList::new(coverage, glyphs)),
+        None,
+    ))
 }
 
 /// `OS/2.ulUnicodeRange1` and `2`: the bits of the Unicode blocks the characters fall in (the

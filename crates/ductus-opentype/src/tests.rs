@@ -397,6 +397,7 @@ fn svg_drawings_go_into_the_svg_table() {
 
 /// `liga` makes the ligature wherever its components meet, before `calt`: the ligature then
 /// takes its place in the cycle (and may take a contextual form); with `liga` off, the letters.
+/// Its caret goes into `GDEF`.
 #[test]
 fn ligatures_come_before_the_cycle() {
     let mut spec = cycling_font("ab", 2);
@@ -419,6 +420,31 @@ fn ligatures_come_before_the_cycle() {
         .map(name)
         .collect();
     assert_eq!(plain, ["a", "b.alt1"]);
+    // The caret between the two letters, in GDEF, the ligature glyphs classed as ligatures.
+    spec.carets.insert(id, vec![250]);
+    spec.carets.insert(id + 1, vec![251]);
+    let font = ttf(&spec).unwrap();
+    let read = FontRef::new(&font).unwrap();
+    let gdef = read.gdef().unwrap();
+    let list = gdef.lig_caret_list().unwrap().unwrap();
+    let covered: Vec<u32> = list
+        .coverage()
+        .unwrap()
+        .iter()
+        .map(|g| g.to_u32())
+        .collect();
+    assert_eq!(covered, [u32::from(id), u32::from(id) + 1]);
+    let second = list.lig_glyphs().get(1).unwrap();
+    match second.caret_values().get(0).unwrap() {
+        read_fonts::tables::gdef::CaretValue::Format1(c) => assert_eq!(c.coordinate(), 251),
+        _ => panic!("the caret is not a coordinate"),
+    }
+    let classes = gdef.glyph_class_def().unwrap().unwrap();
+    assert_eq!(classes.get(read_fonts::types::GlyphId16::new(id)), 2);
+    assert_eq!(classes.get(read_fonts::types::GlyphId16::new(a)), 1);
+    spec.carets.insert(id, Vec::new());
+    assert!(matches!(ttf(&spec), Err(Error::Spec(reason)) if reason.contains("carets")));
+    spec.carets.clear();
     spec.ligatures[0].components = vec![a];
     assert!(matches!(ttf(&spec), Err(Error::Spec(reason)) if reason.contains("components")));
 }

@@ -453,6 +453,13 @@ pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
         .collect::<Result<Vec<_>>>()?;
     for (f, &form) in forms.forms.iter().enumerate() {
         let glyph = &set.glyphs[&form.letter];
+        // A ligature's caret: where its second letter starts.
+        let caret = form.next.map(|b| {
+            let x = glyph.advance + glyph.kerning.get(&b).copied().unwrap_or(0.0);
+            (x * forms.per_unit)
+                .round()
+                .clamp(f64::from(i16::MIN), f64::from(i16::MAX)) as i16
+        });
         let advance = match form.next {
             None => glyph.advance,
             Some(b) => {
@@ -473,6 +480,9 @@ pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
                 ));
             }
             spec.glyphs.push(glyph);
+            if let Some(caret) = caret {
+                spec.carets.insert(id, vec![caret]);
+            }
             cycles.entry(form).or_default().push(id);
             of_unit
                 .entry((form.letter, form.next))
