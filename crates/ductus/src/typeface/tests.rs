@@ -216,18 +216,22 @@ fn alternates_are_different_writings_of_the_letter() {
 #[test]
 fn fonts_are_reproducible_at_any_thread_count() {
     let set = scripts();
-    let opts = options("abc", 3);
-    let one = rayon::ThreadPoolBuilder::new()
-        .num_threads(1)
-        .build()
-        .unwrap()
-        .install(|| write_font(&set, &opts, FontFormat::Woff2).unwrap());
-    let many = rayon::ThreadPoolBuilder::new()
-        .num_threads(3)
-        .build()
-        .unwrap()
-        .install(|| write_font(&set, &opts, FontFormat::Woff2).unwrap());
-    assert_eq!(one, many);
+    // Joined forms and the ligatures th, an, en; and the single-line pen's SVG table.
+    let opts = options("abcehnt", 3);
+    let on = |threads: usize, opts: &FontOptions| {
+        rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap()
+            .install(|| write_font(&set, opts, FontFormat::Woff2).unwrap())
+    };
+    let one = on(1, &opts);
+    assert_eq!(one, on(3, &opts));
+    let single = FontOptions {
+        pen: FontPen::SingleLine,
+        ..opts.clone()
+    };
+    assert_eq!(on(1, &single), on(3, &single));
     let other_seed = FontOptions { seed: 1, ..opts };
     assert_ne!(
         one,
