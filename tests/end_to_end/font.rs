@@ -254,27 +254,7 @@ fn chromium_writes_with_the_woff2() {
     };
     std::fs::write(dir.join("hand.html"), page("Hand, monospace")).unwrap();
     std::fs::write(dir.join("fallback.html"), page("monospace")).unwrap();
-    let browse = |html: &str, what: &str| {
-        let profile = dir.join(format!("{html}.profile"));
-        let out = Command::new(&chromium)
-            .args([
-                "--headless",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--no-first-run",
-                "--disable-background-networking",
-                "--hide-scrollbars",
-                "--window-size=900,200",
-                "--virtual-time-budget=5000",
-            ])
-            .arg(format!("--user-data-dir={}", profile.display()))
-            .arg(what)
-            .arg(format!("file://{}", dir.join(html).display()))
-            .output()
-            .expect("run chromium");
-        assert!(out.status.success(), "chromium: {}", stderr(&out));
-        String::from_utf8_lossy(&out.stdout).into_owned()
-    };
+    let browse = |html: &str, what: &str| headless(&chromium, &dir, html, (900, 200), what);
     let dom = browse("hand.html", "--dump-dom");
     assert!(dom.contains("<title>fonts: loaded</title>"), "{dom}");
     for html in ["hand.html", "fallback.html"] {
@@ -294,6 +274,30 @@ fn chromium_writes_with_the_woff2() {
         differ > ink / 2,
         "{differ} of {ink} pixels differ from the fallback font's: the WOFF2 is not used"
     );
+}
+
+/// Headless Chromium on the page `html` of `dir` in a window of `window` pixels, with its own
+/// profile, doing `what` (`--dump-dom`, `--screenshot=FILE`): its standard output.
+fn headless(chromium: &Path, dir: &Path, html: &str, window: (usize, usize), what: &str) -> String {
+    let profile = dir.join(format!("{html}.profile"));
+    let out = Command::new(chromium)
+        .args([
+            "--headless",
+            "--no-sandbox",
+            "--disable-gpu",
+            "--no-first-run",
+            "--disable-background-networking",
+            "--hide-scrollbars",
+            "--virtual-time-budget=5000",
+        ])
+        .arg(format!("--window-size={},{}", window.0, window.1))
+        .arg(format!("--user-data-dir={}", profile.display()))
+        .arg(what)
+        .arg(format!("file://{}", dir.join(html).display()))
+        .output()
+        .expect("run chromium");
+    assert!(out.status.success(), "chromium: {}", stderr(&out));
+    String::from_utf8_lossy(&out.stdout).into_owned()
 }
 
 /// The pen-down strokes `ductus write` makes of `word` (from its CSV: pen-down rows by stroke).
@@ -401,26 +405,14 @@ fn chromium_joins_each_word_into_one_piece_of_ink() {
         let page = format!("{font}-{size}.html");
         std::fs::write(dir.join(&page), html).unwrap();
         let png = dir.join(format!("{font}-{size}.png"));
-        let out = Command::new(&chromium)
-            .args([
-                "--headless",
-                "--no-sandbox",
-                "--disable-gpu",
-                "--no-first-run",
-                "--disable-background-networking",
-                "--hide-scrollbars",
-                "--virtual-time-budget=5000",
-            ])
-            .arg(format!("--window-size=900,{}", 2 * size * words.len()))
-            .arg(format!(
-                "--user-data-dir={}",
-                dir.join(format!("{page}.profile")).display()
-            ))
-            .arg(format!("--screenshot={}", png.display()))
-            .arg(format!("file://{}", dir.join(&page).display()))
-            .output()
-            .expect("run chromium");
-        assert!(out.status.success(), "chromium: {}", stderr(&out));
+        let window = (900, 2 * size * words.len());
+        headless(
+            &chromium,
+            &dir,
+            &page,
+            window,
+            &format!("--screenshot={}", png.display()),
+        );
         let pieces = ink_pieces(&png, words.len(), 6);
         if font == "joined" {
             for (pieces, word) in pieces.iter().zip(words) {

@@ -156,7 +156,7 @@ impl FontJoins {
             })
             .collect();
         // Each letter entered from some band: the bands, and its pair velocities from each
-        // (the median over the band's letters; zero from a band it cannot be entered from).
+        // (the median over the band's letters).
         let mut entered: Vec<(char, Vec<usize>, Vec<[f64; 2]>)> = Vec::new();
         for &(n, entry, _) in &letters {
             let from: Vec<usize> = (0..bands.len())
@@ -178,6 +178,22 @@ impl FontJoins {
                 velocities[b] = [median(vx), median(vy)];
             }
             entered.push((n, from, velocities));
+        }
+        // A letter not entered from a band takes the band's median there, so that it groups
+        // by the bands it is entered from.
+        let typical: Vec<[f64; 2]> = (0..bands.len())
+            .map(|b| {
+                let from = entered.iter().filter(|e| e.1.contains(&b));
+                let (vx, vy): (Vec<f64>, Vec<f64>) = from.map(|e| (e.2[b][0], e.2[b][1])).unzip();
+                [median(vx), median(vy)]
+            })
+            .collect();
+        for (_, from, velocities) in &mut entered {
+            for (b, v) in velocities.iter_mut().enumerate() {
+                if !from.contains(&b) {
+                    *v = typical[b];
+                }
+            }
         }
         // Each letter's features: per band, the logarithm of the speed and the direction
         // (radians), so that a slow entry and a fast one differ as much as their ratio says.

@@ -207,13 +207,13 @@ pub fn stroke_problem_with_ends(
             builder.track(steps - 1, vec![0.0; nx], Matrix::diagonal(&end))
         }
         Some(junction) => {
-            let mut state = vec![0.0; nx];
-            state[0] = junction.point[0] / scale;
-            state[1] = junction.point[1] / scale;
-            if nx >= 4 {
-                state[2] = junction.velocity[0] * speed / scale;
-                state[3] = junction.velocity[1] * speed / scale;
-            }
+            let v = junction.velocity;
+            let state = initial_state(
+                nx,
+                junction.point,
+                [v[0] * speed / scale, v[1] * speed / scale],
+                scale,
+            );
             end_linear = Some(state.iter().map(|v| v * JUNCTION_PRECISION).collect());
             builder.track(
                 steps - 1,
@@ -244,7 +244,8 @@ pub fn stroke_problem_with_ends(
     })
 }
 
-/// The state at `point` (font units) moving at `velocity` (em units per second).
+/// The state at `point` (font units) moving at `velocity` (em units per second), every higher
+/// derivative zero.
 fn initial_state(nx: usize, point: [f64; 2], velocity: [f64; 2], scale: f64) -> Vec<f64> {
     let mut state = vec![0.0; nx];
     state[0] = point[0] / scale;

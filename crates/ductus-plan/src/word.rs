@@ -256,7 +256,7 @@ pub(crate) fn join_time(set: &GlyphSet, gap: f64) -> f64 {
     (set.dynamics.segment_time * (gap / 0.25).sqrt()).max(MIN_JOIN_STEPS * set.dynamics.dt)
 }
 
-pub(crate) fn translated(stroke: &StrokePlan, dx: f64) -> StrokePlan {
+fn translated(stroke: &StrokePlan, dx: f64) -> StrokePlan {
     let shift = |a: Anchor| Anchor {
         point: [a.point[0] + dx, a.point[1]],
         tangent: a.tangent,

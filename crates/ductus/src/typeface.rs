@@ -323,7 +323,7 @@ fn ligatures(set: &GlyphSet, joins: &FontJoins, chars: &[char]) -> Result<Vec<(c
 /// the junction, so that no rasteriser leaves a hairline between them.
 pub const JOIN_OVERLAP: f64 = 4.0;
 
-/// The outline of `strokes` (form `form`, advance `advance` mm) with `brush`: at a junction
+/// The outline of `strokes` (form `form`) with `brush`: at a junction
 /// the stroke runs on, straight at the junction's velocity, past the brush's taper and
 /// smoothing, and is cut [`JOIN_OVERLAP`] past the junction, square to the movement. Both
 /// glyphs of a join are then as wide there as the pen at that speed, and overlap.
@@ -337,9 +337,10 @@ fn form_outline(
     if form.is_plain() {
         return Ok(brush::outline_with_tolerance(strokes, brush, tolerance)?);
     }
-    let (reach, width) = match brush {
-        Brush::Speed(b) => (b.taper + b.smoothing, b.full),
-        Brush::Nib(n) => (0.0, n.width),
+    // The taper (mm), the speed smoothing's window (s) and the widest mark (mm).
+    let (taper, smoothing, width) = match brush {
+        Brush::Speed(b) => (b.taper, b.smoothing, b.full),
+        Brush::Nib(n) => (0.0, 0.0, n.width),
     };
     // Half the mark's width across the run-on (the pen at the junction's speed), and the
     // outline's tolerance: the cut takes the run-on and nothing wider, which the neighbour's
@@ -371,7 +372,7 @@ fn form_outline(
         let sign = if at_start { -1.0 } else { 1.0 };
         let u = [sign * v[0] / speed, sign * v[1] / speed];
         // Past the taper and half the smoothing window, then the cut's margin.
-        let length = reach.max(0.5 * reach * speed) + 2.0 * width + overlap;
+        let length = taper + 0.5 * smoothing * speed + 2.0 * width + overlap;
         let step = speed * stroke.dt;
         let n = (length / step).ceil().min(10_000.0) as usize;
         let extra: Vec<[f64; 2]> = (1..=n)
@@ -453,21 +454,20 @@ pub fn font_spec(set: &GlyphSet, options: &FontOptions) -> Result<FontSpec> {
         .collect::<Result<Vec<_>>>()?;
     for (f, &form) in forms.forms.iter().enumerate() {
         let glyph = &set.glyphs[&form.letter];
-        // A ligature's caret: where its second letter starts.
-        let caret = form.next.map(|b| {
-            let x = glyph.advance + glyph.kerning.get(&b).copied().unwrap_or(0.0);
+        // A ligature's second letter starts at its caret, after the first's advance and kerning.
+        let second = form.next.map(|b| {
+            (
+                glyph.advance + glyph.kerning.get(&b).copied().unwrap_or(0.0),
+                b,
+            )
+        });
+        let caret = second.map(|(x, _)| {
             (x * forms.per_unit)
                 .round()
                 .clamp(f64::from(i16::MIN), f64::from(i16::MAX)) as i16
         });
-        let advance = match form.next {
-            None => glyph.advance,
-            Some(b) => {
-                glyph.advance
-                    + glyph.kerning.get(&b).copied().unwrap_or(0.0)
-                    + set.glyphs[&b].advance
-            }
-        } * forms.per_unit;
+        let advance =
+            second.map_or(glyph.advance, |(x, b)| x + set.glyphs[&b].advance) * forms.per_unit;
         for (j, variant) in outlines.iter().enumerate() {
             let outline = font_outline(&variant[f], forms.per_mm);
             let id = spec.glyphs.len() as u16;
@@ -704,7 +704,7 @@ pub fn svg_font(set: &GlyphSet, options: &FontOptions) -> Result<String> {
     for (i, c) in forms.plain() {
         let advance = number(set.glyphs[&c].advance * forms.per_unit);
         for (j, variant) in forms.written.iter().enumerate() {
-            let d = centerline(&variant[i], forms.per_mm, -1.0, 1);
+            let d = centerline(&variant[i], forms.per_mm);
             let unicode = if j == 0 {
                 format!("unicode=\"{}\" ", escape_xml(&c.to_string()))
             } else {
@@ -735,24 +735,29 @@ pub fn svg_font(set: &GlyphSet, options: &FontOptions) -> Result<String> {
     Ok(out)
 }
 
-/// The pen's centerlines of `strokes` (mm on the page) as SVG path data in font units, one
-/// subpath per stroke within [`SVG_TOLERANCE`]; y is multiplied by `y` (−1: y up, as SVG fonts
-/// have it; 1: y down, as OpenType-SVG), numbers have `decimals` places.
-fn centerline(strokes: &[InkStroke], per_mm: f64, y: f64, decimals: usize) -> String {
+/// The pen's path of `stroke` (mm on the page) in font units, simplified within
+/// [`SVG_TOLERANCE`]; y is multiplied by `y` (−1: y up, as SVG fonts have it; 1: y down, as
+/// OpenType-SVG).
+fn simplified(stroke: &InkStroke, per_mm: f64, y: f64) -> Vec<[f64; 2]> {
+    let points: Vec<[f64; 2]> = stroke
+        .points
+        .iter()
+        .map(|&[px, py]| [px * per_mm, y * py * per_mm])
+        .collect();
+    ductus_render::svg::simplify(&points, SVG_TOLERANCE)
+}
+
+/// The pen's centerlines of `strokes` as the SVG font's path data: font units, y up, one
+/// decimal, one subpath per stroke.
+fn centerline(strokes: &[InkStroke], per_mm: f64) -> String {
+    let number = |v: f64| ductus_render::text::fixed(v, 1);
     let mut d = String::new();
     for stroke in strokes {
-        let points: Vec<[f64; 2]> = stroke
-            .points
-            .iter()
-            .map(|&[px, py]| [px * per_mm, y * py * per_mm])
-            .collect();
-        let kept = ductus_render::svg::simplify(&points, SVG_TOLERANCE);
-        for (n, [px, py]) in kept.iter().enumerate() {
+        for (n, [px, py]) in simplified(stroke, per_mm, -1.0).iter().enumerate() {
             if !d.is_empty() {
                 d.push(' ');
             }
             d.push_str(if n == 0 { "M " } else { "L " });
-            let number = |v: f64| ductus_render::text::fixed(v, decimals);
             d.push_str(&format!("{} {}", number(*px), number(*py)));
         }
     }
@@ -767,30 +772,27 @@ fn single_line(strokes: &[InkStroke], per_mm: f64, weight: f64) -> String {
     // the rounded points (small numbers: half the bytes of absolute ones, and no drift).
     let mut d = String::new();
     for stroke in strokes {
-        let points: Vec<[f64; 2]> = stroke
-            .points
-            .iter()
-            .map(|&[x, y]| [x * per_mm, y * per_mm])
-            .collect();
-        let kept = ductus_render::svg::simplify(&points, SVG_TOLERANCE);
-        let mut last = [0i64; 2];
-        for (n, p) in kept.iter().enumerate() {
+        let mut last: Option<[i64; 2]> = None;
+        let mut relative = false;
+        for p in simplified(stroke, per_mm, 1.0) {
             let q = [p[0].round() as i64, p[1].round() as i64];
-            if n == 0 {
-                if !d.is_empty() {
-                    d.push(' ');
+            match last {
+                None => {
+                    if !d.is_empty() {
+                        d.push(' ');
+                    }
+                    d.push_str(&format!("M{} {}", q[0], q[1]));
                 }
-                d.push_str(&format!("M{} {}", q[0], q[1]));
-            } else if q != last {
-                let step = [q[0] - last[0], q[1] - last[1]];
-                d.push_str(&format!(
-                    "{}{} {}",
-                    if n == 1 { "l" } else { " " },
-                    step[0],
-                    step[1]
-                ));
+                Some(l) if l != q => {
+                    let step = [q[0] - l[0], q[1] - l[1]];
+                    // Coordinates after a moveto without a command would be absolute.
+                    d.push_str(if relative { " " } else { "l" });
+                    d.push_str(&format!("{} {}", step[0], step[1]));
+                    relative = true;
+                }
+                Some(_) => {}
             }
-            last = q;
+            last = Some(q);
         }
     }
     if d.is_empty() {

@@ -530,6 +530,9 @@ fn single_line_fonts_draw_the_centerlines_in_svg() {
             // font units, y down).
             let mut segments: Vec<kurbo::Line> = Vec::new();
             for subpath in d.split('M').filter(|p| !p.trim().is_empty()) {
+                // After the first pair, an explicit `l`: bare pairs would be absolute.
+                let pairs = subpath.split(' ').filter(|t| !t.is_empty()).count();
+                assert!(pairs <= 2 || subpath.contains('l'), "{name}: {subpath}");
                 let numbers: Vec<f64> = subpath
                     .replace('l', " ")
                     .split(' ')
