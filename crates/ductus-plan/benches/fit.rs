@@ -1,4 +1,6 @@
-//! Fitting speed: a–z of single-line and filled fonts to motor plans, one thread.
+//! Fitting speed: a–z of single-line and filled fonts to motor plans, on one thread (the
+//! target's measure) and, for the embedded sets, on every core (`fit_source` fits glyphs in
+//! parallel).
 
 use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use ductus_font::SourceFormat;
@@ -10,6 +12,12 @@ use common::font;
 
 fn a_to_z(c: &mut Criterion) {
     let chars: Vec<char> = ('a'..='z').collect();
+    // `fit_source` spreads the glyphs over rayon's pool: the one-core figures run in a pool of
+    // one thread, whatever the machine has.
+    let one = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
     let mut group = c.benchmark_group("fit a-z");
     group.sample_size(10);
     group.throughput(Throughput::Elements(chars.len() as u64));
@@ -23,7 +31,18 @@ fn a_to_z(c: &mut Criterion) {
         ("allura (filled)", "outline/Allura-Regular.ttf"),
     ] {
         let source = font(file);
-        group.bench_function(name, |b| {
+        group.bench_function(format!("{name}, one thread"), |b| {
+            b.iter(|| {
+                one.install(|| fit_source(&source, Some(&chars), &FitOptions::default()).unwrap())
+            })
+        });
+    }
+    for (name, file) in [
+        ("hershey-scripts", "hershey/scripts.jhf"),
+        ("ems-readability", "svg-fonts/EMSReadability.svg"),
+    ] {
+        let source = font(file);
+        group.bench_function(format!("{name}, all threads"), |b| {
             b.iter(|| fit_source(&source, Some(&chars), &FitOptions::default()).unwrap())
         });
     }
