@@ -143,7 +143,23 @@ fn bad_input_names_its_cause_and_writes_nothing() {
         &dir,
         &["no glyph for", "'€'"],
     );
-    fails(&["--text", "  ", "-o", "f.svg"], &dir, &["--text is empty"]);
+    fails(
+        &["--text", "  ", "-o", "f.svg"],
+        &dir,
+        &["--text: nothing to write: the text is empty"],
+    );
+    // The library's checks of a figure's text, named after the flag, before any set is loaded.
+    fails(
+        &["--text", "N\u{7}", "-o", "f.svg"],
+        &dir,
+        &["--text: line 1, column 2: control character U+0007"],
+    );
+    let long = "N".repeat(201);
+    fails(
+        &["--text", &long, "-o", "f.svg"],
+        &dir,
+        &["--text: a text of 201 characters is beyond the limit of 200"],
+    );
     fails(
         &["broken.json", "--text", "N", "-o", "f.svg"],
         &dir,

@@ -129,7 +129,7 @@ fn the_binary_embeds_the_committed_sets() {
             .output()
             .unwrap();
         assert_eq!(out.status.code(), Some(1));
-        assert!(stderr(&out).contains("--text is empty"));
+        assert!(stderr(&out).contains("--text: nothing to write: the text is empty"));
         assert!(out.stdout.is_empty());
     }
     let unknown = ductus()

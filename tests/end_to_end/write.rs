@@ -384,3 +384,54 @@ fn a_filled_font_plans_and_writes() {
         assert!(paths >= 2, "{f}: {paths} paths");
     }
 }
+
+/// A full device behind standard output (`/dev/full`, a real write failure): the error names
+/// standard output and its cause once (the message does not repeat a cause that a context
+/// already quotes), and the exit status is 1, for a drawing, timed ink and a glyph set alike.
+#[test]
+fn a_full_standard_output_is_named_once() {
+    let full = std::fs::OpenOptions::new().write(true).open("/dev/full");
+    let Ok(full) = full else {
+        panic!("/dev/full is part of every Linux system this runs on");
+    };
+    for args in [
+        &["write", "hello", "-o", "-"][..],
+        &["write", "hello", "-o", "-", "--format", "csv"],
+        &["glyphs", "scripts"],
+    ] {
+        let out = ductus()
+            .args(args)
+            .stdout(full.try_clone().unwrap())
+            .output()
+            .unwrap();
+        let err = stderr(&out);
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        assert!(
+            err.starts_with("error: cannot write to standard output: No space left on device"),
+            "{args:?}: {err}"
+        );
+        assert_eq!(err.matches("No space left").count(), 1, "{args:?}: {err}");
+    }
+}
+
+/// Negative numbers are values of the layout's flags: a back slant, tighter letters.
+#[test]
+fn negative_layout_values_are_taken() {
+    let dir = scratch("write-negative");
+    ok(&["hello", "-o", "upright.svg"], &dir);
+    ok(&["hello", "--slant", "-8", "-o", "back.svg"], &dir);
+    ok(
+        &["hello", "--letter-spacing", "-0.05", "-o", "tight.svg"],
+        &dir,
+    );
+    let read = |f: &str| std::fs::read_to_string(dir.join(f)).unwrap();
+    assert_ne!(read("back.svg"), read("upright.svg"));
+    // Four gaps of 0.05 em closer: the page of the tighter word is narrower.
+    let width = |f: &str| layers(&read(f)).1.0;
+    assert!(
+        width("tight.svg") < width("upright.svg") - 1.0,
+        "{} {}",
+        width("tight.svg"),
+        width("upright.svg")
+    );
+}

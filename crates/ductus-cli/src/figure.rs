@@ -5,13 +5,14 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result};
 use clap::Args;
 use ductus::counted;
-use ductus::figure::{MAX_TEXT_CHARS as MAX_FIGURE_CHARS, text_figure};
+use ductus::figure::{MAX_TEXT_CHARS, text_figure};
 use ductus::glyphs::load_for_text;
 use ductus::plan::FigureOptions;
 use ductus::render::figure_svg;
+use ductus::text::check_short;
 
 use crate::args::JoinArg;
 use crate::files::write_output;
@@ -54,18 +55,8 @@ pub(crate) struct FigureArgs {
 
 pub(crate) fn run(args: &FigureArgs) -> Result<()> {
     let started = Instant::now();
-    let count = args.text.chars().count();
-    if args.text.chars().all(char::is_whitespace) {
-        bail!("--text is empty: give the word to draw");
-    }
-    if count > MAX_FIGURE_CHARS {
-        bail!(
-            "--text has {count} characters, more than the limit of {MAX_FIGURE_CHARS} for a figure"
-        );
-    }
-    if let Some(c) = args.text.chars().find(|c| c.is_control() && *c != '\n') {
-        bail!("--text has the control character U+{:04X}", u32::from(c));
-    }
+    // Checked before the set is loaded (a font is fitted on the fly).
+    check_short(&args.text, MAX_TEXT_CHARS).context("--text")?;
     let render_options = ductus::render::FigureOptions {
         sigmas: args.sigmas,
         profiles: !args.no_profiles,
@@ -73,7 +64,9 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
     };
     render_options.validate().context("--sigmas")?;
     let loaded = load_for_text(&args.glyphs, &args.text)?;
-    let layout = crate::text_layout(&loaded, &args.text, args.size)?;
+    let layout = loaded
+        .layout_for(&args.text, args.size)
+        .map_err(crate::flagged)?;
     let options = FigureOptions {
         join: args.join.into(),
         letter_spacing: layout.letter_spacing(),

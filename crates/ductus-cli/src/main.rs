@@ -14,8 +14,6 @@ use std::process::ExitCode;
 
 use anyhow::anyhow;
 use clap::{Parser, Subcommand};
-use ductus::glyphs::Loaded;
-use ductus::{Layout, LayoutOptions, Size};
 use indicatif::{ProgressBar, ProgressStyle};
 
 /// ductus: natural, connected handwriting from font outlines, by model predictive control.
@@ -103,21 +101,6 @@ enum Command {
     Font(font::FontArgs),
 }
 
-/// The layout at x-height `size` mm for writing `text` with `glyphs`, which must have a glyph for
-/// every character but whitespace.
-fn text_layout<'a>(glyphs: &'a Loaded, text: &str, size: f64) -> anyhow::Result<Layout<'a>> {
-    let missing = glyphs.set.missing(&text.replace(char::is_whitespace, ""));
-    if !missing.is_empty() {
-        let e = ductus::plan::Error::MissingGlyphs { chars: missing };
-        anyhow::bail!("{}: --text: {e}", glyphs.shown);
-    }
-    let options = LayoutOptions {
-        size: Size::XHeight(size),
-        ..LayoutOptions::default()
-    };
-    Layout::new(&glyphs.set, options).map_err(flagged)
-}
-
 /// A progress bar of `total` steps drawn with `template`, shown for runs of `min` steps or more
 /// (and only on a terminal: indicatif hides it when standard error is not one).
 fn progress_bar(total: u64, min: u64, template: &str) -> ProgressBar {
@@ -133,9 +116,9 @@ fn progress_bar(total: u64, min: u64, template: &str) -> ProgressBar {
 
 /// A library error, its option named as the flag that sets it ("--letter-spacing: …") when it
 /// is about one (the layout's and the writer's options are named after their flags).
-fn flagged(e: ductus::plan::Error) -> anyhow::Error {
-    match e {
-        ductus::plan::Error::Option { name, reason } => {
+fn flagged(e: impl Into<ductus::Error>) -> anyhow::Error {
+    match e.into() {
+        ductus::Error::Plan(ductus::plan::Error::Option { name, reason }) => {
             anyhow!("--{}: {reason}", name.replace(' ', "-"))
         }
         e => e.into(),
@@ -176,29 +159,4 @@ fn message(e: &anyhow::Error) -> String {
         }
     }
     out
-}
-
-#[cfg(test)]
-mod tests {
-    use super::{anyhow, message};
-    use anyhow::Context;
-
-    /// A cause the error's message already holds is printed once; contexts come first. The
-    /// library's errors that print their reason do not give it as their `source` too.
-    #[test]
-    fn causes_are_printed_once() {
-        let io = std::io::Error::other("No space left on device");
-        let e: Result<(), _> = Err(ductus::render::Error::from(io));
-        let e = e.context("out.svg").unwrap_err();
-        assert_eq!(format!("{e:#}").matches("No space left").count(), 1);
-        assert_eq!(
-            message(&e),
-            "out.svg: writing the SVG: No space left on device"
-        );
-        let quoted = anyhow::Error::new(std::io::Error::other("disk full"))
-            .context("cannot write out.svg: disk full");
-        assert_eq!(message(&quoted), "cannot write out.svg: disk full");
-        let e = anyhow!("inner").context("middle").context("outer");
-        assert_eq!(message(&e), "outer: middle: inner");
-    }
 }

@@ -3,7 +3,7 @@
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use anyhow::{Context, Result, anyhow, bail};
+use anyhow::{Context, Result, bail};
 use clap::Args;
 use ductus::FitOptions;
 use ductus::files::{refuse_source, write_atomic_all};
@@ -72,15 +72,7 @@ fn parse_fidelity(s: &str) -> Result<f64, String> {
 pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     let start = Instant::now();
     let shown = args.source.display().to_string();
-    let source = read_source(&args.source, args.face, &args.variations).map_err(|e| match e {
-        ductus::Error::At { error, at } => match *error {
-            ductus::Error::NotOpenType { format } => anyhow!(
-                "{at}: --face and --variation apply to OpenType fonts only, and this is {format}"
-            ),
-            error => error.at(at).into(),
-        },
-        e => e.into(),
-    })?;
+    let source = read_source(&args.source, args.face, &args.variations)?;
     let chars: Option<Vec<char>> = args.chars.as_ref().map(|t| t.chars().collect());
     if chars.as_ref().is_some_and(Vec::is_empty) {
         bail!("--chars is empty: give the characters to plan, or leave it out for all");

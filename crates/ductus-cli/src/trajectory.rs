@@ -55,18 +55,15 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
     if !(args.speed.is_finite() && args.speed > 0.0) {
         bail!("--speed must be positive and finite, found {}", args.speed);
     }
-    if args.text.trim().is_empty() {
-        bail!("--text is empty: give the characters to write");
-    }
-    let count = args.text.chars().count();
-    if count > MAX_TEXT_CHARS {
-        bail!("--text has {count} characters, more than the limit of {MAX_TEXT_CHARS}");
-    }
+    // Checked before the set is loaded (a font is fitted on the fly).
+    ductus::text::check_short(&args.text, MAX_TEXT_CHARS).context("--text")?;
     let loaded = match &args.plan {
         Some(path) => load_plan(path)?,
         None => load_for_text(&args.glyphs, &args.text)?,
     };
-    let layout = crate::text_layout(&loaded, &args.text, args.size)?;
+    let layout = loaded
+        .layout_for(&args.text, args.size)
+        .map_err(crate::flagged)?;
     let options = TrajectoryOptions {
         format: format_of(args.format.map(Format::from), args.output.as_deref()),
         speed: args.speed,

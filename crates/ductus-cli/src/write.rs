@@ -81,9 +81,9 @@ pub(crate) struct WriteArgs {
     out: OutputArgs,
 }
 
-/// `ductus write`'s layout options.
+/// `ductus write`'s layout options (negative numbers are values: `--slant -5`).
 #[derive(Debug, Args)]
-#[command(next_help_heading = "Layout")]
+#[command(next_help_heading = "Layout", allow_negative_numbers = true)]
 struct LayoutArgs {
     /// x-height of the writing, mm.
     #[arg(long, value_name = "MM", default_value_t = ductus::plan::layout::DEFAULT_X_HEIGHT)]
@@ -101,20 +101,10 @@ struct LayoutArgs {
     #[arg(long, value_enum, default_value_t = AlignArg::Left)]
     align: AlignArg,
     /// Forward slant, degrees.
-    #[arg(
-        long,
-        value_name = "DEG",
-        default_value_t = 0.0,
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_name = "DEG", default_value_t = 0.0)]
     slant: f64,
     /// Extra space between letters, em.
-    #[arg(
-        long,
-        value_name = "EM",
-        default_value_t = 0.0,
-        allow_hyphen_values = true
-    )]
+    #[arg(long, value_name = "EM", default_value_t = 0.0)]
     letter_spacing: f64,
     /// Width of a space, as a multiple of the set's.
     #[arg(long, value_name = "F", default_value_t = 1.0)]
@@ -288,7 +278,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     };
     let writer = Writer::new(layout, options).map_err(crate::flagged)?;
     let o = &args.out;
-    let format = Format::of_output(o.format.map(|f| f.0), args.output.as_deref());
+    let format = Format::of_output(o.format.map(Format::from), args.output.as_deref());
     let name = format.name();
     if o.guides && !format.has_guides() {
         bail!(

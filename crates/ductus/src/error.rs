@@ -189,6 +189,9 @@ pub enum Error {
         /// The variants.
         variants: u64,
     },
+    /// A text with nothing to write: empty, or only whitespace.
+    #[error("nothing to write: the text is empty")]
+    EmptyText,
     /// A text longer than the limit of what writes it ([`crate::figure::MAX_TEXT_CHARS`],
     /// [`crate::trajectory::MAX_TEXT_CHARS`]).
     #[error("a text of {chars} characters is beyond the limit of {limit}")]

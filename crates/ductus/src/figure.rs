@@ -7,21 +7,18 @@ use ductus_render::ink::{Clock, PenLift};
 use ductus_render::{Figure, FigureStroke, Gaussian, Trace};
 use rayon::prelude::*;
 
-use crate::{Error, Result};
+use crate::Result;
 
 /// Most characters of a figure's text: a figure is a word or a short phrase; a long text makes
 /// a figure wider than any page and its profiles unreadable.
 pub const MAX_TEXT_CHARS: usize = 200;
 
-/// The figure of `text` laid out by `layout` (words in parallel, in order; at most [`MAX_TEXT_CHARS`]): every stroke on the
+/// The figure of `text` laid out by `layout` (words in parallel, in order): every stroke on the
 /// page in millimetres, on one time line with the default pen lifts between strokes. Give
-/// `options.letter_spacing` the layout's ([`Layout::letter_spacing`]).
+/// `options.letter_spacing` the layout's ([`Layout::letter_spacing`]). The text is checked by
+/// [`crate::text::check_short`] with the limit of [`MAX_TEXT_CHARS`].
 pub fn text_figure(layout: &Layout<'_>, text: &str, options: &FigureOptions) -> Result<Figure> {
-    let chars = text.chars().count();
-    if chars > MAX_TEXT_CHARS {
-        let limit = MAX_TEXT_CHARS;
-        return Err(Error::TextTooLong { chars, limit });
-    }
+    crate::text::check_short(text, MAX_TEXT_CHARS)?;
     options.validate()?;
     let set = layout.set();
     let extent = Extent::of(layout, text);
@@ -116,6 +113,7 @@ mod tests {
     use ductus_plan::Join;
 
     use super::*;
+    use crate::Error;
 
     /// A word's figure has its strokes one after the other in time, its Gaussians on the page;
     /// a text over the limit is refused before anything is computed.
@@ -148,5 +146,9 @@ mod tests {
             ),
             "{e}"
         );
+        for (text, what) in [(" \n ", "nothing to write"), ("n\u{1b}", "U+001B")] {
+            let e = text_figure(&layout, text, &options).unwrap_err();
+            assert!(e.to_string().contains(what), "{text:?}: {e}");
+        }
     }
 }

@@ -5,7 +5,7 @@ use std::io::Read;
 use std::path::Path;
 
 use ductus_font::{GlyphSource, MAX_SOURCE_BYTES, SourceFormat, ttf};
-use ductus_plan::{FitOptions, GlyphSet, fit_source};
+use ductus_plan::{FitOptions, GlyphSet, Layout, LayoutOptions, Size, fit_source};
 
 use crate::files::{read_limited, read_to_limit};
 use crate::{Error, Result};
@@ -60,6 +60,25 @@ pub struct Loaded {
     pub shown: String,
     /// The set.
     pub set: GlyphSet,
+}
+
+impl Loaded {
+    /// The layout at x-height `size` mm (the other options at their defaults) for writing
+    /// `text`, for which the set must have a glyph for every character but whitespace
+    /// ([`Error::MissingGlyphs`] names the set and every character it lacks).
+    pub fn layout_for(&self, text: &str, size: f64) -> Result<Layout<'_>> {
+        let chars = self.set.missing(&text.replace(char::is_whitespace, ""));
+        if !chars.is_empty() {
+            let set = self.shown.clone();
+            return Err(Error::MissingGlyphs { set, chars });
+        }
+        let size = Size::XHeight(size);
+        let options = LayoutOptions {
+            size,
+            ..LayoutOptions::default()
+        };
+        Ok(Layout::new(&self.set, options)?)
+    }
 }
 
 /// The embedded set called `name`, parsed and validated.

@@ -38,6 +38,20 @@ pub fn check(text: &str) -> Result<()> {
     }
 }
 
+/// Refuses a short text (a figure's, a trajectory's) that writes nothing (empty or only
+/// whitespace, [`Error::EmptyText`]), has more than `limit` characters
+/// ([`Error::TextTooLong`]) or a control character ([`check`]).
+pub fn check_short(text: &str, limit: usize) -> Result<()> {
+    if text.chars().all(char::is_whitespace) {
+        return Err(Error::EmptyText);
+    }
+    let chars = text.chars().count();
+    if chars > limit {
+        return Err(Error::TextTooLong { chars, limit });
+    }
+    check(text)
+}
+
 /// The characters `text` writes: each once, in order, without whitespace (what a glyph set
 /// for it must have, [`crate::glyphs::load`]'s `chars`).
 pub fn chars_of(text: &str) -> Vec<char> {

@@ -169,21 +169,16 @@ pub struct TrajectoryOptions {
 
 /// Writes the plans' own mean movement of `text` to `out`, as `ductus trajectory` does:
 /// [`mean_motions`] of the layout's set at `options.speed`, [`write()`] at the layout's size with
-/// the pen lifts at that speed. Refuses texts of more than [`MAX_TEXT_CHARS`] characters
-/// ([`Error::TextTooLong`]).
+/// the pen lifts at that speed. The text is checked by [`crate::text::check_short`] with the
+/// limit of [`MAX_TEXT_CHARS`].
 pub fn write_text<W: Write>(
     out: W,
     layout: &Layout<'_>,
     text: &str,
     options: &TrajectoryOptions,
 ) -> Result<W> {
+    crate::text::check_short(text, MAX_TEXT_CHARS)?;
     let chars: Vec<char> = text.chars().collect();
-    if chars.len() > MAX_TEXT_CHARS {
-        return Err(Error::TextTooLong {
-            chars: chars.len(),
-            limit: MAX_TEXT_CHARS,
-        });
-    }
     let glyphs = mean_motions(layout.set(), &chars, options.speed)?;
     let ink = InkOptions {
         lift: PenLift::at_tempo(options.speed),
