@@ -6,6 +6,7 @@ use kurbo::Shape;
 
 use read_fonts::{FontRef, TableProvider};
 
+use super::names::is_ofl;
 use super::*;
 use crate::glyphs;
 
