@@ -1,6 +1,6 @@
 //! Animated SVG: handwriting that writes itself in a browser, at the speed of the movement.
 //!
-//! [`AnimatedSvgWriter`] streams timed strokes ([`InkStroke`](crate::ink::InkStroke)) into an
+//! [`AnimatedSvgWriter`] streams timed strokes ([`InkStroke`]) into an
 //! SVG whose paths are those of the plotter SVG ([`SvgWriter`](crate::SvgWriter)) with SMIL
 //! animations added:
 //!

@@ -18,9 +18,9 @@ pub const MAX_DT: f64 = 1.0;
 
 pub use ductus_ink::{CURVE_TOLERANCE, InkStroke, MAX_PIECES, PageTarget};
 
-/// Checks `stroke`, numbered `index` in the errors: at least one sample, the three
-/// slices of one length, every number finite, positions within [`MAX_COORDINATE`], and a
-/// time step between [`MIN_DT`] and [`MAX_DT`].
+/// Checks `stroke`, numbered `index` in the errors: at least one sample, the three slices of one
+/// length, every number finite, positions within [`MAX_COORDINATE`](crate::svg::MAX_COORDINATE),
+/// and a time step between [`MIN_DT`] and [`MAX_DT`].
 pub fn validate(stroke: &InkStroke, index: usize) -> Result<()> {
     if stroke.points.is_empty() {
         return Err(Error::EmptyStroke { stroke: index });

@@ -119,7 +119,7 @@ impl<W: Write> InkmlWriter<W> {
 
     /// Writes one stroke as a `<trace>`: `timeOffset` and `duration` in ms, then each sample
     /// as `x y t` (mm, mm, ms) and its pressure `f` when asked for. Errors as
-    /// [`TimedInkWriter::stroke`].
+    /// [`TimedInkWriter::stroke`](crate::timed::TimedInkWriter::stroke).
     pub fn stroke(&mut self, stroke: &InkStroke) -> Result<()> {
         let (placed, timeline, line) = self.sink.start_stroke(stroke)?;
         let precision = timeline.options.precision;

@@ -121,7 +121,8 @@ impl<W: Write> JsonInkWriter<W> {
     }
 
     /// Writes one stroke: `{"start", "end", "dt", "samples": [{t, x, y, vx, vy, ax, ay[, p]},
-    /// …]}`, times in seconds. Errors as [`TimedInkWriter::stroke`].
+    /// …]}`, times in seconds. Errors as
+    /// [`TimedInkWriter::stroke`](crate::timed::TimedInkWriter::stroke).
     pub fn stroke(&mut self, stroke: &InkStroke) -> Result<()> {
         let (placed, timeline, line) = self.sink.start_stroke(stroke)?;
         let precision = timeline.options.precision;
@@ -278,7 +279,7 @@ impl<W: Write> CsvInkWriter<W> {
     }
 
     /// Writes one stroke: a `down` row per sample, then the `up` row of the lift. Errors as
-    /// [`TimedInkWriter::stroke`].
+    /// [`TimedInkWriter::stroke`](crate::timed::TimedInkWriter::stroke).
     pub fn stroke(&mut self, stroke: &InkStroke) -> Result<()> {
         let (placed, timeline, line) = self.sink.start_stroke(stroke)?;
         let precision = timeline.options.precision;

@@ -50,7 +50,8 @@ impl Default for JobOptions {
     }
 }
 
-/// A text to write: see the [module](self).
+/// A text to write: its variants, the page sized or the text paged, the words streamed
+/// ([`ductus_plan::stream`]) into one [`Document`] of every variant, or one per variant and page.
 #[derive(Debug)]
 pub struct Job<'a> {
     stream: Stream<'a>,
