@@ -1,5 +1,9 @@
 //! Command-line values of the library's enums, with their help.
 
+use std::sync::LazyLock;
+
+use clap::ValueEnum;
+use clap::builder::PossibleValue;
 use ductus::text::Missing;
 use ductus::typeface::FontPen;
 use ductus::{Align, Format, Join, PngPen};
@@ -25,30 +29,34 @@ macro_rules! value_enum {
     };
 }
 
-value_enum! {
-    /// `--format`: a [`Format`], by its name ([`Format::name`]).
-    FormatArg => Format {
-        /// Plotter SVG: single-line paths in writing order, one layer per variant
-        Plotter,
-        /// Brush SVG: filled outlines, wide where the pen is slow and thin where it is fast,
-        /// tapered at both ends (--brush-width)
-        Brush,
-        /// Broad-nib SVG: filled outlines of an italic nib held at --nib-angle (--nib-width)
-        Nib,
-        /// Animated SVG: each stroke drawn at the speed of the pen, pausing at lifts (SMIL; plays
-        /// in browsers, shows the finished writing elsewhere)
-        Animated,
-        /// InkML (W3C): channels X, Y (mm) and T (ms), and F with --pressure; a trace group per
-        /// variant
-        Inkml,
-        /// JSON ("ductus-ink"): every sample's time, position, velocity and acceleration
-        Json,
-        /// CSV: a row per sample (variant, stroke, pen, t, x, y, vx, vy, ax, ay) and a pen-up row
-        /// after each stroke
-        Csv,
-        /// PNG pictures through resvg (--dpi); the variants of one file side by side in a
-        /// contact sheet
-        Png,
+/// `--format`: a [`Format`], by its name.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(crate) struct FormatArg(pub(crate) Format);
+
+/// The help of each `--format` value, in the order of [`Format::ALL`].
+const FORMAT_HELP: [&str; 8] = [
+    "Plotter SVG: single-line paths in writing order, one layer per variant",
+    "Brush SVG: filled outlines, wide where the pen is slow and thin where it is fast, tapered at \
+     both ends (--brush-width)",
+    "Broad-nib SVG: filled outlines of an italic nib held at --nib-angle (--nib-width)",
+    "Animated SVG: each stroke drawn at the speed of the pen, pausing at lifts (SMIL; plays in \
+     browsers, shows the finished writing elsewhere)",
+    "InkML (W3C): channels X, Y (mm) and T (ms), and F with --pressure; a trace group per variant",
+    "JSON (\"ductus-ink\"): every sample's time, position, velocity and acceleration",
+    "CSV: a row per sample (variant, stroke, pen, t, x, y, vx, vy, ax, ay) and a pen-up row after \
+     each stroke",
+    "PNG pictures through resvg (--dpi); the variants of one file side by side in a contact sheet",
+];
+
+impl ValueEnum for FormatArg {
+    fn value_variants<'a>() -> &'a [Self] {
+        static ALL: LazyLock<[FormatArg; 8]> = LazyLock::new(|| Format::ALL.map(FormatArg));
+        &*ALL
+    }
+
+    fn to_possible_value(&self) -> Option<PossibleValue> {
+        let i = Format::ALL.iter().position(|f| *f == self.0)?;
+        Some(PossibleValue::new(self.0.name()).help(*FORMAT_HELP.get(i)?))
     }
 }
 
@@ -123,26 +131,5 @@ value_enum! {
         Line,
         /// The pen's open paths in an OpenType-SVG table, with the line pen's outline as fallback.
         SingleLine,
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use clap::ValueEnum;
-
-    use super::*;
-
-    /// `--format` takes every format by the library's own name for it, in its order.
-    #[test]
-    fn format_values_are_the_library_names() {
-        let names: Vec<String> = FormatArg::value_variants()
-            .iter()
-            .map(|v| v.to_possible_value().unwrap().get_name().to_owned())
-            .collect();
-        let library: Vec<&str> = Format::ALL.iter().map(|f| f.name()).collect();
-        assert_eq!(names, library);
-        for v in FormatArg::value_variants() {
-            assert_eq!(v.to_possible_value().unwrap().get_name(), Format::from(*v).name());
-        }
     }
 }

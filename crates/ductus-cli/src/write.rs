@@ -278,7 +278,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     };
     let writer = Writer::new(layout, options).map_err(crate::flagged)?;
     let o = &args.out;
-    let format = Format::of_output(o.format.map(Format::from), args.output.as_deref());
+    let format = Format::of_output(o.format.map(|f| f.0), args.output.as_deref());
     let name = format.name();
     if o.guides && !format.has_guides() {
         bail!(
