@@ -3,6 +3,8 @@
 mod animation;
 mod bench;
 mod docs;
+mod edit;
+mod edit_browser;
 mod figure;
 mod font;
 mod glyphs;

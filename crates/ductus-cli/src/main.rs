@@ -3,6 +3,7 @@
 mod args;
 mod bench;
 mod defaults;
+mod edit;
 mod figure;
 mod files;
 mod font;
@@ -99,6 +100,18 @@ enum Command {
     ///   ductus font -k 1 -o scripts-single-line.svg
     #[command(verbatim_doc_comment)]
     Font(font::FontArgs),
+    /// Edit a glyph set's motor plans in the browser: drag the Gaussian targets and see the mean
+    /// movement, samples of its distribution, the speed profile and the fidelity at once, and a
+    /// line of text written with the edited set.
+    ///
+    /// Serves one page on 127.0.0.1 (printed on standard output) until Ctrl-C. Save writes the
+    /// plan file atomically after validating the set.
+    ///
+    /// Examples:
+    ///   ductus edit my-plan.json
+    ///   ductus edit scripts -o my-scripts.json --open
+    #[command(verbatim_doc_comment)]
+    Edit(edit::EditArgs),
 }
 
 /// A progress bar of `total` steps drawn with `template`, shown for runs of `min` steps or more
@@ -135,6 +148,7 @@ fn main() -> ExitCode {
         Command::Write(args) => write::run(&args),
         Command::Figure(args) => figure::run(&args),
         Command::Font(args) => font::run(&args),
+        Command::Edit(args) => edit::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -8,7 +8,7 @@
 
 use ductus_mpc::{ExactSampler, Trajectory, seeded_rng};
 
-use crate::model::{GlyphSet, StrokeKind};
+use crate::model::{GlyphPlan, GlyphSet, StrokeKind, StrokePlan};
 use crate::solve::stroke_problem;
 use crate::word::{Join, word_plan};
 use crate::{Error, Result};
@@ -177,55 +177,106 @@ pub fn word_figure(
 ) -> Result<WordFigure> {
     options.validate()?;
     let plan = word_plan(set, word, options.join, options.letter_spacing)?;
-    let em = set.units_per_em;
-    let mut strokes = Vec::with_capacity(plan.strokes.len());
-    for (s, stroke) in plan.strokes.iter().enumerate() {
-        let solver = |error| Error::Solver {
-            glyph: stroke
-                .letters
-                .first()
-                .and_then(|&l| word.get(l))
-                .copied()
-                .unwrap_or('\0'),
-            stroke: s,
-            error,
-        };
-        let problem = stroke_problem(&stroke.plan, &set.dynamics, em, 1.0).map_err(solver)?;
-        let sampler = ExactSampler::new(&problem.problem, options.variability).map_err(solver)?;
-        let dt = problem.problem.system().dt();
-        let steps = problem.problem.steps();
-        let targets = stroke
-            .plan
-            .targets
-            .iter()
-            .enumerate()
-            .map(|(i, t)| {
-                let end = problem.boundaries.get(i + 1).copied().unwrap_or(steps);
-                TargetFigure {
-                    mean: t.mean,
-                    covariance: t.covariance_matrix(),
-                    start: problem.boundaries[i].min(steps) as f64 * dt,
-                    end: end.min(steps) as f64 * dt,
-                    letter: stroke.target_letters.get(i).copied().unwrap_or(0),
-                }
-            })
-            .collect();
-        let samples = (0..options.samples as u64)
-            .map(|k| {
-                let mut rng = seeded_rng(options.seed, &[index, s as u64, k]);
-                Profile::from_trajectory(&sampler.sample(&mut rng), em)
-            })
-            .collect();
-        strokes.push(StrokeFigure {
-            kind: stroke.plan.kind,
-            dt,
-            targets,
-            mean: Profile::from_trajectory(sampler.mean(), em),
-            samples,
-        });
-    }
+    let strokes = plan
+        .strokes
+        .iter()
+        .enumerate()
+        .map(|(s, stroke)| {
+            let glyph = stroke.letters.first().and_then(|&l| word.get(l));
+            let letters = &stroke.target_letters;
+            let at = StrokeAt {
+                glyph: glyph.copied().unwrap_or('\0'),
+                index,
+                stroke: s,
+            };
+            stroke_figure(set, &stroke.plan, letters, at, options)
+        })
+        .collect::<Result<_>>()?;
     Ok(WordFigure {
         strokes,
         advance: plan.advance,
+    })
+}
+
+/// The figure of every stroke of `glyph` (the plan of the character `c` of `set`, or an edited
+/// one) as it stands, each from its own entry: no neighbours, no joins, one stroke per stroke
+/// of the plan and one target per target, so that an editor can map what it draws back onto
+/// the plan. The samples' streams are those of a one-letter word at `index`.
+pub fn glyph_figure(
+    set: &GlyphSet,
+    c: char,
+    glyph: &GlyphPlan,
+    index: u64,
+    options: &FigureOptions,
+) -> Result<Vec<StrokeFigure>> {
+    options.validate()?;
+    glyph
+        .strokes
+        .iter()
+        .enumerate()
+        .map(|(s, stroke)| {
+            let at = StrokeAt {
+                glyph: c,
+                index,
+                stroke: s,
+            };
+            stroke_figure(set, stroke, &[], at, options)
+        })
+        .collect()
+}
+
+/// Which stroke a figure is of: for errors and for the samples' random streams.
+#[derive(Clone, Copy)]
+struct StrokeAt {
+    glyph: char,
+    index: u64,
+    stroke: usize,
+}
+
+/// One stroke's figure: its targets with their times, the mean and the seeded samples.
+fn stroke_figure(
+    set: &GlyphSet,
+    plan: &StrokePlan,
+    target_letters: &[usize],
+    at: StrokeAt,
+    options: &FigureOptions,
+) -> Result<StrokeFigure> {
+    let em = set.units_per_em;
+    let solver = |error| Error::Solver {
+        glyph: at.glyph,
+        stroke: at.stroke,
+        error,
+    };
+    let problem = stroke_problem(plan, &set.dynamics, em, 1.0).map_err(solver)?;
+    let sampler = ExactSampler::new(&problem.problem, options.variability).map_err(solver)?;
+    let dt = problem.problem.system().dt();
+    let steps = problem.problem.steps();
+    let targets = plan
+        .targets
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let end = problem.boundaries.get(i + 1).copied().unwrap_or(steps);
+            TargetFigure {
+                mean: t.mean,
+                covariance: t.covariance_matrix(),
+                start: problem.boundaries[i].min(steps) as f64 * dt,
+                end: end.min(steps) as f64 * dt,
+                letter: target_letters.get(i).copied().unwrap_or(0),
+            }
+        })
+        .collect();
+    let samples = (0..options.samples as u64)
+        .map(|k| {
+            let mut rng = seeded_rng(options.seed, &[at.index, at.stroke as u64, k]);
+            Profile::from_trajectory(&sampler.sample(&mut rng), em)
+        })
+        .collect();
+    Ok(StrokeFigure {
+        kind: plan.kind,
+        dt,
+        targets,
+        mean: Profile::from_trajectory(sampler.mean(), em),
+        samples,
     })
 }

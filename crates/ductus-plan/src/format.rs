@@ -303,6 +303,14 @@ fn validate_dynamics(d: &Dynamics) -> Result<()> {
     positive("dynamics.segment_time", d.segment_time)
 }
 
+impl GlyphPlan {
+    /// Checks one glyph as [`GlyphSet::validate`] checks each of the set's, under the set's
+    /// `dynamics`: errors name the field from `path` on (`glyphs.a` for the set's `a`).
+    pub fn validate(&self, path: &str, dynamics: &Dynamics) -> Result<()> {
+        validate_glyph(path, self, dynamics)
+    }
+}
+
 fn validate_glyph(path: &str, glyph: &GlyphPlan, dynamics: &Dynamics) -> Result<()> {
     finite(&format!("{path}.advance"), glyph.advance)?;
     for (c, k) in &glyph.kerning {

@@ -52,7 +52,7 @@ pub mod writer;
 pub use error::{Error, Result};
 pub use figure_data::{
     FigureOptions, MAX_FIGURE_SAMPLES, MAX_FIGURE_VARIABILITY, Profile, StrokeFigure, TargetFigure,
-    WordFigure, word_figure,
+    WordFigure, glyph_figure, word_figure,
 };
 pub use fit::{
     FitOptions, GlyphFit, SetFit, StrokeFit, fit_char, fit_glyph, fit_source,

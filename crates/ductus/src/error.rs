@@ -261,6 +261,12 @@ pub enum Error {
         /// The limit.
         limit: u64,
     },
+    /// An edit the editor refuses (`ductus edit`): a malformed request or glyph.
+    #[error("{0}")]
+    Edit(String),
+    /// The editor has no file to save to (it opened an embedded set or a font).
+    #[error("no file to save to: open a plan file, or start the editor with -o PLAN.json")]
+    NoSavePath,
     /// A resolution that is not positive and at most [`ductus_render::MAX_DPI`].
     #[error("dpi {dpi}: the resolution must be positive and at most {limit} (MAX_DPI)")]
     Dpi {

@@ -35,6 +35,7 @@ pub struct ReadmeExamples;
 
 mod destination;
 mod document;
+pub mod edit;
 mod error;
 pub mod figure;
 pub mod files;

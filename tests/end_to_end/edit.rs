@@ -1,0 +1,1 @@
+//! `ductus edit` over real HTTP: the server the binary starts.
