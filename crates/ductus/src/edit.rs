@@ -542,8 +542,10 @@ pub fn serve(listener: TcpListener, editor: &mut Editor, stop: &AtomicBool) -> R
                 })
             }
         };
-        let mut answer =
-            tiny_http::Response::from_data(response.body).with_status_code(response.status);
+        // Every answer is whole and sized (`Content-Length`), never chunked.
+        let mut answer = tiny_http::Response::from_data(response.body)
+            .with_status_code(response.status)
+            .with_chunked_threshold(usize::MAX);
         let headers = [
             ("Content-Type", response.content_type),
             ("Cache-Control", "no-store"),
