@@ -87,3 +87,14 @@ p { margin: 0; font: 72px Joined; line-height: 1.3; }
 HTML
 chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --window-size=900,220 \
     --virtual-time-budget=3000 --screenshot="$out/font-joined.png" "file://$tmp/joined.html" 2>/dev/null
+# The editor (docs/editor.md, README): `ductus edit` on the embedded cursive, its "a" open, shot
+# by headless Chromium from the running server.
+$ductus edit scripts --port 0 > "$tmp/edit.url" &
+editor=$!
+for _ in $(seq 50); do grep -q http "$tmp/edit.url" 2>/dev/null && break; sleep 0.1; done
+url=$(grep -o 'http://[^ ]*' "$tmp/edit.url")
+chromium --headless --no-sandbox --disable-gpu --hide-scrollbars --window-size=1200,760 \
+    --user-data-dir="$tmp/chromium" --virtual-time-budget=4000 \
+    --screenshot="$out/editor.png" "${url}#a" 2>/dev/null
+kill -INT $editor
+wait $editor

@@ -115,6 +115,15 @@ fn run_file(name: &str, bin_dir: &Path) -> (usize, Vec<String>) {
     let mut failures = Vec::new();
     let found = examples(&text);
     for example in &found {
+        if example.command.starts_with("ductus edit ") {
+            if let Err(e) = serves(&example.command, &dir, &path) {
+                failures.push(format!(
+                    "{name}:{}: `{}`: {e}",
+                    example.line, example.command
+                ));
+            }
+            continue;
+        }
         let out = Command::new("sh")
             .arg("-c")
             .arg(&example.command)
@@ -141,6 +150,44 @@ fn run_file(name: &str, bin_dir: &Path) -> (usize, Vec<String>) {
         }
     }
     (found.len(), failures)
+}
+
+/// A documented `ductus edit` serves until Ctrl-C: it must print its address within a minute (a
+/// font is fitted first), and stop cleanly on SIGINT.
+fn serves(command: &str, dir: &Path, path: &str) -> Result<(), String> {
+    use std::io::BufRead;
+    let mut child = Command::new("sh")
+        .arg("-c")
+        .arg(format!("exec {command}"))
+        .current_dir(dir)
+        .env("PATH", path)
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .map_err(|e| e.to_string())?;
+    let stdout = child.stdout.take().ok_or("no standard output")?;
+    let (send, receive) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let mut line = String::new();
+        let _ = std::io::BufReader::new(stdout).read_line(&mut line);
+        let _ = send.send(line);
+    });
+    let line = receive.recv_timeout(std::time::Duration::from_secs(60));
+    let pid = child.id().to_string();
+    let _ = Command::new("kill").args(["-INT", &pid]).status();
+    let status = child.wait().map_err(|e| e.to_string())?;
+    let line = line.map_err(|_| "printed no address within 60 s".to_owned())?;
+    if !line.contains("http://127.0.0.1:") {
+        let mut err = String::new();
+        if let Some(mut e) = child.stderr.take() {
+            let _ = std::io::Read::read_to_string(&mut e, &mut err);
+        }
+        return Err(format!("printed {line:?}, not its address: {}", err.trim()));
+    }
+    if !status.success() {
+        return Err(format!("exited with {status} on SIGINT"));
+    }
+    Ok(())
 }
 
 /// Every `ductus` command shown in the README and in docs/ runs, and prints what is shown.
