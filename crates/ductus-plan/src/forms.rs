@@ -609,6 +609,7 @@ impl Writer<'_> {
         let key = |slot: &WordSlot| forms[slot.index as usize];
         self.write_keyed(&slots, variants, key, |form, level| {
             self.prepare_form(joins, form, level)
+                .map(std::sync::Arc::new)
         })
     }
 }

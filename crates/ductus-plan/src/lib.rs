@@ -72,7 +72,8 @@ pub use solve::{
 pub use stream::{Event, PageSide, Pages, Stream};
 pub use word::{Join, WordPlan, WordStroke, auto_join_distance, word_plan};
 pub use writer::{
-    Extent, Hand, InkStroke, PageTarget, PreparedWord, WordSlot, WriteOptions, Writer, place,
+    Extent, Hand, InkStroke, MAX_CACHED_WORDS, PageTarget, PreparedWord, WordCache, WordSlot,
+    WriteOptions, Writer, place,
 };
 
 #[cfg(test)]

@@ -13,6 +13,7 @@
 
 use std::collections::HashMap;
 use std::ops::Range;
+use std::sync::{Arc, Mutex, PoisonError};
 
 use ductus_ink::{Affine, map_covariance, map_point, map_vector};
 use ductus_mpc::{DuctusRng, Riccati, Trajectory, seeded_rng};
@@ -147,6 +148,95 @@ struct PreparedStroke {
 pub struct Writer<'a> {
     layout: Layout<'a>,
     options: WriteOptions,
+    /// Where prepared words are kept from one writing to the next, if anywhere.
+    cache: Option<&'a WordCache>,
+}
+
+/// Most words a [`WordCache`] keeps; beyond, it starts again empty.
+pub const MAX_CACHED_WORDS: usize = 4096;
+
+/// Prepared words kept from one writing to the next — an editor's preview line written again
+/// after each edit — so that a word is prepared (planned, its problems built and its backward
+/// passes run) only when it is not here yet: the bytes written are the same either way.
+///
+/// A cache holds the words of one set under one kind of writer (the set's name and dynamics,
+/// the join distance, letter spacing and smoothness spread); a writer of another kind empties
+/// it first. When a glyph of the set changes, [`WordCache::forget`] its words.
+#[derive(Debug, Default)]
+pub struct WordCache {
+    inner: Mutex<CacheInner>,
+}
+
+#[derive(Debug, Default)]
+struct CacheInner {
+    kind: Option<CacheKind>,
+    words: HashMap<(Vec<char>, i32), Arc<PreparedWord>>,
+}
+
+/// What a prepared word depends on besides its letters and smoothness level.
+#[derive(Clone, Debug, PartialEq)]
+struct CacheKind {
+    set: String,
+    numbers: Vec<u64>,
+}
+
+impl WordCache {
+    /// An empty cache.
+    pub fn new() -> Self {
+        Self::default()
+    }
+
+    fn lock(&self) -> std::sync::MutexGuard<'_, CacheInner> {
+        // A panic elsewhere cannot leave the map half-written: inserts and removals are whole.
+        self.inner.lock().unwrap_or_else(PoisonError::into_inner)
+    }
+
+    /// Forgets every word that holds `c` (its glyph changed).
+    pub fn forget(&self, c: char) {
+        self.lock().words.retain(|(word, _), _| !word.contains(&c));
+    }
+
+    /// How many prepared words (per smoothness level) it holds.
+    pub fn len(&self) -> usize {
+        self.lock().words.len()
+    }
+
+    /// Whether it holds none.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The prepared `word` at `level` for a writer of `kind`, prepared by `prepare` when it is
+    /// not here (outside the lock: words prepare in parallel).
+    fn get_or_prepare(
+        &self,
+        kind: &CacheKind,
+        word: &[char],
+        level: i32,
+        prepare: impl FnOnce() -> Result<PreparedWord>,
+    ) -> Result<Arc<PreparedWord>> {
+        {
+            let mut inner = self.lock();
+            if inner.kind.as_ref() != Some(kind) {
+                inner.kind = Some(kind.clone());
+                inner.words.clear();
+            }
+            if let Some(found) = inner.words.get(&(word.to_vec(), level)) {
+                return Ok(Arc::clone(found));
+            }
+        }
+        let prepared = Arc::new(prepare()?);
+        let mut inner = self.lock();
+        if inner.kind.as_ref() == Some(kind) {
+            if inner.words.len() >= MAX_CACHED_WORDS {
+                inner.words.clear();
+            }
+            inner
+                .words
+                .insert((word.to_vec(), level), Arc::clone(&prepared));
+        }
+        Ok(prepared)
+    }
 }
 
 impl<'a> Writer<'a> {
@@ -174,7 +264,44 @@ impl<'a> Writer<'a> {
         if options.join == Join::Auto {
             options.join = Join::Within(crate::word::auto_join_distance(layout.set()));
         }
-        Ok(Self { layout, options })
+        Ok(Self {
+            layout,
+            options,
+            cache: None,
+        })
+    }
+
+    /// The writer keeping its prepared words in `cache` (and taking them from it): see
+    /// [`WordCache`].
+    pub fn with_cache(mut self, cache: &'a WordCache) -> Self {
+        self.cache = Some(cache);
+        self
+    }
+
+    /// What this writer's prepared words depend on besides their letters and levels.
+    fn cache_kind(&self) -> CacheKind {
+        let set = self.layout.set();
+        let d = &set.dynamics;
+        let join = match self.options.join {
+            Join::Auto => [0, 0],
+            Join::Always => [1, 0],
+            Join::Never => [2, 0],
+            Join::Within(limit) => [3, limit.to_bits()],
+        };
+        let mut numbers = join.to_vec();
+        numbers.extend([
+            self.layout.letter_spacing().to_bits(),
+            self.options.variation.smoothness.to_bits(),
+            set.units_per_em.to_bits(),
+            d.order as u64,
+            d.dt.to_bits(),
+            d.max_displacement.to_bits(),
+            d.segment_time.to_bits(),
+        ]);
+        CacheKind {
+            set: set.name.clone(),
+            numbers,
+        }
     }
 
     /// The layout.
@@ -402,11 +529,17 @@ impl<'a> Writer<'a> {
         words: &[WordSlot],
         variants: Range<u64>,
     ) -> Result<Vec<Vec<Vec<InkStroke>>>> {
+        let kind = self.cache.map(|_| self.cache_kind());
         self.write_keyed(
             words,
             variants,
             |word| word.chars.as_slice(),
-            |chars, level| self.prepare(chars, level),
+            |chars, level| match (self.cache, &kind) {
+                (Some(cache), Some(kind)) => {
+                    cache.get_or_prepare(kind, chars, level, || self.prepare(chars, level))
+                }
+                _ => self.prepare(chars, level).map(Arc::new),
+            },
         )
     }
 
@@ -417,7 +550,7 @@ impl<'a> Writer<'a> {
         words: &'w [WordSlot],
         variants: Range<u64>,
         key: impl Fn(&'w WordSlot) -> K + Sync,
-        prepare: impl Fn(K, i32) -> Result<PreparedWord> + Sync,
+        prepare: impl Fn(K, i32) -> Result<Arc<PreparedWord>> + Sync,
     ) -> Result<Vec<Vec<Vec<InkStroke>>>>
     where
         K: Copy + Eq + std::hash::Hash + Send + Sync,
@@ -435,7 +568,7 @@ impl<'a> Writer<'a> {
                 });
             }
         }
-        let prepared: Vec<PreparedWord> = keys
+        let prepared: Vec<Arc<PreparedWord>> = keys
             .par_iter()
             .map(|&(k, level)| prepare(k, level))
             .collect::<Result<_>>()?;

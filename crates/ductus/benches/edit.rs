@@ -41,8 +41,23 @@ fn edits(c: &mut Criterion) {
         let line = "The quick brown fox jumps over the dog.";
         let line = format!("{line} ");
         assert_eq!(line.chars().count(), 40);
+        // Its words prepared by the preview before: the writing alone.
         group.bench_function(format!("{name}: preview of 40 characters"), |b| {
             b.iter(|| editor.preview(black_box(&line), 0.7, 1).unwrap())
+        });
+        // What follows each edit in the page: the glyph, then the line with the words that hold
+        // it prepared again ("brown", "fox", "over", "dog").
+        let o = editor.view('o').unwrap()["glyph"].to_string().into_bytes();
+        let edit = Request {
+            method: "POST",
+            path: "/api/glyph/6f",
+            body: &o,
+        };
+        group.bench_function(format!("{name}: edit of 'o', then the preview"), |b| {
+            b.iter(|| {
+                assert_eq!(editor.handle(black_box(&edit)).status, 200);
+                editor.preview(black_box(&line), 0.7, 1).unwrap()
+            })
         });
     }
     group.finish();

@@ -6,7 +6,9 @@
 //! runs it on a TCP listener, one request at a time, so that two tabs editing at once take turns
 //! and the file is only ever written whole ([`crate::files::write_atomic`]). Every answer comes
 //! from the library calls the command line makes: [`ductus_plan::glyph_figure`] for the glyph
-//! (mean, samples, speed), the [`Job`] of `ductus write` for the preview line.
+//! (mean, samples, speed), the [`Job`] of `ductus write` for the preview line (its words kept
+//! prepared from one preview to the next, [`ductus_plan::WordCache`], but those of an edited
+//! glyph).
 //!
 //! The API, all JSON but the page and the preview:
 //!
@@ -32,7 +34,7 @@ use ductus_font::{GlyphSource, default_centerline_options, glyph_strokes};
 use ductus_plan::measure::PolylineIndex;
 use ductus_plan::{
     FigureOptions, GlyphPlan, GlyphSet, Join, LayoutOptions, StrokeFigure, StrokeKind, Variation,
-    WriteOptions, glyph_figure,
+    WordCache, WriteOptions, glyph_figure,
 };
 use kurbo::{PathEl, Point};
 use serde_json::{Value, json};
@@ -110,6 +112,9 @@ pub struct Editor {
     shown: String,
     /// Where [`Editor::save`] writes, if anywhere.
     save: Option<PathBuf>,
+    /// The preview's prepared words: an edit forgets those of its glyph, so the preview
+    /// prepares again only the words that use it.
+    words: WordCache,
 }
 
 impl Editor {
@@ -144,6 +149,7 @@ impl Editor {
             outlines,
             shown,
             save,
+            words: WordCache::new(),
         }
     }
 
@@ -300,16 +306,19 @@ impl Editor {
         glyph.validate(&format!("glyphs.{c}"), &self.set.dynamics)?;
         let before = self.set.glyphs.insert(c, glyph);
         let view = self.view(c);
-        if view.is_err()
-            && let Some(before) = before
-        {
-            self.set.glyphs.insert(c, before);
+        match (&view, before) {
+            (Err(_), Some(before)) => {
+                self.set.glyphs.insert(c, before);
+            }
+            _ => self.words.forget(c),
         }
         view
     }
 
     /// The line `text` written with the set as edited, as `ductus write` writes it (plotter
-    /// SVG, one variant, joins as the set's script asks, the variability of `neatness`).
+    /// SVG, one variant, joins as the set's script asks, the variability of `neatness`): the
+    /// same bytes. Words prepared for an earlier preview are taken again unless an edit
+    /// changed one of their glyphs.
     pub fn preview(&self, text: &str, neatness: f64, seed: u64) -> Result<Vec<u8>> {
         crate::text::check_short(text, MAX_PREVIEW_CHARS)?;
         let missing = self.set.missing(&text.replace(char::is_whitespace, ""));
@@ -331,7 +340,7 @@ impl Editor {
             seed,
             tempo: 1.0,
         };
-        let writer = Writer::new(layout, options)?;
+        let writer = Writer::new(layout, options)?.with_cache(&self.words);
         let description = crate::description(&self.set.name, seed, Some(neatness));
         let options = JobOptions {
             description: Some(description),

@@ -88,6 +88,37 @@ fn variants_are_pure_functions_of_seed_and_index_at_any_thread_count() {
     );
 }
 
+/// Words kept in a cache write the same bytes as words prepared afresh, at any thread count;
+/// a writer of another kind (another neatness: another smoothness spread) does not take them.
+#[test]
+fn cached_words_write_what_fresh_ones_write() {
+    let set = scripts();
+    let words = slots(&["minimum", "the", "minimum"]);
+    let fresh = writer(&set, Variation::from_neatness(0.3).unwrap(), 5);
+    let expected = fresh.write_block(&words, 0..3).unwrap();
+    let cache = crate::WordCache::new();
+    let cached = writer(&set, Variation::from_neatness(0.3).unwrap(), 5).with_cache(&cache);
+    assert_eq!(cached.write_block(&words, 0..3).unwrap(), expected);
+    // Two distinct words, at the smoothness levels the three variants use.
+    let kept = cache.len();
+    assert!((2..=6).contains(&kept), "{kept}");
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(1)
+        .build()
+        .unwrap();
+    assert_eq!(
+        pool.install(|| cached.write_block(&words, 0..3).unwrap()),
+        expected
+    );
+    assert_eq!(cache.len(), kept);
+    cache.forget('h');
+    assert!(cache.len() < kept);
+    let other = writer(&set, Variation::from_neatness(0.9).unwrap(), 5);
+    let expected = other.write_block(&words, 0..3).unwrap();
+    let other = other.with_cache(&cache);
+    assert_eq!(other.write_block(&words, 0..3).unwrap(), expected);
+}
+
 #[test]
 fn without_variability_every_variant_is_the_plans_mean_placed_on_the_page() {
     let set = scripts();

@@ -293,3 +293,41 @@ fn save_writes_the_plan_file_and_nowhere_else() {
     names.sort();
     assert_eq!(names, ["copy.json", "scripts.json"]);
 }
+
+/// The preview keeps its words prepared: a second preview prepares nothing and writes the same
+/// bytes; an edit forgets only the words of its glyph, and the bytes follow the edit as a fresh
+/// editor writes them.
+#[test]
+fn the_preview_prepares_again_only_the_words_an_edit_touches() {
+    let mut editor = scripts();
+    let request = br#"{"text": "moon and sun", "neatness": 0.7, "seed": 2}"#;
+    let first = post(&mut editor, "/api/preview", request);
+    assert_eq!(first.status, 200);
+    let prepared = editor.words.len();
+    // Three words, each at one or more smoothness levels.
+    assert!(prepared >= 3, "{prepared}");
+    assert_eq!(post(&mut editor, "/api/preview", request), first);
+    assert_eq!(editor.words.len(), prepared);
+    // An edit of 'b', which no word holds, keeps them all.
+    let body = glyph_of(&mut editor, 'b').to_string();
+    assert_eq!(
+        post(&mut editor, "/api/glyph/62", body.as_bytes()).status,
+        200
+    );
+    assert_eq!(editor.words.len(), prepared);
+    // An edit of 'o' forgets "moon" only.
+    let mut glyph = glyph_of(&mut editor, 'o');
+    glyph["strokes"][0]["targets"][0]["mean"][0] = json!(3.0);
+    let body = glyph.to_string();
+    assert_eq!(
+        post(&mut editor, "/api/glyph/6f", body.as_bytes()).status,
+        200
+    );
+    let left = editor.words.len();
+    assert!(left < prepared && left > 0, "{left} of {prepared}");
+    let edited = post(&mut editor, "/api/preview", request);
+    assert_ne!(edited.body, first.body);
+    // The same bytes as an editor that prepares everything afresh.
+    let mut fresh = Editor::new("fresh".into(), editor.set().clone(), None, None);
+    assert_eq!(post(&mut fresh, "/api/preview", request), edited);
+}
