@@ -143,7 +143,9 @@ fn hostile_requests_are_refused_and_the_server_carries_on() {
 
     let big = vec![b' '; 2 << 20];
     let glyph = json(&editor.get("/api/glyph/61").1)["glyph"].to_string();
-    let cases: Vec<(&str, &str, Vec<(&str, &str)>, Vec<u8>, u16)> = vec![
+    // (method, path, headers, body, the status wanted)
+    type Case<'a> = (&'a str, &'a str, Vec<(&'a str, &'a str)>, Vec<u8>, u16);
+    let cases: Vec<Case<'_>> = vec![
         // Another site's page (DNS rebinding, or a form posted from elsewhere).
         (
             "GET",

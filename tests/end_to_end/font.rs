@@ -281,15 +281,8 @@ fn chromium_writes_with_the_woff2() {
 fn headless(chromium: &Path, dir: &Path, html: &str, window: (usize, usize), what: &str) -> String {
     let profile = dir.join(format!("{html}.profile"));
     let out = Command::new(chromium)
-        .args([
-            "--headless",
-            "--no-sandbox",
-            "--disable-gpu",
-            "--no-first-run",
-            "--disable-background-networking",
-            "--hide-scrollbars",
-            "--virtual-time-budget=5000",
-        ])
+        .args(crate::HEADLESS)
+        .arg("--virtual-time-budget=5000")
         .arg(format!("--window-size={},{}", window.0, window.1))
         .arg(format!("--user-data-dir={}", profile.display()))
         .arg(what)

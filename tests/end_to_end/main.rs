@@ -60,6 +60,17 @@ pub(crate) fn chromium(test: &str) -> Option<PathBuf> {
     found
 }
 
+/// The flags every headless Chromium of the tests starts with: no sandbox (CI runs as root), no
+/// GPU, no first-run pages, no network of its own, no scrollbars in screenshots.
+pub(crate) const HEADLESS: [&str; 6] = [
+    "--headless",
+    "--no-sandbox",
+    "--disable-gpu",
+    "--no-first-run",
+    "--disable-background-networking",
+    "--hide-scrollbars",
+];
+
 /// A vendored test font, e.g. `font("hershey/scripts.jhf")`.
 pub(crate) fn font(name: &str) -> PathBuf {
     repo().join("tests/fonts").join(name)

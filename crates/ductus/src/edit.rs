@@ -507,6 +507,12 @@ const POLL: Duration = Duration::from_millis(100);
 /// refused with 403.
 pub fn serve(listener: TcpListener, editor: &mut Editor, stop: &AtomicBool) -> Result<()> {
     let port = listener.local_addr().map_err(Error::Write)?.port();
+    // tiny_http sends an answer's head and its body as two writes: with Nagle's algorithm the
+    // body then waits for the browser's delayed acknowledgement of the head, 40 ms on Linux, on
+    // every request of a kept-alive connection after its first. Accepted sockets inherit this.
+    socket2::SockRef::from(&listener)
+        .set_tcp_nodelay(true)
+        .map_err(Error::Write)?;
     let server = tiny_http::Server::from_listener(listener, None)
         .map_err(|e| Error::Edit(format!("cannot serve: {e}")))?;
     let hosts = [format!("127.0.0.1:{port}"), format!("localhost:{port}")];
