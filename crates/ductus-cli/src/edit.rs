@@ -39,6 +39,12 @@ pub(crate) fn run(args: &EditArgs) -> Result<()> {
     let listener = TcpListener::bind(("127.0.0.1", args.port))
         .with_context(|| format!("cannot listen on 127.0.0.1 port {}", args.port))?;
     let url = format!("http://127.0.0.1:{}/", listener.local_addr()?.port());
+    // Until here Ctrl-C ends the run at once (a font may take long to fit); from the moment the
+    // address is printed it stops the server, so a client that reads the address and at once
+    // sends SIGINT finds the handler in place.
+    let stop = Arc::new(AtomicBool::new(false));
+    let raised = Arc::clone(&stop);
+    let _ = ctrlc::set_handler(move || raised.store(true, Ordering::Relaxed));
     let mut out = std::io::stdout().lock();
     writeln!(out, "ductus edit: {url} (Ctrl-C to stop)").context("standard output")?;
     out.flush().context("standard output")?;
@@ -48,9 +54,6 @@ pub(crate) fn run(args: &EditArgs) -> Result<()> {
     {
         eprintln!("warning: cannot open a browser ({e}): open {url} yourself");
     }
-    let stop = Arc::new(AtomicBool::new(false));
-    let raised = Arc::clone(&stop);
-    let _ = ctrlc::set_handler(move || raised.store(true, Ordering::Relaxed));
     serve(listener, &mut editor, &stop)?;
     Ok(())
 }
