@@ -62,7 +62,7 @@ pub(crate) fn run(args: &BenchArgs) -> Result<()> {
             reference::cases(order, steps, with_batch).with_context(|| problem(order, steps))?;
         if let Some(e) = left_out {
             // A nearly white position covariance has no well-separated top eigenpairs.
-            eprintln!("note: eigen-sample left out for order {order}, {steps} steps: {e}");
+            note!("note: eigen-sample left out for order {order}, {steps} steps: {e}");
         }
         for mut case in cases {
             let (median_us, runs) = time(|| case.run());

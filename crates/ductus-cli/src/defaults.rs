@@ -6,7 +6,7 @@ use anyhow::Result;
 use clap::Args;
 use ductus::glyphs::{EMBEDDED, embedded, embedded_json};
 
-use crate::files::write_output;
+use crate::files::{write_output, write_stdout};
 
 /// `ductus glyphs`: list the embedded sets, or write one out.
 #[derive(Debug, Args)]
@@ -20,17 +20,20 @@ pub(crate) struct GlyphsArgs {
 
 pub(crate) fn run(args: &GlyphsArgs) -> Result<()> {
     let Some(name) = &args.name else {
+        // The list written at once, as every output is: a closed pipe (`| head`) ends it
+        // quietly, a full device is an error, neither a panic.
+        let mut list = String::new();
         for set in EMBEDDED {
             let loaded = embedded(set.name)?;
-            println!(
-                "{:<12} {:>4} glyphs  glyphs/{:<22} {}",
+            list.push_str(&format!(
+                "{:<12} {:>4} glyphs  glyphs/{:<22} {}\n",
                 set.name,
                 loaded.set.glyphs.len(),
                 set.file,
                 set.description
-            );
+            ));
         }
-        return Ok(());
+        return write_stdout(list.as_bytes());
     };
     // Validated before it is written out.
     write_output(args.output.as_deref(), embedded_json(name)?.as_bytes())

@@ -52,7 +52,7 @@ pub(crate) fn run(args: &EditArgs) -> Result<()> {
     if args.open
         && let Err(e) = std::process::Command::new("xdg-open").arg(&url).spawn()
     {
-        eprintln!("warning: cannot open a browser ({e}): open {url} yourself");
+        note!("warning: cannot open a browser ({e}): open {url} yourself");
     }
     serve(listener, &mut editor, &stop)?;
     Ok(())

@@ -63,6 +63,8 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
         ..ductus::render::FigureOptions::default()
     };
     render_options.validate().context("--sigmas")?;
+    let glyphs = std::path::Path::new(&args.glyphs);
+    crate::files::refuse_inputs(Some(&args.output), &[Some(glyphs)])?;
     let loaded = load_for_text(&args.glyphs, &args.text)?;
     let layout = loaded
         .layout_for(&args.text, args.size)
@@ -79,7 +81,7 @@ pub(crate) fn run(args: &FigureArgs) -> Result<()> {
     let figure = text_figure(&layout, &args.text, &options).context(loaded.shown)?;
     let svg = figure_svg(&figure, &render_options).context("drawing the figure")?;
     write_output(Some(&args.output), svg.as_bytes())?;
-    eprintln!(
+    note!(
         "drew {} of {} with {} each in {:.2} s",
         counted(figure.strokes.len() as u64, "stroke"),
         counted(words, "word"),

@@ -5,7 +5,7 @@ use std::io::Write;
 use std::path::Path;
 
 use anyhow::{Context, Result};
-use ductus::files::write_atomic;
+use ductus::files::{refuse_source, write_atomic};
 
 /// Writes `bytes` to standard output. A reader that stops early (`ductus … | head`) is not an
 /// error: the broken pipe ends the output quietly.
@@ -25,4 +25,17 @@ pub(crate) fn write_output(path: Option<&Path>, bytes: &[u8]) -> Result<()> {
         Some(path) => Ok(write_atomic(path, bytes)?),
         None => write_stdout(bytes),
     }
+}
+
+/// Refuses an `output` (a file, not `-`) that is one of the run's `inputs` — the text, the glyph
+/// set, the font — by whatever path names it: a run never replaces what it reads. Inputs that
+/// are not files (an embedded set's name, `-`) pass.
+pub(crate) fn refuse_inputs(output: Option<&Path>, inputs: &[Option<&Path>]) -> Result<()> {
+    let Some(output) = output.filter(|p| p.as_os_str() != "-") else {
+        return Ok(());
+    };
+    for input in inputs.iter().flatten() {
+        refuse_source([output], input)?;
+    }
+    Ok(())
 }

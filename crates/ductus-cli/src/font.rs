@@ -84,7 +84,7 @@ pub(crate) fn run(args: &FontArgs) -> Result<()> {
     };
     let font = write_font(&loaded.set, &options, format).context(loaded.shown)?;
     write_output(Some(&args.output), &font)?;
-    eprintln!(
+    note!(
         "wrote {} ({} bytes, {} of each character) in {:.2} s",
         args.output.display(),
         font.len(),

@@ -1,5 +1,15 @@
 //! The `ductus` command line.
 
+/// Writes a line to standard error, as `eprintln!` does but without its panic when standard
+/// error is full or closed (`2>/dev/full`): a message that cannot be shown is no reason to
+/// fail, the run's outcome is its exit status and its files.
+macro_rules! note {
+    ($($arg:tt)*) => {{
+        use std::io::Write as _;
+        let _ = writeln!(std::io::stderr(), $($arg)*);
+    }};
+}
+
 mod args;
 mod bench;
 mod defaults;
@@ -153,7 +163,7 @@ fn main() -> ExitCode {
     match result {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: {}", message(&e));
+            note!("error: {}", message(&e));
             ExitCode::FAILURE
         }
     }

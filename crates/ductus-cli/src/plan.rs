@@ -86,7 +86,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
     let mut fit = fit_with_progress(&source, chars.as_deref(), &options).context(shown.clone())?;
     let (name, licence) = (args.name.as_deref(), licence.as_deref());
     if !label_set(&mut fit.set, &args.source, &source, name, licence) {
-        eprintln!(
+        note!(
             "warning: {shown}: no licence found; the set says \"unknown\" (give one with \
              --licence-file)"
         );
@@ -111,7 +111,7 @@ pub(crate) fn run(args: &PlanArgs) -> Result<()> {
         write_stdout(json.as_bytes())?;
     }
     let elapsed = start.elapsed().as_secs_f64();
-    eprintln!("{}, {elapsed:.2} s", fit_summary(&fit));
+    note!("{}, {elapsed:.2} s", fit_summary(&fit));
     Ok(())
 }
 

@@ -57,6 +57,9 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
     }
     // Checked before the set is loaded (a font is fitted on the fly).
     ductus::text::check_short(&args.text, MAX_TEXT_CHARS).context("--text")?;
+    let glyphs = Path::new(&args.glyphs);
+    let inputs = [args.plan.as_deref(), Some(glyphs)];
+    crate::files::refuse_inputs(args.output.as_deref(), &inputs)?;
     let loaded = match &args.plan {
         Some(path) => load_plan(path)?,
         None => load_for_text(&args.glyphs, &args.text)?,

@@ -29,6 +29,11 @@ use ductus::{
 use crate::args::{AlignArg, FormatArg, JoinArg, MissingArg, PngPenArg};
 use crate::files::write_stdout;
 
+/// Most worker threads of `--jobs`: beyond the cores they only cost. Starting and stopping the
+/// pool grows faster than its size — on the development machine 0.03 s for 256 threads, 0.35 s
+/// for 512, 1.5 s for 1 024, minutes for 10 000 — and few machines have more cores.
+const MAX_JOBS: usize = 512;
+
 /// Fewest word-variants for which a progress bar is shown (on a terminal only).
 const PROGRESS_MIN_WORDS: u64 = 5_000;
 
@@ -69,7 +74,7 @@ pub(crate) struct WriteArgs {
     /// Seed of every random draw: the same seed and options give byte-identical files.
     #[arg(long, value_name = "S", default_value_t = 1)]
     seed: u64,
-    /// Worker threads (default: one per core). The output does not depend on it.
+    /// Worker threads, 1 to 512 (default: one per core). The output does not depend on it.
     #[arg(short, long, value_name = "J")]
     jobs: Option<usize>,
 
@@ -229,10 +234,21 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     if k > MAX_VARIANTS {
         bail!("--variants {k} is more than the limit of {MAX_VARIANTS}");
     }
+    match args.jobs {
+        Some(0) => bail!("--jobs 0: give at least one thread"),
+        Some(j) if j > MAX_JOBS => bail!("--jobs {j} is more than the limit of {MAX_JOBS} threads"),
+        _ => {}
+    }
     if args.output.is_none() && args.out_dir.is_none() {
         bail!("say where to write: -o FILE.svg (or -o - for standard output), or --out-dir DIR");
     }
     let variation = args.vary.variation()?;
+    let (glyphs, fallback) = (
+        Path::new(&args.glyphs),
+        args.fallback.as_deref().map(Path::new),
+    );
+    let inputs = [args.input.as_deref(), Some(glyphs), fallback];
+    crate::files::refuse_inputs(args.output.as_deref(), &inputs)?;
     let (shown_text, text) = read_text(args)?;
     ductus::text::check(&text).context(shown_text.clone())?;
     let used = ductus::text::chars_of(&text);
@@ -253,7 +269,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     let (shown, set) = (&glyphs.shown, &glyphs.set);
     if !glyphs.left_out.is_empty() {
         let list = ductus::labels(&glyphs.left_out);
-        eprintln!("warning: {shown} has no glyph for {list}: left out");
+        note!("warning: {shown} has no glyph for {list}: left out");
     }
     if glyphs.left_out.len() == used.len() {
         bail!("{shown_text}: nothing to write: {shown} has none of the text's characters");
@@ -329,9 +345,6 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         e => e.into(),
     })?;
     let text = glyphs.keep(&text);
-    if args.jobs == Some(0) {
-        bail!("--jobs 0: give at least one thread");
-    }
     let description = ductus::description(&set.name, args.seed, Some(args.vary.neatness));
     let options = JobOptions {
         variants: args.variants,
@@ -376,7 +389,7 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         _ => e,
     })?;
     let elapsed = start.elapsed().as_secs_f64();
-    eprintln!("wrote {} to {files}, {elapsed:.2} s", job.summary());
+    note!("wrote {} to {files}, {elapsed:.2} s", job.summary());
     Ok(())
 }
 

@@ -295,7 +295,9 @@ impl<'a> Layout<'a> {
             *spaces = 0;
         };
         for c in text.chars() {
-            if c == ' ' || c == '\t' {
+            // Every space between words: the space, the tab, and the Unicode spaces (no-break,
+            // ideographic, thin …), each one space of the set wide.
+            if c.is_whitespace() {
                 flush(&mut word, &mut spaces, &mut lines);
                 spaces += 1;
             } else {
@@ -350,9 +352,11 @@ pub struct ControlCharacter {
 /// The first control character of `text` that is not a line break or a tab, if any.
 pub fn find_control_character(text: &str) -> Option<ControlCharacter> {
     let (mut line, mut column) = (1, 0);
-    for c in text.chars() {
+    let mut chars = text.chars().peekable();
+    while let Some(c) = chars.next() {
         column += 1;
-        if c == '\n' {
+        // A break as `paragraphs` counts them: `\r\n` is one.
+        if is_line_break(c) && !(c == '\r' && chars.peek() == Some(&'\n')) {
             line += 1;
             column = 0;
         } else if c.is_control() && c != '\r' && c != '\t' {
@@ -366,9 +370,48 @@ pub fn find_control_character(text: &str) -> Option<ControlCharacter> {
     None
 }
 
-/// The paragraphs of `text`: its lines without their `\n` or `\r\n` (a final line break does
-/// not start an empty paragraph).
+/// Whether `c` ends a line: the newline, the carriage return (alone, or before a newline as
+/// one break), and Unicode's line and paragraph separators (U+2028, U+2029).
+pub fn is_line_break(c: char) -> bool {
+    matches!(c, '\n' | '\r' | '\u{2028}' | '\u{2029}')
+}
+
+/// The paragraphs of `text`: its lines without their breaks ([`is_line_break`]; `\r\n` is one),
+/// a final break not starting an empty paragraph.
 pub fn paragraphs(text: &str) -> impl Iterator<Item = &str> {
-    let text = text.strip_suffix('\n').unwrap_or(text);
-    text.split('\n').map(|l| l.strip_suffix('\r').unwrap_or(l))
+    let mut rest = Some(strip_break(text, true));
+    std::iter::from_fn(move || {
+        let text = rest?;
+        match text.char_indices().find(|&(_, c)| is_line_break(c)) {
+            None => {
+                rest = None;
+                Some(text)
+            }
+            Some((i, _)) => {
+                rest = Some(strip_break(&text[i..], false));
+                Some(&text[..i])
+            }
+        }
+    })
+}
+
+/// `text` without one line break, at its end (`at_end`) or at its start.
+fn strip_break(text: &str, at_end: bool) -> &str {
+    if at_end {
+        if let Some(t) = text.strip_suffix("\r\n") {
+            return t;
+        }
+        match text.chars().next_back() {
+            Some(c) if is_line_break(c) => &text[..text.len() - c.len_utf8()],
+            _ => text,
+        }
+    } else {
+        if let Some(t) = text.strip_prefix("\r\n") {
+            return t;
+        }
+        match text.chars().next() {
+            Some(c) if is_line_break(c) => &text[c.len_utf8()..],
+            _ => text,
+        }
+    }
 }

@@ -4,6 +4,11 @@
 //! then renamed over the destination: an error (or a kill) never leaves a truncated file under
 //! the destination's name, and several outputs of one run ([`write_atomic_all`]) are renamed
 //! only once all of them are written. Nothing here picks a path: every one is the caller's.
+//!
+//! A destination that is a symbolic link stays one: the file it names is replaced, beside
+//! itself. A destination that exists and is not a regular file — a device such as `/dev/null`,
+//! a FIFO — cannot be replaced without destroying it, so it is written in place, as a stream
+//! ([`Target::InPlace`]).
 
 use std::fs::{self, File, OpenOptions};
 use std::io::{self, Read, Write};
@@ -66,11 +71,19 @@ pub fn write_atomic_all(files: &[(&Path, &[u8])]) -> Result<()> {
             });
         }
     }
-    let mut staged: Vec<(PathBuf, &Path)> = Vec::with_capacity(files.len());
+    let mut staged: Vec<(PathBuf, PathBuf, &Path)> = Vec::with_capacity(files.len());
+    let mut in_place: Vec<(&Path, &[u8])> = Vec::new();
     let mut result = Ok(());
     for (path, bytes) in files {
-        match stage(path, bytes) {
-            Ok(temp) => staged.push((temp, path)),
+        let target = match Target::of(path) {
+            Target::Replace(target) => target,
+            Target::InPlace => {
+                in_place.push((path, bytes));
+                continue;
+            }
+        };
+        match stage(&target, bytes) {
+            Ok(temp) => staged.push((temp, target, path)),
             Err(error) => {
                 result = Err(file_error(path, "cannot write")(error));
                 break;
@@ -78,8 +91,8 @@ pub fn write_atomic_all(files: &[(&Path, &[u8])]) -> Result<()> {
         }
     }
     if result.is_ok() {
-        for (i, (temp, path)) in staged.iter().enumerate() {
-            if let Err(error) = fs::rename(temp, path) {
+        for (i, (temp, target, path)) in staged.iter().enumerate() {
+            if let Err(error) = fs::rename(temp, target) {
                 result = Err(file_error(path, "cannot move the finished file")(error));
                 // The ones already renamed are complete files; remove the rest.
                 staged.drain(..i);
@@ -90,10 +103,45 @@ pub fn write_atomic_all(files: &[(&Path, &[u8])]) -> Result<()> {
             staged.clear();
         }
     }
-    for (temp, _) in &staged {
+    for (temp, _, _) in &staged {
         let _ = fs::remove_file(temp);
     }
-    result
+    result?;
+    // Devices and FIFOs last, once every replaceable file is in place.
+    for (path, bytes) in in_place {
+        let mut file = open_in_place(path).map_err(file_error(path, "cannot write"))?;
+        file.write_all(bytes)
+            .and_then(|()| file.flush())
+            .map_err(file_error(path, "cannot write"))?;
+    }
+    Ok(())
+}
+
+/// How an output reaches its destination.
+#[derive(Debug, PartialEq, Eq)]
+pub enum Target {
+    /// A new file, or a regular one replaced whole: the path to rename onto (a symbolic link
+    /// followed to the file it names, so that the link stays a link).
+    Replace(PathBuf),
+    /// An existing file that is not a regular file (a device, a FIFO, a socket): written in
+    /// place, since replacing it would destroy it.
+    InPlace,
+}
+
+impl Target {
+    /// The target of an output to `path`.
+    pub fn of(path: &Path) -> Target {
+        match fs::metadata(path) {
+            Ok(m) if !m.is_file() && !m.is_dir() => Target::InPlace,
+            Ok(_) => Target::Replace(fs::canonicalize(path).unwrap_or_else(|_| path.to_owned())),
+            Err(_) => Target::Replace(path.to_owned()),
+        }
+    }
+}
+
+/// Opens an existing device or FIFO for writing, as it is.
+fn open_in_place(path: &Path) -> io::Result<File> {
+    OpenOptions::new().write(true).open(path)
 }
 
 /// Refuses every output of `outputs` that names the existing file `source`, whatever the path
@@ -118,18 +166,34 @@ pub fn refuse_source<'a>(outputs: impl IntoIterator<Item = &'a Path>, source: &P
 /// interruption), so that only complete files ever carry the destination's name.
 #[derive(Debug)]
 pub struct StagedFile {
+    /// The temporary file; empty once moved, or for a destination written in place.
     temp: PathBuf,
+    /// The destination as given.
     path: PathBuf,
+    /// Where the temporary file is renamed to ([`Target::Replace`]).
+    target: PathBuf,
     file: Option<io::BufWriter<File>>,
 }
 
 impl StagedFile {
-    /// Creates the temporary file for `path`, empty.
+    /// Creates the temporary file for `path`, empty (or, for a device or FIFO, opens `path`
+    /// itself: [`Target::InPlace`]).
     pub fn create(path: &Path) -> Result<Self> {
-        let (temp, file) = create_temp(path).map_err(file_error(path, "cannot write"))?;
+        let cannot_write = file_error(path, "cannot write");
+        let (temp, target, file) = match Target::of(path) {
+            Target::Replace(target) => {
+                let (temp, file) = create_temp(&target).map_err(cannot_write)?;
+                (temp, target, file)
+            }
+            Target::InPlace => {
+                let file = open_in_place(path).map_err(cannot_write)?;
+                (PathBuf::new(), path.to_owned(), file)
+            }
+        };
         Ok(Self {
             temp,
             path: path.to_owned(),
+            target,
             file: Some(io::BufWriter::new(file)),
         })
     }
@@ -142,13 +206,20 @@ impl StagedFile {
     /// Flushes the file to disk and moves it into place.
     pub fn commit(mut self) -> Result<()> {
         let cannot_write = file_error(&self.path, "cannot write");
+        let in_place = self.temp.as_os_str().is_empty();
         if let Some(writer) = self.file.take() {
             let file = writer
                 .into_inner()
                 .map_err(|e| cannot_write(e.into_error()))?;
-            file.sync_all().map_err(cannot_write)?;
+            // (A device or FIFO has nothing to sync.)
+            if !in_place {
+                file.sync_all().map_err(cannot_write)?;
+            }
         }
-        fs::rename(&self.temp, &self.path)
+        if in_place {
+            return Ok(());
+        }
+        fs::rename(&self.temp, &self.target)
             .map_err(file_error(&self.path, "cannot move the finished file"))?;
         // Moved: nothing to remove on drop.
         self.temp = PathBuf::new();
@@ -312,6 +383,65 @@ mod tests {
             )
         );
         assert!(refuse_source([source.as_path()], &dir.join("absent")).is_ok());
+        fs::remove_dir_all(&dir).unwrap();
+    }
+
+    /// A symbolic link stays a link (the file it names is replaced, beside itself); a device or
+    /// a FIFO is written in place, never replaced by a regular file.
+    #[test]
+    fn links_devices_and_fifos_keep_what_they_are() {
+        use std::os::unix::fs::{FileTypeExt, symlink};
+        let dir = scratch("special");
+        fs::create_dir(dir.join("real")).unwrap();
+        let real = dir.join("real").join("out.svg");
+        fs::write(&real, b"old").unwrap();
+        let link = dir.join("link.svg");
+        symlink(&real, &link).unwrap();
+        write_atomic(&link, b"new").unwrap();
+        assert!(
+            fs::symlink_metadata(&link)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert_eq!(fs::read(&real).unwrap(), b"new");
+        assert_eq!(entries(&dir.join("real")), ["out.svg"]);
+        // A link to the null device, written whole and streamed.
+        let null = dir.join("null.svg");
+        symlink("/dev/null", &null).unwrap();
+        write_atomic(&null, b"gone").unwrap();
+        let mut staged = StagedFile::create(&null).unwrap();
+        staged.write_all(b"streamed").unwrap();
+        staged.commit().unwrap();
+        assert!(
+            fs::symlink_metadata(&null)
+                .unwrap()
+                .file_type()
+                .is_symlink()
+        );
+        assert!(
+            fs::metadata("/dev/null")
+                .unwrap()
+                .file_type()
+                .is_char_device()
+        );
+        // A FIFO with a reader: the reader gets the bytes, the FIFO stays a FIFO.
+        let fifo = dir.join("pipe.svg");
+        let made = std::process::Command::new("mkfifo")
+            .arg(&fifo)
+            .status()
+            .unwrap();
+        assert!(made.success());
+        let reader = {
+            let fifo = fifo.clone();
+            std::thread::spawn(move || fs::read(fifo).unwrap())
+        };
+        write_atomic(&fifo, b"through the pipe").unwrap();
+        assert_eq!(reader.join().unwrap(), b"through the pipe");
+        assert!(fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+        let mut names = entries(&dir);
+        names.sort();
+        assert_eq!(names, ["link.svg", "null.svg", "pipe.svg", "real"]);
         fs::remove_dir_all(&dir).unwrap();
     }
 

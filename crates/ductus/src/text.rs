@@ -23,10 +23,16 @@ pub fn read_text_from(reader: impl Read) -> Result<String> {
     utf8(read_to_limit(reader, MAX_TEXT_BYTES, "a text")?)
 }
 
+/// The text of `bytes`, UTF-8, without the byte-order mark some editors put first (it is no
+/// character of the text).
 fn utf8(bytes: Vec<u8>) -> Result<String> {
-    String::from_utf8(bytes).map_err(|e| Error::NotUtf8 {
+    let mut text = String::from_utf8(bytes).map_err(|e| Error::NotUtf8 {
         offset: e.utf8_error().valid_up_to(),
-    })
+    })?;
+    if text.starts_with('\u{feff}') {
+        text.drain(..'\u{feff}'.len_utf8());
+    }
+    Ok(text)
 }
 
 /// Refuses a text with a control character other than a line break or a tab

@@ -127,6 +127,10 @@ fn lines_align_within_the_block() {
 
 #[test]
 fn paragraphs_split_at_newlines_of_either_kind() {
+    // Every line break: CRLF as one, a lone CR, Unicode's line and paragraph separators.
+    let breaks: Vec<&str> = paragraphs("a\rb\u{2028}c\u{2029}d\r\n\re\r\n").collect();
+    assert_eq!(breaks, ["a", "b", "c", "d", "", "e"]);
+    assert_eq!(paragraphs("x\u{2029}").collect::<Vec<_>>(), ["x"]);
     let split: Vec<&str> = paragraphs("one\r\ntwo\n\nfour\n").collect();
     assert_eq!(split, ["one", "two", "", "four"]);
     assert_eq!(paragraphs("").count(), 1);
