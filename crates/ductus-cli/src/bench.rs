@@ -6,7 +6,7 @@ use std::time::{Duration, Instant};
 
 use anyhow::{Context, Result};
 use clap::Args;
-use ductus::mpc::reference::{self, reference_problem};
+use ductus::mpc::reference::{self, batch_max_steps, check};
 
 /// Step counts of `--sweep`.
 const SWEEP_STEPS: [usize; 7] = [50, 100, 200, 400, 800, 1600, 3200];
@@ -44,9 +44,21 @@ pub(crate) fn run(args: &BenchArgs) -> Result<()> {
         vec![(args.order, args.steps)]
     };
     let problem = |order, steps| format!("reference problem of order {order}, {steps} steps");
-    // Validate every case before printing anything: a bad argument leaves no partial table.
+    // The batch cases are O(N³) and refused beyond the batch solver's limit: left out there
+    // (with a note), and beyond SWEEP_BATCH_MAX_STEPS in a sweep.
+    let with_batch = |steps: usize| {
+        steps <= batch_max_steps() && (!args.sweep || steps <= SWEEP_BATCH_MAX_STEPS)
+    };
+    // Validate every case before printing anything, without building it: a bad argument leaves
+    // no partial table and costs no work.
     for &(order, steps) in &grid {
-        reference_problem(order, steps).with_context(|| problem(order, steps))?;
+        check(order, steps, with_batch(steps)).with_context(|| problem(order, steps))?;
+    }
+    if !args.sweep && !with_batch(args.steps) {
+        note!(
+            "note: the batch cases are left out: they solve at most {} steps",
+            batch_max_steps()
+        );
     }
     let mut out = std::io::stdout().lock();
     if !args.json {
@@ -57,9 +69,8 @@ pub(crate) fn run(args: &BenchArgs) -> Result<()> {
         )?;
     }
     for (order, steps) in grid {
-        let with_batch = !args.sweep || steps <= SWEEP_BATCH_MAX_STEPS;
-        let (cases, left_out) =
-            reference::cases(order, steps, with_batch).with_context(|| problem(order, steps))?;
+        let (cases, left_out) = reference::cases(order, steps, with_batch(steps))
+            .with_context(|| problem(order, steps))?;
         if let Some(e) = left_out {
             // A nearly white position covariance has no well-separated top eigenpairs.
             note!("note: eigen-sample left out for order {order}, {steps} steps: {e}");

@@ -10,12 +10,16 @@ use ductus::files::{refuse_source, write_atomic};
 /// Writes `bytes` to standard output. A reader that stops early (`ductus … | head`) is not an
 /// error: the broken pipe ends the output quietly.
 pub(crate) fn write_stdout(bytes: &[u8]) -> Result<()> {
+    write_stdout_whole(bytes).map(|_| ())
+}
+
+/// [`write_stdout`], saying whether the reader took every byte (`false`: it stopped early).
+pub(crate) fn write_stdout_whole(bytes: &[u8]) -> Result<bool> {
     let mut out = std::io::stdout().lock();
     match out.write_all(bytes).and_then(|()| out.flush()) {
-        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
-            Err(e).context("cannot write to standard output")
-        }
-        _ => Ok(()),
+        Ok(()) => Ok(true),
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(false),
+        Err(e) => Err(e).context("cannot write to standard output"),
     }
 }
 

@@ -4,9 +4,9 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
-use anyhow::{Context, Result, bail};
+use anyhow::{Context, Result, anyhow, bail};
 use clap::Args;
-use ductus::typeface::{FontFormat, FontOptions, MAX_ALTERNATES, write_font};
+use ductus::typeface::{FontFormat, FontOptions, write_font};
 use ductus::{Variation, counted};
 
 use crate::args::FontPenArg;
@@ -56,17 +56,10 @@ pub(crate) fn run(args: &FontArgs) -> Result<()> {
             args.output.display()
         );
     };
-    if !(1..=MAX_ALTERNATES).contains(&args.alternates) {
-        bail!(
-            "--alternates must be 1 to {MAX_ALTERNATES}, found {}",
-            args.alternates
-        );
-    }
     // Checked before the set is loaded (a font is fitted on the fly).
     let variation = Variation::from_neatness(args.neatness).context("--neatness")?;
     ductus::files::refuse_source([args.output.as_path()], std::path::Path::new(&args.glyphs))?;
     let chars: Option<Vec<char>> = args.chars.as_ref().map(|s| s.chars().collect());
-    let loaded = ductus::glyphs::load(&args.glyphs, chars.as_deref())?;
     let options = FontOptions {
         family: args.name.clone(),
         alternates: args.alternates,
@@ -82,6 +75,11 @@ pub(crate) fn run(args: &FontArgs) -> Result<()> {
             .unwrap_or(0),
         join: !args.unjoined,
     };
+    options.validate().map_err(|e| match e {
+        ductus::Error::FontOption { name, reason } => anyhow!("--{name} {reason}"),
+        e => e.into(),
+    })?;
+    let loaded = ductus::glyphs::load(&args.glyphs, options.chars.as_deref())?;
     let font = write_font(&loaded.set, &options, format).context(loaded.shown)?;
     write_output(Some(&args.output), &font)?;
     note!(

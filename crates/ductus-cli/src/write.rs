@@ -27,7 +27,7 @@ use ductus::{
 };
 
 use crate::args::{AlignArg, FormatArg, JoinArg, MissingArg, PngPenArg};
-use crate::files::write_stdout;
+use crate::files::write_stdout_whole;
 
 /// Most worker threads of `--jobs`: beyond the cores they only cost. Starting and stopping the
 /// pool grows faster than its size — on the development machine 0.03 s for 256 threads, 0.35 s
@@ -449,8 +449,11 @@ fn write(job: &Job<'_>, args: &WriteArgs) -> Result<String> {
         }
         _ => {
             let bytes = job.write_document(Vec::new()).context("standard output")?;
-            write_stdout(&bytes)?;
-            return Ok("standard output".to_owned());
+            return Ok(if write_stdout_whole(&bytes)? {
+                "standard output".to_owned()
+            } else {
+                "standard output, whose reader stopped early".to_owned()
+            });
         }
     };
     Ok(written.to_string())

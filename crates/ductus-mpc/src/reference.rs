@@ -30,6 +30,31 @@ pub const END_PRECISION: f64 = 1e6;
 /// Control weight.
 pub const CONTROL_WEIGHT: f64 = 1e-6;
 
+/// The most steps of a reference problem whose batch cases [`cases`] can solve (the batch
+/// solver's limit of [`crate::batch::MAX_BATCH_UNKNOWNS`] unknowns, two per step).
+pub fn batch_max_steps() -> usize {
+    crate::batch::MAX_BATCH_UNKNOWNS / 2 + 1
+}
+
+/// Checks `order` and `steps` as [`reference_problem`] and [`cases`] (with the batch cases
+/// when `batch`) would, without building anything: a run of many cases can refuse a bad one
+/// before the work, and in a few microseconds where building it takes seconds.
+pub fn check(order: usize, steps: usize, batch: bool) -> Result<()> {
+    check_steps(steps)?;
+    if !(1..=crate::system::MAX_ORDER).contains(&order) {
+        // The system's own error, naming the order.
+        LinearSystem::integrator_chain(order, 2, DT, Discretization::ZeroOrderHold)?;
+    }
+    if batch && steps > batch_max_steps() {
+        return Err(Error::TooManySteps {
+            steps,
+            limit: batch_max_steps(),
+            solver: "batch",
+        });
+    }
+    Ok(())
+}
+
 /// The reference problem of order `order` over `steps` states.
 pub fn reference_problem(order: usize, steps: usize) -> Result<Problem> {
     let dim = 2;
@@ -102,6 +127,7 @@ impl std::fmt::Debug for Case {
 ///
 /// A problem the solvers refuse, or a result that does not end at finite numbers, is an error.
 pub fn cases(order: usize, steps: usize, batch: bool) -> Result<(Vec<Case>, Option<Error>)> {
+    check(order, steps, batch)?;
     let problem = reference_problem(order, steps)?;
     let last = |p: &[f64]| [p[0], p[1]];
     let riccati = Riccati::new(&problem)?;

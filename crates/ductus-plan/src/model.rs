@@ -64,7 +64,8 @@ pub struct GlyphSet {
     pub metrics: Metrics,
     /// The dynamical system and control weight the plans were fitted for.
     pub dynamics: Dynamics,
-    /// Glyph plans by character.
+    /// Glyph plans by character (a character given twice in a file is refused).
+    #[serde(deserialize_with = "unique_keys")]
     pub glyphs: BTreeMap<char, GlyphPlan>,
 }
 
@@ -109,7 +110,11 @@ pub struct GlyphPlan {
     /// Horizontal advance, font units.
     pub advance: f64,
     /// Kerning after this glyph when followed by the key character, font units.
-    #[serde(default, skip_serializing_if = "BTreeMap::is_empty")]
+    #[serde(
+        default,
+        skip_serializing_if = "BTreeMap::is_empty",
+        deserialize_with = "unique_keys"
+    )]
     pub kerning: BTreeMap<char, f64>,
     /// Strokes in writing order (main strokes first, then delayed ones).
     pub strokes: Vec<StrokePlan>,
@@ -287,4 +292,38 @@ impl GlyphPlan {
                 .collect(),
         }
     }
+}
+
+/// A map read from an object whose keys are each given once: JSON allows a key twice and
+/// readers keep one of the two silently, so a plan file with a glyph written twice would lose
+/// one without a word.
+fn unique_keys<'de, D, V>(deserializer: D) -> Result<BTreeMap<char, V>, D::Error>
+where
+    D: serde::Deserializer<'de>,
+    V: Deserialize<'de>,
+{
+    struct Unique<V>(std::marker::PhantomData<V>);
+    impl<'de, V: Deserialize<'de>> serde::de::Visitor<'de> for Unique<V> {
+        type Value = BTreeMap<char, V>;
+
+        fn expecting(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+            f.write_str("an object keyed by single characters")
+        }
+
+        fn visit_map<A: serde::de::MapAccess<'de>>(
+            self,
+            mut map: A,
+        ) -> Result<Self::Value, A::Error> {
+            let mut out = BTreeMap::new();
+            while let Some((key, value)) = map.next_entry::<char, V>()? {
+                if out.insert(key, value).is_some() {
+                    return Err(serde::de::Error::custom(format!(
+                        "the character {key:?} is given twice"
+                    )));
+                }
+            }
+            Ok(out)
+        }
+    }
+    deserializer.deserialize_map(Unique(std::marker::PhantomData))
 }

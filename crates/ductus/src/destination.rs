@@ -74,7 +74,9 @@ impl Job<'_> {
         let file = self
             .write_document(StagedFile::create(path)?)
             .map_err(|e| match e {
-                e @ Error::Plan(ductus_plan::Error::Cancelled) => e,
+                // The writing's own errors (a glyph that cannot be solved, an interruption)
+                // are not the file's: only the drawing's and the disk's name it.
+                e @ Error::Plan(_) => e,
                 e => e.at(path.display().to_string()),
             })?;
         file.commit()?;

@@ -244,7 +244,8 @@ impl<'a> Job<'a> {
 impl Job<'_> {
     /// Every variant and page to its own file, named by `names`, each moved into place as
     /// soon as it is complete (a [`StagedFile`]: an error or an interruption leaves no file
-    /// under an output's name). An error of the library names the file it was writing.
+    /// under an output's name). An error of the drawing names the file it was writing; one of
+    /// the writing itself (a glyph that cannot be solved) names what it is about instead.
     pub fn write_files(&self, names: &OutputFiles) -> Result<()> {
         let at = Cell::new(None);
         let result = self.write_each(
@@ -255,8 +256,7 @@ impl Job<'_> {
             |_, _, file: StagedFile| file.commit(),
         );
         result.map_err(|e| match (e, at.get()) {
-            (e @ (Error::File { .. } | Error::Plan(ductus_plan::Error::Cancelled)), _)
-            | (e, None) => e,
+            (e @ (Error::File { .. } | Error::Plan(_)), _) | (e, None) => e,
             (e, Some((v, page))) => e.at(names.name(v, page).display().to_string()),
         })
     }

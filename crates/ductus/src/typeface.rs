@@ -128,6 +128,39 @@ impl Default for FontOptions {
     }
 }
 
+impl FontOptions {
+    /// Checks what can be checked without the set, before any work: the alternates (1 to
+    /// [`MAX_ALTERNATES`]), the weight (within [`WEIGHT_RANGE`]) and the family name (not
+    /// empty, no control characters). [`Error::FontOption`] names the option (`alternates`,
+    /// `weight`, `name`).
+    pub fn validate(&self) -> Result<()> {
+        let option = |name: &'static str, reason: String| Err(Error::FontOption { name, reason });
+        let k = self.alternates;
+        if !(1..=MAX_ALTERNATES).contains(&k) {
+            return option(
+                "alternates",
+                format!("must be 1 to {MAX_ALTERNATES}, found {k}"),
+            );
+        }
+        let (light, heavy) = WEIGHT_RANGE;
+        if !(self.weight.is_finite() && (light..=heavy).contains(&self.weight)) {
+            return option(
+                "weight",
+                format!("must be between {light} and {heavy}, found {}", self.weight),
+            );
+        }
+        if let Some(family) = &self.family {
+            if family.trim().is_empty() {
+                return option("name", "is empty: give the family a name".into());
+            }
+            if family.chars().any(char::is_control) {
+                return option("name", "holds a control character".into());
+            }
+        }
+        Ok(())
+    }
+}
+
 /// The font's file format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum FontFormat {
@@ -199,23 +232,8 @@ impl Forms {
 /// is a script.
 fn write_forms(set: &GlyphSet, options: &FontOptions, joined: bool) -> Result<Forms> {
     let option = |name: &'static str, reason: String| Err(Error::FontOption { name, reason });
+    options.validate()?;
     let k = options.alternates;
-    if !(1..=MAX_ALTERNATES).contains(&k) {
-        return option(
-            "alternates",
-            format!("must be 1 to {MAX_ALTERNATES}, found {k}"),
-        );
-    }
-    let (light, heavy) = WEIGHT_RANGE;
-    if !(options.weight.is_finite() && (light..=heavy).contains(&options.weight)) {
-        return option(
-            "weight",
-            format!(
-                "must be between {light} and {heavy}, found {}",
-                options.weight
-            ),
-        );
-    }
     let chars = characters(set, options.chars.as_deref())?;
     let names = names(set, options.family.as_deref())?;
     let joins = if joined && options.join {

@@ -523,6 +523,15 @@ pub fn fit_glyph(
     options: &FitOptions,
 ) -> Result<GlyphFit> {
     options.validate()?;
+    // A glyph the plan format refuses is refused before it is fitted, wherever it comes from
+    // (`ductus plan`, or a font fitted on the fly by `ductus write`).
+    let limit = crate::format::MAX_STROKES_PER_GLYPH;
+    if strokes.len() > limit {
+        return Err(Error::Invalid {
+            path: format!("glyph {c:?}"),
+            reason: format!("{} strokes exceed {limit}", strokes.len()),
+        });
+    }
     let strokes = joined_strokes(strokes, units_per_em);
     let fits = fit_strokes(&strokes, units_per_em, options).map_err(|e| match e {
         Error::Solver { error, stroke, .. } => Error::Solver {

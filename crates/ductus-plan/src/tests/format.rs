@@ -85,6 +85,26 @@ fn broken(from: &str, to: &str) -> Error {
     GlyphSet::from_json(&text.replacen(from, to, 1)).unwrap_err()
 }
 
+/// A character given twice (as a glyph here; kerning keys are read alike) is refused, naming it: JSON
+/// allows it, and a reader that kept one of the two would lose the other without a word.
+#[test]
+fn a_character_given_twice_is_refused() {
+    let text = small_set().to_json();
+    let glyphs = text.find("\"glyphs\": {").expect("the glyphs");
+    let doubled = format!(
+        "{}\"glyphs\": {{\n    \"v\": {{\"advance\": 1, \"strokes\": []}},{}",
+        &text[..glyphs],
+        &text[glyphs + "\"glyphs\": {".len()..]
+    );
+    let e = GlyphSet::from_json(&doubled).unwrap_err();
+    let (path, reason) = path_and_reason(&e);
+    assert_eq!(path, "glyphs");
+    assert!(
+        reason.contains("the character 'v' is given twice"),
+        "{reason}"
+    );
+}
+
 fn path_and_reason(e: &Error) -> (String, String) {
     match e {
         Error::Json { path, reason } | Error::Invalid { path, reason } => {
