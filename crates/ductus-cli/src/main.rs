@@ -148,8 +148,30 @@ fn flagged(e: impl Into<ductus::Error>) -> anyhow::Error {
     }
 }
 
+/// Most worker threads (`--jobs`, `RAYON_NUM_THREADS`): beyond the cores they only cost.
+/// Starting and stopping the pool grows faster than its size — on the development machine
+/// 0.03 s for 256 threads, 0.35 s for 512, 1.5 s for 1 024, minutes for 10 000 — and few
+/// machines have more cores.
+pub(crate) const MAX_JOBS: usize = 512;
+
+/// Refuses a `RAYON_NUM_THREADS` beyond [`MAX_JOBS`] (rayon's pool would take it as it is).
+fn check_thread_count() -> anyhow::Result<()> {
+    if let Some(n) = std::env::var("RAYON_NUM_THREADS")
+        .ok()
+        .and_then(|v| v.trim().parse::<usize>().ok())
+        && n > MAX_JOBS
+    {
+        anyhow::bail!("RAYON_NUM_THREADS={n} is more than the limit of {MAX_JOBS} threads");
+    }
+    Ok(())
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = check_thread_count() {
+        note!("error: {}", message(&e));
+        return ExitCode::FAILURE;
+    }
     let result = match cli.command {
         Command::Bench(args) => bench::run(&args),
         Command::Plan(args) => plan::run(&args),

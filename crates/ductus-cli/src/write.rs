@@ -29,11 +29,6 @@ use ductus::{
 use crate::args::{AlignArg, FormatArg, JoinArg, MissingArg, PngPenArg};
 use crate::files::write_stdout_whole;
 
-/// Most worker threads of `--jobs`: beyond the cores they only cost. Starting and stopping the
-/// pool grows faster than its size — on the development machine 0.03 s for 256 threads, 0.35 s
-/// for 512, 1.5 s for 1 024, minutes for 10 000 — and few machines have more cores.
-const MAX_JOBS: usize = 512;
-
 /// Fewest word-variants for which a progress bar is shown (on a terminal only).
 const PROGRESS_MIN_WORDS: u64 = 5_000;
 
@@ -236,7 +231,12 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
     }
     match args.jobs {
         Some(0) => bail!("--jobs 0: give at least one thread"),
-        Some(j) if j > MAX_JOBS => bail!("--jobs {j} is more than the limit of {MAX_JOBS} threads"),
+        Some(j) if j > crate::MAX_JOBS => {
+            bail!(
+                "--jobs {j} is more than the limit of {} threads",
+                crate::MAX_JOBS
+            )
+        }
         _ => {}
     }
     if args.output.is_none() && args.out_dir.is_none() {

@@ -102,12 +102,26 @@ pub fn read(text: &str) -> Result<GlyphSource> {
     })
 }
 
-/// Parses XML with a DTD allowed (the fonts carry the SVG 1.1 DOCTYPE) and a node limit.
+/// Most bytes the internal entities of a document may expand to, over all their references.
+/// Editors declare a few short ones (Illustrator's namespace entities); a document whose
+/// entities expand past this (a 50 kB entity referenced 50 000 times is 2.5 GB) is refused
+/// before it is parsed, since the parser would build every expansion.
+pub const MAX_ENTITY_EXPANSION: usize = 16 << 20;
+
+/// Parses XML with a DTD allowed (the fonts carry the SVG 1.1 DOCTYPE), a node limit and a
+/// limit on what its entities expand to ([`MAX_ENTITY_EXPANSION`]).
 pub(crate) fn parse_xml(text: &str) -> std::result::Result<Document<'_>, String> {
     if text.len() > MAX_SOURCE_BYTES {
         return Err(format!(
             "the file has {} bytes, more than the limit of {MAX_SOURCE_BYTES}",
             text.len()
+        ));
+    }
+    let expanded = entity_expansion(text);
+    if expanded > MAX_ENTITY_EXPANSION {
+        return Err(format!(
+            "its entities expand to {expanded} bytes or more, beyond the limit of \
+             {MAX_ENTITY_EXPANSION} (MAX_ENTITY_EXPANSION)"
         ));
     }
     let options = ParsingOptions {
@@ -116,6 +130,103 @@ pub(crate) fn parse_xml(text: &str) -> std::result::Result<Document<'_>, String>
         ..ParsingOptions::default()
     };
     Document::parse_with_options(text, options).map_err(|e| format!("not well-formed XML: {e}"))
+}
+
+/// How many bytes the references to the internal general entities of `text` expand to, in
+/// all (saturating): the entities declared in its DOCTYPE's internal subset, each expanded with
+/// the entities it refers to, times how often the document refers to each. 0 without
+/// entities. Parameter and external entities are not counted (the parser expands neither).
+fn entity_expansion(text: &str) -> usize {
+    let Some(start) = text.find("<!DOCTYPE") else {
+        return 0;
+    };
+    let Some(open) = text[start..].find('[').map(|i| start + i) else {
+        return 0;
+    };
+    let Some(close) = text[open..].find("]>").map(|i| open + i) else {
+        return 0;
+    };
+    let subset = &text[open + 1..close];
+    // name → its value, as declared.
+    let mut values: std::collections::HashMap<&str, &str> = std::collections::HashMap::new();
+    let mut rest = subset;
+    while let Some(i) = rest.find("<!ENTITY") {
+        rest = rest[i + "<!ENTITY".len()..].trim_start();
+        if rest.starts_with('%') {
+            continue;
+        }
+        let name_end = rest.find(char::is_whitespace).unwrap_or(rest.len());
+        let name = &rest[..name_end];
+        let after = rest[name_end..].trim_start();
+        let Some(quote) = after.chars().next().filter(|q| *q == '"' || *q == '\'') else {
+            continue;
+        };
+        if let Some(end) = after[1..].find(quote) {
+            values.entry(name).or_insert(&after[1..1 + end]);
+        }
+    }
+    if values.is_empty() {
+        return 0;
+    }
+    // The expanded length of each entity, its references expanded (a loop counts as
+    // unbounded: the parser refuses it anyway).
+    fn length<'a>(
+        name: &'a str,
+        values: &std::collections::HashMap<&'a str, &'a str>,
+        lengths: &mut std::collections::HashMap<&'a str, usize>,
+        depth: usize,
+    ) -> usize {
+        if let Some(&n) = lengths.get(name) {
+            return n;
+        }
+        let Some(value) = values.get(name) else {
+            return 0;
+        };
+        if depth > 16 {
+            return usize::MAX;
+        }
+        let mut total = 0usize;
+        for (reference, plain) in references(value) {
+            total = total.saturating_add(plain);
+            if let Some(r) = reference {
+                total = total.saturating_add(length(r, values, lengths, depth + 1));
+            }
+        }
+        lengths.insert(name, total);
+        total
+    }
+    let mut lengths = std::collections::HashMap::new();
+    let mut total = 0usize;
+    for (reference, _) in references(&text[close..]) {
+        if let Some(r) = reference {
+            total = total.saturating_add(length(r, &values, &mut lengths, 0));
+        }
+    }
+    total
+}
+
+/// The entity references `&name;` of `text`, each with the length of the plain text before it
+/// (and a last item of the plain text after the last reference, without one).
+fn references(text: &str) -> impl Iterator<Item = (Option<&str>, usize)> {
+    let mut rest = Some(text);
+    std::iter::from_fn(move || {
+        let text = rest?;
+        let Some(amp) = text.find('&') else {
+            rest = None;
+            return Some((None, text.len()));
+        };
+        let after = &text[amp + 1..];
+        let name_end = after
+            .find(|c: char| c == ';' || c == '&' || c.is_whitespace() || c == '<')
+            .unwrap_or(after.len());
+        if after[name_end..].starts_with(';') && !after.starts_with('#') {
+            rest = Some(&after[name_end + 1..]);
+            Some((Some(&after[..name_end]), amp))
+        } else {
+            rest = Some(after);
+            Some((None, amp + 1))
+        }
+    })
 }
 
 /// Whether `node` is the SVG element `name` (in the SVG namespace or in none).

@@ -186,3 +186,33 @@ proptest! {
         let _ = read(&mutated(SANS, at, byte, cut));
     }
 }
+
+/// Entities that would expand to gigabytes are refused before the parser builds them — a long
+/// one referenced often, or nested ones (the "billion laughs") — while the short namespace
+/// entities that editors declare read as ever.
+#[test]
+fn entity_expansion_is_bounded() {
+    let font = |dtd: &str, title: &str| {
+        format!(
+            "<?xml version=\"1.0\"?><!DOCTYPE svg [{dtd}]><svg xmlns=\"http://www.w3.org/2000/svg\">\
+             <title>{title}</title><defs><font horiz-adv-x=\"500\"><font-face units-per-em=\"1000\" \
+             ascent=\"800\" descent=\"-200\"/><glyph unicode=\"l\" d=\"M0 0 L0 700\"/></font></defs></svg>"
+        )
+    };
+    let long = format!("<!ENTITY e \"{}\">", "x".repeat(50_000));
+    let hostile = font(&long, &"&e;".repeat(50_000));
+    let started = std::time::Instant::now();
+    let e = read(&hostile).unwrap_err();
+    assert!(e.to_string().contains("entities expand to"), "{e}");
+    assert!(started.elapsed() < std::time::Duration::from_secs(1));
+    let mut laughs = String::from("<!ENTITY l0 \"lol\">");
+    for i in 1..10 {
+        let refs = format!("&l{};", i - 1).repeat(10);
+        laughs.push_str(&format!("<!ENTITY l{i} \"{refs}\">"));
+    }
+    let e = read(&font(&laughs, "&l9;")).unwrap_err();
+    assert!(e.to_string().contains("MAX_ENTITY_EXPANSION"), "{e}");
+    let illustrator = "<!ENTITY ns_svg \"http://www.w3.org/2000/svg\"><!ENTITY ns_xlink \"http://www.w3.org/1999/xlink\">";
+    let fine = read(&font(illustrator, "&ns_svg; &amp; &#65;")).unwrap();
+    assert!(fine.glyph('l').is_some());
+}
