@@ -65,7 +65,9 @@ use std::collections::{BTreeMap, HashMap};
 use kurbo::{Affine, BezPath, Point, Rect, Shape};
 use roxmltree::{Document, Node as XmlNode};
 
-use crate::svg_font::{is_finite, is_svg, number_attribute, parse_xml, split_subpaths};
+use crate::svg_font::{
+    OUT_OF_RANGE, is_in_range, is_svg, number_attribute, parse_xml, split_subpaths,
+};
 use crate::{Error, GlyphSource, MAX_GLYPHS, Metrics, Result, SourceFormat, SourceGlyph};
 
 /// The side bearing (each side of a glyph) when the drawing does not give one, in ems.
@@ -433,10 +435,10 @@ fn guide_bbox(group: &usvg::Group, to_user: Affine) -> Option<Rect> {
 
 /// Adds one drawn path to its glyph.
 fn add_path(name: &GlyphName, geometry: BezPath, drawn: &mut Drawn) -> Result<()> {
-    if !is_finite(&geometry) {
+    if !is_in_range(&geometry) {
         return Err(Error::Path {
             glyph: name.label.clone(),
-            reason: "the path has a non-finite coordinate".to_owned(),
+            reason: format!("the path has {OUT_OF_RANGE}"),
         });
     }
     if !drawn.glyphs.contains_key(&name.c) && drawn.glyphs.len() >= MAX_GLYPHS {

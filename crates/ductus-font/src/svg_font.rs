@@ -327,7 +327,7 @@ fn glyphs(
     Ok((glyphs, skipped))
 }
 
-/// Parses SVG path data into pen paths, one per subpath, all coordinates finite.
+/// Parses SVG path data into pen paths, one per subpath, all coordinates finite and in range.
 pub(crate) fn pen_paths(d: &str) -> std::result::Result<Vec<BezPath>, String> {
     if let Some((at, c)) = d
         .char_indices()
@@ -338,21 +338,31 @@ pub(crate) fn pen_paths(d: &str) -> std::result::Result<Vec<BezPath>, String> {
         ));
     }
     let path = BezPath::from_svg(d).map_err(|e| format!("bad path data: {e}"))?;
-    if !is_finite(&path) {
-        return Err("the path data has a non-finite coordinate".to_owned());
+    if !is_in_range(&path) {
+        return Err(format!("the path data has {OUT_OF_RANGE}"));
     }
     Ok(split_subpaths(&path))
 }
 
-/// Whether every point of a path, control points included, is finite.
-pub(crate) fn is_finite(path: &BezPath) -> bool {
+/// Whether every point of a path, control points included, is finite and within
+/// ±[`crate::pen::MAX_COORDINATE`] (beyond, lengths and directions overflow and the pen would
+/// drop the path without a word).
+pub(crate) fn is_in_range(path: &BezPath) -> bool {
+    let ok = |p: kurbo::Point| {
+        let limit = crate::pen::MAX_COORDINATE;
+        p.is_finite() && p.x.abs() <= limit && p.y.abs() <= limit
+    };
     path.elements().iter().all(|el| match *el {
-        PathEl::MoveTo(p) | PathEl::LineTo(p) => p.is_finite(),
-        PathEl::QuadTo(a, b) => a.is_finite() && b.is_finite(),
-        PathEl::CurveTo(a, b, c) => a.is_finite() && b.is_finite() && c.is_finite(),
+        PathEl::MoveTo(p) | PathEl::LineTo(p) => ok(p),
+        PathEl::QuadTo(a, b) => ok(a) && ok(b),
+        PathEl::CurveTo(a, b, c) => ok(a) && ok(b) && ok(c),
         PathEl::ClosePath => true,
     })
 }
+
+/// What [`is_in_range`] refuses, for messages.
+pub(crate) const OUT_OF_RANGE: &str =
+    "a coordinate that is not finite or beyond ±1e12 font units (MAX_COORDINATE)";
 
 /// Splits a path into its subpaths, dropping those that draw nothing (a lone move).
 pub(crate) fn split_subpaths(path: &BezPath) -> Vec<BezPath> {
