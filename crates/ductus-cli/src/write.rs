@@ -443,7 +443,21 @@ fn read_text(args: &WriteArgs) -> Result<(String, String)> {
 /// Returns the files written, for the summary.
 fn write(job: &Job<'_>, args: &WriteArgs) -> Result<String> {
     let written = match (&args.output, &args.out_dir) {
-        (_, Some(dir)) => job.write_to_folder(dir)?,
+        (_, Some(dir)) => {
+            let written = job.write_to_folder(dir)?;
+            if let ductus::Written::Folder {
+                earlier: n @ 1.., ..
+            } = written
+            {
+                let files = ductus::counted(n, "file");
+                note!(
+                    "warning: {} also holds {files} named variant-… that this run did not write \
+                     (an earlier run's): left as they were",
+                    dir.display()
+                );
+            }
+            written
+        }
         (Some(path), None) if path.as_os_str() != "-" => {
             job.write_to_file(path).map_err(|e| with_hint(e, job))?
         }

@@ -31,6 +31,9 @@ pub enum Written {
         files: u64,
         /// The first of them.
         first: PathBuf,
+        /// Files of the folder named as this run names its own (`variant-….EXT`) that it did
+        /// not write: an earlier run's, with more variants or pages. Left as they were.
+        earlier: u64,
     },
 }
 
@@ -97,7 +100,30 @@ impl Job<'_> {
             dir: dir.to_owned(),
             files: self.variants() * self.pages(),
             first: names.name(0, 0),
+            earlier: self.earlier_files(dir, &names),
         })
+    }
+
+    /// How many files of `dir` are named like the outputs of `names` (`variant-….EXT`) but are
+    /// none of them.
+    fn earlier_files(&self, dir: &Path, names: &OutputFiles) -> u64 {
+        let ext = format!(".{}", self.output().format.extension());
+        let Ok(entries) = std::fs::read_dir(dir) else {
+            return 0;
+        };
+        let ours: std::collections::HashSet<std::ffi::OsString> = (0..self.variants())
+            .flat_map(|v| (0..self.pages()).map(move |p| (v, p)))
+            .filter_map(|(v, p)| names.name(v, p).file_name().map(|n| n.to_owned()))
+            .collect();
+        entries
+            .filter_map(|e| e.ok())
+            .map(|e| e.file_name())
+            .filter(|n| {
+                let n = n.to_string_lossy();
+                n.starts_with("variant-") && n.ends_with(&ext)
+            })
+            .filter(|n| !ours.contains(n))
+            .count() as u64
     }
 }
 
