@@ -106,6 +106,9 @@ pub struct Editor {
     opened: GlyphSet,
     /// The source's pen strokes per character (font units), when the set was fitted from one.
     strokes: BTreeMap<char, Vec<Vec<Point>>>,
+    /// The mean movement of each glyph as opened, solved once when first asked for: the
+    /// reference of glyphs without source strokes.
+    opened_means: std::cell::RefCell<BTreeMap<char, Vec<Vec<Point>>>>,
     /// The source's paths per character as SVG path data (font units, y up).
     outlines: BTreeMap<char, Vec<String>>,
     /// The name to show for the set.
@@ -146,6 +149,7 @@ impl Editor {
             opened: set.clone(),
             set,
             strokes,
+            opened_means: Default::default(),
             outlines,
             shown,
             save,
@@ -159,18 +163,23 @@ impl Editor {
     /// file saved to ([`Error::IsTheSource`]).
     pub fn open(spec: &str, chars: Option<&[char]>, save: Option<PathBuf>) -> Result<Self> {
         let path = Path::new(spec);
-        let loaded = crate::glyphs::load(spec, chars)?;
         let is_file = path.extension().is_some() || path.exists();
         let is_plan = path
             .extension()
             .is_some_and(|e| e.eq_ignore_ascii_case("json"));
-        let source = if is_file && !is_plan {
-            if let Some(out) = &save {
-                crate::files::refuse_source([out.as_path()], path)?;
-            }
-            Some(crate::glyphs::read_source(path, 0, &[])?)
+        // Refused before the set is loaded (a font is fitted first).
+        if is_file
+            && !is_plan
+            && let Some(out) = &save
+        {
+            crate::files::refuse_source([out.as_path()], path)?;
+        }
+        // A font is read once: fitted, and kept for its paths and pen strokes.
+        let (loaded, source) = if is_file && !is_plan {
+            let source = crate::glyphs::read_source(path, 0, &[])?;
+            (crate::glyphs::fit_read(path, &source, chars)?, Some(source))
         } else {
-            None
+            (crate::glyphs::load(spec, chars)?, None)
         };
         let save = save.or_else(|| is_plan.then(|| path.to_owned()));
         Ok(Self::new(loaded.shown, loaded.set, source.as_ref(), save))
@@ -265,13 +274,22 @@ impl Editor {
         let (reference, kind) = match self.strokes.get(&c) {
             Some(lines) => (lines.clone(), "source"),
             None => {
-                let opened = self.opened.glyphs.get(&c).unwrap_or(glyph);
-                let options = FigureOptions {
-                    samples: 0,
-                    ..options
+                let known = self.opened_means.borrow().get(&c).cloned();
+                let lines = match known {
+                    Some(lines) => lines,
+                    None => {
+                        let opened = self.opened.glyphs.get(&c).unwrap_or(glyph);
+                        let options = FigureOptions {
+                            samples: 0,
+                            ..options
+                        };
+                        let figure = glyph_figure(&self.opened, c, opened, 0, &options)?;
+                        let lines = means(&figure);
+                        self.opened_means.borrow_mut().insert(c, lines.clone());
+                        lines
+                    }
                 };
-                let figure = glyph_figure(&self.opened, c, opened, 0, &options)?;
-                (means(&figure), "opened")
+                (lines, "opened")
             }
         };
         let fidelity = hausdorff(&means(&strokes), &reference) / self.set.units_per_em * 100.0;

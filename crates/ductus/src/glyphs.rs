@@ -120,8 +120,18 @@ pub fn load(spec: &str, chars: Option<&[char]>) -> Result<Loaded> {
     if is_plan {
         return read_plan(path);
     }
-    let shown = path.display().to_string();
     let source = read_source(path, 0, &[])?;
+    fit_read(path, &source, chars)
+}
+
+/// The set fitted from `source`, read from `path`, for `chars` (all when `None`; the space
+/// joins them when the source has one), as [`load`] fits a font.
+pub(crate) fn fit_read(
+    path: &Path,
+    source: &GlyphSource,
+    chars: Option<&[char]>,
+) -> Result<Loaded> {
+    let shown = path.display().to_string();
     let wanted: Option<Vec<char>> = chars.map(|chars| {
         let mut wanted: Vec<char> = chars
             .iter()
@@ -138,7 +148,7 @@ pub fn load(spec: &str, chars: Option<&[char]>) -> Result<Loaded> {
             path: path.to_owned(),
         });
     }
-    let fit = fit_source(&source, wanted.as_deref(), &FitOptions::default())
+    let fit = fit_source(source, wanted.as_deref(), &FitOptions::default())
         .map_err(|e| Error::from(e).at(&shown))?;
     Ok(Loaded {
         shown,
