@@ -14,6 +14,7 @@ mod motion;
 mod ocr;
 mod outputs;
 mod plan;
+mod shard;
 mod trajectory;
 mod write;
 

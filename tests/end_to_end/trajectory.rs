@@ -412,3 +412,49 @@ fn bad_plans_fail_with_the_json_path_and_write_nothing() {
         ["set.json"]
     );
 }
+
+/// The peak resident memory of a run, KiB: its `VmHWM` read from `/proc` until it ends (the
+/// last reading before the process is reaped).
+pub(crate) fn peak_memory_kib(mut child: std::process::Child) -> (std::process::ExitStatus, u64) {
+    let status_file = format!("/proc/{}/status", child.id());
+    let mut peak = 0;
+    loop {
+        if let Ok(status) = std::fs::read_to_string(&status_file)
+            && let Some(line) = status.lines().find(|l| l.starts_with("VmHWM:"))
+        {
+            let kib = line
+                .split_whitespace()
+                .nth(1)
+                .and_then(|v| v.parse::<u64>().ok());
+            peak = peak.max(kib.unwrap_or(0));
+        }
+        if let Some(status) = child.try_wait().unwrap() {
+            return (status, peak);
+        }
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
+}
+
+/// A long text's trajectory streams to its file: 25 000 characters (2 million samples,
+/// 100 MB of CSV) in well under 100 MB of memory, where holding it whole took 270 MB.
+#[test]
+fn a_long_trajectory_streams_in_bounded_memory() {
+    let dir = scratch("trajectory-memory");
+    let text: String = "the quick brown fox jumps over the lazy dog "
+        .repeat(1000)
+        .chars()
+        .take(25_000)
+        .collect();
+    let out = dir.join("long.csv");
+    let child = ductus()
+        .args(["trajectory", "--size", "1.5", "--text", &text, "-o"])
+        .arg(&out)
+        .stderr(std::process::Stdio::null())
+        .spawn()
+        .unwrap();
+    let (status, peak) = peak_memory_kib(child);
+    assert!(status.success());
+    let bytes = std::fs::metadata(&out).unwrap().len();
+    assert!(bytes > 80 << 20, "{bytes} bytes");
+    assert!(peak > 0 && peak < 100 << 10, "peak {peak} KiB");
+}

@@ -19,6 +19,7 @@ mod files;
 mod font;
 mod plan;
 mod trajectory;
+mod verify;
 mod write;
 
 use std::process::ExitCode;
@@ -122,6 +123,16 @@ enum Command {
     ///   ductus edit scripts -o my-scripts.json --open
     #[command(verbatim_doc_comment)]
     Edit(edit::EditArgs),
+    /// Check that the parts of a run split with `write --shard I/N` make the whole run: every
+    /// part there once, of one run, each file with the size and SHA-256 its manifest lists.
+    ///
+    /// Prints "N of N shards, F files as written (run …)" and exits 0, or names every missing
+    /// part, missing or changed file and exits 1.
+    ///
+    /// Examples:
+    ///   ductus verify out/ductus-manifest-*.json
+    #[command(verbatim_doc_comment)]
+    Verify(verify::VerifyArgs),
 }
 
 /// A progress bar of `total` steps drawn with `template`, shown for runs of `min` steps or more
@@ -166,8 +177,20 @@ fn check_thread_count() -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Catches SIGXFSZ, whose default kills the process when a file outgrows `ulimit -f`: caught,
+/// the write fails with EFBIG instead, which is an error naming the file, and the unfinished
+/// temporary file is removed as on any error.
+fn survive_file_size_limits() {
+    #[cfg(unix)]
+    {
+        let ignored = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+        let _ = signal_hook::flag::register(signal_hook::consts::SIGXFSZ, ignored);
+    }
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    survive_file_size_limits();
     if let Err(e) = check_thread_count() {
         note!("error: {}", message(&e));
         return ExitCode::FAILURE;
@@ -181,6 +204,7 @@ fn main() -> ExitCode {
         Command::Figure(args) => figure::run(&args),
         Command::Font(args) => font::run(&args),
         Command::Edit(args) => edit::run(&args),
+        Command::Verify(args) => verify::run(&args),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -1,5 +1,6 @@
 //! `ductus trajectory`: the plans' own mean movement, glyph by glyph, as timed ink.
 
+use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use anyhow::{Context, Result, bail};
@@ -11,7 +12,7 @@ use ductus::render::timed::Pressure;
 use ductus::trajectory::{MAX_TEXT_CHARS, TrajectoryOptions, format_of, write_text};
 
 use crate::args::InkFormat;
-use crate::files::write_output;
+use ductus::files::StagedFile;
 
 #[derive(Debug, Args)]
 pub(crate) struct TrajectoryArgs {
@@ -72,8 +73,28 @@ pub(crate) fn run(args: &TrajectoryArgs) -> Result<()> {
         speed: args.speed,
         pressure: args.pressure.then(Pressure::default),
     };
-    let out = write_text(Vec::new(), &layout, &args.text, &options).context(loaded.shown)?;
-    write_output(args.output.as_deref(), &out)
+    // Streamed: to a temporary file moved into place once complete, or to standard output.
+    match args.output.as_deref().filter(|p| p.as_os_str() != "-") {
+        Some(path) => {
+            let file = StagedFile::create(path)?;
+            let file = write_text(file, &layout, &args.text, &options).context(loaded.shown)?;
+            Ok(file.commit()?)
+        }
+        None => {
+            let out = std::io::BufWriter::new(std::io::stdout().lock());
+            match write_text(out, &layout, &args.text, &options) {
+                Ok(mut out) => match out.flush() {
+                    Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+                        Err(e).context("cannot write to standard output")
+                    }
+                    _ => Ok(()),
+                },
+                // A reader that stops early (`| head`) ends the output quietly.
+                Err(e) if e.is_broken_pipe() => Ok(()),
+                Err(e) => Err(e).context(loaded.shown),
+            }
+        }
+    }
 }
 
 /// Reads and validates a glyph set from a file, or from standard input for `-`, with the name

@@ -22,8 +22,8 @@ use ductus::render::svg::Page;
 use ductus::render::timed::Pressure;
 use ductus::text::Missing;
 use ductus::{
-    Format, Job, JobOptions, Layout, LayoutOptions, OutputOptions, Size, Variation, WriteOptions,
-    Writer,
+    Format, Job, JobOptions, Layout, LayoutOptions, OutputOptions, Shard, Size, Variation,
+    WriteOptions, Writer,
 };
 
 use crate::args::{AlignArg, FormatArg, JoinArg, MissingArg, PngPenArg};
@@ -69,6 +69,15 @@ pub(crate) struct WriteArgs {
     /// Seed of every random draw: the same seed and options give byte-identical files.
     #[arg(long, value_name = "S", default_value_t = 1)]
     seed: u64,
+    /// Write only part I of N of the variants (a contiguous block), for a run split over
+    /// machines or batch tasks: the files of the N parts are, byte for byte, the whole run's.
+    /// Needs --out-dir, and writes the part's manifest there (see --manifest).
+    #[arg(long, value_name = "I/N", requires = "out_dir", conflicts_with = "output", value_parser = parse_shard)]
+    shard: Option<Shard>,
+    /// Write a manifest into --out-dir beside the files, ductus-manifest-I-of-N.json: each
+    /// file's size and SHA-256 and what identifies the run, for `ductus verify`.
+    #[arg(long, requires = "out_dir", conflicts_with = "output")]
+    manifest: bool,
     /// Worker threads, 1 to 512 (default: one per core). The output does not depend on it.
     #[arg(short, long, value_name = "J")]
     jobs: Option<usize>,
@@ -210,6 +219,14 @@ struct OutputArgs {
     /// drivers skip it. Plotter, brush and nib SVG.
     #[arg(long)]
     guides: bool,
+}
+
+/// A part of the run for `--shard` ([`Shard`]).
+fn parse_shard(s: &str) -> Result<Shard, String> {
+    s.parse::<Shard>().map_err(|e| match e {
+        ductus::Error::Shard { reason } => reason,
+        e => e.to_string(),
+    })
 }
 
 /// A page size for `--page` ([`Page::parse`]).
@@ -376,10 +393,14 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         .context("cannot start the worker threads")?;
     let interrupted = interrupt_flag();
     let template = "writing {bar:40} {pos}/{len} words, {eta} left";
-    let words = job.extent().words * args.variants;
+    let written = args.shard.unwrap_or(Shard::WHOLE).variants(args.variants);
+    let words = job.extent().words * (written.end - written.start);
     let bar = crate::progress_bar(words, PROGRESS_MIN_WORDS, template);
     let progress = |words: u64| bar.inc(words);
-    let job = job.cancel_on(&interrupted).progress(&progress);
+    let job = job
+        .sharded(args.shard.unwrap_or(Shard::WHOLE))
+        .cancel_on(&interrupted)
+        .progress(&progress);
     let written = pool.install(|| write(&job, args));
     bar.finish_and_clear();
     let files = written.map_err(|e| match e.downcast_ref::<ductus::Error>() {
@@ -445,6 +466,9 @@ fn write(job: &Job<'_>, args: &WriteArgs) -> Result<String> {
     let written = match (&args.output, &args.out_dir) {
         (_, Some(dir)) => {
             let written = job.write_to_folder(dir)?;
+            if args.manifest || args.shard.is_some() {
+                job.write_manifest(dir)?;
+            }
             if let ductus::Written::Folder {
                 earlier: n @ 1.., ..
             } = written

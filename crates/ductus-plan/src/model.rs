@@ -248,6 +248,19 @@ impl GlyphSet {
 }
 
 impl GlyphPlan {
+    /// The time steps of its strokes' movements, each solved on its own at `speed` with time
+    /// step `dt` as [`crate::stroke_problem`] poses it (the targets' durations, the settling
+    /// at the end, the initial state): what a sample of each step costs, known before solving.
+    pub fn steps(&self, dt: f64, speed: f64) -> u64 {
+        self.strokes
+            .iter()
+            .map(|s| {
+                let time: f64 = s.targets.iter().map(|t| t.duration).sum::<f64>();
+                ((time + crate::SETTLE_TIME) / speed / dt).round() as u64 + 1
+            })
+            .fold(0, u64::saturating_add)
+    }
+
     /// Every length multiplied by `k` (durations kept).
     fn scaled(&self, k: f64) -> GlyphPlan {
         let anchor = |a: Anchor| Anchor {

@@ -190,6 +190,11 @@ impl<'a> Stream<'a> {
         &self.extent
     }
 
+    /// The writer.
+    pub fn writer(&self) -> &'a Writer<'a> {
+        self.writer
+    }
+
     /// Where the text sits on its pages.
     pub fn pages(&self) -> &Pages {
         &self.pages

@@ -8,7 +8,7 @@
 pub enum Error {
     /// The underlying writer failed; what was written so far is incomplete. (The I/O error is
     /// in the message, so it is not also the error's `source`.)
-    #[error("writing the SVG: {0}")]
+    #[error("cannot write: {0}")]
     Io(std::io::Error),
     /// A page size that is not a positive finite size up to [`crate::svg::MAX_PAGE_SIZE`].
     #[error("page {width} × {height} mm: {reason}")]

@@ -96,16 +96,17 @@ impl Job<'_> {
         })?;
         let names = OutputFiles::folder(dir, self);
         self.write_files(&names)?;
+        let written = self.written_variants();
         Ok(Written::Folder {
             dir: dir.to_owned(),
-            files: self.variants() * self.pages(),
-            first: names.name(0, 0),
+            files: (written.end - written.start) * self.pages(),
+            first: names.name(written.start, 0),
             earlier: self.earlier_files(dir, &names),
         })
     }
 
     /// How many files of `dir` are named like the outputs of `names` (`variant-….EXT`) but are
-    /// none of them.
+    /// none of the whole run's (other shards' files are the run's own).
     fn earlier_files(&self, dir: &Path, names: &OutputFiles) -> u64 {
         let ext = format!(".{}", self.output().format.extension());
         let Ok(entries) = std::fs::read_dir(dir) else {

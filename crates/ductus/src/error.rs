@@ -189,6 +189,25 @@ pub enum Error {
         /// The variants.
         variants: u64,
     },
+    /// A run of a file per variant and page stopped by its flag ([`crate::Job::cancel_on`]):
+    /// the files complete by then stay; no other file was left.
+    #[error("interrupted: {}", interrupted(*.files))]
+    Interrupted {
+        /// The files complete before the interruption.
+        files: u64,
+    },
+    /// A part of a run that is not one ([`crate::Shard`]).
+    #[error("shard: {reason}")]
+    Shard {
+        /// Why.
+        reason: String,
+    },
+    /// A run's manifest that cannot be read as one ([`crate::manifest`]).
+    #[error("not a ductus manifest: {reason}")]
+    Manifest {
+        /// Why.
+        reason: String,
+    },
     /// A text with nothing to write: empty, or only whitespace.
     #[error("nothing to write: the text is empty")]
     EmptyText,
@@ -200,6 +219,45 @@ pub enum Error {
         chars: usize,
         /// The limit.
         limit: usize,
+    },
+    /// A movement of more time steps than its limit ([`crate::trajectory::MAX_GLYPH_STEPS`],
+    /// [`crate::trajectory::MAX_TRAJECTORY_STEPS`]), refused before it is solved.
+    #[error("{what} takes {steps} time steps, beyond the limit of {limit}")]
+    TooManySteps {
+        /// What ("glyph 'a'", "the text's trajectory").
+        what: String,
+        /// Its steps.
+        steps: u64,
+        /// The limit.
+        limit: u64,
+    },
+    /// A trajectory's one line longer than page coordinates go
+    /// ([`ductus_render::svg::MAX_COORDINATE`]).
+    #[error(
+        "the line would be {:.0} m long, beyond the {:.0} m page coordinates go: write a \
+         shorter text or at a smaller size",
+        .mm / 1000.0,
+        .limit / 1000.0
+    )]
+    LineTooLong {
+        /// Its length, mm.
+        mm: f64,
+        /// The limit, mm.
+        limit: f64,
+    },
+    /// A figure of more sampled points than [`crate::figure::MAX_SAMPLED_POINTS`].
+    #[error(
+        "{samples} samples of a movement of {steps} time steps are {} points, beyond the \
+         limit of {limit}: draw fewer samples or a shorter text",
+        (*.samples as u64).saturating_mul(*.steps)
+    )]
+    FigureTooLarge {
+        /// Samples asked for.
+        samples: usize,
+        /// Time steps of the text's movement.
+        steps: u64,
+        /// The limit of samples × steps.
+        limit: u64,
     },
     /// A format asked of a writer of timed ink that is not one (`ductus trajectory`).
     #[error("{format} is not a timed-ink format (inkml, json, csv)")]
@@ -293,11 +351,34 @@ impl From<std::io::Error> for Error {
 }
 
 impl Error {
+    /// Whether this is, at bottom, a write to a pipe whose reader has gone (`ductus … | head`):
+    /// for a command, the end of its output rather than a failure.
+    pub fn is_broken_pipe(&self) -> bool {
+        match self {
+            Error::Write(e)
+            | Error::Render(ductus_render::Error::Io(e))
+            | Error::File { error: e, .. } => e.kind() == std::io::ErrorKind::BrokenPipe,
+            Error::At { error, .. } => error.is_broken_pipe(),
+            _ => false,
+        }
+    }
+
     /// This error, said to have happened at `at` (a file name, "standard input").
     pub fn at(self, at: impl Into<String>) -> Self {
         Error::At {
             at: at.into(),
             error: Box::new(self),
         }
+    }
+}
+
+/// What an interrupted run left: "no file written", "3 files complete, kept".
+fn interrupted(files: u64) -> String {
+    match files {
+        0 => "no file written".to_owned(),
+        n => format!(
+            "{} complete before it, kept; no other file written",
+            crate::counted(n, "file")
+        ),
     }
 }

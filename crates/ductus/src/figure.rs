@@ -13,14 +13,34 @@ use crate::Result;
 /// a figure wider than any page and its profiles unreadable.
 pub const MAX_TEXT_CHARS: usize = 200;
 
+/// Most sampled points of a figure: its samples times the time steps of its text's movement.
+/// Each is a point of a gray path in the SVG (and of two profiles): 2.5 million make a figure
+/// of about 65 MB, drawn in about 230 MB of memory. 200 characters allow about 200 samples, a
+/// word the most there are ([`ductus_plan::MAX_FIGURE_SAMPLES`]).
+pub const MAX_SAMPLED_POINTS: u64 = 2_500_000;
+
 /// The figure of `text` laid out by `layout` (words in parallel, in order): every stroke on the
 /// page in millimetres, on one time line with the default pen lifts between strokes. Give
 /// `options.letter_spacing` the layout's ([`Layout::letter_spacing`]). The text is checked by
-/// [`crate::text::check_short`] with the limit of [`MAX_TEXT_CHARS`].
+/// [`crate::text::check_short`] with the limit of [`MAX_TEXT_CHARS`], and its samples times its
+/// time steps against [`MAX_SAMPLED_POINTS`], before anything is solved.
 pub fn text_figure(layout: &Layout<'_>, text: &str, options: &FigureOptions) -> Result<Figure> {
     crate::text::check_short(text, MAX_TEXT_CHARS)?;
     options.validate()?;
     let set = layout.set();
+    let steps: u64 = text
+        .chars()
+        .filter_map(|c| set.glyphs.get(&c))
+        .map(|g| g.steps(set.dynamics.dt, 1.0))
+        .fold(0, u64::saturating_add);
+    let points = steps.saturating_mul(options.samples as u64);
+    if points > MAX_SAMPLED_POINTS {
+        return Err(crate::Error::FigureTooLarge {
+            samples: options.samples,
+            steps,
+            limit: MAX_SAMPLED_POINTS,
+        });
+    }
     let extent = Extent::of(layout, text);
     let slots: Vec<_> =
         ductus_plan::place(layout, text, 0.0, 0.0, extent.block(layout), None).collect();
@@ -145,6 +165,41 @@ mod tests {
                 }
             ),
             "{e}"
+        );
+        // Samples times steps beyond the limit: refused at once, with the numbers. The steps
+        // are those of the glyphs' strokes each on its own, close to the joined movement's.
+        let long = "minimum ".repeat(25);
+        let steps: u64 = long
+            .chars()
+            .filter_map(|c| set.glyphs.get(&c))
+            .map(|g| g.steps(set.dynamics.dt, 1.0))
+            .sum();
+        let most = (MAX_SAMPLED_POINTS / steps) as usize;
+        assert!((2..1000).contains(&most), "{steps}");
+        let many = FigureOptions {
+            samples: most + 1,
+            ..options
+        };
+        let e = text_figure(&layout, &long, &many).unwrap_err();
+        assert!(
+            matches!(e, Error::FigureTooLarge { steps: s, limit: MAX_SAMPLED_POINTS, .. } if s == steps),
+            "{e}"
+        );
+        let few = FigureOptions {
+            samples: 2,
+            ..options
+        };
+        let sampled = text_figure(&layout, &long, &few).unwrap();
+        let points: usize = sampled
+            .strokes
+            .iter()
+            .flat_map(|s| &s.samples)
+            .map(|s| s.points.len())
+            .sum();
+        let ratio = points as f64 / (2 * steps) as f64;
+        assert!(
+            (0.8..=1.05).contains(&ratio),
+            "{points} points of {steps} steps"
         );
         for (text, what) in [(" \n ", "nothing to write"), ("n\u{1b}", "U+001B")] {
             let e = text_figure(&layout, text, &options).unwrap_err();

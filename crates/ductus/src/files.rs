@@ -264,7 +264,13 @@ fn stage(path: &Path, bytes: &[u8]) -> io::Result<PathBuf> {
     Ok(temp)
 }
 
-/// A new, empty temporary file in the directory of `path` (hidden, named after it).
+/// What the name of every temporary file holds, after the output's name: a file left by a run
+/// killed outright (SIGKILL, a power cut), which no handler can remove, says what it is —
+/// `.variant-1.svg.ductus-unfinished.PID.N.tmp`.
+pub const UNFINISHED: &str = "ductus-unfinished";
+
+/// A new, empty temporary file in the directory of `path` (hidden, named after it and marked
+/// [`UNFINISHED`]).
 fn create_temp(path: &Path) -> io::Result<(PathBuf, File)> {
     let name = path
         .file_name()
@@ -277,7 +283,10 @@ fn create_temp(path: &Path) -> io::Result<(PathBuf, File)> {
     loop {
         let mut temp_name = std::ffi::OsString::from(".");
         temp_name.push(name);
-        temp_name.push(format!(".{}.{attempt}.tmp", std::process::id()));
+        temp_name.push(format!(
+            ".{UNFINISHED}.{}.{attempt}.tmp",
+            std::process::id()
+        ));
         let temp = dir.join(temp_name);
         match OpenOptions::new().write(true).create_new(true).open(&temp) {
             Ok(f) => return Ok((temp, f)),

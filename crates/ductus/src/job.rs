@@ -13,6 +13,7 @@ use ductus_render::svg::Page;
 
 use crate::document::{Document, GuideOptions, Metadata, OutputOptions};
 use crate::files::StagedFile;
+use crate::shard::Shard;
 use crate::{Error, Result};
 
 /// Widest page margin, mm: a metre.
@@ -58,6 +59,7 @@ pub struct Job<'a> {
     text: &'a str,
     page: Page,
     variants: u64,
+    shard: Shard,
     output: OutputOptions,
     guides: GuideOptions,
     title: String,
@@ -105,6 +107,7 @@ impl<'a> Job<'a> {
             text,
             page,
             variants: options.variants.max(1),
+            shard: Shard::WHOLE,
             guides: GuideOptions {
                 block: extent.block(layout),
                 x_height: layout.x_height(),
@@ -130,6 +133,25 @@ impl<'a> Job<'a> {
         self
     }
 
+    /// Writes only the variants of part `shard` of the run ([`Shard::variants`]), named and
+    /// drawn as the whole run names and draws them: the files of all the parts are the whole
+    /// run's, byte for byte. (A document of every variant, [`Job::write_document`], holds the
+    /// part's variants only.)
+    pub fn sharded(mut self, shard: Shard) -> Self {
+        self.shard = shard;
+        self
+    }
+
+    /// The part of the run this job writes ([`Shard::WHOLE`] unless [`Job::sharded`]).
+    pub fn shard(&self) -> Shard {
+        self.shard
+    }
+
+    /// The variants this job writes, counted from 0: all of them, or its shard's.
+    pub fn written_variants(&self) -> std::ops::Range<u64> {
+        self.shard.variants(self.variants)
+    }
+
     /// The page of each document.
     pub fn page(&self) -> Page {
         self.page
@@ -145,7 +167,7 @@ impl<'a> Job<'a> {
         self.stream.extent()
     }
 
-    /// The variants written.
+    /// The variants of the whole run (its shard writes [`Job::written_variants`]).
     pub fn variants(&self) -> u64 {
         self.variants
     }
@@ -155,15 +177,41 @@ impl<'a> Job<'a> {
         &self.output
     }
 
+    /// The writer.
+    pub(crate) fn stream_writer(&self) -> &Writer<'_> {
+        self.stream.writer()
+    }
+
+    /// The text.
+    pub(crate) fn text(&self) -> &str {
+        self.text
+    }
+
+    /// The SVG title and description.
+    pub(crate) fn titles(&self) -> (&str, &str) {
+        (&self.title, &self.description)
+    }
+
     /// What the job writes, for messages: "2 variants of 5 words on 1 line (80 × 30 mm)",
     /// with " and 3 pages" after the lines of a text of several pages (the page's size in
     /// whole millimetres).
     pub fn summary(&self) -> String {
         let extent = self.extent();
         let pages = self.pages();
+        let written = self.written_variants();
+        let variants = if self.shard.is_whole() {
+            crate::counted(self.variants, "variant")
+        } else {
+            format!(
+                "{} of {} (shard {})",
+                crate::counted(written.end - written.start, "variant"),
+                self.variants,
+                self.shard
+            )
+        };
         format!(
             "{} of {} on {}{} ({:.0} × {:.0} mm)",
-            crate::counted(self.variants, "variant"),
+            variants,
             crate::counted(extent.words, "word"),
             crate::counted(extent.lines, "line"),
             if pages > 1 {
@@ -196,9 +244,10 @@ impl<'a> Job<'a> {
     /// written to `out`, which is given back. One page only: a text of several pages goes to
     /// [`Job::write_each`].
     pub fn write_document<W: Write>(&self, out: W) -> Result<W> {
-        let mut document = self.document(out, self.variants)?;
+        let written = self.written_variants();
+        let mut document = self.document(out, written.end - written.start)?;
         self.stream
-            .write(0..self.variants, |event| layer_event(&mut document, event))?;
+            .write(written, |event| layer_event(&mut document, event))?;
         document.finish()
     }
 
@@ -219,25 +268,26 @@ impl<'a> Job<'a> {
             }
             Ok(())
         };
-        self.stream.write(0..self.variants, |event| match event {
-            Event::Begin(_) => Ok(()),
-            Event::Word(v, slot, strokes) => {
-                if current
-                    .as_ref()
-                    .is_none_or(|(w, p, _)| (*w, *p) != (v, slot.page))
-                {
-                    finish(&mut current)?;
-                    let mut document = self.document(open(v, slot.page)?, 1)?;
-                    document.begin(&variant_label(v))?;
-                    current = Some((v, slot.page, document));
+        self.stream
+            .write(self.written_variants(), |event| match event {
+                Event::Begin(_) => Ok(()),
+                Event::Word(v, slot, strokes) => {
+                    if current
+                        .as_ref()
+                        .is_none_or(|(w, p, _)| (*w, *p) != (v, slot.page))
+                    {
+                        finish(&mut current)?;
+                        let mut document = self.document(open(v, slot.page)?, 1)?;
+                        document.begin(&variant_label(v))?;
+                        current = Some((v, slot.page, document));
+                    }
+                    if let Some((_, _, document)) = current.as_mut() {
+                        document.word(slot, strokes)?;
+                    }
+                    Ok(())
                 }
-                if let Some((_, _, document)) = current.as_mut() {
-                    document.word(slot, strokes)?;
-                }
-                Ok(())
-            }
-            Event::End(_) => finish(&mut current),
-        })
+                Event::End(_) => finish(&mut current),
+            })
     }
 }
 
@@ -246,16 +296,27 @@ impl Job<'_> {
     /// soon as it is complete (a [`StagedFile`]: an error or an interruption leaves no file
     /// under an output's name). An error of the drawing names the file it was writing; one of
     /// the writing itself (a glyph that cannot be solved) names what it is about instead.
+    ///
+    /// Interrupted ([`Job::cancel_on`]), it stops with [`Error::Interrupted`], which counts the
+    /// files already complete: they stay, as they are.
     pub fn write_files(&self, names: &OutputFiles) -> Result<()> {
         let at = Cell::new(None);
+        let complete = Cell::new(0);
         let result = self.write_each(
             |v, page| {
                 at.set(Some((v, page)));
                 StagedFile::create(&names.name(v, page))
             },
-            |_, _, file: StagedFile| file.commit(),
+            |_, _, file: StagedFile| {
+                file.commit()?;
+                complete.set(complete.get() + 1);
+                Ok(())
+            },
         );
         result.map_err(|e| match (e, at.get()) {
+            (Error::Plan(ductus_plan::Error::Cancelled), _) => Error::Interrupted {
+                files: complete.get(),
+            },
             (e @ (Error::File { .. } | Error::Plan(_)), _) | (e, None) => e,
             (e, Some((v, page))) => e.at(names.name(v, page).display().to_string()),
         })
@@ -285,14 +346,25 @@ impl OutputFiles {
     /// padded to the width of the count (`variant-01.svg` … for 10 to 99 variants), and
     /// `variant-1-page-1.svg` … for a text of several pages; the extension is the format's.
     pub fn folder(dir: &Path, job: &Job<'_>) -> Self {
+        Self::in_folder(
+            dir,
+            job.output().format.extension(),
+            job.variants(),
+            job.pages(),
+        )
+    }
+
+    /// [`OutputFiles::folder`] of a run of `variants` variants of `pages` pages, with the
+    /// extension `ext`.
+    pub(crate) fn in_folder(dir: &Path, ext: &str, variants: u64, pages: u64) -> Self {
         Self {
             kind: Naming::Folder {
                 dir: dir.to_owned(),
-                pages: job.pages() > 1,
+                pages: pages > 1,
             },
-            ext: job.output().format.extension().to_owned(),
-            variant_digits: digits(job.variants()),
-            page_digits: digits(job.pages()),
+            ext: ext.to_owned(),
+            variant_digits: digits(variants),
+            page_digits: digits(pages),
         }
     }
 

@@ -33,6 +33,11 @@
 #[doc = include_str!("../../../README.md")]
 pub struct ReadmeExamples;
 
+/// The Rust example of docs/scale-out.md, run as a test.
+#[cfg(doctest)]
+#[doc = include_str!("../../../docs/scale-out.md")]
+pub struct ScaleOutExamples;
+
 mod destination;
 mod document;
 pub mod edit;
@@ -41,8 +46,10 @@ pub mod figure;
 pub mod files;
 pub mod glyphs;
 mod job;
+pub mod manifest;
 pub mod planning;
 pub mod preview;
+mod shard;
 #[cfg(test)]
 mod test_util;
 pub mod text;
@@ -55,6 +62,7 @@ pub use error::{Error, Result};
 pub use job::{
     Job, JobOptions, MAX_MARGIN, OutputFiles, description, page_for, title_of, wrap_width,
 };
+pub use shard::Shard;
 
 pub use ductus_font as font;
 pub use ductus_mpc as mpc;

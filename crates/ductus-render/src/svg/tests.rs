@@ -555,7 +555,7 @@ fn bad_input_is_an_error_that_says_what_and_why() {
                     svg.finish().map(drop)
                 },
             ),
-            "writing the SVG: disk full",
+            "cannot write: disk full",
         ),
     ];
     for (name, result, message) in cases {
