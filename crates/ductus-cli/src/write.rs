@@ -501,6 +501,9 @@ fn write(job: &Job<'_>, args: &WriteArgs) -> Result<String> {
 /// that helps.
 fn with_hint(e: ductus::Error, job: &Job<'_>) -> anyhow::Error {
     match e {
+        ductus::Error::At { at, error } if matches!(*error, ductus::Error::FileTooLarge { .. }) => {
+            anyhow!("{at}: {error}: write the variants to separate files with --out-dir DIR")
+        }
         ductus::Error::PagesOfVariants { pages, variants } => anyhow!(
             "the text fills {pages} pages: write its {variants} variants with --out-dir DIR \
              (one file per variant and page)"

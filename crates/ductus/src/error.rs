@@ -196,6 +196,17 @@ pub enum Error {
         /// The files complete before the interruption.
         files: u64,
     },
+    /// One document of more pen samples than [`crate::job::MAX_FILE_SAMPLES`].
+    #[error(
+        "its variants would be about {samples} samples of the pen in one file, beyond the \
+         limit of {limit} (a file of gigabytes)"
+    )]
+    FileTooLarge {
+        /// The samples, about.
+        samples: u64,
+        /// The limit.
+        limit: u64,
+    },
     /// A part of a run that is not one ([`crate::Shard`]).
     #[error("shard: {reason}")]
     Shard {

@@ -19,6 +19,13 @@ use crate::{Error, Result};
 /// Widest page margin, mm: a metre.
 pub const MAX_MARGIN: f64 = 1000.0;
 
+/// Most samples of the pen in one document of every variant ([`Job::write_document`]): a
+/// sample is a point of the file, 5–15 bytes in the SVG formats after simplification and 40–70
+/// in timed ink, so 100 million make a file of 1–7 GB, more than Inkscape, browsers or vpype
+/// open. Such runs go to a file per variant ([`Job::write_to_folder`]). Counted before anything
+/// is written, from the plans' durations.
+pub const MAX_FILE_SAMPLES: u64 = 100_000_000;
+
 /// Where and how a text is written.
 #[derive(Clone, Debug, PartialEq)]
 pub struct JobOptions {
@@ -60,6 +67,8 @@ pub struct Job<'a> {
     page: Page,
     variants: u64,
     shard: Shard,
+    /// The pen's samples of one variant, about (each glyph's strokes solved on their own).
+    samples: u64,
     output: OutputOptions,
     guides: GuideOptions,
     title: String,
@@ -108,6 +117,11 @@ impl<'a> Job<'a> {
             page,
             variants: options.variants.max(1),
             shard: Shard::WHOLE,
+            samples: text
+                .chars()
+                .filter_map(|c| set.glyphs.get(&c))
+                .map(|g| g.steps(set.dynamics.dt, 1.0))
+                .fold(0, u64::saturating_add),
             guides: GuideOptions {
                 block: extent.block(layout),
                 x_height: layout.x_height(),
@@ -243,8 +257,18 @@ impl<'a> Job<'a> {
     /// Every variant in one document (a layer, a trace group or a contact-sheet cell each),
     /// written to `out`, which is given back. One page only: a text of several pages goes to
     /// [`Job::write_each`].
+    ///
+    /// A document of more samples than [`MAX_FILE_SAMPLES`] is refused before anything is
+    /// written ([`Error::FileTooLarge`]).
     pub fn write_document<W: Write>(&self, out: W) -> Result<W> {
         let written = self.written_variants();
+        let samples = self.samples.saturating_mul(written.end - written.start);
+        if samples > MAX_FILE_SAMPLES {
+            return Err(Error::FileTooLarge {
+                samples,
+                limit: MAX_FILE_SAMPLES,
+            });
+        }
         let mut document = self.document(out, written.end - written.start)?;
         self.stream
             .write(written, |event| layer_event(&mut document, event))?;
@@ -483,6 +507,42 @@ mod tests {
         assert_eq!(wrap_width(Some(a5), 10.0), Some(128.0));
         assert_eq!(wrap_width(Some(a5), 74.0), None);
         assert_eq!(wrap_width(None, 10.0), None);
+    }
+
+    /// One document of more samples than [`MAX_FILE_SAMPLES`] is refused before a byte is
+    /// written; the count is close to the samples a variant really has.
+    #[test]
+    fn a_document_of_gigabytes_is_refused_before_writing() {
+        let set = scripts();
+        let writer = wrapping_writer(&set);
+        let csv = OutputOptions {
+            format: crate::Format::Csv,
+            ..OutputOptions::default()
+        };
+        let options = |variants| JobOptions {
+            variants,
+            output: csv.clone(),
+            ..JobOptions::default()
+        };
+        let text = "minimum ".repeat(4);
+        let job = Job::new(&writer, &text, options(100_000)).unwrap();
+        let mut out = Vec::new();
+        match job.write_document(&mut out) {
+            Err(Error::FileTooLarge { samples, limit }) => {
+                assert!(samples > limit && limit == MAX_FILE_SAMPLES, "{samples}");
+            }
+            other => panic!("{:?}", other.map(|_| ())),
+        }
+        assert!(out.is_empty());
+        let one = Job::new(&writer, &text, options(1)).unwrap();
+        let rows = String::from_utf8(one.write_document(Vec::new()).unwrap()).unwrap();
+        let down = rows.lines().filter(|l| l.contains(",down,")).count() as f64;
+        let ratio = down / one.samples as f64;
+        assert!(
+            (0.7..=1.05).contains(&ratio),
+            "{down} samples against {}",
+            one.samples
+        );
     }
 
     /// The summary counts variants, words, lines and pages, and gives the page in whole mm.

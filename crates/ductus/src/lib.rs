@@ -60,7 +60,8 @@ pub use destination::Written;
 pub use document::{Document, Format, GUIDE_SDS, GuideOptions, Metadata, OutputOptions, PngPen};
 pub use error::{Error, Result};
 pub use job::{
-    Job, JobOptions, MAX_MARGIN, OutputFiles, description, page_for, title_of, wrap_width,
+    Job, JobOptions, MAX_FILE_SAMPLES, MAX_MARGIN, OutputFiles, description, page_for, title_of,
+    wrap_width,
 };
 pub use shard::Shard;
 
