@@ -181,13 +181,22 @@ impl Manifest {
     }
 }
 
-/// The size and SHA-256 of the file at `path`.
+/// The size and SHA-256 of the file at `path`: a regular file (a FIFO or a device, which an
+/// output may be, has no bytes to list and could block the read forever).
 fn hash_file(path: &Path) -> Result<(u64, String)> {
-    let mut file = std::fs::File::open(path).map_err(|error| Error::File {
+    let cannot_open = |error| Error::File {
         path: path.to_owned(),
         action: "cannot open",
         error,
-    })?;
+    };
+    let metadata = std::fs::metadata(path).map_err(cannot_open)?;
+    if !metadata.is_file() {
+        return Err(cannot_open(std::io::Error::new(
+            std::io::ErrorKind::InvalidInput,
+            "not a regular file",
+        )));
+    }
+    let mut file = std::fs::File::open(path).map_err(cannot_open)?;
     let mut hash = Sha256::new();
     let mut buffer = vec![0; 1 << 16];
     let mut bytes = 0;
