@@ -9,7 +9,7 @@
 use std::ops::Range;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use crate::writer::{Extent, InkStroke, LEVELS, WordSlot, Writer, place};
+use crate::writer::{Extent, InkStroke, LEVELS, WordCache, WordSlot, Writer, place};
 use crate::{Error, Layout};
 
 /// Largest text accepted, bytes. A long novel is 1–2 MB; every megabyte takes about a minute
@@ -129,7 +129,7 @@ pub enum PageSide {
 }
 
 /// A text written variant by variant: see the [module](self).
-#[derive(Clone, Copy)]
+#[derive(Clone)]
 pub struct Stream<'a> {
     writer: &'a Writer<'a>,
     text: &'a str,
@@ -137,6 +137,9 @@ pub struct Stream<'a> {
     pages: Pages,
     cancel: Option<&'a AtomicBool>,
     progress: Option<&'a (dyn Fn(u64) + Sync)>,
+    /// The prepared words kept from one chunk to the next: a book's common words are
+    /// prepared once, not in every chunk (the same bytes either way).
+    cache: std::sync::Arc<WordCache>,
 }
 
 impl std::fmt::Debug for Stream<'_> {
@@ -170,6 +173,7 @@ impl<'a> Stream<'a> {
             pages,
             cancel: None,
             progress: None,
+            cache: std::sync::Arc::new(WordCache::for_text()),
         })
     }
 
@@ -270,7 +274,9 @@ impl<'a> Stream<'a> {
             return Err(Error::Cancelled);
         }
         let count = variants.end - variants.start;
-        let ink = self.writer.write_block(slots, variants)?;
+        // The writer's own cache when it has one (an editor's, kept between writings).
+        let cache = self.writer.cache().unwrap_or(&self.cache);
+        let ink = self.writer.write_block_in(slots, variants, Some(cache))?;
         if let Some(progress) = self.progress {
             progress(slots.len() as u64 * count);
         }

@@ -129,6 +129,13 @@ pub struct PreparedWord {
     strokes: Vec<PreparedStroke>,
 }
 
+impl PreparedWord {
+    /// The time steps of its strokes' problems: what its memory grows with.
+    fn steps(&self) -> usize {
+        self.strokes.iter().map(|s| s.problem.problem.steps()).sum()
+    }
+}
+
 #[derive(Debug)]
 struct PreparedStroke {
     stroke: WordStroke,
@@ -152,25 +159,55 @@ pub struct Writer<'a> {
     cache: Option<&'a WordCache>,
 }
 
-/// Most words a [`WordCache`] keeps; beyond, it starts again empty.
+/// Most words a [`WordCache`] keeps; beyond, the least recently used go.
 pub const MAX_CACHED_WORDS: usize = 4096;
 
+/// Most time steps of the words a [`WordCache`] keeps (their problems and backward passes take
+/// about 500 bytes a step, measured): 180 000 steps are about 90 MB, some 400 words of five
+/// letters. Beyond, the least recently used go.
+pub const MAX_CACHED_STEPS: usize = 180_000;
+
+/// Most words a [`WordCache`] counts the sightings of before it starts counting again.
+const MAX_COUNTED_WORDS: usize = 65_536;
+
 /// Prepared words kept from one writing to the next — an editor's preview line written again
-/// after each edit — so that a word is prepared (planned, its problems built and its backward
-/// passes run) only when it is not here yet: the bytes written are the same either way.
+/// after each edit, a book's common words from one chunk to the next — so that a word is
+/// prepared (planned, its problems built and its backward passes run) only when it is not here
+/// yet: the bytes written are the same either way.
 ///
-/// A cache holds the words of one set under one kind of writer (the set's name and dynamics,
-/// the join distance, letter spacing and smoothness spread); a writer of another kind empties
-/// it first. When a glyph of the set changes, [`WordCache::forget`] its words.
-#[derive(Debug, Default)]
+/// It keeps at most [`MAX_CACHED_WORDS`] words of [`MAX_CACHED_STEPS`] time steps in all,
+/// dropping the least recently used. A cache holds the words of one set under one kind of
+/// writer (the set's name and dynamics, the join distance, letter spacing and smoothness
+/// spread); a writer of another kind empties it first. When a glyph of the set changes,
+/// [`WordCache::forget`] its words.
+#[derive(Debug)]
 pub struct WordCache {
     inner: Mutex<CacheInner>,
+    /// A word is kept once it has been prepared this many times (1: at once).
+    admit_after: u32,
 }
+
+impl Default for WordCache {
+    fn default() -> Self {
+        Self::new()
+    }
+}
+
+type CacheKey = (Vec<char>, i32);
 
 #[derive(Debug, Default)]
 struct CacheInner {
     kind: Option<CacheKind>,
-    words: HashMap<(Vec<char>, i32), Arc<PreparedWord>>,
+    /// Each word, and when it was last used.
+    words: HashMap<CacheKey, (Arc<PreparedWord>, u64)>,
+    /// The words by when they were last used, oldest first.
+    by_use: std::collections::BTreeMap<u64, CacheKey>,
+    /// The time steps of `words`' problems together.
+    steps: usize,
+    /// The clock of `by_use`.
+    clock: u64,
+    /// How many times each word not kept has been prepared.
+    seen: HashMap<CacheKey, u32>,
 }
 
 /// What a prepared word depends on besides its letters and smoothness level.
@@ -180,10 +217,42 @@ struct CacheKind {
     numbers: Vec<u64>,
 }
 
+impl CacheInner {
+    fn clear(&mut self) {
+        self.words.clear();
+        self.by_use.clear();
+        self.seen.clear();
+        self.steps = 0;
+    }
+
+    /// Drops the least recently used word.
+    fn drop_oldest(&mut self) {
+        if let Some((_, key)) = self.by_use.pop_first()
+            && let Some((word, _)) = self.words.remove(&key)
+        {
+            self.steps -= word.steps();
+        }
+    }
+}
+
 impl WordCache {
-    /// An empty cache.
+    /// An empty cache that keeps every word it prepares (an editor's: each preview writes the
+    /// same line again).
     pub fn new() -> Self {
-        Self::default()
+        Self {
+            inner: Mutex::default(),
+            admit_after: 1,
+        }
+    }
+
+    /// An empty cache for a long text: it keeps a word once it has been prepared twice, so
+    /// that the words a text uses once do not push out those it uses all the time (a book's
+    /// 500 commonest words are two thirds of it).
+    pub fn for_text() -> Self {
+        Self {
+            inner: Mutex::default(),
+            admit_after: 2,
+        }
     }
 
     fn lock(&self) -> std::sync::MutexGuard<'_, CacheInner> {
@@ -193,7 +262,23 @@ impl WordCache {
 
     /// Forgets every word that holds `c` (its glyph changed).
     pub fn forget(&self, c: char) {
-        self.lock().words.retain(|(word, _), _| !word.contains(&c));
+        let mut inner = self.lock();
+        let CacheInner {
+            words,
+            by_use,
+            steps,
+            seen,
+            ..
+        } = &mut *inner;
+        words.retain(|(word, _), (prepared, used)| {
+            let keep = !word.contains(&c);
+            if !keep {
+                by_use.remove(used);
+                *steps -= prepared.steps();
+            }
+            keep
+        });
+        seen.retain(|(word, _), _| !word.contains(&c));
     }
 
     /// How many prepared words (per smoothness level) it holds.
@@ -215,25 +300,49 @@ impl WordCache {
         level: i32,
         prepare: impl FnOnce() -> Result<PreparedWord>,
     ) -> Result<Arc<PreparedWord>> {
+        let key = (word.to_vec(), level);
         {
             let mut inner = self.lock();
             if inner.kind.as_ref() != Some(kind) {
                 inner.kind = Some(kind.clone());
-                inner.words.clear();
+                inner.clear();
             }
-            if let Some(found) = inner.words.get(&(word.to_vec(), level)) {
+            inner.clock += 1;
+            let now = inner.clock;
+            let CacheInner { words, by_use, .. } = &mut *inner;
+            if let Some((found, used)) = words.get_mut(&key) {
+                by_use.remove(used);
+                *used = now;
+                by_use.insert(now, key);
                 return Ok(Arc::clone(found));
             }
         }
         let prepared = Arc::new(prepare()?);
         let mut inner = self.lock();
-        if inner.kind.as_ref() == Some(kind) {
-            if inner.words.len() >= MAX_CACHED_WORDS {
-                inner.words.clear();
-            }
-            inner
-                .words
-                .insert((word.to_vec(), level), Arc::clone(&prepared));
+        if inner.kind.as_ref() != Some(kind) || inner.words.contains_key(&key) {
+            return Ok(prepared);
+        }
+        if inner.seen.len() >= MAX_COUNTED_WORDS {
+            inner.seen.clear();
+        }
+        let seen = inner.seen.entry(key.clone()).or_insert(0);
+        *seen += 1;
+        if *seen < self.admit_after {
+            return Ok(prepared);
+        }
+        inner.seen.remove(&key);
+        let steps = prepared.steps();
+        while !inner.words.is_empty()
+            && (inner.words.len() >= MAX_CACHED_WORDS || inner.steps + steps > MAX_CACHED_STEPS)
+        {
+            inner.drop_oldest();
+        }
+        if steps <= MAX_CACHED_STEPS {
+            inner.clock += 1;
+            let now = inner.clock;
+            inner.by_use.insert(now, key.clone());
+            inner.words.insert(key, (Arc::clone(&prepared), now));
+            inner.steps += steps;
         }
         Ok(prepared)
     }
@@ -276,6 +385,11 @@ impl<'a> Writer<'a> {
     pub fn with_cache(mut self, cache: &'a WordCache) -> Self {
         self.cache = Some(cache);
         self
+    }
+
+    /// The cache it keeps its prepared words in, if any ([`Writer::with_cache`]).
+    pub(crate) fn cache(&self) -> Option<&'a WordCache> {
+        self.cache
     }
 
     /// What this writer's prepared words depend on besides their letters and levels.
@@ -529,12 +643,24 @@ impl<'a> Writer<'a> {
         words: &[WordSlot],
         variants: Range<u64>,
     ) -> Result<Vec<Vec<Vec<InkStroke>>>> {
-        let kind = self.cache.map(|_| self.cache_kind());
+        self.write_block_in(words, variants, self.cache)
+    }
+
+    /// [`Writer::write_block`] keeping the prepared words in `cache` (when given) and taking
+    /// them from it, whatever the writer's own: a stream of many blocks keeps a book's common
+    /// words from one block to the next. The bytes are the same either way.
+    pub fn write_block_in(
+        &self,
+        words: &[WordSlot],
+        variants: Range<u64>,
+        cache: Option<&WordCache>,
+    ) -> Result<Vec<Vec<Vec<InkStroke>>>> {
+        let kind = cache.map(|_| self.cache_kind());
         self.write_keyed(
             words,
             variants,
             |word| word.chars.as_slice(),
-            |chars, level| match (self.cache, &kind) {
+            |chars, level| match (cache, &kind) {
                 (Some(cache), Some(kind)) => {
                     cache.get_or_prepare(kind, chars, level, || self.prepare(chars, level))
                 }

@@ -119,6 +119,46 @@ fn cached_words_write_what_fresh_ones_write() {
     assert_eq!(other.write_block(&words, 0..3).unwrap(), expected);
 }
 
+/// A text's cache keeps a word once it has been prepared twice, drops the least recently used
+/// beyond its budget of time steps, and writes what a fresh writer writes throughout.
+#[test]
+fn a_texts_cache_keeps_the_words_it_meets_again() {
+    let set = scripts();
+    let fresh = writer(&set, Variation::NONE, 5);
+    let cache = crate::WordCache::for_text();
+    let cached = writer(&set, Variation::NONE, 5);
+    let write = |words: &[&str]| {
+        let words = slots(words);
+        let expected = fresh.write_block(&words, 0..1).unwrap();
+        let got = cached.write_block_in(&words, 0..1, Some(&cache)).unwrap();
+        assert_eq!(got, expected);
+    };
+    write(&["minimum", "the"]);
+    assert_eq!(cache.len(), 0, "kept at first sight");
+    write(&["minimum"]);
+    assert_eq!(cache.len(), 1);
+    write(&["the", "minimum"]);
+    assert_eq!(cache.len(), 2);
+    // Words enough to pass the budget of steps: the oldest go, the newest stay.
+    let many: Vec<String> = (0..400)
+        .map(|i| format!("w{}", "m".repeat(1 + i % 9)))
+        .collect();
+    let many: Vec<&str> = many.iter().map(String::as_str).collect();
+    for _ in 0..2 {
+        write(&many);
+    }
+    let kept = cache.len();
+    assert!(kept > 2 && kept < 400, "{kept}");
+    write(&["wmm"]);
+    assert_eq!(cache.len(), kept, "a kept word is not prepared again");
+    // Forgotten words are gone and counted afresh: "wmm" is not kept at its next sight.
+    cache.forget('w');
+    let left = cache.len();
+    assert!(left <= 2, "{left}");
+    write(&["wmm"]);
+    assert_eq!(cache.len(), left);
+}
+
 #[test]
 fn without_variability_every_variant_is_the_plans_mean_placed_on_the_page() {
     let set = scripts();
