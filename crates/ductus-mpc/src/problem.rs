@@ -109,6 +109,7 @@ impl Problem {
             steps,
             initial_state: None,
             terms: Vec::new(),
+            covered_by: Vec::new(),
             tracked: Vec::new(),
             weights: Vec::new(),
             weighted: Vec::new(),
@@ -206,6 +207,9 @@ pub struct ProblemBuilder {
     steps: usize,
     initial_state: Option<Vec<f64>>,
     terms: Vec<TrackingTerm>,
+    /// For each term, the earlier term whose checks cover it ([`ProblemBuilder::track_pieces`]:
+    /// the same reference and a fraction of the same precision), if any.
+    covered_by: Vec<Option<u32>>,
     tracked: Vec<(Range<usize>, u32)>,
     weights: Vec<Matrix>,
     weighted: Vec<(Range<usize>, u32)>,
@@ -235,7 +239,41 @@ impl ProblemBuilder {
             reference,
             precision,
         });
+        self.covered_by.push(None);
         self.tracked.push((steps, index));
+        self
+    }
+
+    /// Adds the term of `reference` and `precision` over each of `pieces`, a range of steps and
+    /// the fraction `w` of the precision there (`w · Q`: a target's steps, the steps it shares
+    /// with its neighbours weighted by their share). The same as one [`ProblemBuilder::track_steps`]
+    /// per piece with the precision scaled by `w` (not scaled when `w` is 1), checked once:
+    /// a positive fraction of a positive semidefinite precision is one.
+    pub fn track_pieces(
+        mut self,
+        reference: Vec<f64>,
+        precision: Matrix,
+        pieces: impl IntoIterator<Item = (Range<usize>, f64)>,
+    ) -> Self {
+        let mut first: Option<u32> = None;
+        for (steps, w) in pieces {
+            let index = self.terms.len() as u32;
+            let scaled = if w == 1.0 {
+                precision.clone()
+            } else {
+                precision.scaled(w)
+            };
+            let fraction = w > 0.0 && w <= 1.0;
+            self.terms.push(TrackingTerm {
+                reference: reference.clone(),
+                precision: scaled,
+            });
+            self.covered_by.push(first.filter(|_| fraction));
+            if first.is_none() && fraction {
+                first = Some(index);
+            }
+            self.tracked.push((steps, index));
+        }
         self
     }
 
@@ -260,6 +298,7 @@ impl ProblemBuilder {
             steps,
             initial_state,
             terms,
+            covered_by,
             tracked,
             weights,
             weighted,
@@ -274,6 +313,9 @@ impl ProblemBuilder {
         check_finite(&initial_state, || "initial state".into())?;
         let mut buffer = Vec::new();
         for (i, term) in terms.iter().enumerate() {
+            if covered_by[i].is_some() {
+                continue;
+            }
             check_len(term.reference.len(), nx, || {
                 format!("reference of tracking term {i}")
             })?;
@@ -454,6 +496,52 @@ mod tests {
 
     fn system() -> LinearSystem {
         LinearSystem::integrator_chain(2, 2, 0.01, Discretization::ZeroOrderHold).unwrap()
+    }
+
+    /// A term over pieces is, bit for bit, one term per piece with its precision scaled; it is
+    /// checked through its first piece, and a weight that is no fraction is checked on its own.
+    #[test]
+    fn pieces_are_terms_checked_once() {
+        let base = || {
+            Problem::builder(system(), 10)
+                .initial_state(vec![0.0; 4])
+                .control_weight(Matrix::scaled_identity(2, 1e-3))
+        };
+        let reference = vec![1.0, 2.0, 0.0, 0.0];
+        let q = Matrix::from_rows(&[
+            &[3.0, 0.5, 0.0, 0.0],
+            &[0.5, 2.0, 0.0, 0.0],
+            &[0.0, 0.0, 0.0, 0.0],
+            &[0.0, 0.0, 0.0, 0.0],
+        ])
+        .unwrap();
+        let pieces = [(0..4, 1.0), (4..5, 0.3), (5..6, 0.7), (6..10, 1.0)];
+        let mut one_by_one = base();
+        for (steps, w) in pieces.clone() {
+            let p = if w == 1.0 { q.clone() } else { q.scaled(w) };
+            one_by_one = one_by_one.track_steps(steps, reference.clone(), p);
+        }
+        let one_by_one = one_by_one.build().unwrap();
+        let together = base()
+            .track_pieces(reference.clone(), q.clone(), pieces.clone())
+            .build()
+            .unwrap();
+        for t in 0..10 {
+            let (a, b) = (one_by_one.stage(t).unwrap(), together.stage(t).unwrap());
+            assert_eq!(a, b, "step {t}");
+        }
+        let not_psd = Matrix::scaled_identity(4, -1.0);
+        let e = base().track_pieces(reference.clone(), not_psd, pieces.clone());
+        assert!(matches!(
+            e.build(),
+            Err(Error::NotPositiveSemidefinite { .. })
+        ));
+        // A negative weight is no fraction: the piece is checked, and refused.
+        let e = base().track_pieces(reference, q, [(0..4, 1.0), (4..6, -0.5)]);
+        assert!(matches!(
+            e.build(),
+            Err(Error::NotPositiveSemidefinite { .. })
+        ));
     }
 
     #[test]

@@ -189,14 +189,11 @@ pub fn stroke_problem_with_ends(
         .iter()
         .map(|t| tracking_term(t, scale, nx, speed))
         .collect();
-    for piece in &pieces {
-        let (reference, precision) = &terms[piece.target];
-        let precision = if piece.weight == 1.0 {
-            precision.clone()
-        } else {
-            precision.scaled(piece.weight)
-        };
-        builder = builder.track_steps(piece.steps.clone(), reference.clone(), precision);
+    // Each target's pieces (they come one after the other), its precision checked once.
+    for group in pieces.chunk_by(|a, b| a.target == b.target) {
+        let (reference, precision) = &terms[group[0].target];
+        let steps = group.iter().map(|p| (p.steps.clone(), p.weight));
+        builder = builder.track_pieces(reference.clone(), precision.clone(), steps);
     }
     let mut end_linear = None;
     builder = match ends.end {
