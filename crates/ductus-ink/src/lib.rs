@@ -137,7 +137,9 @@ impl InkStroke {
 
     /// Pen speed at sample `i`, mm/s (0 past the end).
     pub fn speed(&self, i: usize) -> f64 {
-        self.velocities.get(i).map_or(0.0, |[x, y]| x.hypot(*y))
+        self.velocities
+            .get(i)
+            .map_or(0.0, |[x, y]| ductus_maths::hypot(*x, *y))
     }
 }
 
@@ -230,14 +232,19 @@ mod tests {
     fn the_curve_follows_the_movement_between_its_samples() {
         let (r, omega, dt) = (5.0, 8.0, 0.04);
         let n = 20;
-        let at = |t: f64| [r * (omega * t).cos(), r * (omega * t).sin()];
+        let at = |t: f64| {
+            [
+                r * ductus_maths::cos(omega * t),
+                r * ductus_maths::sin(omega * t),
+            ]
+        };
         let points: Vec<[f64; 2]> = (0..n).map(|i| at(i as f64 * dt)).collect();
         let velocities: Vec<[f64; 2]> = (0..n)
             .map(|i| {
                 let t = i as f64 * dt;
                 [
-                    -r * omega * (omega * t).sin(),
-                    r * omega * (omega * t).cos(),
+                    -r * omega * ductus_maths::sin(omega * t),
+                    r * omega * ductus_maths::cos(omega * t),
                 ]
             })
             .collect();
@@ -253,11 +260,11 @@ mod tests {
         for (i, p) in points.iter().enumerate() {
             assert!(curve.iter().any(|(t, q)| *t == i as f64 * dt && q == p));
         }
-        let off = |p: [f64; 2]| (p[0].hypot(p[1]) - r).abs();
+        let off = |p: [f64; 2]| (ductus_maths::hypot(p[0], p[1]) - r).abs();
         let worst = curve.iter().map(|(_, p)| off(*p)).fold(0.0, f64::max);
         assert!(worst < tolerance, "{worst} mm off the circle");
         // The chords between the samples stray much further.
-        let sagitta = r * (1.0 - (0.5 * omega * dt).cos());
+        let sagitta = r * (1.0 - ductus_maths::cos(0.5 * omega * dt));
         assert!(sagitta > 4.0 * tolerance, "{sagitta}");
         // No tolerance: the samples as they are.
         assert_eq!(stroke.curve_points(0.0), points);

@@ -46,15 +46,21 @@ fn case() -> Case {
     let means: Vec<[f64; 2]> = (0..TARGETS)
         .map(|i| {
             let a = i as f64 * 0.8;
-            [0.1 * i as f64 + 0.2 * a.cos(), 0.3 * a.sin()]
+            [
+                0.1 * i as f64 + 0.2 * ductus_maths::cos(a),
+                0.3 * ductus_maths::sin(a),
+            ]
         })
         .collect();
     // Σ⁻¹ of an ellipse with standard deviations 0.02 and 0.05 em turned by θ.
     let precisions: Vec<[f64; 4]> = (0..TARGETS)
         .map(|i| {
             let theta = 0.4 * i as f64;
-            let (c, s) = (theta.cos(), theta.sin());
-            let (a, b) = (1.0 / 0.02f64.powi(2), 1.0 / 0.05f64.powi(2));
+            let (c, s) = (ductus_maths::cos(theta), ductus_maths::sin(theta));
+            let (a, b) = (
+                1.0 / ductus_maths::powi(0.02f64, 2),
+                1.0 / ductus_maths::powi(0.05f64, 2),
+            );
             let xy = (a - b) * c * s;
             [a * c * c + b * s * s, xy, xy, a * s * s + b * c * c]
         })

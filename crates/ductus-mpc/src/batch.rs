@@ -218,7 +218,7 @@ fn normal_equations(
     let (lo, hi) = diagonal.fold((f64::INFINITY, 0.0f64), |(lo, hi), d| {
         (lo.min(d), hi.max(d))
     });
-    let condition_estimate = (hi / lo).powi(2);
+    let condition_estimate = ductus_maths::powi(hi / lo, 2);
 
     // Solve H' u' = g', then refine.
     let mut u = Mat::<f64>::from_fn(unknowns, 1, |i, _| g[i]);

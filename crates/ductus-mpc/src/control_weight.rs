@@ -62,7 +62,7 @@ pub fn displacement_weight(d: f64, order: usize, duration: f64, targets: usize) 
     }
     let stroke = duration / (targets.max(2) - 1) as f64;
     let omega = 2.0 * PI / stroke;
-    let r = 1.0 / (omega.powi(order as i32) * d).powi(2);
+    let r = 1.0 / ductus_maths::powi(ductus_maths::powi(omega, order as i32) * d, 2);
     if r.is_finite() && r > 0.0 {
         Ok(r)
     } else {

@@ -157,7 +157,8 @@ impl Interpolation {
         })?;
         check_len(initial.len(), nx, || "initial state".into())?;
         let duration = (steps - 1) as f64 * system.dt();
-        let r = self.regularization * duration.powi(2 * order as i32 - 1) * system.dt();
+        let r =
+            self.regularization * ductus_maths::powi(duration, 2 * order as i32 - 1) * system.dt();
         builder
             .control_weight(Matrix::scaled_identity(system.control_dim(), r))
             .initial_state(initial)

@@ -288,7 +288,7 @@ impl Matrix {
         for _sweep in 0..64 {
             let off: f64 = (0..n)
                 .flat_map(|i| (0..i).map(move |j| (i, j)))
-                .map(|(i, j)| a.get(i, j).powi(2))
+                .map(|(i, j)| ductus_maths::powi(a.get(i, j), 2))
                 .sum();
             let scale: f64 = a.data.iter().map(|x| x * x).sum();
             if off <= 1e-32 * scale || off == 0.0 {

@@ -143,7 +143,7 @@ mod tests {
         let x = Dd::new(1.0).add(Dd::new(1e-20)).add(Dd::new(-1.0));
         assert_eq!(x.to_f64(), 1e-20);
         // (1 + 2⁻⁶⁰)·3 − 3 = 3·2⁻⁶⁰.
-        let tiny = 2f64.powi(-60);
+        let tiny = ductus_maths::powi(2f64, -60);
         let y = Dd::new(1.0).add(Dd::new(tiny)).mul(3.0).add(Dd::new(-3.0));
         assert_eq!(y.to_f64(), 3.0 * tiny);
     }

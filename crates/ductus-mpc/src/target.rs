@@ -69,8 +69,11 @@ pub fn ellipse_covariance(theta: f64, a: f64, b: f64) -> Result<Matrix> {
     }
     check_positive(a, "ellipse axis a")?;
     check_positive(b, "ellipse axis b")?;
-    let (s, c) = theta.sin_cos();
-    let (va, vb) = ((a / 2.0).powi(2), (b / 2.0).powi(2));
+    let (s, c) = ductus_maths::sin_cos(theta);
+    let (va, vb) = (
+        ductus_maths::powi(a / 2.0, 2),
+        ductus_maths::powi(b / 2.0, 2),
+    );
     Matrix::from_rows(&[
         [c * c * va + s * s * vb, c * s * (va - vb)],
         [c * s * (va - vb), s * s * va + c * c * vb],
@@ -87,7 +90,7 @@ pub fn ellipse_covariance(theta: f64, a: f64, b: f64) -> Result<Matrix> {
 pub fn covariance_ellipse(covariance: [[f64; 2]; 2]) -> (f64, f64, f64) {
     let [[xx, xy1], [xy2, yy]] = covariance;
     let xy = 0.5 * (xy1 + xy2);
-    let theta = 0.5 * (2.0 * xy).atan2(xx - yy);
+    let theta = 0.5 * ductus_maths::atan2(2.0 * xy, xx - yy);
     let mid = 0.5 * (xx + yy);
     let half = (0.25 * (xx - yy) * (xx - yy) + xy * xy).sqrt();
     (
@@ -233,8 +236,8 @@ mod tests {
     fn ellipse_axes_are_the_eigenvectors() {
         let theta = 0.6f64;
         let cov = ellipse_covariance(theta, 4.0, 1.0).unwrap();
-        let major = [theta.cos(), theta.sin()];
-        let minor = [-theta.sin(), theta.cos()];
+        let major = [ductus_maths::cos(theta), ductus_maths::sin(theta)];
+        let minor = [-ductus_maths::sin(theta), ductus_maths::cos(theta)];
         let along = cov.mul_vec(&major);
         let across = cov.mul_vec(&minor);
         for k in 0..2 {

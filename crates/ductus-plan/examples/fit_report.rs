@@ -352,7 +352,7 @@ fn main() {
         for (wa, wb) in a[0].iter().zip(&b[0]) {
             for (sa, sb) in wa.iter().zip(wb) {
                 for (p, q) in sa.points.iter().zip(&sb.points) {
-                    let d = (p[0] - q[0]).hypot(p[1] - q[1]);
+                    let d = ductus_maths::hypot(p[0] - q[0], p[1] - q[1]);
                     sum += d;
                     n += 1;
                     worst = worst.max(d);
@@ -390,7 +390,7 @@ fn main() {
                 for stroke in word {
                     if let Some(end) = last_end {
                         let p = stroke.points[0];
-                        let lift = 0.1 + (p[0] - end[0]).hypot(p[1] - end[1]) / 200.0;
+                        let lift = 0.1 + ductus_maths::hypot(p[0] - end[0], p[1] - end[1]) / 200.0;
                         time += lift;
                         lifts += 1;
                         lift_time += lift;

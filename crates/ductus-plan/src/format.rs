@@ -400,7 +400,7 @@ fn validate_target(path: &str, target: &Target) -> Result<()> {
             finite(&format!("{path}.ellipse.theta"), e.theta)?;
             positive(&format!("{path}.ellipse.a"), e.a)?;
             positive(&format!("{path}.ellipse.b"), e.b)?;
-            let ratio = (e.a / e.b).max(e.b / e.a).powi(2);
+            let ratio = ductus_maths::powi((e.a / e.b).max(e.b / e.a), 2);
             if ratio > MAX_CONDITION {
                 return invalid(
                     format!("{path}.ellipse"),

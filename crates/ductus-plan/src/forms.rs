@@ -202,7 +202,12 @@ impl FontJoins {
             .map(|(_, _, velocities)| {
                 velocities
                     .iter()
-                    .flat_map(|v| [v[0].hypot(v[1]).max(1e-9).ln(), v[1].atan2(v[0])])
+                    .flat_map(|v| {
+                        [
+                            ductus_maths::ln(ductus_maths::hypot(v[0], v[1]).max(1e-9)),
+                            ductus_maths::atan2(v[1], v[0]),
+                        ]
+                    })
                     .collect()
             })
             .collect();
@@ -622,7 +627,7 @@ fn no_stroke(letter: char) -> Error {
 }
 
 fn unit(v: [f64; 2]) -> [f64; 2] {
-    let n = v[0].hypot(v[1]);
+    let n = ductus_maths::hypot(v[0], v[1]);
     if n > 0.0 {
         [v[0] / n, v[1] / n]
     } else {

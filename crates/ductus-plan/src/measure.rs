@@ -320,15 +320,15 @@ impl PowerLawFit {
         min_curvature: f64,
     ) {
         for (v, a) in velocities.iter().zip(accelerations) {
-            let speed = v[0].hypot(v[1]);
+            let speed = ductus_maths::hypot(v[0], v[1]);
             if speed.is_nan() || speed <= min_speed {
                 continue;
             }
-            let curvature = (v[0] * a[1] - v[1] * a[0]).abs() / speed.powi(3);
+            let curvature = (v[0] * a[1] - v[1] * a[0]).abs() / ductus_maths::powi(speed, 3);
             if !(curvature > min_curvature && curvature.is_finite()) {
                 continue;
             }
-            let (x, y) = (curvature.ln(), speed.ln());
+            let (x, y) = (ductus_maths::ln(curvature), ductus_maths::ln(speed));
             self.sums[0] += x;
             self.sums[1] += y;
             self.sums[2] += x * x;
@@ -402,7 +402,10 @@ pub fn speeds(positions: &[[f64; 2]], dt: f64) -> Vec<f64> {
                 return 0.0;
             }
             let span = (b - a) as f64 * dt;
-            (positions[b][0] - positions[a][0]).hypot(positions[b][1] - positions[a][1]) / span
+            ductus_maths::hypot(
+                positions[b][0] - positions[a][0],
+                positions[b][1] - positions[a][1],
+            ) / span
         })
         .collect()
 }
@@ -509,7 +512,7 @@ impl Kinematics {
         self.peaks += peaks;
         let top = velocities
             .iter()
-            .map(|v| v[0].hypot(v[1]))
+            .map(|v| ductus_maths::hypot(v[0], v[1]))
             .fold(0.0, f64::max);
         self.law.add(
             velocities,
@@ -579,7 +582,7 @@ impl Similarity {
 
     /// The image of `p`.
     pub fn apply(&self, p: Point) -> Point {
-        let (s, c) = self.angle.sin_cos();
+        let (s, c) = ductus_maths::sin_cos(self.angle);
         Point::new(
             self.scale * (c * p.x - s * p.y) + self.translation.x,
             self.scale * (s * p.x + c * p.y) + self.translation.y,
@@ -690,8 +693,8 @@ fn umeyama(pairs: &[(Point, Point)]) -> Option<Similarity> {
     if var <= 0.0 {
         return None;
     }
-    let angle = cross.atan2(dot);
-    let scale = dot.hypot(cross) / var;
+    let angle = ductus_maths::atan2(cross, dot);
+    let scale = ductus_maths::hypot(dot, cross) / var;
     let rotated = Similarity {
         scale,
         angle,
@@ -762,13 +765,19 @@ mod tests {
         let spiral: Vec<Point> = (0..400)
             .map(|k| {
                 let t = k as f64 * 0.05;
-                Point::new((1.0 + 0.1 * t) * t.cos(), (1.0 + 0.1 * t) * t.sin())
+                Point::new(
+                    (1.0 + 0.1 * t) * ductus_maths::cos(t),
+                    (1.0 + 0.1 * t) * ductus_maths::sin(t),
+                )
             })
             .collect();
         let index = PolylineIndex::new(&spiral);
         for k in 0..2000 {
             let t = k as f64 * 0.37;
-            let p = Point::new(6.0 * (t * 1.3).sin() + 0.5 * t.cos(), 6.0 * (t * 0.7).cos());
+            let p = Point::new(
+                6.0 * ductus_maths::sin(t * 1.3) + 0.5 * ductus_maths::cos(t),
+                6.0 * ductus_maths::cos(t * 0.7),
+            );
             let fast = index.distance(p);
             let slow = distance_to_polyline(p, &spiral);
             assert!((fast - slow).abs() <= 1e-12, "{p:?}: {fast} vs {slow}");
@@ -785,7 +794,7 @@ mod tests {
         let curve: Vec<Point> = (0..300)
             .map(|k| {
                 let t = k as f64 * 0.02;
-                Point::new(t, (2.0 * t).sin() * 0.3)
+                Point::new(t, ductus_maths::sin(2.0 * t) * 0.3)
             })
             .collect();
         let index = PolylineIndex::new(&curve);
@@ -796,7 +805,8 @@ mod tests {
                     let t = k as f64 * 0.011 * w;
                     Point::new(
                         t,
-                        (2.0 * t).sin() * 0.3 + 0.05 * (w * 7.0 * t).sin().powi(3),
+                        ductus_maths::sin(2.0 * t) * 0.3
+                            + 0.05 * ductus_maths::powi(ductus_maths::sin(w * 7.0 * t), 3),
                     )
                 })
                 .collect();
@@ -825,13 +835,16 @@ mod tests {
     fn segment_distance_is_kurbos() {
         for k in 0..500 {
             let t = k as f64 * 0.61;
-            let a = Point::new(t.sin(), (1.7 * t).cos());
+            let a = Point::new(ductus_maths::sin(t), ductus_maths::cos(1.7 * t));
             let b = if k % 7 == 0 {
                 a
             } else {
-                Point::new((0.3 * t).cos() * 2.0, (2.3 * t).sin())
+                Point::new(ductus_maths::cos(0.3 * t) * 2.0, ductus_maths::sin(2.3 * t))
             };
-            let p = Point::new((1.1 * t).cos() * 1.5, (0.9 * t).sin() * 1.5);
+            let p = Point::new(
+                ductus_maths::cos(1.1 * t) * 1.5,
+                ductus_maths::sin(0.9 * t) * 1.5,
+            );
             let direction = b - a;
             let segment = Segment {
                 start: a,
@@ -853,8 +866,14 @@ mod tests {
         let (mut v, mut acc) = (Vec::new(), Vec::new());
         for k in 0..1000 {
             let t = k as f64 * 0.00628;
-            v.push([-a * w * (w * t).sin(), b * w * (w * t).cos()]);
-            acc.push([-a * w * w * (w * t).cos(), -b * w * w * (w * t).sin()]);
+            v.push([
+                -a * w * ductus_maths::sin(w * t),
+                b * w * ductus_maths::cos(w * t),
+            ]);
+            acc.push([
+                -a * w * w * ductus_maths::cos(w * t),
+                -b * w * w * ductus_maths::sin(w * t),
+            ]);
         }
         let mut fit = PowerLawFit::default();
         fit.add(&v, &acc, 1e-9, 1e-9);

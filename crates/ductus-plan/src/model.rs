@@ -211,7 +211,7 @@ impl Target {
 impl Ellipse {
     /// `Θ S² Θᵀ`.
     pub fn covariance(&self) -> [[f64; 2]; 2] {
-        let (s, c) = self.theta.sin_cos();
+        let (s, c) = ductus_maths::sin_cos(self.theta);
         let (a2, b2) = (self.a * self.a, self.b * self.b);
         let xy = (a2 - b2) * s * c;
         [[a2 * c * c + b2 * s * s, xy], [xy, a2 * s * s + b2 * c * c]]

@@ -196,7 +196,7 @@ pub fn auto_join_distance(set: &GlyphSet) -> f64 {
 }
 
 pub(crate) fn distance(a: [f64; 2], b: [f64; 2]) -> f64 {
-    (a[0] - b[0]).hypot(a[1] - b[1])
+    ductus_maths::hypot(a[0] - b[0], a[1] - b[1])
 }
 
 /// `next` appended to `current`. Where the pen turns back at the junction (by more than a right

@@ -319,7 +319,7 @@ impl<'a> Writer<'a> {
         let v = &self.options.variation;
         let mut rng = seeded_rng(self.options.seed, &[variant, HAND_STREAM]);
         let slant = v.slant * normal(&mut rng);
-        let size = (v.size * normal(&mut rng)).exp();
+        let size = ductus_maths::exp(v.size * normal(&mut rng));
         let z = normal(&mut rng).clamp(-LEVEL_CLAMP, LEVEL_CLAMP);
         let level = if v.smoothness > 0.0 {
             (z * LEVELS_PER_SD).round() as i32
@@ -332,7 +332,8 @@ impl<'a> Writer<'a> {
     /// The dynamics of smoothness level `level`.
     fn dynamics(&self, level: i32) -> Dynamics {
         let mut dynamics = self.layout.set().dynamics.clone();
-        let factor = (self.options.variation.smoothness * f64::from(level) / LEVELS_PER_SD).exp();
+        let factor =
+            ductus_maths::exp(self.options.variation.smoothness * f64::from(level) / LEVELS_PER_SD);
         dynamics.max_displacement *= factor;
         dynamics
     }
@@ -377,7 +378,7 @@ impl<'a> Writer<'a> {
                 .plan
                 .targets
                 .iter()
-                .map(|t| (-t.duration / PERTURBATION_TIME).exp())
+                .map(|t| ductus_maths::exp(-t.duration / PERTURBATION_TIME))
                 .collect();
             prepared.push(PreparedStroke {
                 stroke,
@@ -404,7 +405,7 @@ impl<'a> Writer<'a> {
         let em = layout.set().units_per_em;
         let seed = self.options.seed;
         let mut line_rng = seeded_rng(seed, &[variant, LINE_STREAM, slot.line]);
-        let drift = (v.drift * normal(&mut line_rng)).to_radians().tan();
+        let drift = ductus_maths::tan((v.drift * normal(&mut line_rng)).to_radians());
         let line_slant = 0.5 * v.slant * normal(&mut line_rng);
         let mut rng = seeded_rng(seed, &[variant, WORD_STREAM, slot.index]);
         let baseline = slot.baseline + v.baseline * layout.x_height() * normal(&mut rng);
@@ -415,9 +416,8 @@ impl<'a> Writer<'a> {
         for i in 1..shifts.len() {
             shifts[i] = shifts[i - 1] + v.spacing * em * normal(&mut rng);
         }
-        let slant = (layout.options().slant + hand.slant + line_slant)
-            .to_radians()
-            .tan();
+        let slant =
+            ductus_maths::tan((layout.options().slant + hand.slant + line_slant).to_radians());
         let scale = layout.scale() * size;
         // The page transform, one affine map from font units to mm on the page: scaled,
         // slanted, y down, on the word's drifting baseline. Points take all of it, derivatives
@@ -692,11 +692,11 @@ fn normal(rng: &mut DuctusRng) -> f64 {
 /// or the eigenvectors and square-rooted eigenvalues of the matrix.
 fn principal_axes(target: &Target) -> [f64; 4] {
     if let (Some(e), None) = (target.ellipse, target.covariance) {
-        let (s, c) = e.theta.sin_cos();
+        let (s, c) = ductus_maths::sin_cos(e.theta);
         return [c, s, e.a, e.b];
     }
     let (theta, a, b) = ductus_mpc::covariance_ellipse(target.covariance_matrix());
-    let (s, c) = theta.sin_cos();
+    let (s, c) = ductus_maths::sin_cos(theta);
     [c, s, a, b]
 }
 

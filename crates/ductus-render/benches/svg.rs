@@ -14,10 +14,10 @@ fn line_of_text() -> Vec<Vec<[f64; 2]>> {
             (0..100)
                 .map(|i| {
                     let t = f64::from(i) / 99.0 * std::f64::consts::TAU;
-                    let wobble = 0.2 * (f64::from(letter) + 3.0 * t).sin();
+                    let wobble = 0.2 * ductus_maths::sin(f64::from(letter) + 3.0 * t);
                     [
-                        x0 + 2.5 * t / std::f64::consts::TAU + 0.8 * t.sin(),
-                        50.0 - 2.0 * (1.5 * t).sin().abs() - wobble,
+                        x0 + 2.5 * t / std::f64::consts::TAU + 0.8 * ductus_maths::sin(t),
+                        50.0 - 2.0 * ductus_maths::sin(1.5 * t).abs() - wobble,
                     ]
                 })
                 .collect()

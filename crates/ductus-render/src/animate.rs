@@ -227,7 +227,7 @@ impl<W: Write> AnimatedSvgWriter<W> {
         for (k, &(t, p)) in curve.iter().enumerate() {
             if k > 0 {
                 let q = self.curve[k - 1];
-                total += (p[0] - q[0]).hypot(p[1] - q[1]);
+                total += ductus_maths::hypot(p[0] - q[0], p[1] - q[1]);
             }
             self.curve.push(p);
             if t == self.arc.len() as f64 * stroke.dt {

@@ -202,14 +202,15 @@ impl SpeedBrush {
     ///
     /// let brush = SpeedBrush::default();
     /// assert_eq!(brush.width(0.0), 0.7);
-    /// assert!((brush.width(4.0 * brush.speed) - 0.7 * 0.25f64.powf(0.35)).abs() < 1e-12);
+    /// let quarter = 0.7 * ductus_maths::powf(0.25, 0.35);
+    /// assert!((brush.width(4.0 * brush.speed) - quarter).abs() < 1e-12);
     /// assert_eq!(brush.width(10_000.0), 0.2);
     /// ```
     pub fn width(&self, speed: f64) -> f64 {
         if speed <= self.speed {
             self.full
         } else {
-            (self.full * (self.speed / speed).powf(self.exponent)).max(self.thin)
+            (self.full * ductus_maths::powf(self.speed / speed, self.exponent)).max(self.thin)
         }
     }
 
@@ -262,19 +263,20 @@ impl Nib {
     /// assert!((nib.mark_width([1.0, 0.0]) - 0.5).abs() < 1e-12); // sin 30°
     /// assert!((nib.mark_width([0.0, 1.0]) - 0.75f64.sqrt()).abs() < 1e-12); // cos 30°
     /// // Up and to the right along the edge (y is down on the page): a hairline.
-    /// let along = [30f64.to_radians().cos(), -30f64.to_radians().sin()];
+    /// let (sin, cos) = ductus_maths::sin_cos(30f64.to_radians());
+    /// let along = [cos, -sin];
     /// assert!((nib.mark_width(along) - 0.1).abs() < 1e-12);
     /// ```
     pub fn mark_width(&self, direction: [f64; 2]) -> f64 {
         let [ax, ay] = self.edge();
-        let length = direction[0].hypot(direction[1]);
+        let length = ductus_maths::hypot(direction[0], direction[1]);
         let across = (direction[0] * ay - direction[1] * ax).abs() / length;
         (self.width * across).max(self.hairline)
     }
 
     /// The unit vector of the edge in page coordinates (y down).
     fn edge(&self) -> [f64; 2] {
-        let (sin, cos) = self.angle.to_radians().sin_cos();
+        let (sin, cos) = ductus_maths::sin_cos(self.angle.to_radians());
         [cos, -sin]
     }
 
@@ -636,7 +638,7 @@ impl Pieces {
         self.turns.clear();
         self.turns.extend(normals.windows(2).map(|w| {
             let (a, b) = (w[0], w[1]);
-            (a[0] * b[1] - a[1] * b[0]).atan2(a[0] * b[0] + a[1] * b[1])
+            ductus_maths::atan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1])
         }));
         let turns = &self.turns;
         let turn = |k: usize| turns[k - start - 1];
@@ -650,7 +652,7 @@ impl Pieces {
                 return [None; 2];
             }
             let phi = turn(k);
-            let cos_half = (phi / 2.0).cos();
+            let cos_half = ductus_maths::cos(phi / 2.0);
             if phi.abs() >= MAX_MITRE_TURN {
                 return [None; 2];
             }
@@ -778,10 +780,10 @@ impl Pieces {
     fn disc(&mut self, centre: [f64; 2], radius: f64) {
         let sides = arc_segments(radius, self.tolerance);
         let step = TAU / sides as f64;
-        let radius = radius * (TAU / (sides as f64 * step.sin())).sqrt();
+        let radius = radius * (TAU / (sides as f64 * ductus_maths::sin(step))).sqrt();
         let polygon = (0..sides)
             .map(|k| {
-                let (sin, cos) = (step * k as f64).sin_cos();
+                let (sin, cos) = ductus_maths::sin_cos(step * k as f64);
                 grid([centre[0] + radius * cos, centre[1] + radius * sin])
             })
             .collect();
@@ -842,7 +844,7 @@ fn dot(points: &[[f64; 2]], tolerance: f64) -> Option<[f64; 2]> {
             hi[k] = hi[k].max(p[k]);
         }
     }
-    let size = (hi[0] - lo[0]).hypot(hi[1] - lo[1]);
+    let size = ductus_maths::hypot(hi[0] - lo[0], hi[1] - lo[1]);
     (size <= 2.0 * tolerance).then(|| [(lo[0] + hi[0]) / 2.0, (lo[1] + hi[1]) / 2.0])
 }
 
@@ -864,7 +866,7 @@ fn arc_segments(radius: f64, tolerance: f64) -> usize {
     if tolerance >= radius {
         return MIN_ARC_SEGMENTS;
     }
-    let angle = 2.0 * (1.0 - tolerance / radius).acos();
+    let angle = 2.0 * ductus_maths::acos(1.0 - tolerance / radius);
     let sides = (TAU / angle).ceil();
     // A float in a known range: at least 1, capped before the conversion.
     (sides.min(MAX_ARC_SEGMENTS as f64) as usize).max(MIN_ARC_SEGMENTS)
@@ -893,9 +895,9 @@ fn fan(
     // A float in a known range (0 to π over a positive step), capped before the conversion.
     let sides = ((angle / step).ceil().clamp(1.0, MAX_ARC_SEGMENTS as f64) as usize).max(1);
     let alpha = angle / sides as f64;
-    let outside = radius * 2.0 / (1.0 + (alpha / 2.0).cos());
+    let outside = radius * 2.0 / (1.0 + ductus_maths::cos(alpha / 2.0));
     let point = |r: f64, j: usize| {
-        let (sin, cos) = (alpha * j as f64).sin_cos();
+        let (sin, cos) = ductus_maths::sin_cos(alpha * j as f64);
         let u = [from[0] * cos - from[1] * sin, from[0] * sin + from[1] * cos];
         grid([centre[0] + r * u[0], centre[1] + r * u[1]])
     };

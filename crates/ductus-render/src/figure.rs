@@ -240,7 +240,7 @@ pub fn ellipse_axes(covariance: [[f64; 2]; 2], sigmas: f64) -> Option<(f64, f64,
     let mid = 0.5 * (a + d);
     let half = (0.25 * (a - d) * (a - d) + b * b).sqrt();
     let (major, minor) = (mid + half, (mid - half).max(0.0));
-    let mut angle = (0.5 * (2.0 * b).atan2(a - d)).to_degrees();
+    let mut angle = (0.5 * ductus_maths::atan2(2.0 * b, a - d)).to_degrees();
     if angle <= -90.0 {
         angle += 180.0;
     }
@@ -273,7 +273,7 @@ fn nice_ticks(max: f64) -> (f64, f64, usize) {
         1.0
     };
     let raw = max / TICKS;
-    let magnitude = 10f64.powf(raw.log10().floor());
+    let magnitude = ductus_maths::powf(10f64, ductus_maths::log10(raw).floor());
     let step = [1.0, 2.0, 5.0, 10.0]
         .iter()
         .map(|m| m * magnitude)
@@ -283,7 +283,7 @@ fn nice_ticks(max: f64) -> (f64, f64, usize) {
     if (top / step).round() as usize > MAX_TICKS {
         top = step * MAX_TICKS as f64;
     }
-    let decimals = (-step.log10().floor()).max(0.0) as usize;
+    let decimals = (-ductus_maths::log10(step).floor()).max(0.0) as usize;
     (step, top, decimals)
 }
 
@@ -297,7 +297,7 @@ pub fn figure_svg(figure: &Figure, options: &FigureOptions) -> Result<String> {
     options.validate()?;
     validate(figure)?;
     let out = Out {
-        scale: 10f64.powi(options.precision as i32),
+        scale: ductus_maths::powi(10f64, options.precision as i32),
         precision: options.precision,
         simplify: options.simplify,
     };

@@ -113,7 +113,7 @@ impl PenLift {
 
     /// Time in the air from `from` to `to`, seconds.
     pub fn time(&self, from: [f64; 2], to: [f64; 2]) -> f64 {
-        self.pause + (to[0] - from[0]).hypot(to[1] - from[1]) / self.speed
+        self.pause + ductus_maths::hypot(to[0] - from[0], to[1] - from[1]) / self.speed
     }
 }
 

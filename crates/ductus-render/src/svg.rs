@@ -353,10 +353,10 @@ impl<W: Write> SvgWriter<W> {
             });
         }
         let half = 0.5 * (xx - yy);
-        let root = half.hypot(xy);
+        let root = ductus_maths::hypot(half, xy);
         let mid = 0.5 * (xx + yy);
         let (major, minor) = ((mid + root).max(0.0).sqrt(), (mid - root).max(0.0).sqrt());
-        let angle = 0.5 * xy.atan2(half);
+        let angle = 0.5 * ductus_maths::atan2(xy, half);
         let scale = self.sink.scale;
         let q =
             |v: f64| (v.clamp(-MAX_COORDINATE, MAX_COORDINATE) * scale).round_ties_even() as i64;
@@ -519,7 +519,7 @@ impl<W: Write> PathSink<W> {
         Ok(PathSink {
             out,
             precision: options.precision,
-            scale: 10f64.powi(options.precision as i32),
+            scale: ductus_maths::powi(10f64, options.precision as i32),
             simplify: options.simplify,
             layers: 0,
             in_layer: false,

@@ -104,7 +104,7 @@ impl Pressure {
 
     /// The pressure at pen speed `speed` (mm/s, 0 or more), in (0, 1].
     pub fn at(&self, speed: f64) -> f64 {
-        1.0 / (1.0 + (speed.max(0.0) / self.half_speed).powf(self.exponent))
+        1.0 / (1.0 + ductus_maths::powf(speed.max(0.0) / self.half_speed, self.exponent))
     }
 }
 
@@ -272,7 +272,7 @@ impl Timeline {
         options.validate()?;
         Ok(Timeline {
             options: *options,
-            scale: 10f64.powi(options.precision as i32),
+            scale: ductus_maths::powi(10f64, options.precision as i32),
             variants: 0,
             open: false,
             calls: 0,
@@ -403,8 +403,8 @@ impl Timeline {
             t: micros(start + i as f64 * stroke.dt),
             values: [x, y, vx, vy, ax, ay].map(|v| self.length(v)),
             pressure: self.options.pressure.map(|p| {
-                (p.at(stroke.speed(i)) * 10f64.powi(PRESSURE_DECIMALS as i32)).round_ties_even()
-                    as i64
+                (p.at(stroke.speed(i)) * ductus_maths::powi(10f64, PRESSURE_DECIMALS as i32))
+                    .round_ties_even() as i64
             }),
         }
     }

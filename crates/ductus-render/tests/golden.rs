@@ -24,8 +24,8 @@ fn strokes() -> Vec<InkStroke> {
         let mut out = InkStroke::new(Vec::new(), Vec::new(), Vec::new(), dt);
         for i in 0..=n {
             let tau = i as f64 / n as f64;
-            let s = tau.powi(3) * (10.0 - 15.0 * tau + 6.0 * tau * tau);
-            let ds = 30.0 * tau * tau * (1.0 - tau).powi(2) / duration;
+            let s = ductus_maths::powi(tau, 3) * (10.0 - 15.0 * tau + 6.0 * tau * tau);
+            let ds = 30.0 * tau * tau * ductus_maths::powi(1.0 - tau, 2) / duration;
             let dds = 60.0 * tau * (1.0 - tau) * (1.0 - 2.0 * tau) / (duration * duration);
             let (p, d1, d2) = path(s);
             out.points.push(p);
@@ -39,9 +39,15 @@ fn strokes() -> Vec<InkStroke> {
         let (r, a) = (4.0, 2.0 * PI * s - PI / 2.0);
         let w = 2.0 * PI;
         (
-            [20.0 + r * a.cos(), 20.0 + r * a.sin()],
-            [-r * w * a.sin(), r * w * a.cos()],
-            [-r * w * w * a.cos(), -r * w * w * a.sin()],
+            [
+                20.0 + r * ductus_maths::cos(a),
+                20.0 + r * ductus_maths::sin(a),
+            ],
+            [-r * w * ductus_maths::sin(a), r * w * ductus_maths::cos(a)],
+            [
+                -r * w * w * ductus_maths::cos(a),
+                -r * w * w * ductus_maths::sin(a),
+            ],
         )
     };
     let bar = |s: f64| ([14.0 + 14.0 * s, 27.0], [14.0, 0.0], [0.0, 0.0]);
@@ -178,11 +184,15 @@ fn timed_ink_with_pressure() {
 #[test]
 fn figure_svg_of_a_stroke() {
     let s = &strokes()[0];
-    let speeds: Vec<f64> = s.velocities.iter().map(|v| v[0].hypot(v[1])).collect();
+    let speeds: Vec<f64> = s
+        .velocities
+        .iter()
+        .map(|v| ductus_maths::hypot(v[0], v[1]))
+        .collect();
     let commands: Vec<f64> = s
         .accelerations
         .windows(2)
-        .map(|a| (a[1][0] - a[0][0]).hypot(a[1][1] - a[0][1]) / s.dt)
+        .map(|a| ductus_maths::hypot(a[1][0] - a[0][0], a[1][1] - a[0][1]) / s.dt)
         .collect();
     let mean = Trace {
         points: s.points.clone(),

@@ -362,7 +362,7 @@ pub fn wrap_width(page: Option<Page>, margin: f64) -> Option<f64> {
 pub fn page_for(writer: &Writer<'_>, extent: &Extent, margin: f64) -> Page {
     let layout = writer.layout();
     let block = extent.block(layout);
-    let lean = layout.ascent() * layout.options().slant.to_radians().tan().abs();
+    let lean = layout.ascent() * ductus_maths::tan(layout.options().slant.to_radians()).abs();
     let height = extent.height(layout);
     let tenths = |mm: f64| (mm * 10.0).ceil() / 10.0;
     Page {

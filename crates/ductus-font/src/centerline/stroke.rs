@@ -177,7 +177,7 @@ fn pair(
                 continue;
             };
             // Straight on is v = -u: the turn is the angle between -u and v.
-            let turn = (-u.dot(v)).clamp(-1.0, 1.0).acos().to_degrees();
+            let turn = ductus_maths::acos((-u.dot(v)).clamp(-1.0, 1.0)).to_degrees();
             if turn < MAX_TURN_DEG || list.len() == 2 {
                 candidates.push((turn, i, j));
             }

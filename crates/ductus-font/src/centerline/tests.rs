@@ -60,14 +60,20 @@ fn circle(c: (f64, f64), r: f64, counter_clockwise: bool) -> BezPath {
 }
 
 /// The band between radii `r0` < `r1` around `c` from angle `a0` to `a1` (degrees, a0 < a1).
+/// The unit vector at `angle` radians from +x (kurbo's `Vec2::from_angle` calls the platform libm).
+fn unit(angle: f64) -> Vec2 {
+    let (sin, cos) = ductus_maths::sin_cos(angle);
+    Vec2::new(cos, sin)
+}
+
 fn sector(c: (f64, f64), r0: f64, r1: f64, a0: f64, a1: f64) -> BezPath {
     let c = Point::from(c);
     let (a0, a1) = (a0.to_radians(), a1.to_radians());
     let mut path = BezPath::new();
-    path.move_to(c + Vec2::from_angle(a0) * r1);
+    path.move_to(c + unit(a0) * r1);
     let outer = Arc::new(c, (r1, r1), a0, a1 - a0, 0.0);
     outer.append_iter(0.01).for_each(|el| path.push(el));
-    path.line_to(c + Vec2::from_angle(a1) * r0);
+    path.line_to(c + unit(a1) * r0);
     let inner = Arc::new(c, (r0, r0), a1, a0 - a1, 0.0);
     inner.append_iter(0.01).for_each(|el| path.push(el));
     path.close_path();
@@ -93,7 +99,7 @@ fn arc_points(c: (f64, f64), r: f64, a0: f64, a1: f64) -> Vec<Point> {
     (0..=n)
         .map(|k| {
             let a = (a0 + (a1 - a0) * k as f64 / n as f64).to_radians();
-            Point::from(c) + Vec2::from_angle(a) * r
+            Point::from(c) + unit(a) * r
         })
         .collect()
 }
@@ -154,7 +160,7 @@ fn cases() -> Vec<Case> {
         (0..=100)
             .map(|k| {
                 let y = 158.58 + 41.42 * f64::from(k) / 100.0;
-                let x = 150.0 + (y - 200.0).powi(2) / 200.0;
+                let x = 150.0 + ductus_maths::powi(y - 200.0, 2) / 200.0;
                 if flip {
                     Point::new(y, x)
                 } else {
@@ -742,7 +748,7 @@ fn widths_are_unbiased() {
             let k = f64::from(k);
             let width = 40.0 + 3.7 * k;
             let centre = Point::new(500.0, 500.0 + 0.37 * k);
-            let half = Vec2::from_angle((7.0 * k).to_radians()) * 300.0;
+            let half = unit((7.0 * k).to_radians()) * 300.0;
             let lines = run(&[bar((centre - half).into(), (centre + half).into(), width)]);
             assert_eq!(lines.len(), 1, "bar {k}");
             (along(&lines[0], 0.5).1 - width) * scale

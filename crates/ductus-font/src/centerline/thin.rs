@@ -143,13 +143,13 @@ pub(super) fn medial(p: usize, distances: &Distances, w: usize, offsets: &[isize
     let (x, y) = at(p);
     let (fx, fy) = at(distances.feature[p] as usize);
     let (ax, ay) = (fx - x, fy - y);
-    let a = ax.hypot(ay);
-    let cos_min = MEDIAL_ANGLE_DEG.to_radians().cos();
+    let a = ductus_maths::hypot(ax, ay);
+    let cos_min = ductus_maths::cos(MEDIAL_ANGLE_DEG.to_radians());
     offsets.iter().any(|&o| {
         let (gx, gy) = at(distances.feature[p.wrapping_add_signed(o)] as usize);
         let (bx, by) = (gx - x, gy - y);
-        let spread = (gx - fx).hypot(gy - fy);
-        spread >= MIN_SPREAD_PX && ax * bx + ay * by <= cos_min * a * bx.hypot(by)
+        let spread = ductus_maths::hypot(gx - fx, gy - fy);
+        spread >= MIN_SPREAD_PX && ax * bx + ay * by <= cos_min * a * ductus_maths::hypot(bx, by)
     })
 }
 

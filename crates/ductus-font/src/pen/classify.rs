@@ -213,7 +213,7 @@ fn crossing_stroke(pieces: &[Piece], boxes: &[Rect], scale: &Scale) -> Option<us
         }
     };
     let d = pieces[chosen].end() - pieces[chosen].start();
-    let angle = d.y.abs().atan2(d.x.abs()).to_degrees();
+    let angle = ductus_maths::atan2(d.y.abs(), d.x.abs()).to_degrees();
     (CROSS_DIAGONAL_DEG.0..=CROSS_DIAGONAL_DEG.1)
         .contains(&angle)
         .then_some(chosen)

@@ -150,10 +150,10 @@ pub(super) fn starts_as_entry(piece: &Piece, scale: &Scale) -> bool {
 /// back, a symmetric figure eight) leaves its start leftward.
 pub(super) fn orient_loop(piece: Piece, scale: &Scale) -> Piece {
     let area: f64 = piece.segs.iter().map(ParamCurveArea::signed_area).sum();
-    let no_area = area.abs() <= DEGENERATE_EM * piece.size().powi(2);
+    let no_area = area.abs() <= DEGENERATE_EM * ductus_maths::powi(piece.size(), 2);
     let piece = if area < 0.0 { piece.reversed() } else { piece };
     let angle = LOOP_START_ANGLE_DEG.to_radians();
-    let toward = Vec2::new(angle.sin(), angle.cos());
+    let toward = Vec2::new(ductus_maths::sin(angle), ductus_maths::cos(angle));
     let mut candidates: Vec<Piece> = extreme_points(&piece.segs, toward, scale.eps)
         .into_iter()
         .map(|(index, t)| rotate_start(piece.clone(), index, t, scale.eps))
@@ -196,8 +196,11 @@ fn goes_left_first(a: &Piece, b: &Piece, eps: f64) -> bool {
 /// the loop passes through it, within `eps`); ties between distinct points go to the highest,
 /// then leftmost.
 fn extreme_points(segs: &[PathSeg], toward: Vec2, eps: f64) -> Vec<(usize, f64)> {
-    // Rotating `toward` onto +y makes its extremes the y extremes of the rotated segment.
-    let to_vertical = Affine::rotate(std::f64::consts::FRAC_PI_2 - toward.atan2());
+    // Rotating `toward` onto +y makes its extremes the y extremes of the rotated segment: the
+    // rotation by π/2 less its angle, whose cosine and sine are its unit vector's y and x (no
+    // trigonometry, so no platform libm: `ductus_maths`).
+    let u = toward.normalize();
+    let to_vertical = Affine::new([u.y, u.x, -u.x, u.y, 0.0, 0.0]);
     let candidates: Vec<(usize, f64, Point)> = segs
         .iter()
         .enumerate()

@@ -229,7 +229,10 @@ fn a_bar_ending_on_the_stem_at_the_x_height_is_delayed() {
 /// Vertex `k` of a 12-gon of radius 250 around (250, 250), vertex 0 on the right.
 fn dodecagon_vertex(k: usize) -> (f64, f64) {
     let angle = (k as f64 * 30.0).to_radians();
-    (250.0 + 250.0 * angle.cos(), 250.0 + 250.0 * angle.sin())
+    (
+        250.0 + 250.0 * ductus_maths::cos(angle),
+        250.0 + 250.0 * ductus_maths::sin(angle),
+    )
 }
 
 #[test]
@@ -266,7 +269,10 @@ fn o_curve_is_split_at_one_oclock() {
     let out = strokes(paths.clone());
     assert_eq!(out.len(), 1);
     let angle = 60f64.to_radians();
-    let expected = Point::new(250.0 + 250.0 * angle.cos(), 250.0 + 250.0 * angle.sin());
+    let expected = Point::new(
+        250.0 + 250.0 * ductus_maths::cos(angle),
+        250.0 + 250.0 * ductus_maths::sin(angle),
+    );
     // Four cubics approximate the circle to about 3e-4 of the radius.
     assert!(out[0].entry.distance(expected) < 0.1, "{:?}", out[0].entry);
     assert!(out[0].entry_tangent.x < -0.8 && out[0].entry_tangent.y > 0.0);

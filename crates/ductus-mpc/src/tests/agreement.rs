@@ -23,7 +23,10 @@ fn random_plan(rng: &mut TestRng, order: usize, dim: usize, steps: usize) -> Pro
     let durations = (0..m).map(|_| rng.uniform(0.5, 2.0)).collect();
     MinimalIntervention::new(targets)
         .durations(durations)
-        .control(ControlWeight::Constant(10f64.powf(rng.uniform(-7.0, -5.0))))
+        .control(ControlWeight::Constant(ductus_maths::powf(
+            10f64,
+            rng.uniform(-7.0, -5.0),
+        )))
         .problem(&system, steps)
         .unwrap()
 }

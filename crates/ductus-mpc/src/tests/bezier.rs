@@ -22,7 +22,7 @@ fn order_2_with_bezier_velocities_reproduces_the_cubic() {
         .map(|t| {
             let b = path.eval(0, t as f64 / per_segment as f64);
             let p = mpc.position(t);
-            ((b[0] - p[0]).powi(2) + (b[1] - p[1]).powi(2)).sqrt()
+            (ductus_maths::powi(b[0] - p[0], 2) + ductus_maths::powi(b[1] - p[1], 2)).sqrt()
         })
         .fold(0.0, f64::max);
     assert!(worst <= 1e-3 * size, "gap {worst} of size {size}");
@@ -52,12 +52,12 @@ fn acceleration_jump(order: usize, path: &CubicBezierPath, per_segment: usize) -
         }
     };
     let scale = (0..steps)
-        .map(|t| acc(t)[0].hypot(acc(t)[1]))
+        .map(|t| ductus_maths::hypot(acc(t)[0], acc(t)[1]))
         .fold(0.0, f64::max);
     (1..steps - 1)
         .map(|t| {
             let (a, b) = (acc(t - 1), acc(t));
-            (a[0] - b[0]).hypot(a[1] - b[1])
+            ductus_maths::hypot(a[0] - b[0], a[1] - b[1])
         })
         .fold(0.0, f64::max)
         / scale
@@ -91,7 +91,9 @@ fn order_3_with_the_same_keypoints_has_continuous_acceleration() {
 fn max_turning_degrees(points: &[[f64; 2]], samples: usize) -> f64 {
     let mut lengths = vec![0.0];
     for w in points.windows(2) {
-        lengths.push(lengths.last().unwrap() + (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]));
+        lengths.push(
+            lengths.last().unwrap() + ductus_maths::hypot(w[1][0] - w[0][0], w[1][1] - w[0][1]),
+        );
     }
     let total = *lengths.last().unwrap();
     let mut resampled = Vec::with_capacity(samples + 1);
@@ -114,8 +116,7 @@ fn max_turning_degrees(points: &[[f64; 2]], samples: usize) -> f64 {
                 [w[1][0] - w[0][0], w[1][1] - w[0][1]],
                 [w[2][0] - w[1][0], w[2][1] - w[1][1]],
             );
-            (a[0] * b[1] - a[1] * b[0])
-                .atan2(a[0] * b[0] + a[1] * b[1])
+            ductus_maths::atan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1])
                 .abs()
                 .to_degrees()
         })
@@ -125,7 +126,7 @@ fn max_turning_degrees(points: &[[f64; 2]], samples: usize) -> f64 {
 fn polyline_length(points: &[[f64; 2]]) -> f64 {
     points
         .windows(2)
-        .map(|w| (w[1][0] - w[0][0]).hypot(w[1][1] - w[0][1]))
+        .map(|w| ductus_maths::hypot(w[1][0] - w[0][0], w[1][1] - w[0][1]))
         .sum()
 }
 
@@ -181,8 +182,7 @@ fn displaced_control_points_keep_the_mpc_path_smooth_but_break_the_bezier() {
         let corner = (1..path.segments())
             .map(|j| {
                 let (a, b) = (path.derivative(j - 1, 1.0), path.derivative(j, 0.0));
-                (a[0] * b[1] - a[1] * b[0])
-                    .atan2(a[0] * b[0] + a[1] * b[1])
+                ductus_maths::atan2(a[0] * b[1] - a[1] * b[0], a[0] * b[0] + a[1] * b[1])
                     .abs()
                     .to_degrees()
             })
@@ -207,7 +207,7 @@ fn displaced_control_points_keep_the_mpc_path_smooth_but_break_the_bezier() {
         );
         let (end, last) = (mpc[mpc.len() - 1], bezier[bezier.len() - 1]);
         assert!(
-            (end[0] - last[0]).hypot(end[1] - last[1]) < 0.15,
+            ductus_maths::hypot(end[0] - last[0], end[1] - last[1]) < 0.15,
             "trial {trial}: ends at {end:?}, not {last:?}"
         );
     }

@@ -19,7 +19,7 @@ fn closest(path: &Trajectory, p: [f64; 2]) -> (f64, [f64; 2]) {
     path.positions()
         .map(|q| {
             (
-                ((q[0] - p[0]).powi(2) + (q[1] - p[1]).powi(2)).sqrt(),
+                (ductus_maths::powi(q[0] - p[0], 2) + ductus_maths::powi(q[1] - p[1], 2)).sqrt(),
                 [q[0], q[1]],
             )
         })
@@ -103,7 +103,10 @@ fn an_elongated_covariance_lets_the_path_deviate_along_its_major_axis_only() {
     let vertical =
         deviation(crate::ellipse_covariance(std::f64::consts::FRAC_PI_2, major, minor).unwrap());
     let horizontal = deviation(crate::ellipse_covariance(0.0, major, minor).unwrap());
-    let wide = deviation(Matrix::scaled_identity(2, (major / 2.0).powi(2)));
+    let wide = deviation(Matrix::scaled_identity(
+        2,
+        ductus_maths::powi(major / 2.0, 2),
+    ));
     // Vertical major axis: the corner is cut along y, and the path barely moves across (x).
     assert!(
         vertical[1].abs() > 10.0 * vertical[0].abs(),
@@ -132,7 +135,7 @@ fn tracking_error(plan: &MinimalIntervention, order: usize, steps: usize) -> f64
     let sum: f64 = (0..steps)
         .map(|t| {
             let (m, p) = (plan.targets()[assignment[t]].mean(), mean.position(t));
-            (m[0] - p[0]).powi(2) + (m[1] - p[1]).powi(2)
+            ductus_maths::powi(m[0] - p[0], 2) + ductus_maths::powi(m[1] - p[1], 2)
         })
         .sum();
     (sum / steps as f64).sqrt()

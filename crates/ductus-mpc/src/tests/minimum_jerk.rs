@@ -15,16 +15,16 @@ fn via_point_quintics(p0: f64, pv: f64, pf: f64, t1: f64, t: f64) -> ([f64; 6], 
     let mut m = Mat::<f64>::zeros(8, 8);
     let mut r = Mat::<f64>::zeros(8, 1);
     // x1(t1) = pv
-    m[(0, 0)] = t1.powi(3);
-    m[(0, 1)] = t1.powi(4);
-    m[(0, 2)] = t1.powi(5);
+    m[(0, 0)] = ductus_maths::powi(t1, 3);
+    m[(0, 1)] = ductus_maths::powi(t1, 4);
+    m[(0, 2)] = ductus_maths::powi(t1, 5);
     r[(0, 0)] = pv - p0;
     // Derivatives 1..4 of x1 at t1 equal those of x2 at 0: k! b_k.
     let falling = |n: i32, k: i32| (0..k).map(|j| (n - j) as f64).product::<f64>();
     for (row, k) in (1..=4).enumerate() {
         for (col, n) in (3..=5).enumerate() {
             if n >= k {
-                m[(row + 1, col)] = falling(n, k) * t1.powi(n - k);
+                m[(row + 1, col)] = falling(n, k) * ductus_maths::powi(t1, n - k);
             }
         }
         m[(row + 1, 3 + (k as usize - 1))] = -falling(k, k);
@@ -33,7 +33,7 @@ fn via_point_quintics(p0: f64, pv: f64, pf: f64, t1: f64, t: f64) -> ([f64; 6], 
     for (row, k) in (0..=2).enumerate() {
         for n in 1..=5 {
             if n >= k {
-                m[(5 + row, 3 + (n as usize - 1))] = falling(n, k) * t2.powi(n - k);
+                m[(5 + row, 3 + (n as usize - 1))] = falling(n, k) * ductus_maths::powi(t2, n - k);
             }
         }
     }
@@ -62,7 +62,7 @@ fn jerk_cost(c: &[f64; 6], len: f64) -> f64 {
             } else {
                 2.0
             };
-            w * jerk(i as f64 * h).powi(2)
+            w * ductus_maths::powi(jerk(i as f64 * h), 2)
         })
         .sum::<f64>()
         * h
@@ -123,7 +123,7 @@ fn order_3_through_a_via_point_is_flash_hogan_minimum_jerk() {
                 } else {
                     eval_poly(b, time - t1)
                 };
-                (x - p[k]).powi(2)
+                ductus_maths::powi(x - p[k], 2)
             })
             .sum::<f64>()
             .sqrt();
@@ -152,10 +152,11 @@ fn order_3_point_to_point_is_the_minimum_jerk_quintic() {
     let mut worst: f64 = 0.0;
     for step in 0..steps {
         let tau = step as f64 / (steps - 1) as f64;
-        let s = 10.0 * tau.powi(3) - 15.0 * tau.powi(4) + 6.0 * tau.powi(5);
+        let s = 10.0 * ductus_maths::powi(tau, 3) - 15.0 * ductus_maths::powi(tau, 4)
+            + 6.0 * ductus_maths::powi(tau, 5);
         let p = mpc.position(step);
-        let d = ((p0[0] + (pf[0] - p0[0]) * s - p[0]).powi(2)
-            + (p0[1] + (pf[1] - p0[1]) * s - p[1]).powi(2))
+        let d = (ductus_maths::powi(p0[0] + (pf[0] - p0[0]) * s - p[0], 2)
+            + ductus_maths::powi(p0[1] + (pf[1] - p0[1]) * s - p[1], 2))
         .sqrt();
         worst = worst.max(d);
     }

@@ -77,7 +77,7 @@ fn random_problem(rng: &mut TestRng, system: LinearSystem, steps: usize) -> Prob
         builder = builder.track_steps(start..end, reference, precision(rng));
     }
     let end: Vec<f64> = (0..nx).map(|i| if i < dim { 0.0 } else { 1e6 }).collect();
-    let r = 10f64.powf(rng.uniform(-8.0, -4.0));
+    let r = ductus_maths::powf(10f64, rng.uniform(-8.0, -4.0));
     let weight = if rng.uniform(0.0, 1.0) < 0.5 {
         Matrix::scaled_identity(nu, r)
     } else {

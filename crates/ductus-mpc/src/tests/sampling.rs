@@ -56,7 +56,8 @@ fn assert_matches(name: &str, samples: &[Vec<f64>], mean: &[f64], cov: &crate::M
             mean[i]
         );
         for j in 0..m {
-            let se = ((cov.get(i, i) * cov.get(j, j) + cov.get(i, j).powi(2)) / n).sqrt();
+            let se =
+                ((cov.get(i, i) * cov.get(j, j) + ductus_maths::powi(cov.get(i, j), 2)) / n).sqrt();
             let (e, x) = (emp_cov[i * m + j], cov.get(i, j));
             assert!(
                 (e - x).abs() <= 5.0 * se + 1e-15,
@@ -124,7 +125,7 @@ fn eigen_sampler_uses_the_top_eigenpairs_of_the_position_covariance() {
         let residual: f64 = cv
             .iter()
             .zip(v)
-            .map(|(a, b)| (a - lambda * b).powi(2))
+            .map(|(a, b)| ductus_maths::powi(a - lambda * b, 2))
             .sum::<f64>()
             .sqrt();
         assert!(

@@ -125,7 +125,7 @@ impl Default for FitOptions {
 impl FitOptions {
     /// The Hausdorff tolerance in em.
     pub fn tolerance(&self) -> f64 {
-        0.1 * 0.03f64.powf(self.fidelity)
+        0.1 * ductus_maths::powf(0.03f64, self.fidelity)
     }
 
     /// Checks every option: fidelity within 0..=1, positive sizes and times, a valid order.
@@ -406,7 +406,7 @@ fn extent(points: &[Point]) -> f64 {
         .fold(kurbo::Rect::from_points(*first, *first), |r, p| {
             r.union_pt(*p)
         });
-    rect.width().hypot(rect.height())
+    ductus_maths::hypot(rect.width(), rect.height())
 }
 
 fn fit_dot(line: &Polyline, options: &FitOptions) -> ductus_mpc::Result<EmFit> {

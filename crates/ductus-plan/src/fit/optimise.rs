@@ -71,17 +71,17 @@ impl Timing {
     fn params(&self) -> Vec<f64> {
         self.durations
             .iter()
-            .map(|d| d.max(MIN_SEGMENT_TIME).ln())
-            .chain([self.along.ln(), self.across.ln()])
+            .map(|d| ductus_maths::ln(d.max(MIN_SEGMENT_TIME)))
+            .chain([ductus_maths::ln(self.along), ductus_maths::ln(self.across)])
             .collect()
     }
 
     fn from_params(params: &[f64]) -> Self {
         let n = params.len() - 2;
         Self {
-            durations: params[..n].iter().map(|l| l.exp()).collect(),
-            along: params[n].exp(),
-            across: params[n + 1].exp(),
+            durations: params[..n].iter().map(|&l| ductus_maths::exp(l)).collect(),
+            along: ductus_maths::exp(params[n]),
+            across: ductus_maths::exp(params[n + 1]),
         }
     }
 }
@@ -109,8 +109,8 @@ impl Path {
         let (mut total, mut model) = (0.0, 0.0);
         for (l, p) in params[..segments].iter().zip(prior) {
             out.push(ISOCHRONY_WEIGHT * (l - p));
-            total += l.exp();
-            model += p.exp();
+            total += ductus_maths::exp(*l);
+            model += ductus_maths::exp(*p);
         }
         for l in &params[segments..] {
             out.push(COVARIANCE_WEIGHT * l);
@@ -157,7 +157,7 @@ impl Path {
         let prior: Vec<f64> = self
             .model_durations(points, options)
             .iter()
-            .map(|d| d.max(MIN_SEGMENT_TIME).ln())
+            .map(|d| ductus_maths::ln(d.max(MIN_SEGMENT_TIME)))
             .collect();
         let segments = prior.len();
         let mut logs = start.params();
@@ -186,7 +186,7 @@ impl Path {
                 jac[i * p + j] = (a - b) / DIFFERENCE_STEP;
             }
         }
-        let floor = super::optimise::MIN_SEGMENT_TIME.ln();
+        let floor = ductus_maths::ln(super::optimise::MIN_SEGMENT_TIME);
         let mut lambda = 1e-2;
         for _ in 0..iterations * STEPS_PER_ITERATION {
             let mut normal = ductus_mpc::Matrix::zeros(p, p);

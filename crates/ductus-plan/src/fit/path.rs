@@ -237,7 +237,7 @@ impl Path {
         if l1 == 0.0 || l2 == 0.0 {
             return 0.0;
         }
-        u.cross(v).atan2(u.dot(v)).abs() * l1 * l2 / (l1 + l2)
+        ductus_maths::atan2(u.cross(v), u.dot(v)).abs() * l1 * l2 / (l1 + l2)
     }
 
     /// How much the smoothed path turns within [`CORNER_REACH`] of arclength `s`, radians.
@@ -247,7 +247,7 @@ impl Path {
             self.at((s + CORNER_REACH).min(self.length())),
         );
         let (u, v) = (a.1, b.1);
-        u.cross(v).atan2(u.dot(v)).abs()
+        ductus_maths::atan2(u.cross(v), u.dot(v)).abs()
     }
 
     fn at(&self, s: f64) -> (Point, Vec2) {
@@ -281,7 +281,7 @@ impl Path {
                 Target {
                     mean: [p.x, p.y],
                     ellipse: Some(Ellipse {
-                        theta: t.y.atan2(t.x),
+                        theta: ductus_maths::atan2(t.y, t.x),
                         a: along * timing.along * k,
                         b: options.sigma_across * timing.across * k,
                     }),

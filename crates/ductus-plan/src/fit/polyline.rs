@@ -93,7 +93,7 @@ pub(crate) fn curvature(samples: &[Point], spacing: f64, smoothing: f64) -> Vec<
     for k in 1..n.saturating_sub(1) {
         let (u, v) = (samples[k] - samples[k - 1], samples[k + 1] - samples[k]);
         if u.hypot() > 0.0 && v.hypot() > 0.0 {
-            raw[k] = u.cross(v).atan2(u.dot(v)) / spacing;
+            raw[k] = ductus_maths::atan2(u.cross(v), u.dot(v)) / spacing;
         }
     }
     gaussian_smooth(&raw, smoothing / spacing)
@@ -109,7 +109,7 @@ pub(crate) fn smooth_points(points: &[Point], sigma: f64) -> Vec<Point> {
     }
     let radius = (3.0 * sigma).ceil() as isize;
     let kernel: Vec<f64> = (-radius..=radius)
-        .map(|j| (-(j as f64).powi(2) / (2.0 * sigma * sigma)).exp())
+        .map(|j| ductus_maths::exp(-ductus_maths::powi(j as f64, 2) / (2.0 * sigma * sigma)))
         .collect();
     let total: f64 = kernel.iter().sum();
     let last = n as isize - 1;
@@ -145,7 +145,7 @@ pub(crate) fn gaussian_smooth(values: &[f64], sigma: f64) -> Vec<f64> {
     }
     let radius = (3.0 * sigma).ceil() as isize;
     let kernel: Vec<f64> = (-radius..=radius)
-        .map(|j| (-(j as f64).powi(2) / (2.0 * sigma * sigma)).exp())
+        .map(|j| ductus_maths::exp(-ductus_maths::powi(j as f64, 2) / (2.0 * sigma * sigma)))
         .collect();
     let n = values.len() as isize;
     (0..n)
@@ -194,7 +194,7 @@ pub(crate) fn source_smoothing(points: &[Point]) -> f64 {
         if lu == 0.0 || lv == 0.0 {
             continue;
         }
-        let turn = u.cross(v).atan2(u.dot(v)).abs().to_degrees();
+        let turn = ductus_maths::atan2(u.cross(v), u.dot(v)).abs().to_degrees();
         if (3.0..=60.0).contains(&turn) {
             lengths.push(lu);
             lengths.push(lv);

@@ -72,7 +72,7 @@ fn evolve(samples: &[Point], index: &[usize], relevance: f64) -> Vec<usize> {
         if l1 == 0.0 || l2 == 0.0 {
             return 0.0;
         }
-        let beta = u.cross(v).atan2(u.dot(v)).abs();
+        let beta = ductus_maths::atan2(u.cross(v), u.dot(v)).abs();
         beta * l1 * l2 / (l1 + l2)
     };
     let mut relevances: Vec<f64> = (0..m)
@@ -115,7 +115,7 @@ pub(crate) fn cumulative_turning(samples: &[Point]) -> Vec<f64> {
         let turn = if k + 1 < n {
             let (u, v) = (samples[k] - samples[k - 1], samples[k + 1] - samples[k]);
             if u.hypot() > 0.0 && v.hypot() > 0.0 {
-                u.cross(v).atan2(u.dot(v)).abs()
+                ductus_maths::atan2(u.cross(v), u.dot(v)).abs()
             } else {
                 0.0
             }

@@ -48,8 +48,11 @@ pub(crate) fn model_durations(salient: &[f64], segment_time: f64) -> Vec<f64> {
         .windows(2)
         .enumerate()
         .map(|(i, w)| {
-            let d =
-                segment_time * ((w[1] - w[0]).max(0.0) / REFERENCE_LENGTH).powf(ISOCHRONY_EXPONENT);
+            let d = segment_time
+                * ductus_maths::powf(
+                    (w[1] - w[0]).max(0.0) / REFERENCE_LENGTH,
+                    ISOCHRONY_EXPONENT,
+                );
             // The last segment slows for the end, the first starts from rest; a segment that
             // does both takes the longer of the two.
             if i + 1 == n {
@@ -89,7 +92,7 @@ pub(crate) fn slowness(kappa: &[f64], spacing: f64) -> Vec<f64> {
             let s = (k as f64 + 0.5) * spacing;
             let bend = 0.5 * (kappa[k].abs() + kappa[k + 1].abs()) + STRAIGHT_CURVATURE;
             let envelope = ((s / ramp).min(1.0) * ((length - s) / ramp).min(1.0)).sqrt();
-            bend.powf(SPEED_CURVATURE_EXPONENT) / envelope.max(1e-3)
+            ductus_maths::powf(bend, SPEED_CURVATURE_EXPONENT) / envelope.max(1e-3)
         })
         .collect()
 }

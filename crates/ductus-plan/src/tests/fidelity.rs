@@ -70,7 +70,11 @@ fn the_plan_file_is_the_fitted_movement() {
         for (i, stroke) in glyph.strokes.iter().enumerate() {
             let m = &stroke.motion;
             let n = m.len();
-            let speeds: Vec<f64> = m.velocities.iter().map(|v| v[0].hypot(v[1])).collect();
+            let speeds: Vec<f64> = m
+                .velocities
+                .iter()
+                .map(|v| ductus_maths::hypot(v[0], v[1]))
+                .collect();
             let peak = speeds.iter().copied().fold(0.0, f64::max);
             if stroke.plan.targets.len() > 1 {
                 assert!(
@@ -97,7 +101,7 @@ fn the_plan_file_is_the_fitted_movement() {
                 .positions
                 .iter()
                 .zip(&m.positions)
-                .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+                .map(|(a, b)| ductus_maths::hypot(a[0] - b[0], a[1] - b[1]))
                 .fold(0.0, f64::max);
             assert!(
                 gap <= 1e-3 * em,

@@ -7,7 +7,7 @@ use crate::{FigureOptions, Join, MAX_FIGURE_SAMPLES, stroke_problem, word_figure
 fn gap(a: &[[f64; 2]], b: &[[f64; 2]]) -> f64 {
     a.iter()
         .zip(b)
-        .map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]))
+        .map(|(p, q)| ductus_maths::hypot(p[0] - q[0], p[1] - q[1]))
         .fold(0.0, f64::max)
 }
 
@@ -27,7 +27,7 @@ fn the_mean_profile_is_the_solvers_mean_movement() {
         assert_eq!((fig.mean.speeds.len(), fig.mean.commands.len()), (n, n - 1));
         for (s, v) in fig.mean.speeds.iter().zip(&motion.velocities) {
             assert!(
-                (s - v[0].hypot(v[1])).abs() <= 1e-9 * set.units_per_em,
+                (s - ductus_maths::hypot(v[0], v[1])).abs() <= 1e-9 * set.units_per_em,
                 "{s} vs {v:?}"
             );
         }

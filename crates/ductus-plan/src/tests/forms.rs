@@ -71,12 +71,17 @@ fn forms_meet_in_position_and_tangent() {
                     continue;
                 }
                 let (start, into, _, _) = ends(fb);
-                if (start[0] + advance - end[0]).hypot(start[1] - end[1]) > 0.01 {
+                if ductus_maths::hypot(start[0] + advance - end[0], start[1] - end[1]) > 0.01 {
                     eprintln!("{a:?} {b:?} {start:?} {end:?} {advance}");
                 }
-                gap = gap.max((start[0] + advance - end[0]).hypot(start[1] - end[1]));
-                let angle = (out[0] * into[1] - out[1] * into[0])
-                    .atan2(out[0] * into[0] + out[1] * into[1]);
+                gap = gap.max(ductus_maths::hypot(
+                    start[0] + advance - end[0],
+                    start[1] - end[1],
+                ));
+                let angle = ductus_maths::atan2(
+                    out[0] * into[1] - out[1] * into[0],
+                    out[0] * into[0] + out[1] * into[1],
+                );
                 turn = turn.max(angle.abs().to_degrees());
             }
         }

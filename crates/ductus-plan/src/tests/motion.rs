@@ -281,7 +281,7 @@ fn grid_corners_are_not_written() {
                 .windows(3)
                 .filter(|w| {
                     let (u, v) = (w[1] - w[0], w[2] - w[1]);
-                    u.cross(v).atan2(u.dot(v)).abs() > 5f64.to_radians()
+                    ductus_maths::atan2(u.cross(v), u.dot(v)).abs() > 5f64.to_radians()
                 })
                 .count()
         })
@@ -331,7 +331,7 @@ fn moving_one_target_moves_its_sub_movement() {
         .positions
         .iter()
         .zip(&after.positions)
-        .map(|(a, b)| (a[0] - b[0]).hypot(a[1] - b[1]))
+        .map(|(a, b)| ductus_maths::hypot(a[0] - b[0], a[1] - b[1]))
         .collect();
     let top = shift.iter().copied().fold(0.0, f64::max);
     assert!(top > 0.01 * em, "the movement moved by {top}");
@@ -416,7 +416,7 @@ fn random_smooth_strokes_take_few_targets() {
         let mut turning = 0.0;
         for w in flatten(&path, 1e-4).windows(3) {
             let (u, v) = (w[1] - w[0], w[2] - w[1]);
-            turning += u.cross(v).atan2(u.dot(v)).abs();
+            turning += ductus_maths::atan2(u.cross(v), u.dot(v)).abs();
         }
         let half_turns = (turning / std::f64::consts::PI).ceil();
         misses.push(fit.deviation / tolerance);
@@ -468,7 +468,7 @@ fn variants_stay_near_the_mean_and_differ() {
         let gap = a
             .iter()
             .zip(&b)
-            .map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]))
+            .map(|(p, q)| ductus_maths::hypot(p[0] - q[0], p[1] - q[1]))
             .fold(0.0, f64::max);
         assert!(gap > 0.0, "variant {v} is the mean");
         // Baseline, spacing and size move the word as a whole; the shape itself stays near.

@@ -66,9 +66,20 @@ fn the_body_is_one_movement_through_every_letter() {
         .mean()
         .unwrap();
     let (first, last) = (motion.positions[0], motion.positions[motion.len() - 1]);
-    assert!((first[0] - body.entry.point[0]).hypot(first[1] - body.entry.point[1]) < 0.01 * em);
-    assert!((last[0] - body.exit.point[0]).hypot(last[1] - body.exit.point[1]) < 0.03 * em);
-    let speeds: Vec<f64> = motion.velocities.iter().map(|v| v[0].hypot(v[1])).collect();
+    assert!(
+        ductus_maths::hypot(
+            first[0] - body.entry.point[0],
+            first[1] - body.entry.point[1]
+        ) < 0.01 * em
+    );
+    assert!(
+        ductus_maths::hypot(last[0] - body.exit.point[0], last[1] - body.exit.point[1]) < 0.03 * em
+    );
+    let speeds: Vec<f64> = motion
+        .velocities
+        .iter()
+        .map(|v| ductus_maths::hypot(v[0], v[1]))
+        .collect();
     let peak = speeds.iter().copied().fold(0.0, f64::max);
     let n = speeds.len();
     assert!(speeds[0] < 1e-9 * peak && speeds[n - 1] < 0.02 * peak);
@@ -132,7 +143,7 @@ fn punctuation_is_not_joined_to_letters() {
         word.strokes[0].plan.exit.point,
         word.strokes[1].plan.entry.point,
     );
-    let gap = (exit[0] - entry[0]).hypot(exit[1] - entry[1]);
+    let gap = ductus_maths::hypot(exit[0] - entry[0], exit[1] - entry[1]);
     assert!(
         gap <= crate::word::JOIN_DISTANCE * set.units_per_em,
         "gap {gap}"

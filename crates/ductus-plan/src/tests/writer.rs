@@ -54,7 +54,7 @@ fn gap(a: &[Vec<InkStroke>], b: &[Vec<InkStroke>]) -> f64 {
         for (sa, sb) in wa.iter().zip(wb) {
             assert_eq!(sa.points.len(), sb.points.len());
             for (p, q) in sa.points.iter().zip(&sb.points) {
-                worst = worst.max((p[0] - q[0]).hypot(p[1] - q[1]));
+                worst = worst.max(ductus_maths::hypot(p[0] - q[0], p[1] - q[1]));
             }
         }
     }
@@ -202,7 +202,12 @@ fn baseline_jitter_moves_words_by_its_spread() {
         .collect();
     let n = offsets.len() as f64;
     let avg = offsets.iter().sum::<f64>() / n;
-    let sd = (offsets.iter().map(|o| (o - avg).powi(2)).sum::<f64>() / n).sqrt();
+    let sd = (offsets
+        .iter()
+        .map(|o| ductus_maths::powi(o - avg, 2))
+        .sum::<f64>()
+        / n)
+        .sqrt();
     assert!(avg.abs() < 0.3 * 0.1 * x_height, "mean offset {avg}");
     assert!((sd / (0.1 * x_height) - 1.0).abs() < 0.2, "sd {sd}");
 }
@@ -232,7 +237,7 @@ fn joins_are_smooth_to_the_order_of_the_system() {
         let mut signal: Vec<[f64; 2]> = body.points.clone();
         let speed: Vec<f64> = signal
             .windows(2)
-            .map(|p| (p[1][0] - p[0][0]).hypot(p[1][1] - p[0][1]))
+            .map(|p| ductus_maths::hypot(p[1][0] - p[0][0], p[1][1] - p[0][1]))
             .collect();
         let mut sorted = speed.clone();
         sorted.sort_by(f64::total_cmp);
@@ -253,7 +258,7 @@ fn joins_are_smooth_to_the_order_of_the_system() {
                 .collect();
             let jumps: Vec<f64> = signal
                 .windows(2)
-                .map(|p| (p[1][0] - p[0][0]).hypot(p[1][1] - p[0][1]))
+                .map(|p| ductus_maths::hypot(p[1][0] - p[0][0], p[1][1] - p[0][1]))
                 .collect();
             let mut inside: Vec<f64> = jumps
                 .iter()
@@ -354,7 +359,11 @@ fn velocities_and_accelerations_are_the_derivatives_of_the_points_on_the_page() 
         assert_eq!(stroke.velocities.len(), n);
         assert_eq!(stroke.accelerations.len(), n);
         let dt = stroke.dt;
-        let peak = |v: &[[f64; 2]]| v.iter().map(|d| d[0].hypot(d[1])).fold(0.0, f64::max);
+        let peak = |v: &[[f64; 2]]| {
+            v.iter()
+                .map(|d| ductus_maths::hypot(d[0], d[1]))
+                .fold(0.0, f64::max)
+        };
         let (vmax, amax) = (peak(&stroke.velocities), peak(&stroke.accelerations));
         for i in 1..n.saturating_sub(1) {
             for axis in 0..2 {
@@ -395,7 +404,7 @@ fn page_targets_follow_the_page_transform() {
                 s.targets.iter().map(|t| {
                     s.points
                         .iter()
-                        .map(|p| (p[0] - t.mean[0]).hypot(p[1] - t.mean[1]))
+                        .map(|p| ductus_maths::hypot(p[0] - t.mean[0], p[1] - t.mean[1]))
                         .fold(f64::INFINITY, f64::min)
                 })
             })

@@ -30,7 +30,10 @@ fn timed(n: usize, path: impl Fn(f64) -> [f64; 2]) -> Timed {
 fn wobble(n: usize, x0: f64, y0: f64) -> Timed {
     timed(n, |s| {
         let t = s * std::f64::consts::TAU;
-        [x0 + 3.0 * t + 1.5 * t.sin(), y0 - 2.0 * (1.5 * t).sin()]
+        [
+            x0 + 3.0 * t + 1.5 * ductus_maths::sin(t),
+            y0 - 2.0 * ductus_maths::sin(1.5 * t),
+        ]
     })
 }
 
@@ -380,7 +383,9 @@ fn bad_options_and_strokes_are_errors() {
 /// decimals of its duration resolve) still rise strictly and end at 1.
 #[test]
 fn keys_stay_strictly_monotone_on_very_long_strokes() {
-    let long = timed(20_001, |s| [5.0 + 50.0 * s, 10.0 + (40.0 * s).sin()]);
+    let long = timed(20_001, |s| {
+        [5.0 + 50.0 * s, 10.0 + ductus_maths::sin(40.0 * s)]
+    });
     let options = AnimationOptions {
         speed: MIN_SPEED,
         ..AnimationOptions::default()

@@ -114,7 +114,9 @@ fn width_at_constant_speed_is_the_formula() {
     }
     // The formula itself: full up to the reference speed, then the inverse power, then thin.
     assert_eq!(brush.width(brush.speed), 0.7);
-    assert!((brush.width(2.0 * brush.speed) - 0.7 * 0.5f64.powf(0.35)).abs() < 1e-12);
+    assert!(
+        (brush.width(2.0 * brush.speed) - 0.7 * ductus_maths::powf(0.5f64, 0.35)).abs() < 1e-12
+    );
     assert_eq!(brush.width(50.0 * brush.speed), 0.2);
 }
 
@@ -217,7 +219,7 @@ fn dots_are_discs() {
         assert_eq!(contours.len(), 1, "{brush:?}");
         // Vertices a little outside the circle, sides a little inside, within the tolerance.
         for p in &contours[0] {
-            let r = (p[0] - 3.0).hypot(p[1] - 4.0);
+            let r = ductus_maths::hypot(p[0] - 3.0, p[1] - 4.0);
             assert!(
                 r > radius && r < radius + DEFAULT_TOLERANCE,
                 "{brush:?}: vertex at {r}, radius {radius}"
@@ -273,7 +275,10 @@ fn loops_leave_holes_and_cusps_no_spikes() {
     // One and a half turns of a 2 mm circle: the overlap is unioned, the inside is a hole.
     let circle = sampled(1.5, 0.01, |t| {
         let a = t * 2.0 * PI;
-        [10.0 + 2.0 * a.cos(), 10.0 + 2.0 * a.sin()]
+        [
+            10.0 + 2.0 * ductus_maths::cos(a),
+            10.0 + 2.0 * ductus_maths::sin(a),
+        ]
     });
     let brush = Brush::Speed(no_taper());
     let contours = outline(&[circle], &brush).unwrap();
@@ -281,7 +286,7 @@ fn loops_leave_holes_and_cusps_no_spikes() {
     assert_eq!(areas.len(), 2, "{areas:?}");
     assert!(areas[0] > 0.0 && areas[1] < 0.0, "{areas:?}");
     let w = brush_width(&brush, 4.0 * PI);
-    let ring = PI * ((2.0 + w / 2.0).powi(2) - (2.0 - w / 2.0).powi(2));
+    let ring = PI * (ductus_maths::powi(2.0 + w / 2.0, 2) - ductus_maths::powi(2.0 - w / 2.0, 2));
     assert!(
         (areas[0] + areas[1] - ring).abs() < 0.02 * ring,
         "{areas:?}, ring {ring}"
@@ -289,7 +294,7 @@ fn loops_leave_holes_and_cusps_no_spikes() {
 
     // A cusp: right, stop, back left and down; and a zig-zag of sharp turns.
     let cusp = sampled(2.0, 0.01, |t| {
-        let x = 5.0 * (PI * t / 2.0).sin().powi(2) * (2.0 - t).max(0.0);
+        let x = 5.0 * ductus_maths::powi(ductus_maths::sin(PI * t / 2.0), 2) * (2.0 - t).max(0.0);
         [5.0 + x, 5.0 + 0.5 * t * t]
     });
     let zigzag = sampled(1.0, 0.01, |t| {
@@ -342,7 +347,7 @@ fn assert_within_reach(case: &str, contours: &[Contour], lines: &[&[[f64; 2]]], 
                 } else {
                     0.0
                 };
-                (q[0] - t * d[0]).hypot(q[1] - t * d[1])
+                ductus_maths::hypot(q[0] - t * d[0], q[1] - t * d[1])
             })
             .fold(f64::INFINITY, f64::min);
         assert!(
@@ -623,7 +628,7 @@ fn swept_area(line: &[[f64; 2]], radius: f64, step: f64) -> f64 {
                 } else {
                     0.0
                 };
-                if (q[0] - t * d[0]).hypot(q[1] - t * d[1]) <= radius {
+                if ductus_maths::hypot(q[0] - t * d[0], q[1] - t * d[1]) <= radius {
                     inside[j * nx + i] = true;
                 }
             }
@@ -646,7 +651,10 @@ fn tight_turns_keep_their_area_and_reach() {
             [2.0 + s, 3.0]
         } else if s < 3.0 + PI * r {
             let a = (s - 3.0) / r;
-            [5.0 + r * a.sin(), 3.0 + r - r * a.cos()]
+            [
+                5.0 + r * ductus_maths::sin(a),
+                3.0 + r - r * ductus_maths::cos(a),
+            ]
         } else {
             [5.0 - (s - 3.0 - PI * r), 3.0 + 2.0 * r]
         }
@@ -656,8 +664,8 @@ fn tight_turns_keep_their_area_and_reach() {
     let looped = sampled(1.6, 0.01, |t| {
         let t = t - 0.3;
         [
-            3.0 + 0.5 * t - loop_r * (omega * t).sin(),
-            3.0 + loop_r * (omega * t).cos(),
+            3.0 + 0.5 * t - loop_r * ductus_maths::sin(omega * t),
+            3.0 + loop_r * ductus_maths::cos(omega * t),
         ]
     });
     let page = Page {

@@ -151,7 +151,7 @@ fn the_document_is_an_svg_in_millimetres_that_usvg_reads() {
 #[test]
 fn an_ellipse_has_the_axes_and_orientation_of_its_covariance() {
     // σ = 4 mm along 30° (towards +y, that is down on the page), 1 mm across.
-    let (s, c) = 30f64.to_radians().sin_cos();
+    let (s, c) = ductus_maths::sin_cos(30f64.to_radians());
     let (a2, b2) = (16.0, 1.0);
     let cov = [
         [c * c * a2 + s * s * b2, c * s * (a2 - b2)],

@@ -100,7 +100,10 @@ fn a_dot_is_drawn() {
     let dark = dark_pixels(&image, 300.0);
     assert!(!dark.is_empty(), "a one-point stroke leaves ink");
     for [x, y] in dark {
-        assert!((x - 100.0).hypot(y - 100.0) < 0.35, "ink at ({x}, {y}) mm");
+        assert!(
+            ductus_maths::hypot(x - 100.0, y - 100.0) < 0.35,
+            "ink at ({x}, {y}) mm"
+        );
     }
 }
 

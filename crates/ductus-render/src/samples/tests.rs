@@ -25,7 +25,8 @@ fn lift_options() -> [InkOptions; 2] {
 
 /// Half a unit of the last decimal, and the float error of the parse.
 fn within(printed: f64, exact: f64, decimals: i32) -> bool {
-    (printed - exact).abs() <= 0.5 * 10f64.powi(-decimals) + 1e-9 * exact.abs().max(1.0)
+    (printed - exact).abs()
+        <= 0.5 * ductus_maths::powi(10f64, -decimals) + 1e-9 * exact.abs().max(1.0)
 }
 
 /// Checks one variant's strokes given as (start, samples of [t, x, y, vx, vy, ax, ay, p?]).

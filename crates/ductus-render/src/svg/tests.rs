@@ -65,7 +65,10 @@ fn wobble(n: usize, x0: f64, y0: f64) -> Vec<[f64; 2]> {
     (0..n)
         .map(|i| {
             let t = i as f64 / (n - 1).max(1) as f64 * std::f64::consts::TAU;
-            [x0 + 3.0 * t + 1.5 * t.sin(), y0 - 2.0 * (1.5 * t).sin()]
+            [
+                x0 + 3.0 * t + 1.5 * ductus_maths::sin(t),
+                y0 - 2.0 * ductus_maths::sin(1.5 * t),
+            ]
         })
         .collect()
 }
@@ -265,7 +268,10 @@ fn numbers_have_exactly_the_precision_and_no_negative_zero() {
     let mut p = [-0.3, 0.2];
     for i in 0..500u32 {
         let a = f64::from(i) * 2.399_963;
-        p = [p[0] + 0.003 * a.cos(), p[1] + 0.003 * a.sin()];
+        p = [
+            p[0] + 0.003 * ductus_maths::cos(a),
+            p[1] + 0.003 * ductus_maths::sin(a),
+        ];
         walk.push(p);
     }
     for precision in 0..=MAX_PRECISION {
@@ -303,7 +309,7 @@ fn numbers_have_exactly_the_precision_and_no_negative_zero() {
             }
         }
         // Each dot's coordinates are those of `{:.*}`, but for ties at the last decimal.
-        let unit = 10f64.powi(-(precision as i32));
+        let unit = ductus_maths::powi(10f64, -(precision as i32));
         for (d, &x) in data.iter().zip(&tricky) {
             let got = numbers(d);
             assert_eq!(got.len(), 4, "{d} at precision {precision}"); // M x,y l 0,0
@@ -313,7 +319,7 @@ fn numbers_have_exactly_the_precision_and_no_negative_zero() {
                     (value - want).abs() <= 0.5 * unit + 1e-9,
                     "{text} for {want} at precision {precision}"
                 );
-                let scaled = want * 10f64.powi(precision as i32);
+                let scaled = want * ductus_maths::powi(10f64, precision as i32);
                 let tie = ((scaled - scaled.trunc()).abs() - 0.5).abs() < 1e-6;
                 let std = format!("{want:.precision$}");
                 let std = if std.parse::<f64>() == Ok(0.0) {
@@ -367,7 +373,10 @@ fn writing_simplifies_and_drops_points_that_print_the_same() {
     let circle: Vec<[f64; 2]> = (0..=360)
         .map(|i| {
             let a = f64::from(i).to_radians();
-            [50.0 + 5.0 * a.cos(), 50.0 + 5.0 * a.sin()]
+            [
+                50.0 + 5.0 * ductus_maths::cos(a),
+                50.0 + 5.0 * ductus_maths::sin(a),
+            ]
         })
         .collect();
     let text = write_svg(Page::A4, &SvgOptions::default(), &[(None, vec![circle])]);
@@ -588,9 +597,9 @@ fn with_colour(colour: &str) -> SvgOptions {
 /// Distance from `p` to the segment `a`–`b`, computed independently of the implementation.
 fn distance_to_segment(p: [f64; 2], a: [f64; 2], b: [f64; 2]) -> f64 {
     let ab = [b[0] - a[0], b[1] - a[1]];
-    let len = ab[0].hypot(ab[1]);
-    let to_a = (p[0] - a[0]).hypot(p[1] - a[1]);
-    let to_b = (p[0] - b[0]).hypot(p[1] - b[1]);
+    let len = ductus_maths::hypot(ab[0], ab[1]);
+    let to_a = ductus_maths::hypot(p[0] - a[0], p[1] - a[1]);
+    let to_b = ductus_maths::hypot(p[0] - b[0], p[1] - b[1]);
     if len == 0.0 {
         return to_a;
     }
@@ -651,16 +660,17 @@ fn sleeve_allows(
     tolerance: f64,
     slack: f64,
 ) -> bool {
-    let to_e = (e[0] - a[0]).hypot(e[1] - a[1]);
-    let heading = (e[1] - a[1]).atan2(e[0] - a[0]);
+    let to_e = ductus_maths::hypot(e[0] - a[0], e[1] - a[1]);
+    let heading = ductus_maths::atan2(e[1] - a[1], e[0] - a[0]);
     passed.iter().all(|p| {
-        let r = (p[0] - a[0]).hypot(p[1] - a[1]);
+        let r = ductus_maths::hypot(p[0] - a[0], p[1] - a[1]);
         if r <= tolerance * (1.0 + slack) {
             return true;
         }
-        let off = ((p[1] - a[1]).atan2(p[0] - a[0]) - heading).rem_euclid(std::f64::consts::TAU);
+        let off = (ductus_maths::atan2(p[1] - a[1], p[0] - a[0]) - heading)
+            .rem_euclid(std::f64::consts::TAU);
         let off = off.min(std::f64::consts::TAU - off);
-        let half = (tolerance / r).min(1.0).asin();
+        let half = ductus_maths::asin((tolerance / r).min(1.0));
         off < half + slack && to_e >= r * (1.0 - slack)
     })
 }
@@ -812,7 +822,7 @@ fn simplify_cases() {
     for (dx, dy) in [(1.0, 0.0), (0.0, -1.0), (0.3, 0.7), (-1e-3, 2e-3)] {
         let line: Vec<[f64; 2]> = (0..1000)
             .map(|i| {
-                let t = f64::from(i) + 0.3 * (f64::from(i) * 1.7).sin();
+                let t = f64::from(i) + 0.3 * ductus_maths::sin(f64::from(i) * 1.7);
                 [5.0 + dx * t, -2.0 + dy * t]
             })
             .collect();
@@ -834,7 +844,7 @@ fn simplify_keeps_no_more_points_than_rdp_on_smooth_strokes() {
     let spiral: Vec<[f64; 2]> = (0..20_000)
         .map(|i| {
             let t = f64::from(i) * 1e-3;
-            [t * t.cos(), t * t.sin()]
+            [t * ductus_maths::cos(t), t * ductus_maths::sin(t)]
         })
         .collect();
     for (points, tolerance) in [
@@ -862,7 +872,7 @@ fn simplify_a_million_points_without_recursion() {
     let spiral: Vec<[f64; 2]> = (0..1_000_000)
         .map(|i| {
             let t = f64::from(i) * 1e-4;
-            [t * t.cos(), t * t.sin()]
+            [t * ductus_maths::cos(t), t * ductus_maths::sin(t)]
         })
         .collect();
     check_simplify(&spiral, 0.02).unwrap();
@@ -888,7 +898,7 @@ fn guide_layers_are_marked_for_plotters_and_ellipses_follow_their_covariance() {
     svg.end_layer().unwrap();
     svg.begin_guide_layer("guides").unwrap();
     // Standard deviations 2 and 1 mm with the major axis at 30° (y down: clockwise on paper).
-    let (s, c) = 30f64.to_radians().sin_cos();
+    let (s, c) = ductus_maths::sin_cos(30f64.to_radians());
     let (a2, b2) = (4.0, 1.0);
     let cov = [
         [a2 * c * c + b2 * s * s, (a2 - b2) * s * c],

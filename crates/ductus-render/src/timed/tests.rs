@@ -113,10 +113,10 @@ fn pressure_follows_its_model() {
     assert_eq!(p.at(0.0), 1.0);
     let half = p.half_speed;
     assert!((p.at(half) - 0.5).abs() < 1e-15);
-    assert!((p.at(2.0 * half) - 1.0 / (1.0 + 2f64.powf(1.5))).abs() < 1e-15);
+    assert!((p.at(2.0 * half) - 1.0 / (1.0 + ductus_maths::powf(2f64, 1.5))).abs() < 1e-15);
     // Fast: the inverse power (v½ / v)^γ within 1 %.
     let fast = 500.0 * half;
-    assert!((p.at(fast) / (half / fast).powf(1.5) - 1.0).abs() < 0.01);
+    assert!((p.at(fast) / ductus_maths::powf(half / fast, 1.5) - 1.0).abs() < 0.01);
     let mut last = 1.0;
     for v in 1..200 {
         let now = p.at(f64::from(v));

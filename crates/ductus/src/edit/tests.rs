@@ -95,7 +95,7 @@ fn an_edit_moves_the_movement_and_is_kept() {
     let moved = a
         .iter()
         .zip(&b)
-        .map(|(p, q)| (p[0] - q[0]).hypot(p[1] - q[1]))
+        .map(|(p, q)| ductus_maths::hypot(p[0] - q[0], p[1] - q[1]))
         .fold(0.0, f64::max);
     // A 4-unit move of a target (an eighth of the em) moves the pen by a unit or more, and
     // never by more than the target moved.

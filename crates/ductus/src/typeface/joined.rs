@@ -99,7 +99,7 @@ pub(super) fn form_outline(
         }
         let i = if at_start { 0 } else { n - 1 };
         let (p, v) = (stroke.points[i], stroke.velocities[i]);
-        let speed = v[0].hypot(v[1]);
+        let speed = ductus_maths::hypot(v[0], v[1]);
         if speed <= 0.0 {
             return;
         }

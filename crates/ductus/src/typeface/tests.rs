@@ -476,7 +476,11 @@ fn joined_forms_meet_in_position_tangent_and_ink() {
                 let v = first.velocities[0];
                 let into = kurbo::Vec2::new(v[0], -v[1]).normalize();
                 gap = gap.max(start.distance(end));
-                turn = turn.max(out.cross(into).atan2(out.dot(into)).abs().to_degrees());
+                turn = turn.max(
+                    ductus_maths::atan2(out.cross(into), out.dot(into))
+                        .abs()
+                        .to_degrees(),
+                );
                 pairs += 1;
                 // The ink of both glyphs covers the junction and the path either side of it.
                 let next = kurbo::Affine::translate((advance, 0.0)) * outline(fb, j).clone();
