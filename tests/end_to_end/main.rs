@@ -8,6 +8,7 @@ mod edit_browser;
 mod figure;
 mod font;
 mod glyphs;
+mod golden;
 mod hostile;
 mod library;
 mod motion;
