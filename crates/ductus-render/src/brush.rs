@@ -78,6 +78,7 @@ use crate::ink::InkStroke;
 use crate::svg::{MAX_COORDINATE, MAX_STROKE_WIDTH};
 use crate::{Error, Result};
 
+mod crowding;
 #[cfg(test)]
 mod tests;
 
@@ -139,6 +140,15 @@ const MAX_RUN: usize = 32;
 /// Most edges for i_overlay's list solver: 10 000, below which its documentation finds it
 /// faster than the tree solver (the words of a line have 1 000–4 000).
 const MAX_LIST_EDGES: usize = 10_000;
+
+/// Most work one union may take, in the units of its estimate (see `brush/crowding.rs`: the
+/// pairs of edges close enough to cross, times the pairs per edge), checked before it. A word's
+/// outline at the default brush and nib is far below: at most 30 000 from 0.5 to 10 mm
+/// x-heights, 1.2 million for a word of 40 letters at 40 mm with the nib. Letters far smaller
+/// than the brush pile every edge of a word onto every other: a 0.2 mm word under the 0.7 mm
+/// brush estimated 64 million and took 14 s to union (about 0.2 µs a unit). This limit is
+/// under half a second, and more is refused ([`Error::Crowded`]) before the union.
+pub const MAX_UNION_WORK: u64 = 2_000_000;
 
 /// Grid steps per millimetre.
 const SCALE: f64 = 1.0 / GRID;
@@ -358,7 +368,7 @@ pub fn outline_with_tolerance(
     brush: &Brush,
     tolerance: f64,
 ) -> Result<Vec<Contour>> {
-    Ok(pieces(strokes, brush, tolerance)?.union(&[]))
+    pieces(strokes, brush, tolerance)?.union(&[])
 }
 
 /// [`outline_with_tolerance`] with the areas of `cuts` (closed polygons, mm, either
@@ -383,7 +393,7 @@ pub fn outline_cut(
             points
         })
         .collect();
-    Ok(pieces(strokes, brush, tolerance)?.union(&cuts))
+    pieces(strokes, brush, tolerance)?.union(&cuts)
 }
 
 /// The positively oriented polygons of `strokes` under `brush`, checked.
@@ -795,9 +805,16 @@ impl Pieces {
 
     /// The union, less the (positively oriented) `cuts`: points of positive winding number,
     /// outer boundaries positive, holes negative.
-    fn union(self, cuts: &[Vec<IntPoint<i32>>]) -> Vec<Contour> {
+    fn union(self, cuts: &[Vec<IntPoint<i32>>]) -> Result<Vec<Contour>> {
         if self.polygons.is_empty() {
-            return Vec::new();
+            return Ok(Vec::new());
+        }
+        let work = crowding::union_work(&self.polygons);
+        if work > MAX_UNION_WORK {
+            return Err(Error::Crowded {
+                work,
+                limit: MAX_UNION_WORK,
+            });
         }
         let points = self.overlay_points + cuts.iter().map(Vec::len).sum::<usize>();
         // i_overlay's list solver beats its tree below about 10 000 edges (its documentation;
@@ -820,7 +837,7 @@ impl Pieces {
             OverlayRule::Difference
         };
         let shapes = overlay.overlay(rule, FillRule::Positive);
-        shapes
+        Ok(shapes
             .into_iter()
             .flatten()
             .map(|contour| {
@@ -829,7 +846,7 @@ impl Pieces {
                     .map(|p| [f64::from(p.x) * GRID, f64::from(p.y) * GRID])
                     .collect()
             })
-            .collect()
+            .collect())
     }
 }
 

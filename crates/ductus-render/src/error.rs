@@ -100,6 +100,19 @@ pub enum Error {
         /// What is wrong.
         reason: String,
     },
+    /// A brush or nib outline too crowded to union: its estimated work beyond
+    /// [`crate::brush::MAX_UNION_WORK`], as letters far smaller than the brush make.
+    #[error(
+        "the brush outline of a word is too crowded to union (estimated work {work}, beyond \
+         the limit of {limit}): the letters are too small for the brush; write larger, or with \
+         a narrower brush"
+    )]
+    Crowded {
+        /// The work estimated.
+        work: u64,
+        /// [`crate::brush::MAX_UNION_WORK`].
+        limit: u64,
+    },
     /// The PNG encoder failed.
     #[error("encoding the PNG: {0}")]
     Png(String),
