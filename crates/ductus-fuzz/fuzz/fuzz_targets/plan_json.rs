@@ -1,0 +1,4 @@
+//! libFuzzer on [`ductus_fuzz::plan_json`].
+#![no_main]
+
+libfuzzer_sys::fuzz_target!(|data: &[u8]| ductus_fuzz::plan_json(data));
