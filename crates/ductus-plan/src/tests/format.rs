@@ -78,6 +78,29 @@ fn round_trip_is_exact() {
     assert!(text.contains("\"format\": \"ductus-glyph-set\""));
 }
 
+/// Every double reads back as the one written, however its digits came (a fuzzer's plan: an
+/// advance of 1.0777777777777779e74, which the fast float parser read one unit in the last
+/// place off, so that a set written and read again differed from itself).
+#[test]
+fn every_number_reads_back_as_written() {
+    let mut set = small_set();
+    for advance in [
+        1.077_777_777_777_777_9e74,
+        0.1 + 0.2,
+        5e-324,
+        f64::MAX,
+        -2.225e-308,
+    ] {
+        set.glyphs.get_mut(&'v').unwrap().advance = advance;
+        let back = GlyphSet::from_json(&set.to_json()).unwrap();
+        assert_eq!(
+            back.glyphs[&'v'].advance.to_bits(),
+            advance.to_bits(),
+            "{advance:e}"
+        );
+    }
+}
+
 /// Replaces the first occurrence of `from` in the JSON of the small set by `to` and parses it.
 fn broken(from: &str, to: &str) -> Error {
     let text = small_set().to_json();
