@@ -393,14 +393,12 @@ pub(crate) fn run(args: &WriteArgs) -> Result<()> {
         .context("cannot start the worker threads")?;
     let interrupted = interrupt_flag();
     let template = "writing {bar:40} {pos}/{len} words, {eta} left";
-    let written = args.shard.unwrap_or(Shard::WHOLE).variants(args.variants);
+    let job = job.sharded(args.shard.unwrap_or(Shard::WHOLE));
+    let written = job.written_variants();
     let words = job.extent().words * (written.end - written.start);
     let bar = crate::progress_bar(words, PROGRESS_MIN_WORDS, template);
     let progress = |words: u64| bar.inc(words);
-    let job = job
-        .sharded(args.shard.unwrap_or(Shard::WHOLE))
-        .cancel_on(&interrupted)
-        .progress(&progress);
+    let job = job.cancel_on(&interrupted).progress(&progress);
     let written = pool.install(|| write(&job, args));
     bar.finish_and_clear();
     let files = written.map_err(|e| match e.downcast_ref::<ductus::Error>() {

@@ -49,6 +49,32 @@ pub struct Target {
 /// alone took a second; the drawing before the pixels is the same at any resolution.
 pub const PNG_DPI: f64 = 50.0;
 
+/// Writes `text` with `writer` as one document in `format` (PNGs at [`PNG_DPI`]) on `page`
+/// inside `margin` (the size of the text for `None`): a document written is never empty.
+fn check_document(
+    writer: &ductus::Writer<'_>,
+    text: &str,
+    format: ductus::Format,
+    page: Option<ductus::Page>,
+    margin: f64,
+) {
+    let options = ductus::JobOptions {
+        page,
+        margin,
+        output: ductus::OutputOptions {
+            format,
+            dpi: PNG_DPI,
+            ..ductus::OutputOptions::default()
+        },
+        ..ductus::JobOptions::default()
+    };
+    if let Ok(job) = ductus::Job::new(writer, text, options)
+        && let Ok(bytes) = job.write_document(Vec::new())
+    {
+        assert!(!bytes.is_empty(), "an empty {format:?} document");
+    }
+}
+
 /// Numbers that reach the edges of every numeric check.
 const NUMBERS: &[&str] = &[
     "0",

@@ -5,8 +5,7 @@ use std::sync::OnceLock;
 
 use ductus::text::{Missing, chars_of, check, read_text_from};
 use ductus::{
-    Align, Format, GlyphSet, Job, JobOptions, Layout, LayoutOptions, OutputOptions, Page, Size,
-    WriteOptions, Writer, wrap_width,
+    Align, Format, GlyphSet, Layout, LayoutOptions, Page, Size, WriteOptions, Writer, wrap_width,
 };
 
 /// Longest text tried, bytes: a few lines, written in milliseconds. Longer texts only repeat
@@ -83,21 +82,7 @@ pub fn text(data: &[u8]) {
         return;
     };
     let format = Format::ALL[(pick >> 16) as usize % Format::ALL.len()];
-    let options = JobOptions {
-        page,
-        margin,
-        output: OutputOptions {
-            format,
-            dpi: crate::PNG_DPI,
-            ..OutputOptions::default()
-        },
-        ..JobOptions::default()
-    };
-    if let Ok(job) = Job::new(&writer, &kept, options)
-        && let Ok(bytes) = job.write_document(Vec::new())
-    {
-        assert!(!bytes.is_empty(), "an empty {format:?} document");
-    }
+    crate::check_document(&writer, &kept, format, page, margin);
 }
 
 /// FNV-1a of `data`: the text's options, the same for the same text.

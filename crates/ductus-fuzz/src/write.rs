@@ -9,8 +9,8 @@ use ductus::plan::{
     Anchor, Dynamics, Ellipse, GlyphPlan, Metrics, StrokeKind, StrokePlan, Target, VelocityTarget,
 };
 use ductus::{
-    Align, Format, GlyphSet, InkStroke, Job, JobOptions, Join, Layout, LayoutOptions,
-    OutputOptions, Size, Variation, WriteOptions, Writer,
+    Align, Format, GlyphSet, InkStroke, JobOptions, Join, Layout, LayoutOptions, Size, Variation,
+    WriteOptions, Writer,
 };
 
 /// The characters a random set draws its glyphs from (letters, so that joining applies).
@@ -260,19 +260,8 @@ pub fn write_plan(data: &[u8]) {
         }
     }
     let format = Format::ALL[usize::from(b.byte()) % Format::ALL.len()];
-    let options = JobOptions {
-        output: OutputOptions {
-            format,
-            dpi: crate::PNG_DPI,
-            ..OutputOptions::default()
-        },
-        ..JobOptions::default()
-    };
-    if let Ok(job) = Job::new(&writer, &text, options)
-        && let Ok(bytes) = job.write_document(Vec::new())
-    {
-        assert!(!bytes.is_empty(), "an empty {format:?} document");
-    }
+    let margin = JobOptions::default().margin;
+    crate::check_document(&writer, &text, format, None, margin);
 }
 
 fn finite_ink(stroke: &InkStroke) -> bool {

@@ -223,6 +223,15 @@ impl GlyphSet {
     pub fn missing(&self, text: &str) -> Vec<char> {
         ductus_font::missing_chars(text, |c| self.glyphs.contains_key(&c))
     }
+
+    /// The time steps of the glyphs of `text` ([`GlyphPlan::steps`] at the set's time step),
+    /// characters without a plan none: about the samples the text's movement has.
+    pub fn steps_of(&self, text: &str, speed: f64) -> u64 {
+        text.chars()
+            .filter_map(|c| self.glyphs.get(&c))
+            .map(|g| g.steps(self.dynamics.dt, speed))
+            .fold(0, u64::saturating_add)
+    }
 }
 
 impl GlyphSet {

@@ -28,11 +28,7 @@ pub fn text_figure(layout: &Layout<'_>, text: &str, options: &FigureOptions) -> 
     crate::text::check_short(text, MAX_TEXT_CHARS)?;
     options.validate()?;
     let set = layout.set();
-    let steps: u64 = text
-        .chars()
-        .filter_map(|c| set.glyphs.get(&c))
-        .map(|g| g.steps(set.dynamics.dt, 1.0))
-        .fold(0, u64::saturating_add);
+    let steps = set.steps_of(text, 1.0);
     let points = steps.saturating_mul(options.samples as u64);
     if points > MAX_SAMPLED_POINTS {
         return Err(crate::Error::FigureTooLarge {
@@ -169,11 +165,7 @@ mod tests {
         // Samples times steps beyond the limit: refused at once, with the numbers. The steps
         // are those of the glyphs' strokes each on its own, close to the joined movement's.
         let long = "minimum ".repeat(25);
-        let steps: u64 = long
-            .chars()
-            .filter_map(|c| set.glyphs.get(&c))
-            .map(|g| g.steps(set.dynamics.dt, 1.0))
-            .sum();
+        let steps = set.steps_of(&long, 1.0);
         let most = (MAX_SAMPLED_POINTS / steps) as usize;
         assert!((2..1000).contains(&most), "{steps}");
         let many = FigureOptions {

@@ -117,11 +117,7 @@ impl<'a> Job<'a> {
             page,
             variants: options.variants.max(1),
             shard: Shard::WHOLE,
-            samples: text
-                .chars()
-                .filter_map(|c| set.glyphs.get(&c))
-                .map(|g| g.steps(set.dynamics.dt, 1.0))
-                .fold(0, u64::saturating_add),
+            samples: set.steps_of(text, 1.0),
             guides: GuideOptions {
                 block: extent.block(layout),
                 x_height: layout.x_height(),
